@@ -1,0 +1,315 @@
+//! Lepp-Bisection (SPEC §2; thesis §3.2.2, Algorithm 3.3).
+//!
+//! For each target still present, a stack follows the longest-edge propagating
+//! path Lepp(t) until the top of the stack is terminal; the terminal pair (or
+//! the single terminal triangle on the boundary) is bisected by the midpoint of
+//! its terminal edge, the top is popped, and the walk continues from the
+//! triangle below until the target itself has been bisected. Every step keeps
+//! the mesh conforming; no hanging node ever exists.
+//!
+//! Bisection of `t(c, a, b)` across its longest edge `ab` with midpoint `m`:
+//!
+//! ```text
+//!            c                      c
+//!           /|\                    /|\
+//!          / | \                  / | \
+//!         /  |  \       t keeps  /t |t2\  t2 is appended
+//!        a---m---b     (c, a, m)a---m---b (c, m, b)
+//! ```
+
+use crate::geometry::{self, EDGE_CORNERS};
+use crate::mesh::{Mesh, FLAG_MARKED, FLAG_TOUCHED, MAX_ENTITIES, NONE};
+use crate::predicates::{midpoint, orient2d};
+use crate::quality::{mesh_quality, MeshQuality};
+
+/// What one refine call did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RefineStats {
+    /// Distinct marked triangles at the start of the call.
+    pub targets: usize,
+    /// Targets still present when their turn came (the others were split
+    /// indirectly, on an earlier target's path, and count as refined).
+    pub processed: usize,
+    /// Triangles bisected; equals the number of new triangles.
+    pub bisections: usize,
+    /// Vertices inserted (one per terminal edge split).
+    pub new_vertices: usize,
+    /// Mean over processed targets of |Lepp\*(t)|: triangles of the mesh as it
+    /// was at the start of the call that were bisected while refining `t`,
+    /// `t` included (Def. 4.11).
+    pub avg_lepp_star: f64,
+    /// Longest propagating path seen (stack depth).
+    pub max_lepp_length: usize,
+    /// False when the call stopped early: the 2^31 - 1 index limit was
+    /// reached, or an edge was too short to split in floating point. The mesh
+    /// is conforming either way; unprocessed marks stay pending.
+    pub complete: bool,
+}
+
+/// Refinement statistics with the mesh quality before and after.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RefineReport {
+    pub stats: RefineStats,
+    pub before: MeshStatistics,
+    pub after: MeshStatistics,
+}
+
+/// Mesh-level statistics of ch. 4: quality plus the terminal ratio.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshStatistics {
+    pub quality: MeshQuality,
+    /// R_T: terminal triangles / triangles.
+    pub terminal_ratio: f64,
+    /// R_QE: quasi-equilateral triangles / triangles.
+    pub quasi_equilateral_ratio: f64,
+}
+
+impl Mesh {
+    /// Local index of the longest edge of triangle `t` (admissible total order).
+    #[inline]
+    pub fn longest_edge(&self, t: u32) -> usize {
+        geometry::longest_edge(&self.points(t))
+    }
+
+    /// A triangle is terminal when its longest edge is a terminal edge: on the
+    /// boundary, or the longest edge of the neighbour across it too (Def. 3.5).
+    pub fn is_terminal(&self, t: u32) -> bool {
+        let v = self.neighbors[t as usize][self.longest_edge(t)];
+        v == NONE || self.neighbors[v as usize][self.longest_edge(v)] == t
+    }
+
+    /// The longest-edge propagating path Lepp(t) (Def. 3.6), from `t` to the
+    /// terminal triangle(s), both terminal triangles included.
+    pub fn lepp(&self, t: u32) -> Vec<u32> {
+        let mut path = vec![t];
+        loop {
+            let u = *path.last().unwrap_or(&t);
+            let v = self.neighbors[u as usize][self.longest_edge(u)];
+            if v == NONE {
+                return path;
+            }
+            path.push(v);
+            if self.neighbors[v as usize][self.longest_edge(v)] == u {
+                return path;
+            }
+        }
+    }
+
+    /// Mesh statistics: quality measures, R_T and R_QE. O(n).
+    pub fn statistics(&self) -> MeshStatistics {
+        let quality = mesh_quality(self);
+        let n = self.num_triangles().max(1) as f64;
+        let terminal = (0..self.num_triangles() as u32).filter(|&t| self.is_terminal(t)).count();
+        MeshStatistics {
+            terminal_ratio: terminal as f64 / n,
+            quasi_equilateral_ratio: quality.quasi_equilateral as f64 / n,
+            quality,
+        }
+    }
+
+    /// Refines every marked triangle by Lepp-Bisection and consumes the marks.
+    /// Cost is proportional to the marked and new triangles, not to the mesh.
+    /// Parents (see [`Mesh::triangle_parent`], [`Mesh::vertex_parents`]) are
+    /// relative to the mesh before this call.
+    pub fn refine(&mut self) -> RefineStats {
+        let marks = std::mem::take(&mut self.marks);
+        self.start_refinement();
+        let mut run = Run::default();
+        let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
+        let mut lepp_star_total = 0usize;
+        for (k, &t) in marks.iter().enumerate() {
+            if self.flags[t as usize] & FLAG_MARKED == 0 {
+                continue; // split indirectly already
+            }
+            stats.processed += 1;
+            run.lepp_star = 0;
+            if !self.refine_target(t, &mut run) {
+                stats.complete = false;
+                self.marks =
+                    marks[k..].iter().copied().filter(|&u| self.flags[u as usize] & FLAG_MARKED != 0).collect();
+                break;
+            }
+            lepp_star_total += run.lepp_star;
+        }
+        for &t in &run.touched {
+            self.flags[t as usize] &= !FLAG_TOUCHED;
+        }
+        stats.bisections = self.triangles.len() - self.triangle_base as usize;
+        stats.new_vertices = self.vertices.len() - self.vertex_base as usize;
+        stats.max_lepp_length = run.max_depth;
+        if stats.processed > 0 {
+            stats.avg_lepp_star = lepp_star_total as f64 / stats.processed as f64;
+        }
+        stats
+    }
+
+    /// [`Mesh::refine`] with the mesh statistics before and after (O(n) more).
+    pub fn refine_with_report(&mut self) -> RefineReport {
+        let before = self.statistics();
+        let stats = self.refine();
+        RefineReport { stats, before, after: self.statistics() }
+    }
+
+    /// Resets the parent records: the current mesh becomes "the previous mesh".
+    fn start_refinement(&mut self) {
+        self.triangle_base = self.triangles.len() as u32;
+        self.vertex_base = self.vertices.len() as u32;
+        self.new_triangle_parents.clear();
+        self.new_vertex_parents.clear();
+    }
+
+    /// Algorithm 3.3 for one target. Returns false if it had to stop early.
+    fn refine_target(&mut self, t: u32, run: &mut Run) -> bool {
+        run.stack.clear();
+        run.stack.push(t);
+        while let Some(&u) = run.stack.last() {
+            run.max_depth = run.max_depth.max(run.stack.len());
+            let e = self.longest_edge(u);
+            let v = self.neighbors[u as usize][e];
+            if v == NONE {
+                if !self.bisect_terminal(u, e, None, run) {
+                    return false;
+                }
+                run.stack.pop();
+                continue;
+            }
+            let f = self.longest_edge(v);
+            if self.neighbors[v as usize][f] == u {
+                if !self.bisect_terminal(u, e, Some((v, f)), run) {
+                    return false;
+                }
+                run.stack.pop();
+            } else {
+                run.stack.push(v);
+            }
+        }
+        true
+    }
+
+    /// Bisects `u` across its local edge `e` and, for an interior terminal
+    /// edge, `v` across its local edge `f` (the same edge), by one midpoint.
+    /// Refuses (returns false, mesh untouched) when the index limit would be
+    /// passed or the midpoint cannot split the edge in floating point.
+    fn bisect_terminal(&mut self, u: u32, e: usize, v: Option<(u32, usize)>, run: &mut Run) -> bool {
+        if self.triangles.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
+            return false;
+        }
+        let tri = self.triangles[u as usize];
+        let (a, b) = (tri[EDGE_CORNERS[e][0]], tri[EDGE_CORNERS[e][1]]);
+        let p = midpoint(self.vertices[a as usize], self.vertices[b as usize]);
+        if !self.splits_cleanly(u, e, p) || v.is_some_and(|(v, f)| !self.splits_cleanly(v, f, p)) {
+            return false;
+        }
+        let m = self.vertices.len() as u32;
+        self.vertices.push(p);
+        self.new_vertex_parents.push([a.min(b), a.max(b)]);
+        let (u1, u2) = (u, self.split(u, e, m, run));
+        match v {
+            None => {
+                self.neighbors[u1 as usize][0] = NONE;
+                self.neighbors[u2 as usize][0] = NONE;
+            }
+            Some((v, f)) => {
+                // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
+                let (v1, v2) = (v, self.split(v, f, m, run));
+                self.neighbors[u1 as usize][0] = v2;
+                self.neighbors[v2 as usize][0] = u1;
+                self.neighbors[u2 as usize][0] = v1;
+                self.neighbors[v1 as usize][0] = u2;
+            }
+        }
+        true
+    }
+
+    /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise
+    /// (exact test): false only for edges a few ulps long.
+    fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
+        let tri = self.triangles[t as usize];
+        let c = self.vertices[tri[e] as usize];
+        let a = self.vertices[tri[EDGE_CORNERS[e][0]] as usize];
+        let b = self.vertices[tri[EDGE_CORNERS[e][1]] as usize];
+        orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0
+    }
+
+    /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
+    /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended and its
+    /// index returned. Local edge 0 of both children is the half of `ab`; the
+    /// caller links it.
+    fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
+        let ti = t as usize;
+        let [ic, ia, ib] = [e, EDGE_CORNERS[e][0], EDGE_CORNERS[e][1]];
+        let tri = self.triangles[ti];
+        let (c, a, b) = (tri[ic], tri[ia], tri[ib]);
+        let nb = self.neighbors[ti];
+        let (n_bc, n_ca) = (nb[ia], nb[ib]);
+        let mk = self.edge_markers[ti];
+        let (m_ab, m_bc, m_ca) = (mk[ic], mk[ia], mk[ib]);
+        let t2 = self.triangles.len() as u32;
+
+        if t < self.triangle_base && self.flags[ti] & FLAG_TOUCHED == 0 {
+            run.lepp_star += 1;
+            run.touched.push(t);
+        }
+        let parent = self.triangle_parent(t);
+        self.triangles[ti] = [c, a, m];
+        self.neighbors[ti] = [NONE, t2, n_ca];
+        self.edge_markers[ti] = [m_ab, 0, m_ca];
+        self.flags[ti] = if t < self.triangle_base { FLAG_TOUCHED } else { 0 };
+
+        self.triangles.push([c, m, b]);
+        self.neighbors.push([NONE, n_bc, t]);
+        self.edge_markers.push([m_ab, m_bc, 0]);
+        self.triangle_markers.push(self.triangle_markers[ti]);
+        self.flags.push(0);
+        self.new_triangle_parents.push(parent);
+        if n_bc != NONE {
+            let j = self.shared_edge(n_bc, t);
+            self.neighbors[n_bc as usize][j] = t2;
+        }
+        t2
+    }
+}
+
+/// Scratch state of one refine call.
+#[derive(Default)]
+struct Run {
+    stack: Vec<u32>,
+    /// Input triangles bisected in this call (their TOUCHED flag is reset at the end).
+    touched: Vec<u32>,
+    lepp_star: usize,
+    max_depth: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_triangles() -> Mesh {
+        let v = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]];
+        Mesh::from_triangles(v, &[[0, 1, 2], [0, 2, 3]]).unwrap()
+    }
+
+    #[test]
+    fn terminal_pair_is_split_once() {
+        let mut m = two_triangles();
+        m.mark(&[0]).unwrap();
+        let s = m.refine();
+        m.verify().unwrap();
+        assert_eq!(s.new_vertices, 1);
+        assert_eq!(m.num_triangles(), 4);
+        assert_eq!(m.vertices()[4], [1.0, 0.5]);
+        assert_eq!(m.vertex_parents(4), [0, 2]);
+        assert_eq!(s.avg_lepp_star, 2.0);
+    }
+
+    #[test]
+    fn boundary_terminal_edge() {
+        let v = vec![[0.0, 0.0], [4.0, 0.0], [1.0, 1.0], [0.0, 2.0]];
+        let mut m = Mesh::from_triangles(v, &[[0, 1, 2], [0, 2, 3]]).unwrap();
+        m.mark(&[1]).unwrap();
+        let s = m.refine();
+        m.verify().unwrap();
+        assert!(s.complete);
+        assert!(m.num_triangles() >= 3);
+    }
+}

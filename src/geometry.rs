@@ -1,0 +1,171 @@
+//! The admissible total order on edges (SPEC §1, thesis §4.1.1) and the
+//! longest edge of a triangle under it.
+//!
+//! Ties between equally long edges are broken by the edge's own coordinates,
+//! never by vertex ids: ids of new vertices depend on the order in which targets
+//! are processed, and an id-based tie-break would make the refined mesh depend
+//! on that order too.
+
+use std::cmp::Ordering;
+
+/// Local edge `i` of a triangle is the edge opposite corner `i`: corners
+/// `(i + 1) % 3` and `(i + 2) % 3`, in counter-clockwise order.
+pub const EDGE_CORNERS: [[usize; 2]; 3] = [[1, 2], [2, 0], [0, 1]];
+
+/// Position of an edge in the total order: squared length (computed from the
+/// endpoints in canonical order, so both triangles sharing the edge get the very
+/// same value), then the lexicographically smaller endpoint, then the other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EdgeKey {
+    len2: f64,
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl EdgeKey {
+    #[inline]
+    pub fn new(p: [f64; 2], q: [f64; 2]) -> EdgeKey {
+        let (lo, hi) = if lex_less(p, q) { (p, q) } else { (q, p) };
+        let dx = hi[0] - lo[0];
+        let dy = hi[1] - lo[1];
+        EdgeKey { len2: dx * dx + dy * dy, lo, hi }
+    }
+
+    /// Squared length of the edge.
+    #[inline]
+    pub fn len2(&self) -> f64 {
+        self.len2
+    }
+
+    /// Total order; coordinates are finite (checked at the door), so
+    /// `partial_cmp` never fails.
+    #[inline]
+    pub fn cmp(&self, other: &EdgeKey) -> Ordering {
+        let a = (self.len2, self.lo[0], self.lo[1], self.hi[0], self.hi[1]);
+        let b = (other.len2, other.lo[0], other.lo[1], other.hi[0], other.hi[1]);
+        a.partial_cmp(&b).unwrap_or(Ordering::Equal)
+    }
+}
+
+#[inline]
+fn lex_less(p: [f64; 2], q: [f64; 2]) -> bool {
+    p[0] < q[0] || (p[0] == q[0] && p[1] < q[1])
+}
+
+/// The three edge keys of a triangle, by local edge index.
+#[inline]
+pub fn edge_keys(p: &[[f64; 2]; 3]) -> [EdgeKey; 3] {
+    [EdgeKey::new(p[1], p[2]), EdgeKey::new(p[2], p[0]), EdgeKey::new(p[0], p[1])]
+}
+
+/// Local index of the longest edge under the total order.
+#[inline]
+pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
+    let k = edge_keys(p);
+    let mut best = 0;
+    for i in 1..3 {
+        if k[i].cmp(&k[best]) == Ordering::Greater {
+            best = i;
+        }
+    }
+    best
+}
+
+/// Local edge indices sorted from longest to shortest under the total order.
+#[inline]
+pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
+    let k = edge_keys(p);
+    let mut order = [0, 1, 2];
+    order.sort_by(|&a, &b| k[b].cmp(&k[a]));
+    order
+}
+
+/// Signed area (positive for counter-clockwise), floating point: a
+/// measurement, not a decision.
+#[inline]
+pub fn signed_area(p: &[[f64; 2]; 3]) -> f64 {
+    0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]))
+}
+
+/// Interior angle at each corner, in radians, from the law of cosines via
+/// `atan2` (accurate also for needle-like triangles).
+#[inline]
+pub fn angles(p: &[[f64; 2]; 3]) -> [f64; 3] {
+    let mut out = [0.0; 3];
+    for (i, a) in out.iter_mut().enumerate() {
+        let o = p[i];
+        let u = [p[(i + 1) % 3][0] - o[0], p[(i + 1) % 3][1] - o[1]];
+        let v = [p[(i + 2) % 3][0] - o[0], p[(i + 2) % 3][1] - o[1]];
+        let cross = u[0] * v[1] - u[1] * v[0];
+        let dot = u[0] * v[0] + u[1] * v[1];
+        *a = cross.abs().atan2(dot);
+    }
+    out
+}
+
+/// Smallest interior angle in radians.
+#[inline]
+pub fn min_angle(p: &[[f64; 2]; 3]) -> f64 {
+    let a = angles(p);
+    a[0].min(a[1]).min(a[2])
+}
+
+/// Euclidean distance from point `q` to the closed triangle `p`.
+pub fn distance_to_triangle(p: &[[f64; 2]; 3], q: [f64; 2]) -> f64 {
+    let inside = (0..3).all(|i| {
+        let [a, b] = [p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]]];
+        crate::predicates::orient2d(a, b, q) >= 0.0
+    });
+    if inside {
+        return 0.0;
+    }
+    (0..3).map(|i| distance_to_segment(p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]], q)).fold(f64::INFINITY, f64::min)
+}
+
+fn distance_to_segment(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let w = [q[0] - a[0], q[1] - a[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let s = if len2 > 0.0 { ((w[0] * d[0] + w[1] * d[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let e = [w[0] - s * d[0], w[1] - s * d[1]];
+    (e[0] * e[0] + e[1] * e[1]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ties_are_broken_by_coordinates_not_order() {
+        // Equilateral-ish right isosceles: legs tie exactly.
+        let p = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        let e = longest_edge(&p);
+        assert_eq!(e, 0); // the hypotenuse
+        let k = edge_keys(&p);
+        assert_eq!(k[1].len2(), k[2].len2());
+        assert_ne!(k[1].cmp(&k[2]), Ordering::Equal);
+        // Same triangle, corners rotated: the same geometric edge wins.
+        let q = [p[1], p[2], p[0]];
+        let eq = longest_edge(&q);
+        let winner = |t: &[[f64; 2]; 3], i: usize| {
+            let mut w = [t[EDGE_CORNERS[i][0]], t[EDGE_CORNERS[i][1]]];
+            w.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            w
+        };
+        assert_eq!(winner(&p, e), winner(&q, eq));
+    }
+
+    #[test]
+    fn angles_sum_to_pi() {
+        let p = [[0.0, 0.0], [3.0, 0.1], [0.4, 2.0]];
+        let a = angles(&p);
+        assert!((a.iter().sum::<f64>() - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    #[test]
+    fn distance() {
+        let p = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+        assert_eq!(distance_to_triangle(&p, [0.2, 0.2]), 0.0);
+        assert!((distance_to_triangle(&p, [2.0, 0.0]) - 1.0).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,26 @@
+//! # lepp — Rivara's longest-edge algorithms for 2-D triangle meshes
+//!
+//! * **Lepp-Bisection** ([`bisection`]): refine a marked set of triangles of any
+//!   conforming mesh along longest-edge propagating paths. The mesh stays
+//!   conforming, angles never drop below half the input's smallest, and the
+//!   result does not depend on the order of the marks.
+//! * Quality measures with the definitions of VTK's `vtkMeshQuality` ([`quality`]).
+//!
+//! The core is safe Rust over a compact triangle/neighbour array structure
+//! ([`mesh::Mesh`]); the C ABI lives in its own module and is the only place with
+//! `unsafe`.
+
+#![deny(unsafe_code)]
+
+pub mod bisection;
+pub mod error;
+pub mod generate;
+pub mod geometry;
+pub mod marking;
+pub mod mesh;
+pub mod predicates;
+pub mod quality;
+
+pub use bisection::RefineStats;
+pub use error::MeshError;
+pub use mesh::{Mesh, NONE};

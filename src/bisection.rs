@@ -18,7 +18,7 @@
 //! ```
 
 use crate::geometry::{self, EDGE_CORNERS};
-use crate::mesh::{Mesh, FLAG_MARKED, FLAG_TOUCHED, MAX_ENTITIES, NONE};
+use crate::mesh::{Mesh, FLAG_MARKED, FLAG_TOUCHED, LONGEST_MASK, LONGEST_SHIFT, MAX_ENTITIES, NONE};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -71,6 +71,19 @@ impl Mesh {
         geometry::longest_edge(&self.points(t))
     }
 
+    /// [`Mesh::longest_edge`] through the per-triangle cache.
+    #[inline]
+    fn longest_edge_cached(&mut self, t: u32) -> usize {
+        let f = self.flags[t as usize];
+        let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
+        if cached != 0 {
+            return (cached - 1) as usize;
+        }
+        let e = self.longest_edge(t);
+        self.flags[t as usize] = f | (((e + 1) as u8) << LONGEST_SHIFT);
+        e
+    }
+
     /// A triangle is terminal when its longest edge is a terminal edge: on the
     /// boundary, or the longest edge of the neighbour across it too (Def. 3.5).
     pub fn is_terminal(&self, t: u32) -> bool {
@@ -114,6 +127,7 @@ impl Mesh {
     pub fn refine(&mut self) -> RefineStats {
         let marks = std::mem::take(&mut self.marks);
         self.start_refinement();
+        self.reserve_for(marks.len());
         let mut run = Run::default();
         let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
@@ -158,13 +172,33 @@ impl Mesh {
         self.new_vertex_parents.clear();
     }
 
+    /// Grows the arrays once, to about what `targets` bisections need (about
+    /// 1.4 new triangles and 0.7 new vertices per target on a first global
+    /// refinement), instead of doubling: keeps the peak memory near the need.
+    fn reserve_for(&mut self, targets: usize) {
+        let tris = targets + targets / 2;
+        let verts = targets - targets / 4;
+        if self.triangles.capacity() - self.triangles.len() < tris {
+            self.triangles.reserve_exact(tris);
+            self.neighbors.reserve_exact(tris);
+            self.edge_markers.reserve_exact(tris);
+            self.triangle_markers.reserve_exact(tris);
+            self.flags.reserve_exact(tris);
+            self.new_triangle_parents.reserve_exact(tris);
+        }
+        if self.vertices.capacity() - self.vertices.len() < verts {
+            self.vertices.reserve_exact(verts);
+            self.new_vertex_parents.reserve_exact(verts);
+        }
+    }
+
     /// Algorithm 3.3 for one target. Returns false if it had to stop early.
     fn refine_target(&mut self, t: u32, run: &mut Run) -> bool {
         run.stack.clear();
         run.stack.push(t);
         while let Some(&u) = run.stack.last() {
             run.max_depth = run.max_depth.max(run.stack.len());
-            let e = self.longest_edge(u);
+            let e = self.longest_edge_cached(u);
             let v = self.neighbors[u as usize][e];
             if v == NONE {
                 if !self.bisect_terminal(u, e, None, run) {
@@ -173,7 +207,7 @@ impl Mesh {
                 run.stack.pop();
                 continue;
             }
-            let f = self.longest_edge(v);
+            let f = self.longest_edge_cached(v);
             if self.neighbors[v as usize][f] == u {
                 if !self.bisect_terminal(u, e, Some((v, f)), run) {
                     return false;

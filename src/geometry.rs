@@ -40,7 +40,7 @@ impl EdgeKey {
     /// Total order; coordinates are finite (checked at the door), so
     /// `partial_cmp` never fails.
     #[inline]
-    pub fn cmp(&self, other: &EdgeKey) -> Ordering {
+    pub fn compare(&self, other: &EdgeKey) -> Ordering {
         let a = (self.len2, self.lo[0], self.lo[1], self.hi[0], self.hi[1]);
         let b = (other.len2, other.lo[0], other.lo[1], other.hi[0], other.hi[1]);
         a.partial_cmp(&b).unwrap_or(Ordering::Equal)
@@ -64,7 +64,7 @@ pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
     let k = edge_keys(p);
     let mut best = 0;
     for i in 1..3 {
-        if k[i].cmp(&k[best]) == Ordering::Greater {
+        if k[i].compare(&k[best]) == Ordering::Greater {
             best = i;
         }
     }
@@ -76,7 +76,7 @@ pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
 pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
     let k = edge_keys(p);
     let mut order = [0, 1, 2];
-    order.sort_by(|&a, &b| k[b].cmp(&k[a]));
+    order.sort_by(|&a, &b| k[b].compare(&k[a]));
     order
 }
 
@@ -143,7 +143,7 @@ mod tests {
         assert_eq!(e, 0); // the hypotenuse
         let k = edge_keys(&p);
         assert_eq!(k[1].len2(), k[2].len2());
-        assert_ne!(k[1].cmp(&k[2]), Ordering::Equal);
+        assert_ne!(k[1].compare(&k[2]), Ordering::Equal);
         // Same triangle, corners rotated: the same geometric edge wins.
         let q = [p[1], p[2], p[0]];
         let eq = longest_edge(&q);

@@ -31,6 +31,10 @@ pub(crate) const FLAG_MARKED: u8 = 1;
 /// Per-triangle flag: this index was bisected in the current refine call
 /// (it no longer holds a triangle of the input mesh of that call).
 pub(crate) const FLAG_TOUCHED: u8 = 2;
+/// Per-triangle cache of the longest edge: bits 2-3 hold its local index + 1
+/// (0 = not computed yet). Refinement asks for it several times per triangle.
+pub(crate) const LONGEST_SHIFT: u8 = 2;
+pub(crate) const LONGEST_MASK: u8 = 3 << LONGEST_SHIFT;
 
 /// A conforming triangle mesh. See the module documentation for conventions.
 #[derive(Clone, Debug)]

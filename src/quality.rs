@@ -16,8 +16,12 @@
 //!   ratios (aspect, radius, edge ratio) and 0 for shape and scaled Jacobian.
 //! * verdict clamps every value to ±1e30; we do not.
 //!
-//! Lengths are `|d|`, never squared twice, and products are regrouped so that
-//! nothing overflows for coordinates up to [`crate::mesh::MAX_COORDINATE`].
+//! The radius ratio's products are regrouped so that nothing overflows for
+//! coordinates up to [`crate::mesh::MAX_COORDINATE`].
+//!
+//! Sources: verdict's `V_TriMetric.cpp` and `VerdictVector.cpp`
+//! (sandialabs/verdict, Kitware/VTK `ThirdParty/verdict`) and VTK's
+//! `vtkMeshQuality.cxx`, which passes the three corners straight to them.
 
 use crate::geometry::{edge_keys, edges_by_length, signed_area, EDGE_CORNERS};
 use crate::mesh::Mesh;
@@ -27,8 +31,11 @@ use std::f64::consts::PI;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TriangleQuality {
     /// Smallest interior angle, degrees (`TriangleMinAngle`; 60 equilateral).
+    /// verdict's `acos` formula: for needles below ~1e-6° prefer
+    /// [`crate::geometry::min_angle`], which is accurate there.
     pub min_angle: f64,
     /// Largest interior angle, degrees (`TriangleMaxAngle`; 60 equilateral).
+    /// Same `acos` caveat near 180°.
     pub max_angle: f64,
     /// `Lmax (a + b + c) / (4 sqrt(3) A)` = `Lmax / (2 sqrt(3) r)`
     /// (`TriangleAspectRatio`; 1 equilateral, grows without bound).
@@ -40,8 +47,8 @@ pub struct TriangleQuality {
     /// `4 sqrt(3) A / (a^2 + b^2 + c^2)`, the inverse condition number of the
     /// Jacobian relative to the equilateral triangle (`TriangleShape`; 1 equilateral, 0 flat).
     pub shape: f64,
-    /// `2 A / (sin(60°) * largest product of two edge lengths)` = `sin(theta) / sin(60°)`
-    /// for the corner angle theta between the two longest edges
+    /// `2 A / (sin(60°) * largest product of two edge lengths)` = `sin(alpha) / sin(60°)`,
+    /// alpha the smallest angle (the two longest edges meet there)
     /// (`TriangleScaledJacobian`; 1 equilateral). Unsigned: VTK 9.1 reports the
     /// same positive value for clockwise triangles (lepp stores them CCW anyway).
     pub scaled_jacobian: f64,
@@ -111,30 +118,24 @@ pub fn triangle_quality(p: &[V; 3]) -> TriangleQuality {
     // Sides as verdict's aspect/radius/edge ratios take them: a = p1 - p0,
     // b = p2 - p1, c = p0 - p2; twice the area from a x b.
     let (a, b, c) = (sub(p[1], p[0]), sub(p[2], p[1]), sub(p[0], p[2]));
-    let (a1, b1, c1) = (len(a), len(b), len(c));
+    let l2 = [dot(a, a), dot(b, b), dot(c, c)];
+    let [a1, b1, c1] = l2.map(f64::sqrt);
     let perimeter = a1 + b1 + c1;
     let hmax = a1.max(b1).max(c1);
-    let hmin = a1.min(b1).min(c1);
+    let (max2, min2) = (l2[0].max(l2[1]).max(l2[2]), l2[0].min(l2[1]).min(l2[2]));
     let area2 = cross(a, b).abs();
     let ratio = |num: f64| if area2 == 0.0 { f64::INFINITY } else { num };
 
     // Radius ratio is verdict's `a b c (a + b + c) / (4 |a x b|^2)`, regrouped
     // as two quotients so no product exceeds (length)^2.
     let radius_ratio = ratio(0.25 * (a1 * b1 / area2) * (c1 * perimeter / area2));
-    let edge_ratio = if hmin == 0.0 {
-        f64::INFINITY
-    } else {
-        hmax / hmin
-    };
+    // verdict's sqrt(Lmax^2 / Lmin^2), rather than Lmax / Lmin, to round alike.
+    let edge_ratio = if min2 == 0.0 { f64::INFINITY } else { (max2 / min2).sqrt() };
 
     // Shape: 1 / condition number, with v1 = p1 - p0, v2 = p2 - p0.
     let (v1, v2) = (sub(p[1], p[0]), sub(p[2], p[0]));
     let jac = cross(v1, v2).abs();
-    let shape = if jac == 0.0 {
-        0.0
-    } else {
-        1.0 / ((dot(v1, v1) + dot(v2, v2) - dot(v1, v2)) / (jac * sqrt3))
-    };
+    let shape = if jac == 0.0 { 0.0 } else { 1.0 / ((dot(v1, v1) + dot(v2, v2) - dot(v1, v2)) / (jac * sqrt3)) };
 
     // Scaled Jacobian: verdict builds its cross product from differences of
     // edge vectors; we follow it so near-flat triangles round the same way.
@@ -142,11 +143,7 @@ pub fn triangle_quality(p: &[V; 3]) -> TriangleQuality {
     let el = e.map(len);
     let max_product = (el[0] * el[1]).max((el[1] * el[2]).max(el[0] * el[2]));
     let sj_cross = cross(sub(e[1], e[0]), sub(e[2], e[0])).abs();
-    let scaled_jacobian = if max_product == 0.0 {
-        0.0
-    } else {
-        sj_cross * (2.0 / sqrt3) / max_product
-    };
+    let scaled_jacobian = if max_product == 0.0 { 0.0 } else { sj_cross * (2.0 / sqrt3) / max_product };
 
     TriangleQuality {
         min_angle: extreme_angle(p, false),
@@ -175,15 +172,7 @@ pub enum SimilarityRegion {
 
 impl SimilarityRegion {
     /// All regions, in the order of [`MeshQuality::regions`].
-    pub const ALL: [SimilarityRegion; 7] = [
-        Self::I,
-        Self::II,
-        Self::III,
-        Self::IVa,
-        Self::IVb,
-        Self::V,
-        Self::VI,
-    ];
+    pub const ALL: [SimilarityRegion; 7] = [Self::I, Self::II, Self::III, Self::IVa, Self::IVb, Self::V, Self::VI];
 
     /// Position in [`SimilarityRegion::ALL`] and [`MeshQuality::regions`].
     #[inline]
@@ -205,12 +194,7 @@ fn region_lengths(p: &[V; 3]) -> (f64, f64, f64, f64) {
     // 2C - (A + B) = 2(C - D): symmetric in A and B, and accurate when C is
     // close to D (where Apollonius' formula would cancel).
     let cd = [2.0 * c[0] - (a[0] + b[0]), 2.0 * c[1] - (a[1] + b[1])];
-    (
-        k[order[0]].len2(),
-        dot(cd, cd),
-        4.0 * k[order[2]].len2(),
-        k[order[1]].len2(),
-    )
+    (k[order[0]].len2(), dot(cd, cd), 4.0 * k[order[2]].len2(), k[order[1]].len2())
 }
 
 /// Similarity region of Table 4.1. With `t(ABC)` named by
@@ -281,17 +265,9 @@ impl Summary {
             n += 1;
         }
         if n == 0 {
-            return Summary {
-                min: f64::NAN,
-                max: f64::NAN,
-                mean: f64::NAN,
-            };
+            return Summary { min: f64::NAN, max: f64::NAN, mean: f64::NAN };
         }
-        Summary {
-            min,
-            max,
-            mean: sum / n as f64,
-        }
+        Summary { min, max, mean: sum / n as f64 }
     }
 }
 
@@ -352,10 +328,7 @@ pub fn mesh_quality(mesh: &Mesh) -> MeshQuality {
 /// # Panics
 /// If `bin_deg` is not positive and finite.
 pub fn angle_histogram(mesh: &Mesh, bin_deg: f64) -> Vec<usize> {
-    assert!(
-        bin_deg > 0.0 && bin_deg.is_finite(),
-        "bin width must be positive, got {bin_deg}"
-    );
+    assert!(bin_deg > 0.0 && bin_deg.is_finite(), "bin width must be positive, got {bin_deg}");
     let bins = ((60.0 / bin_deg).ceil() as usize).max(1);
     let mut h = vec![0; bins];
     for t in 0..mesh.num_triangles() as u32 {
@@ -387,13 +360,7 @@ mod tests {
     #[test]
     fn equilateral_is_ideal() {
         let q = triangle_quality(&EQ);
-        for v in [
-            q.aspect_ratio,
-            q.radius_ratio,
-            q.edge_ratio,
-            q.shape,
-            q.scaled_jacobian,
-        ] {
+        for v in [q.aspect_ratio, q.radius_ratio, q.edge_ratio, q.shape, q.scaled_jacobian] {
             assert!(close(v, 1.0, 1e-14), "{q:?}");
         }
         assert!(close(q.min_angle, 60.0, 1e-13) && close(q.max_angle, 60.0, 1e-13));
@@ -422,29 +389,17 @@ mod tests {
         assert_eq!(similarity_region(&p), SimilarityRegion::I);
         assert!(is_quasi_equilateral(&p));
         // Clockwise: same values (VTK's convention, see the struct docs).
-        assert_eq!(
-            triangle_quality(&[p[0], p[2], p[1]]).scaled_jacobian,
-            q.scaled_jacobian
-        );
+        assert_eq!(triangle_quality(&[p[0], p[2], p[1]]).scaled_jacobian, q.scaled_jacobian);
     }
 
     #[test]
     fn degenerate_triangles() {
         let flat = triangle_quality(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]);
         assert_eq!((flat.min_angle, flat.max_angle), (0.0, 180.0));
-        assert_eq!(
-            (flat.aspect_ratio, flat.radius_ratio),
-            (f64::INFINITY, f64::INFINITY)
-        );
-        assert_eq!(
-            (flat.shape, flat.scaled_jacobian, flat.area, flat.edge_ratio),
-            (0.0, 0.0, 0.0, 2.0)
-        );
+        assert_eq!((flat.aspect_ratio, flat.radius_ratio), (f64::INFINITY, f64::INFINITY));
+        assert_eq!((flat.shape, flat.scaled_jacobian, flat.area, flat.edge_ratio), (0.0, 0.0, 0.0, 2.0));
         let point = triangle_quality(&[[1.0, 1.0], [1.0, 1.0], [2.0, 0.0]]);
-        assert_eq!(
-            (point.min_angle, point.max_angle, point.edge_ratio),
-            (0.0, 0.0, f64::INFINITY)
-        );
+        assert_eq!((point.min_angle, point.max_angle, point.edge_ratio), (0.0, 0.0, f64::INFINITY));
     }
 
     #[test]
@@ -467,28 +422,16 @@ mod tests {
         }
         // Needles: apex over the middle of the long edge (V), near one end (IV).
         assert_eq!(similarity_region(&[[0.0, 0.0], [1.0, 0.0], [0.5, 0.01]]), V);
-        assert_eq!(
-            similarity_region(&[[0.0, 0.0], [1.0, 0.0], [0.01, 0.01]]),
-            IVb
-        );
-        assert_eq!(
-            similarity_region(&[[0.0, 0.0], [1.0, 0.0], [0.3, 0.1]]),
-            IVa
-        );
+        assert_eq!(similarity_region(&[[0.0, 0.0], [1.0, 0.0], [0.01, 0.01]]), IVb);
+        assert_eq!(similarity_region(&[[0.0, 0.0], [1.0, 0.0], [0.3, 0.1]]), IVa);
     }
 
     #[test]
     fn mesh_statistics() {
-        let m = Mesh::from_triangles(
-            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
-            &[[0, 1, 2], [0, 2, 3]],
-        )
-        .unwrap();
+        let m = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &[[0, 1, 2], [0, 2, 3]])
+            .unwrap();
         let q = mesh_quality(&m);
-        assert_eq!(
-            (q.num_triangles, q.quasi_equilateral, q.regions),
-            (2, 2, [2, 0, 0, 0, 0, 0, 0])
-        );
+        assert_eq!((q.num_triangles, q.quasi_equilateral, q.regions), (2, 2, [2, 0, 0, 0, 0, 0, 0]));
         assert!(close(q.total_area, 1.0, 1e-15) && close(q.min_angle.mean, 45.0, 1e-14));
         assert_eq!(q.max_angle.max, 90.0);
         let h = angle_histogram(&m, 10.0);
@@ -496,20 +439,14 @@ mod tests {
         assert_eq!(angle_histogram(&m, 30.0), vec![0, 2]);
 
         let empty = mesh_quality(&Mesh::from_triangles(vec![], &[]).unwrap());
-        assert_eq!(
-            (
-                empty.num_triangles,
-                empty.total_area,
-                empty.quasi_equilateral
-            ),
-            (0, 0.0, 0)
-        );
+        assert_eq!((empty.num_triangles, empty.total_area, empty.quasi_equilateral), (0, 0.0, 0));
         assert!(empty.shape.min.is_nan() && empty.area.mean.is_nan());
     }
 
+    /// Triangles with smallest angle above 1°, where `acos` is well conditioned.
     fn triangle() -> impl Strategy<Value = [V; 3]> {
         prop::array::uniform3(prop::array::uniform2(-10.0..10.0f64))
-            .prop_filter("not too flat", |p| signed_area(p).abs() > 1e-3)
+            .prop_filter("not too flat", |p| crate::geometry::min_angle(p) > 1f64.to_radians())
     }
 
     proptest! {
@@ -518,17 +455,16 @@ mod tests {
                                       scale_exp in -6i32..6, shift in prop::array::uniform2(-100.0..100.0f64)) {
             let (s, c) = theta.sin_cos();
             let k = 10f64.powi(scale_exp);
-            let map = |v: V| [k * (c * v[0] - s * v[1]) + shift[0], k * (s * v[0] + c * v[1]) + shift[1]];
+            let map = |v: V| [k * (c * v[0] - s * v[1] + shift[0]), k * (s * v[0] + c * v[1] + shift[1])];
             let q0 = triangle_quality(&p);
             let q1 = triangle_quality(&p.map(map));
-            // Angles in degrees (absolute); the rest relative. acos near 0°
-            // amplifies rounding, hence the looser angle tolerance.
-            prop_assert!((q0.min_angle - q1.min_angle).abs() < 1e-6);
-            prop_assert!((q0.max_angle - q1.max_angle).abs() < 1e-6);
+            // Angles in degrees (absolute); the rest relative.
+            prop_assert!((q0.min_angle - q1.min_angle).abs() < 1e-8);
+            prop_assert!((q0.max_angle - q1.max_angle).abs() < 1e-8);
             for (a, b) in [(q0.aspect_ratio, q1.aspect_ratio), (q0.radius_ratio, q1.radius_ratio),
                            (q0.edge_ratio, q1.edge_ratio), (q0.shape, q1.shape),
                            (q0.scaled_jacobian, q1.scaled_jacobian), (q0.area * k * k, q1.area)] {
-                prop_assert!((a - b).abs() <= 1e-6 * a.abs().max(b.abs()), "{a} vs {b}");
+                prop_assert!((a - b).abs() <= 1e-8 * a.abs().max(b.abs()), "{a} vs {b}");
             }
             // Corner order and orientation do not matter at all for the region.
             let r = similarity_region(&p);

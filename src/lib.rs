@@ -16,6 +16,7 @@ pub mod bisection;
 pub mod error;
 pub mod generate;
 pub mod geometry;
+pub mod io;
 pub mod marking;
 pub mod mesh;
 pub mod predicates;

@@ -1,0 +1,147 @@
+//! Mesh files. Triangle's `.node`/`.ele` for now: a `.node` file numbers its
+//! vertices from 0 or 1 (whichever its first vertex uses, as Triangle's `-z`
+//! does); the `.ele` file uses the same numbering.
+
+use crate::error::MeshError;
+use crate::mesh::Mesh;
+use std::fmt;
+
+/// A malformed file: which line, and what was wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReadError {
+    Syntax { file: String, line: usize, message: String },
+    Mesh(MeshError),
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadError::Syntax { file, line, message } => write!(f, "{file}:{line}: {message}"),
+            ReadError::Mesh(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// Vertices of a `.node` file and the number of its first vertex (0 or 1).
+pub struct NodeFile {
+    pub vertices: Vec<[f64; 2]>,
+    /// Boundary markers per vertex (0 where the file has none).
+    pub markers: Vec<i32>,
+    pub first_index: i64,
+}
+
+/// Non-empty lines with `#` comments removed, numbered from 1.
+fn lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
+    text.lines().enumerate().filter_map(|(i, l)| {
+        let words: Vec<&str> = l.split('#').next().unwrap_or("").split_whitespace().collect();
+        (!words.is_empty()).then_some((i + 1, words))
+    })
+}
+
+fn parse<T: std::str::FromStr>(file: &str, line: usize, word: Option<&&str>, what: &str) -> Result<T, ReadError> {
+    let syntax = |message: String| ReadError::Syntax { file: file.into(), line, message };
+    let w = word.ok_or_else(|| syntax(format!("missing {what}")))?;
+    w.parse().map_err(|_| syntax(format!("{what}: cannot read {w:?}")))
+}
+
+/// Reads a `.node` file (`file` names it in errors).
+pub fn read_node(file: &str, text: &str) -> Result<NodeFile, ReadError> {
+    let mut it = lines(text);
+    let (l0, head) =
+        it.next().ok_or_else(|| ReadError::Syntax { file: file.into(), line: 1, message: "empty file".into() })?;
+    let n: usize = parse(file, l0, head.first(), "vertex count")?;
+    let attrs: usize = parse(file, l0, head.get(2), "attribute count")?;
+    let has_marker = parse::<usize>(file, l0, head.get(3), "marker flag").unwrap_or(0) == 1;
+    let mut out = NodeFile { vertices: Vec::with_capacity(n.min(1 << 24)), markers: Vec::new(), first_index: 0 };
+    for k in 0..n {
+        let (l, w) = it.next().ok_or_else(|| ReadError::Syntax {
+            file: file.into(),
+            line: l0,
+            message: format!("header promises {n} vertices, file ends after {k}"),
+        })?;
+        let id: i64 = parse(file, l, w.first(), "vertex number")?;
+        if k == 0 {
+            out.first_index = id;
+        }
+        if id != out.first_index + k as i64 {
+            return Err(ReadError::Syntax {
+                file: file.into(),
+                line: l,
+                message: format!("vertex number {id}, expected {}", out.first_index + k as i64),
+            });
+        }
+        out.vertices.push([parse(file, l, w.get(1), "x")?, parse(file, l, w.get(2), "y")?]);
+        out.markers.push(if has_marker { parse(file, l, w.get(3 + attrs), "boundary marker")? } else { 0 });
+    }
+    if !(0..=1).contains(&out.first_index) {
+        return Err(ReadError::Syntax {
+            file: file.into(),
+            line: l0 + 1,
+            message: format!("first vertex is numbered {}, not 0 or 1", out.first_index),
+        });
+    }
+    Ok(out)
+}
+
+/// Reads an `.ele` file of 3-node triangles numbered like `nodes`, and
+/// returns the mesh (with the `.ele` region attribute, if any, as triangle
+/// markers).
+pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadError> {
+    let mut it = lines(text);
+    let (l0, head) =
+        it.next().ok_or_else(|| ReadError::Syntax { file: file.into(), line: 1, message: "empty file".into() })?;
+    let n: usize = parse(file, l0, head.first(), "triangle count")?;
+    let per: usize = parse(file, l0, head.get(1), "nodes per triangle")?;
+    let attrs: usize = parse(file, l0, head.get(2), "attribute count").unwrap_or(0);
+    if per < 3 {
+        return Err(ReadError::Syntax { file: file.into(), line: l0, message: format!("{per} nodes per triangle") });
+    }
+    let mut tri = Vec::with_capacity(3 * n.min(1 << 24));
+    let mut region = Vec::with_capacity(n.min(1 << 24));
+    for k in 0..n {
+        let (l, w) = it.next().ok_or_else(|| ReadError::Syntax {
+            file: file.into(),
+            line: l0,
+            message: format!("header promises {n} triangles, file ends after {k}"),
+        })?;
+        for c in 1..=3 {
+            let v: i64 = parse(file, l, w.get(c), "vertex index")?;
+            tri.push(i32::try_from(v).map_err(|_| ReadError::Syntax {
+                file: file.into(),
+                line: l,
+                message: format!("vertex index {v} too large"),
+            })?);
+        }
+        region.push(if attrs > 0 { parse::<f64>(file, l, w.get(1 + per), "region attribute")? as i32 } else { 0 });
+    }
+    let xy: Vec<f64> = nodes.vertices.iter().flatten().copied().collect();
+    let mut mesh = Mesh::from_flat(&xy, &tri, nodes.first_index as i32).map_err(ReadError::Mesh)?;
+    mesh.set_triangle_markers(&region).map_err(ReadError::Mesh)?;
+    Ok(mesh)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_a_square() {
+        let node = "4 2 0 1\n1 0 0 1\n2 1 0 1\n3 1 1 1\n# comment\n4 0 1 1\n";
+        let ele = "2 3 1\n1 1 2 3 5\n2 1 3 4 5\n";
+        let nodes = read_node("sq.node", node).unwrap();
+        assert_eq!(nodes.first_index, 1);
+        let m = read_ele("sq.ele", ele, &nodes).unwrap();
+        assert_eq!(m.num_triangles(), 2);
+        assert_eq!(m.triangle_markers(), &[5, 5]);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let e = read_node("x.node", "3 2 0 0\n0 0 0\n1 1 zero\n").err().unwrap();
+        assert_eq!(e.to_string(), "x.node:3: y: cannot read \"zero\"");
+        let e = read_node("x.node", "3 2 0 0\n0 0 0\n").err().unwrap();
+        assert!(e.to_string().contains("promises 3 vertices"), "{e}");
+    }
+}

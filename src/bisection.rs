@@ -18,7 +18,7 @@
 //! ```
 
 use crate::geometry::{self, EDGE_CORNERS};
-use crate::mesh::{Mesh, FLAG_MARKED, FLAG_TOUCHED, LONGEST_MASK, LONGEST_SHIFT, MAX_ENTITIES, NONE};
+use crate::mesh::{Mesh, Tri, FLAG_MARKED, FLAG_TOUCHED, LONGEST_MASK, LONGEST_SHIFT, MAX_ENTITIES, NONE};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -74,21 +74,21 @@ impl Mesh {
     /// [`Mesh::longest_edge`] through the per-triangle cache.
     #[inline]
     fn longest_edge_cached(&mut self, t: u32) -> usize {
-        let f = self.flags[t as usize];
+        let f = self.tris[t as usize].flags;
         let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
         if cached != 0 {
             return (cached - 1) as usize;
         }
         let e = self.longest_edge(t);
-        self.flags[t as usize] = f | (((e + 1) as u8) << LONGEST_SHIFT);
+        self.tris[t as usize].flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
         e
     }
 
     /// A triangle is terminal when its longest edge is a terminal edge: on the
     /// boundary, or the longest edge of the neighbour across it too (Def. 3.5).
     pub fn is_terminal(&self, t: u32) -> bool {
-        let v = self.neighbors[t as usize][self.longest_edge(t)];
-        v == NONE || self.neighbors[v as usize][self.longest_edge(v)] == t
+        let v = self.tris[t as usize].n[self.longest_edge(t)];
+        v == NONE || self.tris[v as usize].n[self.longest_edge(v)] == t
     }
 
     /// The longest-edge propagating path Lepp(t) (Def. 3.6), from `t` to the
@@ -97,12 +97,12 @@ impl Mesh {
         let mut path = vec![t];
         loop {
             let u = *path.last().unwrap_or(&t);
-            let v = self.neighbors[u as usize][self.longest_edge(u)];
+            let v = self.tris[u as usize].n[self.longest_edge(u)];
             if v == NONE {
                 return path;
             }
             path.push(v);
-            if self.neighbors[v as usize][self.longest_edge(v)] == u {
+            if self.tris[v as usize].n[self.longest_edge(v)] == u {
                 return path;
             }
         }
@@ -132,7 +132,7 @@ impl Mesh {
         let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
         for (k, &t) in marks.iter().enumerate() {
-            if self.flags[t as usize] & FLAG_MARKED == 0 {
+            if self.tris[t as usize].flags & FLAG_MARKED == 0 {
                 continue; // split indirectly already
             }
             stats.processed += 1;
@@ -140,15 +140,15 @@ impl Mesh {
             if !self.refine_target(t, &mut run) {
                 stats.complete = false;
                 self.marks =
-                    marks[k..].iter().copied().filter(|&u| self.flags[u as usize] & FLAG_MARKED != 0).collect();
+                    marks[k..].iter().copied().filter(|&u| self.tris[u as usize].flags & FLAG_MARKED != 0).collect();
                 break;
             }
             lepp_star_total += run.lepp_star;
         }
         for &t in &run.touched {
-            self.flags[t as usize] &= !FLAG_TOUCHED;
+            self.tris[t as usize].flags &= !FLAG_TOUCHED;
         }
-        stats.bisections = self.triangles.len() - self.triangle_base as usize;
+        stats.bisections = self.tris.len() - self.triangle_base as usize;
         stats.new_vertices = self.vertices.len() - self.vertex_base as usize;
         stats.max_lepp_length = run.max_depth;
         if stats.processed > 0 {
@@ -166,7 +166,7 @@ impl Mesh {
 
     /// Resets the parent records: the current mesh becomes "the previous mesh".
     fn start_refinement(&mut self) {
-        self.triangle_base = self.triangles.len() as u32;
+        self.triangle_base = self.tris.len() as u32;
         self.vertex_base = self.vertices.len() as u32;
         self.new_triangle_parents.clear();
         self.new_vertex_parents.clear();
@@ -178,12 +178,8 @@ impl Mesh {
     fn reserve_for(&mut self, targets: usize) {
         let tris = targets + targets / 2;
         let verts = targets - targets / 4;
-        if self.triangles.capacity() - self.triangles.len() < tris {
-            self.triangles.reserve_exact(tris);
-            self.neighbors.reserve_exact(tris);
-            self.edge_markers.reserve_exact(tris);
-            self.triangle_markers.reserve_exact(tris);
-            self.flags.reserve_exact(tris);
+        if self.tris.capacity() - self.tris.len() < tris {
+            self.tris.reserve_exact(tris);
             self.new_triangle_parents.reserve_exact(tris);
         }
         if self.vertices.capacity() - self.vertices.len() < verts {
@@ -199,7 +195,7 @@ impl Mesh {
         while let Some(&u) = run.stack.last() {
             run.max_depth = run.max_depth.max(run.stack.len());
             let e = self.longest_edge_cached(u);
-            let v = self.neighbors[u as usize][e];
+            let v = self.tris[u as usize].n[e];
             if v == NONE {
                 if !self.bisect_terminal(u, e, None, run) {
                     return false;
@@ -208,7 +204,7 @@ impl Mesh {
                 continue;
             }
             let f = self.longest_edge_cached(v);
-            if self.neighbors[v as usize][f] == u {
+            if self.tris[v as usize].n[f] == u {
                 if !self.bisect_terminal(u, e, Some((v, f)), run) {
                     return false;
                 }
@@ -225,10 +221,10 @@ impl Mesh {
     /// Refuses (returns false, mesh untouched) when the index limit would be
     /// passed or the midpoint cannot split the edge in floating point.
     fn bisect_terminal(&mut self, u: u32, e: usize, v: Option<(u32, usize)>, run: &mut Run) -> bool {
-        if self.triangles.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
+        if self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
             return false;
         }
-        let tri = self.triangles[u as usize];
+        let tri = self.tris[u as usize].v;
         let (a, b) = (tri[EDGE_CORNERS[e][0]], tri[EDGE_CORNERS[e][1]]);
         let p = midpoint(self.vertices[a as usize], self.vertices[b as usize]);
         if !self.splits_cleanly(u, e, p) || v.is_some_and(|(v, f)| !self.splits_cleanly(v, f, p)) {
@@ -240,28 +236,37 @@ impl Mesh {
         let (u1, u2) = (u, self.split(u, e, m, run));
         match v {
             None => {
-                self.neighbors[u1 as usize][0] = NONE;
-                self.neighbors[u2 as usize][0] = NONE;
+                self.tris[u1 as usize].n[0] = NONE;
+                self.tris[u2 as usize].n[0] = NONE;
             }
             Some((v, f)) => {
                 // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
                 let (v1, v2) = (v, self.split(v, f, m, run));
-                self.neighbors[u1 as usize][0] = v2;
-                self.neighbors[v2 as usize][0] = u1;
-                self.neighbors[u2 as usize][0] = v1;
-                self.neighbors[v1 as usize][0] = u2;
+                self.tris[u1 as usize].n[0] = v2;
+                self.tris[v2 as usize].n[0] = u1;
+                self.tris[u2 as usize].n[0] = v1;
+                self.tris[v1 as usize].n[0] = u2;
             }
         }
         true
     }
 
-    /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise
-    /// (exact test): false only for edges a few ulps long.
+    /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise:
+    /// false only for edges a few ulps long. The rounded midpoint is within
+    /// `eps * M` of the true one (`M` the largest coordinate magnitude), which
+    /// moves a child's orientation by at most about `3 eps M^2`; so a parent
+    /// whose naive orientation clears `256 eps M^2` (far above its rounding
+    /// error) has valid children, and only flatter ones need the exact test.
     fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
-        let tri = self.triangles[t as usize];
+        let tri = self.tris[t as usize].v;
         let c = self.vertices[tri[e] as usize];
         let a = self.vertices[tri[EDGE_CORNERS[e][0]] as usize];
         let b = self.vertices[tri[EDGE_CORNERS[e][1]] as usize];
+        let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+        let m = [a[0], a[1], b[0], b[1], c[0], c[1]].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if naive > 256.0 * f64::EPSILON * m * m {
+            return true;
+        }
         orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0
     }
 
@@ -272,33 +277,39 @@ impl Mesh {
     fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
         let ti = t as usize;
         let [ic, ia, ib] = [e, EDGE_CORNERS[e][0], EDGE_CORNERS[e][1]];
-        let tri = self.triangles[ti];
-        let (c, a, b) = (tri[ic], tri[ia], tri[ib]);
-        let nb = self.neighbors[ti];
-        let (n_bc, n_ca) = (nb[ia], nb[ib]);
-        let mk = self.edge_markers[ti];
-        let (m_ab, m_bc, m_ca) = (mk[ic], mk[ia], mk[ib]);
-        let t2 = self.triangles.len() as u32;
-
-        if t < self.triangle_base && self.flags[ti] & FLAG_TOUCHED == 0 {
+        let old = self.tris[ti];
+        let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
+        let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
+        let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
+        let t2 = self.tris.len() as u32;
+        let original = t < self.triangle_base;
+        if original && old.flags & FLAG_TOUCHED == 0 {
             run.lepp_star += 1;
             run.touched.push(t);
         }
         let parent = self.triangle_parent(t);
-        self.triangles[ti] = [c, a, m];
-        self.neighbors[ti] = [NONE, t2, n_ca];
-        self.edge_markers[ti] = [m_ab, 0, m_ca];
-        self.flags[ti] = if t < self.triangle_base { FLAG_TOUCHED } else { 0 };
-
-        self.triangles.push([c, m, b]);
-        self.neighbors.push([NONE, n_bc, t]);
-        self.edge_markers.push([m_ab, m_bc, 0]);
-        self.triangle_markers.push(self.triangle_markers[ti]);
-        self.flags.push(0);
+        // The corners are in cache now: fill the children's longest-edge
+        // cache here rather than fetch the vertices again on a later visit.
+        let [pc, pa, pb, pm] = [c, a, b, m].map(|v| self.vertices[v as usize]);
+        let longest = |p: [[f64; 2]; 3]| ((geometry::longest_edge(&p) + 1) as u8) << LONGEST_SHIFT;
+        self.tris[ti] = Tri {
+            v: [c, a, m],
+            n: [NONE, t2, n_ca],
+            mk: [m_ab, 0, m_ca],
+            region: old.region,
+            flags: longest([pc, pa, pm]) | if original { FLAG_TOUCHED } else { 0 },
+        };
+        self.tris.push(Tri {
+            v: [c, m, b],
+            n: [NONE, n_bc, t],
+            mk: [m_ab, m_bc, 0],
+            region: old.region,
+            flags: longest([pc, pm, pb]),
+        });
         self.new_triangle_parents.push(parent);
         if n_bc != NONE {
             let j = self.shared_edge(n_bc, t);
-            self.neighbors[n_bc as usize][j] = t2;
+            self.tris[n_bc as usize].n[j] = t2;
         }
         t2
     }

@@ -61,6 +61,24 @@ pub fn edge_keys(p: &[[f64; 2]; 3]) -> [EdgeKey; 3] {
 /// Local index of the longest edge under the total order.
 #[inline]
 pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
+    // Fast path: a strictly longest edge needs no tie-break. `a - b` rounds
+    // to exactly `-(b - a)`, so these squared lengths equal `EdgeKey`'s.
+    let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
+    let (l0, l1, l2) = (d2(p[1], p[2]), d2(p[2], p[0]), d2(p[0], p[1]));
+    if l0 > l1 && l0 > l2 {
+        0
+    } else if l1 > l0 && l1 > l2 {
+        1
+    } else if l2 > l0 && l2 > l1 {
+        2
+    } else {
+        longest_edge_tied(p)
+    }
+}
+
+/// [`longest_edge`] when two or three edges tie in length.
+#[cold]
+fn longest_edge_tied(p: &[[f64; 2]; 3]) -> usize {
     let k = edge_keys(p);
     let mut best = 0;
     for i in 1..3 {
@@ -153,6 +171,27 @@ mod tests {
             w
         };
         assert_eq!(winner(&p, e), winner(&q, eq));
+    }
+
+    #[test]
+    fn fast_longest_edge_agrees_with_the_total_order() {
+        let mut rng = crate::generate::Rng::new(3);
+        for k in 0..20000 {
+            // Every fourth triangle on a coarse grid: many exact ties.
+            let coord = |r: &mut crate::generate::Rng| {
+                if k % 4 == 0 {
+                    (r.below(4) as f64) * 0.25
+                } else {
+                    r.uniform() * 10.0 - 5.0
+                }
+            };
+            let p = [
+                [coord(&mut rng), coord(&mut rng)],
+                [coord(&mut rng), coord(&mut rng)],
+                [coord(&mut rng), coord(&mut rng)],
+            ];
+            assert_eq!(longest_edge(&p), longest_edge_tied(&p), "{p:?}");
+        }
     }
 
     #[test]

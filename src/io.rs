@@ -134,7 +134,7 @@ mod tests {
         assert_eq!(nodes.first_index, 1);
         let m = read_ele("sq.ele", ele, &nodes).unwrap();
         assert_eq!(m.num_triangles(), 2);
-        assert_eq!(m.triangle_markers(), &[5, 5]);
+        assert_eq!([m.triangle_marker(0), m.triangle_marker(1)], [5, 5]);
     }
 
     #[test]

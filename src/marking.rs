@@ -39,7 +39,7 @@ impl Mesh {
 
     #[inline]
     fn mark_one(&mut self, t: u32) {
-        let f = &mut self.flags[t as usize];
+        let f = &mut self.tris[t as usize].flags;
         if *f & FLAG_MARKED == 0 {
             *f |= FLAG_MARKED;
             self.marks.push(t);
@@ -92,7 +92,7 @@ impl Mesh {
     /// Drops all pending marks.
     pub fn clear_marks(&mut self) {
         for &t in &self.marks {
-            self.flags[t as usize] &= !FLAG_MARKED;
+            self.tris[t as usize].flags &= !FLAG_MARKED;
         }
         self.marks.clear();
     }

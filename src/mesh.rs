@@ -36,17 +36,36 @@ pub(crate) const FLAG_TOUCHED: u8 = 2;
 pub(crate) const LONGEST_SHIFT: u8 = 2;
 pub(crate) const LONGEST_MASK: u8 = 3 << LONGEST_SHIFT;
 
+/// One triangle's record. Everything refinement reads or writes about a
+/// triangle sits in one 44-byte record, so a visit costs one cache line or
+/// two, not five (separate arrays made large-mesh refinement memory-bound).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Tri {
+    /// Corners, counter-clockwise.
+    pub(crate) v: [u32; 3],
+    /// Neighbour across the edge opposite corner i, or NONE.
+    pub(crate) n: [u32; 3],
+    /// Marker of the edge opposite corner i.
+    pub(crate) mk: [i32; 3],
+    /// Region id.
+    pub(crate) region: i32,
+    /// FLAG_* bits and the cached longest edge.
+    pub(crate) flags: u8,
+}
+
+impl Tri {
+    fn new(v: [u32; 3], n: [u32; 3]) -> Tri {
+        Tri { v, n, mk: [0; 3], region: 0, flags: 0 }
+    }
+}
+
 /// A conforming triangle mesh. See the module documentation for conventions.
 #[derive(Clone, Debug)]
 pub struct Mesh {
     pub(crate) vertices: Vec<[f64; 2]>,
-    pub(crate) triangles: Vec<[u32; 3]>,
-    pub(crate) neighbors: Vec<[u32; 3]>,
-    pub(crate) edge_markers: Vec<[i32; 3]>,
-    pub(crate) triangle_markers: Vec<i32>,
-    /// Pending marks (may hold duplicates); `flags` says which are live.
+    pub(crate) tris: Vec<Tri>,
+    /// Pending marks, each triangle once (its MARKED flag says it is listed).
     pub(crate) marks: Vec<u32>,
-    pub(crate) flags: Vec<u8>,
     /// Triangle and vertex counts before the last refine call.
     pub(crate) triangle_base: u32,
     pub(crate) vertex_base: u32,
@@ -113,17 +132,12 @@ impl Mesh {
             triangles.push(checked_triangle(&vertices, t, base, [raw(t, 0), raw(t, 1), raw(t, 2)])?);
         }
         let neighbors = link_neighbors(&triangles)?;
-        let n = triangles.len();
         Ok(Mesh {
             vertex_base: vertices.len() as u32,
-            triangle_base: n as u32,
+            triangle_base: triangles.len() as u32,
             vertices,
-            triangles,
-            neighbors,
-            edge_markers: vec![[0; 3]; n],
-            triangle_markers: vec![0; n],
+            tris: triangles.iter().zip(neighbors).map(|(&v, n)| Tri::new(v, n)).collect(),
             marks: Vec::new(),
-            flags: vec![0; n],
             new_triangle_parents: Vec::new(),
             new_vertex_parents: Vec::new(),
         })
@@ -134,38 +148,47 @@ impl Mesh {
     }
 
     pub fn num_triangles(&self) -> usize {
-        self.triangles.len()
+        self.tris.len()
     }
 
     pub fn vertices(&self) -> &[[f64; 2]] {
         &self.vertices
     }
 
-    /// Triangles, counter-clockwise.
-    pub fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
+    /// Corners of triangle `t`, counter-clockwise.
+    #[inline]
+    pub fn triangle(&self, t: u32) -> [u32; 3] {
+        self.tris[t as usize].v
     }
 
-    /// Neighbour `i` of a triangle lies across the edge opposite corner `i`;
-    /// [`NONE`] on the boundary.
-    pub fn neighbors(&self) -> &[[u32; 3]] {
-        &self.neighbors
+    /// Neighbour `i` of triangle `t` lies across the edge opposite corner
+    /// `i`; [`NONE`] on the boundary.
+    #[inline]
+    pub fn neighbors(&self, t: u32) -> [u32; 3] {
+        self.tris[t as usize].n
     }
 
-    /// Edge marker `i` belongs to the edge opposite corner `i` (0 = none).
-    pub fn edge_markers(&self) -> &[[i32; 3]] {
-        &self.edge_markers
+    /// Edge marker `i` of triangle `t` belongs to the edge opposite corner `i` (0 = none).
+    #[inline]
+    pub fn edge_markers(&self, t: u32) -> [i32; 3] {
+        self.tris[t as usize].mk
     }
 
-    /// Region id per triangle (0 = none).
-    pub fn triangle_markers(&self) -> &[i32] {
-        &self.triangle_markers
+    /// Region id of triangle `t` (0 = none).
+    #[inline]
+    pub fn triangle_marker(&self, t: u32) -> i32 {
+        self.tris[t as usize].region
+    }
+
+    /// All triangles in index order (corners counter-clockwise).
+    pub fn triangles(&self) -> impl ExactSizeIterator<Item = [u32; 3]> + '_ {
+        self.tris.iter().map(|r| r.v)
     }
 
     /// The corners of triangle `t`.
     #[inline]
     pub fn points(&self, t: u32) -> [[f64; 2]; 3] {
-        let [a, b, c] = self.triangles[t as usize];
+        let [a, b, c] = self.tris[t as usize].v;
         [self.vertices[a as usize], self.vertices[b as usize], self.vertices[c as usize]]
     }
 
@@ -173,11 +196,11 @@ impl Mesh {
     /// sides of an interior edge must agree, or one of them may be 0 (then the
     /// other side's marker is used for both).
     pub fn set_edge_markers(&mut self, markers: &[[i32; 3]]) -> Result<(), MeshError> {
-        expect_len("edge markers", self.triangles.len(), markers.len())?;
+        expect_len("edge markers", self.tris.len(), markers.len())?;
         let mut merged = markers.to_vec();
-        for t in 0..self.triangles.len() {
+        for t in 0..self.tris.len() {
             for i in 0..3 {
-                let n = self.neighbors[t][i];
+                let n = self.tris[t].n[i];
                 if n == NONE {
                     continue;
                 }
@@ -195,21 +218,25 @@ impl Mesh {
                 merged[t][i] = if mine != 0 { mine } else { theirs };
             }
         }
-        self.edge_markers = merged;
+        for (r, m) in self.tris.iter_mut().zip(merged) {
+            r.mk = m;
+        }
         Ok(())
     }
 
     /// Sets the region id of each triangle.
     pub fn set_triangle_markers(&mut self, markers: &[i32]) -> Result<(), MeshError> {
-        expect_len("triangle markers", self.triangles.len(), markers.len())?;
-        self.triangle_markers.copy_from_slice(markers);
+        expect_len("triangle markers", self.tris.len(), markers.len())?;
+        for (r, &m) in self.tris.iter_mut().zip(markers) {
+            r.region = m;
+        }
         Ok(())
     }
 
     /// Local index in `t` of the edge shared with neighbour `n`.
     #[inline]
     pub(crate) fn shared_edge(&self, t: u32, n: u32) -> usize {
-        let nb = &self.neighbors[t as usize];
+        let nb = &self.tris[t as usize].n;
         if nb[0] == n {
             0
         } else if nb[1] == n {
@@ -257,14 +284,12 @@ impl Mesh {
     /// most two triangles, boundary edges really unshared, markers equal on both
     /// sides, bookkeeping arrays sized consistently.
     pub fn verify(&self) -> Result<(), VerifyError> {
-        let n = self.triangles.len();
+        let n = self.tris.len();
         let fail = |s: String| Err(VerifyError(s));
-        if self.neighbors.len() != n
-            || self.edge_markers.len() != n
-            || self.triangle_markers.len() != n
-            || self.flags.len() != n
-        {
-            return fail(format!("per-triangle arrays have inconsistent lengths (triangles {n})"));
+        let flagged = self.tris.iter().filter(|r| r.flags & FLAG_MARKED != 0).count();
+        let listed = self.marks.iter().all(|&t| (t as usize) < n && self.tris[t as usize].flags & FLAG_MARKED != 0);
+        if flagged != self.marks.len() || !listed {
+            return fail(format!("mark list ({} entries) and mark flags ({flagged}) disagree", self.marks.len()));
         }
         if self.new_triangle_parents.len() + self.triangle_base as usize != n {
             return fail("triangle parent records do not match the triangle count".into());
@@ -272,7 +297,7 @@ impl Mesh {
         if self.new_vertex_parents.len() + self.vertex_base as usize != self.vertices.len() {
             return fail("vertex parent records do not match the vertex count".into());
         }
-        for (t, tri) in self.triangles.iter().enumerate() {
+        for (t, tri) in self.triangles().enumerate() {
             if tri.iter().any(|&v| v as usize >= self.vertices.len()) {
                 return fail(format!("triangle {t}: vertex index out of range {tri:?}"));
             }
@@ -287,7 +312,7 @@ impl Mesh {
         }
         // Boundary edges must not be shared by another triangle unnoticed.
         let mut edges = EdgeTable::with_capacity(3 * n);
-        for (t, tri) in self.triangles.iter().enumerate() {
+        for (t, tri) in self.triangles().enumerate() {
             for (i, c) in EDGE_CORNERS.iter().enumerate() {
                 let key = undirected(tri[c[0]], tri[c[1]]);
                 let count = edges.bump(key, t as u32, i as u8);
@@ -306,16 +331,16 @@ impl Mesh {
     }
 
     fn verify_edge(&self, t: usize, i: usize) -> Result<(), VerifyError> {
-        let tri = self.triangles[t];
+        let tri = self.tris[t].v;
         let (a, b) = (tri[EDGE_CORNERS[i][0]], tri[EDGE_CORNERS[i][1]]);
-        let nb = self.neighbors[t][i];
+        let nb = self.tris[t].n[i];
         if nb == NONE {
             return Ok(());
         }
-        let Some(other) = self.triangles.get(nb as usize) else {
+        let Some(other) = self.tris.get(nb as usize).map(|r| r.v) else {
             return Err(VerifyError(format!("triangle {t}, edge {i}: neighbour {nb} out of range")));
         };
-        let back = self.neighbors[nb as usize].iter().position(|&x| x == t as u32);
+        let back = self.tris[nb as usize].n.iter().position(|&x| x == t as u32);
         let Some(j) = back else {
             return Err(VerifyError(format!("triangle {t}, edge {i}: neighbour {nb} does not point back")));
         };
@@ -325,10 +350,10 @@ impl Mesh {
                 "triangle {t}, edge {i} ({a}, {b}) and neighbour {nb}, edge {j} ({c}, {d}) are not the same edge in opposite directions"
             )));
         }
-        if self.edge_markers[t][i] != self.edge_markers[nb as usize][j] {
+        if self.tris[t].mk[i] != self.tris[nb as usize].mk[j] {
             return Err(VerifyError(format!(
                 "edge ({a}, {b}): marker {} in triangle {t} but {} in triangle {nb}",
-                self.edge_markers[t][i], self.edge_markers[nb as usize][j]
+                self.tris[t].mk[i], self.tris[nb as usize].mk[j]
             )));
         }
         Ok(())
@@ -340,7 +365,7 @@ impl Mesh {
     /// whatever their vertex and triangle numbering.
     pub fn canonical_form(&self) -> Vec<[[u64; 2]; 3]> {
         let key = |p: [f64; 2]| [p[0].to_bits() ^ (1 << 63), p[1].to_bits() ^ (1 << 63)];
-        let mut out: Vec<[[u64; 2]; 3]> = (0..self.triangles.len() as u32)
+        let mut out: Vec<[[u64; 2]; 3]> = (0..self.tris.len() as u32)
             .map(|t| {
                 let p = self.points(t);
                 let mut best = 0;
@@ -523,8 +548,8 @@ mod tests {
         let (v, t) = square();
         let m = Mesh::from_triangles(v, &t).unwrap();
         m.verify().unwrap();
-        assert_eq!(m.neighbors()[0], [NONE, 1, NONE]);
-        assert_eq!(m.neighbors()[1], [NONE, NONE, 0]);
+        assert_eq!(m.neighbors(0), [NONE, 1, NONE]);
+        assert_eq!(m.neighbors(1), [NONE, NONE, 0]);
     }
 
     #[test]
@@ -532,7 +557,7 @@ mod tests {
         let (v, _) = square();
         let m = Mesh::from_triangles(v, &[[0, 2, 1], [0, 3, 2]]).unwrap();
         m.verify().unwrap();
-        assert_eq!(m.triangles()[0], [0, 1, 2]);
+        assert_eq!(m.triangle(0), [0, 1, 2]);
     }
 
     #[test]
@@ -567,7 +592,7 @@ mod tests {
     fn flat_input_with_base_one() {
         let xy = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
         let m = Mesh::from_flat(&xy, &[1, 2, 3, 1, 3, 4], 1).unwrap();
-        assert_eq!(m.triangles()[1], [0, 2, 3]);
+        assert_eq!(m.triangle(1), [0, 2, 3]);
         let e = Mesh::from_flat(&xy, &[0, 2, 3], 1).unwrap_err();
         assert!(matches!(e, MeshError::VertexIndexOutOfRange { index: 0, .. }), "{e}");
         assert!(Mesh::from_flat(&xy, &[1, 2, 3], 2).is_err());
@@ -578,10 +603,10 @@ mod tests {
         let (v, t) = square();
         let mut m = Mesh::from_triangles(v, &t).unwrap();
         m.set_edge_markers(&[[1, 7, 2], [3, 4, 0]]).unwrap();
-        assert_eq!(m.edge_markers()[1][2], 7);
+        assert_eq!(m.edge_markers(1)[2], 7);
         m.verify().unwrap();
         let e = m.set_edge_markers(&[[1, 7, 2], [3, 4, 5]]).unwrap_err();
         assert!(matches!(e, MeshError::InconsistentEdgeMarker { .. }), "{e}");
-        assert_eq!(m.edge_markers()[1][2], 7, "a failed call leaves the mesh unchanged");
+        assert_eq!(m.edge_markers(1)[2], 7, "a failed call leaves the mesh unchanged");
     }
 }

@@ -208,7 +208,7 @@ fn boundary_markers_survive_every_split() {
         .map(|t| {
             let p = m.points(t);
             [0, 1, 2].map(|i| {
-                if m.neighbors()[t as usize][i] == NONE {
+                if m.neighbors(t)[i] == NONE {
                     side(p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]])
                 } else {
                     0
@@ -224,12 +224,12 @@ fn boundary_markers_survive_every_split() {
         m.verify().unwrap();
     }
     let mut boundary = 0;
-    for t in 0..m.num_triangles() {
-        let p = m.points(t as u32);
-        assert_eq!(m.triangle_markers()[t], 7);
+    for t in 0..m.num_triangles() as u32 {
+        let p = m.points(t);
+        assert_eq!(m.triangle_marker(t), 7);
         for i in 0..3 {
-            let want = if m.neighbors()[t][i] == NONE { side(p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]]) } else { 0 };
-            assert_eq!(m.edge_markers()[t][i], want, "triangle {t}, edge {i}");
+            let want = if m.neighbors(t)[i] == NONE { side(p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]]) } else { 0 };
+            assert_eq!(m.edge_markers(t)[i], want, "triangle {t}, edge {i}");
             boundary += usize::from(want != 0);
         }
     }
@@ -298,7 +298,7 @@ fn renumbered(m: &Mesh, rng: &mut Rng) -> (Mesh, Vec<u32>) {
         .enumerate()
         .map(|(new, &old)| {
             where_now[old as usize] = new as u32;
-            let t = m.triangles()[old as usize].map(|v| vperm[v as usize]);
+            let t = m.triangle(old).map(|v| vperm[v as usize]);
             let r = rng.below(3);
             [t[r], t[(r + 1) % 3], t[(r + 2) % 3]]
         })

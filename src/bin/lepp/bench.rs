@@ -202,7 +202,7 @@ fn workload_once(name: &str, input: &Mesh, targets: &[u32]) -> Row {
 fn around_point(m: &Mesh, p: [f64; 2]) -> Vec<u32> {
     let mut hit: Vec<u32> =
         (0..m.num_triangles() as u32).filter(|&t| distance_to_triangle(&m.points(t), p) == 0.0).collect();
-    let near: Vec<u32> = hit.iter().flat_map(|&t| m.neighbors()[t as usize]).filter(|&n| n != NONE).collect();
+    let near: Vec<u32> = hit.iter().flat_map(|&t| m.neighbors(t)).filter(|&n| n != NONE).collect();
     hit.extend(near);
     hit.sort_unstable();
     hit.dedup();

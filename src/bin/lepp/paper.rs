@@ -48,7 +48,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
         finals.push(refined);
     }
     println!(
-        "\n## Table 4.5 — after refining as many random triangles as the mesh has, one per call (lepp | thesis)\n"
+        "\n## Table 4.5 — after as many random draws from the initial triangles as the mesh has (refined ones skipped) (lepp | thesis)\n"
     );
     print_header();
     for (k, refined) in finals.iter().enumerate() {
@@ -57,7 +57,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     }
     let in_run: Vec<f64> = finals.iter().map(|r| r.iter().map(|x| x.2).sum::<f64>() / r.len() as f64).collect();
     println!(
-        "\nAvg Lepp* measured during those runs (each call's own target, on the mesh of that moment): \
+        "\nAvg Lepp* measured during those runs (each processed draw, on the mesh of that moment): \
          D1k {:.2}, D5k {:.2}, D10k {:.2}.",
         in_run[0], in_run[1], in_run[2]
     );
@@ -128,19 +128,18 @@ fn isolated_lepp_star(m: &Mesh, seed: u64) -> f64 {
     total / sample.len() as f64
 }
 
-/// §4.8.2: refine one random triangle of the current mesh per call, as many
-/// times as the initial mesh has triangles. Returns the mesh, its seed and
-/// the Avg Lepp* seen during the run.
+/// §4.8.2: as many random draws (with replacement) from the triangles of
+/// the initial mesh as it has triangles; a drawn triangle that is already
+/// refined is skipped. Algorithm 3.3 handles targets one after the other, so
+/// one refine call with all the draws in order is that sequence of single
+/// refinements. Returns the mesh, its seed and the Avg Lepp* of the run.
 fn random_refinement(mut m: Mesh, seed: u64) -> (Mesh, u64, f64) {
     let mut rng = Rng::new(seed.wrapping_mul(7919));
-    let steps = m.num_triangles();
-    let mut lepp = 0.0;
-    for _ in 0..steps {
-        let t = rng.below(m.num_triangles()) as u32;
-        m.mark(&[t]).expect("index is in range");
-        lepp += m.refine().avg_lepp_star;
-    }
-    (m, seed, lepp / steps as f64)
+    let n = m.num_triangles();
+    let draws: Vec<u32> = (0..n).map(|_| rng.below(n) as u32).collect();
+    m.mark(&draws).expect("indices are in range");
+    let lepp = m.refine().avg_lepp_star;
+    (m, seed, lepp)
 }
 
 /// §4.8.1: refine every triangle, repeat until the mesh passes `limit`.

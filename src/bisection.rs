@@ -281,6 +281,9 @@ impl Mesh {
         let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
         let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
         let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
+        // Halves of a constrained edge stay constrained; the new edge cm is not.
+        let bit = |i: usize| (old.constrained >> i) & 1;
+        let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
         let t2 = self.tris.len() as u32;
         let original = t < self.triangle_base;
         if original && old.flags & FLAG_TOUCHED == 0 {
@@ -298,6 +301,7 @@ impl Mesh {
             mk: [m_ab, 0, m_ca],
             region: old.region,
             flags: longest([pc, pa, pm]) | if original { FLAG_TOUCHED } else { 0 },
+            constrained: c_ab | c_ca << 2,
         };
         self.tris.push(Tri {
             v: [c, m, b],
@@ -305,6 +309,7 @@ impl Mesh {
             mk: [m_ab, m_bc, 0],
             region: old.region,
             flags: longest([pc, pm, pb]),
+            constrained: c_ab | c_bc << 1,
         });
         self.new_triangle_parents.push(parent);
         if n_bc != NONE {
@@ -345,6 +350,29 @@ mod tests {
         assert_eq!(m.vertices()[4], [1.0, 0.5]);
         assert_eq!(m.vertex_parents(4), [0, 2]);
         assert_eq!(s.avg_lepp_star, 2.0);
+    }
+
+    #[test]
+    fn constrained_edges_stay_constrained_in_halves() {
+        let mut m = two_triangles();
+        // The diagonal (0, 2) is the terminal edge: constrain it and one boundary edge.
+        m.set_constrained(0, 1, true);
+        m.set_constrained(0, 2, true);
+        m.mark_all();
+        m.refine();
+        m.verify().unwrap();
+        let mut constrained = 0;
+        for t in 0..m.num_triangles() as u32 {
+            let p = m.points(t);
+            for i in 0..3 {
+                let [a, b] = [p[EDGE_CORNERS[i][0]], p[EDGE_CORNERS[i][1]]];
+                let on_diagonal = (a[0] - 2.0 * a[1]).abs() < 1e-12 && (b[0] - 2.0 * b[1]).abs() < 1e-12;
+                let on_bottom = a[1] == 0.0 && b[1] == 0.0;
+                assert_eq!(m.is_constrained(t, i), on_diagonal || on_bottom, "triangle {t} edge {i}");
+                constrained += usize::from(m.is_constrained(t, i));
+            }
+        }
+        assert!(constrained >= 4);
     }
 
     #[test]

@@ -51,11 +51,15 @@ pub(crate) struct Tri {
     pub(crate) region: i32,
     /// FLAG_* bits and the cached longest edge.
     pub(crate) flags: u8,
+    /// Bit i set: the edge opposite corner i is constrained (part of an
+    /// input segment or boundary that Delaunay flips must keep). Fits in the
+    /// record's padding.
+    pub(crate) constrained: u8,
 }
 
 impl Tri {
     fn new(v: [u32; 3], n: [u32; 3]) -> Tri {
-        Tri { v, n, mk: [0; 3], region: 0, flags: 0 }
+        Tri { v, n, mk: [0; 3], region: 0, flags: 0, constrained: 0 }
     }
 }
 
@@ -172,6 +176,25 @@ impl Mesh {
     #[inline]
     pub fn edge_markers(&self, t: u32) -> [i32; 3] {
         self.tris[t as usize].mk
+    }
+
+    /// Whether edge `i` of triangle `t` (opposite corner `i`) is constrained.
+    #[inline]
+    pub fn is_constrained(&self, t: u32, i: usize) -> bool {
+        self.tris[t as usize].constrained & (1 << i) != 0
+    }
+
+    /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
+    pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
+        let n = self.tris[t as usize].n[i];
+        let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };
+        let set = |r: &mut Tri, k: usize| {
+            r.constrained = if on { r.constrained | (1 << k) } else { r.constrained & !(1 << k) }
+        };
+        set(&mut self.tris[t as usize], i);
+        if let Some(j) = j {
+            set(&mut self.tris[n as usize], j);
+        }
     }
 
     /// Region id of triangle `t` (0 = none).
@@ -349,6 +372,9 @@ impl Mesh {
             return Err(VerifyError(format!(
                 "triangle {t}, edge {i} ({a}, {b}) and neighbour {nb}, edge {j} ({c}, {d}) are not the same edge in opposite directions"
             )));
+        }
+        if self.is_constrained(t as u32, i) != self.is_constrained(nb, j) {
+            return Err(VerifyError(format!("edge ({a}, {b}): constrained in only one of triangles {t} and {nb}")));
         }
         if self.tris[t].mk[i] != self.tris[nb as usize].mk[j] {
             return Err(VerifyError(format!(
@@ -608,5 +634,15 @@ mod tests {
         let e = m.set_edge_markers(&[[1, 7, 2], [3, 4, 5]]).unwrap_err();
         assert!(matches!(e, MeshError::InconsistentEdgeMarker { .. }), "{e}");
         assert_eq!(m.edge_markers(1)[2], 7, "a failed call leaves the mesh unchanged");
+    }
+}
+
+#[cfg(test)]
+mod layout {
+    #[test]
+    fn triangle_record_stays_small() {
+        // 12 + 12 + 12 + 4 + 1 + 1 bytes, padded to 44: the memory budget
+        // (64 bytes per triangle, parents included) depends on it.
+        assert_eq!(std::mem::size_of::<super::Tri>(), 44);
     }
 }

@@ -14,6 +14,7 @@
 
 pub mod bisection;
 pub mod error;
+pub mod ffi;
 pub mod generate;
 pub mod geometry;
 pub mod io;

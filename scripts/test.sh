@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The full test suite: formatting, lints, every cargo test (Rust property
+# tests, the C/C++/Fortran tests of the C ABI, VTK and data conformance
+# checks), then the C tests under the sanitizers and Valgrind.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo fmt --all -- --check
+cargo clippy --release --all-targets -- -D warnings
+cargo test --release
+if [ -f ffi-tests/sanitize.sh ]; then
+  bash ffi-tests/sanitize.sh
+fi
+# The report command must keep working (quick mode: seconds).
+cargo run --release --quiet --bin lepp -- paper bisection --quick > target/paper-quick.md
+grep -q "Table 4.4" target/paper-quick.md
+echo "scripts/test.sh: all checks passed"

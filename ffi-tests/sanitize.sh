@@ -1,0 +1,98 @@
+#!/usr/bin/env bash
+# Runs the C (and C++) tests of the C API under AddressSanitizer + UBSan and,
+# when valgrind is installed, under Valgrind's memcheck; the thread test also
+# under ThreadSanitizer. Links the static library, so what is checked is the
+# very archive users link. Exits non-zero on any report.
+#
+#   ffi-tests/sanitize.sh            # debug build of liblepp.a
+#   PROFILE=release ffi-tests/sanitize.sh
+#   LEPP_REQUIRE_ALL=1 ...           # a missing valgrind is an error (CI)
+#
+# Honours CC, CXX and CARGO_TARGET_DIR.
+set -euo pipefail
+
+cd "$(dirname "$0")/.."
+PROFILE=${PROFILE:-debug}
+CC=${CC:-cc}
+CXX=${CXX:-c++}
+TARGET_DIR=${CARGO_TARGET_DIR:-target}
+
+if [ "$PROFILE" = release ]; then
+    cargo build --lib --release
+else
+    cargo build --lib
+fi
+LIB="$TARGET_DIR/$PROFILE/liblepp.a"
+[ -f "$LIB" ] || { echo "sanitize.sh: $LIB not found" >&2; exit 1; }
+
+OUT=$(mktemp -d)
+trap 'rm -rf "$OUT"' EXIT
+
+LIBS=(-lpthread -ldl -lm)
+CFLAGS=(-std=c11 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude)
+CXXFLAGS=(-std=c++17 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude)
+SAN=(-fsanitize=address,undefined -fno-sanitize-recover=all)
+
+# Rust prints a backtrace for the deliberate panic of the boundary test when
+# RUST_BACKTRACE is set; it is expected output, but long.
+export RUST_BACKTRACE=0
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_string_checks=1
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87
+export TSAN_OPTIONS=halt_on_error=1:exitcode=88
+
+failures=0
+run() {
+    local name=$1
+    shift
+    echo "== $name"
+    if "$@" > "$OUT/$name.log" 2>&1; then
+        tail -n 1 "$OUT/$name.log"
+    else
+        echo "FAILED ($name, exit $?):"
+        cat "$OUT/$name.log"
+        failures=$((failures + 1))
+    fi
+}
+
+# AddressSanitizer + UndefinedBehaviorSanitizer.
+"$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api-asan"
+"$CC" "${CFLAGS[@]}" "${SAN[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads-asan"
+run "test_api (asan+ubsan)" "$OUT/api-asan"
+run "test_threads (asan+ubsan)" "$OUT/threads-asan"
+if command -v "$CXX" > /dev/null 2>&1; then
+    "$CXX" "${CXXFLAGS[@]}" "${SAN[@]}" ffi-tests/test_cpp.cpp "$LIB" "${LIBS[@]}" -o "$OUT/cpp-asan"
+    run "test_cpp (asan+ubsan)" "$OUT/cpp-asan"
+fi
+
+# ThreadSanitizer on the thread test (the C side is instrumented; lepp's
+# Rust code is not, so this checks the documented sharing rules from C).
+if "$CC" "${CFLAGS[@]}" -fsanitize=thread -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" \
+    -o "$OUT/threads-tsan" 2> "$OUT/tsan-build.log"; then
+    run "test_threads (tsan)" "$OUT/threads-tsan"
+else
+    echo "== test_threads (tsan): SKIPPED, the compiler cannot build with -fsanitize=thread"
+fi
+
+# Valgrind memcheck on uninstrumented builds.
+if command -v valgrind > /dev/null 2>&1; then
+    VG=(valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect
+        --show-leak-kinds=definite,indirect --track-origins=yes)
+    "$CC" "${CFLAGS[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api"
+    "$CC" "${CFLAGS[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads"
+    run "test_api (valgrind)" "${VG[@]}" "$OUT/api"
+    run "test_threads (valgrind)" "${VG[@]}" "$OUT/threads"
+else
+    echo "**********************************************************************"
+    echo "SKIPPED: valgrind not found (Debian: apt-get install -y valgrind)"
+    echo "**********************************************************************"
+    if [ "${LEPP_REQUIRE_ALL:-0}" = 1 ]; then
+        echo "sanitize.sh: LEPP_REQUIRE_ALL=1 and valgrind is missing" >&2
+        exit 1
+    fi
+fi
+
+if [ "$failures" -ne 0 ]; then
+    echo "sanitize.sh: $failures run(s) reported errors" >&2
+    exit 1
+fi
+echo "sanitize.sh: all runs clean"

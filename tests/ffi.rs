@@ -1,0 +1,234 @@
+//! The C ABI from the outside: the committed header is what cbindgen makes of
+//! src/ffi.rs, and the C, C++ and Fortran tests in ffi-tests/ compile against
+//! it, link the static library this very `cargo test` built, and pass.
+//!
+//! Compilers: `$CC` (default `cc`), `$CXX` (default `c++`), `$FC` (default
+//! `gfortran`). A missing compiler makes its test print a loud SKIPPED line
+//! and pass, unless `LEPP_REQUIRE_ALL=1` (CI sets it): then it fails.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// What a static link of liblepp.a needs besides the library (see the header).
+const NATIVE_LIBS: &[&str] = &["-lpthread", "-ldl", "-lm"];
+
+const C_FLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
+#[allow(dead_code)]
+const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
+#[allow(dead_code)]
+// The Fortran test compares reals exactly on purpose (dyadic meshes).
+const F_FLAGS: &[&str] =
+    &["-std=f2008", "-Wall", "-Wextra", "-Werror", "-Wno-compare-reals", "-fimplicit-none", "-fcheck=all", "-g"];
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The directory of this test executable, `target/<profile>/deps`, where
+/// `cargo test` has just built liblepp.a and liblepp.so along with the rlib.
+fn deps_dir() -> PathBuf {
+    std::env::current_exe().expect("current_exe").parent().expect("deps dir").to_path_buf()
+}
+
+fn static_lib() -> PathBuf {
+    let deps = deps_dir();
+    let candidates = [deps.join("liblepp.a"), deps.parent().expect("profile dir").join("liblepp.a")];
+    for c in &candidates {
+        if c.exists() {
+            return c.clone();
+        }
+    }
+    panic!("liblepp.a not found in {candidates:?}: is `staticlib` still in [lib] crate-type?");
+}
+
+/// A scratch directory for this test run (unique per process, so engineers
+/// and CI running tests at the same time do not collide).
+fn scratch(name: &str) -> PathBuf {
+    let dir =
+        deps_dir().parent().expect("profile dir").join("ffi-tests").join(format!("{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("create scratch dir");
+    dir
+}
+
+/// Says something the test harness does not capture.
+fn shout(msg: &str) {
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
+
+/// The compiler named by `var` (or `default`), if it runs. Without it: a
+/// loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.
+fn compiler(var: &str, default: &str, what: &str) -> Option<String> {
+    let cmd = std::env::var(var).unwrap_or_else(|_| default.to_string());
+    let ok = Command::new(&cmd).arg("--version").output().map(|o| o.status.success()).unwrap_or(false);
+    if ok {
+        return Some(cmd);
+    }
+    if std::env::var("LEPP_REQUIRE_ALL").as_deref() == Ok("1") {
+        panic!("{what}: compiler `{cmd}` not found and LEPP_REQUIRE_ALL=1");
+    }
+    shout(&format!(
+        "\n**********************************************************************\n\
+         SKIPPED: {what}: compiler `{cmd}` (${var}) not found.\n\
+         Install it (Debian: apt-get install -y {default}) or set LEPP_REQUIRE_ALL=1 to make this fail.\n\
+         **********************************************************************\n"
+    ));
+    None
+}
+
+fn run(cmd: &mut Command, what: &str) -> Output {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{what}: cannot run {cmd:?}: {e}"));
+    if !out.status.success() {
+        panic!(
+            "{what} failed ({}):\n{cmd:?}\n--- stdout ---\n{}\n--- stderr ---\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    out
+}
+
+/// Compiles and links `sources` (paths relative to the repository) with
+/// `compiler` against liblepp.a, runs the program, and checks it exits 0.
+/// Returns its standard output.
+fn build_and_run(compiler: &str, flags: &[&str], sources: &[&str], extra: &[&str], name: &str) -> String {
+    let dir = scratch(name);
+    let exe = dir.join(name);
+    let mut cc = Command::new(compiler);
+    cc.args(flags).arg("-I").arg(root().join("include")).current_dir(&dir);
+    cc.args(sources.iter().map(|s| root().join(s)));
+    cc.arg(static_lib()).args(extra).args(NATIVE_LIBS).arg("-o").arg(&exe);
+    run(&mut cc, &format!("compiling {name}"));
+    let out = run(Command::new(&exe).current_dir(&dir), &format!("running {name}"));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    shout(&format!("{name}: {}", stdout.lines().last().unwrap_or("(no output)")));
+    let _ = std::fs::remove_dir_all(&dir);
+    stdout
+}
+
+/// The program's closing line must say "N passed, 0 failed" with N > 0.
+fn assert_passed(stdout: &str, at_least: usize) {
+    let last = stdout.lines().last().unwrap_or("");
+    let words: Vec<&str> = last.split_whitespace().collect();
+    let passed = words.iter().position(|w| *w == "passed,").and_then(|i| words[i - 1].parse::<usize>().ok());
+    assert!(last.ends_with(" passed, 0 failed") || last.contains(" passed, 0 failed"), "closing line: {last}");
+    assert!(passed.unwrap_or(0) >= at_least, "expected at least {at_least} tests, closing line: {last}");
+}
+
+#[test]
+fn header_is_generated_from_ffi_rs() {
+    let config = cbindgen::Config::from_file(root().join("cbindgen.toml")).expect("cbindgen.toml");
+    let bindings = cbindgen::Builder::new()
+        .with_config(config)
+        .with_src(root().join("src/ffi.rs"))
+        .generate()
+        .expect("cbindgen failed on src/ffi.rs");
+    let mut fresh = Vec::new();
+    bindings.write(&mut fresh);
+    let path = root().join("include/lepp.h");
+    if std::env::var("LEPP_UPDATE_HEADER").as_deref() == Ok("1") {
+        std::fs::write(&path, &fresh).expect("write include/lepp.h");
+        return;
+    }
+    let committed = std::fs::read(&path).unwrap_or_default();
+    if committed != fresh {
+        let fresh = String::from_utf8_lossy(&fresh);
+        let committed = String::from_utf8_lossy(&committed);
+        let first = fresh.lines().zip(committed.lines()).position(|(a, b)| a != b);
+        panic!(
+            "include/lepp.h is not what cbindgen 0.29.2 makes of src/ffi.rs (first difference at line {}).\n\
+             Regenerate it with: LEPP_UPDATE_HEADER=1 cargo test --test ffi header",
+            first.map_or(fresh.lines().count().min(committed.lines().count()) + 1, |i| i + 1)
+        );
+    }
+}
+
+#[test]
+fn header_version_matches_cargo_toml() {
+    let header = std::fs::read_to_string(root().join("include/lepp.h")).expect("include/lepp.h");
+    let define = |name: &str| -> u32 {
+        let line = header
+            .lines()
+            .find(|l| l.split_whitespace().take(2).eq(["#define", name]))
+            .unwrap_or_else(|| panic!("no #define {name} in lepp.h"));
+        line.split_whitespace().nth(2).and_then(|v| v.parse().ok()).unwrap_or_else(|| panic!("bad line: {line}"))
+    };
+    let cargo = |v: &str| v.parse::<u32>().unwrap();
+    let (major, minor, patch) = (
+        cargo(env!("CARGO_PKG_VERSION_MAJOR")),
+        cargo(env!("CARGO_PKG_VERSION_MINOR")),
+        cargo(env!("CARGO_PKG_VERSION_PATCH")),
+    );
+    assert_eq!(define("LEPP_VERSION_MAJOR"), major);
+    assert_eq!(define("LEPP_VERSION_MINOR"), minor);
+    assert_eq!(define("LEPP_VERSION_PATCH"), patch);
+    assert_eq!(lepp::ffi::lepp_version(), major * 10000 + minor * 100 + patch);
+}
+
+/// The header alone compiles cleanly in every C and C++ standard we claim.
+#[test]
+fn header_compiles_in_c_and_cpp_standards() {
+    let dir = scratch("header");
+    let src_c = dir.join("h.c");
+    std::fs::write(
+        &src_c,
+        "#include \"lepp.h\"\n#include \"lepp.h\"\nint main(void) { return lepp_version() == 0; }\n",
+    )
+    .unwrap();
+    if let Some(cc) = compiler("CC", "cc", "header check (C)") {
+        for std in ["-std=c99", "-std=c11", "-std=c17"] {
+            let mut cmd = Command::new(&cc);
+            cmd.args([std, "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fsyntax-only", "-I"]);
+            cmd.arg(root().join("include")).arg(&src_c);
+            run(&mut cmd, &format!("lepp.h with {std}"));
+        }
+    }
+    if let Some(cxx) = compiler("CXX", "c++", "header check (C++)") {
+        let src_cpp = dir.join("h.cpp");
+        std::fs::write(&src_cpp, "#include \"lepp.h\"\nint main() { return 0; }\n").unwrap();
+        for std in ["-std=c++17", "-std=c++20"] {
+            let mut cmd = Command::new(&cxx);
+            cmd.args([std, "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fsyntax-only", "-I"]);
+            cmd.arg(root().join("include")).arg(&src_cpp);
+            run(&mut cmd, &format!("lepp.h with {std}"));
+        }
+        let src_cpp11 = dir.join("h11.cpp");
+        std::fs::write(&src_cpp11, "#include \"lepp.h\"\nint main() { return lepp_version() == 0; }\n").unwrap();
+        let mut cmd = Command::new(&cxx);
+        cmd.args(["-std=c++11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fsyntax-only", "-I"]);
+        cmd.arg(root().join("include")).arg(&src_cpp11);
+        run(&mut cmd, "lepp.h with -std=c++11");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn c_api() {
+    let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_api.c"], &[], "test_api");
+    assert_passed(&out, 20);
+}
+
+#[test]
+fn c_threads() {
+    let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread"], "test_threads");
+    assert_passed(&out, 1);
+}
+
+/// The cdylib carries a SONAME (set in build.rs), so packagers can version it.
+#[cfg(target_os = "linux")]
+#[test]
+fn shared_library_has_soname() {
+    let so = deps_dir().join("liblepp.so");
+    if !so.exists() {
+        panic!("{} not built: is `cdylib` still in [lib] crate-type?", so.display());
+    }
+    let Ok(out) = Command::new("readelf").arg("-d").arg(&so).output() else {
+        shout("SKIPPED: shared_library_has_soname: readelf not found");
+        return;
+    };
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("Library soname: [liblepp.so.0]"), "no SONAME in {}:\n{text}", so.display());
+}

@@ -14,9 +14,7 @@ use std::process::{Command, Output};
 const NATIVE_LIBS: &[&str] = &["-lpthread", "-ldl", "-lm"];
 
 const C_FLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
-#[allow(dead_code)]
 const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
-#[allow(dead_code)]
 // The Fortran test compares reals exactly on purpose (dyadic meshes).
 const F_FLAGS: &[&str] =
     &["-std=f2008", "-Wall", "-Wextra", "-Werror", "-Wno-compare-reals", "-fimplicit-none", "-fcheck=all", "-g"];
@@ -186,12 +184,12 @@ fn header_compiles_in_c_and_cpp_standards() {
     }
     if let Some(cxx) = compiler("CXX", "c++", "header check (C++)") {
         let src_cpp = dir.join("h.cpp");
-        std::fs::write(&src_cpp, "#include \"lepp.h\"\nint main() { return 0; }\n").unwrap();
+        std::fs::write(&src_cpp, "#include \"lepp.h\"\n#include \"lepp.hpp\"\nint main() { return 0; }\n").unwrap();
         for std in ["-std=c++17", "-std=c++20"] {
             let mut cmd = Command::new(&cxx);
             cmd.args([std, "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fsyntax-only", "-I"]);
             cmd.arg(root().join("include")).arg(&src_cpp);
-            run(&mut cmd, &format!("lepp.h with {std}"));
+            run(&mut cmd, &format!("lepp.h and lepp.hpp with {std}"));
         }
         let src_cpp11 = dir.join("h11.cpp");
         std::fs::write(&src_cpp11, "#include \"lepp.h\"\nint main() { return lepp_version() == 0; }\n").unwrap();
@@ -215,6 +213,43 @@ fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread"], "test_threads");
     assert_passed(&out, 1);
+}
+
+#[test]
+fn cpp_wrapper() {
+    let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
+    let out = build_and_run(&cxx, CXX_FLAGS, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
+    assert_passed(&out, 5);
+}
+
+#[test]
+fn fortran_module() {
+    let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
+    let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
+    assert_passed(&out, 3);
+}
+
+/// `name = value` pairs of the status codes: from lepp.h's enum and from
+/// lepp.f90's enumerators, which must agree.
+fn status_codes(text: &str, prefix: &str) -> Vec<(String, i64)> {
+    text.lines()
+        .map(|l| l.trim().trim_start_matches(prefix).trim())
+        .filter(|l| l.starts_with("LEPP_OK") || l.starts_with("LEPP_ERR_"))
+        .filter_map(|l| {
+            let (name, value) = l.split_once('=')?;
+            Some((name.trim().to_string(), value.trim().trim_end_matches(',').parse().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn fortran_status_codes_match_the_header() {
+    let h = std::fs::read_to_string(root().join("include/lepp.h")).unwrap();
+    let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
+    let from_h = status_codes(&h, "");
+    let from_f = status_codes(&f, "enumerator ::");
+    assert_eq!(from_h.len(), 17, "{from_h:?}");
+    assert_eq!(from_h, from_f);
 }
 
 /// The cdylib carries a SONAME (set in build.rs), so packagers can version it.

@@ -1,0 +1,265 @@
+// The C++17 wrapper lepp.hpp: RAII and moves, exceptions with status and
+// message, vector getters, a lambda as mark callback (including one that
+// throws), refinement with conformity and parent checks, quality, 1-based
+// meshes, the panic boundary seen through the wrapper.
+// Built with -std=c++17 -Wall -Wextra -Wpedantic -Werror.
+#undef NDEBUG
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lepp.hpp"
+
+namespace {
+
+int tests_passed = 0;
+
+#define RUN(test)                       \
+    do {                                \
+        test();                         \
+        tests_passed++;                 \
+        std::printf("ok %s\n", #test);  \
+        std::fflush(stdout);            \
+    } while (0)
+
+const std::vector<double> SQUARE_XY = {0, 0, 1, 0, 1, 1, 0, 1};
+const std::vector<lepp::index_t> SQUARE_TRI = {0, 1, 2, 0, 2, 3};
+
+// An n x n grid of the unit square, rising diagonals.
+lepp::Mesh grid(int n, int base) {
+    std::vector<double> xy;
+    std::vector<lepp::index_t> tri;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i <= n; i++) {
+            xy.push_back(double(i) / n);
+            xy.push_back(double(j) / n);
+        }
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            lepp::index_t a = j * (n + 1) + i + base, b = a + 1, d = a + n + 1, c = d + 1;
+            tri.insert(tri.end(), {a, b, c, a, c, d});
+        }
+    return lepp::Mesh(xy, tri, base);
+}
+
+template <class F>
+void expect_error(lepp::Status want, const std::string &part, F &&f) {
+    try {
+        f();
+    } catch (const lepp::Error &e) {
+        if (e.status() != want || std::string(e.what()).find(part) == std::string::npos) {
+            std::fprintf(stderr, "got status %d (%s), message \"%s\"; wanted %d and \"%s\"\n", int(e.status()),
+                         e.status_str(), e.what(), int(want), part.c_str());
+            assert(false);
+        }
+        return;
+    }
+    assert(false && "no exception");
+}
+
+// Conformity in C++: orientation, symmetric neighbours, at most two
+// triangles per edge, area 1 (unit square).
+void assert_conforming(const lepp::Mesh &m) {
+    const int base = m.index_base();
+    const std::vector<double> xy = m.vertices();
+    const std::vector<lepp::index_t> tri = m.triangles(), nbr = m.neighbors();
+    std::map<std::pair<int, int>, int> uses;
+    double area = 0;
+    const auto nt = static_cast<lepp::index_t>(m.num_triangles());
+    for (lepp::index_t t = 0; t < nt; t++) {
+        const lepp::index_t *v = &tri[3 * t];
+        auto x = [&](int k) { return xy[2 * (v[k] - base)]; };
+        auto y = [&](int k) { return xy[2 * (v[k] - base) + 1]; };
+        double o = (x(1) - x(0)) * (y(2) - y(0)) - (y(1) - y(0)) * (x(2) - x(0));
+        assert(o > 0);
+        area += o / 2;
+        for (int i = 0; i < 3; i++) {
+            int a = v[(i + 1) % 3], b = v[(i + 2) % 3];
+            uses[{std::min(a, b), std::max(a, b)}]++;
+            lepp::index_t n = nbr[3 * t + i];
+            if (n == -1) continue;
+            const lepp::index_t *w = &tri[3 * (n - base)];
+            int back = -1;
+            for (int j = 0; j < 3; j++)
+                if (nbr[3 * (n - base) + j] == t + base) back = j;
+            assert(back >= 0 && w[(back + 1) % 3] == b && w[(back + 2) % 3] == a);
+        }
+    }
+    for (const auto &kv : uses) assert(kv.second <= 2);
+    assert(std::fabs(area - 1.0) < 1e-12);
+    m.verify();
+}
+
+void create_and_read_back() {
+    assert(lepp::library_matches_header());
+    lepp::Mesh m(SQUARE_XY, SQUARE_TRI);
+    assert(m && m.num_vertices() == 4 && m.num_triangles() == 2 && m.index_base() == 0);
+    assert(m.vertices() == SQUARE_XY);
+    assert(m.triangles() == SQUARE_TRI);
+    assert((m.neighbors() == std::vector<lepp::index_t>{-1, 1, -1, -1, -1, 0}));
+    assert((m.triangle_parents() == std::vector<lepp::index_t>{0, 1}));
+    assert((m.vertex_parents() == std::vector<lepp::index_t>{0, 0, 1, 1, 2, 2, 3, 3}));
+    double buf[8];
+    m.get_vertices(buf, 4);
+    assert(std::memcmp(buf, SQUARE_XY.data(), sizeof buf) == 0);
+    assert_conforming(m);
+}
+
+void moves_transfer_ownership() {
+    lepp::Mesh a(SQUARE_XY, SQUARE_TRI);
+    LeppMesh *handle = a.get();
+    lepp::Mesh b(std::move(a));
+    assert(!a && a.get() == nullptr && b.get() == handle);  // NOLINT(bugprone-use-after-move)
+    lepp::Mesh c = grid(2, 0);
+    c = std::move(b);  // c's old handle is freed here
+    assert(c.get() == handle && c.num_triangles() == 2);
+    // A moved-from mesh reports NULL_ARGUMENT instead of crashing.
+    expect_error(LEPP_ERR_NULL_ARGUMENT, "mesh is NULL", [&] { a.mark_all(); });  // NOLINT
+    LeppMesh *raw = c.release();
+    lepp::Mesh d = lepp::Mesh::adopt(raw);
+    assert(d.num_triangles() == 2);
+}
+
+void errors_throw_with_status_and_message() {
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "triangle 1, corner 2: vertex index 9",
+                 [] { lepp::Mesh m(SQUARE_XY, {0, 1, 2, 0, 2, 9}); });
+    expect_error(LEPP_ERR_NON_FINITE, "vertex 1: coordinate x is NaN", [] {
+        std::vector<double> xy = SQUARE_XY;
+        xy[2] = std::nan("");
+        lepp::Mesh m(xy, SQUARE_TRI);
+    });
+    expect_error(LEPP_ERR_BAD_INDEX_BASE, "index base 7", [] { lepp::Mesh m(SQUARE_XY, SQUARE_TRI, 7); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "not a multiple of 3", [] { lepp::Mesh m(SQUARE_XY, {0, 1}); });
+
+    lepp::Mesh m(SQUARE_XY, SQUARE_TRI);
+    const auto before = m.triangles();
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "entry 1: triangle index 2", [&] { m.mark({0, 2}); });
+    assert(m.num_marked() == 0 && m.triangles() == before);
+    expect_error(LEPP_ERR_BUFFER_TOO_SMALL, "capacity 1", [&] {
+        lepp::index_t small[3];
+        m.get_triangles(small, 1);
+    });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "expected 2 entries, got 3", [&] { m.set_triangle_markers({1, 2, 3}); });
+    expect_error(LEPP_ERR_INCONSISTENT_MARKER, "marker 5 differs from marker 6",
+                 [&] { m.set_edge_markers({0, 5, 0, 0, 0, 6}); });
+    assert(m.edge_markers() == std::vector<std::int32_t>(6, 0));
+    const lepp::Error e(LEPP_ERR_OVERLAP, "x");
+    assert(std::string(e.status_str()) == lepp_status_str(LEPP_ERR_OVERLAP));
+}
+
+void lambda_callbacks() {
+    lepp::Mesh m = grid(4, 1);
+    std::vector<lepp::index_t> seen;
+    m.mark_by([&](const double *xy, lepp::index_t t) {
+        seen.push_back(t);
+        return (xy[0] + xy[2] + xy[4]) / 3 < 0.5;  // left half, by centroid
+    });
+    assert(seen.size() == 32 && seen.front() == 1 && seen.back() == 32);
+    for (std::size_t k = 0; k < seen.size(); k++) assert(seen[k] == lepp::index_t(k) + 1);
+    assert(m.num_marked() == 16);
+
+    // A throwing callback: its exception comes out, nothing is marked.
+    m.clear_marks();
+    try {
+        m.mark_by([](const double *, lepp::index_t t) -> int {
+            if (t == 5) throw std::out_of_range("stop at 5");
+            return 1;
+        });
+        assert(false);
+    } catch (const std::out_of_range &e) {
+        assert(std::string(e.what()) == "stop at 5");
+    }
+    assert(m.num_marked() == 0);
+    // A negative int aborts with LEPP_ERR_CALLBACK.
+    expect_error(LEPP_ERR_CALLBACK, "returned -2 for triangle 3",
+                 [&] { m.mark_by([](const double *, lepp::index_t t) { return t == 3 ? -2 : 1; }); });
+    assert(m.num_marked() == 0);
+}
+
+void refine_with_stats_and_parents() {
+    lepp::Mesh m = grid(4, 0);
+    const std::size_t nv0 = m.num_vertices();
+    std::vector<std::int32_t> regions(m.num_triangles());
+    for (std::size_t t = 0; t < regions.size(); t++) regions[t] = std::int32_t(t % 4);
+    m.set_triangle_markers(regions);
+    m.mark({0, 7, 19});
+    m.mark_near(0.9, 0.9, 0.05);
+    const lepp::RefineStats s = m.refine();
+    assert(s.size == sizeof s && s.complete == 1 && s.targets >= 3);
+    assert(m.num_triangles() == 32 + s.bisections && m.num_vertices() == nv0 + s.new_vertices);
+    assert(s.after.min_angle >= s.before.min_angle / 2);
+    assert_conforming(m);
+
+    const auto tp = m.triangle_parents();
+    const auto tm = m.triangle_markers();
+    for (std::size_t t = 0; t < tp.size(); t++) assert(tm[t] == regions[std::size_t(tp[t])]);
+    const auto vp = m.vertex_parents();
+    const auto xy = m.vertices();
+    for (std::size_t v = 0; v < m.num_vertices(); v++) {
+        const auto a = std::size_t(vp[2 * v]), b = std::size_t(vp[2 * v + 1]);
+        if (v < nv0) {
+            assert(a == v && b == v);
+        } else {
+            assert(a < v && b < v);
+            assert(xy[2 * v] == (xy[2 * a] + xy[2 * b]) / 2 && xy[2 * v + 1] == (xy[2 * a + 1] + xy[2 * b + 1]) / 2);
+        }
+    }
+    m.mark_all();
+    m.refine_fast();
+    assert(m.num_marked() == 0);
+    assert_conforming(m);
+}
+
+void quality_and_clone() {
+    lepp::Mesh m(SQUARE_XY, SQUARE_TRI, 0);
+    lepp::Mesh c = m.clone();
+    c.mark_all();
+    c.refine_fast();
+    assert(m.num_triangles() == 2 && c.num_triangles() > 2);
+    const lepp::Quality q = m.quality();
+    assert(q.size == sizeof q && q.num_triangles == 2);
+    assert(std::fabs(q.min_angle.min - 45) < 1e-12 && std::fabs(q.total_area - 1) < 1e-15);
+    const lepp::Quality qc = c.quality();
+    assert(std::fabs(qc.total_area - 1) < 1e-15 && qc.min_angle.min >= 22.5);
+}
+
+void one_based_mesh() {
+    lepp::Mesh m = grid(2, 1);
+    assert(m.index_base() == 1);
+    m.mark({1, 8});
+    m.refine_fast();
+    for (lepp::index_t v : m.triangles()) assert(v >= 1 && std::size_t(v) <= m.num_vertices());
+    for (lepp::index_t n : m.neighbors()) assert(n == -1 || (n >= 1 && std::size_t(n) <= m.num_triangles()));
+    for (lepp::index_t p : m.triangle_parents()) assert(p >= 1 && p <= 8);
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "entry 1: triangle index 0", [&] { m.mark({0}); });
+    assert_conforming(m);
+}
+
+void panic_boundary_through_the_wrapper() {
+    lepp::Mesh m(SQUARE_XY, SQUARE_TRI);
+    std::fprintf(stderr, "(test_cpp: a deliberate panic message follows)\n");
+    assert(lepp_debug_panic(m.get()) == LEPP_ERR_INTERNAL);
+    expect_error(LEPP_ERR_INTERNAL, "poisoned", [&] { m.mark_all(); });
+    // The destructor still frees the poisoned handle.
+}
+
+}  // namespace
+
+int main() {
+    RUN(create_and_read_back);
+    RUN(moves_transfer_ownership);
+    RUN(errors_throw_with_status_and_message);
+    RUN(lambda_callbacks);
+    RUN(refine_with_stats_and_parents);
+    RUN(quality_and_clone);
+    RUN(one_based_mesh);
+    RUN(panic_boundary_through_the_wrapper);
+    std::printf("c++: %d passed, 0 failed\n", tests_passed);
+    return 0;
+}

@@ -1,0 +1,331 @@
+! The Fortran module lepp.f90, 1-based from end to end: create, read back,
+! errors through stat=, mark (list, helpers, a bind(c) callback), refine with
+! statistics, conformity checked in Fortran, triangle and vertex parents
+! (children inside parents, exact interpolation of a linear field), markers,
+! quality. Built with -std=f2008 -Wall -Wextra -Werror -fcheck=all.
+module lepp_test_support
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_ptr, c_f_pointer, c_size_t
+  use lepp
+  implicit none
+  private
+  public :: check, grid, assert_conforming, count_left_half, linear
+
+contains
+
+  subroutine check(cond, what)
+    logical, intent(in) :: cond
+    character(*), intent(in) :: what
+    if (.not. cond) then
+      write (*, '(a)') 'FAILED: '//what
+      error stop 1
+    end if
+  end subroutine check
+
+  !> The unit square as an n x n grid (rising diagonals), 1-based.
+  subroutine grid(n, xy, tri)
+    integer, intent(in) :: n
+    real(c_double), allocatable, intent(out) :: xy(:, :)
+    integer(c_int32_t), allocatable, intent(out) :: tri(:, :)
+    integer :: i, j, a, b, c, d, k
+    allocate (xy(2, (n + 1)**2), tri(3, 2*n*n))
+    do j = 0, n
+      do i = 0, n
+        xy(:, j*(n + 1) + i + 1) = [real(i, c_double)/n, real(j, c_double)/n]
+      end do
+    end do
+    k = 0
+    do j = 0, n - 1
+      do i = 0, n - 1
+        a = j*(n + 1) + i + 1
+        b = a + 1
+        d = a + n + 1
+        c = d + 1
+        tri(:, k + 1) = [a, b, c]
+        tri(:, k + 2) = [a, c, d]
+        k = k + 2
+      end do
+    end do
+  end subroutine grid
+
+  !> Orientation, neighbour symmetry (1-based), area 1.
+  subroutine assert_conforming(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), nbr(:, :)
+    integer :: t, i, j, n, back, a, b
+    real(c_double) :: o, area
+    call lepp_mesh_get_vertices(mesh, xy)
+    call lepp_mesh_get_triangles(mesh, tri)
+    call lepp_mesh_get_neighbors(mesh, nbr)
+    area = 0
+    do t = 1, size(tri, 2)
+      o = (xy(1, tri(2, t)) - xy(1, tri(1, t)))*(xy(2, tri(3, t)) - xy(2, tri(1, t))) &
+          - (xy(2, tri(2, t)) - xy(2, tri(1, t)))*(xy(1, tri(3, t)) - xy(1, tri(1, t)))
+      call check(o > 0, 'counter-clockwise')
+      area = area + o/2
+      do i = 1, 3
+        n = nbr(i, t)
+        if (n == -1) cycle
+        call check(n >= 1 .and. n <= size(tri, 2), 'neighbour in range')
+        a = tri(mod(i, 3) + 1, t)
+        b = tri(mod(i + 1, 3) + 1, t)
+        back = 0
+        do j = 1, 3
+          if (nbr(j, n) == t) back = j
+        end do
+        call check(back > 0, 'neighbour points back')
+        call check(tri(mod(back, 3) + 1, n) == b .and. tri(mod(back + 1, 3) + 1, n) == a, 'same edge, opposite')
+      end do
+    end do
+    call check(abs(area - 1) < 1e-12_c_double, 'area 1')
+    call lepp_mesh_verify(mesh)
+  end subroutine assert_conforming
+
+  !> Callback: marks triangles whose centroid is in the left half; counts calls.
+  function count_left_half(xy, triangle, user) bind(c) result(r)
+    real(c_double), intent(in) :: xy(6)
+    integer(c_int32_t), value :: triangle
+    type(c_ptr), value :: user
+    integer(c_int) :: r
+    integer(c_int), pointer :: calls
+    call c_f_pointer(user, calls)
+    calls = calls + 1
+    call check(triangle == calls, 'callback in index order, 1-based')
+    r = 0
+    if ((xy(1) + xy(3) + xy(5))/3 < 0.5_c_double) r = 1
+  end function count_left_half
+
+  pure real(c_double) function linear(x, y)
+    real(c_double), intent(in) :: x, y
+    linear = 3*x - 2*y + 0.5_c_double
+  end function linear
+
+end module lepp_test_support
+
+program test_fortran
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_size_t, c_loc
+  use lepp
+  use lepp_test_support
+  implicit none
+  integer :: passed
+
+  passed = 0
+  call create_and_read_back()
+  call errors_through_stat()
+  call mark_and_refine()
+  call parents()
+  call callback_and_quality()
+  write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
+
+contains
+
+  subroutine done(name)
+    character(*), intent(in) :: name
+    passed = passed + 1
+    write (*, '(a)') 'ok '//name
+  end subroutine done
+
+  subroutine create_and_read_back()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 4)
+    integer(c_int32_t) :: tri(3, 2)
+    real(c_double), allocatable :: got_xy(:, :)
+    integer(c_int32_t), allocatable :: got_tri(:, :), nbr(:, :), tp(:), vp(:, :)
+    integer :: v
+    xy = reshape([0, 0, 1, 0, 1, 1, 0, 1], [2, 4])
+    tri = reshape([1, 2, 3, 1, 3, 4], [3, 2])
+    call check(lepp_version() > 0, 'version')
+    call lepp_mesh_create(m, xy, tri)
+    call check(lepp_mesh_is_valid(m), 'created')
+    call check(lepp_mesh_index_base(m) == 1, 'base 1 by default')
+    call check(lepp_mesh_num_vertices(m) == 4 .and. lepp_mesh_num_triangles(m) == 2, 'counts')
+    call lepp_mesh_get_vertices(m, got_xy)
+    call check(all(got_xy == xy), 'vertices round trip')
+    call lepp_mesh_get_triangles(m, got_tri)
+    call check(all(got_tri == tri), 'triangles round trip, 1-based')
+    call lepp_mesh_get_neighbors(m, nbr)
+    call check(all(nbr(:, 1) == [-1, 2, -1]) .and. all(nbr(:, 2) == [-1, -1, 1]), 'neighbours 1-based')
+    call lepp_mesh_get_triangle_parents(m, tp)
+    call check(all(tp == [1, 2]), 'own parents before refine')
+    call lepp_mesh_get_vertex_parents(m, vp)
+    do v = 1, 4
+      call check(all(vp(:, v) == v), 'vertex is its own parent')
+    end do
+    call assert_conforming(m)
+    call lepp_mesh_free(m)
+    call check(.not. lepp_mesh_is_valid(m), 'freed')
+    call lepp_mesh_free(m) ! freeing an unassociated mesh is fine
+    call done('create_and_read_back')
+  end subroutine create_and_read_back
+
+  subroutine errors_through_stat()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 4)
+    integer(c_int32_t) :: tri(3, 2)
+    integer :: stat
+    character(:), allocatable :: msg
+    xy = reshape([0, 0, 1, 0, 1, 1, 0, 1], [2, 4])
+    tri = reshape([1, 2, 3, 0, 3, 4], [3, 2])
+    call lepp_mesh_create(m, xy, tri, stat)
+    call check(stat == LEPP_ERR_INDEX_OUT_OF_RANGE, 'index 0 is out of range in base 1')
+    call check(.not. lepp_mesh_is_valid(m), 'no mesh on failure')
+    msg = lepp_last_error()
+    call check(index(msg, 'triangle 2, corner 1: vertex index 0 out of range') > 0, 'message: '//msg)
+    call check(lepp_status_str(stat) == 'index out of range', 'status text')
+
+    tri(1, 2) = 1
+    call lepp_mesh_create(m, xy, tri, stat)
+    call check(stat == LEPP_OK, 'created')
+    call lepp_mesh_mark(m, [1_c_int32_t, 3_c_int32_t], stat)
+    call check(stat == LEPP_ERR_INDEX_OUT_OF_RANGE, 'mark 3 of 2')
+    call check(lepp_mesh_num_marked(m) == 0, 'nothing marked')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, 'entry 2: triangle index 3 out of range (mesh has 2 triangles)') > 0, 'message: '//msg)
+    call lepp_mesh_set_triangle_markers(m, [1_c_int32_t], stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'wrong marker count')
+    call lepp_mesh_set_edge_markers(m, reshape([0, 5, 0, 0, 0, 6], [3, 2]), stat)
+    call check(stat == LEPP_ERR_INCONSISTENT_MARKER, 'inconsistent markers')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, 'triangle 1, edge 2: marker 5 differs from marker 6') > 0, 'message: '//msg)
+    call lepp_mesh_free(m)
+    call done('errors_through_stat')
+  end subroutine errors_through_stat
+
+  subroutine mark_and_refine()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), em(:, :), nbr(:, :), tm(:), tp(:)
+    type(lepp_refine_stats) :: st
+    integer :: round, t, i
+    call grid(4, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    ! Boundary edges get marker 7, triangles region 100 + t.
+    call lepp_mesh_get_neighbors(m, nbr)
+    allocate (em(3, size(nbr, 2)))
+    em = merge(7, 0, nbr == -1)
+    call lepp_mesh_set_edge_markers(m, em)
+    call lepp_mesh_set_triangle_markers(m, [(100_c_int32_t + t, t = 1, size(tri, 2))])
+    call lepp_mesh_mark(m, [1_c_int32_t, 32_c_int32_t, 1_c_int32_t])
+    call check(lepp_mesh_num_marked(m) == 2, 'duplicates count once')
+    call lepp_mesh_refine(m, st)
+    call check(st%size == c_sizeof_stats(), 'stats layout matches C')
+    call check(st%targets == 2 .and. st%complete == 1, 'stats')
+    call check(lepp_mesh_num_triangles(m) == 32 + st%bisections, 'new triangles')
+    call check(lepp_mesh_num_vertices(m) == 25 + st%new_vertices, 'new vertices')
+    call check(st%before%num_triangles == 32 .and. abs(st%before%min_angle - 45) < 1e-12_c_double, 'before')
+    call assert_conforming(m)
+    do round = 1, 4
+      call lepp_mesh_mark_area_above(m, 1.0_c_double/100)
+      call lepp_mesh_mark_near(m, 0.3_c_double, 0.6_c_double, 0.0_c_double)
+      call lepp_mesh_refine(m)
+      call assert_conforming(m)
+    end do
+    call lepp_mesh_mark_min_angle_below(m, 1.0_c_double)
+    call check(lepp_mesh_num_marked(m) == 0, 'angles stay above 22.5')
+    call lepp_mesh_mark_all(m)
+    call lepp_mesh_clear_marks(m)
+    call check(lepp_mesh_num_marked(m) == 0, 'cleared')
+    ! Markers were carried along.
+    call lepp_mesh_get_neighbors(m, nbr)
+    call lepp_mesh_get_edge_markers(m, em)
+    call check(all(merge(7, 0, nbr == -1) == em), 'boundary markers follow the split edges')
+    call lepp_mesh_get_triangle_markers(m, tm)
+    call lepp_mesh_get_triangle_parents(m, tp)
+    do t = 1, size(tm)
+      call check(tm(t) >= 101 .and. tm(t) <= 132, 'region ids inherited')
+    end do
+    i = size(tp)
+    call check(i == size(tm), 'sizes')
+    call lepp_mesh_free(m)
+    call done('mark_and_refine')
+  end subroutine mark_and_refine
+
+  integer(c_size_t) function c_sizeof_stats()
+    type(lepp_refine_stats), target :: s
+    c_sizeof_stats = storage_size(s, c_size_t)/8
+  end function c_sizeof_stats
+
+  subroutine parents()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :), old_xy(:, :), u(:)
+    integer(c_int32_t), allocatable :: tri(:, :), old_tri(:, :), tp(:), vp(:, :)
+    integer :: round, t, v, k, p, old_nv
+    real(c_double) :: c(2)
+    call grid(4, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    allocate (u(size(xy, 2)))
+    do v = 1, size(xy, 2)
+      u(v) = linear(xy(1, v), xy(2, v))
+    end do
+    do round = 1, 5
+      call lepp_mesh_get_vertices(m, old_xy)
+      call lepp_mesh_get_triangles(m, old_tri)
+      old_nv = size(old_xy, 2)
+      call lepp_mesh_mark(m, [(int(t, c_int32_t), t = round, size(old_tri, 2), 3)])
+      call lepp_mesh_refine(m)
+      call lepp_mesh_get_vertices(m, xy)
+      call lepp_mesh_get_triangles(m, tri)
+      call lepp_mesh_get_triangle_parents(m, tp)
+      call lepp_mesh_get_vertex_parents(m, vp)
+      ! Children's centroids lie in their parents (1-based parents).
+      do t = 1, size(tri, 2)
+        p = tp(t)
+        call check(p >= 1 .and. p <= size(old_tri, 2), 'parent in range')
+        c = (xy(:, tri(1, t)) + xy(:, tri(2, t)) + xy(:, tri(3, t)))/3
+        do k = 1, 3
+          call check(side(old_xy(:, old_tri(k, p)), old_xy(:, old_tri(mod(k, 3) + 1, p)), c) > 0, &
+                     'centroid inside parent')
+        end do
+      end do
+      ! Old vertices are their own parents; new ones midpoints; a linear
+      ! field carried by u(v) = (u(a) + u(b)) / 2 is exact on this dyadic mesh.
+      u = [u, [(0.0_c_double, v = old_nv + 1, size(xy, 2))]]
+      do v = 1, size(xy, 2)
+        if (v <= old_nv) then
+          call check(all(vp(:, v) == v), 'old vertex')
+        else
+          call check(all(vp(:, v) >= 1 .and. vp(:, v) < v), 'parents are older vertices')
+          call check(all(xy(:, v) == (xy(:, vp(1, v)) + xy(:, vp(2, v)))/2), 'midpoint')
+          u(v) = (u(vp(1, v)) + u(vp(2, v)))/2
+        end if
+        call check(u(v) == linear(xy(1, v), xy(2, v)), 'exact interpolation')
+      end do
+    end do
+    call assert_conforming(m)
+    call lepp_mesh_free(m)
+    call done('parents')
+  end subroutine parents
+
+  pure real(c_double) function side(a, b, p)
+    real(c_double), intent(in) :: a(2), b(2), p(2)
+    side = (b(1) - a(1))*(p(2) - a(2)) - (b(2) - a(2))*(p(1) - a(1))
+  end function side
+
+  subroutine callback_and_quality()
+    type(lepp_mesh) :: m, copy
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :)
+    integer(c_int), target :: calls
+    type(lepp_quality) :: q
+    call grid(4, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    calls = 0
+    call lepp_mesh_mark_by(m, count_left_half, c_loc(calls))
+    call check(calls == 32, 'called once per triangle')
+    call check(lepp_mesh_num_marked(m) == 16, 'left half marked')
+    call lepp_mesh_clone(m, copy)
+    call lepp_mesh_refine(copy)
+    call check(lepp_mesh_num_triangles(m) == 32 .and. lepp_mesh_num_triangles(copy) > 32, 'clone independent')
+    call lepp_mesh_quality(m, q)
+    call check(q%size == storage_size(q, c_size_t)/8, 'quality layout matches C')
+    call check(q%num_triangles == 32 .and. q%num_vertices == 25, 'quality counts')
+    call check(abs(q%min_angle%min - 45) < 1e-12_c_double .and. abs(q%max_angle%max - 90) < 1e-12_c_double, 'angles')
+    call check(abs(q%total_area - 1) < 1e-14_c_double .and. sum(q%regions) == 32, 'area and regions')
+    call lepp_mesh_quality(copy, q)
+    call check(q%min_angle%min >= 22.5_c_double - 1e-9_c_double, 'angle bound')
+    call lepp_mesh_free(copy)
+    call lepp_mesh_free(m)
+    call done('callback_and_quality')
+  end subroutine callback_and_quality
+
+end program test_fortran

@@ -1,0 +1,644 @@
+!> lepp.f90: Fortran 2008 bindings for lepp (Rivara's Lepp-Bisection
+!> refinement of 2-D triangle meshes), over iso_c_binding and the C API in
+!> lepp.h. Compile this file with your program and link liblepp:
+!>
+!>     gfortran -c lepp.f90 && gfortran prog.f90 lepp.o liblepp.a -lpthread -ldl -lm
+!>
+!> * Indices are 1-based by default (index_base = 0 on lepp_mesh_create gives
+!>   0-based); -1 means "none" (a boundary edge's neighbour) in either base.
+!> * Arrays are shaped as a Fortran code keeps them: coordinates xy(2, nv),
+!>   triangles, neighbours and edge markers (3, nt), vertex parents (2, nv),
+!>   triangle markers and parents (nt). Getters allocate their output.
+!> * Every procedure that can fail takes an optional integer `stat`: it gets
+!>   LEPP_OK (0) or the error status, and lepp_mesh_last_error(mesh) (or
+!>   lepp_last_error() for creation) tells what was wrong. Without `stat` a
+!>   failure prints the message and stops the program (ERROR STOP), as an
+!>   ALLOCATE without STAT= would. A failed call changes nothing.
+!> * A lepp_mesh holds a C handle: release it with lepp_mesh_free. Copying the
+!>   derived type copies the reference, not the mesh (use lepp_mesh_clone).
+!> * Distinct meshes may be used from different threads at the same time.
+module lepp
+  use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_size_t, c_double, c_char, c_ptr, c_funptr, &
+                                         c_null_ptr, c_associated, c_loc, c_funloc, c_f_pointer, &
+                                         c_sizeof
+  use, intrinsic :: iso_fortran_env, only: error_unit
+  implicit none
+  private
+
+  ! Status codes, identical to LeppStatus in lepp.h (a test checks).
+  enum, bind(c)
+    enumerator :: LEPP_OK = 0
+    enumerator :: LEPP_ERR_NULL_ARGUMENT = 1
+    enumerator :: LEPP_ERR_INVALID_ARGUMENT = 2
+    enumerator :: LEPP_ERR_BAD_INDEX_BASE = 3
+    enumerator :: LEPP_ERR_BUFFER_TOO_SMALL = 4
+    enumerator :: LEPP_ERR_INDEX_OUT_OF_RANGE = 5
+    enumerator :: LEPP_ERR_NON_FINITE = 6
+    enumerator :: LEPP_ERR_COORDINATE_RANGE = 7
+    enumerator :: LEPP_ERR_REPEATED_VERTEX = 8
+    enumerator :: LEPP_ERR_DEGENERATE_TRIANGLE = 9
+    enumerator :: LEPP_ERR_NON_MANIFOLD = 10
+    enumerator :: LEPP_ERR_OVERLAP = 11
+    enumerator :: LEPP_ERR_DUPLICATE = 12
+    enumerator :: LEPP_ERR_INCONSISTENT_MARKER = 13
+    enumerator :: LEPP_ERR_TOO_LARGE = 14
+    enumerator :: LEPP_ERR_CALLBACK = 15
+    enumerator :: LEPP_ERR_INTERNAL = 16
+  end enum
+
+  public :: LEPP_OK, LEPP_ERR_NULL_ARGUMENT, LEPP_ERR_INVALID_ARGUMENT, LEPP_ERR_BAD_INDEX_BASE, &
+            LEPP_ERR_BUFFER_TOO_SMALL, LEPP_ERR_INDEX_OUT_OF_RANGE, LEPP_ERR_NON_FINITE, &
+            LEPP_ERR_COORDINATE_RANGE, LEPP_ERR_REPEATED_VERTEX, LEPP_ERR_DEGENERATE_TRIANGLE, &
+            LEPP_ERR_NON_MANIFOLD, LEPP_ERR_OVERLAP, LEPP_ERR_DUPLICATE, LEPP_ERR_INCONSISTENT_MARKER, &
+            LEPP_ERR_TOO_LARGE, LEPP_ERR_CALLBACK, LEPP_ERR_INTERNAL
+
+  !> Kind of lepp indices (int32_t).
+  integer, parameter, public :: lepp_index_kind = c_int32_t
+
+  !> A mesh handle. Create with lepp_mesh_create, release with lepp_mesh_free.
+  type, public :: lepp_mesh
+    private
+    type(c_ptr) :: ptr = c_null_ptr
+  end type lepp_mesh
+
+  !> Minimum, maximum and mean of one measure (LeppSummary).
+  type, bind(c), public :: lepp_summary
+    real(c_double) :: min, max, mean
+  end type lepp_summary
+
+  !> Mesh statistics before/after a refinement (LeppMeshStatistics).
+  type, bind(c), public :: lepp_mesh_statistics
+    integer(c_size_t) :: num_triangles
+    real(c_double) :: min_angle, max_angle, mean_min_angle
+    real(c_double) :: terminal_ratio, quasi_equilateral_ratio
+  end type lepp_mesh_statistics
+
+  !> What one refinement did (LeppRefineStats); `size` is set by the wrapper.
+  type, bind(c), public :: lepp_refine_stats
+    integer(c_size_t) :: size
+    integer(c_size_t) :: targets, processed, bisections, new_vertices
+    real(c_double) :: avg_lepp_star
+    integer(c_size_t) :: max_lepp_length
+    integer(c_int32_t) :: complete
+    type(lepp_mesh_statistics) :: before, after
+  end type lepp_refine_stats
+
+  !> Quality of a mesh, VTK vtkMeshQuality definitions (LeppQuality).
+  type, bind(c), public :: lepp_quality
+    integer(c_size_t) :: size
+    integer(c_size_t) :: num_triangles, num_vertices
+    type(lepp_summary) :: min_angle, max_angle, aspect_ratio, radius_ratio, edge_ratio, shape, &
+                          scaled_jacobian, area
+    real(c_double) :: total_area, terminal_ratio, quasi_equilateral_ratio
+    integer(c_size_t) :: num_quasi_equilateral
+    integer(c_size_t) :: regions(7)
+  end type lepp_quality
+
+  !> The mark callback: return > 0 to mark triangle `triangle` (in the mesh's
+  !> index base), 0 to leave it, < 0 to abort (nothing is marked).
+  !> xy = (x1, y1, x2, y2, x3, y3), counter-clockwise.
+  abstract interface
+    function lepp_mark_fn(xy, triangle, user) bind(c) result(r)
+      import :: c_double, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xy(6)
+      integer(c_int32_t), value :: triangle
+      type(c_ptr), value :: user
+      integer(c_int) :: r
+    end function lepp_mark_fn
+  end interface
+  public :: lepp_mark_fn
+
+  public :: lepp_version, lepp_status_str, lepp_last_error
+  public :: lepp_mesh_create, lepp_mesh_free, lepp_mesh_clone, lepp_mesh_is_valid
+  public :: lepp_mesh_num_vertices, lepp_mesh_num_triangles, lepp_mesh_num_marked, lepp_mesh_index_base
+  public :: lepp_mesh_get_vertices, lepp_mesh_get_triangles, lepp_mesh_get_neighbors
+  public :: lepp_mesh_set_edge_markers, lepp_mesh_get_edge_markers
+  public :: lepp_mesh_set_triangle_markers, lepp_mesh_get_triangle_markers
+  public :: lepp_mesh_mark, lepp_mesh_mark_by, lepp_mesh_mark_all, lepp_mesh_mark_area_above
+  public :: lepp_mesh_mark_min_angle_below, lepp_mesh_mark_near, lepp_mesh_clear_marks
+  public :: lepp_mesh_refine, lepp_mesh_get_triangle_parents, lepp_mesh_get_vertex_parents
+  public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error
+
+  ! Raw C interfaces (private).
+  interface
+    function c_version() bind(c, name='lepp_version') result(v)
+      import :: c_int32_t
+      integer(c_int32_t) :: v
+    end function c_version
+    function c_status_str(status) bind(c, name='lepp_status_str') result(p)
+      import :: c_int, c_ptr
+      integer(c_int), value :: status
+      type(c_ptr) :: p
+    end function c_status_str
+    function c_from_triangles(xy, nv, tri, nt, base, out) bind(c, name='lepp_mesh_from_triangles') result(s)
+      import :: c_double, c_size_t, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xy(*)
+      integer(c_size_t), value :: nv, nt
+      integer(c_int32_t), intent(in) :: tri(*)
+      integer(c_int32_t), value :: base
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_from_triangles
+    subroutine c_free(mesh) bind(c, name='lepp_mesh_free')
+      import :: c_ptr
+      type(c_ptr), value :: mesh
+    end subroutine c_free
+    function c_clone(mesh, out) bind(c, name='lepp_mesh_clone') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_clone
+    function c_count(mesh) bind(c, name='lepp_mesh_num_vertices') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_count
+    function c_num_triangles(mesh) bind(c, name='lepp_mesh_num_triangles') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_triangles
+    function c_num_marked(mesh) bind(c, name='lepp_mesh_num_marked') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_marked
+    function c_index_base(mesh) bind(c, name='lepp_mesh_index_base') result(b)
+      import :: c_ptr, c_int32_t
+      type(c_ptr), value :: mesh
+      integer(c_int32_t) :: b
+    end function c_index_base
+    function c_get_vertices(mesh, xy, capacity) bind(c, name='lepp_mesh_get_vertices') result(s)
+      import :: c_ptr, c_double, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), intent(out) :: xy(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_vertices
+    function c_get_triangles(mesh, tri, capacity) bind(c, name='lepp_mesh_get_triangles') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: tri(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_triangles
+    function c_get_neighbors(mesh, nbr, capacity) bind(c, name='lepp_mesh_get_neighbors') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: nbr(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_neighbors
+    function c_set_edge_markers(mesh, m, n) bind(c, name='lepp_mesh_set_edge_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: m(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_set_edge_markers
+    function c_get_edge_markers(mesh, m, capacity) bind(c, name='lepp_mesh_get_edge_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: m(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_edge_markers
+    function c_set_triangle_markers(mesh, m, n) bind(c, name='lepp_mesh_set_triangle_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: m(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_set_triangle_markers
+    function c_get_triangle_markers(mesh, m, capacity) bind(c, name='lepp_mesh_get_triangle_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: m(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_triangle_markers
+    function c_mark(mesh, t, n) bind(c, name='lepp_mesh_mark') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: t(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_mark
+    function c_mark_by(mesh, fn, user) bind(c, name='lepp_mesh_mark_by') result(s)
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user
+      integer(c_int) :: s
+    end function c_mark_by
+    function c_mark_all(mesh) bind(c, name='lepp_mesh_mark_all') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_mark_all
+    function c_mark_area_above(mesh, a) bind(c, name='lepp_mesh_mark_area_above') result(s)
+      import :: c_ptr, c_double, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), value :: a
+      integer(c_int) :: s
+    end function c_mark_area_above
+    function c_mark_min_angle_below(mesh, d) bind(c, name='lepp_mesh_mark_min_angle_below') result(s)
+      import :: c_ptr, c_double, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), value :: d
+      integer(c_int) :: s
+    end function c_mark_min_angle_below
+    function c_mark_near(mesh, x, y, r) bind(c, name='lepp_mesh_mark_near') result(s)
+      import :: c_ptr, c_double, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), value :: x, y, r
+      integer(c_int) :: s
+    end function c_mark_near
+    function c_clear_marks(mesh) bind(c, name='lepp_mesh_clear_marks') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_clear_marks
+    function c_refine(mesh, stats) bind(c, name='lepp_mesh_refine') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: stats
+      integer(c_int) :: s
+    end function c_refine
+    function c_get_triangle_parents(mesh, p, capacity) bind(c, name='lepp_mesh_get_triangle_parents') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: p(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_triangle_parents
+    function c_get_vertex_parents(mesh, ab, capacity) bind(c, name='lepp_mesh_get_vertex_parents') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: ab(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_vertex_parents
+    function c_quality(mesh, q) bind(c, name='lepp_mesh_quality') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: q
+      integer(c_int) :: s
+    end function c_quality
+    function c_verify(mesh) bind(c, name='lepp_mesh_verify') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_verify
+    function c_last_error(mesh, buf, capacity) bind(c, name='lepp_mesh_last_error') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      type(c_ptr), value :: buf
+      integer(c_size_t), value :: capacity
+      integer(c_size_t) :: n
+    end function c_last_error
+    function c_strlen(s) bind(c, name='strlen') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: s
+      integer(c_size_t) :: n
+    end function c_strlen
+  end interface
+
+contains
+
+  ! -- Library ---------------------------------------------------------------
+
+  !> MAJOR*10000 + MINOR*100 + PATCH of the linked library.
+  integer function lepp_version()
+    lepp_version = int(c_version())
+  end function lepp_version
+
+  !> The static description of a status.
+  function lepp_status_str(status) result(text)
+    integer, intent(in) :: status
+    character(:), allocatable :: text
+    text = c_string(c_status_str(int(status, c_int)))
+  end function lepp_status_str
+
+  !> The message of the last failed call on this thread that had no mesh
+  !> (lepp_mesh_create, or a call on a freed/never created mesh).
+  function lepp_last_error() result(msg)
+    character(:), allocatable :: msg
+    msg = message(c_null_ptr)
+  end function lepp_last_error
+
+  !> The message of the last failed call on `mesh`.
+  function lepp_mesh_last_error(mesh) result(msg)
+    type(lepp_mesh), intent(in) :: mesh
+    character(:), allocatable :: msg
+    msg = message(mesh%ptr)
+  end function lepp_mesh_last_error
+
+  ! -- Creation --------------------------------------------------------------
+
+  !> Creates `mesh` from coordinates xy(2, nv) and triangles(3, nt) whose
+  !> vertex indices count from `index_base` (default 1). On failure `mesh` is
+  !> left unassociated and lepp_last_error() tells why.
+  subroutine lepp_mesh_create(mesh, xy, triangles, stat, index_base)
+    type(lepp_mesh), intent(out) :: mesh
+    real(c_double), intent(in) :: xy(:, :)
+    integer(c_int32_t), intent(in) :: triangles(:, :)
+    integer, intent(out), optional :: stat
+    integer, intent(in), optional :: index_base
+    integer(c_int32_t) :: base
+    integer(c_int) :: s
+    type(c_ptr) :: out
+    base = 1
+    if (present(index_base)) base = int(index_base, c_int32_t)
+    if (size(xy, 1) /= 2 .or. size(triangles, 1) /= 3) then
+      call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                  'lepp_mesh_create: xy must be shaped (2, nv) and triangles (3, nt)')
+      return
+    end if
+    out = c_null_ptr
+    s = c_from_triangles(xy, int(size(xy, 2), c_size_t), triangles, int(size(triangles, 2), c_size_t), base, out)
+    if (s == LEPP_OK) mesh%ptr = out
+    call finish(s, c_null_ptr, stat)
+  end subroutine lepp_mesh_create
+
+  !> Releases the mesh (an unassociated one is fine).
+  subroutine lepp_mesh_free(mesh)
+    type(lepp_mesh), intent(inout) :: mesh
+    call c_free(mesh%ptr)
+    mesh%ptr = c_null_ptr
+  end subroutine lepp_mesh_free
+
+  !> A deep copy of `mesh` into `copy` (which must not hold a mesh).
+  subroutine lepp_mesh_clone(mesh, copy, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    type(lepp_mesh), intent(out) :: copy
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: out
+    integer(c_int) :: s
+    out = c_null_ptr
+    s = c_clone(mesh%ptr, out)
+    if (s == LEPP_OK) copy%ptr = out
+    call finish(s, mesh%ptr, stat)
+  end subroutine lepp_mesh_clone
+
+  !> True when `mesh` holds a handle.
+  logical function lepp_mesh_is_valid(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_is_valid = c_associated(mesh%ptr)
+  end function lepp_mesh_is_valid
+
+  ! -- Counts ----------------------------------------------------------------
+
+  integer(c_size_t) function lepp_mesh_num_vertices(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_vertices = c_count(mesh%ptr)
+  end function lepp_mesh_num_vertices
+
+  integer(c_size_t) function lepp_mesh_num_triangles(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_triangles = c_num_triangles(mesh%ptr)
+  end function lepp_mesh_num_triangles
+
+  integer(c_size_t) function lepp_mesh_num_marked(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_marked = c_num_marked(mesh%ptr)
+  end function lepp_mesh_num_marked
+
+  !> 0 or 1; -1 for an unassociated mesh.
+  integer function lepp_mesh_index_base(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_index_base = int(c_index_base(mesh%ptr))
+  end function lepp_mesh_index_base
+
+  ! -- Getters (allocate their output) -----------------------------------------
+
+  !> xy(2, nv).
+  subroutine lepp_mesh_get_vertices(mesh, xy, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), allocatable, intent(out) :: xy(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (xy(2, n))
+    call finish(c_get_vertices(mesh%ptr, xy, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_vertices
+
+  !> tri(3, nt), counter-clockwise, in the mesh's index base.
+  subroutine lepp_mesh_get_triangles(mesh, tri, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: tri(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_triangles(mesh%ptr)
+    allocate (tri(3, n))
+    call finish(c_get_triangles(mesh%ptr, tri, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_triangles
+
+  !> nbr(3, nt): nbr(i, t) lies across the edge opposite corner i; -1 on the boundary.
+  subroutine lepp_mesh_get_neighbors(mesh, nbr, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: nbr(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_triangles(mesh%ptr)
+    allocate (nbr(3, n))
+    call finish(c_get_neighbors(mesh%ptr, nbr, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_neighbors
+
+  !> markers(3, nt): marker i of triangle t belongs to the edge opposite corner i.
+  subroutine lepp_mesh_set_edge_markers(mesh, markers, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: markers(:, :)
+    integer, intent(out), optional :: stat
+    if (size(markers, 1) /= 3) then
+      call finish(LEPP_ERR_INVALID_ARGUMENT, mesh%ptr, stat, 'lepp_mesh_set_edge_markers: shape must be (3, nt)')
+      return
+    end if
+    call finish(c_set_edge_markers(mesh%ptr, markers, int(size(markers, 2), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_set_edge_markers
+
+  subroutine lepp_mesh_get_edge_markers(mesh, markers, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: markers(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_triangles(mesh%ptr)
+    allocate (markers(3, n))
+    call finish(c_get_edge_markers(mesh%ptr, markers, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_edge_markers
+
+  !> markers(nt): one region id per triangle.
+  subroutine lepp_mesh_set_triangle_markers(mesh, markers, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: markers(:)
+    integer, intent(out), optional :: stat
+    call finish(c_set_triangle_markers(mesh%ptr, markers, int(size(markers), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_set_triangle_markers
+
+  subroutine lepp_mesh_get_triangle_markers(mesh, markers, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: markers(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_triangles(mesh%ptr)
+    allocate (markers(n))
+    call finish(c_get_triangle_markers(mesh%ptr, markers, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_triangle_markers
+
+  ! -- Marking and refinement ----------------------------------------------------
+
+  !> Marks the listed triangles (mesh's index base). Any invalid index: nothing marked.
+  subroutine lepp_mesh_mark(mesh, triangles, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: triangles(:)
+    integer, intent(out), optional :: stat
+    call finish(c_mark(mesh%ptr, triangles, int(size(triangles), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark
+
+  !> Calls fn(xy, triangle, user) once per triangle in index order; see lepp_mark_fn.
+  subroutine lepp_mesh_mark_by(mesh, fn, user, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    procedure(lepp_mark_fn) :: fn
+    type(c_ptr), intent(in), optional :: user
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: u
+    u = c_null_ptr
+    if (present(user)) u = user
+    call finish(c_mark_by(mesh%ptr, c_funloc(fn), u), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_by
+
+  subroutine lepp_mesh_mark_all(mesh, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer, intent(out), optional :: stat
+    call finish(c_mark_all(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_all
+
+  subroutine lepp_mesh_mark_area_above(mesh, max_area, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    real(c_double), intent(in) :: max_area
+    integer, intent(out), optional :: stat
+    call finish(c_mark_area_above(mesh%ptr, max_area), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_area_above
+
+  subroutine lepp_mesh_mark_min_angle_below(mesh, degrees, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    real(c_double), intent(in) :: degrees
+    integer, intent(out), optional :: stat
+    call finish(c_mark_min_angle_below(mesh%ptr, degrees), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_min_angle_below
+
+  subroutine lepp_mesh_mark_near(mesh, x, y, radius, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    real(c_double), intent(in) :: x, y, radius
+    integer, intent(out), optional :: stat
+    call finish(c_mark_near(mesh%ptr, x, y, radius), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_near
+
+  subroutine lepp_mesh_clear_marks(mesh, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer, intent(out), optional :: stat
+    call finish(c_clear_marks(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_mesh_clear_marks
+
+  !> Refines the marked triangles. With `stats`, also reports what happened
+  !> and the mesh statistics before and after.
+  subroutine lepp_mesh_refine(mesh, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    type(lepp_refine_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      call finish(c_refine(mesh%ptr, c_loc(stats)), mesh%ptr, stat)
+    else
+      call finish(c_refine(mesh%ptr, c_null_ptr), mesh%ptr, stat)
+    end if
+  end subroutine lepp_mesh_refine
+
+  !> parent(nt): the triangle of the mesh before the last refine containing each one.
+  subroutine lepp_mesh_get_triangle_parents(mesh, parent, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: parent(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_triangles(mesh%ptr)
+    allocate (parent(n))
+    call finish(c_get_triangle_parents(mesh%ptr, parent, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_triangle_parents
+
+  !> ab(2, nv): an old vertex reports itself twice, a new one the endpoints
+  !> of the edge it is the midpoint of (both smaller indices).
+  subroutine lepp_mesh_get_vertex_parents(mesh, ab, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: ab(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (ab(2, n))
+    call finish(c_get_vertex_parents(mesh%ptr, ab, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_vertex_parents
+
+  subroutine lepp_mesh_quality(mesh, q, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    type(lepp_quality), intent(out), target :: q
+    integer, intent(out), optional :: stat
+    q%size = c_sizeof(q)
+    call finish(c_quality(mesh%ptr, c_loc(q)), mesh%ptr, stat)
+  end subroutine lepp_mesh_quality
+
+  !> Checks every invariant (LEPP_ERR_INTERNAL would be a bug in lepp).
+  subroutine lepp_mesh_verify(mesh, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer, intent(out), optional :: stat
+    call finish(c_verify(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_mesh_verify
+
+  ! -- Internals -----------------------------------------------------------------
+
+  !> Hands `status` to `stat`, or stops with the message when there is none.
+  subroutine finish(status, ptr, stat, text)
+    integer(c_int), intent(in) :: status
+    type(c_ptr), intent(in) :: ptr
+    integer, intent(out), optional :: stat
+    character(*), intent(in), optional :: text
+    if (present(stat)) then
+      stat = int(status)
+      return
+    end if
+    if (status == LEPP_OK) return
+    if (present(text)) then
+      write (error_unit, '(a)') 'lepp: '//text
+    else
+      write (error_unit, '(a)') 'lepp: '//message(ptr)
+    end if
+    error stop 'lepp: a call failed (pass stat= to handle errors)'
+  end subroutine finish
+
+  function message(ptr) result(msg)
+    type(c_ptr), intent(in) :: ptr
+    character(:), allocatable :: msg
+    character(kind=c_char), allocatable, target :: buf(:)
+    integer(c_size_t) :: n, i
+    n = c_last_error(ptr, c_null_ptr, 0_c_size_t)
+    allocate (buf(n + 1))
+    n = c_last_error(ptr, c_loc(buf), n + 1)
+    allocate (character(n) :: msg)
+    do i = 1, n
+      msg(i:i) = buf(i)
+    end do
+  end function message
+
+  function c_string(p) result(s)
+    type(c_ptr), intent(in) :: p
+    character(:), allocatable :: s
+    character(kind=c_char), pointer :: chars(:)
+    integer(c_size_t) :: n, i
+    n = c_strlen(p)
+    call c_f_pointer(p, chars, [n])
+    allocate (character(n) :: s)
+    do i = 1, n
+      s(i:i) = chars(i)
+    end do
+  end function c_string
+
+end module lepp

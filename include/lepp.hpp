@@ -1,0 +1,292 @@
+// lepp.hpp: a small C++17 wrapper over the C API in lepp.h.
+//
+// * lepp::Mesh owns a LeppMesh handle: move-only, freed by its destructor.
+// * Every failed call throws lepp::Error, which carries the LeppStatus and the
+//   library's message (naming the offending index and value). A failed call
+//   leaves the mesh as it was, so catching and carrying on is safe.
+// * Getters return std::vector, or fill a buffer you own (pointer + capacity
+//   counted in vertices or triangles, as in C; with C++20 also std::span).
+// * Indices are in the mesh's index base (0 by default, 1 if you ask), exactly
+//   as in the C API.
+//
+//     lepp::Mesh m({0, 0, 1, 0, 1, 1, 0, 1}, {0, 1, 2, 0, 2, 3});
+//     m.mark_by([](const double *xy, lepp::index_t) { return xy[0] < 0.5; });
+//     lepp::RefineStats s = m.refine();
+//     std::vector<double> xy = m.vertices();
+//
+// Thread safety is that of the C API: distinct Mesh objects may be used from
+// different threads at once; one Mesh may be read (const members) from
+// several threads at once.
+
+#ifndef LEPP_HPP
+#define LEPP_HPP
+
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#if __cplusplus >= 202002L && defined(__has_include)
+#if __has_include(<span>)
+#include <span>
+#define LEPP_HPP_HAVE_SPAN 1
+#endif
+#endif
+
+#include "lepp.h"
+
+namespace lepp {
+
+using index_t = lepp_index_t;
+using Status = LeppStatus;
+using RefineStats = LeppRefineStats;
+using Quality = LeppQuality;
+
+/// A failed lepp call: the status and the library's message.
+class Error : public std::runtime_error {
+public:
+    Error(Status status, const std::string &message) : std::runtime_error(message), status_(status) {}
+    Status status() const noexcept { return status_; }
+    /// The static description of the status, e.g. "index out of range".
+    const char *status_str() const noexcept { return lepp_status_str(status_); }
+
+private:
+    Status status_;
+};
+
+/// True when the library that is linked is the one this header describes.
+inline bool library_matches_header() noexcept { return lepp_version() == LEPP_VERSION; }
+
+namespace detail {
+
+/// The last message of `mesh` (or of this thread, for NULL).
+inline std::string last_error(const LeppMesh *mesh) {
+    std::size_t n = lepp_mesh_last_error(mesh, nullptr, 0);
+    std::vector<char> buf(n + 1, '\0');
+    lepp_mesh_last_error(mesh, buf.data(), buf.size());
+    return std::string(buf.data(), n);
+}
+
+inline void check(Status status, const LeppMesh *mesh) {
+    if (status != LEPP_OK) throw Error(status, last_error(mesh));
+}
+
+}  // namespace detail
+
+/// A triangle mesh owned by lepp. Move-only.
+class Mesh {
+public:
+    /// From flat arrays: `xy` = x0, y0, x1, y1, ...; `triangles` = 3 vertex
+    /// indices per triangle counted from `index_base` (0 or 1).
+    Mesh(const double *xy, std::size_t num_vertices, const index_t *triangles, std::size_t num_triangles,
+         int index_base = 0) {
+        LeppMesh *m = nullptr;
+        detail::check(lepp_mesh_from_triangles(xy, num_vertices, triangles, num_triangles, index_base, &m), nullptr);
+        mesh_ = m;
+    }
+
+    Mesh(const std::vector<double> &xy, const std::vector<index_t> &triangles, int index_base = 0)
+        : Mesh(flat_size_checked(xy.size(), 2, "xy"), xy, triangles, index_base) {}
+
+    /// Takes ownership of a handle from the C API (not NULL).
+    static Mesh adopt(LeppMesh *handle) {
+        if (handle == nullptr) throw Error(LEPP_ERR_NULL_ARGUMENT, "lepp::Mesh::adopt: handle is NULL");
+        return Mesh(handle);
+    }
+
+    ~Mesh() { lepp_mesh_free(mesh_); }
+    Mesh(const Mesh &) = delete;
+    Mesh &operator=(const Mesh &) = delete;
+    Mesh(Mesh &&other) noexcept : mesh_(std::exchange(other.mesh_, nullptr)) {}
+    Mesh &operator=(Mesh &&other) noexcept {
+        if (this != &other) {
+            lepp_mesh_free(mesh_);
+            mesh_ = std::exchange(other.mesh_, nullptr);
+        }
+        return *this;
+    }
+
+    /// A deep copy (same base, marks and parents).
+    Mesh clone() const {
+        LeppMesh *m = nullptr;
+        check(lepp_mesh_clone(mesh_, &m));
+        return Mesh(m);
+    }
+
+    /// The handle, for calling the C API directly (NULL after a move).
+    LeppMesh *get() noexcept { return mesh_; }
+    const LeppMesh *get() const noexcept { return mesh_; }
+    /// Gives up ownership: the caller must lepp_mesh_free() the handle.
+    LeppMesh *release() noexcept { return std::exchange(mesh_, nullptr); }
+    explicit operator bool() const noexcept { return mesh_ != nullptr; }
+
+    std::size_t num_vertices() const noexcept { return lepp_mesh_num_vertices(mesh_); }
+    std::size_t num_triangles() const noexcept { return lepp_mesh_num_triangles(mesh_); }
+    std::size_t num_marked() const noexcept { return lepp_mesh_num_marked(mesh_); }
+    int index_base() const noexcept { return lepp_mesh_index_base(mesh_); }
+
+    // -- Getters: into your buffer (capacity in vertices/triangles), or a vector.
+
+    void get_vertices(double *xy, std::size_t capacity) const { check(lepp_mesh_get_vertices(mesh_, xy, capacity)); }
+    void get_triangles(index_t *tri, std::size_t capacity) const {
+        check(lepp_mesh_get_triangles(mesh_, tri, capacity));
+    }
+    void get_neighbors(index_t *nbr, std::size_t capacity) const {
+        check(lepp_mesh_get_neighbors(mesh_, nbr, capacity));
+    }
+    void get_edge_markers(std::int32_t *m, std::size_t capacity) const {
+        check(lepp_mesh_get_edge_markers(mesh_, m, capacity));
+    }
+    void get_triangle_markers(std::int32_t *m, std::size_t capacity) const {
+        check(lepp_mesh_get_triangle_markers(mesh_, m, capacity));
+    }
+    void get_triangle_parents(index_t *p, std::size_t capacity) const {
+        check(lepp_mesh_get_triangle_parents(mesh_, p, capacity));
+    }
+    void get_vertex_parents(index_t *ab, std::size_t capacity) const {
+        check(lepp_mesh_get_vertex_parents(mesh_, ab, capacity));
+    }
+
+    /// x0, y0, x1, y1, ...
+    std::vector<double> vertices() const {
+        return fill<double>(2 * num_vertices(), [&](double *p) { get_vertices(p, num_vertices()); });
+    }
+    /// 3 per triangle, counter-clockwise.
+    std::vector<index_t> triangles() const {
+        return fill<index_t>(3 * num_triangles(), [&](index_t *p) { get_triangles(p, num_triangles()); });
+    }
+    /// 3 per triangle, neighbour i opposite corner i, -1 on the boundary.
+    std::vector<index_t> neighbors() const {
+        return fill<index_t>(3 * num_triangles(), [&](index_t *p) { get_neighbors(p, num_triangles()); });
+    }
+    /// 3 per triangle, local edge order.
+    std::vector<std::int32_t> edge_markers() const {
+        return fill<std::int32_t>(3 * num_triangles(),
+                                  [&](std::int32_t *p) { get_edge_markers(p, num_triangles()); });
+    }
+    std::vector<std::int32_t> triangle_markers() const {
+        return fill<std::int32_t>(num_triangles(), [&](std::int32_t *p) { get_triangle_markers(p, num_triangles()); });
+    }
+    /// 1 per triangle, relative to the last refine.
+    std::vector<index_t> triangle_parents() const {
+        return fill<index_t>(num_triangles(), [&](index_t *p) { get_triangle_parents(p, num_triangles()); });
+    }
+    /// 2 per vertex, relative to the last refine.
+    std::vector<index_t> vertex_parents() const {
+        return fill<index_t>(2 * num_vertices(), [&](index_t *p) { get_vertex_parents(p, num_vertices()); });
+    }
+
+#ifdef LEPP_HPP_HAVE_SPAN
+    /// Span overloads: the span's size is in elements (2 per vertex, 3 per triangle).
+    void get_vertices(std::span<double> xy) const { get_vertices(xy.data(), xy.size() / 2); }
+    void get_triangles(std::span<index_t> tri) const { get_triangles(tri.data(), tri.size() / 3); }
+    void get_neighbors(std::span<index_t> nbr) const { get_neighbors(nbr.data(), nbr.size() / 3); }
+    void get_triangle_parents(std::span<index_t> p) const { get_triangle_parents(p.data(), p.size()); }
+    void get_vertex_parents(std::span<index_t> ab) const { get_vertex_parents(ab.data(), ab.size() / 2); }
+#endif
+
+    // -- Markers
+
+    /// 3 per triangle; size must be 3 * num_triangles().
+    void set_edge_markers(const std::vector<std::int32_t> &m) {
+        check(lepp_mesh_set_edge_markers(mesh_, m.data(), flat_size_checked(m.size(), 3, "edge markers")));
+    }
+    void set_triangle_markers(const std::vector<std::int32_t> &m) {
+        check(lepp_mesh_set_triangle_markers(mesh_, m.data(), m.size()));
+    }
+
+    // -- Marking and refinement
+
+    void mark(const index_t *triangles, std::size_t n) { check(lepp_mesh_mark(mesh_, triangles, n)); }
+    void mark(const std::vector<index_t> &triangles) { mark(triangles.data(), triangles.size()); }
+    void mark(std::initializer_list<index_t> triangles) { mark(triangles.begin(), triangles.size()); }
+
+    /// Calls `f(const double *xy, index_t triangle)` once per triangle in
+    /// index order (`xy` = the 6 corner coordinates). A true or positive
+    /// result marks the triangle. If `f` throws, nothing is marked and the
+    /// exception propagates; a negative int result throws lepp::Error with
+    /// LEPP_ERR_CALLBACK.
+    template <class F>
+    void mark_by(F &&f) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+        } ctx{&f, nullptr};
+        LeppMarkFn trampoline = [](const double *xy, lepp_index_t t, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            try {
+                return static_cast<int>((*c->f)(xy, t));
+            } catch (...) {
+                c->error = std::current_exception();
+                return -1;
+            }
+        };
+        Status s = lepp_mesh_mark_by(mesh_, trampoline, &ctx);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(s);
+    }
+
+    void mark_all() { check(lepp_mesh_mark_all(mesh_)); }
+    void mark_area_above(double max_area) { check(lepp_mesh_mark_area_above(mesh_, max_area)); }
+    void mark_min_angle_below(double degrees) { check(lepp_mesh_mark_min_angle_below(mesh_, degrees)); }
+    void mark_near(double x, double y, double radius) { check(lepp_mesh_mark_near(mesh_, x, y, radius)); }
+    void clear_marks() { check(lepp_mesh_clear_marks(mesh_)); }
+
+    /// Refines the marked triangles and returns what happened, with the mesh
+    /// statistics before and after (O(n) extra; see refine_fast()).
+    RefineStats refine() {
+        RefineStats s{};
+        s.size = sizeof s;
+        check(lepp_mesh_refine(mesh_, &s));
+        return s;
+    }
+    /// Refines without measuring.
+    void refine_fast() { check(lepp_mesh_refine(mesh_, nullptr)); }
+
+    Quality quality() const {
+        Quality q{};
+        q.size = sizeof q;
+        check(lepp_mesh_quality(mesh_, &q));
+        return q;
+    }
+
+    /// Throws lepp::Error (LEPP_ERR_INTERNAL) if an invariant is broken.
+    void verify() const { check(lepp_mesh_verify(mesh_)); }
+
+    /// The message of the last failed call on this mesh.
+    std::string last_error() const { return detail::last_error(mesh_); }
+
+private:
+    explicit Mesh(LeppMesh *m) noexcept : mesh_(m) {}
+    Mesh(std::size_t nv, const std::vector<double> &xy, const std::vector<index_t> &t, int base)
+        : Mesh(xy.data(), nv, t.data(), flat_size_checked(t.size(), 3, "triangles"), base) {}
+
+    static std::size_t flat_size_checked(std::size_t elements, std::size_t per, const char *what) {
+        if (elements % per != 0)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, std::string("lepp::Mesh: ") + what + " has " +
+                                                       std::to_string(elements) + " entries, not a multiple of " +
+                                                       std::to_string(per));
+        return elements / per;
+    }
+
+    template <class T, class Get>
+    static std::vector<T> fill(std::size_t n, Get get) {
+        std::vector<T> v(n);
+        get(v.data());
+        return v;
+    }
+
+    void check(Status s) const { detail::check(s, mesh_); }
+
+    LeppMesh *mesh_ = nullptr;
+};
+
+}  // namespace lepp
+
+#endif  // LEPP_HPP

@@ -505,9 +505,9 @@ enum LeppStatus lepp_mesh_get_triangle_markers(const struct LeppMesh *mesh,
 enum LeppStatus lepp_mesh_mark(struct LeppMesh *mesh, const lepp_index_t *triangles, size_t n);
 
 /**
- * Calls `callback` once per triangle, in index order, and marks those for which it
- * returns a positive value (see `LeppMarkFn`). A negative return stops the
- * call: nothing is marked and `LEPP_ERR_CALLBACK` is returned.
+ * Calls `callback` once per triangle, in index order, and marks those for
+ * which it returns a positive value (see `LeppMarkFn`). A negative return
+ * stops the call: nothing is marked and `LEPP_ERR_CALLBACK` is returned.
  */
 enum LeppStatus lepp_mesh_mark_by(struct LeppMesh *mesh, LeppMarkFn callback, void *user);
 

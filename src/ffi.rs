@@ -795,9 +795,9 @@ pub unsafe extern "C" fn lepp_mesh_mark(mesh: *mut LeppMesh, triangles: *const l
     })
 }
 
-/// Calls `callback` once per triangle, in index order, and marks those for which it
-/// returns a positive value (see `LeppMarkFn`). A negative return stops the
-/// call: nothing is marked and `LEPP_ERR_CALLBACK` is returned.
+/// Calls `callback` once per triangle, in index order, and marks those for
+/// which it returns a positive value (see `LeppMarkFn`). A negative return
+/// stops the call: nothing is marked and `LEPP_ERR_CALLBACK` is returned.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_mark_by(mesh: *mut LeppMesh, callback: LeppMarkFn, user: *mut c_void) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_mark_by", mesh, {

@@ -338,8 +338,9 @@ contains
   ! -- Creation --------------------------------------------------------------
 
   !> Creates `mesh` from coordinates xy(2, nv) and triangles(3, nt) whose
-  !> vertex indices count from `index_base` (default 1). On failure `mesh` is
-  !> left unassociated and lepp_last_error() tells why.
+  !> vertex indices count from `index_base` (default 1). `mesh` must not hold a
+  !> mesh already (free it first). On failure `mesh` is left unassociated and
+  !> lepp_last_error() tells why.
   subroutine lepp_mesh_create(mesh, xy, triangles, stat, index_base)
     type(lepp_mesh), intent(out) :: mesh
     real(c_double), intent(in) :: xy(:, :)

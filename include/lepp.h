@@ -50,11 +50,12 @@
  *   inside lepp returns LEPP_ERR_INTERNAL and poisons the handle (free it).
  *
  * Threads
- *   lepp keeps no global state. Distinct handles may be used from different
- *   threads at the same time. One handle may be read (functions taking
- *   `const LeppMesh *`) from several threads at once, but a function taking
- *   `LeppMesh *` needs it to itself. The mark callback runs on the calling
- *   thread.
+ *   lepp keeps no shared global state (only the message of calls without a
+ *   handle, which is per thread). Distinct handles may be used from
+ *   different threads at the same time. One handle may be read (functions
+ *   taking `const LeppMesh *`) from several threads at once, but a function
+ *   taking `LeppMesh *` needs it to itself. The mark callback runs on the
+ *   calling thread.
  *
  * Versioned structs
  *   LeppRefineStats and LeppQuality begin with `size_t size`: set it to

@@ -185,6 +185,8 @@ impl Mesh {
     }
 
     /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
+    // Only tests call it until the Lepp-Delaunay construction lands.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
         let n = self.tris[t as usize].n[i];
         let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };

@@ -209,6 +209,14 @@ fn c_api() {
 }
 
 #[test]
+fn c_example_refine_front() {
+    let Some(cc) = compiler("CC", "cc", "C example refine_front") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["examples-c/refine_front.c"], &[], "refine_front");
+    assert!(out.lines().last().unwrap_or("").ends_with(": ok"), "{out}");
+    assert!(out.lines().count() > 10, "{out}");
+}
+
+#[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread"], "test_threads");

@@ -73,7 +73,7 @@ impl Mesh {
 
     /// [`Mesh::longest_edge`] through the per-triangle cache.
     #[inline]
-    fn longest_edge_cached(&mut self, t: u32) -> usize {
+    pub(crate) fn longest_edge_cached(&mut self, t: u32) -> usize {
         let f = self.tris[t as usize].flags;
         let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
         if cached != 0 {
@@ -257,7 +257,7 @@ impl Mesh {
     /// moves a child's orientation by at most about `3 eps M^2`; so a parent
     /// whose naive orientation clears `256 eps M^2` (far above its rounding
     /// error) has valid children, and only flatter ones need the exact test.
-    fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
+    pub(crate) fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
         let tri = self.tris[t as usize].v;
         let c = self.vertices[tri[e] as usize];
         let a = self.vertices[tri[EDGE_CORNERS[e][0]] as usize];
@@ -274,7 +274,7 @@ impl Mesh {
     /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended and its
     /// index returned. Local edge 0 of both children is the half of `ab`; the
     /// caller links it.
-    fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
+    pub(crate) fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
         let ti = t as usize;
         let [ic, ia, ib] = [e, EDGE_CORNERS[e][0], EDGE_CORNERS[e][1]];
         let old = self.tris[ti];
@@ -322,7 +322,7 @@ impl Mesh {
 
 /// Scratch state of one refine call.
 #[derive(Default)]
-struct Run {
+pub(crate) struct Run {
     stack: Vec<u32>,
     /// Input triangles bisected in this call (their TOUCHED flag is reset at the end).
     touched: Vec<u32>,

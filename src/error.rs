@@ -102,3 +102,91 @@ fn axis_name(axis: usize) -> &'static str {
 }
 
 impl std::error::Error for MeshError {}
+
+/// What is wrong with a planar straight-line graph given to
+/// [`crate::Mesh::from_pslg`]. Separate from [`MeshError`] so that code
+/// matching every mesh fault (the C layer's status mapping) is not disturbed;
+/// faults of the point array itself (non-finite, out of range) come as
+/// `Mesh(..)` naming the point as a vertex.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PslgError {
+    /// A fault of the point array, reported as for mesh vertices.
+    Mesh(MeshError),
+    /// Two points have the same coordinates.
+    DuplicatePoint { first: usize, second: usize },
+    /// A segment names a point that does not exist.
+    SegmentIndexOutOfRange { segment: usize, end: usize, index: i64, num_points: usize },
+    /// A segment joins a point to itself.
+    ZeroLengthSegment { segment: usize, point: usize },
+    /// Two segments cross at a point interior to both.
+    CrossingSegments { segments: [usize; 2] },
+    /// Two segments are collinear and share more than a point (or repeat each other).
+    OverlappingSegments { segments: [usize; 2] },
+    /// A point lies in the interior of a segment it is not an endpoint of.
+    SegmentThroughPoint { segment: usize, point: usize },
+    /// A hole or region point is NaN, infinite or out of range.
+    NonFiniteSeed { what: &'static str, index: usize },
+    /// A region's area bound is NaN.
+    BadRegionArea { region: usize },
+    /// Fewer than three points, or all points on one line.
+    DegenerateInput { num_points: usize },
+    /// The segments enclose no area: removing the exterior removed every triangle.
+    UnboundedDomain,
+    /// The holes removed every triangle.
+    EmptyDomain,
+    /// A hole or region point lies outside the domain (outside the convex
+    /// hull, in the exterior, or in a hole).
+    SeedOutsideDomain { what: &'static str, index: usize },
+    /// A hole or region point lies on a segment or on a point, so the side it
+    /// selects is ambiguous.
+    SeedOnBoundary { what: &'static str, index: usize },
+    /// The triangulator (spade) refused the input.
+    Triangulation { message: String },
+}
+
+impl fmt::Display for PslgError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use PslgError::*;
+        match self {
+            Mesh(e) => write!(f, "{}", e.to_string().replacen("vertex", "point", 1)),
+            DuplicatePoint { first, second } => write!(f, "points {first} and {second} have the same coordinates"),
+            SegmentIndexOutOfRange { segment, end, index, num_points } => write!(
+                f,
+                "segment {segment}, end {end}: point index {index} out of range (the PSLG has {num_points} points)"
+            ),
+            ZeroLengthSegment { segment, point } => {
+                write!(f, "segment {segment} has zero length (both ends are point {point})")
+            }
+            CrossingSegments { segments } => write!(f, "segments {} and {} cross", segments[0], segments[1]),
+            OverlappingSegments { segments } => {
+                write!(f, "segments {} and {} overlap (collinear, sharing more than a point)", segments[0], segments[1])
+            }
+            SegmentThroughPoint { segment, point } => {
+                write!(f, "segment {segment} passes through point {point} (split the segment there)")
+            }
+            NonFiniteSeed { what, index } => write!(f, "{what} point {index}: coordinates not finite or out of range"),
+            BadRegionArea { region } => write!(f, "region {region}: the area bound is NaN"),
+            DegenerateInput { num_points } => {
+                write!(f, "nothing to triangulate: {num_points} points, fewer than three or all on one line")
+            }
+            UnboundedDomain => write!(
+                f,
+                "the segments enclose no area (unbounded domain): close the outer boundary or mesh the convex hull"
+            ),
+            EmptyDomain => write!(f, "the holes remove every triangle: the domain is empty"),
+            SeedOutsideDomain { what, index } => write!(f, "{what} point {index} lies outside the domain"),
+            SeedOnBoundary { what, index } => {
+                write!(f, "{what} point {index} lies on a segment or a point, so the side it selects is ambiguous")
+            }
+            Triangulation { message } => write!(f, "constrained Delaunay triangulation failed: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for PslgError {}
+
+impl From<MeshError> for PslgError {
+    fn from(e: MeshError) -> PslgError {
+        PslgError::Mesh(e)
+    }
+}

@@ -1,9 +1,12 @@
 //! Test and benchmark geometry made in code, so that tests, the paper report
 //! and the benchmarks need no files: Delaunay meshes of random and jittered
 //! points (built with spade), structured meshes full of ties, and the
-//! single-Lepp meshes of thesis Fig. 4.35.
+//! single-Lepp meshes of thesis Fig. 4.35; and PSLGs for quality meshing
+//! (squares with holes, stars, combs, spirals, slits, Ruppert's annulus,
+//! key- and guitar-like outlines, small-angle wedges).
 
 use crate::mesh::Mesh;
+use crate::pslg::{Pslg, Region};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 /// SplitMix64: a tiny, well-mixed, reproducible generator (no crate needed).
@@ -174,6 +177,214 @@ pub fn sliver_strip(n: usize, height: f64) -> Mesh {
         t.push([b, d, c]);
     }
     Mesh::from_triangles(v, &t).expect("strip is valid")
+}
+
+/// Appends a closed polygon (counter-clockwise or not) to `p` as points and
+/// segments with `marker`; returns the index of its first point.
+pub fn push_loop(p: &mut Pslg, pts: &[[f64; 2]], marker: i32) -> u32 {
+    let base = p.points.len() as u32;
+    let n = pts.len() as u32;
+    p.points.extend_from_slice(pts);
+    for k in 0..n {
+        p.segments.push([base + k, base + (k + 1) % n]);
+        p.segment_markers.push(marker);
+    }
+    base
+}
+
+/// Axis-aligned rectangle corners, counter-clockwise.
+fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> [[f64; 2]; 4] {
+    [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+}
+
+/// Regular `n`-gon of radius `r` around `c`, rotated by `phase` radians.
+fn ngon(c: [f64; 2], r: f64, n: usize, phase: f64) -> Vec<[f64; 2]> {
+    (0..n)
+        .map(|k| {
+            let a = phase + std::f64::consts::TAU * k as f64 / n as f64;
+            [c[0] + r * a.cos(), c[1] + r * a.sin()]
+        })
+        .collect()
+}
+
+/// The unit square (marker 1) with a `k`×`k` grid of square holes (marker 2)
+/// of side `0.4 / k`.
+pub fn pslg_square_with_holes(k: usize) -> Pslg {
+    let mut p = Pslg::default();
+    push_loop(&mut p, &rect(0.0, 0.0, 1.0, 1.0), 1);
+    let h = 1.0 / k as f64;
+    for i in 0..k {
+        for j in 0..k {
+            let c = [(i as f64 + 0.5) * h, (j as f64 + 0.5) * h];
+            let s = 0.2 * h;
+            push_loop(&mut p, &rect(c[0] - s, c[1] - s, c[0] + s, c[1] + s), 2);
+            p.holes.push(c);
+        }
+    }
+    p
+}
+
+/// A star polygon with `arms` tips of angle `tip_deg` (outer radius 1).
+pub fn pslg_star(arms: usize, tip_deg: f64) -> Pslg {
+    let half = std::f64::consts::PI / arms as f64;
+    let t = (tip_deg.to_radians() / 2.0).tan();
+    let r = t / (half.sin() + t * half.cos());
+    let mut pts = Vec::new();
+    for k in 0..arms {
+        let a = 2.0 * half * k as f64;
+        pts.push([a.cos(), a.sin()]);
+        pts.push([r * (a + half).cos(), r * (a + half).sin()]);
+    }
+    let mut p = Pslg::default();
+    push_loop(&mut p, &pts, 1);
+    p
+}
+
+/// A comb: a base bar of height 0.3 with `teeth` rectangular teeth of length
+/// `length` and width 0.5 (gaps 0.5); all corners 90° or 270°.
+pub fn pslg_comb(teeth: usize, length: f64) -> Pslg {
+    let mut pts = vec![[0.0, 0.0], [teeth as f64 - 0.5, 0.0]];
+    for k in (0..teeth).rev() {
+        let x = k as f64;
+        pts.push([x + 0.5, 0.3]);
+        pts.push([x + 0.5, 0.3 + length]);
+        pts.push([x, 0.3 + length]);
+        pts.push([x, 0.3]);
+    }
+    pts.dedup();
+    // The first tooth's left side continues the bar's left side.
+    pts.retain(|q| *q != [0.0, 0.3]);
+    let mut p = Pslg::default();
+    push_loop(&mut p, &pts, 1);
+    p
+}
+
+/// A square `[-s, s]²` (s = turns + 1) holding a rectilinear spiral wall of
+/// `turns` turns: an open chain of segments (marker 3), so the domain is a
+/// spiral corridor of width 1 plus the margin.
+pub fn pslg_spiral(turns: usize) -> Pslg {
+    let s = turns as f64 + 1.0;
+    let mut p = Pslg::default();
+    push_loop(&mut p, &rect(-s, -s, s, s), 1);
+    let mut q = [0.0, 0.0];
+    let dirs = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+    let mut prev = p.points.len() as u32;
+    p.points.push(q);
+    for k in 0..4 * turns {
+        let len = 0.5 * (k / 2 + 1) as f64;
+        q = [q[0] + dirs[k % 4][0] * len, q[1] + dirs[k % 4][1] * len];
+        p.points.push(q);
+        let cur = prev + 1;
+        p.segments.push([prev, cur]);
+        p.segment_markers.push(3);
+        prev = cur;
+    }
+    p
+}
+
+/// A unit square with a thin slit hole of width `w` across the middle
+/// (from x = 0.1 to 0.9).
+pub fn pslg_slit(w: f64) -> Pslg {
+    let mut p = Pslg::default();
+    push_loop(&mut p, &rect(0.0, 0.0, 1.0, 1.0), 1);
+    push_loop(&mut p, &rect(0.1, 0.5 - w / 2.0, 0.9, 0.5 + w / 2.0), 2);
+    p.holes.push([0.5, 0.5]);
+    p
+}
+
+/// Ruppert's grading test (thesis §5.7.4): a unit square centred inside a
+/// square of side `d`; the annulus between them is the domain.
+pub fn pslg_annulus(d: f64) -> Pslg {
+    let mut p = Pslg::default();
+    let h = d / 2.0;
+    push_loop(&mut p, &rect(-h, -h, h, h), 1);
+    push_loop(&mut p, &rect(-0.5, -0.5, 0.5, 0.5), 2);
+    p.holes.push([0.0, 0.0]);
+    p
+}
+
+/// A key-like outline (after thesis Fig. 5.40): a round head of radius 1
+/// with a round hole, a shaft to x = 4 with rectangular teeth below.
+pub fn pslg_key() -> Pslg {
+    let hw = 0.25; // half width of the shaft
+    let a0 = f64::asin(hw);
+    let n = 32;
+    let mut pts = Vec::new();
+    // Head from the top junction counter-clockwise round to the bottom junction.
+    for k in 0..=n {
+        let a = a0 + (std::f64::consts::TAU - 2.0 * a0) * k as f64 / n as f64;
+        pts.push([a.cos(), a.sin()]);
+    }
+    // Shaft bottom with two teeth hanging down, then the tip; the closing
+    // segment is the shaft's top side.
+    for (x0, x1, depth) in [(1.8, 2.4, 0.35), (3.0, 3.5, 0.3)] {
+        pts.extend([[x0, -hw], [x0, -hw - depth], [x1, -hw - depth], [x1, -hw]]);
+    }
+    pts.push([4.0, -hw]);
+    pts.push([4.0, hw]);
+    let mut p = Pslg::default();
+    push_loop(&mut p, &pts, 1);
+    push_loop(&mut p, &ngon([-0.2, 0.0], 0.4, 16, 0.0), 2);
+    p.holes.push([-0.2, 0.0]);
+    p
+}
+
+/// A guitar-like outline (after thesis Fig. 5.41): a waisted body (polar
+/// curve), a neck, a round sound hole and a thin bridge slot.
+pub fn pslg_guitar() -> Pslg {
+    let r = |phi: f64| 1.0 + 0.3 * (2.0 * phi).cos() + 0.15 * phi.cos();
+    let at = |phi: f64| [-r(phi) * phi.sin(), r(phi) * phi.cos()];
+    let neck = 0.15;
+    // Where the body meets the neck's sides (x = -neck on the left).
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if -at(mid)[0] < neck {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let phi1 = hi;
+    let n = 64;
+    let mut pts: Vec<[f64; 2]> =
+        (0..=n).map(|k| at(phi1 + (std::f64::consts::TAU - 2.0 * phi1) * k as f64 / n as f64)).collect();
+    let top = 3.2;
+    pts.push([pts[n][0], top]);
+    pts.push([pts[0][0], top]);
+    let mut p = Pslg::default();
+    push_loop(&mut p, &pts, 1);
+    push_loop(&mut p, &ngon([0.0, 0.55], 0.28, 16, 0.0), 2);
+    p.holes.push([0.0, 0.55]);
+    push_loop(&mut p, &rect(-0.35, -0.75, 0.35, -0.68), 3);
+    p.holes.push([0.0, -0.715]);
+    p.regions.push(Region { point: [0.0, 2.5], id: 7, max_area: 0.0 });
+    p
+}
+
+/// A wedge (pizza slice) of radius 1 with apex angle `deg` at the origin.
+pub fn pslg_wedge(deg: f64) -> Pslg {
+    let a = deg.to_radians();
+    let mut p = Pslg::default();
+    push_loop(&mut p, &[[0.0, 0.0], [1.0, 0.0], [a.cos(), a.sin()]], 1);
+    p
+}
+
+/// A square `[-1, 1]²` with `k` dangling segments from the origin,
+/// `deg` degrees apart (small-angle clusters as in CGAL's `clusters.poly`).
+pub fn pslg_fan(k: usize, deg: f64) -> Pslg {
+    let mut p = Pslg::default();
+    push_loop(&mut p, &rect(-1.0, -1.0, 1.0, 1.0), 1);
+    let o = p.points.len() as u32;
+    p.points.push([0.0, 0.0]);
+    for j in 0..k {
+        let a = (j as f64 * deg).to_radians();
+        let len = 0.5 + 0.05 * j as f64;
+        p.points.push([len * a.cos(), len * a.sin()]);
+        p.segments.push([o, o + 1 + j as u32]);
+        p.segment_markers.push(4);
+    }
+    p
 }
 
 #[cfg(test)]

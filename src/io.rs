@@ -1,9 +1,11 @@
-//! Mesh files. Triangle's `.node`/`.ele` for now: a `.node` file numbers its
-//! vertices from 0 or 1 (whichever its first vertex uses, as Triangle's `-z`
-//! does); the `.ele` file uses the same numbering.
+//! Mesh files: Triangle's `.node`/`.ele` and `.poly`. A `.node` or `.poly`
+//! file numbers its vertices from 0 or 1 (whichever its first vertex uses, as
+//! Triangle's `-z` does); `.ele` triangles and `.poly` segments use the same
+//! numbering.
 
 use crate::error::MeshError;
 use crate::mesh::Mesh;
+use crate::pslg::{Pslg, Region};
 use std::fmt;
 
 /// A malformed file: which line, and what was wrong.
@@ -122,6 +124,87 @@ pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadEr
     Ok(mesh)
 }
 
+/// A `.poly` file: the PSLG, the numbering of its first vertex and the
+/// vertex boundary markers (0 where the file has none).
+pub struct PolyFile {
+    pub pslg: Pslg,
+    pub first_index: i64,
+    pub point_markers: Vec<i32>,
+}
+
+/// Reads a Triangle `.poly` file. A file whose vertex section is empty (count
+/// 0) takes its vertices from `nodes` (the sibling `.node` file). Blank lines,
+/// `#` comments and CRLF line endings are accepted; the optional region
+/// section may give `x y attribute` with or without a maximum area. The PSLG
+/// itself is checked by [`Mesh::from_pslg`], not here.
+pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<PolyFile, ReadError> {
+    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let mut it = lines(text).peekable();
+    let (l0, head) = it.next().ok_or_else(|| syntax(1, "empty file".into()))?;
+    let n: usize = parse(file, l0, head.first(), "vertex count")?;
+    let mut out = PolyFile { pslg: Pslg::default(), first_index: 0, point_markers: Vec::new() };
+    if n == 0 {
+        let nodes = nodes.ok_or_else(|| syntax(l0, "no vertices here and no .node file given".into()))?;
+        out.pslg.points = nodes.vertices.clone();
+        out.point_markers = nodes.markers.clone();
+        out.first_index = nodes.first_index;
+    } else {
+        let mut node_text = String::new();
+        // The vertex section has the layout of a .node file: reuse its reader
+        // on exactly those lines (line numbers kept by padding).
+        let mut last = l0;
+        node_text.push_str(&"\n".repeat(l0 - 1));
+        node_text.push_str(&head.join(" "));
+        for _ in 0..n {
+            let Some((l, w)) = it.next() else { break };
+            node_text.push_str(&"\n".repeat(l - last));
+            node_text.push_str(&w.join(" "));
+            last = l;
+        }
+        let nf = read_node(file, &node_text)?;
+        out.pslg.points = nf.vertices;
+        out.point_markers = nf.markers;
+        out.first_index = nf.first_index;
+    }
+    let base = out.first_index;
+    let count = out.pslg.points.len() as i64;
+    let (ls, shead) = it.next().ok_or_else(|| syntax(l0, "missing segment section".into()))?;
+    let ns: usize = parse(file, ls, shead.first(), "segment count")?;
+    let seg_marker = parse::<usize>(file, ls, shead.get(1), "marker flag").unwrap_or(0) == 1;
+    for k in 0..ns {
+        let (l, w) =
+            it.next().ok_or_else(|| syntax(ls, format!("header promises {ns} segments, file ends after {k}")))?;
+        let mut ends = [0u32; 2];
+        for (e, end) in ends.iter_mut().enumerate() {
+            let v: i64 = parse(file, l, w.get(1 + e), "segment endpoint")?;
+            if v < base || v >= base + count {
+                return Err(syntax(l, format!("segment endpoint {v} is not a vertex ({count} vertices from {base})")));
+            }
+            *end = (v - base) as u32;
+        }
+        out.pslg.segments.push(ends);
+        out.pslg.segment_markers.push(if seg_marker { parse(file, l, w.get(3), "segment marker")? } else { 0 });
+    }
+    let (lh, hhead) = it.next().ok_or_else(|| syntax(ls, "missing hole section".into()))?;
+    let nh: usize = parse(file, lh, hhead.first(), "hole count")?;
+    for k in 0..nh {
+        let (l, w) = it.next().ok_or_else(|| syntax(lh, format!("header promises {nh} holes, file ends after {k}")))?;
+        out.pslg.holes.push([parse(file, l, w.get(1), "hole x")?, parse(file, l, w.get(2), "hole y")?]);
+    }
+    if let Some((lr, rhead)) = it.next() {
+        let nr: usize = parse(file, lr, rhead.first(), "region count")?;
+        for k in 0..nr {
+            let (l, w) =
+                it.next().ok_or_else(|| syntax(lr, format!("header promises {nr} regions, file ends after {k}")))?;
+            let point = [parse(file, l, w.get(1), "region x")?, parse(file, l, w.get(2), "region y")?];
+            let id: f64 = parse(file, l, w.get(3), "region attribute")?;
+            let max_area = if w.len() > 4 { parse(file, l, w.get(4), "region maximum area")? } else { -1.0 };
+            out.pslg.regions.push(Region { point, id: id as i32, max_area });
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -143,5 +226,22 @@ mod tests {
         assert_eq!(e.to_string(), "x.node:3: y: cannot read \"zero\"");
         let e = read_node("x.node", "3 2 0 0\n0 0 0\n").err().unwrap();
         assert!(e.to_string().contains("promises 3 vertices"), "{e}");
+    }
+
+    #[test]
+    fn reads_a_poly_file() {
+        let text = "# square with a hole\r\n4 2 0 1\r\n\r\n1 0 0 1\r\n2 1 0 1\r\n3 1 1 1\r\n4 0 1 1\r\n\
+                    4 1\r\n1 1 2 5\r\n2 2 3 5\r\n3 3 4 6\r\n4 4 1 6\r\n0\r\n1\r\n1 0.5 0.5 7 0.01\r\n";
+        let p = read_poly("sq.poly", text, None).unwrap();
+        assert_eq!(p.first_index, 1);
+        assert_eq!(p.pslg.segments[3], [3, 0]);
+        assert_eq!(p.pslg.segment_markers, vec![5, 5, 6, 6]);
+        assert_eq!(p.pslg.regions, vec![Region { point: [0.5, 0.5], id: 7, max_area: 0.01 }]);
+        let bad = text.replace("3 3 4 6", "3 3 9 6");
+        let e = read_poly("sq.poly", &bad, None).err().unwrap();
+        assert!(e.to_string().starts_with("sq.poly:11: segment endpoint 9"), "{e}");
+        let bad = text.replace("2 1 0 1", "2 1 x 1");
+        let e = read_poly("sq.poly", &bad, None).err().unwrap();
+        assert!(e.to_string().starts_with("sq.poly:5: y"), "{e}");
     }
 }

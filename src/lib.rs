@@ -4,6 +4,10 @@
 //!   conforming mesh along longest-edge propagating paths. The mesh stays
 //!   conforming, angles never drop below half the input's smallest, and the
 //!   result does not depend on the order of the marks.
+//! * **Lepp-Delaunay** ([`lepp_delaunay`]): quality meshes of planar
+//!   straight-line graphs ([`pslg`]): the constrained Delaunay triangulation
+//!   ([`cdt`]) refined by constrained Delaunay insertion ([`delaunay`]) of
+//!   Lepp terminal-edge midpoints or centroids until no angle is below θ.
 //! * Quality measures with the definitions of VTK's `vtkMeshQuality` ([`quality`]).
 //!
 //! The core is safe Rust over a compact triangle/neighbour array structure
@@ -13,16 +17,22 @@
 #![deny(unsafe_code)]
 
 pub mod bisection;
+pub mod cdt;
+pub mod delaunay;
 pub mod error;
 pub mod ffi;
 pub mod generate;
 pub mod geometry;
 pub mod io;
+pub mod lepp_delaunay;
 pub mod marking;
 pub mod mesh;
 pub mod predicates;
+pub mod pslg;
 pub mod quality;
 
 pub use bisection::RefineStats;
-pub use error::MeshError;
+pub use error::{MeshError, PslgError};
+pub use lepp_delaunay::{QualityParams, QualityStats, Strategy};
 pub use mesh::{Mesh, NONE};
+pub use pslg::{Pslg, Region};

@@ -77,6 +77,9 @@ pub struct Mesh {
     pub(crate) new_triangle_parents: Vec<u32>,
     /// Edge endpoints on which vertex `vertex_base + i` was born.
     pub(crate) new_vertex_parents: Vec<[u32; 2]>,
+    /// Area bound per region id (from a PSLG's region list), sorted by id;
+    /// quality refinement splits triangles of that region above it.
+    pub(crate) region_area: Vec<(i32, f64)>,
 }
 
 /// A violated invariant found by [`Mesh::verify`].
@@ -144,6 +147,7 @@ impl Mesh {
             marks: Vec::new(),
             new_triangle_parents: Vec::new(),
             new_vertex_parents: Vec::new(),
+            region_area: Vec::new(),
         })
     }
 
@@ -185,8 +189,6 @@ impl Mesh {
     }
 
     /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
-    // Only tests call it until the Lepp-Delaunay construction lands.
-    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
         let n = self.tris[t as usize].n[i];
         let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };
@@ -203,6 +205,24 @@ impl Mesh {
     #[inline]
     pub fn triangle_marker(&self, t: u32) -> i32 {
         self.tris[t as usize].region
+    }
+
+    /// The area bound of region `id` for quality refinement, if any.
+    pub fn region_max_area(&self, id: i32) -> Option<f64> {
+        self.region_area.binary_search_by_key(&id, |r| r.0).ok().map(|k| self.region_area[k].1)
+    }
+
+    /// Sets (or, with `max_area <= 0`, removes) the area bound of region `id`
+    /// used by quality refinement.
+    pub fn set_region_max_area(&mut self, id: i32, max_area: f64) {
+        match self.region_area.binary_search_by_key(&id, |r| r.0) {
+            Ok(k) if max_area > 0.0 => self.region_area[k].1 = max_area,
+            Ok(k) => {
+                self.region_area.remove(k);
+            }
+            Err(k) if max_area > 0.0 => self.region_area.insert(k, (id, max_area)),
+            Err(_) => {}
+        }
     }
 
     /// All triangles in index order (corners counter-clockwise).

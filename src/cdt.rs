@@ -1,0 +1,230 @@
+//! The constrained Delaunay triangulation of a PSLG (spade), as a lepp mesh
+//! of the domain only.
+//!
+//! Steps: validate; spade's CDT of all points and segments; convert (vertex
+//! `i` stays point `i`); flag segment edges constrained with their marker;
+//! remove the exterior (flood fill from the hull triangles whose hull edge
+//! is not a segment, across unconstrained edges) and the holes (flood fill
+//! from the triangle containing each hole point); give each region point's
+//! component its id. Flood fills stop at constrained edges only, so an edge
+//! between two regions, or between the domain and a removed part, is always
+//! constrained.
+
+use crate::error::PslgError;
+use crate::geometry::EDGE_CORNERS;
+use crate::mesh::{Mesh, NONE};
+use crate::pslg::Pslg;
+use spade::handles::FixedVertexHandle;
+use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
+use std::collections::HashMap;
+
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
+
+/// Why a triangle was removed.
+const KEPT: u8 = 0;
+const EXTERIOR: u8 = 1;
+const HOLE: u8 = 2;
+
+impl Mesh {
+    /// The constrained Delaunay triangulation of `pslg`, restricted to its
+    /// domain. Vertex `i` is point `i` (points outside the domain stay as
+    /// unused vertices); segment edges are constrained and carry the
+    /// segment's marker; triangles carry the region id of their component
+    /// (0 where no region point lies) and the mesh remembers the regions'
+    /// area bounds for [`Mesh::refine_quality`]. Parents: every triangle and
+    /// vertex is its own.
+    pub fn from_pslg(pslg: &Pslg) -> Result<Mesh, PslgError> {
+        pslg.validate()?;
+        if pslg.points.len() < 3 {
+            return Err(PslgError::DegenerateInput { num_points: pslg.points.len() });
+        }
+        let cdt = triangulate(pslg)?;
+        let (triangles, face_to_tri) = inner_triangles(&cdt, pslg)?;
+        if triangles.is_empty() {
+            return Err(PslgError::DegenerateInput { num_points: pslg.points.len() });
+        }
+        let mut mesh = Mesh::from_triangles(pslg.points.clone(), &triangles)?;
+        mesh.flag_segments(pslg);
+        let hull_domain = pslg.convex_hull || pslg.segments.is_empty();
+        let mut removed = vec![KEPT; mesh.num_triangles()];
+        if !hull_domain {
+            let seeds: Vec<u32> = (0..mesh.num_triangles() as u32)
+                .filter(|&t| (0..3).any(|i| mesh.tris[t as usize].n[i] == NONE && !mesh.is_constrained(t, i)))
+                .collect();
+            mesh.flood(&seeds, &mut removed, EXTERIOR, KEPT);
+            if removed.iter().all(|&r| r != KEPT) {
+                return Err(PslgError::UnboundedDomain);
+            }
+        }
+        for (index, &h) in pslg.holes.iter().enumerate() {
+            let t = locate(&cdt, &face_to_tri, h, "hole", index)?;
+            match removed[t as usize] {
+                EXTERIOR => return Err(PslgError::SeedOutsideDomain { what: "hole", index }),
+                HOLE => {} // a second point in the same hole
+                _ => mesh.flood(&[t], &mut removed, HOLE, KEPT),
+            }
+        }
+        if removed.iter().all(|&r| r != KEPT) {
+            return Err(PslgError::EmptyDomain);
+        }
+        let mut region = vec![0i32; mesh.num_triangles()];
+        for (index, r) in pslg.regions.iter().enumerate() {
+            let t = locate(&cdt, &face_to_tri, r.point, "region", index)?;
+            if removed[t as usize] != KEPT {
+                return Err(PslgError::SeedOutsideDomain { what: "region", index });
+            }
+            mesh.assign_region(t, r.id, &removed, &mut region);
+            mesh.set_region_max_area(r.id, r.max_area);
+        }
+        for (t, r) in mesh.tris.iter_mut().zip(&region) {
+            t.region = *r;
+        }
+        mesh.keep_only(&removed);
+        Ok(mesh)
+    }
+
+    /// Sets the constrained bit and marker of every edge that is a segment;
+    /// with a hull domain, hull edges are constrained too (marker 0).
+    fn flag_segments(&mut self, pslg: &Pslg) {
+        let key = |a: u32, b: u32| (a.min(b), a.max(b));
+        let segs: HashMap<(u32, u32), usize> =
+            pslg.segments.iter().enumerate().map(|(s, &[a, b])| (key(a, b), s)).collect();
+        let hull = pslg.convex_hull || pslg.segments.is_empty();
+        for t in 0..self.tris.len() {
+            for (i, c) in EDGE_CORNERS.iter().enumerate() {
+                let v = self.tris[t].v;
+                let seg = segs.get(&key(v[c[0]], v[c[1]]));
+                if let Some(&s) = seg {
+                    self.tris[t].mk[i] = pslg.marker(s);
+                }
+                if seg.is_some() || (hull && self.tris[t].n[i] == NONE) {
+                    self.set_constrained(t as u32, i, true);
+                }
+            }
+        }
+    }
+
+    /// Marks with `tag` every triangle still `free` that is reachable from
+    /// `seeds` without crossing a constrained edge.
+    fn flood(&self, seeds: &[u32], state: &mut [u8], tag: u8, free: u8) {
+        let mut stack: Vec<u32> = seeds.iter().copied().filter(|&t| state[t as usize] == free).collect();
+        for &t in &stack {
+            state[t as usize] = tag;
+        }
+        while let Some(t) = stack.pop() {
+            for i in 0..3 {
+                let n = self.tris[t as usize].n[i];
+                if n != NONE && !self.is_constrained(t, i) && state[n as usize] == free {
+                    state[n as usize] = tag;
+                    stack.push(n);
+                }
+            }
+        }
+    }
+
+    /// Gives region `id` to the component of `t` (later region points win).
+    fn assign_region(&self, t: u32, id: i32, removed: &[u8], region: &mut [i32]) {
+        let mut seen = removed.to_vec();
+        self.flood(&[t], &mut seen, 3, KEPT);
+        for (r, s) in region.iter_mut().zip(&seen) {
+            if *s == 3 {
+                *r = id;
+            }
+        }
+    }
+
+    /// Drops the removed triangles, renumbering the rest in order.
+    fn keep_only(&mut self, removed: &[u8]) {
+        let mut new_index = vec![NONE; self.tris.len()];
+        let mut k = 0u32;
+        for (t, &r) in removed.iter().enumerate() {
+            if r == KEPT {
+                new_index[t] = k;
+                k += 1;
+            }
+        }
+        let old = std::mem::take(&mut self.tris);
+        self.tris = old
+            .into_iter()
+            .zip(removed)
+            .filter(|(_, &r)| r == KEPT)
+            .map(|(mut tri, _)| {
+                tri.n = tri.n.map(|n| if n == NONE { NONE } else { new_index[n as usize] });
+                tri
+            })
+            .collect();
+        self.triangle_base = self.tris.len() as u32;
+    }
+}
+
+/// spade's CDT of the points and segments; vertex order is kept (the points
+/// are distinct, so spade merges none).
+fn triangulate(pslg: &Pslg) -> Result<Cdt, PslgError> {
+    let vertices: Vec<Point2<f64>> = pslg.points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let edges: Vec<[usize; 2]> = pslg.segments.iter().map(|s| [s[0] as usize, s[1] as usize]).collect();
+    let mut conflict = None;
+    let cdt = Cdt::try_bulk_load_cdt(vertices, edges, |e| conflict = Some(e))
+        .map_err(|e| PslgError::Triangulation { message: format!("{e:?}") })?;
+    if let Some(e) = conflict {
+        return Err(PslgError::Triangulation { message: format!("spade reports a conflict at edge {e:?}") });
+    }
+    if cdt.num_vertices() != pslg.points.len() {
+        return Err(PslgError::Triangulation { message: "spade merged points".into() });
+    }
+    Ok(cdt)
+}
+
+/// The inner faces as index triples, and spade face index -> triangle index.
+fn inner_triangles(cdt: &Cdt, pslg: &Pslg) -> Result<(Vec<[u32; 3]>, Vec<u32>), PslgError> {
+    let index = vertex_map(cdt, pslg);
+    let mut face_to_tri = vec![NONE; cdt.num_all_faces()];
+    let mut triangles = Vec::with_capacity(cdt.num_inner_faces());
+    for f in cdt.inner_faces() {
+        face_to_tri[f.fix().index()] = triangles.len() as u32;
+        triangles.push(f.vertices().map(|v| index(v.fix())));
+    }
+    Ok((triangles, face_to_tri))
+}
+
+/// spade vertex -> point index. spade documents that bulk loading keeps the
+/// input order when nothing is merged; if a future version reorders, map
+/// back through the coordinates.
+fn vertex_map<'a>(cdt: &'a Cdt, pslg: &'a Pslg) -> impl Fn(FixedVertexHandle) -> u32 + 'a {
+    let same_order = cdt.vertices().zip(&pslg.points).all(|(v, p)| v.position().x == p[0] && v.position().y == p[1]);
+    let by_position: HashMap<(u64, u64), u32> = if same_order {
+        HashMap::new()
+    } else {
+        pslg.points.iter().enumerate().map(|(i, p)| ((p[0].to_bits(), p[1].to_bits()), i as u32)).collect()
+    };
+    move |h: FixedVertexHandle| {
+        if same_order {
+            h.index() as u32
+        } else {
+            let p = cdt.vertex(h).position();
+            by_position[&(p.x.to_bits(), p.y.to_bits())]
+        }
+    }
+}
+
+/// The triangle containing seed point `p` (exact, via spade's locate).
+fn locate(cdt: &Cdt, face_to_tri: &[u32], p: [f64; 2], what: &'static str, index: usize) -> Result<u32, PslgError> {
+    let on_boundary = PslgError::SeedOnBoundary { what, index };
+    match cdt.locate(Point2::new(p[0], p[1])) {
+        PositionInTriangulation::OnFace(f) => Ok(face_to_tri[f.index()]),
+        PositionInTriangulation::OnEdge(e) => {
+            let edge = cdt.directed_edge(e);
+            if cdt.is_constraint_edge(e.as_undirected()) {
+                return Err(on_boundary);
+            }
+            let (f, g) = (edge.face(), edge.rev().face());
+            match (f.as_inner(), g.as_inner()) {
+                (Some(inner), Some(_)) => Ok(face_to_tri[inner.fix().index()]),
+                _ => Err(on_boundary), // on the convex hull
+            }
+        }
+        PositionInTriangulation::OnVertex(_) => Err(on_boundary),
+        PositionInTriangulation::OutsideOfConvexHull(_) | PositionInTriangulation::NoTriangulation => {
+            Err(PslgError::SeedOutsideDomain { what, index })
+        }
+    }
+}

@@ -1,0 +1,756 @@
+//! Lepp-Delaunay quality refinement (SPEC §3; thesis Algorithms 3.4, 3.5,
+//! 5.1, 5.2 and the centroid variant of §3.3.7).
+//!
+//! Targets are triangles whose smallest angle is below θ or whose area is
+//! above the global or regional bound. For each target still present: if its
+//! longest or midsize edge is constrained, that edge's midpoint is inserted;
+//! otherwise, while it is present, the terminal edge of its Lepp is found and
+//! the point chosen by the selected strategy is inserted (constrained
+//! Delaunay insertion, [`crate::delaunay`]). Triangles created by an
+//! insertion that are bad become targets themselves (Alg. 3.4, line 13).
+//!
+//! Termination whatever the input (§5.6.3): a target whose small angle is an
+//! input corner (its two edges at that corner both constrained) cannot be
+//! improved and is left alone; so is a target whose shortest edge joins two
+//! segments meeting at an input angle below θ (the cascade Ruppert-type
+//! methods suffer there; Shewchuk's rule). Angle-only targets never split an
+//! edge shorter than twice the floor (`min_edge_fraction` times the shortest
+//! edge at the start). A vertex budget stops the run; either way the mesh is
+//! valid and the statistics say what is left.
+
+use crate::delaunay::Inserter;
+use crate::error::MeshError;
+use crate::geometry::{edges_by_length, min_angle, signed_area, EDGE_CORNERS};
+use crate::mesh::{Mesh, FLAG_TOUCHED, MAX_ENTITIES, NONE};
+use crate::predicates::midpoint;
+use std::collections::HashMap;
+
+/// Input angle (degrees) below which termination is not proven (§5.6.3: two
+/// adjoining constrained edges of equal length must meet at ≥ 33.56°).
+pub const PROVABLE_INPUT_ANGLE_DEG: f64 = 33.56;
+/// Smallest angle (degrees) above which longest-edge bisection of an obtuse
+/// terminal triangle can reproduce its shape (Theorem 3.14).
+const CYCLE_ANGLE_DEG: f64 = 22.24;
+/// Angles within this many degrees below θ count as θ: a triangle at exactly
+/// θ (30-60-90 at θ = 30) must not be refined forever by rounding.
+const ANGLE_SLACK_DEG: f64 = 1e-9;
+/// Insertions for one target before it is set aside (never reached in
+/// practice: each Lepp step shortens the path).
+const MAX_STEPS_PER_TARGET: usize = 10_000;
+
+/// Point selection for the terminal edge of a Lepp.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Strategy {
+    /// Algorithm 5.1: a constrained midsize edge of a terminal triangle is
+    /// split when that triangle is bad or the terminal midpoint lies within
+    /// |c|/(2√3) of its midpoint. Works above θ = 30°.
+    #[default]
+    Improved,
+    /// Algorithm 3.5: a constrained midsize edge is split when bisecting the
+    /// terminal triangle would make an angle below 30°.
+    Original,
+    /// Rivara–Calderon: the centroid of the terminal pair (midpoint for a
+    /// constrained or boundary terminal edge; constrained midsize edges as in
+    /// Algorithm 5.1).
+    Centroid,
+}
+
+/// What [`Mesh::refine_quality`] aims for, and its limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QualityParams {
+    /// θ in degrees, in [0, 60): triangles with a smaller angle are refined (0 = no angle criterion).
+    pub min_angle_deg: f64,
+    /// Global area bound; `<= 0`: none. Region bounds of the mesh apply too.
+    pub max_area: f64,
+    pub strategy: Strategy,
+    /// Algorithm 5.2: process targets with a constrained edge first.
+    pub constrained_first: bool,
+    /// Budget of new vertices; 0 = the default of [`QualityParams::budget`].
+    pub max_new_vertices: u64,
+    /// Floor on edge length for angle-driven refinement, as a fraction of the
+    /// input's feature scale: the shortest edge at the start, or the shortest
+    /// distance from a vertex to a constrained edge of its triangle, or the
+    /// side of the smallest area bound, whichever is least. 0 = no floor.
+    /// Theory (Thm 5.30) keeps edges above 1/√3 of the shortest input
+    /// distance for θ ≤ 25.66°; the default 1/8 is meant to stop only the
+    /// cascades at small input angles.
+    pub min_edge_fraction: f64,
+}
+
+impl Default for QualityParams {
+    fn default() -> Self {
+        QualityParams {
+            min_angle_deg: 20.0,
+            max_area: 0.0,
+            strategy: Strategy::Improved,
+            constrained_first: true,
+            max_new_vertices: 0,
+            min_edge_fraction: 0.125,
+        }
+    }
+}
+
+impl QualityParams {
+    fn check(&self) -> Result<(), MeshError> {
+        let bad = |name, value, expected| Err(MeshError::BadParameter { name, value, expected });
+        if !(0.0..60.0).contains(&self.min_angle_deg) {
+            return bad("min_angle_deg", self.min_angle_deg, "0 <= value < 60");
+        }
+        if self.max_area.is_nan() || self.max_area == f64::INFINITY {
+            return bad("max_area", self.max_area, "a finite number (<= 0: no bound)");
+        }
+        if !(self.min_edge_fraction >= 0.0 && self.min_edge_fraction < 1.0) {
+            return bad("min_edge_fraction", self.min_edge_fraction, "0 <= value < 1");
+        }
+        Ok(())
+    }
+
+    /// The vertex budget for `mesh`: `max_new_vertices`, or by default
+    /// 1,000,000 + 10 per existing vertex + 4 per unit of Σ area/bound (the
+    /// area criteria need about half a vertex per unit), capped by the index
+    /// limit.
+    pub fn budget(&self, mesh: &Mesh) -> u64 {
+        let cap = (MAX_ENTITIES / 2 - mesh.num_vertices().min(MAX_ENTITIES / 2)) as u64;
+        if self.max_new_vertices > 0 {
+            return self.max_new_vertices.min(cap);
+        }
+        let crit = Criteria::new(self, mesh);
+        let load: f64 = (0..mesh.num_triangles() as u32)
+            .map(|t| {
+                let b = crit.area_bound(mesh.triangle_marker(t));
+                if b.is_finite() {
+                    signed_area(&mesh.points(t)) / b
+                } else {
+                    0.0
+                }
+            })
+            .sum();
+        let default = 1_000_000.0 + 10.0 * mesh.num_vertices() as f64 + 4.0 * load;
+        (default.min(cap as f64)) as u64
+    }
+}
+
+/// What one [`Mesh::refine_quality`] call did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct QualityStats {
+    /// Bad triangles at the start (after the initial flips).
+    pub targets: usize,
+    /// Targets (initial or created on the way) still present when their turn came.
+    pub processed: usize,
+    /// Points inserted at the midpoint of a Lepp's terminal edge.
+    pub terminal_midpoints: usize,
+    /// Points inserted at the midpoint of a constrained edge instead: a
+    /// target's own constrained longest or midsize edge (Alg. 3.4 line 5) or a
+    /// terminal triangle's constrained midsize edge (Alg. 3.5 / 5.1).
+    pub constrained_midpoints: usize,
+    /// Points inserted at the midpoint of an obtuse terminal target's
+    /// midsize edge to break the similarity cycle of Theorem 3.14 (§3.3.5).
+    pub midsize_midpoints: usize,
+    /// Centroids of terminal pairs inserted (centroid strategy).
+    pub centroids: usize,
+    /// Edge flips, the initial pass included.
+    pub flips: usize,
+    /// Edges marked constrained at the start because they are boundary edges,
+    /// carry a non-zero marker or separate regions (0 on a PSLG mesh).
+    pub newly_constrained_edges: usize,
+    /// Smallest input angle between two constrained edges (degrees; 180 if none).
+    pub min_input_angle_deg: f64,
+    /// Input corners below max(θ, 33.56°), where termination is not proven.
+    pub small_input_angles: usize,
+    /// Smallest and largest angle of the result (degrees).
+    pub min_angle_deg: f64,
+    pub max_angle_deg: f64,
+    /// Triangles still failing a criterion at the end.
+    pub bad_left: usize,
+    /// Of those, triangles left alone because of a small input angle.
+    pub bad_at_input_corners: usize,
+    /// Targets set aside because the edge to split was below the floor.
+    pub set_aside_at_floor: usize,
+    /// Targets set aside because the point could not be inserted in floating
+    /// point, or after too many steps.
+    pub set_aside_other: usize,
+    /// The budget of new vertices stopped the run.
+    pub budget_exhausted: bool,
+    /// No triangle is left bad.
+    pub complete: bool,
+}
+
+impl QualityStats {
+    /// All points inserted.
+    pub fn new_vertices(&self) -> usize {
+        self.terminal_midpoints + self.constrained_midpoints + self.midsize_midpoints + self.centroids
+    }
+}
+
+/// The badness tests.
+struct Criteria {
+    /// cos θ (slack included), or 2 when there is no angle criterion.
+    cos_theta: f64,
+    max_area: f64,
+    regions: Vec<(i32, f64)>,
+}
+
+impl Criteria {
+    fn new(p: &QualityParams, mesh: &Mesh) -> Criteria {
+        let cos_theta =
+            if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
+        let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
+        Criteria { cos_theta, max_area, regions: mesh.region_area.clone() }
+    }
+
+    fn area_bound(&self, region: i32) -> f64 {
+        match self.regions.binary_search_by_key(&region, |r| r.0) {
+            Ok(k) => self.regions[k].1.min(self.max_area),
+            Err(_) => self.max_area,
+        }
+    }
+
+    /// Smallest angle below θ, by the law of cosines at the corner opposite
+    /// the shortest edge (a measurement; no atan needed).
+    #[inline]
+    fn angle_bad(&self, p: &[[f64; 2]; 3]) -> bool {
+        if self.cos_theta > 1.0 {
+            return false;
+        }
+        let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
+        let mut l = [d2(p[1], p[2]), d2(p[2], p[0]), d2(p[0], p[1])];
+        l.sort_unstable_by(f64::total_cmp);
+        let (a2, b2, c2) = (l[0], l[1], l[2]);
+        b2 + c2 - a2 > 2.0 * self.cos_theta * (b2 * c2).sqrt()
+    }
+
+    #[inline]
+    fn area_bad(&self, p: &[[f64; 2]; 3], region: i32) -> bool {
+        signed_area(p) > self.area_bound(region)
+    }
+}
+
+/// A target: the triangle index and its corners, so an entry whose index now
+/// holds another triangle is recognised and skipped (Triangle's trick).
+#[derive(Clone, Copy)]
+struct Entry {
+    t: u32,
+    v: [u32; 3],
+}
+
+/// The point to insert next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Choice {
+    /// Midpoint of edge `e` of triangle `t`, by the rule named.
+    Mid { t: u32, e: usize, rule: Rule },
+    /// Centroid of `t` and its neighbour across `e`.
+    Centroid { t: u32, e: usize },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rule {
+    Terminal,
+    Constrained,
+    Midsize,
+}
+
+/// State of one refine_quality call.
+struct Refiner {
+    params: QualityParams,
+    crit: Criteria,
+    ins: Inserter,
+    stats: QualityStats,
+    /// Targets with a constrained edge (popped first under Alg. 5.2), the rest.
+    cons: Vec<Entry>,
+    free: Vec<Entry>,
+    budget: u64,
+    inserted: u64,
+    /// Angle-only targets never split an edge with a squared length below this: (2 * floor)².
+    split_floor2: f64,
+    corners: Corners,
+    stopped: bool,
+}
+
+/// Input corners: where constrained edges meet at small angles.
+struct Corners {
+    /// Vertices present at the start.
+    n0: u32,
+    /// Per vertex present at the start: smallest angle between consecutive
+    /// constrained edges around it (radians; π when none).
+    angle: Vec<f64>,
+    /// Corners below this (radians) get the small-corner rule.
+    small: f64,
+    /// Per vertex inserted since: the original constrained edge it lies on.
+    on_edge: Vec<[u32; 2]>,
+    /// Input vertex -> small-corner apexes it is joined to by an original constrained edge.
+    apex_of: HashMap<u32, Vec<u32>>,
+}
+
+impl Mesh {
+    /// Lepp-Delaunay quality refinement (see the module documentation).
+    ///
+    /// Works on any mesh: first every boundary edge, every edge with a
+    /// non-zero marker and every edge between triangles of different markers
+    /// is made constrained (a PSLG mesh has these already), then unconstrained
+    /// edges are flipped until the mesh is constrained Delaunay. Pending marks
+    /// are dropped. Markers and regions are kept; the result can be marked and
+    /// refined by Lepp-Bisection. Parents: flips make "the input triangle
+    /// containing this one" meaningless, so afterwards every triangle is its
+    /// own parent and every vertex its own (as after construction).
+    ///
+    /// Stopping on the budget is not an error: the mesh is valid, the stats
+    /// say `complete = false` and how many triangles are still bad.
+    pub fn refine_quality(&mut self, params: &QualityParams) -> Result<QualityStats, MeshError> {
+        params.check()?;
+        self.clear_marks();
+        let newly = self.constrain_features();
+        let flips = self.make_delaunay();
+        let mut r = Refiner::new(self, params);
+        r.stats.newly_constrained_edges = newly;
+        r.stats.flips = flips;
+        for t in (0..self.tris.len() as u32).rev() {
+            if self.is_bad(t, &r.crit) {
+                r.push(self, t);
+            }
+        }
+        r.stats.targets = r.cons.len() + r.free.len();
+        while let Some(e) = r.pop() {
+            if r.stopped {
+                break;
+            }
+            if self.tris[e.t as usize].v == e.v {
+                r.stats.processed += 1;
+                self.process(e.t, &mut r);
+            }
+        }
+        r.stats.flips += r.ins.flips;
+        self.finish_quality(&mut r);
+        Ok(r.stats)
+    }
+
+    /// Constrains boundary edges, edges with a marker and edges between
+    /// regions; returns how many were not constrained yet.
+    fn constrain_features(&mut self) -> usize {
+        let mut count = 0;
+        for t in 0..self.tris.len() {
+            for i in 0..3 {
+                let n = self.tris[t].n[i];
+                let feature =
+                    n == NONE || self.tris[t].mk[i] != 0 || self.tris[n as usize].region != self.tris[t].region;
+                if feature && self.tris[t].constrained & (1 << i) == 0 {
+                    self.tris[t].constrained |= 1 << i;
+                    count += usize::from(n == NONE || (n as usize) > t);
+                }
+            }
+        }
+        count
+    }
+
+    fn is_bad(&self, t: u32, crit: &Criteria) -> bool {
+        let p = self.points(t);
+        crit.angle_bad(&p) || crit.area_bad(&p, self.tris[t as usize].region)
+    }
+
+    /// Algorithm 3.4, lines 4-12, for one target.
+    fn process(&mut self, t: u32, r: &mut Refiner) {
+        let p = self.points(t);
+        let angle_bad = r.crit.angle_bad(&p);
+        let angle_only = angle_bad && !r.crit.area_bad(&p, self.tris[t as usize].region);
+        let [l, mid, short] = edges_by_length(&p);
+        if angle_only && r.corners.hopeless(self, t, [l, mid, short]) {
+            return;
+        }
+        for e in [l, mid] {
+            if self.is_constrained(t, e) {
+                self.apply(Choice::Mid { t, e, rule: Rule::Constrained }, angle_only, r);
+                return;
+            }
+        }
+        let v = self.tris[t as usize].v;
+        let mut steps = 0;
+        while self.tris[t as usize].v == v && !r.stopped && steps < MAX_STEPS_PER_TARGET {
+            steps += 1;
+            let (ti, ei) = self.lepp_terminal(t);
+            let choice = if angle_bad && ti_is_target(self, t, ti, ei) && self.cycle_risk(t, &r.params) {
+                Choice::Mid { t, e: mid, rule: Rule::Midsize }
+            } else {
+                self.select(ti, ei, &r.params, &r.crit)
+            };
+            if !self.apply(choice, angle_only, r) {
+                return; // refused (floor, geometry, budget): set the target aside
+            }
+        }
+        if steps == MAX_STEPS_PER_TARGET {
+            r.stats.set_aside_other += 1;
+        }
+    }
+
+    /// The terminal triangle at the end of Lepp(t) and its terminal edge.
+    fn lepp_terminal(&mut self, t: u32) -> (u32, usize) {
+        let mut u = t;
+        loop {
+            let e = self.longest_edge_cached(u);
+            let v = self.tris[u as usize].n[e];
+            if v == NONE {
+                return (u, e);
+            }
+            let f = self.longest_edge_cached(v);
+            if self.tris[v as usize].n[f] == u {
+                return (u, e);
+            }
+            u = v;
+        }
+    }
+
+    /// Theorem 3.14's configuration: a terminal, obtuse target with smallest
+    /// angle above 22.24°, whose longest-edge bisection can reproduce its
+    /// shape once its midsize edge turns terminal; splitting the (interior)
+    /// midsize edge instead breaks the cycle (§3.3.5). Not used by the
+    /// centroid strategy, nor for θ ≤ 22.24°, where the cycle cannot arise.
+    fn cycle_risk(&self, t: u32, params: &QualityParams) -> bool {
+        if params.strategy == Strategy::Centroid || params.min_angle_deg <= CYCLE_ANGLE_DEG {
+            return false;
+        }
+        let p = self.points(t);
+        let [l, mid, _] = edges_by_length(&p);
+        let a = crate::geometry::angles(&p);
+        let obtuse = a[l] > std::f64::consts::FRAC_PI_2;
+        let n = self.tris[t as usize].n[mid];
+        obtuse && min_angle(&p) > CYCLE_ANGLE_DEG.to_radians() && n != NONE
+    }
+
+    /// Point selection for terminal triangle `ti` with terminal edge `ei`
+    /// (Algorithms 3.5 and 5.1; centroid variant).
+    fn select(&self, ti: u32, ei: usize, params: &QualityParams, crit: &Criteria) -> Choice {
+        let terminal = Choice::Mid { t: ti, e: ei, rule: Rule::Terminal };
+        let tj = self.tris[ti as usize].n[ei];
+        if self.is_constrained(ti, ei) {
+            return terminal;
+        }
+        for tk in [ti, tj] {
+            if tk == NONE {
+                break;
+            }
+            let p = self.points(tk);
+            let [l, c, _] = edges_by_length(&p);
+            if !self.is_constrained(tk, c) {
+                continue;
+            }
+            let split_c = Choice::Mid { t: tk, e: c, rule: Rule::Constrained };
+            match params.strategy {
+                Strategy::Original => {
+                    if bisection_min_angle(&p, l) < 30f64.to_radians() {
+                        return split_c;
+                    }
+                }
+                Strategy::Improved | Strategy::Centroid => {
+                    let (mc, ml) = (edge_midpoint(&p, c), edge_midpoint(&p, l));
+                    let len_c = dist(p[EDGE_CORNERS[c][0]], p[EDGE_CORNERS[c][1]]);
+                    let near = dist(mc, ml) < len_c / (2.0 * 3f64.sqrt());
+                    let bad = crit.angle_bad(&p) || crit.area_bad(&p, self.tris[tk as usize].region);
+                    return if bad || near { split_c } else { self.non_constrained_choice(ti, ei, params) };
+                }
+            }
+        }
+        self.non_constrained_choice(ti, ei, params)
+    }
+
+    fn non_constrained_choice(&self, ti: u32, ei: usize, params: &QualityParams) -> Choice {
+        let tj = self.tris[ti as usize].n[ei];
+        if params.strategy == Strategy::Centroid && tj != NONE {
+            Choice::Centroid { t: ti, e: ei }
+        } else {
+            Choice::Mid { t: ti, e: ei, rule: Rule::Terminal }
+        }
+    }
+
+    /// Inserts the chosen point and queues the bad triangles it creates.
+    /// False when refused: budget spent, below the floor (angle-only
+    /// targets), or geometrically impossible in floating point.
+    fn apply(&mut self, choice: Choice, angle_only: bool, r: &mut Refiner) -> bool {
+        if r.inserted >= r.budget {
+            r.stopped = true;
+            r.stats.budget_exhausted = true;
+            return false;
+        }
+        let (m, on_edge) = match choice {
+            Choice::Mid { t, e, rule } => {
+                let p = self.points(t);
+                let (a, b) = (p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
+                if angle_only && dist2(a, b) < r.split_floor2 {
+                    r.stats.set_aside_at_floor += 1;
+                    return false;
+                }
+                let tri = self.tris[t as usize].v;
+                let ends = [tri[EDGE_CORNERS[e][0]], tri[EDGE_CORNERS[e][1]]];
+                let on_edge = if self.is_constrained(t, e) { r.corners.original_edge(ends) } else { [NONE; 2] };
+                let Some(m) = self.insert_on_edge(t, e, midpoint(a, b), &mut r.ins) else {
+                    r.stats.set_aside_other += 1;
+                    return false;
+                };
+                match rule {
+                    Rule::Terminal => r.stats.terminal_midpoints += 1,
+                    Rule::Constrained => r.stats.constrained_midpoints += 1,
+                    Rule::Midsize => r.stats.midsize_midpoints += 1,
+                }
+                (m, on_edge)
+            }
+            Choice::Centroid { t, e } => {
+                let u = self.tris[t as usize].n[e];
+                let (p, q) = (self.points(t), self.points(u));
+                let c = pair_centroid(&p, &q);
+                if angle_only && p.iter().chain(&q).any(|&x| 4.0 * dist2(x, c) < r.split_floor2) {
+                    r.stats.set_aside_at_floor += 1;
+                    return false;
+                }
+                let Some(m) = self.insert_in_pair(t, e, c, &mut r.ins) else {
+                    r.stats.set_aside_other += 1;
+                    return false;
+                };
+                r.stats.centroids += 1;
+                (m, [NONE; 2])
+            }
+        };
+        r.inserted += 1;
+        r.corners.on_edge.push(on_edge);
+        let mut changed = std::mem::take(&mut r.ins.changed);
+        changed.sort_unstable();
+        changed.dedup();
+        for &x in &changed {
+            if self.tris[x as usize].v.contains(&m) && self.is_bad(x, &r.crit) {
+                r.push(self, x);
+            }
+        }
+        r.ins.changed = changed;
+        true
+    }
+
+    /// Final statistics; bookkeeping reset (see [`Mesh::refine_quality`]).
+    fn finish_quality(&mut self, r: &mut Refiner) {
+        for t in self.tris.iter_mut() {
+            t.flags &= !FLAG_TOUCHED;
+        }
+        self.triangle_base = self.tris.len() as u32;
+        self.vertex_base = self.vertices.len() as u32;
+        self.new_triangle_parents.clear();
+        self.new_vertex_parents.clear();
+        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        for t in 0..self.tris.len() as u32 {
+            let p = self.points(t);
+            let a = crate::geometry::angles(&p);
+            lo = lo.min(a[0].min(a[1]).min(a[2]));
+            hi = hi.max(a[0].max(a[1]).max(a[2]));
+            if self.is_bad(t, &r.crit) {
+                r.stats.bad_left += 1;
+                let angle_only = r.crit.angle_bad(&p) && !r.crit.area_bad(&p, self.tris[t as usize].region);
+                if angle_only && r.corners.hopeless(self, t, edges_by_length(&p)) {
+                    r.stats.bad_at_input_corners += 1;
+                }
+            }
+        }
+        r.stats.min_angle_deg = if lo.is_finite() { lo.to_degrees() } else { 0.0 };
+        r.stats.max_angle_deg = hi.to_degrees();
+        r.stats.complete = r.stats.bad_left == 0;
+    }
+}
+
+/// Whether `ti` (terminal, edge `ei`) is the target `t` or its terminal partner.
+fn ti_is_target(mesh: &Mesh, t: u32, ti: u32, ei: usize) -> bool {
+    ti == t || mesh.tris[ti as usize].n[ei] == t
+}
+
+impl Refiner {
+    fn new(mesh: &Mesh, params: &QualityParams) -> Refiner {
+        let crit = Criteria::new(params, mesh);
+        let floor = params.min_edge_fraction * feature_scale(mesh, &crit);
+        let corners = Corners::new(mesh, params.min_angle_deg.to_radians());
+        let min_input = corners.angle.iter().copied().fold(std::f64::consts::PI, f64::min);
+        let bound = params.min_angle_deg.max(PROVABLE_INPUT_ANGLE_DEG).to_radians();
+        let stats = QualityStats {
+            min_input_angle_deg: min_input.to_degrees(),
+            small_input_angles: corners.count_below(mesh, bound),
+            ..QualityStats::default()
+        };
+        Refiner {
+            budget: params.budget(mesh),
+            params: params.clone(),
+            crit,
+            ins: Inserter::default(),
+            stats,
+            cons: Vec::new(),
+            free: Vec::new(),
+            inserted: 0,
+            split_floor2: 4.0 * floor * floor,
+            corners,
+            stopped: false,
+        }
+    }
+
+    fn push(&mut self, mesh: &Mesh, t: u32) {
+        let e = Entry { t, v: mesh.tris[t as usize].v };
+        if self.params.constrained_first && mesh.tris[t as usize].constrained != 0 {
+            self.cons.push(e);
+        } else {
+            self.free.push(e);
+        }
+    }
+
+    fn pop(&mut self) -> Option<Entry> {
+        self.cons.pop().or_else(|| self.free.pop())
+    }
+}
+
+impl Corners {
+    fn new(mesh: &Mesh, theta: f64) -> Corners {
+        let n0 = mesh.num_vertices() as u32;
+        let mut angle = vec![std::f64::consts::PI; n0 as usize];
+        for t in 0..mesh.num_triangles() as u32 {
+            for k in 0..3 {
+                // A sector starts where the edge (v, next corner) is constrained.
+                if mesh.is_constrained(t, (k + 2) % 3) {
+                    let v = mesh.tris[t as usize].v[k] as usize;
+                    angle[v] = angle[v].min(sector_angle(mesh, t, k));
+                }
+            }
+        }
+        let mut c = Corners { n0, angle, small: theta, on_edge: Vec::new(), apex_of: HashMap::new() };
+        for t in 0..mesh.num_triangles() as u32 {
+            for i in 0..3 {
+                let n = mesh.tris[t as usize].n[i];
+                if !mesh.is_constrained(t, i) || (n != NONE && n < t) {
+                    continue;
+                }
+                let v = mesh.tris[t as usize].v;
+                let (a, b) = (v[EDGE_CORNERS[i][0]], v[EDGE_CORNERS[i][1]]);
+                for (x, y) in [(a, b), (b, a)] {
+                    if c.is_small(x) {
+                        c.apex_of.entry(y).or_default().push(x);
+                    }
+                }
+            }
+        }
+        c
+    }
+
+    fn is_small(&self, v: u32) -> bool {
+        v < self.n0 && self.angle[v as usize] < self.small
+    }
+
+    /// Number of sectors between constrained edges narrower than `bound`.
+    fn count_below(&self, mesh: &Mesh, bound: f64) -> usize {
+        let mut n = 0;
+        for t in 0..mesh.num_triangles() as u32 {
+            for k in 0..3 {
+                if mesh.is_constrained(t, (k + 2) % 3) && sector_angle(mesh, t, k) < bound {
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    /// The endpoints of the original constrained edge containing edge `ends`.
+    fn original_edge(&self, ends: [u32; 2]) -> [u32; 2] {
+        for &x in &ends {
+            if x >= self.n0 {
+                return self.on_edge[(x - self.n0) as usize];
+            }
+        }
+        ends
+    }
+
+    /// Whether vertex `p` lies on a constrained edge from apex `z` (or is `z`).
+    fn attached(&self, p: u32, z: u32) -> bool {
+        p == z
+            || if p >= self.n0 {
+                self.on_edge[(p - self.n0) as usize].contains(&z)
+            } else {
+                self.apex_of.get(&p).is_some_and(|a| a.contains(&z))
+            }
+    }
+
+    /// An angle-only target that refinement cannot or must not improve: its
+    /// small angle is an input corner (both edges there constrained), or its
+    /// shortest (unconstrained) edge joins two segments that meet at a small
+    /// input angle.
+    fn hopeless(&self, mesh: &Mesh, t: u32, [l, mid, short]: [usize; 3]) -> bool {
+        if mesh.is_constrained(t, l) && mesh.is_constrained(t, mid) {
+            return true;
+        }
+        if mesh.is_constrained(t, short) {
+            return false;
+        }
+        let v = mesh.tris[t as usize].v;
+        let (p, q) = (v[EDGE_CORNERS[short][0]], v[EDGE_CORNERS[short][1]]);
+        let apexes: Vec<u32> = if p >= self.n0 {
+            self.on_edge[(p - self.n0) as usize].to_vec()
+        } else {
+            self.apex_of.get(&p).cloned().unwrap_or_default()
+        };
+        apexes.into_iter().any(|z| z != NONE && self.is_small(z) && z != q && self.attached(q, z))
+    }
+}
+
+/// The smallest length the input asks for, a stand-in for the smallest local
+/// feature size: the shortest edge at the start (two input points) or the
+/// shortest distance from a vertex to a constrained edge of its triangle (a
+/// point near a segment), or the side of the smallest area bound.
+fn feature_scale(mesh: &Mesh, crit: &Criteria) -> f64 {
+    let mut h2 = f64::INFINITY;
+    for t in 0..mesh.num_triangles() as u32 {
+        let p = mesh.points(t);
+        let area2 = 2.0 * signed_area(&p);
+        for (i, c) in EDGE_CORNERS.iter().enumerate() {
+            let len2 = dist2(p[c[0]], p[c[1]]);
+            h2 = h2.min(len2);
+            if mesh.is_constrained(t, i) {
+                h2 = h2.min(area2 * area2 / len2);
+            }
+        }
+    }
+    let smallest_bound = crit.regions.iter().map(|r| r.1).fold(crit.max_area, f64::min);
+    h2.sqrt().min(smallest_bound.sqrt())
+}
+
+/// The angle at corner `k` of `t` swept counter-clockwise from the
+/// constrained edge (v, next corner) to the next constrained edge.
+fn sector_angle(mesh: &Mesh, t: u32, k: usize) -> f64 {
+    let v = mesh.tris[t as usize].v[k];
+    let (mut t, mut k) = (t, k);
+    let mut total = 0.0;
+    for _ in 0..mesh.num_triangles() {
+        total += crate::geometry::angles(&mesh.points(t))[k];
+        let out = (k + 1) % 3;
+        let n = mesh.tris[t as usize].n[out];
+        if mesh.is_constrained(t, out) || n == NONE {
+            break;
+        }
+        t = n;
+        k = mesh.tris[t as usize].v.iter().position(|&x| x == v).unwrap_or(0);
+    }
+    total
+}
+
+#[inline]
+fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1])
+}
+
+#[inline]
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    dist2(a, b).sqrt()
+}
+
+fn edge_midpoint(p: &[[f64; 2]; 3], e: usize) -> [f64; 2] {
+    midpoint(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]])
+}
+
+/// Smallest angle of the two children of bisecting `p` across edge `l`.
+fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
+    let (c, a, b) = (p[l], p[EDGE_CORNERS[l][0]], p[EDGE_CORNERS[l][1]]);
+    let m = midpoint(a, b);
+    min_angle(&[c, a, m]).min(min_angle(&[c, m, b]))
+}
+
+/// Area centroid of the union of two triangles.
+fn pair_centroid(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
+    let (ap, aq) = (signed_area(p), signed_area(q));
+    let c = |t: &[[f64; 2]; 3], k: usize| (t[0][k] + t[1][k] + t[2][k]) / 3.0;
+    let w = ap + aq;
+    [(ap * c(p, 0) + aq * c(q, 0)) / w, (ap * c(p, 1) + aq * c(q, 1)) / w]
+}

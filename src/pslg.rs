@@ -1,0 +1,424 @@
+//! Planar straight-line graphs: the input of quality meshing (SPEC §3).
+//!
+//! A PSLG is points, segments between them (each with a marker carried by the
+//! mesh edges it becomes), hole points and region points. [`Pslg::validate`]
+//! rejects every input a constrained Delaunay triangulation cannot honour and
+//! names the culprit; all decisions are exact (`orient2d` and coordinate
+//! comparisons). Segment pairs are found through a uniform grid, so the check
+//! costs about O(P + S + length of the segments in cells), not O(S²).
+
+use crate::error::PslgError;
+use crate::mesh::{check_vertices, MAX_COORDINATE};
+use crate::predicates::orient2d;
+
+/// A region point: triangles in its component (the triangles reachable from
+/// the one containing it without crossing a segment) get `id` as their
+/// triangle marker and, if `max_area > 0`, that area bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Region {
+    pub point: [f64; 2],
+    pub id: i32,
+    /// Area bound for quality refinement; `<= 0`: none.
+    pub max_area: f64,
+}
+
+/// A planar straight-line graph.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Pslg {
+    /// Mesh vertex `i` is point `i`.
+    pub points: Vec<[f64; 2]>,
+    /// Point-index pairs (0-based).
+    pub segments: Vec<[u32; 2]>,
+    /// One marker per segment, or empty for all 0.
+    pub segment_markers: Vec<i32>,
+    /// Each hole point removes the component containing it.
+    pub holes: Vec<[f64; 2]>,
+    pub regions: Vec<Region>,
+    /// Mesh the whole convex hull (Triangle's `-c`): the hull edges become
+    /// constrained boundary edges (marker 0) and the exterior is not removed.
+    /// Implied when there are no segments.
+    pub convex_hull: bool,
+}
+
+impl Pslg {
+    /// A PSLG of points only (its convex hull gets meshed).
+    pub fn from_points(points: Vec<[f64; 2]>) -> Pslg {
+        Pslg { points, ..Pslg::default() }
+    }
+
+    /// Builds a PSLG from flat arrays as the C ABI passes them: `xy` holds
+    /// `x0, y0, x1, y1, ...`; `segments` two point indices per segment counted
+    /// from `index_base`; `segment_markers` one per segment (`None`: all 0);
+    /// `holes` x, y pairs; `regions` 4 numbers each: x, y, region id, max area
+    /// (`<= 0`: no bound), as in Triangle's region list.
+    pub fn from_flat(
+        xy: &[f64],
+        segments: &[i32],
+        segment_markers: Option<&[i32]>,
+        holes: &[f64],
+        regions: &[f64],
+        index_base: i32,
+    ) -> Result<Pslg, PslgError> {
+        use crate::error::MeshError::{BadIndexBase, WrongLength};
+        if index_base != 0 && index_base != 1 {
+            return Err(BadIndexBase { base: i64::from(index_base) }.into());
+        }
+        let multiple = |what: &'static str, len: usize, k: usize| {
+            if len % k == 0 {
+                Ok(())
+            } else {
+                Err(PslgError::from(WrongLength { what, expected: len - len % k + k, got: len }))
+            }
+        };
+        multiple("point coordinates", xy.len(), 2)?;
+        multiple("segment indices", segments.len(), 2)?;
+        multiple("hole coordinates", holes.len(), 2)?;
+        multiple("region entries", regions.len(), 4)?;
+        let n = xy.len() / 2;
+        let mut segs = Vec::with_capacity(segments.len() / 2);
+        for (s, pair) in segments.chunks_exact(2).enumerate() {
+            let mut out = [0u32; 2];
+            for end in 0..2 {
+                let index = i64::from(pair[end]);
+                let i = index - i64::from(index_base);
+                if i < 0 || i as u64 >= n as u64 {
+                    return Err(PslgError::SegmentIndexOutOfRange { segment: s, end, index, num_points: n });
+                }
+                out[end] = i as u32;
+            }
+            segs.push(out);
+        }
+        let markers = match segment_markers {
+            None => Vec::new(),
+            Some(m) if m.len() == segs.len() => m.to_vec(),
+            Some(m) => return Err(WrongLength { what: "segment markers", expected: segs.len(), got: m.len() }.into()),
+        };
+        let regions =
+            regions.chunks_exact(4).map(|r| Region { point: [r[0], r[1]], id: r[2] as i32, max_area: r[3] }).collect();
+        Ok(Pslg {
+            points: xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            segments: segs,
+            segment_markers: markers,
+            holes: holes.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
+            regions,
+            convex_hull: false,
+        })
+    }
+
+    /// Marker of segment `s`.
+    pub fn marker(&self, s: usize) -> i32 {
+        self.segment_markers.get(s).copied().unwrap_or(0)
+    }
+
+    /// Checks everything that does not need the triangulation: coordinates,
+    /// segment indices, duplicate points, crossing and overlapping segments,
+    /// segments through points, seeds. (Empty and unbounded domains and seeds
+    /// outside the domain are found while building the mesh.)
+    pub fn validate(&self) -> Result<(), PslgError> {
+        check_vertices(&self.points)?;
+        if !self.segment_markers.is_empty() && self.segment_markers.len() != self.segments.len() {
+            return Err(crate::error::MeshError::WrongLength {
+                what: "segment markers",
+                expected: self.segments.len(),
+                got: self.segment_markers.len(),
+            }
+            .into());
+        }
+        self.check_segment_ends()?;
+        self.check_seeds()?;
+        check_duplicates(&self.points)?;
+        Grid::new(self).check(self)
+    }
+
+    fn check_segment_ends(&self) -> Result<(), PslgError> {
+        let n = self.points.len();
+        for (s, seg) in self.segments.iter().enumerate() {
+            for (end, &i) in seg.iter().enumerate() {
+                if i as usize >= n {
+                    return Err(PslgError::SegmentIndexOutOfRange {
+                        segment: s,
+                        end,
+                        index: i64::from(i),
+                        num_points: n,
+                    });
+                }
+            }
+            if seg[0] == seg[1] {
+                return Err(PslgError::ZeroLengthSegment { segment: s, point: seg[0] as usize });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_seeds(&self) -> Result<(), PslgError> {
+        let ok = |p: [f64; 2]| p.iter().all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE);
+        if let Some(index) = self.holes.iter().position(|&p| !ok(p)) {
+            return Err(PslgError::NonFiniteSeed { what: "hole", index });
+        }
+        if let Some(index) = self.regions.iter().position(|r| !ok(r.point)) {
+            return Err(PslgError::NonFiniteSeed { what: "region", index });
+        }
+        if let Some(region) = self.regions.iter().position(|r| r.max_area.is_nan()) {
+            return Err(PslgError::BadRegionArea { region });
+        }
+        Ok(())
+    }
+}
+
+/// Lexicographic order on points: exact, and along a line it is the order
+/// of the points on that line.
+#[inline]
+fn lex_less(p: [f64; 2], q: [f64; 2]) -> bool {
+    p[0] < q[0] || (p[0] == q[0] && p[1] < q[1])
+}
+
+/// Duplicate points by sorting indices by coordinates (`+ 0.0` maps -0.0
+/// to 0.0, which `total_cmp` would otherwise keep apart).
+fn check_duplicates(points: &[[f64; 2]]) -> Result<(), PslgError> {
+    let key = |i: u32| {
+        let p = points[i as usize];
+        (p[0] + 0.0, p[1] + 0.0)
+    };
+    let mut order: Vec<u32> = (0..points.len() as u32).collect();
+    order.sort_unstable_by(|&a, &b| {
+        let (p, q) = (key(a), key(b));
+        p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)).then(a.cmp(&b))
+    });
+    match order.windows(2).find(|w| key(w[0]) == key(w[1])) {
+        Some(w) => Err(PslgError::DuplicatePoint { first: w[0] as usize, second: w[1] as usize }),
+        None => Ok(()),
+    }
+}
+
+/// The fault between segments `i` and `j`, if any (exact). T-junctions (an
+/// endpoint inside the other segment) are left to the point test, which
+/// names the point.
+fn pair_fault(pslg: &Pslg, i: usize, j: usize) -> Option<PslgError> {
+    let p = &pslg.points;
+    let ([a, b], [c, d]) = (pslg.segments[i], pslg.segments[j]);
+    let pair = [i.min(j), i.max(j)];
+    let shared = [a == c, a == d, b == c, b == d];
+    match shared.iter().filter(|&&x| x).count() {
+        2 => return Some(PslgError::OverlappingSegments { segments: pair }),
+        1 => {
+            let (s, x, y) = if a == c {
+                (a, b, d)
+            } else if a == d {
+                (a, b, c)
+            } else if b == c {
+                (b, a, d)
+            } else {
+                (b, a, c)
+            };
+            let (s, x, y) = (p[s as usize], p[x as usize], p[y as usize]);
+            let same_side = lex_less(s, x) == lex_less(s, y);
+            return (orient2d(s, x, y) == 0.0 && same_side)
+                .then_some(PslgError::OverlappingSegments { segments: pair });
+        }
+        _ => {}
+    }
+    let [pa, pb, pc, pd] = [a, b, c, d].map(|v| p[v as usize]);
+    let (o1, o2) = (orient2d(pa, pb, pc), orient2d(pa, pb, pd));
+    let (o3, o4) = (orient2d(pc, pd, pa), orient2d(pc, pd, pb));
+    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+        return Some(PslgError::CrossingSegments { segments: pair });
+    }
+    if o1 == 0.0 && o2 == 0.0 {
+        // Collinear, no shared endpoint: overlapping iff the intervals meet
+        // (touching at a point would need a shared or duplicate point).
+        let (lo1, hi1) = if lex_less(pa, pb) { (pa, pb) } else { (pb, pa) };
+        let (lo2, hi2) = if lex_less(pc, pd) { (pc, pd) } else { (pd, pc) };
+        if lex_less(lo1, hi2) && lex_less(lo2, hi1) {
+            return Some(PslgError::OverlappingSegments { segments: pair });
+        }
+    }
+    None
+}
+
+/// Whether point `q` lies strictly inside segment `s` (exact).
+fn point_on_segment(pslg: &Pslg, s: usize, q: u32) -> bool {
+    let [a, b] = pslg.segments[s];
+    if q == a || q == b {
+        return false;
+    }
+    let (pa, pb, pq) = (pslg.points[a as usize], pslg.points[b as usize], pslg.points[q as usize]);
+    let (lo, hi) = if lex_less(pa, pb) { (pa, pb) } else { (pb, pa) };
+    orient2d(pa, pb, pq) == 0.0 && lex_less(lo, pq) && lex_less(pq, hi)
+}
+
+/// A uniform grid over the points' bounding box with about one cell per
+/// segment; each segment is listed in every cell it may touch (one cell of
+/// slack against rounding), each point in its cell.
+struct Grid {
+    origin: [f64; 2],
+    h: f64,
+    nx: usize,
+    ny: usize,
+    /// (cell, segment), sorted.
+    segs: Vec<(u32, u32)>,
+    /// (cell, point), sorted.
+    pts: Vec<(u32, u32)>,
+}
+
+impl Grid {
+    fn new(pslg: &Pslg) -> Grid {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for p in &pslg.points {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
+        let cells = (pslg.segments.len().max(1) as f64).sqrt().ceil().min(4096.0);
+        let h = span / cells;
+        let dim = |k: usize| (((hi[k] - lo[k]) / h).floor() as usize + 1).clamp(1, 4097);
+        let mut g = Grid { origin: lo, h, nx: dim(0), ny: dim(1), segs: Vec::new(), pts: Vec::new() };
+        for (s, seg) in pslg.segments.iter().enumerate() {
+            g.rasterize(pslg.points[seg[0] as usize], pslg.points[seg[1] as usize], s as u32);
+        }
+        g.segs.sort_unstable();
+        g.segs.dedup();
+        g.pts = pslg.points.iter().enumerate().map(|(i, &p)| (g.cell(g.col(p[0]), g.row(p[1])), i as u32)).collect();
+        g.pts.sort_unstable();
+        g
+    }
+
+    fn col(&self, x: f64) -> usize {
+        (((x - self.origin[0]) / self.h).floor().max(0.0) as usize).min(self.nx - 1)
+    }
+
+    fn row(&self, y: f64) -> usize {
+        (((y - self.origin[1]) / self.h).floor().max(0.0) as usize).min(self.ny - 1)
+    }
+
+    fn cell(&self, i: usize, j: usize) -> u32 {
+        (j * self.nx + i) as u32
+    }
+
+    /// Lists segment `s` in each cell of each column it crosses, over the
+    /// rows its y-range in that column covers, widened by one row and column.
+    fn rasterize(&mut self, p: [f64; 2], q: [f64; 2], s: u32) {
+        let (p, q) = if p[0] <= q[0] { (p, q) } else { (q, p) };
+        let y_at = |x: f64| p[1] + (q[1] - p[1]) * ((x - p[0]) / (q[0] - p[0]));
+        let (c0, c1) = (self.col(p[0]).saturating_sub(1), (self.col(q[0]) + 1).min(self.nx - 1));
+        for i in c0..=c1 {
+            // The part of the segment over column i.
+            let x0 = (self.origin[0] + i as f64 * self.h).clamp(p[0], q[0]);
+            let x1 = (self.origin[0] + (i + 1) as f64 * self.h).clamp(p[0], q[0]);
+            let (ya, yb) = if q[0] > p[0] { (y_at(x0), y_at(x1)) } else { (p[1], q[1]) };
+            let (r0, r1) = (self.row(ya.min(yb)).saturating_sub(1), (self.row(ya.max(yb)) + 1).min(self.ny - 1));
+            for j in r0..=r1 {
+                let c = self.cell(i, j);
+                self.segs.push((c, s));
+            }
+        }
+    }
+
+    /// Runs the pair and point tests cell by cell.
+    fn check(&self, pslg: &Pslg) -> Result<(), PslgError> {
+        let mut k = 0;
+        while k < self.segs.len() {
+            let cell = self.segs[k].0;
+            let end = k + self.segs[k..].iter().take_while(|e| e.0 == cell).count();
+            let here = &self.segs[k..end];
+            for (x, &(_, i)) in here.iter().enumerate() {
+                for &(_, j) in &here[x + 1..] {
+                    if let Some(e) = pair_fault(pslg, i as usize, j as usize) {
+                        return Err(e);
+                    }
+                }
+            }
+            k = end;
+        }
+        self.check_points(pslg)
+    }
+
+    fn check_points(&self, pslg: &Pslg) -> Result<(), PslgError> {
+        let (mut a, mut b) = (0, 0);
+        while a < self.segs.len() && b < self.pts.len() {
+            let (cs, cp) = (self.segs[a].0, self.pts[b].0);
+            if cs < cp {
+                a += 1;
+            } else if cp < cs {
+                b += 1;
+            } else {
+                let seg_end = a + self.segs[a..].iter().take_while(|e| e.0 == cs).count();
+                let pt_end = b + self.pts[b..].iter().take_while(|e| e.0 == cp).count();
+                for &(_, s) in &self.segs[a..seg_end] {
+                    for &(_, q) in &self.pts[b..pt_end] {
+                        if point_on_segment(pslg, s as usize, q) {
+                            return Err(PslgError::SegmentThroughPoint { segment: s as usize, point: q as usize });
+                        }
+                    }
+                }
+                a = seg_end;
+                b = pt_end;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Pslg {
+        Pslg {
+            points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+            segments: vec![[0, 1], [1, 2], [2, 3], [3, 0]],
+            ..Pslg::default()
+        }
+    }
+
+    #[test]
+    fn valid_square() {
+        square().validate().unwrap();
+    }
+
+    #[test]
+    fn faults_are_named() {
+        let mut p = square();
+        p.segments.push([0, 2]);
+        p.segments.push([1, 3]);
+        assert_eq!(p.validate(), Err(PslgError::CrossingSegments { segments: [4, 5] }));
+        let mut p = square();
+        p.points.push([0.5, 0.0]);
+        assert_eq!(p.validate(), Err(PslgError::SegmentThroughPoint { segment: 0, point: 4 }));
+        let mut p = square();
+        p.points.push([1.0, 1.0]);
+        assert_eq!(p.validate(), Err(PslgError::DuplicatePoint { first: 2, second: 4 }));
+        let mut p = square();
+        p.segments.push([1, 0]);
+        assert_eq!(p.validate(), Err(PslgError::OverlappingSegments { segments: [0, 4] }));
+        let mut p = square();
+        p.segments.push([2, 2]);
+        assert_eq!(p.validate(), Err(PslgError::ZeroLengthSegment { segment: 4, point: 2 }));
+        let mut p = square();
+        p.segments.push([2, 7]);
+        assert!(matches!(p.validate(), Err(PslgError::SegmentIndexOutOfRange { segment: 4, end: 1, index: 7, .. })));
+    }
+
+    #[test]
+    fn long_collinear_overlap() {
+        let p = Pslg {
+            points: vec![[0.0, 0.0], [3.0, 0.0], [1.0, 0.0], [4.0, 0.0], [0.0, 1.0]],
+            segments: vec![[0, 1], [2, 3]],
+            ..Pslg::default()
+        };
+        // Point 2 lies inside segment 0: the pair test names the overlap first.
+        assert_eq!(p.validate(), Err(PslgError::OverlappingSegments { segments: [0, 1] }));
+    }
+
+    #[test]
+    fn flat_input() {
+        let xy = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
+        let p = Pslg::from_flat(&xy, &[1, 2, 2, 3, 3, 1], None, &[], &[0.2, 0.2, 5.0, 0.1], 1).unwrap();
+        assert_eq!(p.segments, vec![[0, 1], [1, 2], [2, 0]]);
+        assert_eq!(p.regions[0].id, 5);
+        let e = Pslg::from_flat(&xy, &[1, 2, 2, 4], None, &[], &[], 1).unwrap_err();
+        assert!(matches!(e, PslgError::SegmentIndexOutOfRange { segment: 1, end: 1, index: 4, .. }), "{e}");
+    }
+}

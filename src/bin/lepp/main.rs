@@ -8,6 +8,7 @@
 
 mod bench;
 mod paper;
+mod paper_delaunay;
 
 use std::process::ExitCode;
 
@@ -33,6 +34,7 @@ fn main() -> ExitCode {
     let words: Vec<&str> = args.iter().map(String::as_str).collect();
     let result = match words.as_slice() {
         ["paper", "bisection", rest @ ..] => paper::run(rest),
+        ["paper", "delaunay", rest @ ..] => paper_delaunay::run(rest),
         ["bench", "bisection", rest @ ..] => bench::run(rest),
         ["--help"] | ["-h"] | ["help"] => {
             println!("{USAGE}");

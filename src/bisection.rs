@@ -263,7 +263,8 @@ impl Mesh {
         let a = self.vertices[tri[EDGE_CORNERS[e][0]] as usize];
         let b = self.vertices[tri[EDGE_CORNERS[e][1]] as usize];
         let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
-        let m = [a[0], a[1], b[0], b[1], c[0], c[1]].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // The sum of magnitudes bounds `M` from above: a stricter test, and cheaper.
+        let m = a[0].abs() + a[1].abs() + b[0].abs() + b[1].abs() + c[0].abs() + c[1].abs();
         if naive > 256.0 * f64::EPSILON * m * m {
             return true;
         }

@@ -30,6 +30,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
         r.peak_bytes = measure_peak(&r.workload[..1], input);
     }
     print_table(&rows, &inputs.source);
+    single_marks_on_a_large_mesh();
     if let Some(path) = json {
         let text: String = rows.iter().map(|r| r.json() + "\n").collect();
         std::fs::write(path, text).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
@@ -316,4 +317,28 @@ fn print_table(rows: &[Row], source: &str) {
         );
     }
     println!("\nBudget = 64 bytes per triangle + 24 per vertex of the output; peak = resident memory during the call.");
+}
+
+/// (e): the cost of a refine call must follow the marks, not the mesh: one
+/// marked triangle per call on a ~1M-triangle mesh, 2000 calls in a row.
+fn single_marks_on_a_large_mesh() {
+    let mut m = generate::jittered_grid(708, 1);
+    let n0 = m.num_triangles();
+    let mut rng = Rng::new(77);
+    let mut times = Vec::new();
+    for _ in 0..2000 {
+        let t = rng.below(m.num_triangles()) as u32;
+        let t0 = Instant::now();
+        m.mark(&[t]).expect("in range");
+        m.refine();
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    let total: f64 = times.iter().sum();
+    let worst = times.iter().copied().fold(0.0, f64::max);
+    println!(
+        "\n(e) one marked triangle per call on a {n0}-triangle mesh, 2000 calls: median {:.2} µs, mean {:.2} µs, max {:.1} µs per call",
+        median(times) * 1e6,
+        total / 2000.0 * 1e6,
+        worst * 1e6
+    );
 }

@@ -224,16 +224,27 @@ impl Mesh {
         if self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
             return false;
         }
-        let tri = self.tris[u as usize].v;
-        let (a, b) = (tri[EDGE_CORNERS[e][0]], tri[EDGE_CORNERS[e][1]]);
-        let p = midpoint(self.vertices[a as usize], self.vertices[b as usize]);
-        if !self.splits_cleanly(u, e, p) || v.is_some_and(|(v, f)| !self.splits_cleanly(v, f, p)) {
+        // Corners are loaded once here and handed to the splits.
+        let (c, a, b) = self.corners(u, e);
+        let [pc, pa, pb] = [c, a, b].map(|i| self.vertices[i as usize]);
+        let p = midpoint(pa, pb);
+        if !clean_split(pc, pa, pb, p) {
             return false;
         }
+        let pd = match v {
+            Some((v, f)) => {
+                let pd = self.vertices[self.tris[v as usize].v[f] as usize];
+                if !clean_split(pd, pb, pa, p) {
+                    return false;
+                }
+                pd
+            }
+            None => pc,
+        };
         let m = self.vertices.len() as u32;
         self.vertices.push(p);
         self.new_vertex_parents.push([a.min(b), a.max(b)]);
-        let (u1, u2) = (u, self.split(u, e, m, run));
+        let (u1, u2) = (u, self.split_at(u, e, m, [pc, pa, pb, p], run));
         match v {
             None => {
                 self.tris[u1 as usize].n[0] = NONE;
@@ -241,7 +252,7 @@ impl Mesh {
             }
             Some((v, f)) => {
                 // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
-                let (v1, v2) = (v, self.split(v, f, m, run));
+                let (v1, v2) = (v, self.split_at(v, f, m, [pd, pb, pa, p], run));
                 self.tris[u1 as usize].n[0] = v2;
                 self.tris[v2 as usize].n[0] = u1;
                 self.tris[u2 as usize].n[0] = v1;
@@ -251,24 +262,18 @@ impl Mesh {
         true
     }
 
-    /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise:
-    /// false only for edges a few ulps long. The rounded midpoint is within
-    /// `eps * M` of the true one (`M` the largest coordinate magnitude), which
-    /// moves a child's orientation by at most about `3 eps M^2`; so a parent
-    /// whose naive orientation clears `256 eps M^2` (far above its rounding
-    /// error) has valid children, and only flatter ones need the exact test.
+    /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise
+    /// (see [`clean_split`]).
     pub(crate) fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
-        let tri = self.tris[t as usize].v;
-        let c = self.vertices[tri[e] as usize];
-        let a = self.vertices[tri[EDGE_CORNERS[e][0]] as usize];
-        let b = self.vertices[tri[EDGE_CORNERS[e][1]] as usize];
-        let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
-        // The sum of magnitudes bounds `M` from above: a stricter test, and cheaper.
-        let m = a[0].abs() + a[1].abs() + b[0].abs() + b[1].abs() + c[0].abs() + c[1].abs();
-        if naive > 256.0 * f64::EPSILON * m * m {
-            return true;
-        }
-        orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0
+        let (c, a, b) = self.corners(t, e);
+        clean_split(self.vertices[c as usize], self.vertices[a as usize], self.vertices[b as usize], p)
+    }
+
+    /// Corners `(c, a, b)` of triangle `t` named from its edge `e = ab`.
+    #[inline]
+    fn corners(&self, t: u32, e: usize) -> (u32, u32, u32) {
+        let v = self.tris[t as usize].v;
+        (v[e], v[EDGE_CORNERS[e][0]], v[EDGE_CORNERS[e][1]])
     }
 
     /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
@@ -276,6 +281,14 @@ impl Mesh {
     /// index returned. Local edge 0 of both children is the half of `ab`; the
     /// caller links it.
     pub(crate) fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
+        let (c, a, b) = self.corners(t, e);
+        let pts = [c, a, b, m].map(|i| self.vertices[i as usize]);
+        self.split_at(t, e, m, pts, run)
+    }
+
+    /// [`Mesh::split`] with the coordinates of `c, a, b, m` already at hand.
+    #[inline]
+    fn split_at(&mut self, t: u32, e: usize, m: u32, [pc, pa, pb, pm]: [[f64; 2]; 4], run: &mut Run) -> u32 {
         let ti = t as usize;
         let [ic, ia, ib] = [e, EDGE_CORNERS[e][0], EDGE_CORNERS[e][1]];
         let old = self.tris[ti];
@@ -292,9 +305,8 @@ impl Mesh {
             run.touched.push(t);
         }
         let parent = self.triangle_parent(t);
-        // The corners are in cache now: fill the children's longest-edge
-        // cache here rather than fetch the vertices again on a later visit.
-        let [pc, pa, pb, pm] = [c, a, b, m].map(|v| self.vertices[v as usize]);
+        // The corners are at hand: fill the children's longest-edge cache
+        // now rather than fetch the vertices again on a later visit.
         let longest = |p: [[f64; 2]; 3]| ((geometry::longest_edge(&p) + 1) as u8) << LONGEST_SHIFT;
         self.tris[ti] = Tri {
             v: [c, a, m],
@@ -319,6 +331,21 @@ impl Mesh {
         }
         t2
     }
+}
+
+/// Both children of splitting `t(c, a, b)` at the rounded midpoint `p` of
+/// `ab` are counter-clockwise: false only for edges a few ulps long. The
+/// rounded midpoint is within `eps * M` of the true one (`M` the largest
+/// coordinate magnitude), which moves a child's orientation by at most about
+/// `3 eps M^2`; so a parent whose naive orientation clears `256 eps M^2` (far
+/// above its rounding error) has valid children, and only flatter ones need
+/// the exact test.
+#[inline]
+fn clean_split(c: [f64; 2], a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
+    let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
+    // The sum of magnitudes bounds `M` from above: a stricter test, and cheaper.
+    let m = a[0].abs() + a[1].abs() + b[0].abs() + b[1].abs() + c[0].abs() + c[1].abs();
+    naive > 256.0 * f64::EPSILON * m * m || (orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0)
 }
 
 /// Scratch state of one refine call.

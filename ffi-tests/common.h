@@ -170,10 +170,10 @@ static inline int cmp_u64(const void *a, const void *b) {
  * Conformity, checked in C: indices in range, counter-clockwise triangles,
  * neighbour links symmetric across the same edge in opposite directions,
  * every edge in at most two triangles and in two exactly when both sides
- * link, and (for the unit square) boundary length 4 and area 1, which no
- * mesh with a hanging node or a hole could show.
+ * link, and the domain's area and boundary length (for the unit square 1
+ * and 4), which no mesh with a hanging node or a gap could show.
  */
-static inline void assert_conforming_unit_square(const LeppMesh *m) {
+static inline void assert_conforming_domain(const LeppMesh *m, double want_area, double want_boundary) {
     Snapshot s = snapshot(m);
     int base = lepp_mesh_index_base(m);
     size_t t, k;
@@ -215,12 +215,14 @@ static inline void assert_conforming_unit_square(const LeppMesh *m) {
         assert(run <= 2);
         k += run - 1;
     }
-    assert(fabs(area - 1.0) < 1e-12);
-    assert(fabs(boundary - 4.0) < 1e-12);
+    assert(fabs(area - want_area) < 1e-12 * want_area);
+    assert(fabs(boundary - want_boundary) < 1e-12 * want_boundary);
     free(keys);
     snapshot_free(&s);
     assert(lepp_mesh_verify(m) == LEPP_OK);
 }
+
+static inline void assert_conforming_unit_square(const LeppMesh *m) { assert_conforming_domain(m, 1.0, 4.0); }
 
 /* A small reproducible generator (the tests need no randomness beyond it). */
 static inline uint32_t lcg(uint32_t *state) {

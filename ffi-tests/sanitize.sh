@@ -57,7 +57,9 @@ run() {
 # AddressSanitizer + UndefinedBehaviorSanitizer.
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api-asan"
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads-asan"
+"$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_pslg.c "$LIB" "${LIBS[@]}" -o "$OUT/pslg-asan"
 run "test_api (asan+ubsan)" "$OUT/api-asan"
+run "test_pslg (asan+ubsan)" "$OUT/pslg-asan"
 run "test_threads (asan+ubsan)" "$OUT/threads-asan"
 if command -v "$CXX" > /dev/null 2>&1; then
     "$CXX" "${CXXFLAGS[@]}" "${SAN[@]}" ffi-tests/test_cpp.cpp "$LIB" "${LIBS[@]}" -o "$OUT/cpp-asan"
@@ -79,7 +81,9 @@ if command -v valgrind > /dev/null 2>&1; then
         --show-leak-kinds=definite,indirect --track-origins=yes)
     "$CC" "${CFLAGS[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api"
     "$CC" "${CFLAGS[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads"
+    "$CC" "${CFLAGS[@]}" ffi-tests/test_pslg.c "$LIB" "${LIBS[@]}" -o "$OUT/pslg"
     run "test_api (valgrind)" "${VG[@]}" "$OUT/api"
+    run "test_pslg (valgrind)" "${VG[@]}" "$OUT/pslg"
     run "test_threads (valgrind)" "${VG[@]}" "$OUT/threads"
 else
     echo "**********************************************************************"

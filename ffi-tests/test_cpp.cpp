@@ -1,7 +1,8 @@
 // The C++17 wrapper lepp.hpp: RAII and moves, exceptions with status and
 // message, vector getters, a lambda as mark callback (including one that
 // throws), refinement with conformity and parent checks, quality, 1-based
-// meshes, the panic boundary seen through the wrapper.
+// meshes, the panic boundary seen through the wrapper; Lepp-Delaunay:
+// Mesh::from_pslg, refine_quality with every strategy, errors, the budget.
 // Built with -std=c++17 -Wall -Wextra -Wpedantic -Werror.
 #undef NDEBUG
 #include <cassert>
@@ -249,6 +250,71 @@ void panic_boundary_through_the_wrapper() {
     // The destructor still frees the poisoned handle.
 }
 
+// The square [0,1]^2 with a diamond hole, markers 1 (outer) and 2 (hole).
+lepp::Mesh square_with_diamond(int base) {
+    const std::vector<double> xy = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.25, 0.75, 0.5, 0.5, 0.75, 0.25, 0.5};
+    std::vector<lepp::index_t> seg = {0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4};
+    for (auto &v : seg) v += base;
+    return lepp::Mesh::from_pslg(xy, seg, {1, 1, 1, 1, 2, 2, 2, 2}, {0.5, 0.5}, {0.1, 0.1, 3, 0.01}, base);
+}
+
+void pslg_and_quality_refinement() {
+    for (std::int32_t strategy : {LEPP_STRATEGY_IMPROVED, LEPP_STRATEGY_ORIGINAL, LEPP_STRATEGY_CENTROID}) {
+        lepp::Mesh m = square_with_diamond(1);
+        assert(m.index_base() == 1 && m.num_vertices() == 8 && m.num_triangles() == 8);
+        lepp::QualityParams p = lepp::quality_params(30);
+        p.strategy = strategy;
+        const lepp::QualityStats s = m.refine_quality(p);
+        assert(s.size == sizeof s && s.complete == 1 && s.bad_left == 0 && s.budget_exhausted == 0);
+        assert(strategy != LEPP_STRATEGY_CENTROID || s.centroids > 0);
+        const lepp::Quality q = m.quality();
+        assert(q.min_angle.min >= 30 - 1e-9 && q.area.max <= 0.01);
+        assert(std::fabs(q.total_area - 0.875) < 1e-12);
+        for (std::int32_t r : m.triangle_markers()) assert(r == 3);
+        const auto nbr = m.neighbors();
+        const auto em = m.edge_markers();
+        for (std::size_t k = 0; k < nbr.size(); k++) assert((nbr[k] == -1) == (em[k] != 0));
+        m.verify();
+        // Lepp-Bisection afterwards.
+        m.mark_all();
+        const lepp::RefineStats r = m.refine();
+        assert(r.complete == 1 && r.after.min_angle >= q.min_angle.min / 2);
+        m.verify();
+    }
+    // Defaults: 20 degrees.
+    lepp::Mesh d = square_with_diamond(0);
+    assert(d.refine_quality().complete == 1 && d.quality().min_angle.min >= 20 - 1e-9);
+}
+
+void pslg_errors_and_budget() {
+    const std::vector<double> sq = {0, 0, 1, 0, 1, 1, 0, 1};
+    expect_error(LEPP_ERR_SEGMENTS_CROSS, "segments 4 and 5 cross",
+                 [&] { lepp::Mesh::from_pslg(sq, {0, 1, 1, 2, 2, 3, 3, 0, 0, 2, 1, 3}); });
+    expect_error(LEPP_ERR_SEGMENT_THROUGH_POINT, "segment 1 passes through point 5", [&] {
+        std::vector<double> xy = sq;
+        xy.insert(xy.end(), {0.5, 0.0});
+        lepp::Mesh::from_pslg(xy, {1, 2, 2, 3, 3, 4, 4, 1}, {}, {}, {}, 1);
+    });
+    expect_error(LEPP_ERR_UNBOUNDED_DOMAIN, "enclose no area", [&] { lepp::Mesh::from_pslg(sq, {0, 1, 1, 2}); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "2 segments but 1 segment markers",
+                 [&] { lepp::Mesh::from_pslg(sq, {0, 1, 1, 2}, {7}); });
+    // No segments: the convex hull.
+    lepp::Mesh hull = lepp::Mesh::from_pslg(sq, {});
+    assert(hull.num_triangles() == 2);
+
+    lepp::Mesh m = square_with_diamond(0);
+    const auto before = m.triangles();
+    lepp::QualityParams p = lepp::quality_params(61);
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "min_angle_deg = 61", [&] { m.refine_quality(p); });
+    assert(m.triangles() == before);
+    p = lepp::quality_params(30);
+    p.max_new_vertices = 4;
+    const lepp::QualityStats s = m.refine_quality(p);
+    assert(s.complete == 0 && s.budget_exhausted == 1 && s.new_vertices == 4 && s.bad_left > 0);
+    assert(m.num_vertices() == 8 + 4);
+    m.verify();
+}
+
 }  // namespace
 
 int main() {
@@ -260,6 +326,8 @@ int main() {
     RUN(quality_and_clone);
     RUN(one_based_mesh);
     RUN(panic_boundary_through_the_wrapper);
+    RUN(pslg_and_quality_refinement);
+    RUN(pslg_errors_and_budget);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

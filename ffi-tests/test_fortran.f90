@@ -2,7 +2,9 @@
 ! errors through stat=, mark (list, helpers, a bind(c) callback), refine with
 ! statistics, conformity checked in Fortran, triangle and vertex parents
 ! (children inside parents, exact interpolation of a linear field), markers,
-! quality. Built with -std=f2008 -Wall -Wextra -Werror -fcheck=all.
+! quality; Lepp-Delaunay: a PSLG with a hole, its faults through stat=,
+! quality refinement with parameters, the budget stop, bisection afterwards.
+! Built with -std=f2008 -Wall -Wextra -Werror -fcheck=all.
 module lepp_test_support
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_ptr, c_f_pointer, c_size_t
   use lepp
@@ -47,13 +49,16 @@ contains
     end do
   end subroutine grid
 
-  !> Orientation, neighbour symmetry (1-based), area 1.
-  subroutine assert_conforming(mesh)
+  !> Orientation, neighbour symmetry (1-based), area 1 (or `want_area`).
+  subroutine assert_conforming(mesh, want_area)
     type(lepp_mesh), intent(in) :: mesh
+    real(c_double), intent(in), optional :: want_area
     real(c_double), allocatable :: xy(:, :)
     integer(c_int32_t), allocatable :: tri(:, :), nbr(:, :)
     integer :: t, i, j, n, back, a, b
-    real(c_double) :: o, area
+    real(c_double) :: o, area, want
+    want = 1
+    if (present(want_area)) want = want_area
     call lepp_mesh_get_vertices(mesh, xy)
     call lepp_mesh_get_triangles(mesh, tri)
     call lepp_mesh_get_neighbors(mesh, nbr)
@@ -77,7 +82,7 @@ contains
         call check(tri(mod(back, 3) + 1, n) == b .and. tri(mod(back + 1, 3) + 1, n) == a, 'same edge, opposite')
       end do
     end do
-    call check(abs(area - 1) < 1e-12_c_double, 'area 1')
+    call check(abs(area - want) < 1e-12_c_double*want, 'area')
     call lepp_mesh_verify(mesh)
   end subroutine assert_conforming
 
@@ -115,6 +120,7 @@ program test_fortran
   call mark_and_refine()
   call parents()
   call callback_and_quality()
+  call pslg_and_quality()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -327,5 +333,114 @@ contains
     call lepp_mesh_free(m)
     call done('callback_and_quality')
   end subroutine callback_and_quality
+
+  !> The square [0,2]^2 (marker 1) with a square hole [0.5,1.5]^2 (marker 2),
+  !> 1-based; region 4 with area bound 0.02.
+  subroutine pslg_and_quality()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 8), holes(2, 1), regions(4, 1)
+    integer(c_int32_t) :: seg(2, 8), markers(8)
+    integer(c_int32_t), allocatable :: tri(:, :), nbr(:, :), em(:, :), tm(:)
+    real(c_double), allocatable :: got(:, :)
+    type(lepp_quality_params) :: p
+    type(lepp_quality_stats) :: st
+    type(lepp_quality) :: q
+    integer :: stat, t, i
+    integer(c_size_t) :: nt
+    character(:), allocatable :: msg
+    xy = reshape([0.0_c_double, 0.0_c_double, 2.0_c_double, 0.0_c_double, 2.0_c_double, 2.0_c_double, &
+                  0.0_c_double, 2.0_c_double, 0.5_c_double, 0.5_c_double, 1.5_c_double, 0.5_c_double, &
+                  1.5_c_double, 1.5_c_double, 0.5_c_double, 1.5_c_double], [2, 8])
+    seg = reshape([1, 2, 2, 3, 3, 4, 4, 1, 5, 6, 6, 7, 7, 8, 8, 5], [2, 8])
+    markers = [1, 1, 1, 1, 2, 2, 2, 2]
+    holes(:, 1) = [1.0_c_double, 1.0_c_double]
+    regions(:, 1) = [0.25_c_double, 0.25_c_double, 4.0_c_double, 0.02_c_double]
+
+    ! Faults, 1-based in the messages.
+    call lepp_mesh_from_pslg(m, reshape([xy, xy(:, 3)], [2, 9]), seg, stat, markers, holes, regions)
+    call check(stat == LEPP_ERR_DUPLICATE_POINT .and. .not. lepp_mesh_is_valid(m), 'duplicate point')
+    msg = lepp_last_error()
+    call check(index(msg, 'points 3 and 9 have the same coordinates') > 0, 'message: '//msg)
+    call lepp_mesh_from_pslg(m, xy, reshape([seg, 1, 3, 2, 4], [2, 10]), stat)
+    call check(stat == LEPP_ERR_SEGMENTS_CROSS, 'crossing')
+    msg = lepp_last_error()
+    call check(index(msg, 'segments 9 and 10 cross') > 0, 'message: '//msg)
+    call lepp_mesh_from_pslg(m, xy, seg, stat, holes=reshape([5.0_c_double, 5.0_c_double], [2, 1]))
+    call check(stat == LEPP_ERR_SEED_OUTSIDE_DOMAIN, 'hole outside')
+    call lepp_mesh_from_pslg(m, xy, seg, stat, segment_markers=markers(1:3))
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'marker count')
+
+    call lepp_mesh_from_pslg(m, xy, seg, stat, markers, holes, regions)
+    call check(stat == LEPP_OK .and. lepp_mesh_num_triangles(m) == 8, 'CDT of the square with a hole')
+    call assert_conforming(m, 3.0_c_double)
+
+    ! Bad parameters fail before the mesh is touched.
+    nt = lepp_mesh_num_triangles(m)
+    p = lepp_quality_params_default()
+    call check(p%min_angle_deg == 20 .and. p%strategy == LEPP_STRATEGY_IMPROVED .and. p%constrained_first == 1, &
+               'defaults')
+    p%strategy = 9
+    call lepp_mesh_refine_quality(m, p, st, stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT .and. lepp_mesh_num_triangles(m) == nt, 'bad strategy')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, 'params->strategy = 9') > 0, 'message: '//msg)
+
+    ! The budget stop is not an error.
+    p = lepp_quality_params_default()
+    p%min_angle_deg = 30
+    p%max_new_vertices = 3
+    call lepp_mesh_refine_quality(m, p, st, stat)
+    call check(stat == LEPP_OK .and. st%complete == 0 .and. st%budget_exhausted == 1, 'budget stop')
+    call check(st%new_vertices == 3 .and. st%bad_left > 0, 'budget stats')
+    call check(st%size == storage_size(st, c_size_t)/8, 'stats layout matches C')
+
+    p%max_new_vertices = 0
+    p%strategy = LEPP_STRATEGY_CENTROID
+    call lepp_mesh_refine_quality(m, p, st)
+    call check(st%complete == 1 .and. st%bad_left == 0 .and. st%centroids > 0, 'complete at 30 degrees')
+    call lepp_mesh_quality(m, q)
+    call check(q%min_angle%min >= 30 - 1e-9_c_double, 'min angle 30')
+    call check(abs(q%min_angle%min - st%min_angle_deg) < 1e-9_c_double, 'stats agree with quality')
+    call assert_conforming(m, 3.0_c_double)
+
+    ! Markers: boundary edges carry their segment's marker; region 4 is bounded.
+    call lepp_mesh_get_vertices(m, got)
+    call lepp_mesh_get_triangles(m, tri)
+    call lepp_mesh_get_neighbors(m, nbr)
+    call lepp_mesh_get_edge_markers(m, em)
+    call lepp_mesh_get_triangle_markers(m, tm)
+    call check(all(tm == 4), 'region id')
+    do t = 1, size(tri, 2)
+      call check(abs(area_of(got(:, tri(1, t)), got(:, tri(2, t)), got(:, tri(3, t)))) <= 0.02_c_double, 'area bound')
+      do i = 1, 3
+        if (nbr(i, t) == -1) then
+          call check(em(i, t) == outer_or_hole(got(:, tri(mod(i, 3) + 1, t))), 'boundary marker')
+        else
+          call check(em(i, t) == 0, 'interior marker')
+        end if
+      end do
+    end do
+
+    ! Lepp-Bisection afterwards, 1-based.
+    call lepp_mesh_mark(m, [1_c_int32_t, int(lepp_mesh_num_triangles(m), c_int32_t)])
+    call lepp_mesh_refine(m)
+    call lepp_mesh_quality(m, q)
+    call check(q%min_angle%min >= 15 - 1e-9_c_double, 'bisection keeps half the angle')
+    call assert_conforming(m, 3.0_c_double)
+    call lepp_mesh_free(m)
+    call done('pslg_and_quality')
+  end subroutine pslg_and_quality
+
+  pure real(c_double) function area_of(a, b, c)
+    real(c_double), intent(in) :: a(2), b(2), c(2)
+    area_of = ((b(1) - a(1))*(c(2) - a(2)) - (b(2) - a(2))*(c(1) - a(1)))/2
+  end function area_of
+
+  !> 1 for a point on the outer square [0,2]^2, 2 for one on the hole.
+  pure integer function outer_or_hole(p)
+    real(c_double), intent(in) :: p(2)
+    outer_or_hole = 2
+    if (p(1) == 0 .or. p(1) == 2 .or. p(2) == 0 .or. p(2) == 2) outer_or_hole = 1
+  end function outer_or_hole
 
 end program test_fortran

@@ -1,6 +1,6 @@
 !> lepp.f90: Fortran 2008 bindings for lepp (Rivara's Lepp-Bisection
-!> refinement of 2-D triangle meshes), over iso_c_binding and the C API in
-!> lepp.h. Compile this file with your program and link liblepp:
+!> refinement of 2-D triangle meshes and Lepp-Delaunay quality meshes of
+!> planar straight-line graphs), over iso_c_binding and the C API in lepp.h. Compile this file with your program and link liblepp:
 !>
 !>     gfortran -c lepp.f90 && gfortran prog.f90 lepp.o liblepp.a -lpthread -ldl -lm
 !>
@@ -8,7 +8,8 @@
 !>   0-based); -1 means "none" (a boundary edge's neighbour) in either base.
 !> * Arrays are shaped as a Fortran code keeps them: coordinates xy(2, nv),
 !>   triangles, neighbours and edge markers (3, nt), vertex parents (2, nv),
-!>   triangle markers and parents (nt). Getters allocate their output.
+!>   triangle markers and parents (nt); PSLG segments (2, ns), holes (2, nh),
+!>   regions (4, nr). Getters allocate their output.
 !> * Every procedure that can fail takes an optional integer `stat`: it gets
 !>   LEPP_OK (0) or the error status, and lepp_mesh_last_error(mesh) (or
 !>   lepp_last_error() for creation) tells what was wrong. Without `stat` a
@@ -18,7 +19,7 @@
 !>   derived type copies the reference, not the mesh (use lepp_mesh_clone).
 !> * Distinct meshes may be used from different threads at the same time.
 module lepp
-  use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_size_t, c_double, c_char, c_ptr, c_funptr, &
+  use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_ptr, c_funptr, &
                                          c_null_ptr, c_associated, c_loc, c_funloc, c_f_pointer, &
                                          c_sizeof
   use, intrinsic :: iso_fortran_env, only: error_unit
@@ -44,13 +45,29 @@ module lepp
     enumerator :: LEPP_ERR_TOO_LARGE = 14
     enumerator :: LEPP_ERR_CALLBACK = 15
     enumerator :: LEPP_ERR_INTERNAL = 16
+    enumerator :: LEPP_ERR_DUPLICATE_POINT = 17
+    enumerator :: LEPP_ERR_ZERO_LENGTH_SEGMENT = 18
+    enumerator :: LEPP_ERR_SEGMENTS_CROSS = 19
+    enumerator :: LEPP_ERR_SEGMENTS_OVERLAP = 20
+    enumerator :: LEPP_ERR_SEGMENT_THROUGH_POINT = 21
+    enumerator :: LEPP_ERR_UNBOUNDED_DOMAIN = 22
+    enumerator :: LEPP_ERR_EMPTY_DOMAIN = 23
+    enumerator :: LEPP_ERR_SEED_OUTSIDE_DOMAIN = 24
+    enumerator :: LEPP_ERR_SEED_ON_BOUNDARY = 25
   end enum
 
   public :: LEPP_OK, LEPP_ERR_NULL_ARGUMENT, LEPP_ERR_INVALID_ARGUMENT, LEPP_ERR_BAD_INDEX_BASE, &
             LEPP_ERR_BUFFER_TOO_SMALL, LEPP_ERR_INDEX_OUT_OF_RANGE, LEPP_ERR_NON_FINITE, &
             LEPP_ERR_COORDINATE_RANGE, LEPP_ERR_REPEATED_VERTEX, LEPP_ERR_DEGENERATE_TRIANGLE, &
             LEPP_ERR_NON_MANIFOLD, LEPP_ERR_OVERLAP, LEPP_ERR_DUPLICATE, LEPP_ERR_INCONSISTENT_MARKER, &
-            LEPP_ERR_TOO_LARGE, LEPP_ERR_CALLBACK, LEPP_ERR_INTERNAL
+            LEPP_ERR_TOO_LARGE, LEPP_ERR_CALLBACK, LEPP_ERR_INTERNAL, &
+            LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_ZERO_LENGTH_SEGMENT, LEPP_ERR_SEGMENTS_CROSS, &
+            LEPP_ERR_SEGMENTS_OVERLAP, LEPP_ERR_SEGMENT_THROUGH_POINT, LEPP_ERR_UNBOUNDED_DOMAIN, &
+            LEPP_ERR_EMPTY_DOMAIN, LEPP_ERR_SEED_OUTSIDE_DOMAIN, LEPP_ERR_SEED_ON_BOUNDARY
+
+  !> Point selection of lepp_mesh_refine_quality (lepp_quality_params%strategy).
+  integer(c_int32_t), parameter, public :: LEPP_STRATEGY_IMPROVED = 0, LEPP_STRATEGY_ORIGINAL = 1, &
+                                           LEPP_STRATEGY_CENTROID = 2
 
   !> Kind of lepp indices (int32_t).
   integer, parameter, public :: lepp_index_kind = c_int32_t
@@ -94,6 +111,29 @@ module lepp
     integer(c_size_t) :: regions(7)
   end type lepp_quality
 
+  !> Parameters of lepp_mesh_refine_quality (LeppQualityParams). Start from
+  !> lepp_quality_params_default() and change what you need; see lepp.h for
+  !> each field. max_new_vertices is a uint64_t in C (0 = default budget).
+  type, bind(c), public :: lepp_quality_params
+    integer(c_size_t) :: size
+    real(c_double) :: min_angle_deg, max_area
+    integer(c_int32_t) :: strategy, constrained_first
+    integer(c_int64_t) :: max_new_vertices
+    real(c_double) :: min_edge_fraction
+  end type lepp_quality_params
+
+  !> What one lepp_mesh_refine_quality did (LeppQualityStats); `size` is set by the wrapper.
+  type, bind(c), public :: lepp_quality_stats
+    integer(c_size_t) :: size
+    integer(c_size_t) :: targets, processed, terminal_midpoints, constrained_midpoints, midsize_midpoints, &
+                         centroids, new_vertices, flips, newly_constrained_edges
+    real(c_double) :: min_input_angle_deg
+    integer(c_size_t) :: small_input_angles
+    real(c_double) :: min_angle_deg, max_angle_deg
+    integer(c_size_t) :: bad_left, bad_at_input_corners, set_aside_at_floor, set_aside_other
+    integer(c_int32_t) :: budget_exhausted, complete
+  end type lepp_quality_stats
+
   !> The mark callback: return > 0 to mark triangle `triangle` (in the mesh's
   !> index base), 0 to leave it, < 0 to abort (nothing is marked).
   !> xy = (x1, y1, x2, y2, x3, y3), counter-clockwise.
@@ -118,6 +158,7 @@ module lepp
   public :: lepp_mesh_mark_min_angle_below, lepp_mesh_mark_near, lepp_mesh_clear_marks
   public :: lepp_mesh_refine, lepp_mesh_get_triangle_parents, lepp_mesh_get_vertex_parents
   public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error
+  public :: lepp_mesh_from_pslg, lepp_quality_params_default, lepp_mesh_refine_quality
 
   ! Raw C interfaces (private).
   interface
@@ -139,6 +180,28 @@ module lepp
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_triangles
+    function c_from_pslg(xy, np, seg, ns, markers, holes, nh, regions, nr, base, out) &
+      bind(c, name='lepp_mesh_from_pslg') result(s)
+      import :: c_double, c_size_t, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xy(*)
+      integer(c_size_t), value :: np, ns, nh, nr
+      integer(c_int32_t), intent(in) :: seg(*)
+      type(c_ptr), value :: markers, holes, regions
+      integer(c_int32_t), value :: base
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_from_pslg
+    subroutine c_quality_params_default(p) bind(c, name='lepp_quality_params_default')
+      import :: lepp_quality_params
+      type(lepp_quality_params), intent(out) :: p
+    end subroutine c_quality_params_default
+    function c_refine_quality(mesh, params, stats) bind(c, name='lepp_mesh_refine_quality') result(s)
+      import :: c_ptr, c_int, lepp_quality_params
+      type(c_ptr), value :: mesh
+      type(lepp_quality_params), intent(in) :: params
+      type(c_ptr), value :: stats
+      integer(c_int) :: s
+    end function c_refine_quality
     subroutine c_free(mesh) bind(c, name='lepp_mesh_free')
       import :: c_ptr
       type(c_ptr), value :: mesh
@@ -362,6 +425,106 @@ contains
     if (s == LEPP_OK) mesh%ptr = out
     call finish(s, c_null_ptr, stat)
   end subroutine lepp_mesh_create
+
+  !> Creates `mesh` as the constrained Delaunay triangulation of a planar
+  !> straight-line graph: points xy(2, np), segments(2, ns) of point indices
+  !> counted from `index_base` (default 1), optional segment_markers(ns)
+  !> (default all 0), hole points holes(2, nh), and regions(4, nr) = x, y,
+  !> region id, max area (<= 0: none). With no segments the convex hull is
+  !> meshed. `mesh` must not hold a mesh already. On failure `mesh` is left
+  !> unassociated and lepp_last_error() names the offending entries
+  !> (LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_SEGMENTS_CROSS, ...; see lepp.h).
+  subroutine lepp_mesh_from_pslg(mesh, xy, segments, stat, segment_markers, holes, regions, index_base)
+    type(lepp_mesh), intent(out) :: mesh
+    real(c_double), intent(in) :: xy(:, :)
+    integer(c_int32_t), intent(in) :: segments(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_int32_t), intent(in), optional :: segment_markers(:)
+    real(c_double), intent(in), optional :: holes(:, :), regions(:, :)
+    integer, intent(in), optional :: index_base
+    integer(c_int32_t), allocatable, target :: mk(:)
+    real(c_double), allocatable, target :: hl(:), rg(:)
+    type(c_ptr) :: p_mk, p_hl, p_rg, out
+    integer(c_size_t) :: nh, nr
+    integer(c_int32_t) :: base
+    integer(c_int) :: s
+    base = 1
+    if (present(index_base)) base = int(index_base, c_int32_t)
+    p_mk = c_null_ptr
+    p_hl = c_null_ptr
+    p_rg = c_null_ptr
+    nh = 0
+    nr = 0
+    if (size(xy, 1) /= 2 .or. size(segments, 1) /= 2) then
+      call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                  'lepp_mesh_from_pslg: xy must be shaped (2, np) and segments (2, ns)')
+      return
+    end if
+    if (present(segment_markers)) then
+      if (size(segment_markers) /= size(segments, 2)) then
+        call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                    'lepp_mesh_from_pslg: segment_markers needs one entry per segment')
+        return
+      end if
+      mk = segment_markers
+      if (size(mk) > 0) p_mk = c_loc(mk)
+    end if
+    if (present(holes)) then
+      if (size(holes, 1) /= 2) then
+        call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, 'lepp_mesh_from_pslg: holes must be shaped (2, nh)')
+        return
+      end if
+      nh = int(size(holes, 2), c_size_t)
+      hl = reshape(holes, [size(holes)])
+      if (nh > 0) p_hl = c_loc(hl)
+    end if
+    if (present(regions)) then
+      if (size(regions, 1) /= 4) then
+        call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                    'lepp_mesh_from_pslg: regions must be shaped (4, nr)')
+        return
+      end if
+      nr = int(size(regions, 2), c_size_t)
+      rg = reshape(regions, [size(regions)])
+      if (nr > 0) p_rg = c_loc(rg)
+    end if
+    out = c_null_ptr
+    s = c_from_pslg(xy, int(size(xy, 2), c_size_t), segments, int(size(segments, 2), c_size_t), p_mk, &
+                    p_hl, nh, p_rg, nr, base, out)
+    if (s == LEPP_OK) mesh%ptr = out
+    call finish(s, c_null_ptr, stat)
+  end subroutine lepp_mesh_from_pslg
+
+  !> The default parameters of lepp_mesh_refine_quality (size set): 20 degrees,
+  !> no area bound, LEPP_STRATEGY_IMPROVED, constrained targets first.
+  function lepp_quality_params_default() result(p)
+    type(lepp_quality_params) :: p
+    call c_quality_params_default(p)
+  end function lepp_quality_params_default
+
+  !> Lepp-Delaunay quality refinement of any mesh (see lepp.h). Without
+  !> `params` the defaults apply. Bad parameters fail before the mesh is
+  !> touched. Stopping on the budget is not an error: stat = LEPP_OK and
+  !> stats%complete = 0.
+  subroutine lepp_mesh_refine_quality(mesh, params, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    type(lepp_quality_params), intent(in), optional :: params
+    type(lepp_quality_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    type(lepp_quality_params) :: p
+    type(c_ptr) :: ps
+    if (present(params)) then
+      p = params
+    else
+      p = lepp_quality_params_default()
+    end if
+    ps = c_null_ptr
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      ps = c_loc(stats)
+    end if
+    call finish(c_refine_quality(mesh%ptr, p, ps), mesh%ptr, stat)
+  end subroutine lepp_mesh_refine_quality
 
   !> Releases the mesh (an unassociated one is fine).
   subroutine lepp_mesh_free(mesh)

@@ -1,5 +1,12 @@
 // lepp.hpp: a small C++17 wrapper over the C API in lepp.h.
 //
+// * lepp::Mesh::from_pslg() and Mesh::refine_quality() give Lepp-Delaunay
+//   quality meshes of planar straight-line graphs:
+//
+//     lepp::Mesh m = lepp::Mesh::from_pslg(xy, segments, markers, holes);
+//     lepp::QualityParams p = lepp::quality_params(30.0);
+//     lepp::QualityStats s = m.refine_quality(p);  // s.complete == 1
+//
 // * lepp::Mesh owns a LeppMesh handle: move-only, freed by its destructor.
 // * Every failed call throws lepp::Error, which carries the LeppStatus and the
 //   library's message (naming the offending index and value). A failed call
@@ -46,6 +53,8 @@ using index_t = lepp_index_t;
 using Status = LeppStatus;
 using RefineStats = LeppRefineStats;
 using Quality = LeppQuality;
+using QualityParams = LeppQualityParams;
+using QualityStats = LeppQualityStats;
 
 /// A failed lepp call: the status and the library's message.
 class Error : public std::runtime_error {
@@ -61,6 +70,14 @@ private:
 
 /// True when the library that is linked is the one this header describes.
 inline bool library_matches_header() noexcept { return lepp_version() == LEPP_VERSION; }
+
+/// The defaults of lepp_quality_params_default(), with θ = `min_angle_deg`.
+inline QualityParams quality_params(double min_angle_deg = 20.0) noexcept {
+    QualityParams p;
+    lepp_quality_params_default(&p);
+    p.min_angle_deg = min_angle_deg;
+    return p;
+}
 
 namespace detail {
 
@@ -92,6 +109,30 @@ public:
 
     Mesh(const std::vector<double> &xy, const std::vector<index_t> &triangles, int index_base = 0)
         : Mesh(flat_size_checked(xy.size(), 2, "xy"), xy, triangles, index_base) {}
+
+    /// The constrained Delaunay triangulation of a planar straight-line graph
+    /// (see lepp_mesh_from_pslg): `xy` = x0, y0, ...; `segments` = 2 point
+    /// indices per segment counted from `index_base`; `segment_markers` one
+    /// per segment or empty (all 0); `holes` x, y pairs; `regions` 4 numbers
+    /// each (x, y, region id, max area). Throws lepp::Error on a bad PSLG.
+    static Mesh from_pslg(const std::vector<double> &xy, const std::vector<index_t> &segments,
+                          const std::vector<std::int32_t> &segment_markers = {},
+                          const std::vector<double> &holes = {}, const std::vector<double> &regions = {},
+                          int index_base = 0) {
+        const std::size_t np = flat_size_checked(xy.size(), 2, "xy");
+        const std::size_t ns = flat_size_checked(segments.size(), 2, "segments");
+        if (!segment_markers.empty() && segment_markers.size() != ns)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, "lepp::Mesh::from_pslg: " + std::to_string(ns) +
+                                                       " segments but " + std::to_string(segment_markers.size()) +
+                                                       " segment markers");
+        LeppMesh *m = nullptr;
+        detail::check(lepp_mesh_from_pslg(xy.data(), np, segments.data(), ns,
+                                          segment_markers.empty() ? nullptr : segment_markers.data(), holes.data(),
+                                          flat_size_checked(holes.size(), 2, "holes"), regions.data(),
+                                          flat_size_checked(regions.size(), 4, "regions"), index_base, &m),
+                      nullptr);
+        return Mesh(m);
+    }
 
     /// Takes ownership of a handle from the C API (not NULL).
     static Mesh adopt(LeppMesh *handle) {
@@ -248,6 +289,16 @@ public:
     }
     /// Refines without measuring.
     void refine_fast() { check(lepp_mesh_refine(mesh_, nullptr)); }
+
+    /// Lepp-Delaunay quality refinement (see lepp_mesh_refine_quality). Bad
+    /// parameters throw before the mesh is touched; stopping on the budget
+    /// does not throw: check the result's `complete`.
+    QualityStats refine_quality(const QualityParams &params = quality_params()) {
+        QualityStats s{};
+        s.size = sizeof s;
+        check(lepp_mesh_refine_quality(mesh_, &params, &s));
+        return s;
+    }
 
     Quality quality() const {
         Quality q{};

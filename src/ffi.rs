@@ -21,8 +21,10 @@
 #![allow(clippy::missing_safety_doc)]
 
 use crate::bisection::MeshStatistics;
-use crate::error::MeshError;
+use crate::error::{MeshError, PslgError};
+use crate::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
+use crate::pslg::Pslg;
 use crate::quality::Summary;
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void};
@@ -88,6 +90,27 @@ pub enum LeppStatus {
     /// every further call on it returns `LEPP_ERR_INTERNAL`, except
     /// `lepp_mesh_free()`, `lepp_mesh_last_error()` and the count functions.
     LEPP_ERR_INTERNAL = 16,
+    /// Two PSLG points have the same coordinates (the message names both).
+    LEPP_ERR_DUPLICATE_POINT = 17,
+    /// A PSLG segment joins a point to itself.
+    LEPP_ERR_ZERO_LENGTH_SEGMENT = 18,
+    /// Two PSLG segments cross at a point interior to both.
+    LEPP_ERR_SEGMENTS_CROSS = 19,
+    /// Two PSLG segments are collinear and share more than a point (or repeat).
+    LEPP_ERR_SEGMENTS_OVERLAP = 20,
+    /// A PSLG point lies inside a segment it is not an endpoint of.
+    LEPP_ERR_SEGMENT_THROUGH_POINT = 21,
+    /// The segments enclose no area (removing the exterior removed everything).
+    LEPP_ERR_UNBOUNDED_DOMAIN = 22,
+    /// Nothing is left to mesh: the holes remove every triangle, or there are
+    /// fewer than three points, or all points lie on one line.
+    LEPP_ERR_EMPTY_DOMAIN = 23,
+    /// A hole or region point lies outside the domain (outside the convex
+    /// hull, in the exterior, or in a hole).
+    LEPP_ERR_SEED_OUTSIDE_DOMAIN = 24,
+    /// A hole or region point lies on a segment or a point, so the side it
+    /// selects is ambiguous.
+    LEPP_ERR_SEED_ON_BOUNDARY = 25,
 }
 
 /// An opaque triangle mesh with its index base, pending marks, parent records
@@ -236,6 +259,109 @@ pub struct LeppQuality {
     pub num_quasi_equilateral: usize,
     /// Triangles per similarity region, in the order I, II, III, IV.a, IV.b, V, VI.
     pub regions: [usize; 7],
+}
+
+/// `LeppQualityParams::strategy`: Algorithm 5.1 of the thesis (the default).
+/// A constrained midsize edge of a terminal triangle is split when that
+/// triangle is bad or the terminal midpoint lies close to its midpoint; works
+/// up to θ of about 30-34 degrees.
+pub const LEPP_STRATEGY_IMPROVED: i32 = 0;
+/// `LeppQualityParams::strategy`: Algorithm 3.5 (Lepp-Delaunay as first
+/// published): a constrained midsize edge is split when bisecting the terminal
+/// triangle would make an angle below 30 degrees.
+pub const LEPP_STRATEGY_ORIGINAL: i32 = 1;
+/// `LeppQualityParams::strategy`: the Rivara-Calderon variant, inserting the
+/// centroid of the terminal pair (the midpoint for a constrained or boundary
+/// terminal edge).
+pub const LEPP_STRATEGY_CENTROID: i32 = 2;
+
+/// What `lepp_mesh_refine_quality()` aims for and its limits. Always start
+/// from `lepp_quality_params_default()`, which sets `size` and every field,
+/// then change what you need. A `size` smaller than this layout is refused
+/// with `LEPP_ERR_INVALID_ARGUMENT`; new fields will only ever be appended.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LeppQualityParams {
+    /// `sizeof(LeppQualityParams)` (set by `lepp_quality_params_default()`).
+    pub size: usize,
+    /// θ in degrees, `0 <= θ < 60`: triangles with a smaller angle are refined;
+    /// 0 = no angle criterion. Default 20. Termination is proven up to about
+    /// 30 degrees (Algorithm 5.1, input angles at least 33.56 degrees).
+    pub min_angle_deg: f64,
+    /// Global area bound; `<= 0`: none (default). Region bounds given to
+    /// `lepp_mesh_from_pslg()` apply as well (the smaller one wins).
+    pub max_area: f64,
+    /// `LEPP_STRATEGY_IMPROVED` (default), `_ORIGINAL` or `_CENTROID`.
+    pub strategy: i32,
+    /// 1 (default): process targets with a constrained edge first
+    /// (Algorithm 5.2); 0: in creation order.
+    pub constrained_first: i32,
+    /// Budget of new vertices; 0 (default) = 1,000,000 + 10 per vertex + 4 per
+    /// unit of (area / area bound). Stopping on it is not an error: the call
+    /// returns `LEPP_OK` with `stats->complete = 0`.
+    pub max_new_vertices: u64,
+    /// Floor on edge length for angle-driven refinement, as a fraction of the
+    /// input's smallest feature (shortest edge, smallest distance from a vertex
+    /// to a constrained edge of its triangle, side of the smallest area
+    /// bound), `0 <= value < 1`; 0 = no floor. Default 0.125: it only stops the
+    /// cascades at small input angles.
+    pub min_edge_fraction: f64,
+}
+
+/// What one `lepp_mesh_refine_quality()` did. Set `size =
+/// sizeof(LeppQualityStats)` before the call; the protocol is that of
+/// `LeppRefineStats`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppQualityStats {
+    /// In: `sizeof(LeppQualityStats)`. Out: bytes written.
+    pub size: usize,
+    /// Bad triangles at the start (after the initial flips).
+    pub targets: usize,
+    /// Targets (initial or created on the way) still present when their turn came.
+    pub processed: usize,
+    /// Points inserted at the midpoint of a Lepp's terminal edge.
+    pub terminal_midpoints: usize,
+    /// Points inserted at the midpoint of a constrained edge instead (a
+    /// target's own constrained longest or midsize edge, or a terminal
+    /// triangle's constrained midsize edge).
+    pub constrained_midpoints: usize,
+    /// Points inserted at the midpoint of an obtuse terminal target's midsize
+    /// edge, to break the similarity cycle of Theorem 3.14.
+    pub midsize_midpoints: usize,
+    /// Centroids of terminal pairs inserted.
+    pub centroids: usize,
+    /// All points inserted (the sum of the four above).
+    pub new_vertices: usize,
+    /// Edge flips, the initial pass to a constrained Delaunay mesh included.
+    pub flips: usize,
+    /// Edges made constrained at the start because they are boundary edges,
+    /// carry a non-zero marker or separate triangle markers (0 for a mesh from
+    /// `lepp_mesh_from_pslg()`).
+    pub newly_constrained_edges: usize,
+    /// Smallest angle between two constrained edges of the input (degrees;
+    /// 180 if none).
+    pub min_input_angle_deg: f64,
+    /// Input corners below max(θ, 33.56 degrees), where termination is not proven.
+    pub small_input_angles: usize,
+    /// Smallest angle of the result, degrees.
+    pub min_angle_deg: f64,
+    /// Largest angle of the result, degrees.
+    pub max_angle_deg: f64,
+    /// Triangles still failing a criterion at the end.
+    pub bad_left: usize,
+    /// Of those, triangles left alone because their small angle is (or is
+    /// forced by) a small input angle.
+    pub bad_at_input_corners: usize,
+    /// Targets set aside because the edge to split was below the length floor.
+    pub set_aside_at_floor: usize,
+    /// Targets set aside because the point could not be inserted in floating
+    /// point, or after too many steps.
+    pub set_aside_other: usize,
+    /// 1 if the vertex budget stopped the run.
+    pub budget_exhausted: i32,
+    /// 1 if no triangle is left bad.
+    pub complete: i32,
 }
 
 // ---------------------------------------------------------------------------
@@ -507,6 +633,56 @@ fn mesh_error(e: MeshError, base: i32) -> Fail {
     Fail { status: status_of(&e), message }
 }
 
+fn pslg_status(e: &PslgError) -> LeppStatus {
+    use LeppStatus::*;
+    use PslgError::*;
+    match e {
+        Mesh(m) => status_of(m),
+        DuplicatePoint { .. } => LEPP_ERR_DUPLICATE_POINT,
+        SegmentIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        ZeroLengthSegment { .. } => LEPP_ERR_ZERO_LENGTH_SEGMENT,
+        CrossingSegments { .. } => LEPP_ERR_SEGMENTS_CROSS,
+        OverlappingSegments { .. } => LEPP_ERR_SEGMENTS_OVERLAP,
+        SegmentThroughPoint { .. } => LEPP_ERR_SEGMENT_THROUGH_POINT,
+        NonFiniteSeed { .. } => LEPP_ERR_NON_FINITE,
+        BadRegionArea { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        DegenerateInput { .. } | EmptyDomain => LEPP_ERR_EMPTY_DOMAIN,
+        UnboundedDomain => LEPP_ERR_UNBOUNDED_DOMAIN,
+        SeedOutsideDomain { .. } => LEPP_ERR_SEED_OUTSIDE_DOMAIN,
+        SeedOnBoundary { .. } => LEPP_ERR_SEED_ON_BOUNDARY,
+        // Validated input that spade refuses would be a bug in lepp.
+        Triangulation { .. } => LEPP_ERR_INTERNAL,
+    }
+}
+
+/// The PSLG error with its positions (points, segments, segment ends, hole
+/// and region entries) counted from `base`; raw indices stay as given.
+fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
+    use PslgError::*;
+    let b = base as usize;
+    match e.clone() {
+        Mesh(m) => Mesh(in_base(&m, base)),
+        DuplicatePoint { first, second } => DuplicatePoint { first: first + b, second: second + b },
+        SegmentIndexOutOfRange { segment, end, index, num_points } => {
+            SegmentIndexOutOfRange { segment: segment + b, end: end + b, index, num_points }
+        }
+        ZeroLengthSegment { segment, point } => ZeroLengthSegment { segment: segment + b, point: point + b },
+        CrossingSegments { segments } => CrossingSegments { segments: segments.map(|s| s + b) },
+        OverlappingSegments { segments } => OverlappingSegments { segments: segments.map(|s| s + b) },
+        SegmentThroughPoint { segment, point } => SegmentThroughPoint { segment: segment + b, point: point + b },
+        NonFiniteSeed { what, index } => NonFiniteSeed { what, index: index + b },
+        BadRegionArea { region } => BadRegionArea { region: region + b },
+        SeedOutsideDomain { what, index } => SeedOutsideDomain { what, index: index + b },
+        SeedOnBoundary { what, index } => SeedOnBoundary { what, index: index + b },
+        other @ (DegenerateInput { .. } | UnboundedDomain | EmptyDomain | Triangulation { .. }) => other,
+    }
+}
+
+fn pslg_error(e: PslgError, base: i32) -> Fail {
+    let message = pslg_in_base(&e, base).to_string();
+    Fail { status: pslg_status(&e), message }
+}
+
 fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
 }
@@ -570,6 +746,15 @@ pub extern "C" fn lepp_status_str(status: c_int) -> *const c_char {
             14 => c"count exceeds the 32-bit index limit",
             15 => c"the mark callback aborted the call",
             16 => c"internal error (a bug in lepp)",
+            17 => c"two PSLG points have the same coordinates",
+            18 => c"a PSLG segment has zero length",
+            19 => c"two PSLG segments cross",
+            20 => c"two PSLG segments overlap",
+            21 => c"a PSLG segment passes through a point",
+            22 => c"the PSLG segments enclose no area",
+            23 => c"the PSLG domain is empty",
+            24 => c"a hole or region point lies outside the domain",
+            25 => c"a hole or region point lies on a segment or a point",
             _ => c"unknown status",
         };
         s.as_ptr()
@@ -993,6 +1178,211 @@ pub unsafe extern "C" fn lepp_mesh_get_vertex_parents(
 }
 
 // ---------------------------------------------------------------------------
+// Lepp-Delaunay: quality meshes of planar straight-line graphs
+// ---------------------------------------------------------------------------
+
+/// Creates the constrained Delaunay triangulation of a planar straight-line
+/// graph (PSLG), restricted to its domain, as a new handle with index base
+/// `index_base` (0 or 1).
+///
+/// * `xy`: `2 * num_points` doubles; mesh vertex i is point i (points outside
+///   the domain stay as unused vertices).
+/// * `segments`: `2 * num_segments` point indices counted from `index_base`;
+///   each segment becomes a chain of constrained edges.
+/// * `segment_markers`: one per segment, or NULL (all 0); the mesh edges of a
+///   segment carry its marker (`lepp_mesh_get_edge_markers()`), also after
+///   refinement.
+/// * `holes`: `2 * num_holes` doubles, x, y of a point in each hole: the part
+///   of the domain containing it (bounded by segments) is removed.
+/// * `regions`: `4 * num_regions` doubles, each x, y, region id, max area
+///   (`<= 0`: no bound), as in Triangle's region list: the triangles of the
+///   part containing (x, y) get the id as triangle marker (0 where no region
+///   point lies) and, for `lepp_mesh_refine_quality()`, the area bound.
+///
+/// The domain is what the segments enclose, less the holes; with no segments
+/// at all, the convex hull of the points is meshed (its edges become
+/// constrained boundary edges with marker 0). Every edge between two regions
+/// or between the domain and a removed part is constrained.
+///
+/// Faults, each naming the offending entries in `index_base`:
+/// `LEPP_ERR_NON_FINITE` / `LEPP_ERR_COORDINATE_RANGE` (a point, hole or
+/// region coordinate), `LEPP_ERR_INDEX_OUT_OF_RANGE` (a segment end),
+/// `LEPP_ERR_DUPLICATE_POINT`, `LEPP_ERR_ZERO_LENGTH_SEGMENT`,
+/// `LEPP_ERR_SEGMENTS_CROSS`, `LEPP_ERR_SEGMENTS_OVERLAP`,
+/// `LEPP_ERR_SEGMENT_THROUGH_POINT`, `LEPP_ERR_UNBOUNDED_DOMAIN`,
+/// `LEPP_ERR_EMPTY_DOMAIN`, `LEPP_ERR_SEED_OUTSIDE_DOMAIN`,
+/// `LEPP_ERR_SEED_ON_BOUNDARY`, `LEPP_ERR_INVALID_ARGUMENT` (a NaN area
+/// bound), `LEPP_ERR_BAD_INDEX_BASE`. On success `*out` receives the handle;
+/// on failure `*out` is untouched and `lepp_mesh_last_error(NULL, ...)` tells
+/// what was wrong. Array pointers may be NULL when their count is 0.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn lepp_mesh_from_pslg(
+    xy: *const f64,
+    num_points: usize,
+    segments: *const lepp_index_t,
+    num_segments: usize,
+    segment_markers: *const i32,
+    holes: *const f64,
+    num_holes: usize,
+    regions: *const f64,
+    num_regions: usize,
+    index_base: i32,
+    out: *mut *mut LeppMesh,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_from_pslg", std::ptr::null(), {
+        if out.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
+        }
+        let xy = input_entities(xy, num_points, 2, "xy", "points")?;
+        let seg = input_entities(segments, num_segments, 2, "segments", "segments")?;
+        let markers =
+            if segment_markers.is_null() { None } else { Some(input(segment_markers, num_segments, "segment_markers")?) };
+        let holes = input_entities(holes, num_holes, 2, "holes", "holes")?;
+        let regions = input_entities(regions, num_regions, 4, "regions", "regions")?;
+        let base = if index_base == 1 { 1 } else { 0 };
+        let pslg = Pslg::from_flat(xy, seg, markers, holes, regions, index_base).map_err(|e| pslg_error(e, base))?;
+        let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, base))?;
+        out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+        Ok(())
+    })
+}
+
+/// Fills `*params` with the defaults (and `params->size`): θ = 20 degrees, no
+/// area bound, `LEPP_STRATEGY_IMPROVED`, constrained targets first, the
+/// default vertex budget, edge floor 1/8 of the smallest feature. NULL is
+/// ignored.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_quality_params_default(params: *mut LeppQualityParams) {
+    ffi_boundary!(value(), {
+        if !params.is_null() && params.is_aligned() {
+            params.write(quality_params(&QualityParams::default()));
+        }
+    })
+}
+
+/// Lepp-Delaunay quality refinement (Rivara's Algorithm 3.4 with the point
+/// selection `params->strategy`): inserts points by constrained Delaunay
+/// insertion until no triangle has an angle below `params->min_angle_deg` or
+/// an area above its bound, or the budget runs out.
+///
+/// Works on any mesh: one from `lepp_mesh_from_pslg()`, or from triangles,
+/// where first every boundary edge, every edge with a non-zero marker and
+/// every edge between different triangle markers is made constrained; then
+/// unconstrained edges are flipped until the mesh is constrained Delaunay.
+/// Constrained edges are only ever split at their midpoints, so the boundary,
+/// the edge markers and the triangle markers are kept. Pending marks are
+/// dropped; afterwards every triangle and vertex is its own parent. The mesh
+/// can be marked and refined by Lepp-Bisection afterwards.
+///
+/// `params` may be NULL (the defaults). Its fields are checked before anything
+/// is done: a bad value gives `LEPP_ERR_INVALID_ARGUMENT` and leaves the mesh
+/// unchanged. `stats` may be NULL; otherwise set `stats->size =
+/// sizeof(LeppQualityStats)`. Stopping on the budget (or leaving triangles
+/// bad at small input angles) is not an error: the result is `LEPP_OK`, the
+/// mesh is valid and `stats->complete` is 0, `stats->bad_left` the number of
+/// triangles still bad.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_refine_quality(
+    mesh: *mut LeppMesh,
+    params: *const LeppQualityParams,
+    stats: *mut LeppQualityStats,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_refine_quality", mesh, {
+        let h = handle_mut(mesh)?;
+        let p = if params.is_null() {
+            QualityParams::default()
+        } else {
+            check_versioned(params.cast_mut(), "params", "LeppQualityParams")?;
+            core_quality_params(&params.read())?
+        };
+        if !stats.is_null() {
+            check_versioned(stats, "stats", "LeppQualityStats")?;
+        }
+        // Fails only on bad parameters, before touching the mesh.
+        let s = h.mesh.refine_quality(&p).map_err(|e| mesh_error(e, h.base))?;
+        if !stats.is_null() {
+            write_versioned(stats, quality_stats(&s));
+        }
+        Ok(())
+    })
+}
+
+fn quality_params(p: &QualityParams) -> LeppQualityParams {
+    LeppQualityParams {
+        size: std::mem::size_of::<LeppQualityParams>(),
+        min_angle_deg: p.min_angle_deg,
+        max_area: p.max_area,
+        strategy: match p.strategy {
+            Strategy::Improved => LEPP_STRATEGY_IMPROVED,
+            Strategy::Original => LEPP_STRATEGY_ORIGINAL,
+            Strategy::Centroid => LEPP_STRATEGY_CENTROID,
+        },
+        constrained_first: i32::from(p.constrained_first),
+        max_new_vertices: p.max_new_vertices,
+        min_edge_fraction: p.min_edge_fraction,
+    }
+}
+
+/// The caller's parameters for the core; the integer fields are checked here,
+/// the real ones by the core (before it changes anything).
+fn core_quality_params(p: &LeppQualityParams) -> Res<QualityParams> {
+    let strategy = match p.strategy {
+        LEPP_STRATEGY_IMPROVED => Strategy::Improved,
+        LEPP_STRATEGY_ORIGINAL => Strategy::Original,
+        LEPP_STRATEGY_CENTROID => Strategy::Centroid,
+        other => {
+            return fail(
+                LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+                format!(
+                    "params->strategy = {other}: expected LEPP_STRATEGY_IMPROVED (0), LEPP_STRATEGY_ORIGINAL (1) \
+                     or LEPP_STRATEGY_CENTROID (2)"
+                ),
+            )
+        }
+    };
+    if p.constrained_first != 0 && p.constrained_first != 1 {
+        return fail(
+            LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+            format!("params->constrained_first = {}: expected 0 or 1", p.constrained_first),
+        );
+    }
+    Ok(QualityParams {
+        min_angle_deg: p.min_angle_deg,
+        max_area: p.max_area,
+        strategy,
+        constrained_first: p.constrained_first == 1,
+        max_new_vertices: p.max_new_vertices,
+        min_edge_fraction: p.min_edge_fraction,
+    })
+}
+
+fn quality_stats(s: &QualityStats) -> LeppQualityStats {
+    LeppQualityStats {
+        size: std::mem::size_of::<LeppQualityStats>(),
+        targets: s.targets,
+        processed: s.processed,
+        terminal_midpoints: s.terminal_midpoints,
+        constrained_midpoints: s.constrained_midpoints,
+        midsize_midpoints: s.midsize_midpoints,
+        centroids: s.centroids,
+        new_vertices: s.new_vertices(),
+        flips: s.flips,
+        newly_constrained_edges: s.newly_constrained_edges,
+        min_input_angle_deg: s.min_input_angle_deg,
+        small_input_angles: s.small_input_angles,
+        min_angle_deg: s.min_angle_deg,
+        max_angle_deg: s.max_angle_deg,
+        bad_left: s.bad_left,
+        bad_at_input_corners: s.bad_at_input_corners,
+        set_aside_at_floor: s.set_aside_at_floor,
+        set_aside_other: s.set_aside_other,
+        budget_exhausted: i32::from(s.budget_exhausted),
+        complete: i32::from(s.complete),
+    }
+}
+
+// ---------------------------------------------------------------------------
 // Quality, checks, errors
 // ---------------------------------------------------------------------------
 
@@ -1120,11 +1510,11 @@ mod tests {
 
     #[test]
     fn status_strings_cover_every_code() {
-        for s in 0..=16 {
+        for s in 0..=25 {
             let text = unsafe { std::ffi::CStr::from_ptr(lepp_status_str(s)) };
             assert_ne!(text.to_str().unwrap(), "unknown status", "{s}");
         }
-        assert_eq!(unsafe { std::ffi::CStr::from_ptr(lepp_status_str(17)) }.to_str().unwrap(), "unknown status");
+        assert_eq!(unsafe { std::ffi::CStr::from_ptr(lepp_status_str(26)) }.to_str().unwrap(), "unknown status");
     }
 
     #[test]

@@ -209,6 +209,13 @@ fn c_api() {
 }
 
 #[test]
+fn c_pslg() {
+    let Some(cc) = compiler("CC", "cc", "C Lepp-Delaunay tests") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_pslg.c"], &[], "test_pslg");
+    assert_passed(&out, 11);
+}
+
+#[test]
 fn c_example_refine_front() {
     let Some(cc) = compiler("CC", "cc", "C example refine_front") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["examples-c/refine_front.c"], &[], "refine_front");
@@ -256,7 +263,7 @@ fn fortran_status_codes_match_the_header() {
     let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
     let from_h = status_codes(&h, "");
     let from_f = status_codes(&f, "enumerator ::");
-    assert_eq!(from_h.len(), 17, "{from_h:?}");
+    assert_eq!(from_h.len(), 26, "{from_h:?}");
     assert_eq!(from_h, from_f);
 }
 

@@ -9,6 +9,14 @@
 //! Delaunay insertion, [`crate::delaunay`]). Triangles created by an
 //! insertion that are bad become targets themselves (Alg. 3.4, line 13).
 //!
+//! Similarity cycles (§3.3.5, Thm 3.14): longest-edge bisection of an
+//! obtuse terminal triangle keeps its smallest angle in a child, which can
+//! repeat at ever smaller scale. The Lepp is recomputed after every
+//! insertion, and when one of the terminal pair is such a triangle (bad,
+//! obtuse, smallest angle above 22.24°) the improved strategy inserts the
+//! centroid of the pair instead of the terminal midpoint; the original
+//! strategy bisects that triangle by its midsize edge as in Fig. 3.16.
+//!
 //! Termination whatever the input (§5.6.3): a target whose small angle is an
 //! input corner (its two edges at that corner both constrained) cannot be
 //! improved and is left alone; so is a target whose shortest edge joins two
@@ -43,11 +51,18 @@ const MAX_STEPS_PER_TARGET: usize = 10_000;
 pub enum Strategy {
     /// Algorithm 5.1: a constrained midsize edge of a terminal triangle is
     /// split when that triangle is bad or the terminal midpoint lies within
-    /// |c|/(2√3) of its midpoint. Works above θ = 30°.
+    /// |c|/(2√3) of its midpoint. Non-cycle rule (§3.3.5): when one of the
+    /// terminal pair is bad, obtuse and has its smallest angle above 22.24°,
+    /// the centroid of the pair is inserted instead of the terminal midpoint
+    /// (the thesis's midsize-edge bisection does not stop these cycles above
+    /// 30°, see [`Strategy::Original`]). Works above θ = 30°.
     #[default]
     Improved,
     /// Algorithm 3.5: a constrained midsize edge is split when bisecting the
-    /// terminal triangle would make an angle below 30°.
+    /// terminal triangle would make an angle below 30°. Non-cycle rule as in
+    /// the thesis (§3.3.5, Fig. 3.16): the cycle-prone terminal triangle is
+    /// bisected by its midsize edge. Midpoints only; stops on the edge floor
+    /// above θ ≈ 32°.
     Original,
     /// Rivara–Calderon: the centroid of the terminal pair (midpoint for a
     /// constrained or boundary terminal edge; constrained midsize edges as in
@@ -143,10 +158,12 @@ pub struct QualityStats {
     /// target's own constrained longest or midsize edge (Alg. 3.4 line 5) or a
     /// terminal triangle's constrained midsize edge (Alg. 3.5 / 5.1).
     pub constrained_midpoints: usize,
-    /// Points inserted at the midpoint of an obtuse terminal target's
-    /// midsize edge to break the similarity cycle of Theorem 3.14 (§3.3.5).
+    /// Points inserted at the midpoint of an obtuse terminal triangle's
+    /// midsize edge to break the similarity cycle of Theorem 3.14 (§3.3.5;
+    /// original strategy).
     pub midsize_midpoints: usize,
-    /// Centroids of terminal pairs inserted (centroid strategy).
+    /// Centroids of terminal pairs inserted (centroid strategy; the
+    /// non-cycle rule of the improved strategy).
     pub centroids: usize,
     /// Edge flips, the initial pass included.
     pub flips: usize,
@@ -366,10 +383,12 @@ impl Mesh {
         while self.tris[t as usize].v == v && !r.stopped && steps < MAX_STEPS_PER_TARGET {
             steps += 1;
             let (ti, ei) = self.lepp_terminal(t);
-            let choice = if angle_bad && ti_is_target(self, t, ti, ei) && self.cycle_risk(t, &r.params) {
-                Choice::Mid { t, e: mid, rule: Rule::Midsize }
-            } else {
-                self.select(ti, ei, &r.params, &r.crit)
+            let choice = match self.cycle_triangle(ti, ei, &r.params, &r.crit) {
+                Some((tc, ec)) if r.params.strategy == Strategy::Original => {
+                    Choice::Mid { t: tc, e: ec, rule: Rule::Midsize }
+                }
+                Some(_) => Choice::Centroid { t: ti, e: ei },
+                None => self.select(ti, ei, &r.params, &r.crit),
             };
             if !self.apply(choice, angle_only, r) {
                 return; // refused (floor, geometry, budget): set the target aside
@@ -397,21 +416,34 @@ impl Mesh {
         }
     }
 
-    /// Theorem 3.14's configuration: a terminal, obtuse target with smallest
-    /// angle above 22.24°, whose longest-edge bisection can reproduce its
-    /// shape once its midsize edge turns terminal; splitting the (interior)
-    /// midsize edge instead breaks the cycle (§3.3.5). Not used by the
-    /// centroid strategy, nor for θ ≤ 22.24°, where the cycle cannot arise.
-    fn cycle_risk(&self, t: u32, params: &QualityParams) -> bool {
+    /// Theorem 3.14's configuration: one of the terminal pair `ti`, `tj`
+    /// (unconstrained terminal edge) is obtuse, below θ, with smallest angle
+    /// above 22.24°. Bisecting its longest edge keeps its smallest angle in
+    /// a child whose longest edge is the old midsize edge; once that edge is
+    /// terminal the next bisection reproduces the triangle at half the size
+    /// (§3.3.5; above θ = 30° the same holds for smallest angles in (30°, θ),
+    /// the theorem's 30° is only the thesis's θ). Returns the triangle and
+    /// its midsize edge. Not used by the centroid strategy (its point is not
+    /// a bisection), nor for θ ≤ 22.24°, where the cycle cannot arise.
+    fn cycle_triangle(&self, ti: u32, ei: usize, params: &QualityParams, crit: &Criteria) -> Option<(u32, usize)> {
         if params.strategy == Strategy::Centroid || params.min_angle_deg <= CYCLE_ANGLE_DEG {
-            return false;
+            return None;
         }
-        let p = self.points(t);
-        let [l, mid, _] = edges_by_length(&p);
-        let a = crate::geometry::angles(&p);
-        let obtuse = a[l] > std::f64::consts::FRAC_PI_2;
-        let n = self.tris[t as usize].n[mid];
-        obtuse && min_angle(&p) > CYCLE_ANGLE_DEG.to_radians() && n != NONE
+        if self.is_constrained(ti, ei) {
+            return None;
+        }
+        let tj = self.tris[ti as usize].n[ei];
+        [ti, tj].into_iter().filter(|&t| t != NONE).find_map(|t| {
+            let p = self.points(t);
+            let [l, mid, _] = edges_by_length(&p);
+            let a = crate::geometry::angles(&p);
+            let risky = a[l] > std::f64::consts::FRAC_PI_2
+                && crit.angle_bad(&p)
+                && min_angle(&p) > CYCLE_ANGLE_DEG.to_radians()
+                && self.tris[t as usize].n[mid] != NONE
+                && !self.is_constrained(t, mid);
+            risky.then_some((t, mid))
+        })
     }
 
     /// Point selection for terminal triangle `ti` with terminal edge `ei`
@@ -547,11 +579,6 @@ impl Mesh {
         r.stats.max_angle_deg = hi.to_degrees();
         r.stats.complete = r.stats.bad_left == 0;
     }
-}
-
-/// Whether `ti` (terminal, edge `ei`) is the target `t` or its terminal partner.
-fn ti_is_target(mesh: &Mesh, t: u32, ti: u32, ei: usize) -> bool {
-    ti == t || mesh.tris[ti as usize].n[ei] == t
 }
 
 impl Refiner {

@@ -280,9 +280,9 @@ fn shapes_reach_the_angle_bound() {
     }
 }
 
-/// Figs. 5.40/5.41: Algorithm 5.1 above 30°. Ours always terminates quickly;
-/// it completes the key at 32° but leaves a few triangles below θ at the
-/// floor at 33°-34° (reported, not hidden).
+/// Figs. 5.40/5.41: Algorithm 5.1 above 30° terminates and completes on the
+/// key and the guitar at 32°-34° (the non-cycle rule of §3.3.5 applied to
+/// every cycle-prone terminal pair).
 #[test]
 fn improved_above_30_degrees_terminates_on_key_and_guitar() {
     for (name, p) in [("key", generate::pslg_key()), ("guitar", generate::pslg_guitar())] {
@@ -301,9 +301,7 @@ fn improved_above_30_degrees_terminates_on_key_and_guitar() {
             );
             assert!(took < 10.0 && !s.budget_exhausted, "{name} at {theta}: {s:?}");
             assert_eq!(s.complete, s.bad_left == 0);
-            if name == "key" && theta == 32.0 {
-                assert!(s.complete, "{s:?}");
-            }
+            assert!(s.complete && s.min_angle_deg >= theta, "{name} at {theta}: {s:?}");
         }
     }
 }

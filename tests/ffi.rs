@@ -91,6 +91,18 @@ fn run(cmd: &mut Command, what: &str) -> Output {
 /// `compiler` against liblepp.a, runs the program, and checks it exits 0.
 /// Returns its standard output.
 fn build_and_run(compiler: &str, flags: &[&str], sources: &[&str], extra: &[&str], name: &str) -> String {
+    build_and_run_with_args(compiler, flags, sources, extra, name, &[])
+}
+
+/// As [`build_and_run`], passing `args` to the program.
+fn build_and_run_with_args(
+    compiler: &str,
+    flags: &[&str],
+    sources: &[&str],
+    extra: &[&str],
+    name: &str,
+    args: &[&std::ffi::OsStr],
+) -> String {
     let dir = scratch(name);
     let exe = dir.join(name);
     let mut cc = Command::new(compiler);
@@ -98,7 +110,7 @@ fn build_and_run(compiler: &str, flags: &[&str], sources: &[&str], extra: &[&str
     cc.args(sources.iter().map(|s| root().join(s)));
     cc.arg(static_lib()).args(extra).args(NATIVE_LIBS).arg("-o").arg(&exe);
     run(&mut cc, &format!("compiling {name}"));
-    let out = run(Command::new(&exe).current_dir(&dir), &format!("running {name}"));
+    let out = run(Command::new(&exe).args(args).current_dir(&dir), &format!("running {name}"));
     let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
     shout(&format!("{name}: {}", stdout.lines().last().unwrap_or("(no output)")));
     let _ = std::fs::remove_dir_all(&dir);
@@ -244,6 +256,67 @@ fn fortran_module() {
     assert_passed(&out, 3);
 }
 
+/// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.
+fn skip_or_fail(what: &str, why: &str, install: &str) {
+    if std::env::var("LEPP_REQUIRE_ALL").as_deref() == Ok("1") {
+        panic!("{what}: {why} and LEPP_REQUIRE_ALL=1");
+    }
+    shout(&format!(
+        "\n**********************************************************************\n\
+         *** SKIPPED: {what}: {why}.\n\
+         *** Install it ({install}) or set LEPP_REQUIRE_ALL=1 to make this fail.\n\
+         **********************************************************************\n"
+    ));
+}
+
+/// The real PSLGs, `$LEPP_SHARED/data/pslg` (default `../shared`), if present;
+/// required under LEPP_REQUIRE_SHARED=1.
+fn shared_pslg_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("LEPP_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("../shared"))
+        .join("data/pslg");
+    if dir.is_dir() {
+        return Some(dir);
+    }
+    if std::env::var("LEPP_REQUIRE_SHARED").as_deref() == Ok("1") {
+        panic!("LEPP_REQUIRE_SHARED=1 but {} does not exist", dir.display());
+    }
+    shout(&format!("*** NOTE: {} not found; the CGAL check runs on generated PSLGs only ***", dir.display()));
+    None
+}
+
+/// lepp's CDT and refined meshes against CGAL's Constrained_Delaunay_triangulation_2
+/// (Debian libcgal-dev: header-only, with GMP and MPFR for the exact predicates'
+/// fallback), on generated PSLGs and the real ones of ../shared/data/pslg.
+#[test]
+fn cgal_reference() {
+    let Some(cxx) = compiler("CXX", "c++", "CGAL reference test") else { return };
+    let header = Path::new("/usr/include/CGAL/Constrained_Delaunay_triangulation_2.h");
+    let cgal_dir = std::env::var_os("CGAL_INCLUDE_DIR").map(PathBuf::from);
+    if !header.exists()
+        && !cgal_dir.as_ref().is_some_and(|d| d.join("CGAL/Constrained_Delaunay_triangulation_2.h").exists())
+    {
+        skip_or_fail("CGAL reference test", "CGAL headers not found", "Debian: apt-get install -y libcgal-dev");
+        return;
+    }
+    let include = cgal_dir.map(|d| format!("-I{}", d.display()));
+    let mut flags = CXX_FLAGS.to_vec();
+    // CGAL's interval arithmetic needs the rounding mode respected (CGAL's own
+    // CMake adds -frounding-math for GCC); -O2 keeps the test quick.
+    flags.extend(["-O2", "-frounding-math"]);
+    if let Some(i) = &include {
+        flags.push(i);
+    }
+    let dir = shared_pslg_dir();
+    let args: Vec<&std::ffi::OsStr> = dir.iter().map(|d| d.as_os_str()).collect();
+    let out =
+        build_and_run_with_args(&cxx, &flags, &["ffi-tests/test_cgal.cpp"], &["-lgmp", "-lmpfr"], "test_cgal", &args);
+    shout(&out);
+    // 10 generated PSLGs (and 13 real ones), each: the CDT and 3 refinements.
+    assert_passed(&out, if dir.is_some() { 4 * 23 } else { 4 * 10 });
+}
+
 /// `name = value` pairs of the status codes: from lepp.h's enum and from
 /// lepp.f90's enumerators, which must agree.
 fn status_codes(text: &str, prefix: &str) -> Vec<(String, i64)> {
@@ -281,4 +354,60 @@ fn shared_library_has_soname() {
     };
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("Library soname: [liblepp.so.0]"), "no SONAME in {}:\n{text}", so.display());
+}
+
+/// Unknowns the adaptive-loop examples run to under `cargo test` (their
+/// default, 10^6, is for runs by hand). About 1e5 keeps each well under
+/// 10 s in release on a 2-core machine.
+const POISSON_UNKNOWNS: &str = "100000";
+
+/// Like `build_and_run`, but passes `args` to the program.
+fn build_and_run_args(
+    compiler: &str,
+    flags: &[&str],
+    sources: &[&str],
+    extra: &[&str],
+    name: &str,
+    args: &[&str],
+) -> String {
+    let dir = scratch(name);
+    let exe = dir.join(name);
+    let mut cc = Command::new(compiler);
+    cc.args(flags).arg("-I").arg(root().join("include")).current_dir(&dir);
+    cc.args(sources.iter().map(|s| root().join(s)));
+    cc.arg(static_lib()).args(extra).args(NATIVE_LIBS).arg("-o").arg(&exe);
+    run(&mut cc, &format!("compiling {name}"));
+    let out = run(Command::new(&exe).args(args).current_dir(&dir), &format!("running {name}"));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let _ = std::fs::remove_dir_all(&dir);
+    stdout
+}
+
+/// An adaptive loop exited 0 (its own rate and effectivity checks passed)
+/// and printed its fitted rates, for adaptive and uniform refinement.
+fn assert_poisson_passed(name: &str, stdout: &str) {
+    let rates = stdout
+        .lines()
+        .find(|l| l.starts_with("fitted rates"))
+        .unwrap_or_else(|| panic!("{name}: no rate line in\n{stdout}"));
+    shout(&format!("{name}: {rates}"));
+    assert!(rates.contains("adaptive") && rates.contains("uniform"), "{name}: {rates}");
+    assert!(stdout.lines().last().unwrap_or("").ends_with("all checks passed"), "{name}:\n{stdout}");
+}
+
+/// examples-c/poisson_lshape.c: P1 FEM on the L-shape, Dörfler marking,
+/// Lepp-Bisection, solution carried by the vertex parents; N^(-1/2) adaptive
+/// against about N^(-1/3) uniform. -O2: the solver is the example's own C.
+#[test]
+fn c_example_poisson_lshape() {
+    let Some(cc) = compiler("CC", "cc", "C example poisson_lshape") else { return };
+    let out = build_and_run_args(
+        &cc,
+        C_FLAGS,
+        &["examples-c/poisson_lshape.c"],
+        &["-O2"],
+        "poisson_lshape_c",
+        &[POISSON_UNKNOWNS, "--uniform"],
+    );
+    assert_poisson_passed("poisson_lshape.c", &out);
 }

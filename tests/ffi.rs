@@ -411,3 +411,59 @@ fn c_example_poisson_lshape() {
     );
     assert_poisson_passed("poisson_lshape.c", &out);
 }
+
+/// Unknowns the adaptive-loop examples run to under `cargo test` (their
+/// default, 10^6, is for runs by hand). About 1e5 keeps each well under
+/// 10 s in release on a 2-core machine.
+const POISSON_UNKNOWNS: &str = "100000";
+
+/// Like `build_and_run`, but passes `args` to the program.
+fn build_and_run_args(
+    compiler: &str,
+    flags: &[&str],
+    sources: &[&str],
+    extra: &[&str],
+    name: &str,
+    args: &[&str],
+) -> String {
+    let dir = scratch(name);
+    let exe = dir.join(name);
+    let mut cc = Command::new(compiler);
+    cc.args(flags).arg("-I").arg(root().join("include")).current_dir(&dir);
+    cc.args(sources.iter().map(|s| root().join(s)));
+    cc.arg(static_lib()).args(extra).args(NATIVE_LIBS).arg("-o").arg(&exe);
+    run(&mut cc, &format!("compiling {name}"));
+    let out = run(Command::new(&exe).args(args).current_dir(&dir), &format!("running {name}"));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let _ = std::fs::remove_dir_all(&dir);
+    stdout
+}
+
+/// An adaptive loop exited 0 (its own rate and effectivity checks passed)
+/// and printed its fitted rates, for adaptive and uniform refinement.
+fn assert_poisson_passed(name: &str, stdout: &str) {
+    let rates = stdout
+        .lines()
+        .find(|l| l.starts_with("fitted rates"))
+        .unwrap_or_else(|| panic!("{name}: no rate line in\n{stdout}"));
+    shout(&format!("{name}: {rates}"));
+    assert!(rates.contains("adaptive") && rates.contains("uniform"), "{name}: {rates}");
+    assert!(stdout.lines().last().unwrap_or("").ends_with("all checks passed"), "{name}:\n{stdout}");
+}
+
+/// examples-c/poisson_lshape.c: P1 FEM on the L-shape, Dörfler marking,
+/// Lepp-Bisection, solution carried by the vertex parents; N^(-1/2) adaptive
+/// against about N^(-1/3) uniform. -O2: the solver is the example's own C.
+#[test]
+fn c_example_poisson_lshape() {
+    let Some(cc) = compiler("CC", "cc", "C example poisson_lshape") else { return };
+    let out = build_and_run_args(
+        &cc,
+        C_FLAGS,
+        &["examples-c/poisson_lshape.c"],
+        &["-O2"],
+        "poisson_lshape_c",
+        &[POISSON_UNKNOWNS, "--uniform"],
+    );
+    assert_poisson_passed("poisson_lshape.c", &out);
+}

@@ -435,11 +435,18 @@ impl Mesh {
         let tj = self.tris[ti as usize].n[ei];
         [ti, tj].into_iter().filter(|&t| t != NONE).find_map(|t| {
             let p = self.points(t);
-            let [l, mid, _] = edges_by_length(&p);
-            let a = crate::geometry::angles(&p);
-            let risky = a[l] > std::f64::consts::FRAC_PI_2
-                && crit.angle_bad(&p)
-                && min_angle(&p) > CYCLE_ANGLE_DEG.to_radians()
+            if !crit.angle_bad(&p) {
+                return None;
+            }
+            // By the law of cosines on the squared lengths: obtuse, and the
+            // smallest angle above 22.24° (no trigonometry on this hot path).
+            let [l, mid, short] = edges_by_length(&p);
+            let len2 = |e: usize| dist2(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
+            let (a2, b2, c2) = (len2(short), len2(mid), len2(l));
+            let obtuse = c2 > a2 + b2;
+            let cos_min = (b2 + c2 - a2) / (2.0 * (b2 * c2).sqrt());
+            let risky = obtuse
+                && cos_min < CYCLE_ANGLE_DEG.to_radians().cos()
                 && self.tris[t as usize].n[mid] != NONE
                 && !self.is_constrained(t, mid);
             risky.then_some((t, mid))
@@ -561,12 +568,21 @@ impl Mesh {
         self.vertex_base = self.vertices.len() as u32;
         self.new_triangle_parents.clear();
         self.new_vertex_parents.clear();
-        let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+        // The extreme triangles by the cosines of their smallest and largest
+        // angles (law of cosines); the angles themselves only for those two.
+        let (mut lo, mut hi) = ((f64::NEG_INFINITY, NONE), (f64::INFINITY, NONE));
         for t in 0..self.tris.len() as u32 {
             let p = self.points(t);
-            let a = crate::geometry::angles(&p);
-            lo = lo.min(a[0].min(a[1]).min(a[2]));
-            hi = hi.max(a[0].max(a[1]).max(a[2]));
+            let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
+            l.sort_unstable_by(f64::total_cmp);
+            let cos_at = |a2: f64, b2: f64, c2: f64| (b2 + c2 - a2) / (2.0 * (b2 * c2).sqrt());
+            let (cos_min, cos_max) = (cos_at(l[0], l[1], l[2]), cos_at(l[2], l[0], l[1]));
+            if cos_min > lo.0 {
+                lo = (cos_min, t);
+            }
+            if cos_max < hi.0 {
+                hi = (cos_max, t);
+            }
             if self.is_bad(t, &r.crit) {
                 r.stats.bad_left += 1;
                 let angle_only = r.crit.angle_bad(&p) && !r.crit.area_bad(&p, self.tris[t as usize].region);
@@ -575,8 +591,12 @@ impl Mesh {
                 }
             }
         }
-        r.stats.min_angle_deg = if lo.is_finite() { lo.to_degrees() } else { 0.0 };
-        r.stats.max_angle_deg = hi.to_degrees();
+        let extreme = |t: u32, pick: fn(f64, f64) -> f64| {
+            let a = crate::geometry::angles(&self.points(t));
+            pick(pick(a[0], a[1]), a[2]).to_degrees()
+        };
+        r.stats.min_angle_deg = if lo.1 == NONE { 0.0 } else { extreme(lo.1, f64::min) };
+        r.stats.max_angle_deg = if hi.1 == NONE { 0.0 } else { extreme(hi.1, f64::max) };
         r.stats.complete = r.stats.bad_left == 0;
     }
 }

@@ -411,3 +411,18 @@ fn c_example_poisson_lshape() {
     );
     assert_poisson_passed("poisson_lshape.c", &out);
 }
+
+/// examples-c/poisson_lshape.cpp: the same loop through lepp.hpp.
+#[test]
+fn cpp_example_poisson_lshape() {
+    let Some(cxx) = compiler("CXX", "c++", "C++ example poisson_lshape") else { return };
+    let out = build_and_run_args(
+        &cxx,
+        CXX_FLAGS,
+        &["examples-c/poisson_lshape.cpp"],
+        &["-O2"],
+        "poisson_lshape_cpp",
+        &[POISSON_UNKNOWNS, "--uniform"],
+    );
+    assert_poisson_passed("poisson_lshape.cpp", &out);
+}

@@ -55,8 +55,18 @@ fn grading_test() -> Result<(), CliError> {
          mesh of the thesis's construction (see `optimal_points`). Thesis: about 3.0x at d = 22, 3.3x at d = 148, \
          3.4x on average; Ruppert's circumcentre algorithm 4x.\n"
     );
-    println!("| d | hand-made | 5.1 points | ratio | 3.5 points | ratio | centroid points | ratio | min angle 5.1 |");
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let peers = Peers::find();
+    match &peers {
+        Some(p) => {
+            println!("Triangle and CGAL: the peer harness's builds in {} (same input, same run).\n", p.dir.display())
+        }
+        None => println!("*** SKIPPED Triangle and CGAL columns: run bench/meshing/run.sh to build them ***\n"),
+    }
+    println!(
+        "| d | hand-made | 5.1 points | ratio | 3.5 points | ratio | centroid points | ratio | min angle 5.1 | \
+         Triangle | ratio | CGAL | ratio |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut sums = [0.0; 3];
     for d in SIDES {
         let opt = optimal_points(d);
@@ -72,15 +82,94 @@ fn grading_test() -> Result<(), CliError> {
                 min_angle = s.min_angle_deg;
             }
         }
-        println!("{row} {min_angle:.2}° |");
+        row += &format!(" {min_angle:.2}° |");
+        for peer in ["triangle", "cgal"] {
+            match peers.as_ref().map(|p| p.vertices(peer, &generate::pslg_annulus(d), d, 20.0)) {
+                Some(Ok(n)) => row += &format!(" {n} | {:.2}x |", n as f64 / opt as f64),
+                Some(Err(e)) => row += &format!(" failed: {e} | |"),
+                None => row += " | |",
+            }
+        }
+        println!("{row}");
     }
     let n = SIDES.len() as f64;
-    println!("| mean ratio | | | {:.2}x | | {:.2}x | | {:.2}x | |\n", sums[0] / n, sums[1] / n, sums[2] / n);
+    println!("| mean ratio | | | {:.2}x | | {:.2}x | | {:.2}x | | | | | |\n", sums[0] / n, sums[1] / n, sums[2] / n);
     println!(
-        "For reference, quoted in the Lepp-Delaunay issue (not measured here): at d = 148, θ = 20°, Triangle gives \
-         24 vertices, CGAL and spade 48.\n"
+        "Triangle = Triangle 1.6 (`pq20`, off-centres on), CGAL = refine_Delaunay_mesh_2 with b = sin²20°; \
+         vertices counted as the harness's checker does (distinct vertices of in-domain triangles).\n"
     );
     Ok(())
+}
+
+/// The peer harness's Triangle and CGAL drivers, built by bench/meshing/run.sh
+/// (`LEPP_PEER_MESHING` or target/peer-bench/meshing).
+struct Peers {
+    dir: std::path::PathBuf,
+}
+
+impl Peers {
+    fn find() -> Option<Peers> {
+        let dir = std::env::var_os("LEPP_PEER_MESHING")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/peer-bench/meshing"));
+        let built = ["triangle/tri_c_bench", "cgal/cgal_bench"].iter().all(|b| dir.join(b).is_file());
+        built.then_some(Peers { dir })
+    }
+
+    /// Runs one peer on `pslg` (the harness's `.pslg` input, `MSH1` output)
+    /// and counts the vertices of its triangles.
+    fn vertices(&self, peer: &str, pslg: &Pslg, d: f64, theta: f64) -> Result<usize, String> {
+        let work = self.dir.join("paper");
+        std::fs::create_dir_all(&work).map_err(|e| e.to_string())?;
+        let input = work.join(format!("annulus_d{d}.pslg"));
+        let output = work.join(format!("annulus_d{d}_{peer}.msh"));
+        let mut text = format!("vertices {}\n", pslg.points.len());
+        for p in &pslg.points {
+            text += &format!("{:?} {:?}\n", p[0], p[1]);
+        }
+        text += &format!("segments {}\n", pslg.segments.len());
+        for s in &pslg.segments {
+            text += &format!("{} {}\n", s[0], s[1]);
+        }
+        text += &format!("holes {}\n", pslg.holes.len());
+        for h in &pslg.holes {
+            text += &format!("{:?} {:?}\n", h[0], h[1]);
+        }
+        std::fs::write(&input, text).map_err(|e| e.to_string())?;
+        let mut cmd = match peer {
+            "triangle" => {
+                let mut c = std::process::Command::new(self.dir.join("triangle/tri_c_bench"));
+                c.arg(&input).arg(&output).arg(format!("pq{theta}"));
+                c
+            }
+            _ => {
+                let mut c = std::process::Command::new(self.dir.join("cgal/cgal_bench"));
+                c.arg(&input).arg(&output).arg(format!("{theta:?}")).arg("0.0");
+                c
+            }
+        };
+        let status = cmd.stdout(std::process::Stdio::null()).status().map_err(|e| e.to_string())?;
+        if !status.success() {
+            return Err(format!("{peer} exited with {status}"));
+        }
+        let bytes = std::fs::read(&output).map_err(|e| e.to_string())?;
+        msh_used_vertices(&bytes).ok_or_else(|| format!("{}: not an MSH1 file", output.display()))
+    }
+}
+
+/// Distinct vertices of the triangles of an `MSH1` file.
+fn msh_used_vertices(b: &[u8]) -> Option<usize> {
+    let u64_at = |i: usize| Some(u64::from_le_bytes(b.get(i..i + 8)?.try_into().ok()?) as usize);
+    if b.get(..4)? != b"MSH1" {
+        return None;
+    }
+    let (nv, nt) = (u64_at(4)?, u64_at(12)?);
+    let tris = b.get(20 + 16 * nv..20 + 16 * nv + 12 * nt)?;
+    let mut used = vec![false; nv];
+    for v in tris.chunks_exact(4) {
+        *used.get_mut(u32::from_le_bytes(v.try_into().ok()?) as usize)? = true;
+    }
+    Some(used.iter().filter(|&&u| u).count())
 }
 
 fn above_30() -> Result<(), CliError> {

@@ -1,7 +1,7 @@
 //! Mesh files: Triangle's `.node`/`.ele` and `.poly`. A `.node` or `.poly`
 //! file numbers its vertices from 0 or 1 (whichever its first vertex uses, as
 //! Triangle's `-z` does); `.ele` triangles and `.poly` segments use the same
-//! numbering.
+//! numbering. Output: legacy VTK ([`write_vtk`]) for ParaView and VTK.
 
 use crate::error::MeshError;
 use crate::mesh::Mesh;
@@ -205,9 +205,78 @@ pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<Pol
     Ok(out)
 }
 
+/// One per-triangle measure of [`crate::quality::TriangleQuality`].
+type Measure = fn(&crate::quality::TriangleQuality) -> f64;
+
+/// Writes `mesh` as a legacy VTK file (ASCII, version 3.0, `POLYDATA`: read
+/// it with `vtkPolyDataReader` or open it in ParaView): the vertices (z = 0)
+/// and the triangles as `POLYGONS`, with cell data per triangle: `region`
+/// (the triangle marker), `parent` (0-based, see [`Mesh::triangle_parent`]),
+/// and lepp's [`crate::quality::triangle_quality`] measures `min_angle`,
+/// `max_angle` (degrees), `aspect_ratio` and `radius_ratio`, which are
+/// vtkMeshQuality's `MinAngle`, `MaxAngle`, `AspectRatio` and `RadiusRatio`.
+/// Numbers are written in the shortest form that reads back exactly.
+/// Unused vertices are written too (vertex `i` is point `i`).
+pub fn write_vtk(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
+    use std::io::Write;
+    let nv = mesh.num_vertices();
+    let nt = mesh.num_triangles();
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "# vtk DataFile Version 3.0")?;
+    writeln!(w, "lepp mesh: {nv} vertices, {nt} triangles")?;
+    writeln!(w, "ASCII")?;
+    writeln!(w, "DATASET POLYDATA")?;
+    writeln!(w, "POINTS {nv} double")?;
+    for p in mesh.vertices() {
+        writeln!(w, "{:e} {:e} 0", p[0], p[1])?;
+    }
+    writeln!(w, "POLYGONS {nt} {}", 4 * nt)?;
+    for t in mesh.triangles() {
+        writeln!(w, "3 {} {} {}", t[0], t[1], t[2])?;
+    }
+    writeln!(w, "CELL_DATA {nt}")?;
+    let ints: [(&str, &dyn Fn(u32) -> i64); 2] =
+        [("region", &|t| i64::from(mesh.triangle_marker(t))), ("parent", &|t| i64::from(mesh.triangle_parent(t)))];
+    for (name, value) in ints {
+        writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
+        for t in 0..nt as u32 {
+            writeln!(w, "{}", value(t))?;
+        }
+    }
+    let q: Vec<crate::quality::TriangleQuality> =
+        (0..nt as u32).map(|t| crate::quality::triangle_quality(&mesh.points(t))).collect();
+    let reals: [(&str, Measure); 4] = [
+        ("min_angle", |q| q.min_angle),
+        ("max_angle", |q| q.max_angle),
+        ("aspect_ratio", |q| q.aspect_ratio),
+        ("radius_ratio", |q| q.radius_ratio),
+    ];
+    for (name, value) in reals {
+        writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
+        for x in &q {
+            writeln!(w, "{:e}", value(x))?;
+        }
+    }
+    w.flush()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn writes_legacy_vtk() {
+        let m = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &[[0, 1, 2], [0, 2, 3]])
+            .unwrap();
+        let mut out = Vec::new();
+        write_vtk(&m, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("# vtk DataFile Version 3.0\n"), "{text}");
+        assert!(text.contains("POINTS 4 double\n0e0 0e0 0\n1e0 0e0 0\n"), "{text}");
+        assert!(text.contains("POLYGONS 2 8\n3 0 1 2\n3 0 2 3\nCELL_DATA 2\n"), "{text}");
+        assert!(text.contains("SCALARS parent int 1\nLOOKUP_TABLE default\n0\n1\n"), "{text}");
+        assert!(text.contains("SCALARS max_angle double 1\nLOOKUP_TABLE default\n9e1\n9e1\n"), "{text}");
+    }
 
     #[test]
     fn reads_a_square() {

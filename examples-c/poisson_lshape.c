@@ -22,7 +22,8 @@
  * Usage: poisson_lshape [max_unknowns] [--uniform]
  *   max_unknowns  stop once the number of unknowns reaches it (default 1e6)
  *   --uniform     also run uniform refinement (lepp_mesh_mark_all) to a
- *                 comparable size and print its table
+ *                 comparable size (the first mesh past max_unknowns / 2)
+ *                 and print its table
  * At the end it fits the convergence rates and checks them; the exit status
  * is non-zero if a check fails.
  *
@@ -540,8 +541,10 @@ static LeppMesh *lshape_mesh(void) {
 /*
  * Runs SOLVE -> ESTIMATE -> MARK -> REFINE -> TRANSFER on `mesh` until the
  * number of unknowns reaches `target`, printing one row per mesh. `uniform`
- * marks every triangle instead of Dörfler. Returns 0, or 1 if the solver or
- * the boundary markers failed.
+ * marks every triangle instead of Dörfler; a uniform round multiplies the
+ * unknowns by about 2.5, so it stops at target/2 to end near the target
+ * rather than far past it. Returns 0, or 1 if the solver or the boundary
+ * markers failed.
  */
 static int adaptive_loop(LeppMesh *mesh, size_t target, int uniform, struct history *h) {
     printf("\n%s refinement (%s)\n", h->name,
@@ -551,6 +554,7 @@ static int adaptive_loop(LeppMesh *mesh, size_t target, int uniform, struct hist
     double *u = calloc(lepp_mesh_num_vertices(mesh), sizeof *u);
     int status = 0;
     double start = now(), error_time = 0.0;
+    size_t stop_at = uniform ? target / 2 : target;
     for (h->steps = 0; h->steps < MAX_STEPS;) {
         double t0 = now();
         struct fe_mesh m = fe_mesh_read(mesh);
@@ -582,7 +586,7 @@ static int adaptive_loop(LeppMesh *mesh, size_t target, int uniform, struct hist
             printf("\nFAILED: conjugate gradients did not converge\n");
             status = 1;
         }
-        if (status != 0 || n >= target || h->steps == MAX_STEPS) {
+        if (status != 0 || n >= stop_at || h->steps == MAX_STEPS) {
             printf("\n");
             fe_mesh_free(&m), free(dof), free(eta2);
             break;

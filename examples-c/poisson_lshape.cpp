@@ -319,7 +319,7 @@ std::vector<Step> run(lepp::Mesh mesh, std::size_t target, bool uniform) {
                     history.back().error, eta, eta / history.back().error, mesh.quality().min_angle.min, iterations,
                     t1 - t0, t2 - t1);
         if (iterations < 0) throw std::runtime_error("conjugate gradients did not converge");
-        if (m.n >= target) break;
+        if (m.n >= (uniform ? target / 2 : target)) break;  // a uniform round: about x2.5
         double t3 = now();
         if (uniform) mesh.mark_all();
         else mesh.mark(doerfler(eta2, 0.5));

@@ -426,3 +426,18 @@ fn cpp_example_poisson_lshape() {
     );
     assert_poisson_passed("poisson_lshape.cpp", &out);
 }
+
+/// examples-c/poisson_lshape.f90: the same loop through the lepp module, 1-based.
+#[test]
+fn fortran_example_poisson_lshape() {
+    let Some(fc) = compiler("FC", "gfortran", "Fortran example poisson_lshape") else { return };
+    let out = build_and_run_args(
+        &fc,
+        F_FLAGS,
+        &["include/lepp.f90", "examples-c/poisson_lshape.f90"],
+        &["-O2"],
+        "poisson_lshape_f90",
+        &[POISSON_UNKNOWNS, "--uniform"],
+    );
+    assert_poisson_passed("poisson_lshape.f90", &out);
+}

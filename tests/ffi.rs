@@ -361,26 +361,9 @@ fn shared_library_has_soname() {
 /// 10 s in release on a 2-core machine.
 const POISSON_UNKNOWNS: &str = "100000";
 
-/// Like `build_and_run`, but passes `args` to the program.
-fn build_and_run_args(
-    compiler: &str,
-    flags: &[&str],
-    sources: &[&str],
-    extra: &[&str],
-    name: &str,
-    args: &[&str],
-) -> String {
-    let dir = scratch(name);
-    let exe = dir.join(name);
-    let mut cc = Command::new(compiler);
-    cc.args(flags).arg("-I").arg(root().join("include")).current_dir(&dir);
-    cc.args(sources.iter().map(|s| root().join(s)));
-    cc.arg(static_lib()).args(extra).args(NATIVE_LIBS).arg("-o").arg(&exe);
-    run(&mut cc, &format!("compiling {name}"));
-    let out = run(Command::new(&exe).args(args).current_dir(&dir), &format!("running {name}"));
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    let _ = std::fs::remove_dir_all(&dir);
-    stdout
+/// The arguments of the adaptive-loop examples under `cargo test`.
+fn poisson_args() -> [&'static std::ffi::OsStr; 2] {
+    [std::ffi::OsStr::new(POISSON_UNKNOWNS), std::ffi::OsStr::new("--uniform")]
 }
 
 /// An adaptive loop exited 0 (its own rate and effectivity checks passed)
@@ -401,13 +384,13 @@ fn assert_poisson_passed(name: &str, stdout: &str) {
 #[test]
 fn c_example_poisson_lshape() {
     let Some(cc) = compiler("CC", "cc", "C example poisson_lshape") else { return };
-    let out = build_and_run_args(
+    let out = build_and_run_with_args(
         &cc,
         C_FLAGS,
         &["examples-c/poisson_lshape.c"],
         &["-O2"],
         "poisson_lshape_c",
-        &[POISSON_UNKNOWNS, "--uniform"],
+        &poisson_args(),
     );
     assert_poisson_passed("poisson_lshape.c", &out);
 }
@@ -416,13 +399,13 @@ fn c_example_poisson_lshape() {
 #[test]
 fn cpp_example_poisson_lshape() {
     let Some(cxx) = compiler("CXX", "c++", "C++ example poisson_lshape") else { return };
-    let out = build_and_run_args(
+    let out = build_and_run_with_args(
         &cxx,
         CXX_FLAGS,
         &["examples-c/poisson_lshape.cpp"],
         &["-O2"],
         "poisson_lshape_cpp",
-        &[POISSON_UNKNOWNS, "--uniform"],
+        &poisson_args(),
     );
     assert_poisson_passed("poisson_lshape.cpp", &out);
 }
@@ -431,13 +414,13 @@ fn cpp_example_poisson_lshape() {
 #[test]
 fn fortran_example_poisson_lshape() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran example poisson_lshape") else { return };
-    let out = build_and_run_args(
+    let out = build_and_run_with_args(
         &fc,
         F_FLAGS,
         &["include/lepp.f90", "examples-c/poisson_lshape.f90"],
         &["-O2"],
         "poisson_lshape_f90",
-        &[POISSON_UNKNOWNS, "--uniform"],
+        &poisson_args(),
     );
     assert_poisson_passed("poisson_lshape.f90", &out);
 }

@@ -31,7 +31,7 @@ use crate::error::MeshError;
 use crate::geometry::{edges_by_length, min_angle, signed_area, EDGE_CORNERS};
 use crate::mesh::{Mesh, FLAG_TOUCHED, MAX_ENTITIES, NONE};
 use crate::predicates::midpoint;
-use std::collections::HashMap;
+use std::collections::{BinaryHeap, HashMap};
 
 /// Input angle (degrees) below which termination is not proven (§5.6.3: two
 /// adjoining constrained edges of equal length must meet at ≥ 33.56°).
@@ -273,8 +273,15 @@ struct Refiner {
     ins: Inserter,
     stats: QualityStats,
     /// Targets with a constrained edge (popped first under Alg. 5.2), the rest.
+    /// `cons` is a stack, or with `worst_first` the store `cons_heap` indexes.
     cons: Vec<Entry>,
     free: Vec<Entry>,
+    /// Constrained targets by the cosine of their smallest angle (worst
+    /// first; ties: the latest first) and their index in `cons`.
+    cons_heap: BinaryHeap<(u64, u32)>,
+    /// Alg. 5.2's constrained targets are processed worst-first (midpoint
+    /// strategies; see [`Refiner::new`]).
+    worst_first: bool,
     budget: u64,
     inserted: u64,
     /// Angle-only targets never split an edge with a squared length below this: (2 * floor)².
@@ -621,6 +628,17 @@ impl Refiner {
             stats,
             cons: Vec::new(),
             free: Vec::new(),
+            cons_heap: BinaryHeap::new(),
+            // Measured (bench/meshing): worst-first among the constrained
+            // targets saves points at graded corners and along segments for
+            // the midpoint strategies at θ <= 30° (annulus d = 148 at 20°:
+            // 75 -> 63; d = 22 at 30°: 59 -> 43; comb: 1,715 -> 1,610; random
+            // points: rand100k +0.06%, rand10k +0.8%). Not above 30° (key and guitar at 32°-34°:
+            // more points, and guitar at 34° stops on the floor) nor for the
+            // centroid strategy (d = 22: 46 -> 54).
+            worst_first: params.constrained_first
+                && params.strategy != Strategy::Centroid
+                && params.min_angle_deg <= 30.0,
             inserted: 0,
             split_floor2: 4.0 * floor * floor,
             corners,
@@ -630,14 +648,29 @@ impl Refiner {
 
     fn push(&mut self, mesh: &Mesh, t: u32) {
         let e = Entry { t, v: mesh.tris[t as usize].v };
-        if self.params.constrained_first && mesh.tris[t as usize].constrained != 0 {
-            self.cons.push(e);
-        } else {
+        if !(self.params.constrained_first && mesh.tris[t as usize].constrained != 0) {
             self.free.push(e);
+            return;
         }
+        if self.worst_first {
+            let p = mesh.points(t);
+            let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
+            l.sort_unstable_by(f64::total_cmp);
+            // cos of the smallest angle, shifted to [1, 3] so that the bits order like the values.
+            let key = 2.0 + (l[1] + l[2] - l[0]) / (2.0 * (l[1] * l[2]).sqrt());
+            self.cons_heap.push((key.to_bits(), self.cons.len() as u32));
+        }
+        self.cons.push(e);
     }
 
     fn pop(&mut self) -> Option<Entry> {
+        if self.worst_first {
+            if let Some((_, i)) = self.cons_heap.pop() {
+                return Some(self.cons[i as usize]);
+            }
+            self.cons.clear();
+            return self.free.pop();
+        }
         self.cons.pop().or_else(|| self.free.pop())
     }
 }

@@ -658,9 +658,13 @@ int main(int argc, char **argv) {
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(argv[0]);
             return 0;
-        } else if ((target = (size_t)strtod(argv[i], &end)) < 10 || *end != '\0') {
-            usage(argv[0]);
-            return 2;
+        } else {
+            double value = strtod(argv[i], &end); /* accepts 1e5 */
+            if (*end != '\0' || !(value >= 10 && value < 2e9)) {
+                usage(argv[0]);
+                return 2;
+            }
+            target = (size_t)value;
         }
     }
     printf("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3); P1, target %zu unknowns\n", target);

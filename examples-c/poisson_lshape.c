@@ -627,8 +627,11 @@ static double fitted_rate(const struct history *h, int k) {
     return (k * sxy - sx * sy) / (k * sxx - sx * sx);
 }
 
-/* How many of the last steps the rate is fitted over: the second half, at least 3. */
-static int fit_window(const struct history *h) { return h->steps / 2 > 3 ? h->steps / 2 : 3; }
+/* How many of the last steps the rate is fitted over: the second half, at least 3 (if there are). */
+static int fit_window(const struct history *h) {
+    int k = h->steps / 2 > 3 ? h->steps / 2 : 3;
+    return k < h->steps ? k : h->steps;
+}
 
 /* Effectivity η / ||∇(u - u_h)|| in [lo, hi] on every step; prints the range. */
 static int effectivity_ok(const struct history *h, double lo, double hi) {

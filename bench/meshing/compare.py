@@ -4,6 +4,7 @@ with the harness's check_mesh.py, prints the comparison with ratios and PASS/FAI
 
 Called by bench/meshing/run.sh (which installs and builds everything) as
   compare.py --harness target/peer-bench/meshing --lepp target/release/lepp [--runs 3] [--only NAME]
+             [--reuse-peers compare.json]   (peers' records from an earlier run: only lepp runs)
 Exit status 3 when a target FAILs, 0 when all PASS.
 """
 import argparse
@@ -104,7 +105,13 @@ def main():
     ap.add_argument("--timeout", type=float, default=180)
     ap.add_argument("--md")
     ap.add_argument("--json")
+    ap.add_argument("--reuse-peers", metavar="JSON",
+                    help="take the peers' records from an earlier --json file instead of running them")
     a = ap.parse_args()
+    old = {}
+    if a.reuse_peers:
+        for r in json.load(open(a.reuse_peers)):
+            old[(r["workload"], r["angle"], r["area"], r["run"])] = r
     H = os.path.abspath(a.harness)
     sys.path.insert(0, H)
     import bench  # the harness's peer argv mapping (bench.argv_for)
@@ -122,8 +129,14 @@ def main():
         case = dict(input=inp, angle=theta, area=area)
         peers = {}
         for p in PEERS:
-            out = os.path.join(H, "out", f"{name}_{p}.msh")
-            rec = measure(bench.argv_for(p, case, base + ".pslg", out), out, base, a.runs, a.timeout, check)
+            if a.reuse_peers:
+                key = (name, theta, area, p)
+                if key not in old:
+                    sys.exit(f"--reuse-peers: no record of {p} on {name} in {a.reuse_peers}")
+                rec = {k: v for k, v in old[key].items() if k not in ("workload", "angle", "area", "run")}
+            else:
+                out = os.path.join(H, "out", f"{name}_{p}.msh")
+                rec = measure(bench.argv_for(p, case, base + ".pslg", out), out, base, a.runs, a.timeout, check)
             peers[p] = rec
             records.append(dict(workload=name, angle=theta, area=area, run=p, **rec))
         lepp = {}
@@ -184,6 +197,8 @@ def main():
              "process around CDT + refinement; peak RSS: /usr/bin/time -v (max over the runs). Triangle = "
              "triangle-c (Triangle 1.6, off-centres on).\n\nStrategy closest to Triangle's vertex count:\n"
              % a.runs) + "\n".join(closest)
+    if a.reuse_peers:
+        text += f"\n\nPeers' rows (and the ratios to them) reused from {a.reuse_peers}, not measured in this run."
     print(text)
     if a.md:
         open(a.md, "w").write(text + "\n")

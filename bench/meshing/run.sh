@@ -18,6 +18,8 @@
 #   RUNS=3                 processes per configuration (medians)
 #   ONLY=NAME              one workload (see WORKLOADS in src/bin/lepp/bench_delaunay.rs)
 #   SKIP_INSTALL=1         reuse the venv and peer builds already in target/peer-bench/meshing
+#   REUSE_PEERS=1          run only lepp; the peers' rows come from the last full run
+#                          (target/peer-bench/meshing/peers.json, saved by every full run)
 #   STRICT=1               exit 1 when a target FAILs (default: report only)
 set -euo pipefail
 
@@ -79,8 +81,17 @@ LEPP="$CARGO_TARGET_DIR/release/lepp"
 
 echo "== run and compare"
 STATUS=0
+REUSE=()
+if [ "${REUSE_PEERS:-0}" = 1 ]; then
+  [ -f "$W/peers.json" ] || { echo "REUSE_PEERS=1: no $W/peers.json (run once without it)" >&2; exit 1; }
+  REUSE=(--reuse-peers "$W/peers.json")
+fi
 .venv/bin/python "$HERE/compare.py" --harness "$W" --lepp "$LEPP" --runs "${RUNS:-3}" ${ONLY:+--only "$ONLY"} \
-  --md "$W/compare.md" --json "$W/compare.json" || STATUS=$?
+  ${REUSE[@]+"${REUSE[@]}"} --md "$W/compare.md" --json "$W/compare.json" || STATUS=$?
+# A full run (all workloads, peers measured) is the reference for REUSE_PEERS=1.
+if [ "${REUSE_PEERS:-0}" != 1 ] && [ -z "${ONLY:-}" ] && [ -f "$W/compare.json" ]; then
+  cp "$W/compare.json" "$W/peers.json"
+fi
 if [ "$STATUS" = 3 ]; then
   echo "some targets FAIL (see above)"
   [ "${STRICT:-0}" = 1 ] && exit 1

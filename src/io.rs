@@ -260,6 +260,50 @@ pub fn write_vtk(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
     w.flush()
 }
 
+/// Writes `mesh` as Triangle's `.node` and `.ele` files, numbered from 1 as
+/// Triangle does by default. Vertex boundary markers: the marker of an
+/// incident boundary or constrained edge with a non-zero marker, else 1 on
+/// the boundary, else 0 (Triangle's convention). Each triangle carries its
+/// region (triangle marker) as one attribute. Numbers are written in the
+/// shortest form that reads back exactly, so [`read_node`] + [`read_ele`]
+/// give back the same vertices, triangles and regions.
+pub fn write_node_ele(
+    mesh: &Mesh,
+    node: &mut impl std::io::Write,
+    ele: &mut impl std::io::Write,
+) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut marker = vec![0i32; mesh.num_vertices()];
+    for t in 0..mesh.num_triangles() as u32 {
+        let v = mesh.triangle(t);
+        let (nb, em) = (mesh.neighbors(t), mesh.edge_markers(t));
+        for i in 0..3 {
+            let boundary = nb[i] == crate::mesh::NONE;
+            for k in [v[(i + 1) % 3], v[(i + 2) % 3]] {
+                let m = &mut marker[k as usize];
+                if em[i] != 0 && (*m == 0 || *m == 1) {
+                    *m = em[i];
+                } else if boundary && *m == 0 {
+                    *m = 1;
+                }
+            }
+        }
+    }
+    let mut w = std::io::BufWriter::new(node);
+    writeln!(w, "{} 2 0 1", mesh.num_vertices())?;
+    for (i, p) in mesh.vertices().iter().enumerate() {
+        writeln!(w, "{} {:?} {:?} {}", i + 1, p[0], p[1], marker[i])?;
+    }
+    w.flush()?;
+    let mut w = std::io::BufWriter::new(ele);
+    writeln!(w, "{} 3 1", mesh.num_triangles())?;
+    for t in 0..mesh.num_triangles() as u32 {
+        let v = mesh.triangle(t);
+        writeln!(w, "{} {} {} {} {}", t + 1, v[0] + 1, v[1] + 1, v[2] + 1, mesh.triangle_marker(t))?;
+    }
+    w.flush()
+}
+
 /// How [`write_svg`] colours the triangles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SvgColour {
@@ -407,5 +451,30 @@ mod tests {
         let bad = text.replace("2 1 0 1", "2 1 x 1");
         let e = read_poly("sq.poly", &bad, None).err().unwrap();
         assert!(e.to_string().starts_with("sq.poly:5: y"), "{e}");
+    }
+
+    #[test]
+    fn node_ele_round_trip() {
+        let mut p = crate::generate::pslg_square_with_holes(2);
+        p.regions.push(Region { point: [1e-3, 1e-3], id: 4, max_area: -1.0 });
+        let mut m = Mesh::from_pslg(&p).unwrap();
+        m.refine_quality(&crate::QualityParams { min_angle_deg: 25.0, max_area: 0.01, ..Default::default() }).unwrap();
+        m.mark_near([0.3, 0.7], 0.1);
+        m.refine();
+        let (mut node, mut ele) = (Vec::new(), Vec::new());
+        write_node_ele(&m, &mut node, &mut ele).unwrap();
+        let node = String::from_utf8(node).unwrap();
+        assert!(node.starts_with(&format!("{} 2 0 1\n1 ", m.num_vertices())), "{node}");
+        let nodes = read_node("m.node", &node).unwrap();
+        assert_eq!(nodes.first_index, 1);
+        assert_eq!(nodes.vertices, m.vertices());
+        assert!(nodes.markers.iter().any(|&k| k != 0));
+        let back = read_ele("m.ele", std::str::from_utf8(&ele).unwrap(), &nodes).unwrap();
+        assert_eq!(back.num_triangles(), m.num_triangles());
+        for t in 0..m.num_triangles() as u32 {
+            assert_eq!(back.triangle(t), m.triangle(t));
+            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
+        }
+        assert!((0..m.num_triangles() as u32).any(|t| m.triangle_marker(t) == 4));
     }
 }

@@ -2,12 +2,18 @@
 //! benchmarks against the peers.
 //!
 //! ```text
+//! lepp demo [--out DIR]
+//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node}
+//! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
+//! lepp quality FILE
 //! lepp paper bisection [--quick]          Tables 4.4, 4.5, §4.8.1, Fig. 4.36
 //! lepp bench bisection [--input DIR] [--json FILE] [--skip-d]
 //! ```
 
 mod bench;
 mod bench_delaunay;
+mod commands;
+mod demo;
 mod paper;
 mod paper_delaunay;
 
@@ -15,6 +21,33 @@ use std::process::ExitCode;
 
 const USAGE: &str = "\
 usage:
+  lepp demo [--out DIR] [--unknowns N]
+      The adaptive finite-element loop of examples-c/poisson_lshape.c on a
+      built-in L-shaped domain: Lepp-Delaunay initial mesh, P1 solve, jump
+      estimator, Doerfler marking, Lepp-Bisection, to about N unknowns (default
+      30000). Prints the convergence table and fitted rate (fails if worse
+      than -0.4) and writes initial-mesh.svg, final-mesh.svg, convergence.svg.
+      --out DIR     where the pictures go (default target/lepp-demo)
+      --unknowns N  stop once the unknowns reach N (default 30000)
+  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node}
+      Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
+      its points' convex hull). Prints vertices, triangles, angle range.
+      -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
+      -a AREA       largest triangle area (default: no bound)
+      --strategy S  improved (default), original or centroid point selection
+      -o OUT        .vtk (legacy VTK with quality cell data), .svg (coloured by
+                    smallest angle), or .node (OUT.node + OUT.ele, Triangle
+                    format numbered from 1, region as the triangle attribute)
+  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
+      Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, or either
+      file). Prints targets, new triangles, Avg Lepp*, min angle before/after.
+      --mark FILE   triangle indices (whitespace-separated, the file's numbering)
+      --area A      triangles of area > A       --angle DEG  smallest angle < DEG
+      --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
+      -o OUT        .vtk, .svg or .node as for lepp mesh
+  lepp quality FILE
+      Quality report of a Triangle mesh (.node/.ele): min/max/mean of the VTK
+      measures, R_T, R_QE, and a histogram of smallest angles in 5 degree bins.
   lepp paper bisection [--quick]
       Reproduce the Lepp-Bisection figures of the thesis (Tables 4.4 and 4.5,
       iterated global refinement of §4.8.1, single-Lepp meshes of §4.8.4) on
@@ -44,6 +77,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let words: Vec<&str> = args.iter().map(String::as_str).collect();
     let result = match words.as_slice() {
+        ["demo", rest @ ..] => demo::run(rest),
+        ["mesh", rest @ ..] => commands::mesh(rest),
+        ["refine", rest @ ..] => commands::refine(rest),
+        ["quality", rest @ ..] => commands::quality(rest),
         ["paper", "bisection", rest @ ..] => paper::run(rest),
         ["paper", "delaunay", rest @ ..] => paper_delaunay::run(rest),
         ["bench", "bisection", rest @ ..] => bench::run(rest),

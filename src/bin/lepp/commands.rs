@@ -1,0 +1,281 @@
+//! `lepp mesh`, `lepp refine`, `lepp quality`: the library on Triangle-format
+//! files, output as VTK, SVG or Triangle `.node`/`.ele`.
+
+use crate::{check_flags, option, CliError};
+use lepp::io::{read_ele, read_node, read_poly, write_node_ele, write_svg, write_vtk, NodeFile, SvgColour};
+use lepp::quality::angle_histogram;
+use lepp::{Mesh, Pslg, QualityParams, Strategy};
+use std::path::{Path, PathBuf};
+
+fn read_text(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| CliError::Failed(format!("cannot read {}: {e}", path.display())))
+}
+
+fn number<T: std::str::FromStr>(flag: &str, value: &str) -> Result<T, CliError> {
+    value.parse().map_err(|_| CliError::Usage(format!("{flag}: cannot read {value:?} as a number")))
+}
+
+fn failed(e: impl std::fmt::Display) -> CliError {
+    CliError::Failed(e.to_string())
+}
+
+/// Reads a mesh from a `.node`/`.ele` pair given by stem, `.node` or `.ele`
+/// path; also returns the number of the first vertex (the file's numbering).
+pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
+    let p = Path::new(arg);
+    let stem = match p.extension().and_then(|e| e.to_str()) {
+        Some("ele" | "node") => p.with_extension(""),
+        _ => p.to_path_buf(),
+    };
+    let (node_path, ele_path) = (stem.with_extension("node"), stem.with_extension("ele"));
+    let nodes = read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?;
+    let mesh = read_ele(&ele_path.display().to_string(), &read_text(&ele_path)?, &nodes).map_err(failed)?;
+    Ok((mesh, nodes.first_index))
+}
+
+/// Writes `mesh` to `out` by its extension: `.vtk`, `.svg`, or `.node`
+/// (which writes the `.node` and `.ele` pair). Returns the files written.
+pub fn write_mesh(mesh: &Mesh, out: &str) -> Result<Vec<PathBuf>, CliError> {
+    let p = Path::new(out);
+    let create = |path: &Path| {
+        std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))
+    };
+    fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
+        move |e| CliError::Failed(format!("writing {}: {e}", path.display()))
+    }
+    match p.extension().and_then(|e| e.to_str()) {
+        Some("vtk") => {
+            write_vtk(mesh, &mut create(p)?).map_err(io(p))?;
+            Ok(vec![p.to_path_buf()])
+        }
+        Some("svg") => {
+            write_svg(mesh, SvgColour::MinAngle, 800.0, &mut create(p)?).map_err(io(p))?;
+            Ok(vec![p.to_path_buf()])
+        }
+        Some("node") => {
+            let ele = p.with_extension("ele");
+            write_node_ele(mesh, &mut create(p)?, &mut create(&ele)?).map_err(io(p))?;
+            Ok(vec![p.to_path_buf(), ele])
+        }
+        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg or .node"))),
+    }
+}
+
+fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
+    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,svg,node} is required".into()))?;
+    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "svg" | "node")) {
+        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg or .node")));
+    }
+    Ok(out)
+}
+
+/// The one positional argument (the input file).
+fn input<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError> {
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        if with_value.contains(&args[i]) {
+            i += 2;
+            continue;
+        }
+        if !args[i].starts_with('-') {
+            found.push(args[i]);
+        }
+        i += 1;
+    }
+    match found.as_slice() {
+        [one] => Ok(one),
+        [] => Err(CliError::Usage("missing the input file".into())),
+        _ => Err(CliError::Usage(format!("one input file expected, got {found:?}"))),
+    }
+}
+
+/// Splits the arguments into flags (checked against `with_value`) and the input.
+fn checked<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError> {
+    let inp = input(args, with_value)?;
+    let rest: Vec<&str> = args.iter().copied().filter(|a| *a != inp).collect();
+    check_flags(&rest, &[], with_value)?;
+    Ok(inp)
+}
+
+fn print_written(files: &[PathBuf]) {
+    let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    println!("wrote {}", names.join(" and "));
+}
+
+/// `lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT`.
+pub fn mesh(args: &[&str]) -> Result<(), CliError> {
+    let with_value = ["-q", "-a", "--strategy", "-o"];
+    let inp = checked(args, &with_value)?;
+    let out = output(args)?;
+    let mut params = QualityParams::default();
+    if let Some(q) = option(args, "-q")? {
+        params.min_angle_deg = number("-q", q)?;
+        if !(0.0..60.0).contains(&params.min_angle_deg) {
+            return Err(CliError::Usage(format!("-q {q}: the angle must be in [0, 60)")));
+        }
+    }
+    if let Some(a) = option(args, "-a")? {
+        params.max_area = number("-a", a)?;
+        if !params.max_area.is_finite() {
+            return Err(CliError::Usage(format!("-a {a}: the area must be finite")));
+        }
+    }
+    params.strategy = match option(args, "--strategy")? {
+        None | Some("improved") => Strategy::Improved,
+        Some("original") => Strategy::Original,
+        Some("centroid") => Strategy::Centroid,
+        Some(s) => return Err(CliError::Usage(format!("--strategy {s}: expected improved, original or centroid"))),
+    };
+    let p = Path::new(inp);
+    let name = p.display().to_string();
+    let pslg = match p.extension().and_then(|e| e.to_str()) {
+        Some("poly") => {
+            let text = read_text(p)?;
+            let node_path = p.with_extension("node");
+            // A .poly with an empty vertex section takes the sibling .node.
+            let nodes: Option<NodeFile> = if node_path.exists() {
+                read_node(&node_path.display().to_string(), &read_text(&node_path)?).ok()
+            } else {
+                None
+            };
+            read_poly(&name, &text, nodes.as_ref()).map_err(failed)?.pslg
+        }
+        Some("node") => Pslg::from_points(read_node(&name, &read_text(p)?).map_err(failed)?.vertices),
+        _ => return Err(CliError::Usage(format!("{inp}: the input must be a .poly or .node file"))),
+    };
+    let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+    let stats = mesh.refine_quality(&params).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+    println!(
+        "{name}: {} vertices, {} triangles, angles {:.2}..{:.2} degrees, complete: {}",
+        mesh.num_vertices(),
+        mesh.num_triangles(),
+        stats.min_angle_deg,
+        stats.max_angle_deg,
+        if stats.complete { "yes" } else { "no" }
+    );
+    print_written(&write_mesh(&mesh, out)?);
+    Ok(())
+}
+
+/// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT`.
+pub fn refine(args: &[&str]) -> Result<(), CliError> {
+    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o"];
+    let inp = checked(args, &with_value)?;
+    let out = output(args)?;
+    let rounds: usize = match option(args, "--rounds")? {
+        Some(r) => number("--rounds", r)?,
+        None => 1,
+    };
+    if rounds == 0 || rounds > 64 {
+        return Err(CliError::Usage(format!("--rounds {rounds}: expected 1..64")));
+    }
+    enum How {
+        Mark(String),
+        Area(f64),
+        Angle(f64),
+        Near([f64; 2], f64),
+    }
+    let mut hows = Vec::new();
+    if let Some(f) = option(args, "--mark")? {
+        hows.push(How::Mark(f.to_string()));
+    }
+    if let Some(a) = option(args, "--area")? {
+        hows.push(How::Area(number("--area", a)?));
+    }
+    if let Some(a) = option(args, "--angle")? {
+        hows.push(How::Angle(number("--angle", a)?));
+    }
+    if let Some(n) = option(args, "--near")? {
+        let v: Vec<f64> = n.split(',').map(|w| number("--near", w.trim())).collect::<Result<_, _>>()?;
+        match v.as_slice() {
+            [x, y, r] if x.is_finite() && y.is_finite() && *r >= 0.0 => hows.push(How::Near([*x, *y], *r)),
+            _ => return Err(CliError::Usage(format!("--near {n}: expected X,Y,R with R >= 0"))),
+        }
+    }
+    let how = match hows.len() {
+        1 => hows.pop().unwrap(),
+        0 => return Err(CliError::Usage("give one of --mark FILE, --area A, --angle DEG, --near X,Y,R".into())),
+        _ => return Err(CliError::Usage("give only one of --mark, --area, --angle, --near".into())),
+    };
+    if matches!(how, How::Mark(_)) && rounds > 1 {
+        return Err(CliError::Usage("--mark names triangles of the input mesh: it takes no --rounds".into()));
+    }
+    let (mut mesh, base) = read_mesh(inp)?;
+    for round in 1..=rounds {
+        match &how {
+            How::Mark(file) => {
+                let text = read_text(Path::new(file))?;
+                let mut ids = Vec::new();
+                for (l, line) in text.lines().enumerate() {
+                    for w in line.split('#').next().unwrap_or("").split_whitespace() {
+                        ids.push(w.parse::<i32>().map_err(|_| {
+                            CliError::Failed(format!("{file}:{}: cannot read {w:?} as a triangle index", l + 1))
+                        })?);
+                    }
+                }
+                mesh.mark_with_base(&ids, base as i32).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
+            }
+            How::Area(a) => mesh.mark_area_above(*a),
+            How::Angle(d) => mesh.mark_min_angle_below(*d),
+            How::Near(p, r) => mesh.mark_near(*p, *r),
+        }
+        let r = mesh.refine_with_report();
+        println!(
+            "round {round}: {} targets, {} new triangles ({} total), Avg Lepp* {:.3}, min angle {:.2} -> {:.2} degrees{}",
+            r.stats.targets,
+            r.stats.bisections,
+            mesh.num_triangles(),
+            r.stats.avg_lepp_star,
+            r.before.quality.min_angle.min,
+            r.after.quality.min_angle.min,
+            if r.stats.complete { "" } else { " (stopped early)" }
+        );
+    }
+    print_written(&write_mesh(&mesh, out)?);
+    Ok(())
+}
+
+/// `lepp quality FILE`.
+pub fn quality(args: &[&str]) -> Result<(), CliError> {
+    let inp = checked(args, &[])?;
+    let (mesh, _) = read_mesh(inp)?;
+    print!("{}", report(&mesh));
+    Ok(())
+}
+
+/// The quality report: VTK measures, R_T, R_QE and the smallest-angle histogram.
+pub fn report(mesh: &Mesh) -> String {
+    use std::fmt::Write;
+    let s = mesh.statistics();
+    let q = &s.quality;
+    let mut o = String::new();
+    let _ =
+        writeln!(o, "{} vertices, {} triangles, total area {:.6}", mesh.num_vertices(), q.num_triangles, q.total_area);
+    let _ = writeln!(o, "{:<16} {:>12} {:>12} {:>12}", "measure (VTK)", "min", "max", "mean");
+    for (name, m) in [
+        ("min angle", q.min_angle),
+        ("max angle", q.max_angle),
+        ("aspect ratio", q.aspect_ratio),
+        ("radius ratio", q.radius_ratio),
+        ("edge ratio", q.edge_ratio),
+        ("shape", q.shape),
+        ("scaled Jacobian", q.scaled_jacobian),
+        ("area", q.area),
+    ] {
+        let _ = writeln!(o, "{name:<16} {:>12.6} {:>12.6} {:>12.6}", m.min, m.max, m.mean);
+    }
+    let _ = writeln!(
+        o,
+        "R_T (terminal triangles) {:.4}, R_QE (quasi-equilateral) {:.4}",
+        s.terminal_ratio, s.quasi_equilateral_ratio
+    );
+    let _ = writeln!(o, "smallest angle histogram (5 degree bins):");
+    let h = angle_histogram(mesh, 5.0);
+    let most = h.iter().copied().max().unwrap_or(0).max(1);
+    for (i, &c) in h.iter().enumerate() {
+        let bar = "#".repeat((c * 50).div_ceil(most));
+        let _ = writeln!(o, "  {:>2}-{:>2} {:>9} {bar}", 5 * i, 5 * i + 5, c);
+    }
+    o
+}

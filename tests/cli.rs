@@ -1,0 +1,184 @@
+//! The `lepp` command end to end: runs the built binary on files it writes to
+//! a temporary directory and checks outputs and exit codes.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn lepp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lepp")).args(args).output().expect("run lepp")
+}
+
+fn text(o: &Output) -> (String, String) {
+    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+/// A fresh directory under the target directory (removed first if left over).
+fn tmp(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The unit square with a square hole, markers 1 (outside) and 2 (hole),
+/// one region with id 3.
+const SQUARE_POLY: &str = "\
+# square with a hole
+8 2 0 1
+1 0 0 1
+2 1 0 1
+3 1 1 1
+4 0 1 1
+5 0.4 0.4 2
+6 0.6 0.4 2
+7 0.6 0.6 2
+8 0.4 0.6 2
+8 1
+1 1 2 1
+2 2 3 1
+3 3 4 1
+4 4 1 1
+5 5 6 2
+6 6 7 2
+7 7 8 2
+8 8 5 2
+1
+1 0.5 0.5
+1
+1 0.1 0.1 3
+";
+
+fn p(d: &std::path::Path, f: &str) -> String {
+    d.join(f).display().to_string()
+}
+
+#[test]
+fn mesh_then_quality_then_refine() {
+    let d = tmp("mesh");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.002", "-o", &p(&d, "out.node")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(out.contains("vertices") && out.contains("triangles") && out.contains("complete: yes"), "{out}");
+    let node = std::fs::read_to_string(d.join("out.node")).unwrap();
+    let ele = std::fs::read_to_string(d.join("out.ele")).unwrap();
+    assert!(node.lines().nth(1).unwrap().starts_with("1 "), "1-based: {node}");
+    let nt: usize = ele.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(nt > 500, "{nt} triangles");
+    assert!(ele.lines().nth(1).unwrap().trim_end().ends_with(" 3"), "region attribute 3: {ele}");
+
+    for f in ["out.vtk", "out.svg"] {
+        let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "--strategy", "centroid", "-o", &p(&d, f)]);
+        assert!(o.status.success(), "{:?}", text(&o));
+        assert!(std::fs::metadata(d.join(f)).unwrap().len() > 1000);
+    }
+
+    let o = lepp(&["quality", &p(&d, "out.node")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    for want in ["min angle", "scaled Jacobian", "radius ratio", "R_T", "R_QE", "30-35"] {
+        assert!(out.contains(want), "{want} missing in\n{out}");
+    }
+    // Lepp-Delaunay at 30 degrees: nothing in the bins below 30.
+    let below: usize = out
+        .lines()
+        .filter(|l| ["0- 5", "5-10", "10-15", "15-20", "20-25", "25-30"].iter().any(|b| l.trim_start().starts_with(b)))
+        .map(|l| l.split_whitespace().nth(if l.trim_start().starts_with("0- 5") { 2 } else { 1 }).unwrap())
+        .map(|c| c.parse::<usize>().unwrap())
+        .sum();
+    assert_eq!(below, 0, "{out}");
+
+    let o = lepp(&["refine", &p(&d, "out"), "--near", "0.5,0.5,0.15", "--rounds", "2", "-o", &p(&d, "fine.node")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(out.contains("round 2:") && out.contains("Avg Lepp*"), "{out}");
+    let ele2 = std::fs::read_to_string(d.join("fine.ele")).unwrap();
+    let nt2: usize = ele2.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(nt2 > nt, "{nt2} <= {nt}");
+
+    std::fs::write(d.join("marks.txt"), "1 2 3\n10\n").unwrap();
+    let o = lepp(&["refine", &p(&d, "out.ele"), "--mark", &p(&d, "marks.txt"), "-o", &p(&d, "m.vtk")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(out.contains("4 targets"), "{out}");
+}
+
+#[test]
+fn bad_files_exit_1_with_file_and_line() {
+    let d = tmp("bad");
+    let bad = SQUARE_POLY.replace("3 1 1 1", "3 1 one 1");
+    std::fs::write(d.join("bad.poly"), bad).unwrap();
+    let o = lepp(&["mesh", &p(&d, "bad.poly"), "-o", &p(&d, "x.vtk")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("bad.poly:5:"), "{err}");
+
+    std::fs::write(d.join("t.node"), "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n").unwrap();
+    std::fs::write(d.join("t.ele"), "1 3 0\n1 1 2 9\n").unwrap();
+    let o = lepp(&["quality", &p(&d, "t")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    std::fs::write(d.join("t.ele"), "2 3 0\n1 1 2 3\n").unwrap();
+    let o = lepp(&["quality", &p(&d, "t.ele")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("t.ele:1:"), "{err}");
+
+    std::fs::write(d.join("t.ele"), "1 3 0\n1 1 2 3\n").unwrap();
+    std::fs::write(d.join("marks.txt"), "1\nx\n").unwrap();
+    let o = lepp(&["refine", &p(&d, "t"), "--mark", &p(&d, "marks.txt"), "-o", &p(&d, "r.svg")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("marks.txt:2:"), "{err}");
+
+    let o = lepp(&["quality", &p(&d, "missing")]);
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn bad_flags_exit_2() {
+    let d = tmp("flags");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let sq = p(&d, "sq.poly");
+    for args in [
+        vec!["mesh", &sq, "-q", "30"],
+        vec!["mesh", &sq, "-q", "abc", "-o", "x.vtk"],
+        vec!["mesh", &sq, "-q", "70", "-o", "x.vtk"],
+        vec!["mesh", &sq, "-o", "x.png"],
+        vec!["mesh", &sq, "--strategy", "best", "-o", "x.vtk"],
+        vec!["mesh", &sq, "--frobnicate", "-o", "x.vtk"],
+        vec!["refine", "m", "-o", "x.vtk"],
+        vec!["refine", "m", "--area", "1", "--angle", "20", "-o", "x.vtk"],
+        vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
+        vec!["quality"],
+        vec!["demo", "--bogus"],
+        vec!["frobnicate"],
+    ] {
+        let o = lepp(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
+        assert!(text(&o).1.contains("usage:"), "{args:?}");
+    }
+    assert!(lepp(&["--help"]).status.success());
+}
+
+#[test]
+fn demo_writes_pictures_and_converges() {
+    let d = tmp("demo");
+    let o = lepp(&["demo", "--out", d.to_str().unwrap()]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    let rate: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("fitted rate: "))
+        .and_then(|l| l.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no rate line in\n{out}"))
+        .parse()
+        .unwrap();
+    assert!(rate <= -0.4, "{rate}");
+    assert!(out.contains("energy err") && out.contains("estimator"), "{out}");
+    for f in ["initial-mesh.svg", "final-mesh.svg", "convergence.svg"] {
+        let svg = std::fs::read_to_string(d.join(f)).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
+        assert!(out.contains(&d.join(f).display().to_string()), "{f} not named in\n{out}");
+    }
+}

@@ -9,6 +9,11 @@
 //! Delaunay insertion, [`crate::delaunay`]). Triangles created by an
 //! insertion that are bad become targets themselves (Alg. 3.4, line 13).
 //!
+//! Order (Alg. 5.2, §5.6.2): targets with a constrained edge come first; for
+//! the midpoint strategies at θ ≤ 30° those are taken worst smallest angle
+//! first (a priority queue; measured to save points at graded corners and
+//! along segments), otherwise, and for the rest, last pushed first.
+//!
 //! Similarity cycles (§3.3.5, Thm 3.14): longest-edge bisection of an
 //! obtuse terminal triangle keeps its smallest angle in a child, which can
 //! repeat at ever smaller scale. The Lepp is recomputed after every
@@ -66,7 +71,14 @@ pub enum Strategy {
     Original,
     /// Rivara–Calderon: the centroid of the terminal pair (midpoint for a
     /// constrained or boundary terminal edge; constrained midsize edges as in
-    /// Algorithm 5.1).
+    /// Algorithm 5.1). The closest to Triangle (off-centres) on random point
+    /// sets at 30° (1.28-1.29x its vertices, against 1.40x for
+    /// [`Strategy::Improved`]; bench/meshing); on the graded and area-bounded
+    /// inputs the improved strategy inserts about as few or fewer. Of the
+    /// points tried (area centroid of the quadrilateral, the average of its
+    /// four corners, the mean of the two triangles' centroids, the midpoint
+    /// when the target is or is not in the terminal pair) the area centroid
+    /// inserts the fewest on the random inputs.
     Centroid,
 }
 

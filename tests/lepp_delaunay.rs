@@ -280,6 +280,25 @@ fn shapes_reach_the_angle_bound() {
     }
 }
 
+/// Ruppert's grading test (§5.7.4) as the peer benchmark runs it: the whole
+/// mesh's vertex counts (8 input points included) stay at or below those
+/// measured with the constrained targets processed worst-first (Alg. 5.2;
+/// before it: 75 and 59 for the midpoint strategies). Triangle: 24 and 32,
+/// CGAL: 48 and 36.
+#[test]
+fn grading_annulus_vertex_counts() {
+    for (d, theta, most) in [(148.0, 20.0, [63, 63, 62]), (22.0, 30.0, [43, 55, 46])] {
+        let p = generate::pslg_annulus(d);
+        for (strategy, most) in STRATEGIES.into_iter().zip(most) {
+            let mut m = Mesh::from_pslg(&p).unwrap();
+            let s = m.refine_quality(&params(theta, strategy)).unwrap();
+            check_refined(&m, &p);
+            assert!(s.complete && s.min_angle_deg >= theta, "d = {d} with {strategy:?}: {s:?}");
+            assert!(m.num_vertices() <= most, "d = {d} with {strategy:?}: {} vertices > {most}", m.num_vertices());
+        }
+    }
+}
+
 /// Figs. 5.40/5.41: Algorithm 5.1 above 30° terminates and completes on the
 /// key and the guitar at 32°-34° (the non-cycle rule of §3.3.5 applied to
 /// every cycle-prone terminal pair).

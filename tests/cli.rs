@@ -68,7 +68,18 @@ fn mesh_then_quality_then_refine() {
     assert!(ele.lines().nth(1).unwrap().trim_end().ends_with(" 3"), "region attribute 3: {ele}");
 
     for f in ["out.vtk", "out.svg"] {
-        let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "--strategy", "centroid", "-o", &p(&d, f)]);
+        let o = lepp(&[
+            "mesh",
+            &p(&d, "sq.poly"),
+            "-q",
+            "25",
+            "--strategy",
+            "centroid",
+            "--colour",
+            "region",
+            "-o",
+            &p(&d, f),
+        ]);
         assert!(o.status.success(), "{:?}", text(&o));
         assert!(std::fs::metadata(d.join(f)).unwrap().len() > 1000);
     }
@@ -147,6 +158,7 @@ fn bad_flags_exit_2() {
         vec!["mesh", &sq, "-o", "x.png"],
         vec!["mesh", &sq, "--strategy", "best", "-o", "x.vtk"],
         vec!["mesh", &sq, "--frobnicate", "-o", "x.vtk"],
+        vec!["mesh", &sq, "--colour", "pink", "-o", "x.svg"],
         vec!["refine", "m", "-o", "x.vtk"],
         vec!["refine", "m", "--area", "1", "--angle", "20", "-o", "x.vtk"],
         vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
@@ -176,7 +188,7 @@ fn demo_writes_pictures_and_converges() {
         .unwrap();
     assert!(rate <= -0.4, "{rate}");
     assert!(out.contains("energy err") && out.contains("estimator"), "{out}");
-    for f in ["initial-mesh.svg", "final-mesh.svg", "convergence.svg"] {
+    for f in ["initial-mesh.svg", "middle-mesh.svg", "final-mesh.svg", "convergence.svg", "angles.svg"] {
         let svg = std::fs::read_to_string(d.join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
         assert!(out.contains(&d.join(f).display().to_string()), "{f} not named in\n{out}");

@@ -35,7 +35,7 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
 
 /// Writes `mesh` to `out` by its extension: `.vtk`, `.svg`, or `.node`
 /// (which writes the `.node` and `.ele` pair). Returns the files written.
-pub fn write_mesh(mesh: &Mesh, out: &str) -> Result<Vec<PathBuf>, CliError> {
+pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathBuf>, CliError> {
     let p = Path::new(out);
     let create = |path: &Path| {
         std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))
@@ -49,7 +49,7 @@ pub fn write_mesh(mesh: &Mesh, out: &str) -> Result<Vec<PathBuf>, CliError> {
             Ok(vec![p.to_path_buf()])
         }
         Some("svg") => {
-            write_svg(mesh, SvgColour::MinAngle, 800.0, &mut create(p)?).map_err(io(p))?;
+            write_svg(mesh, colour, 800.0, &mut create(p)?).map_err(io(p))?;
             Ok(vec![p.to_path_buf()])
         }
         Some("node") => {
@@ -58,6 +58,15 @@ pub fn write_mesh(mesh: &Mesh, out: &str) -> Result<Vec<PathBuf>, CliError> {
             Ok(vec![p.to_path_buf(), ele])
         }
         _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg or .node"))),
+    }
+}
+
+/// `--colour angle|region` (SVG output only; default angle).
+fn colour(args: &[&str]) -> Result<SvgColour, CliError> {
+    match option(args, "--colour")? {
+        None | Some("angle") => Ok(SvgColour::MinAngle),
+        Some("region") => Ok(SvgColour::Region),
+        Some(c) => Err(CliError::Usage(format!("--colour {c}: expected angle or region"))),
     }
 }
 
@@ -105,9 +114,10 @@ fn print_written(files: &[PathBuf]) {
 
 /// `lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT`.
 pub fn mesh(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["-q", "-a", "--strategy", "-o"];
+    let with_value = ["-q", "-a", "--strategy", "-o", "--colour"];
     let inp = checked(args, &with_value)?;
     let out = output(args)?;
+    let colour = colour(args)?;
     let mut params = QualityParams::default();
     if let Some(q) = option(args, "-q")? {
         params.min_angle_deg = number("-q", q)?;
@@ -154,15 +164,16 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
         stats.max_angle_deg,
         if stats.complete { "yes" } else { "no" }
     );
-    print_written(&write_mesh(&mesh, out)?);
+    print_written(&write_mesh(&mesh, out, colour)?);
     Ok(())
 }
 
 /// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o"];
+    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o", "--colour"];
     let inp = checked(args, &with_value)?;
     let out = output(args)?;
+    let colour = colour(args)?;
     let rounds: usize = match option(args, "--rounds")? {
         Some(r) => number("--rounds", r)?,
         None => 1,
@@ -232,7 +243,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             if r.stats.complete { "" } else { " (stopped early)" }
         );
     }
-    print_written(&write_mesh(&mesh, out)?);
+    print_written(&write_mesh(&mesh, out, colour)?);
     Ok(())
 }
 

@@ -432,11 +432,15 @@ fn convergence_svg(h: &[Step], rate: f64) -> String {
     let at = |x: f64| ly - 0.5 * (x - lx);
     let _ = writeln!(
         o,
-        r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#888" stroke-dasharray="6 4"/>"##,
+        r##"<clipPath id="plot"><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}"/></clipPath><line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#888" stroke-dasharray="6 4" clip-path="url(#plot)"/>"##,
         px(x0),
-        py(at(x0)).min(py(y0)).max(py(y1)),
+        py(y1),
+        px(x1) - px(x0),
+        py(y0) - py(y1),
+        px(x0),
+        py(at(x0)),
         px(x1),
-        py(at(x1)).min(py(y0)).max(py(y1))
+        py(at(x1))
     );
     let series = [("energy error", "#c0392b", 0usize), ("estimator", "#2471a3", 1)];
     for (name, colour, k) in series {
@@ -471,6 +475,84 @@ fn convergence_svg(h: &[Step], rate: f64) -> String {
     o
 }
 
+/// Bar chart of the smallest-angle histograms (5° bins, share of triangles)
+/// of several meshes side by side.
+pub fn angle_histogram_svg(title: &str, meshes: &[(&str, &Mesh)]) -> String {
+    use std::fmt::Write;
+    const COLOURS: [&str; 4] = ["#7f8c8d", "#27ae60", "#2471a3", "#c0392b"];
+    let (w, ht, m) = (640.0, 400.0, 60.0);
+    let hists: Vec<Vec<f64>> = meshes
+        .iter()
+        .map(|(_, mesh)| {
+            let h = lepp::quality::angle_histogram(mesh, 5.0);
+            let n = mesh.num_triangles().max(1) as f64;
+            h.iter().map(|&c| c as f64 / n).collect()
+        })
+        .collect();
+    let top = hists.iter().flatten().copied().fold(0.0, f64::max).max(1e-9);
+    let top = (top * 10.0).ceil() / 10.0;
+    let (pw, ph) = (w - 1.5 * m, ht - 2.0 * m);
+    let bin = pw / 12.0;
+    let bar = 0.8 * bin / meshes.len().max(1) as f64;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{ht}" viewBox="0 0 {w} {ht}" font-family="sans-serif" font-size="13">"#
+    );
+    let _ = writeln!(o, r#"<rect width="{w}" height="{ht}" fill="white"/>"#);
+    let _ = writeln!(o, r#"<text x="{}" y="22" text-anchor="middle">{title}</text>"#, w / 2.0);
+    for k in 0..=4 {
+        let f = top * f64::from(k) / 4.0;
+        let y = ht - m - ph * f / top;
+        let _ = writeln!(
+            o,
+            r##"<line x1="{m}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{}" y="{:.1}" text-anchor="end">{:.0}%</text>"##,
+            m + pw,
+            m - 6.0,
+            y + 4.0,
+            100.0 * f
+        );
+    }
+    for (s, h) in hists.iter().enumerate() {
+        for (i, &f) in h.iter().enumerate() {
+            let x = m + bin * i as f64 + 0.1 * bin + bar * s as f64;
+            let bh = ph * f / top;
+            let _ = writeln!(
+                o,
+                r#"<rect x="{x:.1}" y="{:.1}" width="{bar:.1}" height="{bh:.1}" fill="{}"/>"#,
+                ht - m - bh,
+                COLOURS[s % COLOURS.len()]
+            );
+        }
+    }
+    for i in 0..=12 {
+        let x = m + bin * f64::from(i);
+        let _ = writeln!(o, r#"<text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#, ht - m + 18.0, 5 * i);
+    }
+    let _ = writeln!(
+        o,
+        r#"<line x1="{m}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="black"/><text x="{:.1}" y="{:.1}" text-anchor="middle">smallest angle of the triangle [degrees]</text>"#,
+        ht - m,
+        m + pw,
+        ht - m,
+        m + pw / 2.0,
+        ht - 16.0
+    );
+    for (s, (name, mesh)) in meshes.iter().enumerate() {
+        let y = 48.0 + 18.0 * s as f64;
+        let _ = writeln!(
+            o,
+            r#"<rect x="{m}" y="{:.1}" width="14" height="10" fill="{}"/><text x="{}" y="{y:.1}">{name} ({} triangles)</text>"#,
+            y - 10.0,
+            COLOURS[s % COLOURS.len()],
+            m + 20.0,
+            mesh.num_triangles()
+        );
+    }
+    o.push_str("</svg>\n");
+    o
+}
+
 fn write_file(path: &Path, f: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>) -> Result<(), CliError> {
     let mut file =
         std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))?;
@@ -499,6 +581,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
         "initial mesh: Lepp-Delaunay (Mesh::from_pslg + refine_quality) at {:.0} degrees, max area {}: {} triangles, {} vertices, angles {:.1}..{:.1} degrees",
         params.min_angle_deg, params.max_area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
     );
+    let initial = mesh.clone();
     let initial_svg = dir.join("initial-mesh.svg");
     write_file(&initial_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 600.0, f))?;
 
@@ -512,9 +595,16 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     let start = Instant::now();
     let mut u = vec![0.0; mesh.num_vertices()];
     let mut hist: Vec<Step> = Vec::new();
+    // The first mesh past 2000 unknowns: the grading is visible at that size.
+    let middle_svg = dir.join("middle-mesh.svg");
+    let mut middle_written = false;
     loop {
         let t0 = Instant::now();
         let fe = Fe::new(&mesh)?;
+        if fe.n >= 2000 && !middle_written {
+            write_file(&middle_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 700.0, f))?;
+            middle_written = true;
+        }
         let tol = hist.last().map_or(0.0, |s| 1e-3 * s.estimator);
         let cg =
             solve(&fe, &mut u, tol).ok_or_else(|| CliError::Failed("conjugate gradients did not converge".into()))?;
@@ -565,8 +655,18 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     write_file(&final_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 800.0, f))?;
     let plot = dir.join("convergence.svg");
     write_file(&plot, |f| std::io::Write::write_all(f, convergence_svg(&hist, rate).as_bytes()))?;
-    println!("pictures (smallest angle: red 0, yellow 30, green 60 degrees):");
-    for p in [&initial_svg, &final_svg, &plot] {
+    let angles = dir.join("angles.svg");
+    let hist_svg = angle_histogram_svg(
+        "Smallest angles: Lepp-Delaunay initial mesh, after adaptive Lepp-Bisection",
+        &[("initial, Lepp-Delaunay 28 degrees", &initial), ("final adaptive", &mesh)],
+    );
+    write_file(&angles, |f| std::io::Write::write_all(f, hist_svg.as_bytes()))?;
+    println!("pictures (meshes coloured by smallest angle: red 0, yellow 30, green 60 degrees):");
+    let mut pictures = vec![&initial_svg, &final_svg, &plot, &angles];
+    if middle_written {
+        pictures.insert(1, &middle_svg);
+    }
+    for p in pictures {
         println!("  {}", p.display());
     }
     if rate.is_nan() || rate > -0.4 {

@@ -26,10 +26,11 @@ usage:
       built-in L-shaped domain: Lepp-Delaunay initial mesh, P1 solve, jump
       estimator, Doerfler marking, Lepp-Bisection, to about N unknowns (default
       30000). Prints the convergence table and fitted rate (fails if worse
-      than -0.4) and writes initial-mesh.svg, final-mesh.svg, convergence.svg.
+      than -0.4) and writes initial-mesh.svg, middle-mesh.svg (first past 2000
+      unknowns), final-mesh.svg, convergence.svg, angles.svg (histograms).
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
-  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node}
+  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node} [--colour C]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
       its points' convex hull). Prints vertices, triangles, angle range.
       -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
@@ -38,13 +39,14 @@ usage:
       -o OUT        .vtk (legacy VTK with quality cell data), .svg (coloured by
                     smallest angle), or .node (OUT.node + OUT.ele, Triangle
                     format numbered from 1, region as the triangle attribute)
+      --colour C    SVG fill: angle (smallest angle, default) or region
   lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
       Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, or either
       file). Prints targets, new triangles, Avg Lepp*, min angle before/after.
       --mark FILE   triangle indices (whitespace-separated, the file's numbering)
       --area A      triangles of area > A       --angle DEG  smallest angle < DEG
       --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
-      -o OUT        .vtk, .svg or .node as for lepp mesh
+      -o OUT        .vtk, .svg or .node, and --colour C, as for lepp mesh
   lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele): min/max/mean of the VTK
       measures, R_T, R_QE, and a histogram of smallest angles in 5 degree bins.

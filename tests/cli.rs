@@ -187,6 +187,14 @@ fn demo_writes_pictures_and_converges() {
         .parse()
         .unwrap();
     assert!(rate <= -0.4, "{rate}");
+    let uniform: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("uniform refinement rate: "))
+        .and_then(|l| l.split_whitespace().next())
+        .unwrap_or_else(|| panic!("no uniform rate line in\n{out}"))
+        .parse()
+        .unwrap();
+    assert!((-0.42..=-0.2).contains(&uniform), "uniform rate {uniform}: the singularity should show");
     assert!(out.contains("energy err") && out.contains("estimator"), "{out}");
     for f in ["initial-mesh.svg", "middle-mesh.svg", "final-mesh.svg", "convergence.svg", "angles.svg"] {
         let svg = std::fs::read_to_string(d.join(f)).unwrap();

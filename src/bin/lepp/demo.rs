@@ -369,15 +369,18 @@ fn fitted_rate(h: &[Step], k: usize) -> f64 {
 
 /// The log-log convergence plot: energy error and estimator against the
 /// unknowns, with the optimal slope N^(-1/2) through the last error.
-fn convergence_svg(h: &[Step], rate: f64) -> String {
+fn convergence_svg(h: &[Step], rate: f64, uni: &[Step], uni_rate: f64) -> String {
     use std::fmt::Write;
     let (w, ht, m) = (640.0, 480.0, 70.0);
     let xs: Vec<f64> = h.iter().map(|s| (s.unknowns as f64).log10()).collect();
-    let ys: Vec<f64> = h.iter().flat_map(|s| [s.error.log10(), s.estimator.log10()]).collect();
-    let (x0, x1) = (
-        xs.iter().copied().fold(f64::INFINITY, f64::min).floor(),
-        xs.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil(),
-    );
+    let ys: Vec<f64> = h
+        .iter()
+        .flat_map(|s| [s.error.log10(), s.estimator.log10()])
+        .chain(uni.iter().map(|s| s.error.log10()))
+        .collect();
+    let all_x = xs.iter().copied().chain(uni.iter().map(|s| (s.unknowns as f64).log10()));
+    let (x0, x1) =
+        (all_x.clone().fold(f64::INFINITY, f64::min).floor(), all_x.fold(f64::NEG_INFINITY, f64::max).ceil());
     let (y0, y1) = (
         ys.iter().copied().fold(f64::INFINITY, f64::min).floor(),
         ys.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil(),
@@ -442,12 +445,19 @@ fn convergence_svg(h: &[Step], rate: f64) -> String {
         px(x1),
         py(at(x1))
     );
-    let series = [("energy error", "#c0392b", 0usize), ("estimator", "#2471a3", 1)];
+    let uni_name = format!("uniform, error (rate {uni_rate:.2})");
+    let series = [
+        ("adaptive, energy error", "#c0392b", 0usize),
+        ("adaptive, estimator", "#2471a3", 1),
+        (uni_name.as_str(), "#7f8c8d", 2),
+    ];
     for (name, colour, k) in series {
-        let pts: Vec<String> = h
+        let pts: Vec<String> = if k == 2 { uni } else { h }
             .iter()
-            .zip(&xs)
-            .map(|(s, &x)| format!("{:.1},{:.1}", px(x), py(if k == 0 { s.error } else { s.estimator }.log10())))
+            .map(|s| {
+                let y = if k == 1 { s.estimator } else { s.error };
+                format!("{:.1},{:.1}", px((s.unknowns as f64).log10()), py(y.log10()))
+            })
             .collect();
         let _ = writeln!(o, r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"/>"#, pts.join(" "));
         for p in &pts {
@@ -455,7 +465,7 @@ fn convergence_svg(h: &[Step], rate: f64) -> String {
             let _ = writeln!(o, r#"<circle cx="{a}" cy="{b}" r="3" fill="{colour}"/>"#);
         }
         let ly = 50.0 + 18.0 * k as f64;
-        let lx = w - 220.0;
+        let lx = w - 290.0;
         let _ = writeln!(
             o,
             r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{colour}" stroke-width="2"/><text x="{}" y="{}">{name}</text>"#,
@@ -466,10 +476,10 @@ fn convergence_svg(h: &[Step], rate: f64) -> String {
     }
     let _ = writeln!(
         o,
-        r##"<line x1="{}" y1="86" x2="{}" y2="86" stroke="#888" stroke-dasharray="6 4"/><text x="{}" y="90">optimal N^(-1/2)</text>"##,
-        w - 220.0,
-        w - 196.0,
-        w - 190.0
+        r##"<line x1="{}" y1="104" x2="{}" y2="104" stroke="#888" stroke-dasharray="6 4"/><text x="{}" y="108">optimal N^(-1/2)</text>"##,
+        w - 290.0,
+        w - 266.0,
+        w - 260.0
     );
     o.push_str("</svg>\n");
     o
@@ -553,41 +563,16 @@ pub fn angle_histogram_svg(title: &str, meshes: &[(&str, &Mesh)]) -> String {
     o
 }
 
-fn write_file(path: &Path, f: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>) -> Result<(), CliError> {
-    let mut file =
-        std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))?;
-    f(&mut file).map_err(|e| CliError::Failed(format!("writing {}: {e}", path.display())))
-}
-
-/// `lepp demo [--out DIR] [--unknowns N]`.
-pub fn run(args: &[&str]) -> Result<(), CliError> {
-    check_flags(args, &[], &["--out", "--unknowns"])?;
-    let dir = Path::new(option(args, "--out")?.unwrap_or("target/lepp-demo")).to_path_buf();
-    let target: usize = match option(args, "--unknowns")? {
-        None => 30_000,
-        Some(v) => match v.parse::<f64>() {
-            Ok(x) if (100.0..1e8).contains(&x) => x as usize,
-            _ => return Err(CliError::Usage(format!("--unknowns {v}: expected a number in 100..1e8"))),
-        },
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+/// SOLVE -> ESTIMATE -> MARK -> REFINE -> TRANSFER until the unknowns reach
+/// `target`, one table row per mesh. `uniform` marks every triangle instead
+/// of Dörfler. `snapshot` sees each mesh with its number of unknowns.
+fn run_loop(
+    mesh: &mut Mesh,
+    target: usize,
+    uniform: bool,
+    mut snapshot: impl FnMut(&Mesh, usize) -> Result<(), CliError>,
+) -> Result<Vec<Step>, CliError> {
     let failed = |e: lepp::MeshError| CliError::Failed(e.to_string());
-
-    println!("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3) on the boundary; P1 elements");
-    let mut mesh = Mesh::from_pslg(&lshape()).map_err(|e| CliError::Failed(e.to_string()))?;
-    let params = QualityParams { min_angle_deg: 28.0, max_area: 0.02, ..QualityParams::default() };
-    let q = mesh.refine_quality(&params).map_err(failed)?;
-    println!(
-        "initial mesh: Lepp-Delaunay (Mesh::from_pslg + refine_quality) at {:.0} degrees, max area {}: {} triangles, {} vertices, angles {:.1}..{:.1} degrees",
-        params.min_angle_deg, params.max_area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
-    );
-    let initial = mesh.clone();
-    let initial_svg = dir.join("initial-mesh.svg");
-    write_file(&initial_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 600.0, f))?;
-
-    println!(
-        "\nadaptive loop: solve (CG + symmetric Gauss-Seidel), jump estimator, Doerfler theta = 0.5, Lepp-Bisection"
-    );
     println!(
         "{:>4} {:>9} {:>11} {:>11} {:>6} {:>7} {:>5} {:>8}",
         "step", "unknowns", "energy err", "estimator", "eff.", "min ang", "CG", "time [s]"
@@ -595,26 +580,24 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     let start = Instant::now();
     let mut u = vec![0.0; mesh.num_vertices()];
     let mut hist: Vec<Step> = Vec::new();
-    // The first mesh past 2000 unknowns: the grading is visible at that size.
-    let middle_svg = dir.join("middle-mesh.svg");
-    let mut middle_written = false;
     loop {
         let t0 = Instant::now();
-        let fe = Fe::new(&mesh)?;
-        if fe.n >= 2000 && !middle_written {
-            write_file(&middle_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 700.0, f))?;
-            middle_written = true;
-        }
+        let fe = Fe::new(mesh)?;
+        snapshot(mesh, fe.n)?;
         let tol = hist.last().map_or(0.0, |s| 1e-3 * s.estimator);
         let cg =
             solve(&fe, &mut u, tol).ok_or_else(|| CliError::Failed("conjugate gradients did not converge".into()))?;
         let eta2 = estimate(&fe, &u);
         let estimator = eta2.iter().sum::<f64>().sqrt();
         let error = energy_error(&fe, &u);
-        let min_angle = lepp::quality::mesh_quality(&mesh).min_angle.min;
+        let min_angle = lepp::quality::mesh_quality(mesh).min_angle.min;
         let done = fe.n >= target || hist.len() >= 60;
         if !done {
-            mesh.mark(&doerfler(&eta2, 0.5)).map_err(failed)?;
+            if uniform {
+                mesh.mark_all();
+            } else {
+                mesh.mark(&doerfler(&eta2, 0.5)).map_err(failed)?;
+            }
             mesh.refine();
             u.resize(mesh.num_vertices(), 0.0);
             for v in 0..mesh.num_vertices() as u32 {
@@ -642,19 +625,72 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
         }
     }
     mesh.verify().map_err(|e| CliError::Failed(format!("final mesh: {}", e.0)))?;
-    let k = (hist.len() / 2).max(3).min(hist.len());
-    let rate = fitted_rate(&hist, k);
     println!(
         "{} meshes in {:.2} s; time per step includes the true error (a check, not a phase)",
         hist.len(),
         start.elapsed().as_secs_f64()
     );
-    println!("fitted rate: {rate:.3} (least squares of log error vs log N over the last {k} steps; optimal -0.5, uniform refinement about -1/3)");
+    Ok(hist)
+}
+
+fn write_file(path: &Path, f: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>) -> Result<(), CliError> {
+    let mut file =
+        std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))?;
+    f(&mut file).map_err(|e| CliError::Failed(format!("writing {}: {e}", path.display())))
+}
+
+/// `lepp demo [--out DIR] [--unknowns N]`.
+pub fn run(args: &[&str]) -> Result<(), CliError> {
+    check_flags(args, &[], &["--out", "--unknowns"])?;
+    let dir = Path::new(option(args, "--out")?.unwrap_or("target/lepp-demo")).to_path_buf();
+    let target: usize = match option(args, "--unknowns")? {
+        None => 30_000,
+        Some(v) => match v.parse::<f64>() {
+            Ok(x) if (100.0..1e8).contains(&x) => x as usize,
+            _ => return Err(CliError::Usage(format!("--unknowns {v}: expected a number in 100..1e8"))),
+        },
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+    let failed = |e: lepp::MeshError| CliError::Failed(e.to_string());
+    println!("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3) on the boundary; P1 elements");
+    let mut mesh = Mesh::from_pslg(&lshape()).map_err(|e| CliError::Failed(e.to_string()))?;
+    let params = QualityParams { min_angle_deg: 28.0, max_area: 0.02, ..QualityParams::default() };
+    let q = mesh.refine_quality(&params).map_err(failed)?;
+    println!(
+        "initial mesh: Lepp-Delaunay (Mesh::from_pslg + refine_quality) at {:.0} degrees, max area {}: {} triangles, {} vertices, angles {:.1}..{:.1} degrees",
+        params.min_angle_deg, params.max_area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
+    );
+    let initial = mesh.clone();
+    let initial_svg = dir.join("initial-mesh.svg");
+    write_file(&initial_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 600.0, f))?;
+
+    println!(
+        "\nadaptive loop: solve (CG + symmetric Gauss-Seidel), jump estimator, Doerfler theta = 0.5, Lepp-Bisection"
+    );
+    // The first mesh past 2000 unknowns: the grading is visible at that size.
+    let middle_svg = dir.join("middle-mesh.svg");
+    let mut middle_written = false;
+    let hist = run_loop(&mut mesh, target, false, |m, n| {
+        if n >= 2000 && !middle_written {
+            middle_written = true;
+            write_file(&middle_svg, |f| write_svg(m, SvgColour::MinAngle, 700.0, f))?;
+        }
+        Ok(())
+    })?;
+    println!("\nuniform refinement for comparison (mark_all + refine), to about half the unknowns");
+    let uni = run_loop(&mut initial.clone(), target / 2, true, |_, _| Ok(()))?;
+    let k = (hist.len() / 2).max(3).min(hist.len());
+    let rate = fitted_rate(&hist, k);
+    let ku = (uni.len() / 2).max(3).min(uni.len());
+    let uni_rate = fitted_rate(&uni, ku);
+    println!();
+    println!("fitted rate: {rate:.3} (least squares of log error vs log N over the last {k} steps; optimal -0.5)");
+    println!("uniform refinement rate: {uni_rate:.3} (last {ku} steps; the singularity limits it to about -1/3)");
 
     let final_svg = dir.join("final-mesh.svg");
     write_file(&final_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 800.0, f))?;
     let plot = dir.join("convergence.svg");
-    write_file(&plot, |f| std::io::Write::write_all(f, convergence_svg(&hist, rate).as_bytes()))?;
+    write_file(&plot, |f| std::io::Write::write_all(f, convergence_svg(&hist, rate, &uni, uni_rate).as_bytes()))?;
     let angles = dir.join("angles.svg");
     let hist_svg = angle_histogram_svg(
         "Smallest angles: Lepp-Delaunay initial mesh, after adaptive Lepp-Bisection",

@@ -25,9 +25,10 @@ usage:
       The adaptive finite-element loop of examples-c/poisson_lshape.c on a
       built-in L-shaped domain: Lepp-Delaunay initial mesh, P1 solve, jump
       estimator, Doerfler marking, Lepp-Bisection, to about N unknowns (default
-      30000). Prints the convergence table and fitted rate (fails if worse
-      than -0.4) and writes initial-mesh.svg, middle-mesh.svg (first past 2000
-      unknowns), final-mesh.svg, convergence.svg, angles.svg (histograms).
+      30000), then uniform refinement for comparison. Prints the convergence
+      tables and fitted rates (fails if the adaptive one is worse than -0.4)
+      and writes initial-mesh.svg, middle-mesh.svg (first past 2000 unknowns),
+      final-mesh.svg, convergence.svg and angles.svg (angle histograms).
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
   lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node} [--colour C]

@@ -115,6 +115,19 @@ fn mesh_then_quality_then_refine() {
 }
 
 #[test]
+fn poly_without_vertices_takes_the_sibling_node_file() {
+    let d = tmp("sibling");
+    std::fs::write(d.join("a.node"), "4 2 0 0\n0 0 0\n1 2 0\n2 2 1\n3 0 1\n").unwrap();
+    std::fs::write(d.join("a.poly"), "0 2 0 0\n4 1\n0 0 1 1\n1 1 2 1\n2 2 3 1\n3 3 0 1\n0\n").unwrap();
+    let o = lepp(&["mesh", &p(&d, "a.poly"), "-q", "30", "-o", &p(&d, "a-out.vtk")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    std::fs::write(d.join("a.node"), "4 2 0 0\n0 0 0\n1 2 0\n2 2 1\n").unwrap();
+    let o = lepp(&["mesh", &p(&d, "a.poly"), "-o", &p(&d, "a-out.vtk")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).1.contains("a.node:1:"), "{:?}", text(&o));
+}
+
+#[test]
 fn bad_files_exit_1_with_file_and_line() {
     let d = tmp("bad");
     let bad = SQUARE_POLY.replace("3 1 1 1", "3 1 one 1");

@@ -144,8 +144,9 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
             let text = read_text(p)?;
             let node_path = p.with_extension("node");
             // A .poly with an empty vertex section takes the sibling .node.
-            let nodes: Option<NodeFile> = if node_path.exists() {
-                read_node(&node_path.display().to_string(), &read_text(&node_path)?).ok()
+            let first_word = text.lines().flat_map(|l| l.split('#').next().unwrap_or("").split_whitespace()).next();
+            let nodes: Option<NodeFile> = if first_word == Some("0") && node_path.exists() {
+                Some(read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?)
             } else {
                 None
             };

@@ -705,6 +705,25 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     for p in pictures {
         println!("  {}", p.display());
     }
+    // PNG copies where a renderer is installed (librsvg's rsvg-convert).
+    let mut pngs = Vec::new();
+    for p in [&initial_svg, &middle_svg, &plot, &angles] {
+        let png = p.with_extension("png");
+        let ok = p.exists()
+            && std::process::Command::new("rsvg-convert")
+                .args(["-b", "white", "-o"])
+                .arg(&png)
+                .arg(p)
+                .stderr(std::process::Stdio::null())
+                .status()
+                .is_ok_and(|s| s.success());
+        if ok {
+            pngs.push(png.display().to_string());
+        }
+    }
+    if !pngs.is_empty() {
+        println!("  PNG copies (rsvg-convert): {}", pngs.join(" "));
+    }
     if rate.is_nan() || rate > -0.4 {
         return Err(CliError::Failed(format!("the fitted rate {rate:.3} is worse than -0.4")));
     }

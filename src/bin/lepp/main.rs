@@ -28,7 +28,8 @@ usage:
       30000), then uniform refinement for comparison. Prints the convergence
       tables and fitted rates (fails if the adaptive one is worse than -0.4)
       and writes initial-mesh.svg, middle-mesh.svg (first past 2000 unknowns),
-      final-mesh.svg, convergence.svg and angles.svg (angle histograms).
+      final-mesh.svg, convergence.svg and angles.svg (angle histograms), and
+      PNG copies of the small ones when rsvg-convert is installed.
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
   lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node} [--colour C]

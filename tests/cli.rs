@@ -87,7 +87,7 @@ fn mesh_then_quality_then_refine() {
     let o = lepp(&["quality", &p(&d, "out.node")]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}\n{err}");
-    for want in ["min angle", "scaled Jacobian", "radius ratio", "R_T", "R_QE", "30-35"] {
+    for want in ["min angle", "scaled Jacobian", "radius ratio", "R_T", "R_QE", "30-35", "largest angle", "110-120"] {
         assert!(out.contains(want), "{want} missing in\n{out}");
     }
     // Lepp-Delaunay at 30 degrees: nothing in the bins below 30.
@@ -184,6 +184,10 @@ fn bad_flags_exit_2() {
         assert!(text(&o).1.contains("usage:"), "{args:?}");
     }
     assert!(lepp(&["--help"]).status.success());
+    for cmd in ["demo", "mesh", "refine", "quality"] {
+        let o = lepp(&[cmd, "--help"]);
+        assert!(o.status.success() && text(&o).0.contains("--near X,Y,R"), "{cmd} --help");
+    }
 }
 
 #[test]

@@ -289,5 +289,16 @@ pub fn report(mesh: &Mesh) -> String {
         let bar = "#".repeat((c * 50).div_ceil(most));
         let _ = writeln!(o, "  {:>2}-{:>2} {:>9} {bar}", 5 * i, 5 * i + 5, c);
     }
+    let _ = writeln!(o, "largest angle histogram (10 degree bins):");
+    let mut h = [0usize; 12];
+    for t in 0..mesh.num_triangles() as u32 {
+        let a = lepp::quality::triangle_quality(&mesh.points(t)).max_angle;
+        h[(((a - 60.0) / 10.0).max(0.0) as usize).min(11)] += 1;
+    }
+    let most = h.iter().copied().max().unwrap_or(0).max(1);
+    for (i, &c) in h.iter().enumerate() {
+        let bar = "#".repeat((c * 50).div_ceil(most));
+        let _ = writeln!(o, "  {:>3}-{:>3} {:>9} {bar}", 60 + 10 * i, 70 + 10 * i, c);
+    }
     o
 }

@@ -51,7 +51,8 @@ usage:
       -o OUT        .vtk, .svg or .node, and --colour C, as for lepp mesh
   lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele): min/max/mean of the VTK
-      measures, R_T, R_QE, and a histogram of smallest angles in 5 degree bins.
+      measures, R_T, R_QE, histograms of smallest angles (5 degree bins) and
+      largest angles (10 degree bins).
   lepp paper bisection [--quick]
       Reproduce the Lepp-Bisection figures of the thesis (Tables 4.4 and 4.5,
       iterated global refinement of §4.8.1, single-Lepp meshes of §4.8.4) on
@@ -81,6 +82,10 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let words: Vec<&str> = args.iter().map(String::as_str).collect();
     let result = match words.as_slice() {
+        ["demo" | "mesh" | "refine" | "quality", rest @ ..] if rest.iter().any(|a| *a == "--help" || *a == "-h") => {
+            println!("{USAGE}");
+            return ExitCode::SUCCESS;
+        }
         ["demo", rest @ ..] => demo::run(rest),
         ["mesh", rest @ ..] => commands::mesh(rest),
         ["refine", rest @ ..] => commands::refine(rest),

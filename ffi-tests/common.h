@@ -224,6 +224,17 @@ static inline void assert_conforming_domain(const LeppMesh *m, double want_area,
 
 static inline void assert_conforming_unit_square(const LeppMesh *m) { assert_conforming_domain(m, 1.0, 4.0); }
 
+/* Each test program is one translation unit: RUN counts and reports its cases. */
+static int tests_passed = 0;
+
+#define RUN(test)                         \
+    do {                                  \
+        test();                           \
+        tests_passed++;                   \
+        printf("ok %s\n", #test);         \
+        fflush(stdout);                   \
+    } while (0)
+
 /* A small reproducible generator (the tests need no randomness beyond it). */
 static inline uint32_t lcg(uint32_t *state) {
     *state = *state * 1664525u + 1013904223u;

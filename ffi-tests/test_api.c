@@ -8,16 +8,6 @@
  */
 #include "common.h"
 
-static int tests_passed = 0;
-
-#define RUN(test)                         \
-    do {                                  \
-        test();                           \
-        tests_passed++;                   \
-        printf("ok %s\n", #test);         \
-        fflush(stdout);                   \
-    } while (0)
-
 static const double SQUARE_XY[8] = {0, 0, 1, 0, 1, 1, 0, 1};
 static const lepp_index_t SQUARE_TRI[6] = {0, 1, 2, 0, 2, 3};
 

@@ -11,16 +11,6 @@
  */
 #include "common.h"
 
-static int tests_passed = 0;
-
-#define RUN(test)                         \
-    do {                                  \
-        test();                           \
-        tests_passed++;                   \
-        printf("ok %s\n", #test);         \
-        fflush(stdout);                   \
-    } while (0)
-
 /*
  * The square [0,4]^2 (marker 1) with a square hole [1.5,2.5]^2 (marker 2) and
  * two segments on y = 2 from the outer boundary to the hole (marker 3), which

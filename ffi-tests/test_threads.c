@@ -80,7 +80,7 @@ int main(void) {
     Result reference = refine_own_mesh();
     LeppMesh *shared = grid(16, 0, 1);
     Snapshot expected;
-    int i, passed = 0;
+    int i;
 
     for (i = 0; i < THREADS; i++) assert(pthread_create(&threads[i], NULL, worker, &results[i]) == 0);
     for (i = 0; i < THREADS; i++) assert(pthread_join(threads[i], NULL) == 0);
@@ -89,7 +89,7 @@ int main(void) {
         assert(results[i].checksum == reference.checksum);
     }
     printf("ok %d threads refining their own handles (%zu triangles each)\n", THREADS, reference.nt);
-    passed++;
+    tests_passed++;
 
     CHECK_OK(lepp_mesh_mark_all(shared));
     CHECK_OK(lepp_mesh_refine(shared, NULL));
@@ -105,10 +105,10 @@ int main(void) {
         assert(readers[i].ok);
     }
     printf("ok %d threads reading one handle\n", THREADS);
-    passed++;
+    tests_passed++;
     snapshot_free(&expected);
     lepp_mesh_free(shared);
 
-    printf("c threads: %d passed, 0 failed\n", passed);
+    printf("c threads: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

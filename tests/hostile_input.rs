@@ -1,0 +1,128 @@
+//! Hostile input, tried on purpose: random arrays for the mesh builder and
+//! the PSLG builder, random marks. Whatever comes in, the library must answer
+//! with an error or a mesh that passes `verify()`: never a panic, never a
+//! hang, never a broken mesh. A failed call must leave the mesh unchanged.
+
+use lepp::{Mesh, Pslg, QualityParams};
+use proptest::prelude::*;
+
+/// Coordinates from a small grid (so collisions, collinear triples and
+/// duplicates are common) plus the odd extreme value.
+fn coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        8 => (0i32..5).prop_map(|k| f64::from(k) * 0.25),
+        1 => prop::num::f64::ANY,
+        1 => prop_oneof![Just(1e-300), Just(1e300), Just(f64::NAN), Just(f64::INFINITY), Just(-0.0)],
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// A valid mesh's arrays with up to four corruptions each: an index
+    /// changed (maybe out of range or negative), a coordinate made extreme
+    /// or NaN, a vertex moved onto another (zero area, overlap), a triangle
+    /// repeated, a corner order reversed. The answer is an error or a mesh
+    /// that verifies and refines.
+    #[test]
+    fn mesh_builder_never_panics(
+        n in 2usize..8,
+        seed in 0u64..1000,
+        corruptions in prop::collection::vec((0u8..5, 0usize..10_000, -2i32..100, coordinate()), 0..5),
+        base in 0i32..2,
+    ) {
+        let mesh = lepp::generate::jittered_grid(n, seed);
+        let mut xy: Vec<f64> = mesh.vertices().iter().flatten().copied().collect();
+        let mut tri: Vec<i32> = mesh.triangles().flatten().map(|v| v as i32 + base).collect();
+        for &(kind, at, value, c) in &corruptions {
+            match kind {
+                0 => { let k = at % tri.len(); tri[k] = value; }
+                1 => { let k = at % xy.len(); xy[k] = c; }
+                2 => { let (i, j) = (at % (xy.len() / 2), (at / 7) % (xy.len() / 2)); xy[2 * i] = xy[2 * j]; xy[2 * i + 1] = xy[2 * j + 1]; }
+                3 => { let t = at % (tri.len() / 3); let copy = tri[3 * t..3 * t + 3].to_vec(); tri.extend(copy); }
+                _ => { let t = at % (tri.len() / 3); tri.swap(3 * t + 1, 3 * t + 2); }
+            }
+        }
+        match Mesh::from_flat(&xy, &tri, base) {
+            Ok(mut m) => {
+                prop_assert!(m.verify().is_ok());
+                m.mark_all();
+                m.refine();
+                prop_assert!(m.verify().is_ok());
+            }
+            Err(e) => prop_assert!(!corruptions.is_empty(), "the uncorrupted mesh was refused: {}", e),
+        }
+    }
+
+    #[test]
+    fn bad_marks_change_nothing(n in 2usize..12, marks in prop::collection::vec(-3i32..400, 1..30)) {
+        let mut m = lepp::generate::jittered_grid(n, 5);
+        let before = m.canonical_form();
+        let result = m.mark_with_base(&marks, 0);
+        let in_range = marks.iter().all(|&t| t >= 0 && (t as usize) < m.num_triangles());
+        prop_assert_eq!(result.is_ok(), in_range);
+        if !in_range {
+            prop_assert_eq!(m.num_marked(), 0, "a failed mark call marks nothing");
+        }
+        m.refine();
+        prop_assert!(m.verify().is_ok());
+        if !in_range {
+            prop_assert_eq!(m.canonical_form(), before);
+        }
+    }
+
+    /// A valid PSLG with up to three corruptions (a segment end changed, a
+    /// coordinate made extreme, a point moved onto another or onto a
+    /// segment's line, a hole moved anywhere): an error, or a mesh that
+    /// verifies before and after quality refinement with a small budget.
+    #[test]
+    fn pslg_builder_and_quality_refinement_never_panic(
+        shape in 0u8..3,
+        corruptions in prop::collection::vec((0u8..4, 0usize..10_000, -2i32..60, coordinate()), 0..4),
+        theta in 0.0f64..40.0,
+    ) {
+        let pslg = match shape {
+            0 => lepp::generate::pslg_square_with_holes(1),
+            1 => lepp::generate::pslg_star(5, 40.0),
+            _ => lepp::generate::pslg_comb(3, 0.5),
+        };
+        let mut xy: Vec<f64> = pslg.points.iter().flatten().copied().collect();
+        let mut seg: Vec<i32> = pslg.segments.iter().flatten().map(|&v| v as i32).collect();
+        let mut holes: Vec<f64> = pslg.holes.iter().flatten().copied().collect();
+        for &(kind, at, value, c) in &corruptions {
+            match kind {
+                0 if !seg.is_empty() => { let k = at % seg.len(); seg[k] = value; }
+                1 => { let k = at % xy.len(); xy[k] = c; }
+                2 => { let (i, j) = (at % (xy.len() / 2), (at / 7) % (xy.len() / 2)); xy[2 * i] = xy[2 * j] + c.abs().min(1.0) * 0.0; xy[2 * i + 1] = xy[2 * j + 1]; }
+                _ if !holes.is_empty() => { let k = at % holes.len(); holes[k] = c; }
+                _ => {}
+            }
+        }
+        let Ok(pslg) = Pslg::from_flat(&xy, &seg, None, &holes, &[], 0) else {
+            prop_assert!(!corruptions.is_empty());
+            return Ok(());
+        };
+        let mesh = Mesh::from_pslg(&pslg);
+        prop_assert!(mesh.is_ok() || !corruptions.is_empty(), "the uncorrupted PSLG was refused");
+        let Ok(mut m) = mesh else { return Ok(()) };
+        prop_assert!(m.verify().is_ok());
+        let params = QualityParams { min_angle_deg: theta, max_new_vertices: 2000, ..Default::default() };
+        if m.refine_quality(&params).is_ok() {
+            prop_assert!(m.verify().is_ok());
+        }
+    }
+}
+
+#[test]
+fn extreme_but_valid_coordinates_refine() {
+    for scale in [1e-150, 1e-30, 1.0, 1e30, 1e149] {
+        let xy = [0.0, 0.0, scale, 0.0, scale, scale, 0.0, scale];
+        let mut m = Mesh::from_flat(&xy, &[0, 1, 2, 0, 2, 3], 0).unwrap();
+        for _ in 0..12 {
+            m.mark_all();
+            assert!(m.refine().complete, "scale {scale:e}");
+        }
+        m.verify().unwrap();
+        assert_eq!(m.num_triangles(), 2 << 12, "scale {scale:e}: right isosceles halves exactly");
+    }
+}

@@ -23,6 +23,7 @@ pub mod error;
 pub mod ffi;
 pub mod generate;
 pub mod geometry;
+pub mod gmsh;
 pub mod io;
 pub mod lepp_delaunay;
 pub mod marking;

@@ -1,0 +1,525 @@
+//! gmsh `.msh` files: read MSH 4.1 and 2.x ASCII, write MSH 4.1 ASCII.
+//!
+//! Nodes are 2-D (z is ignored on reading and written as 0); triangles
+//! (element type 2) become the mesh, their physical tag its triangle markers
+//! (regions); line elements (type 1) give the edge markers of the triangle
+//! edges they lie on, by their physical tag. In MSH 2 the physical tag is an
+//! element's first tag (0 when it has none). In MSH 4.1 it is the first
+//! physical tag of the element's entity in `$Entities` (0 when that entity
+//! has none); a file without `$Entities` uses the entity tag. Other element
+//! types (points, quadrangles, ...) are skipped and counted. Vertices are
+//! numbered in the order of their node tags, triangles in the order of their
+//! element tags.
+
+use crate::io::ReadError;
+use crate::mesh::{Mesh, NONE};
+use std::collections::{BTreeMap, HashMap};
+
+/// A read `.msh` file.
+pub struct MshFile {
+    pub mesh: Mesh,
+    /// The `$MeshFormat` version, as written (`"2.2"`, `"4.1"`).
+    pub version: String,
+    /// Skipped elements: element type and how many.
+    pub skipped: BTreeMap<i64, usize>,
+    /// Line elements that are not an edge of any triangle (ignored).
+    pub unmatched_lines: usize,
+}
+
+struct Cursor<'a> {
+    file: &'a str,
+    lines: Vec<(usize, Vec<&'a str>)>,
+    pos: usize,
+}
+
+impl<'a> Cursor<'a> {
+    fn new(file: &'a str, text: &'a str) -> Self {
+        let lines = text
+            .lines()
+            .enumerate()
+            .filter_map(|(i, l)| {
+                let w: Vec<&str> = l.split_whitespace().collect();
+                (!w.is_empty()).then_some((i + 1, w))
+            })
+            .collect();
+        Cursor { file, lines, pos: 0 }
+    }
+
+    fn err(&self, line: usize, message: String) -> ReadError {
+        ReadError::Syntax { file: self.file.into(), line, message }
+    }
+
+    /// The line number of the last line read (or 1).
+    fn here(&self) -> usize {
+        self.lines.get(self.pos.saturating_sub(1)).map_or(1, |l| l.0)
+    }
+
+    fn peek(&self) -> Option<&(usize, Vec<&'a str>)> {
+        self.lines.get(self.pos)
+    }
+
+    /// The next line of a section that must not end yet.
+    fn data(&mut self, section: &str, what: &str) -> Result<(usize, Vec<&'a str>), ReadError> {
+        match self.lines.get(self.pos) {
+            None => Err(self.err(self.here(), format!("file ends inside ${section}, expected {what}"))),
+            Some((l, w)) if w[0].starts_with('$') => {
+                Err(self.err(*l, format!("${section} ends here ({}), expected {what}", w[0])))
+            }
+            Some(x) => {
+                self.pos += 1;
+                Ok(x.clone())
+            }
+        }
+    }
+
+    fn end(&mut self, section: &str, what: &str) -> Result<(), ReadError> {
+        match self.lines.get(self.pos) {
+            Some((_, w)) if w[0] == format!("$End{section}") => {
+                self.pos += 1;
+                Ok(())
+            }
+            Some((l, w)) => Err(self.err(*l, format!("expected $End{section} after {what}, found {:?}", w.join(" ")))),
+            None => Err(self.err(self.here(), format!("file ends without $End{section}"))),
+        }
+    }
+
+    fn num<T: std::str::FromStr>(&self, line: usize, w: &[&str], k: usize, what: &str) -> Result<T, ReadError> {
+        let word = w.get(k).ok_or_else(|| self.err(line, format!("missing {what}")))?;
+        word.parse().map_err(|_| self.err(line, format!("{what}: cannot read {word:?}")))
+    }
+}
+
+/// An element read from the file, before node tags are resolved.
+struct Element {
+    line: usize,
+    tag: u64,
+    kind: i64,
+    physical: i32,
+    nodes: Vec<u64>,
+}
+
+/// Reads a gmsh `.msh` file (ASCII, version 2.x or 4.1); `file` names it in errors.
+pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
+    let mut c = Cursor::new(file, text);
+    let mut version: Option<(String, u32)> = None;
+    let mut entities: Option<HashMap<(u8, i64), i32>> = None;
+    let mut nodes: Vec<(u64, [f64; 2], usize)> = Vec::new();
+    let mut elements: Vec<Element> = Vec::new();
+    let mut seen_nodes = false;
+    while let Some((l, w)) = c.peek().cloned() {
+        c.pos += 1;
+        let name = w[0];
+        let Some(section) = name.strip_prefix('$') else {
+            return Err(c.err(l, format!("expected a section ($Name), found {:?}", w.join(" "))));
+        };
+        if version.is_none() && section != "MeshFormat" {
+            return Err(c.err(l, format!("not a gmsh .msh file: expected $MeshFormat, found {name}")));
+        }
+        match section {
+            "MeshFormat" => {
+                let (lf, f) = c.data("MeshFormat", "version file-type data-size")?;
+                let v = f[0];
+                let major = match v.split('.').next() {
+                    Some("2") => 2,
+                    Some("4") if v == "4.1" => 4,
+                    Some("4") => return Err(c.err(lf, format!("MSH version {v}: only 4.1 and 2.x are read"))),
+                    _ => return Err(c.err(lf, format!("MSH version {v:?}: only 4.1 and 2.x are read"))),
+                };
+                let kind: i32 = c.num(lf, &f, 1, "file type")?;
+                if kind != 0 {
+                    return Err(c.err(lf, "binary .msh files are not read (file type 1): save as ASCII".into()));
+                }
+                c.end("MeshFormat", "the version line")?;
+                version = Some((v.to_string(), major));
+            }
+            "Entities" if version.as_ref().is_some_and(|v| v.1 == 4) => {
+                entities = Some(read_entities(&mut c)?);
+            }
+            "Nodes" => {
+                if seen_nodes {
+                    return Err(c.err(l, "a second $Nodes section".into()));
+                }
+                seen_nodes = true;
+                if version.as_ref().unwrap().1 == 2 {
+                    read_nodes2(&mut c, &mut nodes)?;
+                } else {
+                    read_nodes4(&mut c, &mut nodes)?;
+                }
+            }
+            "Elements" => {
+                if version.as_ref().unwrap().1 == 2 {
+                    read_elements2(&mut c, &mut elements)?;
+                } else {
+                    read_elements4(&mut c, entities.as_ref(), &mut elements)?;
+                }
+            }
+            _ => {
+                // A section lepp does not use ($PhysicalNames, $NodeData, ...).
+                let end = format!("$End{section}");
+                loop {
+                    match c.peek() {
+                        None => return Err(c.err(l, format!("${section} has no {end}"))),
+                        Some((_, x)) if x[0] == end => break,
+                        _ => c.pos += 1,
+                    }
+                }
+                c.pos += 1;
+            }
+        }
+    }
+    let Some((version, _)) = version else { return Err(c.err(1, "empty file: expected $MeshFormat".into())) };
+    if !seen_nodes {
+        return Err(c.err(c.here(), "no $Nodes section".into()));
+    }
+    nodes.sort_by_key(|n| n.0);
+    let mut index = HashMap::with_capacity(nodes.len());
+    for (k, n) in nodes.iter().enumerate() {
+        if let Some(first) = index.insert(n.0, k as u32) {
+            let line = nodes[first as usize].2.min(n.2);
+            return Err(c.err(n.2.max(line), format!("node tag {} appears twice", n.0)));
+        }
+    }
+    let vertex = |e: &Element, t: u64| {
+        index
+            .get(&t)
+            .copied()
+            .ok_or_else(|| c.err(e.line, format!("element {} uses node {t}, which is not in $Nodes", e.tag)))
+    };
+    elements.sort_by_key(|e| e.tag);
+    let mut skipped = BTreeMap::new();
+    let mut tris = Vec::new();
+    let mut regions = Vec::new();
+    let mut lines: Vec<([u32; 2], i32, usize)> = Vec::new();
+    for e in &elements {
+        let want = match e.kind {
+            1 => 2,
+            2 => 3,
+            _ => {
+                *skipped.entry(e.kind).or_insert(0) += 1;
+                continue;
+            }
+        };
+        if e.nodes.len() != want {
+            return Err(c.err(
+                e.line,
+                format!("element {} of type {} has {} nodes, expected {want}", e.tag, e.kind, e.nodes.len()),
+            ));
+        }
+        let mut v = [0u32; 3];
+        for (k, &t) in e.nodes.iter().enumerate() {
+            v[k] = vertex(e, t)?;
+        }
+        if e.kind == 2 {
+            tris.push(v);
+            regions.push(e.physical);
+        } else {
+            lines.push(([v[0].min(v[1]), v[0].max(v[1])], e.physical, e.line));
+        }
+    }
+    let vertices: Vec<[f64; 2]> = nodes.iter().map(|n| n.1).collect();
+    let mut mesh = Mesh::from_triangles(vertices, &tris).map_err(ReadError::Mesh)?;
+    mesh.set_triangle_markers(&regions).map_err(ReadError::Mesh)?;
+    let mut unmatched_lines = 0;
+    if !lines.is_empty() {
+        let mut edge = HashMap::with_capacity(lines.len());
+        for &(key, m, l) in &lines {
+            if let Some(old) = edge.insert(key, m) {
+                if old != m && old != 0 && m != 0 {
+                    return Err(c.err(l, format!("edge {key:?} is given the physical tags {old} and {m}")));
+                }
+                if m == 0 {
+                    edge.insert(key, old);
+                }
+            }
+        }
+        let mut used = 0;
+        let mut markers = Vec::with_capacity(mesh.num_triangles());
+        for t in 0..mesh.num_triangles() as u32 {
+            let v = mesh.triangle(t);
+            let n = mesh.neighbors(t);
+            let mut mk = [0i32; 3];
+            for i in 0..3 {
+                let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
+                if let Some(&m) = edge.get(&[a.min(b), a.max(b)]) {
+                    mk[i] = m;
+                    // Count each edge once: from its smaller triangle or the boundary.
+                    if n[i] == NONE || n[i] > t {
+                        used += 1;
+                    }
+                }
+            }
+            markers.push(mk);
+        }
+        unmatched_lines = edge.len() - used;
+        mesh.set_edge_markers(&markers).map_err(ReadError::Mesh)?;
+    }
+    Ok(MshFile { mesh, version, skipped, unmatched_lines })
+}
+
+fn read_entities(c: &mut Cursor) -> Result<HashMap<(u8, i64), i32>, ReadError> {
+    let (l, w) = c.data("Entities", "numPoints numCurves numSurfaces numVolumes")?;
+    let mut counts = [0usize; 4];
+    for (k, n) in counts.iter_mut().enumerate() {
+        *n = c.num(l, &w, k, "entity count")?;
+    }
+    let mut out = HashMap::new();
+    for (dim, &n) in counts.iter().enumerate() {
+        for k in 0..n {
+            let (le, e) = c.data("Entities", &format!("entity {} of dimension {dim} ({n} promised)", k + 1))?;
+            let tag: i64 = c.num(le, &e, 0, "entity tag")?;
+            // Points: tag x y z; others: tag minX minY minZ maxX maxY maxZ.
+            let at = if dim == 0 { 4 } else { 7 };
+            let np: usize = c.num(le, &e, at, "number of physical tags")?;
+            let physical = if np > 0 { c.num(le, &e, at + 1, "physical tag")? } else { 0 };
+            out.insert((dim as u8, tag), physical);
+        }
+    }
+    c.end("Entities", &format!("{} entities", counts.iter().sum::<usize>()))?;
+    Ok(out)
+}
+
+fn read_nodes2(c: &mut Cursor, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+    let (l, w) = c.data("Nodes", "the number of nodes")?;
+    let n: usize = c.num(l, &w, 0, "number of nodes")?;
+    nodes.reserve(n.min(1 << 24));
+    for k in 0..n {
+        let (ln, x) = c.data("Nodes", &format!("node {} ({n} promised on line {l})", k + 1))?;
+        nodes.push((c.num(ln, &x, 0, "node tag")?, [c.num(ln, &x, 1, "x")?, c.num(ln, &x, 2, "y")?], ln));
+    }
+    c.end("Nodes", &format!("the {n} nodes promised on line {l}"))
+}
+
+fn read_nodes4(c: &mut Cursor, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+    let (l, w) = c.data("Nodes", "numEntityBlocks numNodes minNodeTag maxNodeTag")?;
+    let blocks: usize = c.num(l, &w, 0, "number of entity blocks")?;
+    let n: usize = c.num(l, &w, 1, "number of nodes")?;
+    nodes.reserve(n.min(1 << 24));
+    for _ in 0..blocks {
+        let (lb, b) = c.data("Nodes", "entityDim entityTag parametric numNodesInBlock")?;
+        let m: usize = c.num(lb, &b, 3, "number of nodes in block")?;
+        let first = nodes.len();
+        for k in 0..m {
+            let (ln, x) = c.data("Nodes", &format!("node tag {} of the block on line {lb}", k + 1))?;
+            nodes.push((c.num(ln, &x, 0, "node tag")?, [0.0; 2], ln));
+        }
+        for k in 0..m {
+            let (ln, x) = c.data("Nodes", &format!("coordinates {} of the block on line {lb}", k + 1))?;
+            nodes[first + k].1 = [c.num(ln, &x, 0, "x")?, c.num(ln, &x, 1, "y")?];
+        }
+        if nodes.len() > n {
+            return Err(c.err(lb, format!("more nodes than the {n} promised on line {l}")));
+        }
+    }
+    if nodes.len() != n {
+        return Err(c.err(l, format!("{n} nodes promised, the {blocks} blocks hold {}", nodes.len())));
+    }
+    c.end("Nodes", &format!("the {blocks} node blocks promised on line {l}"))
+}
+
+fn read_elements2(c: &mut Cursor, out: &mut Vec<Element>) -> Result<(), ReadError> {
+    let (l, w) = c.data("Elements", "the number of elements")?;
+    let n: usize = c.num(l, &w, 0, "number of elements")?;
+    out.reserve(n.min(1 << 24));
+    for k in 0..n {
+        let (le, e) = c.data("Elements", &format!("element {} ({n} promised on line {l})", k + 1))?;
+        let ntags: usize = c.num(le, &e, 2, "number of tags")?;
+        if e.len() < 3 + ntags {
+            return Err(c.err(le, format!("{ntags} tags promised, the line has {}", e.len() - 3)));
+        }
+        let physical = if ntags > 0 { c.num(le, &e, 3, "physical tag")? } else { 0 };
+        let nodes = (3 + ntags..e.len()).map(|k| c.num(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
+        out.push(Element {
+            line: le,
+            tag: c.num(le, &e, 0, "element tag")?,
+            kind: c.num(le, &e, 1, "element type")?,
+            physical,
+            nodes,
+        });
+    }
+    c.end("Elements", &format!("the {n} elements promised on line {l}"))
+}
+
+fn read_elements4(
+    c: &mut Cursor,
+    entities: Option<&HashMap<(u8, i64), i32>>,
+    out: &mut Vec<Element>,
+) -> Result<(), ReadError> {
+    let (l, w) = c.data("Elements", "numEntityBlocks numElements minElementTag maxElementTag")?;
+    let blocks: usize = c.num(l, &w, 0, "number of entity blocks")?;
+    let n: usize = c.num(l, &w, 1, "number of elements")?;
+    out.reserve(n.min(1 << 24));
+    let first = out.len();
+    for _ in 0..blocks {
+        let (lb, b) = c.data("Elements", "entityDim entityTag elementType numElementsInBlock")?;
+        let dim: u8 = c.num(lb, &b, 0, "entity dimension")?;
+        let tag: i64 = c.num(lb, &b, 1, "entity tag")?;
+        let kind: i64 = c.num(lb, &b, 2, "element type")?;
+        let m: usize = c.num(lb, &b, 3, "number of elements in block")?;
+        let physical = match entities {
+            Some(map) => *map
+                .get(&(dim, tag))
+                .ok_or_else(|| c.err(lb, format!("entity {tag} of dimension {dim} is not in $Entities")))?,
+            None => i32::try_from(tag).map_err(|_| c.err(lb, format!("entity tag {tag} too large")))?,
+        };
+        for k in 0..m {
+            let (le, e) = c.data("Elements", &format!("element {} of the block on line {lb}", k + 1))?;
+            let nodes = (1..e.len()).map(|k| c.num(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
+            out.push(Element { line: le, tag: c.num(le, &e, 0, "element tag")?, kind, physical, nodes });
+        }
+        if out.len() - first > n {
+            return Err(c.err(lb, format!("more elements than the {n} promised on line {l}")));
+        }
+    }
+    if out.len() - first != n {
+        return Err(c.err(l, format!("{n} elements promised, the {blocks} blocks hold {}", out.len() - first)));
+    }
+    c.end("Elements", &format!("the {blocks} element blocks promised on line {l}"))
+}
+
+/// Writes `mesh` as a gmsh MSH 4.1 ASCII file. One surface entity per region
+/// (triangle marker) and one curve entity per edge marker; an entity's
+/// physical tag is its marker (none for marker 0). Line elements: every
+/// boundary edge and every interior edge with a non-zero marker. Node tag
+/// `i + 1` is vertex `i` (unused vertices included), element tag `t + 1`
+/// triangle `t`; numbers are written in the shortest form that reads back
+/// exactly, so [`read_msh`] gives back the same vertices, triangles, regions
+/// and edge markers.
+pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
+    use std::io::Write;
+    let nt = mesh.num_triangles();
+    let nv = mesh.num_vertices();
+    // Distinct markers, in order, each with its entity tag (1, 2, ...).
+    let mut regions: BTreeMap<i32, Vec<u32>> = BTreeMap::new();
+    for t in 0..nt as u32 {
+        regions.entry(mesh.triangle_marker(t)).or_default().push(t);
+    }
+    if regions.is_empty() {
+        regions.insert(0, Vec::new());
+    }
+    let mut curves: BTreeMap<i32, Vec<[u32; 2]>> = BTreeMap::new();
+    for t in 0..nt as u32 {
+        let (v, n, mk) = (mesh.triangle(t), mesh.neighbors(t), mesh.edge_markers(t));
+        for i in 0..3 {
+            if n[i] == NONE || (mk[i] != 0 && n[i] > t) {
+                curves.entry(mk[i]).or_default().push([v[(i + 1) % 3], v[(i + 2) % 3]]);
+            }
+        }
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in mesh.vertices() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    if nv == 0 {
+        (lo, hi) = ([0.0; 2], [0.0; 2]);
+    }
+    let bbox = format!("{:?} {:?} 0 {:?} {:?} 0", lo[0], lo[1], hi[0], hi[1]);
+    let physical = |m: i32| if m == 0 { "0".to_string() } else { format!("1 {m}") };
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "$MeshFormat\n4.1 0 8\n$EndMeshFormat")?;
+    writeln!(w, "$Entities\n0 {} {} 0", curves.len(), regions.len())?;
+    for (k, &m) in curves.keys().enumerate() {
+        writeln!(w, "{} {bbox} {} 0", k + 1, physical(m))?;
+    }
+    for (k, &m) in regions.keys().enumerate() {
+        writeln!(w, "{} {bbox} {} 0", k + 1, physical(m))?;
+    }
+    writeln!(w, "$EndEntities")?;
+    // All nodes in the first surface's block.
+    writeln!(w, "$Nodes\n1 {nv} {} {nv}", nv.min(1))?;
+    writeln!(w, "2 1 0 {nv}")?;
+    for i in 0..nv {
+        writeln!(w, "{}", i + 1)?;
+    }
+    for p in mesh.vertices() {
+        writeln!(w, "{:?} {:?} 0", p[0], p[1])?;
+    }
+    writeln!(w, "$EndNodes")?;
+    let nl: usize = curves.values().map(Vec::len).sum();
+    let ne = nt + nl;
+    let blocks = regions.values().filter(|r| !r.is_empty()).count() + curves.len();
+    writeln!(w, "$Elements\n{blocks} {ne} {} {ne}", ne.min(1))?;
+    for (k, tris) in regions.values().enumerate().filter(|(_, r)| !r.is_empty()) {
+        writeln!(w, "2 {} 2 {}", k + 1, tris.len())?;
+        for &t in tris {
+            let v = mesh.triangle(t);
+            writeln!(w, "{} {} {} {}", t + 1, v[0] + 1, v[1] + 1, v[2] + 1)?;
+        }
+    }
+    let mut tag = nt;
+    for (k, edges) in curves.values().enumerate() {
+        writeln!(w, "1 {} 1 {}", k + 1, edges.len())?;
+        for e in edges {
+            tag += 1;
+            writeln!(w, "{tag} {} {}", e[0] + 1, e[1] + 1)?;
+        }
+    }
+    writeln!(w, "$EndElements")?;
+    w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(text: &str) -> String {
+        match read_msh("t.msh", text) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("read:\n{text}"),
+        }
+    }
+
+    const V2: &str = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n$EndNodes\n\
+$Elements\n5\n1 15 2 0 1 1\n2 1 2 7 1 1 2\n3 2 2 3 1 1 2 3\n4 2 2 4 1 1 3 4\n5 1 2 8 2 3 4\n$EndElements\n";
+
+    #[test]
+    fn reads_v2_with_markers() {
+        let f = read_msh("t.msh", V2).unwrap();
+        assert_eq!(f.version, "2.2");
+        assert_eq!(f.skipped.get(&15), Some(&1));
+        assert_eq!(f.mesh.num_triangles(), 2);
+        assert_eq!((f.mesh.triangle_marker(0), f.mesh.triangle_marker(1)), (3, 4));
+        let mut marks: Vec<i32> = (0..2).flat_map(|t| f.mesh.edge_markers(t)).filter(|&m| m != 0).collect();
+        marks.sort();
+        assert_eq!(marks, [7, 8]);
+        f.mesh.verify().unwrap();
+    }
+
+    #[test]
+    fn v4_round_trip() {
+        let f = read_msh("t.msh", V2).unwrap();
+        let mut out = Vec::new();
+        write_msh(&f.mesh, &mut out).unwrap();
+        let g = read_msh("u.msh", std::str::from_utf8(&out).unwrap()).unwrap();
+        assert_eq!(g.version, "4.1");
+        assert_eq!(g.mesh.vertices(), f.mesh.vertices());
+        for t in 0..2 {
+            assert_eq!(g.mesh.triangle(t), f.mesh.triangle(t));
+            assert_eq!(g.mesh.edge_markers(t), f.mesh.edge_markers(t));
+            assert_eq!(g.mesh.triangle_marker(t), f.mesh.triangle_marker(t));
+        }
+        assert_eq!(g.unmatched_lines, 0);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        assert!(
+            err("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n").starts_with("t.msh:2: MSH version"),
+            "{}",
+            err("$MeshFormat\n3.0 0 8\n$EndMeshFormat\n")
+        );
+        assert!(err("hello\n").starts_with("t.msh:1: expected a section"));
+        assert!(err("$Nodes\n").starts_with("t.msh:1: not a gmsh"));
+        assert!(err("$MeshFormat\n4.1 1 8\n$EndMeshFormat\n").contains("binary"));
+        let short = V2.replace("$Nodes\n4", "$Nodes\n5");
+        assert!(err(&short).starts_with("t.msh:10: $Nodes ends here"), "{}", err(&short));
+        let missing = V2.replace("5 1 2 8 2 3 4", "5 1 2 8 2 3 9");
+        assert!(err(&missing).starts_with("t.msh:17: element 5 uses node 9"), "{}", err(&missing));
+        let bad = V2.replace("3 1 1 0", "3 1 x 0");
+        assert!(err(&bad).starts_with("t.msh:8: y: cannot read \"x\""), "{}", err(&bad));
+        let many = V2.replace("$Elements\n5", "$Elements\n4");
+        assert!(err(&many).contains("expected $EndElements"), "{}", err(&many));
+    }
+}

@@ -219,3 +219,38 @@ fn demo_writes_pictures_and_converges() {
         assert!(out.contains(&d.join(f).display().to_string()), "{f} not named in\n{out}");
     }
 }
+
+#[test]
+fn msh_in_and_out() {
+    let d = tmp("msh");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.01", "-o", &p(&d, "m.msh")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let msh = std::fs::read_to_string(d.join("m.msh")).unwrap();
+    assert!(msh.starts_with("$MeshFormat\n4.1 0 8\n"), "{msh}");
+    let f = lepp::gmsh::read_msh("m.msh", &msh).unwrap();
+    f.mesh.verify().unwrap();
+    assert!((0..f.mesh.num_triangles() as u32).all(|t| f.mesh.triangle_marker(t) == 3));
+    let o = lepp(&["quality", &p(&d, "m.msh")]);
+    let (q, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(q.contains(&format!("{} triangles", f.mesh.num_triangles())), "{q}");
+    std::fs::write(d.join("marks.txt"), "1 2\n").unwrap();
+    let o = lepp(&["refine", &p(&d, "m.msh"), "--mark", &p(&d, "marks.txt"), "-o", &p(&d, "r.msh")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let r = lepp::gmsh::read_msh("r.msh", &std::fs::read_to_string(d.join("r.msh")).unwrap()).unwrap();
+    r.mesh.verify().unwrap();
+    assert!(r.mesh.num_triangles() > f.mesh.num_triangles());
+    // The hole's markers (2) survive both trips.
+    assert!((0..r.mesh.num_triangles() as u32).any(|t| r.mesh.edge_markers(t).contains(&2)));
+    // Malformed .msh: exit 1 with file and line; a .msh is no PSLG: exit 2.
+    std::fs::write(d.join("bad.msh"), msh.replacen("4.1 0 8", "4.1 0 8\nextra", 1)).unwrap();
+    let o = lepp(&["quality", &p(&d, "bad.msh")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("bad.msh:3:"), "{err}");
+    let o = lepp(&["mesh", &p(&d, "m.msh"), "-o", &p(&d, "x.vtk")]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+}

@@ -1,7 +1,9 @@
 //! `lepp mesh`, `lepp refine`, `lepp quality`: the library on Triangle-format
-//! files, output as VTK, SVG or Triangle `.node`/`.ele`.
+//! files and gmsh `.msh`, output as VTK, SVG, Triangle `.node`/`.ele` or gmsh
+//! `.msh` (MSH 4.1).
 
 use crate::{check_flags, option, CliError};
+use lepp::gmsh::{read_msh, write_msh};
 use lepp::io::{read_ele, read_node, read_poly, write_node_ele, write_svg, write_vtk, NodeFile, SvgColour};
 use lepp::quality::angle_histogram;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -20,9 +22,22 @@ fn failed(e: impl std::fmt::Display) -> CliError {
 }
 
 /// Reads a mesh from a `.node`/`.ele` pair given by stem, `.node` or `.ele`
-/// path; also returns the number of the first vertex (the file's numbering).
+/// path, or from a gmsh `.msh` file; also returns the number of the first
+/// triangle (the file's numbering: 1 for `.msh`, whose triangles lepp numbers
+/// from 1 in the order of their element tags).
 pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     let p = Path::new(arg);
+    if p.extension().and_then(|e| e.to_str()) == Some("msh") {
+        let f = read_msh(arg, &read_text(p)?).map_err(failed)?;
+        if !f.skipped.is_empty() {
+            let kinds: Vec<String> = f.skipped.iter().map(|(k, n)| format!("{n} of type {k}")).collect();
+            eprintln!("{arg}: skipped elements other than lines and triangles: {}", kinds.join(", "));
+        }
+        if f.unmatched_lines > 0 {
+            eprintln!("{arg}: {} line elements are not triangle edges (ignored)", f.unmatched_lines);
+        }
+        return Ok((f.mesh, 1));
+    }
     let stem = match p.extension().and_then(|e| e.to_str()) {
         Some("ele" | "node") => p.with_extension(""),
         _ => p.to_path_buf(),
@@ -33,8 +48,9 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     Ok((mesh, nodes.first_index))
 }
 
-/// Writes `mesh` to `out` by its extension: `.vtk`, `.svg`, or `.node`
-/// (which writes the `.node` and `.ele` pair). Returns the files written.
+/// Writes `mesh` to `out` by its extension: `.vtk`, `.svg`, `.msh` (gmsh
+/// MSH 4.1), or `.node` (which writes the `.node` and `.ele` pair). Returns
+/// the files written.
 pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathBuf>, CliError> {
     let p = Path::new(out);
     let create = |path: &Path| {
@@ -52,12 +68,16 @@ pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathB
             write_svg(mesh, colour, 800.0, &mut create(p)?).map_err(io(p))?;
             Ok(vec![p.to_path_buf()])
         }
+        Some("msh") => {
+            write_msh(mesh, &mut create(p)?).map_err(io(p))?;
+            Ok(vec![p.to_path_buf()])
+        }
         Some("node") => {
             let ele = p.with_extension("ele");
             write_node_ele(mesh, &mut create(p)?, &mut create(&ele)?).map_err(io(p))?;
             Ok(vec![p.to_path_buf(), ele])
         }
-        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg or .node"))),
+        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg, .msh or .node"))),
     }
 }
 
@@ -71,9 +91,9 @@ fn colour(args: &[&str]) -> Result<SvgColour, CliError> {
 }
 
 fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
-    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,svg,node} is required".into()))?;
-    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "svg" | "node")) {
-        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg or .node")));
+    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,svg,msh,node} is required".into()))?;
+    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "svg" | "msh" | "node")) {
+        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg, .msh or .node")));
     }
     Ok(out)
 }
@@ -153,6 +173,11 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
             read_poly(&name, &text, nodes.as_ref()).map_err(failed)?.pslg
         }
         Some("node") => Pslg::from_points(read_node(&name, &read_text(p)?).map_err(failed)?.vertices),
+        Some("msh") => {
+            return Err(CliError::Usage(format!(
+                "{inp}: a .msh file is a mesh, not a PSLG: refine it with lepp refine, measure it with lepp quality"
+            )))
+        }
         _ => return Err(CliError::Usage(format!("{inp}: the input must be a .poly or .node file"))),
     };
     let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! lepp demo [--out DIR]
-//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node}
+//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,msh,node}
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
 //! lepp quality FILE
 //! lepp paper bisection [--quick]          Tables 4.4, 4.5, §4.8.1, Fig. 4.36
@@ -32,25 +32,28 @@ usage:
       PNG copies of the small ones when rsvg-convert is installed.
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
-  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,node} [--colour C]
+  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,msh,node} [--colour C]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
       its points' convex hull). Prints vertices, triangles, angle range.
       -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
       -a AREA       largest triangle area (default: no bound)
       --strategy S  improved (default), original or centroid point selection
       -o OUT        .vtk (legacy VTK with quality cell data), .svg (coloured by
-                    smallest angle), or .node (OUT.node + OUT.ele, Triangle
-                    format numbered from 1, region as the triangle attribute)
+                    smallest angle), .msh (gmsh MSH 4.1: regions and edge
+                    markers as physical tags), or .node (OUT.node + OUT.ele,
+                    Triangle format numbered from 1, region as the triangle
+                    attribute)
       --colour C    SVG fill: angle (smallest angle, default) or region
   lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
       Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, or either
-      file). Prints targets, new triangles, Avg Lepp*, min angle before/after.
+      file) or of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
+      in element-tag order). Prints targets, new triangles, Avg Lepp*, min angle before/after.
       --mark FILE   triangle indices (whitespace-separated, the file's numbering)
       --area A      triangles of area > A       --angle DEG  smallest angle < DEG
       --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
-      -o OUT        .vtk, .svg or .node, and --colour C, as for lepp mesh
+      -o OUT        .vtk, .svg, .msh or .node, and --colour C, as for lepp mesh
   lepp quality FILE
-      Quality report of a Triangle mesh (.node/.ele): min/max/mean of the VTK
+      Quality report of a Triangle mesh (.node/.ele) or a gmsh .msh: min/max/mean of the VTK
       measures, R_T, R_QE, histograms of smallest angles (5 degree bins) and
       largest angles (10 degree bins).
   lepp paper bisection [--quick]

@@ -378,7 +378,8 @@ fn read_elements4(
 
 /// Writes `mesh` as a gmsh MSH 4.1 ASCII file. One surface entity per region
 /// (triangle marker) and one curve entity per edge marker; an entity's
-/// physical tag is its marker (none for marker 0). Line elements: every
+/// physical tag is its marker, 0 included (gmsh drops the elements of
+/// entities without a physical tag when it saves a file that has some). Line elements: every
 /// boundary edge and every interior edge with a non-zero marker. Node tag
 /// `i + 1` is vertex `i` (unused vertices included), element tag `t + 1`
 /// triangle `t`; numbers are written in the shortest form that reads back
@@ -416,15 +417,14 @@ pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
         (lo, hi) = ([0.0; 2], [0.0; 2]);
     }
     let bbox = format!("{:?} {:?} 0 {:?} {:?} 0", lo[0], lo[1], hi[0], hi[1]);
-    let physical = |m: i32| if m == 0 { "0".to_string() } else { format!("1 {m}") };
     let mut w = std::io::BufWriter::new(out);
     writeln!(w, "$MeshFormat\n4.1 0 8\n$EndMeshFormat")?;
     writeln!(w, "$Entities\n0 {} {} 0", curves.len(), regions.len())?;
     for (k, &m) in curves.keys().enumerate() {
-        writeln!(w, "{} {bbox} {} 0", k + 1, physical(m))?;
+        writeln!(w, "{} {bbox} 1 {m} 0", k + 1)?;
     }
     for (k, &m) in regions.keys().enumerate() {
-        writeln!(w, "{} {bbox} {} 0", k + 1, physical(m))?;
+        writeln!(w, "{} {bbox} 1 {m} 0", k + 1)?;
     }
     writeln!(w, "$EndEntities")?;
     // All nodes in the first surface's block.

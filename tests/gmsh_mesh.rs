@@ -107,9 +107,13 @@ fn meshes() -> Vec<(&'static str, Mesh)> {
         let mut m = Mesh::from_pslg(&pslg).unwrap();
         let s = m.refine_quality(&QualityParams { min_angle_deg: 25.0, ..QualityParams::default() }).unwrap();
         assert!(s.complete, "{name}");
-        // Regions and markers that are not all the same.
-        let regions: Vec<i32> = (0..m.num_triangles() as u32).map(|t| 1 + (m.points(t)[0][0] > 0.5) as i32).collect();
-        m.set_triangle_markers(&regions).unwrap();
+        // Regions and markers that are not all the same (key: region 0, as
+        // from a .poly without regions).
+        if name != "key" {
+            let regions: Vec<i32> =
+                (0..m.num_triangles() as u32).map(|t| 1 + (m.points(t)[0][0] > 0.5) as i32).collect();
+            m.set_triangle_markers(&regions).unwrap();
+        }
         let markers: Vec<[i32; 3]> = (0..m.num_triangles() as u32)
             .map(|t| {
                 let n = m.neighbors(t);
@@ -214,6 +218,38 @@ fn gmsh_reads_what_lepp_writes() {
             m.num_vertices(),
             m.num_triangles()
         );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn gmsh_written_msh41_reads_like_its_msh22() {
+    if !gmsh_available() {
+        if std::env::var("LEPP_REQUIRE_ALL").as_deref() == Ok("1") {
+            panic!("LEPP_REQUIRE_ALL=1 but gmsh is not installed (apt-get install gmsh)");
+        }
+        let _ = writeln!(std::io::stderr(), "\n*** SKIPPED: gmsh not installed; gmsh's own MSH 4.1 not read ***\n");
+        return;
+    }
+    let Some(dir) = data_dir() else { return };
+    let d = tmp("msh41");
+    for name in ["ell_2d.msh", "cylinder_2d.msh", "channel_neck_2d.msh"] {
+        let out = d.join(name);
+        let o = Command::new("gmsh")
+            .arg("-0")
+            .arg(dir.join(name))
+            .arg("-o")
+            .arg(&out)
+            .args(["-format", "msh41"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stdout));
+        let v2 = read_msh(name, &std::fs::read_to_string(dir.join(name)).unwrap()).unwrap();
+        let v4 = read_msh(name, &std::fs::read_to_string(&out).unwrap()).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(v4.version, "4.1");
+        assert_eq!(v4.skipped, v2.skipped, "{name}");
+        v4.mesh.verify().unwrap();
+        assert_same_unordered(name, &v2.mesh, &v4.mesh);
     }
     let _ = std::fs::remove_dir_all(&d);
 }

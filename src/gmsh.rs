@@ -175,8 +175,8 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
     let mut index = HashMap::with_capacity(nodes.len());
     for (k, n) in nodes.iter().enumerate() {
         if let Some(first) = index.insert(n.0, k as u32) {
-            let line = nodes[first as usize].2.min(n.2);
-            return Err(c.err(n.2.max(line), format!("node tag {} appears twice", n.0)));
+            let line = nodes[first as usize].2.max(n.2);
+            return Err(c.err(line, format!("node tag {} appears twice", n.0)));
         }
     }
     let vertex = |e: &Element, t: u64| {
@@ -501,6 +501,42 @@ $Elements\n5\n1 15 2 0 1 1\n2 1 2 7 1 1 2\n3 2 2 3 1 1 2 3\n4 2 2 4 1 1 3 4\n5 1
             assert_eq!(g.mesh.triangle_marker(t), f.mesh.triangle_marker(t));
         }
         assert_eq!(g.unmatched_lines, 0);
+    }
+
+    const V4: &str = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 4 1 4\n2 5 0 4\n4\n3\n2\n1\n\
+0 1 0\n1 1 0\n1 0 0\n0 0 0\n$EndNodes\n$Elements\n2 3 1 3\n2 5 2 2\n2 1 2 3\n1 1 3 4\n1 9 1 1\n3 4 3\n$EndElements\n";
+
+    #[test]
+    fn v4_without_entities_uses_entity_tags() {
+        let f = read_msh("t.msh", V4).unwrap();
+        let m = &f.mesh;
+        // Vertices in node-tag order.
+        assert_eq!(m.vertices(), &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+        assert_eq!((m.triangle_marker(0), m.triangle_marker(1)), (5, 5));
+        let marks: Vec<i32> = (0..2).flat_map(|t| m.edge_markers(t)).filter(|&k| k != 0).collect();
+        assert_eq!(marks, [9]);
+        m.verify().unwrap();
+        let with_entities =
+            V4.replace("$Nodes", "$Entities\n0 1 1 0\n9 0 0 0 1 1 0 1 4 0\n5 0 0 0 1 1 0 0 0\n$EndEntities\n$Nodes");
+        let g = read_msh("t.msh", &with_entities).unwrap();
+        assert_eq!(g.mesh.triangle_marker(0), 0);
+        let marks: Vec<i32> = (0..2).flat_map(|t| g.mesh.edge_markers(t)).filter(|&k| k != 0).collect();
+        assert_eq!(marks, [4]);
+    }
+
+    #[test]
+    fn v4_errors_name_the_line() {
+        let e = err(&V4.replace("2 3 1 3", "2 4 1 3"));
+        assert!(e.starts_with("t.msh:17: 4 elements promised, the 2 blocks hold 3"), "{e}");
+        let e = err(&V4.replace("1 4 1 4", "1 5 1 5"));
+        assert!(e.starts_with("t.msh:5: 5 nodes promised"), "{e}");
+        let e = err(&V4.replace("\n3\n2\n1\n", "\n3\n2\n3\n"));
+        assert!(e.starts_with("t.msh:10: node tag 3 appears twice"), "{e}");
+        let e = err(&V4.replace("1 1 0\n1 0 0", "1 1 0\n$EndNodes"));
+        assert!(e.starts_with("t.msh:13: $Nodes ends here"), "{e}");
+        let with_entities = V4.replace("$Nodes", "$Entities\n0 1 0 0\n9 0 0 0 1 1 0 1 4 0\n$EndEntities\n$Nodes");
+        let e = err(&with_entities);
+        assert!(e.starts_with("t.msh:22: entity 5 of dimension 2 is not in $Entities"), "{e}");
     }
 
     #[test]

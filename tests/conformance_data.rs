@@ -2,6 +2,8 @@
 //! (Triangle .node/.ele). Skips loudly when the folder is absent (a user's
 //! clone); CI sets LEPP_REQUIRE_SHARED=1 so a missing folder fails there.
 
+mod common;
+
 use lepp::generate::Rng;
 use lepp::geometry::min_angle;
 use lepp::io::{read_ele, read_node};
@@ -9,18 +11,7 @@ use lepp::Mesh;
 use std::path::PathBuf;
 
 fn data_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("LEPP_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"))
-        .join("data/meshes");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    if std::env::var("LEPP_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!("LEPP_REQUIRE_SHARED=1 but {} does not exist", dir.display());
-    }
-    eprintln!("*** SKIPPED: {} not found; conformance runs on real meshes not done ***", dir.display());
-    None
+    common::shared_data("meshes", "conformance runs on real meshes not done")
 }
 
 fn load(dir: &std::path::Path, stem: &str) -> Mesh {

@@ -6,6 +6,8 @@
 //! `gfortran`). A missing compiler makes its test print a loud SKIPPED line
 //! and pass, unless `LEPP_REQUIRE_ALL=1` (CI sets it): then it fails.
 
+mod common;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -269,21 +271,10 @@ fn skip_or_fail(what: &str, why: &str, install: &str) {
     ));
 }
 
-/// The real PSLGs, `$LEPP_SHARED/data/pslg` (default `../shared`), if present;
-/// required under LEPP_REQUIRE_SHARED=1.
+/// The real PSLGs, `$LEPP_SHARED/data/pslg`, if present; required under
+/// LEPP_REQUIRE_SHARED=1.
 fn shared_pslg_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("LEPP_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join("../shared"))
-        .join("data/pslg");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    if std::env::var("LEPP_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!("LEPP_REQUIRE_SHARED=1 but {} does not exist", dir.display());
-    }
-    shout(&format!("*** NOTE: {} not found; the CGAL check runs on generated PSLGs only ***", dir.display()));
-    None
+    common::shared_data("pslg", "the CGAL check runs on generated PSLGs only")
 }
 
 /// lepp's CDT and refined meshes against CGAL's Constrained_Delaunay_triangulation_2

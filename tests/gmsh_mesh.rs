@@ -6,6 +6,8 @@
 //! then lepp reads gmsh's MSH 2.2 back (skipped loudly when gmsh is missing
 //! unless `LEPP_REQUIRE_ALL=1`).
 
+mod common;
+
 use lepp::generate;
 use lepp::gmsh::{read_msh, write_msh, MshFile};
 use lepp::io::{read_ele, read_node, write_node_ele};
@@ -15,18 +17,7 @@ use std::path::PathBuf;
 use std::process::Command;
 
 fn data_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("LEPP_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"))
-        .join("data/meshes");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    if std::env::var("LEPP_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!("LEPP_REQUIRE_SHARED=1 but {} does not exist", dir.display());
-    }
-    let _ = writeln!(std::io::stderr(), "\n*** SKIPPED: {} not found; gmsh .msh meshes not read ***\n", dir.display());
-    None
+    common::shared_data("meshes", "gmsh .msh meshes not read")
 }
 
 fn tmp(name: &str) -> PathBuf {

@@ -3,6 +3,8 @@
 //! termination on hostile inputs, and conformance on the real PSLGs of
 //! `../shared/data/pslg`.
 
+mod common;
+
 use lepp::generate::{self, Rng};
 use lepp::geometry::{angles, signed_area, EDGE_CORNERS};
 use lepp::io::{read_node, read_poly};
@@ -477,18 +479,7 @@ proptest! {
 // ---------------------------------------------------------------------------
 
 fn pslg_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("LEPP_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"))
-        .join("data/pslg");
-    if dir.is_dir() {
-        return Some(dir);
-    }
-    if std::env::var("LEPP_REQUIRE_SHARED").as_deref() == Ok("1") {
-        panic!("LEPP_REQUIRE_SHARED=1 but {} does not exist", dir.display());
-    }
-    eprintln!("*** SKIPPED: {} not found; Lepp-Delaunay conformance on real PSLGs not done ***", dir.display());
-    None
+    common::shared_data("pslg", "Lepp-Delaunay conformance on real PSLGs not done")
 }
 
 /// The PSLGs, read from `.poly` (or `.node` point sets). Files whose outer

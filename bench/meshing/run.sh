@@ -26,19 +26,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
 HERE="$ROOT/bench/meshing"
-SHARED="${LEPP_SHARED:-../shared}"
-SRC="$SHARED/peers/meshing"
-if [ ! -d "$SRC" ]; then
-  echo "################################################################" >&2
-  if [ "${LEPP_REQUIRE_SHARED:-0}" = 1 ]; then
-    echo "ERROR: $SRC not found and LEPP_REQUIRE_SHARED=1" >&2
-    echo "################################################################" >&2
-    exit 1
-  fi
-  echo "SKIPPED: $SRC not found (set LEPP_SHARED to the shared dir)" >&2
-  echo "################################################################" >&2
-  exit 0
-fi
+. "$ROOT/bench/shared.sh" meshing
 
 W="$ROOT/target/peer-bench/meshing"
 mkdir -p "$W"

@@ -25,19 +25,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 cd "$ROOT"
 HERE="$ROOT/bench/refinement"
 
-SHARED="${LEPP_SHARED:-../shared}"
-SRC="$SHARED/peers/refinement"
-if [ ! -d "$SRC" ]; then
-  echo "################################################################" >&2
-  if [ "${LEPP_REQUIRE_SHARED:-0}" = 1 ]; then
-    echo "ERROR: $SRC not found and LEPP_REQUIRE_SHARED=1" >&2
-    echo "################################################################" >&2
-    exit 1
-  fi
-  echo "SKIPPED: $SRC not found (set LEPP_SHARED to the shared dir)" >&2
-  echo "################################################################" >&2
-  exit 0
-fi
+. "$ROOT/bench/shared.sh" refinement
 for f in install.sh common.py bench.py gen_meshes.py peer_mfem.py peer_skfem.py; do
   [ -f "$SRC/$f" ] || { echo "ERROR: $SRC/$f missing (incomplete harness)" >&2; exit 1; }
 done

@@ -1,111 +1,533 @@
 /*
- * Thread safety as the header states it: distinct handles used from
- * different threads at the same time, and one handle read (const functions
- * only) from several threads at once. Every thread's result must equal the
- * single-threaded reference, bit for bit.
+ * Thread safety as the header states it, under ThreadSanitizer, Helgrind and
+ * ASan (ffi-tests/sanitize.sh) and natively (tests/ffi.rs):
+ *
+ * 1. WORKERS threads, each driving handles of its own through a full adaptive
+ *    loop at the same time (index base 0 and 1 alternating): create from
+ *    arrays; an error estimator computed in C from lepp_mesh_get_vertices /
+ *    get_triangles (the P1 interpolation error of a function with a steep
+ *    front), the worst fraction marked with lepp_mesh_mark, more marks by
+ *    lepp_mesh_mark_by with a callback and user data; lepp_mesh_refine with
+ *    statistics; a linear nodal field moved to the new mesh through
+ *    lepp_mesh_get_vertex_parents (exact, ==), children checked against
+ *    lepp_mesh_get_triangle_parents (area of each parent tiled exactly);
+ *    lepp_mesh_quality; lepp_mesh_clone + lepp_mesh_free of the original; a
+ *    PSLG meshed by lepp_mesh_from_pslg + lepp_mesh_refine_quality each
+ *    round; and deliberately failing calls (bad indices that depend on the
+ *    thread, so a message that leaked between threads would show) whose
+ *    status, message and untouched handle are checked. Every thread's
+ *    result is hashed (FNV-1a over the bytes of every array, indices made
+ *    0-based) and must equal the single-threaded run's hash, bit for bit.
+ * 2. READERS threads reading one shared handle at once (const functions
+ *    only, failing ones included: they record a message on the handle),
+ *    against a snapshot taken before.
+ *
+ * Messages are read into stack buffers here: common.h's last_error() uses a
+ * static buffer and is not for threads.
  */
 #include <pthread.h>
 
 #include "common.h"
 
-#define THREADS 4
-#define ROUNDS 7
+/* Built with -fsanitize=thread (GCC defines __SANITIZE_THREAD__, Clang has
+ * __has_feature(thread_sanitizer)). */
+#if defined(__SANITIZE_THREAD__)
+#define UNDER_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define UNDER_TSAN 1
+#endif
+#endif
+
+#define WORKERS 8
+#define READERS 4
+#define ROUNDS 6
+
+/* ---- FNV-1a, 64 bit ------------------------------------------------------ */
+
+#define FNV_OFFSET 14695981039346656037ull
+#define FNV_PRIME 1099511628211ull
+
+static void fnv(uint64_t *h, const void *data, size_t n) {
+    const unsigned char *p = (const unsigned char *)data;
+    size_t k;
+    for (k = 0; k < n; k++) {
+        *h ^= p[k];
+        *h *= FNV_PRIME;
+    }
+}
+
+/* Indices made 0-based (-1 stays) before hashing, so both bases hash alike. */
+static void fnv_indices(uint64_t *h, const lepp_index_t *idx, size_t n, int base) {
+    size_t k;
+    for (k = 0; k < n; k++) {
+        lepp_index_t v = idx[k] == -1 ? -1 : idx[k] - base;
+        fnv(h, &v, sizeof v);
+    }
+}
+
+static void fnv_mesh(uint64_t *h, const LeppMesh *m) {
+    Snapshot s = snapshot(m);
+    int base = lepp_mesh_index_base(m);
+    fnv(h, &s.nv, sizeof s.nv);
+    fnv(h, &s.nt, sizeof s.nt);
+    fnv(h, s.xy, 2 * s.nv * sizeof(double));
+    fnv_indices(h, s.tri, 3 * s.nt, base);
+    fnv_indices(h, s.nbr, 3 * s.nt, base);
+    fnv_indices(h, s.tparent, s.nt, base);
+    fnv_indices(h, s.vparent, 2 * s.nv, base);
+    fnv(h, s.emark, 3 * s.nt * sizeof(int32_t));
+    fnv(h, s.tmark, s.nt * sizeof(int32_t));
+    snapshot_free(&s);
+}
+
+/* ---- Messages, thread-safely ------------------------------------------- */
+
+/* The last message of `mesh` (NULL: of this thread) contains `part`. */
+static int message_has(const LeppMesh *mesh, const char *part) {
+    char buf[512];
+    size_t n = lepp_mesh_last_error(mesh, buf, sizeof buf);
+    if (n == 0 || strstr(buf, part) == NULL) {
+        fprintf(stderr, "message \"%s\" does not contain \"%s\"\n", buf, part);
+        return 0;
+    }
+    return 1;
+}
+
+/* ---- The adaptive loop ---------------------------------------------------- */
+
+/* Dyadic coefficients: exact on the dyadic coordinates of a jittered grid. */
+static double linear(double x, double y) {
+    return 3.0 * x - 2.0 * y + 0.5;
+}
+
+/* A steep circular front, for the estimator to find. */
+static double front(double x, double y) {
+    return atan(60.0 * (sqrt((x - 0.3) * (x - 0.3) + (y - 0.4) * (y - 0.4)) - 0.35));
+}
 
 typedef struct {
-    size_t nv, nt;
-    double checksum;
-} Result;
+    double err;
+    lepp_index_t t;
+} Scored;
 
-/* Refinement loop on a handle of one's own: create, mark, refine, check. */
-static Result refine_own_mesh(void) {
-    LeppMesh *m = grid(8, 1, 1);
-    uint32_t state = 2024u;
+static int by_error_desc(const void *a, const void *b) {
+    const Scored *x = (const Scored *)a, *y = (const Scored *)b;
+    if (x->err != y->err) return x->err < y->err ? 1 : -1;
+    return (x->t > y->t) - (x->t < y->t);
+}
+
+/*
+ * The P1 interpolation error of `front` per triangle, estimated at the edge
+ * midpoints and the centroid and scaled by the area; the worst `percent`
+ * are marked with lepp_mesh_mark (in the handle's base).
+ */
+static void mark_worst(LeppMesh *m, int percent) {
+    size_t nv = lepp_mesh_num_vertices(m), nt = lepp_mesh_num_triangles(m), t, n;
+    int base = lepp_mesh_index_base(m);
+    double *xy = (double *)xmalloc(2 * nv * sizeof(double)), *f = (double *)xmalloc(nv * sizeof(double));
+    lepp_index_t *tri = (lepp_index_t *)xmalloc(3 * nt * sizeof(lepp_index_t));
+    lepp_index_t *list = (lepp_index_t *)xmalloc(nt * sizeof(lepp_index_t));
+    Scored *s = (Scored *)xmalloc(nt * sizeof(Scored));
+    CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+    CHECK_OK(lepp_mesh_get_triangles(m, tri, nt));
+    for (t = 0; t < nv; t++) f[t] = front(xy[2 * t], xy[2 * t + 1]);
+    for (t = 0; t < nt; t++) {
+        lepp_index_t a = tri[3 * t] - base, b = tri[3 * t + 1] - base, c = tri[3 * t + 2] - base;
+        const lepp_index_t v[3] = {a, b, c};
+        double worst, cx, cy;
+        int i;
+        assert(a >= 0 && (size_t)a < nv && b >= 0 && (size_t)b < nv && c >= 0 && (size_t)c < nv);
+        cx = (xy[2 * a] + xy[2 * b] + xy[2 * c]) / 3.0;
+        cy = (xy[2 * a + 1] + xy[2 * b + 1] + xy[2 * c + 1]) / 3.0;
+        worst = fabs(front(cx, cy) - (f[a] + f[b] + f[c]) / 3.0);
+        for (i = 0; i < 3; i++) {
+            lepp_index_t p = v[i], q = v[(i + 1) % 3];
+            double e = fabs(front(0.5 * (xy[2 * p] + xy[2 * q]), 0.5 * (xy[2 * p + 1] + xy[2 * q + 1])) -
+                            0.5 * (f[p] + f[q]));
+            if (e > worst) worst = e;
+        }
+        s[t].err = worst * 0.5 * orient(xy, a, b, c);
+        s[t].t = (lepp_index_t)t;
+    }
+    qsort(s, nt, sizeof(Scored), by_error_desc);
+    n = nt * (size_t)percent / 100;
+    for (t = 0; t < n; t++) list[t] = s[t].t + base;
+    CHECK_OK(lepp_mesh_mark(m, list, n));
+    free(xy);
+    free(f);
+    free(tri);
+    free(list);
+    free(s);
+}
+
+/* User data of the mark_by callback: a disc to refine around. */
+typedef struct {
+    double cx, cy, r;
+    lepp_index_t next; /* the index the next call must have */
+    size_t calls, marked;
+} Disc;
+
+static int mark_disc(const double *xy, lepp_index_t t, void *user) {
+    Disc *d = (Disc *)user;
+    double x = (xy[0] + xy[2] + xy[4]) / 3.0, y = (xy[1] + xy[3] + xy[5]) / 3.0;
+    if (t != d->next) return -1; /* out of order: abort, the caller sees LEPP_ERR_CALLBACK */
+    d->next++;
+    d->calls++;
+    if ((x - d->cx) * (x - d->cx) + (y - d->cy) * (y - d->cy) > d->r * d->r) return 0;
+    d->marked++;
+    return 1;
+}
+
+/*
+ * A PSLG for the round: the unit square (marker 1) with a square hole whose
+ * size depends on the round (marker 2), one region point with an area
+ * bound. Meshed and quality-refined at 28 degrees; checked; hashed.
+ */
+static void pslg_round(int round, int base, int id, uint64_t *h, int *ok) {
+    const double w = 0.1 + 0.05 * (round % 3);
+    const double xy[16] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5 - w, 0.5 - w, 0.5 + w, 0.5 - w, 0.5 + w, 0.5 + w, 0.5 - w, 0.5 + w};
+    const lepp_index_t seg0[16] = {0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4};
+    const int32_t marks[8] = {1, 1, 1, 1, 2, 2, 2, 2};
+    const double hole[2] = {0.5, 0.5}, region[4] = {0.1, 0.1, 5, 0.01};
+    lepp_index_t seg[16];
+    LeppMesh *p = NULL;
+    LeppQualityParams qp;
+    LeppQualityStats qs;
+    LeppQuality q;
+    char part[64];
+    int k;
+    for (k = 0; k < 16; k++) seg[k] = seg0[k] + base;
+
+    /* A bad segment end first (thread-dependent, so a leaked message shows). */
+    seg[3] = (lepp_index_t)(40 + id) + base;
+    if (lepp_mesh_from_pslg(xy, 8, seg, 8, marks, hole, 1, region, 1, base, &p) != LEPP_ERR_INDEX_OUT_OF_RANGE ||
+        p != NULL)
+        *ok = 0;
+    snprintf(part, sizeof part, "point index %d out of range", 40 + id + base);
+    if (!message_has(NULL, part)) *ok = 0;
+    seg[3] = seg0[3] + base;
+
+    CHECK_OK(lepp_mesh_from_pslg(xy, 8, seg, 8, marks, hole, 1, region, 1, base, &p));
+    lepp_quality_params_default(&qp);
+    qp.min_angle_deg = 28.0;
+    memset(&qs, 0, sizeof qs);
+    qs.size = sizeof qs;
+    CHECK_OK(lepp_mesh_refine_quality(p, &qp, &qs));
+    if (qs.complete != 1 || qs.bad_left != 0 || qs.min_angle_deg < 28.0 - 1e-9) *ok = 0;
+    q.size = sizeof q;
+    CHECK_OK(lepp_mesh_quality(p, &q));
+    if (q.min_angle.min < 28.0 - 1e-9 || q.area.max > 0.01 + 1e-15) *ok = 0;
+    if (fabs(q.total_area - (1.0 - 4.0 * w * w)) > 1e-12) *ok = 0;
+    assert_conforming_domain(p, 1.0 - 4.0 * w * w, 4.0 + 8.0 * w);
+    fnv_mesh(h, p);
+    lepp_mesh_free(p);
+}
+
+typedef struct {
+    int id, base;
+    uint64_t hash;
+    size_t nv, nt;
+    int ok;
+} Run;
+
+/* One full adaptive loop; the result is the hash and `ok`. */
+static void adaptive_loop(Run *run) {
+    const int base = run->base;
+    Arrays a = grid_arrays(8, base, 1);
+    LeppMesh *m = NULL;
+    double *u;
+    size_t nv, v;
+    uint64_t h = FNV_OFFSET;
     int round;
-    Result r;
-    Snapshot s;
-    size_t v;
+    run->ok = 1;
+
+    /* A failed creation first: the thread's own message, naming its index. */
+    {
+        char part[64];
+        lepp_index_t keep = a.tri[7];
+        a.tri[7] = (lepp_index_t)(a.nv + (size_t)run->id) + base;
+        if (lepp_mesh_from_triangles(a.xy, a.nv, a.tri, a.nt, base, &m) != LEPP_ERR_INDEX_OUT_OF_RANGE || m != NULL)
+            run->ok = 0;
+        snprintf(part, sizeof part, "vertex index %d out of range", (int)(a.nv + (size_t)run->id) + base);
+        if (!message_has(NULL, part)) run->ok = 0;
+        a.tri[7] = keep;
+    }
+    CHECK_OK(lepp_mesh_from_triangles(a.xy, a.nv, a.tri, a.nt, base, &m));
+    arrays_free(&a);
+
+    nv = lepp_mesh_num_vertices(m);
+    u = (double *)xmalloc(nv * sizeof(double));
+    {
+        double *xy = (double *)xmalloc(2 * nv * sizeof(double));
+        CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+        for (v = 0; v < nv; v++) u[v] = linear(xy[2 * v], xy[2 * v + 1]);
+        free(xy);
+    }
+
     for (round = 0; round < ROUNDS; round++) {
         LeppRefineStats st;
-        mark_random(m, &state, 4);
-        CHECK_OK(lepp_mesh_mark_near(m, 0.25, 0.75, 0.01));
+        LeppQuality q;
+        Disc d;
+        Snapshot old, now;
+        double *child_area;
+        size_t t;
+
+        mark_worst(m, 15);
+        d.cx = 0.2 + 0.1 * round;
+        d.cy = 0.7;
+        d.r = 0.08;
+        d.next = base;
+        d.calls = d.marked = 0;
+        CHECK_OK(lepp_mesh_mark_by(m, mark_disc, &d));
+        if (d.calls != lepp_mesh_num_triangles(m)) run->ok = 0;
+
+        /* Odd rounds: failing calls, which must leave the handle as it was. */
+        if (round % 2 == 1) {
+            Snapshot before = snapshot(m), after;
+            lepp_index_t bad[2];
+            char part[96];
+            size_t nt = lepp_mesh_num_triangles(m);
+            double tiny[2];
+            bad[0] = base;
+            bad[1] = (lepp_index_t)(nt + (size_t)run->id) + base;
+            if (lepp_mesh_mark(m, bad, 2) != LEPP_ERR_INDEX_OUT_OF_RANGE) run->ok = 0;
+            snprintf(part, sizeof part, "entry %d: triangle index %d out of range (mesh has %zu triangles)", 1 + base,
+                     bad[1], nt);
+            if (!message_has(m, part)) run->ok = 0;
+            if (lepp_mesh_get_vertices(m, tiny, 1) != LEPP_ERR_BUFFER_TOO_SMALL) run->ok = 0;
+            if (!message_has(m, "capacity 1 is less than")) run->ok = 0;
+            if (lepp_mesh_mark_near(m, NAN, 0.5, 0.1) != LEPP_ERR_INVALID_ARGUMENT) run->ok = 0;
+            after = snapshot(m);
+            assert_same(&before, &after);
+            snapshot_free(&before);
+            snapshot_free(&after);
+        }
+
+        /* Even rounds: continue on a clone (marks included), free the original. */
+        if (round % 2 == 0) {
+            LeppMesh *c = NULL;
+            Snapshot sm = snapshot(m), sc;
+            CHECK_OK(lepp_mesh_clone(m, &c));
+            sc = snapshot(c);
+            assert_same(&sm, &sc);
+            snapshot_free(&sm);
+            snapshot_free(&sc);
+            lepp_mesh_free(m);
+            m = c;
+        }
+
+        old = snapshot(m);
+        memset(&st, 0, sizeof st);
         st.size = sizeof st;
         CHECK_OK(lepp_mesh_refine(m, &st));
-        assert(st.complete == 1);
-        CHECK_OK(lepp_mesh_verify(m));
+        if (st.complete != 1 || st.targets != old.marked || lepp_mesh_num_marked(m) != 0) run->ok = 0;
+        if (lepp_mesh_num_triangles(m) != old.nt + st.bisections) run->ok = 0;
+        if (lepp_mesh_num_vertices(m) != old.nv + st.new_vertices) run->ok = 0;
+        if (st.after.min_angle < 0.5 * st.before.min_angle - 1e-9) run->ok = 0;
+        now = snapshot(m);
+
+        /* The field, through the vertex parents, in index order: exact. */
+        u = (double *)realloc(u, now.nv * sizeof(double));
+        assert(u != NULL);
+        for (v = 0; v < now.nv; v++) {
+            lepp_index_t pa = now.vparent[2 * v] - base, pb = now.vparent[2 * v + 1] - base;
+            if (v < old.nv) {
+                if (pa != (lepp_index_t)v || pb != (lepp_index_t)v) run->ok = 0;
+                continue;
+            }
+            if (pa < 0 || pb < 0 || pa >= (lepp_index_t)v || pb >= (lepp_index_t)v) {
+                run->ok = 0;
+                continue;
+            }
+            u[v] = 0.5 * (u[pa] + u[pb]);
+        }
+        for (v = 0; v < now.nv; v++)
+            if (u[v] != linear(now.xy[2 * v], now.xy[2 * v + 1])) run->ok = 0;
+
+        /* The children of each old triangle tile it exactly. */
+        child_area = (double *)xmalloc(old.nt * sizeof(double));
+        memset(child_area, 0, old.nt * sizeof(double));
+        for (t = 0; t < now.nt; t++) {
+            lepp_index_t p = now.tparent[t] - base;
+            const lepp_index_t *c = now.tri + 3 * t;
+            if (p < 0 || (size_t)p >= old.nt || (t < old.nt && p != (lepp_index_t)t)) {
+                run->ok = 0;
+                continue;
+            }
+            child_area[p] += 0.5 * orient(now.xy, c[0] - base, c[1] - base, c[2] - base);
+        }
+        for (t = 0; t < old.nt; t++) {
+            const lepp_index_t *c = old.tri + 3 * t;
+            double want = 0.5 * orient(old.xy, c[0] - base, c[1] - base, c[2] - base);
+            if (fabs(child_area[t] - want) > 1e-15) run->ok = 0;
+        }
+        free(child_area);
+        snapshot_free(&old);
+        snapshot_free(&now);
+
+        q.size = sizeof q;
+        CHECK_OK(lepp_mesh_quality(m, &q));
+        if (q.num_triangles != lepp_mesh_num_triangles(m) || fabs(q.total_area - 1.0) > 1e-12) run->ok = 0;
+        if (q.min_angle.min < 0.5 * st.before.min_angle - 1e-9) run->ok = 0;
+        fnv(&h, &st.targets, sizeof st.targets);
+        fnv(&h, &st.bisections, sizeof st.bisections);
+        fnv(&h, &q.min_angle, sizeof q.min_angle);
+
+        pslg_round(round, base, run->id, &h, &run->ok);
     }
+
     assert_conforming_unit_square(m);
-    s = snapshot(m);
-    r.nv = s.nv;
-    r.nt = s.nt;
-    r.checksum = 0.0;
-    for (v = 0; v < s.nv; v++) r.checksum += (double)(v % 7 + 1) * s.xy[2 * v] - s.xy[2 * v + 1];
-    snapshot_free(&s);
+    fnv_mesh(&h, m);
+    fnv(&h, u, lepp_mesh_num_vertices(m) * sizeof(double));
+    run->hash = h;
+    run->nv = lepp_mesh_num_vertices(m);
+    run->nt = lepp_mesh_num_triangles(m);
+    free(u);
     lepp_mesh_free(m);
-    return r;
 }
 
 static void *worker(void *arg) {
-    Result *out = (Result *)arg;
-    *out = refine_own_mesh();
+    adaptive_loop((Run *)arg);
     return NULL;
 }
+
+/* ---- Readers of one handle ---------------------------------------------- */
 
 typedef struct {
     const LeppMesh *mesh;
     const Snapshot *expected;
-    int ok;
+    int id, ok;
 } Reader;
 
-/* Reads one shared handle over and over; compares with the expected view. */
+/* Reads one shared handle over and over (successful const calls only);
+ * compares with the expected view. */
 static void *reader(void *arg) {
     Reader *r = (Reader *)arg;
     int k;
-    for (k = 0; k < 50; k++) {
+    r->ok = 1;
+    for (k = 0; k < 20; k++) {
         LeppQuality q;
-        Snapshot s = snapshot(r->mesh);
+        LeppMesh *copy = NULL;
+        Snapshot s = snapshot(r->mesh), c;
         assert_same(r->expected, &s);
         snapshot_free(&s);
         q.size = sizeof q;
         CHECK_OK(lepp_mesh_quality(r->mesh, &q));
-        assert(q.num_triangles == r->expected->nt);
+        if (q.num_triangles != r->expected->nt) r->ok = 0;
+        CHECK_OK(lepp_mesh_verify(r->mesh));
+        CHECK_OK(lepp_mesh_clone(r->mesh, &copy));
+        c = snapshot(copy);
+        assert_same(r->expected, &c);
+        snapshot_free(&c);
+        lepp_mesh_free(copy);
     }
-    r->ok = 1;
     return NULL;
 }
 
+#ifndef UNDER_TSAN
+/*
+ * Failing const calls on one shared handle at once: each records its
+ * message on the handle (under the handle's Rust std::sync::Mutex), each
+ * thread with its own capacity, so its own message. Whatever a thread reads
+ * back must be exactly one of the READERS possible messages (a torn or mixed
+ * message would not be), and the mesh stays as it was.
+ */
+static void *failing_reader(void *arg) {
+    Reader *r = (Reader *)arg;
+    int k, j;
+    r->ok = 1;
+    for (k = 0; k < 100; k++) {
+        double xy[2 * READERS];
+        char buf[256];
+        int known = 0;
+        if (lepp_mesh_get_vertices(r->mesh, xy, (size_t)r->id + 1) != LEPP_ERR_BUFFER_TOO_SMALL) r->ok = 0;
+        lepp_mesh_last_error(r->mesh, buf, sizeof buf);
+        for (j = 0; j < READERS; j++) {
+            char want[256];
+            snprintf(want, sizeof want,
+                     "lepp_mesh_get_vertices: capacity %d is less than the %zu vertices of the mesh (xy needs %zu "
+                     "entries)",
+                     j + 1, r->expected->nv, 2 * r->expected->nv);
+            if (strcmp(buf, want) == 0) known = 1;
+        }
+        if (!known) {
+            fprintf(stderr, "failing reader %d: unexpected message \"%s\"\n", r->id, buf);
+            r->ok = 0;
+        }
+    }
+    return NULL;
+}
+#endif
+
+static void run_readers(const LeppMesh *shared, const Snapshot *expected, void *(*fn)(void *)) {
+    pthread_t threads[READERS];
+    Reader readers[READERS];
+    int i;
+    for (i = 0; i < READERS; i++) {
+        readers[i].mesh = shared;
+        readers[i].expected = expected;
+        readers[i].id = i;
+        readers[i].ok = 0;
+        assert(pthread_create(&threads[i], NULL, fn, &readers[i]) == 0);
+    }
+    for (i = 0; i < READERS; i++) {
+        assert(pthread_join(threads[i], NULL) == 0);
+        assert(readers[i].ok);
+    }
+    assert_unchanged(shared, expected);
+}
+
 int main(void) {
-    pthread_t threads[THREADS];
-    Result results[THREADS];
-    Reader readers[THREADS];
-    Result reference = refine_own_mesh();
-    LeppMesh *shared = grid(16, 0, 1);
+    pthread_t threads[WORKERS];
+    Run runs[WORKERS], reference;
+    LeppMesh *shared = grid(12, 0, 1);
     Snapshot expected;
     int i;
 
-    for (i = 0; i < THREADS; i++) assert(pthread_create(&threads[i], NULL, worker, &results[i]) == 0);
-    for (i = 0; i < THREADS; i++) assert(pthread_join(threads[i], NULL) == 0);
-    for (i = 0; i < THREADS; i++) {
-        assert(results[i].nv == reference.nv && results[i].nt == reference.nt);
-        assert(results[i].checksum == reference.checksum);
+    reference.id = 0;
+    reference.base = 0;
+    adaptive_loop(&reference);
+    assert(reference.ok);
+
+    for (i = 0; i < WORKERS; i++) {
+        runs[i].id = i + 1;
+        runs[i].base = i % 2;
+        assert(pthread_create(&threads[i], NULL, worker, &runs[i]) == 0);
     }
-    printf("ok %d threads refining their own handles (%zu triangles each)\n", THREADS, reference.nt);
+    for (i = 0; i < WORKERS; i++) assert(pthread_join(threads[i], NULL) == 0);
+    for (i = 0; i < WORKERS; i++) {
+        if (!runs[i].ok || runs[i].hash != reference.hash) {
+            fprintf(stderr, "thread %d (base %d): ok %d, hash %016llx, reference %016llx\n", runs[i].id,
+                    runs[i].base, runs[i].ok, (unsigned long long)runs[i].hash, (unsigned long long)reference.hash);
+        }
+        assert(runs[i].ok);
+        assert(runs[i].hash == reference.hash && runs[i].nv == reference.nv && runs[i].nt == reference.nt);
+    }
+    printf("ok %d threads, each a full adaptive loop of %d rounds on its own handles (bases 0 and 1; %zu "
+           "triangles, hash %016llx equal to the single-threaded run)\n",
+           WORKERS, ROUNDS, reference.nt, (unsigned long long)reference.hash);
     tests_passed++;
 
     CHECK_OK(lepp_mesh_mark_all(shared));
     CHECK_OK(lepp_mesh_refine(shared, NULL));
     expected = snapshot(shared);
-    for (i = 0; i < THREADS; i++) {
-        readers[i].mesh = shared;
-        readers[i].expected = &expected;
-        readers[i].ok = 0;
-        assert(pthread_create(&threads[i], NULL, reader, &readers[i]) == 0);
-    }
-    for (i = 0; i < THREADS; i++) {
-        assert(pthread_join(threads[i], NULL) == 0);
-        assert(readers[i].ok);
-    }
-    printf("ok %d threads reading one handle\n", THREADS);
+    run_readers(shared, &expected, reader);
+    printf("ok %d threads reading one handle (%zu triangles)\n", READERS, expected.nt);
     tests_passed++;
+
+#ifdef UNDER_TSAN
+    /* ThreadSanitizer sees none of the Rust code (it is not instrumented), so
+     * it cannot see the handle's std::sync::Mutex (atomics and futex calls
+     * inside liblepp) that hands the message from one thread to the next, and
+     * would report the malloc/free of the message strings as a race. Helgrind,
+     * which sees every instruction, runs this part (see helgrind.supp). */
+    printf("ok (skipped under ThreadSanitizer) %d threads failing const calls on one handle\n", READERS);
+#else
+    run_readers(shared, &expected, failing_reader);
+    printf("ok %d threads failing const calls on one handle (messages whole, mesh unchanged)\n", READERS);
+    tests_passed++;
+#endif
     snapshot_free(&expected);
     lepp_mesh_free(shared);
 

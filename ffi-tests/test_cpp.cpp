@@ -317,6 +317,48 @@ void pslg_errors_and_budget() {
 
 }  // namespace
 
+// Budgets: a size limit, a lambda that cancels, a lambda that throws.
+void budgets_and_progress() {
+    lepp::Mesh m = grid(16, 0);
+    const std::size_t nt0 = m.num_triangles();
+    m.mark_all();
+    lepp::Budget b = lepp::budget();
+    b.max_triangles = nt0 + 50;
+    lepp::RefineStats s = m.refine(b);
+    assert(s.stop == LEPP_STOP_SIZE_LIMIT && s.complete == 0 && m.num_triangles() <= nt0 + 50);
+    m.verify();
+
+    int calls = 0;
+    b = lepp::budget();
+    b.progress_interval = 5;
+    s = m.refine(b, [&](const lepp::Progress &p) {
+        assert(p.num_triangles > nt0);
+        return ++calls < 2;
+    });
+    assert(s.stop == LEPP_STOP_CANCELLED && calls == 2 && s.new_vertices == 9);
+    m.verify();
+
+    bool thrown = false;
+    try {
+        m.refine(b, [](const lepp::Progress &) -> bool { throw std::runtime_error("stop here"); });
+    } catch (const std::runtime_error &e) {
+        thrown = std::string(e.what()) == "stop here";
+    }
+    assert(thrown);
+    m.verify();
+    s = m.refine(lepp::budget());
+    assert(s.stop == LEPP_STOP_FINISHED && s.complete == 1 && m.num_marked() == 0);
+
+    lepp::QualityParams p = lepp::quality_params(30);
+    p.max_area = 1e-4;
+    b = lepp::budget();
+    b.max_vertices = m.num_vertices() + 10;
+    lepp::QualityStats q = m.refine_quality(p, b);
+    assert(q.stop == LEPP_STOP_SIZE_LIMIT && q.new_vertices <= 10);
+    q = m.refine_quality(p, lepp::budget(), [](const lepp::Progress &) { return true; });
+    assert(q.stop == LEPP_STOP_FINISHED && q.complete == 1);
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -328,6 +370,7 @@ int main() {
     RUN(panic_boundary_through_the_wrapper);
     RUN(pslg_and_quality_refinement);
     RUN(pslg_errors_and_budget);
+    RUN(budgets_and_progress);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

@@ -10,7 +10,7 @@ module lepp_test_support
   use lepp
   implicit none
   private
-  public :: check, grid, assert_conforming, count_left_half, linear
+  public :: check, grid, assert_conforming, count_left_half, linear, stop_on_third
 
 contains
 
@@ -105,10 +105,21 @@ contains
     linear = 3*x - 2*y + 0.5_c_double
   end function linear
 
+  !> Progress callback: counts its calls in the integer behind `user` and
+  !> asks to stop on the third.
+  integer(c_int) function stop_on_third(progress, user) bind(c)
+    type(lepp_progress), intent(in) :: progress
+    type(c_ptr), value :: user
+    integer(c_int), pointer :: calls
+    call c_f_pointer(user, calls)
+    calls = calls + 1
+    stop_on_third = merge(1_c_int, 0_c_int, calls >= 3 .and. progress%num_vertices > 0)
+  end function stop_on_third
+
 end module lepp_test_support
 
 program test_fortran
-  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_size_t, c_loc
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_size_t, c_loc, c_funloc
   use lepp
   use lepp_test_support
   implicit none
@@ -121,6 +132,7 @@ program test_fortran
   call parents()
   call callback_and_quality()
   call pslg_and_quality()
+  call budgets()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -430,6 +442,52 @@ contains
     call lepp_mesh_free(m)
     call done('pslg_and_quality')
   end subroutine pslg_and_quality
+
+  !> A triangle limit and a cancelling callback with user data, both through
+  !> lepp_budget; then a budget-free call finishes the job.
+  subroutine budgets()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :)
+    type(lepp_budget) :: b
+    type(lepp_refine_stats) :: st
+    type(lepp_quality_stats) :: qs
+    type(lepp_quality_params) :: p
+    integer(c_int), target :: calls
+    integer(c_size_t) :: nv0
+    call grid(16, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    call lepp_mesh_mark_all(m)
+    b = lepp_budget_default()
+    call check(b%size == storage_size(b, c_size_t)/8 .and. b%max_triangles == 0, 'budget default')
+    b%max_triangles = lepp_mesh_num_triangles(m) + 40
+    call lepp_mesh_refine_with_budget(m, b, st)
+    call check(st%stop == LEPP_STOP_SIZE_LIMIT .and. st%complete == 0, 'size limit stop')
+    call check(lepp_mesh_num_triangles(m) <= b%max_triangles .and. lepp_mesh_num_marked(m) > 0, 'within limit')
+    call assert_conforming(m)
+    b = lepp_budget_default()
+    calls = 0
+    b%progress = c_funloc(stop_on_third)
+    b%user = c_loc(calls)
+    b%progress_interval = 4
+    nv0 = lepp_mesh_num_vertices(m)
+    call lepp_mesh_refine_with_budget(m, b, st)
+    call check(st%stop == LEPP_STOP_CANCELLED .and. calls == 3, 'cancelled on the third call')
+    call check(lepp_mesh_num_vertices(m) == nv0 + 11, 'stopped before insertion 12')
+    call lepp_mesh_refine(m, st)
+    call check(st%complete == 1 .and. st%stop == LEPP_STOP_FINISHED .and. lepp_mesh_num_marked(m) == 0, 'finished')
+    call assert_conforming(m)
+    p = lepp_quality_params_default()
+    p%min_angle_deg = 30
+    p%max_area = 1e-4_c_double
+    b = lepp_budget_default()
+    b%max_vertices = lepp_mesh_num_vertices(m) + 10
+    call lepp_mesh_refine_quality_with_budget(m, p, b, qs)
+    call check(qs%size == storage_size(qs, c_size_t)/8, 'quality stats layout matches C')
+    call check(qs%stop == LEPP_STOP_SIZE_LIMIT .and. qs%new_vertices <= 10, 'quality size limit')
+    call lepp_mesh_free(m)
+    call done('budgets')
+  end subroutine budgets
 
   pure real(c_double) function area_of(a, b, c)
     real(c_double), intent(in) :: a(2), b(2), c(2)

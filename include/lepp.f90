@@ -69,6 +69,11 @@ module lepp
   integer(c_int32_t), parameter, public :: LEPP_STRATEGY_IMPROVED = 0, LEPP_STRATEGY_ORIGINAL = 1, &
                                            LEPP_STRATEGY_CENTROID = 2
 
+  !> Why a refinement ended (stats%stop).
+  integer(c_int32_t), parameter, public :: LEPP_STOP_FINISHED = 0, LEPP_STOP_SIZE_LIMIT = 1, &
+                                           LEPP_STOP_TIME_LIMIT = 2, LEPP_STOP_CANCELLED = 3, &
+                                           LEPP_STOP_INDEX_LIMIT = 4, LEPP_STOP_PRECISION = 5
+
   !> Kind of lepp indices (int32_t).
   integer, parameter, public :: lepp_index_kind = c_int32_t
 
@@ -98,6 +103,7 @@ module lepp
     integer(c_size_t) :: max_lepp_length
     integer(c_int32_t) :: complete
     type(lepp_mesh_statistics) :: before, after
+    integer(c_int32_t) :: stop
   end type lepp_refine_stats
 
   !> Quality of a mesh, VTK vtkMeshQuality definitions (LeppQuality).
@@ -131,8 +137,27 @@ module lepp
     integer(c_size_t) :: small_input_angles
     real(c_double) :: min_angle_deg, max_angle_deg
     integer(c_size_t) :: bad_left, bad_at_input_corners, set_aside_at_floor, set_aside_other
-    integer(c_int32_t) :: budget_exhausted, complete
+    integer(c_int32_t) :: budget_exhausted, complete, stop
   end type lepp_quality_stats
+
+  !> Limits of one refinement (LeppBudget): start from lepp_budget_default()
+  !> (no limits). 0 = no limit; progress is c_funloc of a lepp_progress_fn
+  !> or c_null_funptr; user is passed to it unchanged.
+  type, bind(c), public :: lepp_budget
+    integer(c_size_t) :: size
+    integer(c_size_t) :: max_vertices, max_triangles
+    real(c_double) :: max_seconds
+    type(c_funptr) :: progress
+    type(c_ptr) :: user
+    integer(c_size_t) :: progress_interval
+  end type lepp_budget
+
+  !> What the progress callback is told (LeppProgress).
+  type, bind(c), public :: lepp_progress
+    integer(c_size_t) :: size
+    integer(c_size_t) :: targets, processed, num_vertices, num_triangles
+    real(c_double) :: seconds
+  end type lepp_progress
 
   !> The mark callback: return > 0 to mark triangle `triangle` (in the mesh's
   !> index base), 0 to leave it, < 0 to abort (nothing is marked).
@@ -147,6 +172,19 @@ module lepp
     end function lepp_mark_fn
   end interface
   public :: lepp_mark_fn
+
+  !> The progress callback of a budget: return 0 to go on, non-zero to stop
+  !> (stats%stop = LEPP_STOP_CANCELLED). It must not call lepp on the same mesh.
+  abstract interface
+    function lepp_progress_fn(progress, user) bind(c) result(r)
+      import :: lepp_progress, c_ptr, c_int
+      type(lepp_progress), intent(in) :: progress
+      type(c_ptr), value :: user
+      integer(c_int) :: r
+    end function lepp_progress_fn
+  end interface
+  public :: lepp_progress_fn
+  public :: lepp_budget_default, lepp_mesh_refine_with_budget, lepp_mesh_refine_quality_with_budget
 
   public :: lepp_version, lepp_status_str, lepp_last_error
   public :: lepp_mesh_create, lepp_mesh_free, lepp_mesh_clone, lepp_mesh_is_valid
@@ -191,6 +229,26 @@ module lepp
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_pslg
+    subroutine c_budget_default(b) bind(c, name='lepp_budget_default')
+      import :: lepp_budget
+      type(lepp_budget), intent(out) :: b
+    end subroutine c_budget_default
+    function c_refine_with_budget(mesh, budget, stats) bind(c, name='lepp_mesh_refine_with_budget') result(s)
+      import :: c_ptr, c_int, lepp_budget
+      type(c_ptr), value :: mesh
+      type(lepp_budget), intent(in) :: budget
+      type(c_ptr), value :: stats
+      integer(c_int) :: s
+    end function c_refine_with_budget
+    function c_refine_quality_with_budget(mesh, params, budget, stats) &
+      bind(c, name='lepp_mesh_refine_quality_with_budget') result(s)
+      import :: c_ptr, c_int, lepp_quality_params, lepp_budget
+      type(c_ptr), value :: mesh
+      type(lepp_quality_params), intent(in) :: params
+      type(lepp_budget), intent(in) :: budget
+      type(c_ptr), value :: stats
+      integer(c_int) :: s
+    end function c_refine_quality_with_budget
     subroutine c_quality_params_default(p) bind(c, name='lepp_quality_params_default')
       import :: lepp_quality_params
       type(lepp_quality_params), intent(out) :: p
@@ -525,6 +583,44 @@ contains
     end if
     call finish(c_refine_quality(mesh%ptr, p, ps), mesh%ptr, stat)
   end subroutine lepp_mesh_refine_quality
+
+  !> A budget without limits.
+  function lepp_budget_default() result(b)
+    type(lepp_budget) :: b
+    call c_budget_default(b)
+  end function lepp_budget_default
+
+  !> lepp_mesh_refine within `budget`: a limit stops it with a valid mesh,
+  !> stat = LEPP_OK, stats%complete = 0 and stats%stop naming the limit; the
+  !> marks not yet refined stay pending.
+  subroutine lepp_mesh_refine_with_budget(mesh, budget, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    type(lepp_budget), intent(in) :: budget
+    type(lepp_refine_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      call finish(c_refine_with_budget(mesh%ptr, budget, c_loc(stats)), mesh%ptr, stat)
+    else
+      call finish(c_refine_with_budget(mesh%ptr, budget, c_null_ptr), mesh%ptr, stat)
+    end if
+  end subroutine lepp_mesh_refine_with_budget
+
+  !> lepp_mesh_refine_quality within `budget` (see lepp_mesh_refine_with_budget).
+  subroutine lepp_mesh_refine_quality_with_budget(mesh, params, budget, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    type(lepp_quality_params), intent(in) :: params
+    type(lepp_budget), intent(in) :: budget
+    type(lepp_quality_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: ps
+    ps = c_null_ptr
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      ps = c_loc(stats)
+    end if
+    call finish(c_refine_quality_with_budget(mesh%ptr, params, budget, ps), mesh%ptr, stat)
+  end subroutine lepp_mesh_refine_quality_with_budget
 
   !> Releases the mesh (an unassociated one is fine).
   subroutine lepp_mesh_free(mesh)

@@ -83,7 +83,7 @@
 /**
  * Minor version of this header.
  */
-#define LEPP_VERSION_MINOR 1
+#define LEPP_VERSION_MINOR 2
 
 /**
  * Patch version of this header.
@@ -117,6 +117,38 @@
  * terminal edge).
  */
 #define LEPP_STRATEGY_CENTROID 2
+
+/**
+ * `stop` of the stats: the call ran to the end.
+ */
+#define LEPP_STOP_FINISHED 0
+
+/**
+ * `stop`: a size limit (`LeppBudget::max_vertices`, `max_triangles`, or
+ * `LeppQualityParams::max_new_vertices`) was reached.
+ */
+#define LEPP_STOP_SIZE_LIMIT 1
+
+/**
+ * `stop`: `LeppBudget::max_seconds` passed.
+ */
+#define LEPP_STOP_TIME_LIMIT 2
+
+/**
+ * `stop`: the progress callback returned non-zero.
+ */
+#define LEPP_STOP_CANCELLED 3
+
+/**
+ * `stop`: one more vertex or triangle would pass 2147483647, the limit of
+ * 32-bit indices (indices never wrap).
+ */
+#define LEPP_STOP_INDEX_LIMIT 4
+
+/**
+ * `stop`: an edge is too short to be split in floating point.
+ */
+#define LEPP_STOP_PRECISION 5
 
 /**
  * What a call did. Values are part of the ABI and are never renumbered; new
@@ -345,7 +377,95 @@ typedef struct LeppRefineStats {
    * Statistics of the mesh after the call.
    */
   struct LeppMeshStatistics after;
+  /**
+   * Why the call ended: `LEPP_STOP_FINISHED`, or the `LEPP_STOP_*` limit
+   * that stopped it (added in 0.2.0; not written for an older `size`).
+   */
+  int32_t stop;
 } LeppRefineStats;
+
+/**
+ * What the progress callback of a `LeppBudget` is told.
+ */
+typedef struct LeppProgress {
+  /**
+   * `sizeof(LeppProgress)` of the library (fields are only ever appended).
+   */
+  size_t size;
+  /**
+   * Targets at the start of the call (marked triangles, or bad triangles
+   * for `lepp_mesh_refine_quality_with_budget()`).
+   */
+  size_t targets;
+  /**
+   * Targets processed so far (quality refinement also processes the bad
+   * triangles it creates, so this can pass `targets` there).
+   */
+  size_t processed;
+  /**
+   * Vertices of the mesh now.
+   */
+  size_t num_vertices;
+  /**
+   * Triangles of the mesh now.
+   */
+  size_t num_triangles;
+  /**
+   * Wall time since the call started, seconds.
+   */
+  double seconds;
+} LeppProgress;
+
+/**
+ * Called by a refinement with a `LeppBudget` every `progress_interval`
+ * insertions, on the calling thread. Return 0 to go on, non-zero to stop:
+ * the call then returns `LEPP_OK` with a valid, partly refined mesh and
+ * `stats->stop = LEPP_STOP_CANCELLED`. The mesh is being modified while the
+ * callback runs: it must not call lepp on the same handle (other handles are
+ * fine), and must not unwind (C++ exception, `longjmp`) through lepp.
+ */
+typedef int (*LeppProgressFn)(const struct LeppProgress *progress, void *user);
+
+/**
+ * Limits of one refinement call. Start from `lepp_budget_default()` (no
+ * limits), then set what you need. A limit stops the call between two
+ * insertions, so the mesh is always valid and conforming (for Lepp-Bisection
+ * the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
+ * never grow past what the size limits allow, so they bound memory too.
+ * A `size` smaller than this layout is refused with
+ * `LEPP_ERR_INVALID_ARGUMENT`; new fields will only ever be appended.
+ */
+typedef struct LeppBudget {
+  /**
+   * `sizeof(LeppBudget)` (set by `lepp_budget_default()`).
+   */
+  size_t size;
+  /**
+   * Largest number of vertices the mesh may reach; 0 = no limit.
+   */
+  size_t max_vertices;
+  /**
+   * Largest number of triangles the mesh may reach; 0 = no limit.
+   */
+  size_t max_triangles;
+  /**
+   * Wall-time limit of the call in seconds; 0 = none. Must not be negative or NaN.
+   */
+  double max_seconds;
+  /**
+   * Progress callback, or NULL.
+   */
+  LeppProgressFn progress;
+  /**
+   * Passed to `progress` unchanged.
+   */
+  void *user;
+  /**
+   * Insertions between two progress calls (and two readings of the
+   * clock); 0 = 1024.
+   */
+  size_t progress_interval;
+} LeppBudget;
 
 /**
  * What `lepp_mesh_refine_quality()` aims for and its limits. Always start
@@ -481,13 +601,19 @@ typedef struct LeppQualityStats {
    */
   size_t set_aside_other;
   /**
-   * 1 if the vertex budget stopped the run.
+   * 1 if the vertex budget (or a size limit of the `LeppBudget`) stopped the run.
    */
   int32_t budget_exhausted;
   /**
    * 1 if no triangle is left bad.
    */
   int32_t complete;
+  /**
+   * Why the call ended: `LEPP_STOP_FINISHED` when it ran out of targets
+   * (whether or not triangles are left bad), or the `LEPP_STOP_*` limit
+   * that stopped it (added in 0.2.0; not written for an older `size`).
+   */
+  int32_t stop;
 } LeppQualityStats;
 
 /**
@@ -771,6 +897,22 @@ size_t lepp_mesh_num_marked(const struct LeppMesh *mesh);
 enum LeppStatus lepp_mesh_refine(struct LeppMesh *mesh, struct LeppRefineStats *stats);
 
 /**
+ * `lepp_mesh_refine()` within `budget` (NULL: no limits; see `LeppBudget`).
+ * When a limit stops it, the call returns `LEPP_OK`, the mesh is conforming
+ * and partly refined, the marks not yet refined stay pending (a later call
+ * goes on with them; the final mesh is the one a single call would give),
+ * `stats->complete` is 0 and `stats->stop` names the limit.
+ */
+enum LeppStatus lepp_mesh_refine_with_budget(struct LeppMesh *mesh,
+                                             const struct LeppBudget *budget,
+                                             struct LeppRefineStats *stats);
+
+/**
+ * Fills `*budget` with no limits (and `budget->size`). NULL is ignored.
+ */
+void lepp_budget_default(struct LeppBudget *budget);
+
+/**
  * Copies into `parent` (`capacity` indices, the handle's base) the parent of
  * each triangle: the triangle of the mesh before the last `lepp_mesh_refine()`
  * that contains it (itself before any refinement).
@@ -873,6 +1015,17 @@ void lepp_quality_params_default(struct LeppQualityParams *params);
 enum LeppStatus lepp_mesh_refine_quality(struct LeppMesh *mesh,
                                          const struct LeppQualityParams *params,
                                          struct LeppQualityStats *stats);
+
+/**
+ * `lepp_mesh_refine_quality()` within `budget` (NULL: no limits beyond
+ * `params->max_new_vertices`; see `LeppBudget`). When a limit stops it, the
+ * call returns `LEPP_OK` with a valid mesh, `stats->complete` is 0 and
+ * `stats->stop` names the limit.
+ */
+enum LeppStatus lepp_mesh_refine_quality_with_budget(struct LeppMesh *mesh,
+                                                     const struct LeppQualityParams *params,
+                                                     const struct LeppBudget *budget,
+                                                     struct LeppQualityStats *stats);
 
 /**
  * Measures the mesh into `*out`; set `out->size = sizeof(LeppQuality)` first.

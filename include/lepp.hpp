@@ -55,6 +55,8 @@ using RefineStats = LeppRefineStats;
 using Quality = LeppQuality;
 using QualityParams = LeppQualityParams;
 using QualityStats = LeppQualityStats;
+using Budget = LeppBudget;
+using Progress = LeppProgress;
 
 /// A failed lepp call: the status and the library's message.
 class Error : public std::runtime_error {
@@ -72,6 +74,13 @@ private:
 inline bool library_matches_header() noexcept { return lepp_version() == LEPP_VERSION; }
 
 /// The defaults of lepp_quality_params_default(), with θ = `min_angle_deg`.
+/// A budget without limits (see LeppBudget); set the fields you need.
+inline Budget budget() noexcept {
+    Budget b;
+    lepp_budget_default(&b);
+    return b;
+}
+
 inline QualityParams quality_params(double min_angle_deg = 20.0) noexcept {
     QualityParams p;
     lepp_quality_params_default(&p);
@@ -290,6 +299,27 @@ public:
     /// Refines without measuring.
     void refine_fast() { check(lepp_mesh_refine(mesh_, nullptr)); }
 
+    /// refine() within `b` (see lepp_mesh_refine_with_budget): a limit stops
+    /// it with a valid mesh and `stop` set, without throwing.
+    RefineStats refine(const Budget &b) {
+        RefineStats s{};
+        s.size = sizeof s;
+        check(lepp_mesh_refine_with_budget(mesh_, &b, &s));
+        return s;
+    }
+
+    /// refine() within `b`, calling `progress(const Progress &)` every
+    /// `b.progress_interval` insertions: a false result stops it (`stop` =
+    /// LEPP_STOP_CANCELLED). If `progress` throws, the call stops and the
+    /// exception propagates (the mesh is valid, partly refined).
+    template <class F>
+    RefineStats refine(Budget b, F &&progress) {
+        RefineStats s{};
+        s.size = sizeof s;
+        with_progress(b, progress, [&](const Budget &with) { return lepp_mesh_refine_with_budget(mesh_, &with, &s); });
+        return s;
+    }
+
     /// Lepp-Delaunay quality refinement (see lepp_mesh_refine_quality). Bad
     /// parameters throw before the mesh is touched; stopping on the budget
     /// does not throw: check the result's `complete`.
@@ -297,6 +327,25 @@ public:
         QualityStats s{};
         s.size = sizeof s;
         check(lepp_mesh_refine_quality(mesh_, &params, &s));
+        return s;
+    }
+
+    /// refine_quality() within `b` (see lepp_mesh_refine_quality_with_budget).
+    QualityStats refine_quality(const QualityParams &params, const Budget &b) {
+        QualityStats s{};
+        s.size = sizeof s;
+        check(lepp_mesh_refine_quality_with_budget(mesh_, &params, &b, &s));
+        return s;
+    }
+
+    /// refine_quality() within `b` with a progress function, as refine(b, progress).
+    template <class F>
+    QualityStats refine_quality(const QualityParams &params, Budget b, F &&progress) {
+        QualityStats s{};
+        s.size = sizeof s;
+        with_progress(b, progress, [&](const Budget &with) {
+            return lepp_mesh_refine_quality_with_budget(mesh_, &params, &with, &s);
+        });
         return s;
     }
 
@@ -334,6 +383,30 @@ private:
     }
 
     void check(Status s) const { detail::check(s, mesh_); }
+
+    /// Runs `call` with `b`'s callback set to a trampoline into `progress`;
+    /// an exception from `progress` cancels the call and is rethrown.
+    template <class F, class Call>
+    void with_progress(Budget b, F &progress, Call call) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+        } ctx{&progress, nullptr};
+        b.progress = [](const LeppProgress *p, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            try {
+                return (*c->f)(*p) ? 0 : 1;
+            } catch (...) {
+                c->error = std::current_exception();
+                return 1;
+            }
+        };
+        b.user = &ctx;
+        Status s = call(b);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(s);
+    }
 
     LeppMesh *mesh_ = nullptr;
 };

@@ -17,8 +17,9 @@
 //!        a---m---b     (c, a, m)a---m---b (c, m, b)
 //! ```
 
+use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::geometry::{self, EDGE_CORNERS};
-use crate::mesh::{Mesh, Tri, FLAG_MARKED, FLAG_TOUCHED, LONGEST_MASK, LONGEST_SHIFT, MAX_ENTITIES, NONE};
+use crate::mesh::{Mesh, Tri, FLAG_MARKED, FLAG_TOUCHED, LONGEST_MASK, LONGEST_SHIFT, NONE};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -40,10 +41,12 @@ pub struct RefineStats {
     pub avg_lepp_star: f64,
     /// Longest propagating path seen (stack depth).
     pub max_lepp_length: usize,
-    /// False when the call stopped early: the 2^31 - 1 index limit was
-    /// reached, or an edge was too short to split in floating point. The mesh
-    /// is conforming either way; unprocessed marks stay pending.
+    /// False when the call stopped early (see `stop`). The mesh is
+    /// conforming either way; unprocessed marks stay pending.
     pub complete: bool,
+    /// Why the call ended: [`Stop::Finished`], a limit of the budget, the 2^31 - 1
+    /// index limit, or an edge too short to split in floating point.
+    pub stop: Stop,
 }
 
 /// Refinement statistics with the mesh quality before and after.
@@ -125,20 +128,28 @@ impl Mesh {
     /// Parents (see [`Mesh::triangle_parent`], [`Mesh::vertex_parents`]) are
     /// relative to the mesh before this call.
     pub fn refine(&mut self) -> RefineStats {
+        self.refine_within(&mut Budget::default())
+    }
+
+    /// [`Mesh::refine`] within a budget. When a limit stops it, the mesh is
+    /// conforming (it stops between two terminal bisections), the marks not
+    /// yet refined stay pending, and `stop` says which limit it was.
+    pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
         let marks = std::mem::take(&mut self.marks);
+        let mut watch = Watch::new(budget);
         self.start_refinement();
-        self.reserve_for(marks.len());
-        let mut run = Run::default();
+        self.reserve_for(marks.len(), &watch);
+        let mut run = Run { targets: marks.len(), ..Run::default() };
         let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
         for (k, &t) in marks.iter().enumerate() {
             if self.tris[t as usize].flags & FLAG_MARKED == 0 {
                 continue; // split indirectly already
             }
-            stats.processed += 1;
+            run.processed += 1;
             run.lepp_star = 0;
-            if !self.refine_target(t, &mut run) {
-                stats.complete = false;
+            if let Err(stop) = self.refine_target(t, &mut run, &mut watch) {
+                (stats.complete, stats.stop) = (false, stop);
                 self.marks =
                     marks[k..].iter().copied().filter(|&u| self.tris[u as usize].flags & FLAG_MARKED != 0).collect();
                 break;
@@ -148,6 +159,8 @@ impl Mesh {
         for &t in &run.touched {
             self.tris[t as usize].flags &= !FLAG_TOUCHED;
         }
+        // A target stopped half-way is not counted as processed.
+        stats.processed = run.processed - usize::from(!stats.complete);
         stats.bisections = self.tris.len() - self.triangle_base as usize;
         stats.new_vertices = self.vertices.len() - self.vertex_base as usize;
         stats.max_lepp_length = run.max_depth;
@@ -175,9 +188,10 @@ impl Mesh {
     /// Grows the arrays once, to about what `targets` bisections need (about
     /// 1.4 new triangles and 0.7 new vertices per target on a first global
     /// refinement), instead of doubling: keeps the peak memory near the need.
-    fn reserve_for(&mut self, targets: usize) {
-        let tris = targets + targets / 2;
-        let verts = targets - targets / 4;
+    fn reserve_for(&mut self, targets: usize, watch: &Watch) {
+        // Never past the budget's limits: memory stays bounded by the budget.
+        let (room_t, room_v) = watch.headroom(self);
+        let (tris, verts) = ((targets + targets / 2).min(room_t), (targets - targets / 4).min(room_v));
         if self.tris.capacity() - self.tris.len() < tris {
             self.tris.reserve_exact(tris);
             self.new_triangle_parents.reserve_exact(tris);
@@ -188,8 +202,8 @@ impl Mesh {
         }
     }
 
-    /// Algorithm 3.3 for one target. Returns false if it had to stop early.
-    fn refine_target(&mut self, t: u32, run: &mut Run) -> bool {
+    /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
+    fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut Watch) -> Result<(), Stop> {
         run.stack.clear();
         run.stack.push(t);
         while let Some(&u) = run.stack.last() {
@@ -197,50 +211,54 @@ impl Mesh {
             let e = self.longest_edge_cached(u);
             let v = self.tris[u as usize].n[e];
             if v == NONE {
-                if !self.bisect_terminal(u, e, None, run) {
-                    return false;
-                }
+                self.bisect_terminal(u, e, None, run, watch)?;
                 run.stack.pop();
                 continue;
             }
             let f = self.longest_edge_cached(v);
             if self.tris[v as usize].n[f] == u {
-                if !self.bisect_terminal(u, e, Some((v, f)), run) {
-                    return false;
-                }
+                self.bisect_terminal(u, e, Some((v, f)), run, watch)?;
                 run.stack.pop();
             } else {
                 run.stack.push(v);
             }
         }
-        true
+        Ok(())
     }
 
     /// Bisects `u` across its local edge `e` and, for an interior terminal
     /// edge, `v` across its local edge `f` (the same edge), by one midpoint.
-    /// Refuses (returns false, mesh untouched) when the index limit would be
-    /// passed or the midpoint cannot split the edge in floating point.
-    fn bisect_terminal(&mut self, u: u32, e: usize, v: Option<(u32, usize)>, run: &mut Run) -> bool {
-        if self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
-            return false;
-        }
+    /// Refuses (mesh untouched) when the budget or the index limit says no or
+    /// the midpoint cannot split the edge in floating point.
+    fn bisect_terminal(
+        &mut self,
+        u: u32,
+        e: usize,
+        v: Option<(u32, usize)>,
+        run: &mut Run,
+        watch: &mut Watch,
+    ) -> Result<(), Stop> {
+        let new_triangles = if v.is_some() { 2 } else { 1 };
+        watch.room(self, new_triangles, 1)?;
+        watch.tick(|| run.progress(self))?;
         // Corners are loaded once here and handed to the splits.
         let (c, a, b) = self.corners(u, e);
         let [pc, pa, pb] = [c, a, b].map(|i| self.vertices[i as usize]);
         let p = midpoint(pa, pb);
         if !clean_split(pc, pa, pb, p) {
-            return false;
+            return Err(Stop::Precision);
         }
         let pd = match v {
             Some((v, f)) => {
                 let pd = self.vertices[self.tris[v as usize].v[f] as usize];
                 if !clean_split(pd, pb, pa, p) {
-                    return false;
+                    return Err(Stop::Precision);
                 }
                 pd
             }
             None => pc,
         };
+        self.make_room(new_triangles, 1, watch);
         let m = self.vertices.len() as u32;
         self.vertices.push(p);
         self.new_vertex_parents.push([a.min(b), a.max(b)]);
@@ -259,7 +277,7 @@ impl Mesh {
                 self.tris[v1 as usize].n[0] = u2;
             }
         }
-        true
+        Ok(())
     }
 
     /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise
@@ -352,10 +370,25 @@ fn clean_split(c: [f64; 2], a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
 #[derive(Default)]
 pub(crate) struct Run {
     stack: Vec<u32>,
+    /// Targets of the call, and how many have been started.
+    targets: usize,
+    processed: usize,
     /// Input triangles bisected in this call (their TOUCHED flag is reset at the end).
     touched: Vec<u32>,
     lepp_star: usize,
     max_depth: usize,
+}
+
+impl Run {
+    fn progress(&self, mesh: &Mesh) -> Progress {
+        Progress {
+            targets: self.targets,
+            processed: self.processed.saturating_sub(1),
+            vertices: mesh.num_vertices(),
+            triangles: mesh.num_triangles(),
+            ..Progress::default()
+        }
+    }
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use crate::bisection::MeshStatistics;
+use crate::budget::{Budget, Progress, Stop};
 use crate::error::{MeshError, PslgError};
 use crate::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
@@ -36,7 +37,7 @@ use std::sync::Mutex;
 /// Major version of this header; see `lepp_version()` for the library's.
 pub const LEPP_VERSION_MAJOR: u32 = 0;
 /// Minor version of this header.
-pub const LEPP_VERSION_MINOR: u32 = 1;
+pub const LEPP_VERSION_MINOR: u32 = 2;
 /// Patch version of this header.
 pub const LEPP_VERSION_PATCH: u32 = 0;
 /// `LEPP_VERSION_MAJOR * 10000 + LEPP_VERSION_MINOR * 100 + LEPP_VERSION_PATCH`,
@@ -218,6 +219,9 @@ pub struct LeppRefineStats {
     pub before: LeppMeshStatistics,
     /// Statistics of the mesh after the call.
     pub after: LeppMeshStatistics,
+    /// Why the call ended: `LEPP_STOP_FINISHED`, or the `LEPP_STOP_*` limit
+    /// that stopped it (added in 0.2.0; not written for an older `size`).
+    pub stop: i32,
 }
 
 /// Quality of a whole mesh, with the definitions of VTK's `vtkMeshQuality`
@@ -358,10 +362,84 @@ pub struct LeppQualityStats {
     /// Targets set aside because the point could not be inserted in floating
     /// point, or after too many steps.
     pub set_aside_other: usize,
-    /// 1 if the vertex budget stopped the run.
+    /// 1 if the vertex budget (or a size limit of the `LeppBudget`) stopped the run.
     pub budget_exhausted: i32,
     /// 1 if no triangle is left bad.
     pub complete: i32,
+    /// Why the call ended: `LEPP_STOP_FINISHED` when it ran out of targets
+    /// (whether or not triangles are left bad), or the `LEPP_STOP_*` limit
+    /// that stopped it (added in 0.2.0; not written for an older `size`).
+    pub stop: i32,
+}
+
+/// `stop` of the stats: the call ran to the end.
+pub const LEPP_STOP_FINISHED: i32 = 0;
+/// `stop`: a size limit (`LeppBudget::max_vertices`, `max_triangles`, or
+/// `LeppQualityParams::max_new_vertices`) was reached.
+pub const LEPP_STOP_SIZE_LIMIT: i32 = 1;
+/// `stop`: `LeppBudget::max_seconds` passed.
+pub const LEPP_STOP_TIME_LIMIT: i32 = 2;
+/// `stop`: the progress callback returned non-zero.
+pub const LEPP_STOP_CANCELLED: i32 = 3;
+/// `stop`: one more vertex or triangle would pass 2147483647, the limit of
+/// 32-bit indices (indices never wrap).
+pub const LEPP_STOP_INDEX_LIMIT: i32 = 4;
+/// `stop`: an edge is too short to be split in floating point.
+pub const LEPP_STOP_PRECISION: i32 = 5;
+
+/// What the progress callback of a `LeppBudget` is told.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppProgress {
+    /// `sizeof(LeppProgress)` of the library (fields are only ever appended).
+    pub size: usize,
+    /// Targets at the start of the call (marked triangles, or bad triangles
+    /// for `lepp_mesh_refine_quality_with_budget()`).
+    pub targets: usize,
+    /// Targets processed so far (quality refinement also processes the bad
+    /// triangles it creates, so this can pass `targets` there).
+    pub processed: usize,
+    /// Vertices of the mesh now.
+    pub num_vertices: usize,
+    /// Triangles of the mesh now.
+    pub num_triangles: usize,
+    /// Wall time since the call started, seconds.
+    pub seconds: f64,
+}
+
+/// Called by a refinement with a `LeppBudget` every `progress_interval`
+/// insertions, on the calling thread. Return 0 to go on, non-zero to stop:
+/// the call then returns `LEPP_OK` with a valid, partly refined mesh and
+/// `stats->stop = LEPP_STOP_CANCELLED`. The mesh is being modified while the
+/// callback runs: it must not call lepp on the same handle (other handles are
+/// fine), and must not unwind (C++ exception, `longjmp`) through lepp.
+pub type LeppProgressFn = Option<unsafe extern "C" fn(progress: *const LeppProgress, user: *mut c_void) -> c_int>;
+
+/// Limits of one refinement call. Start from `lepp_budget_default()` (no
+/// limits), then set what you need. A limit stops the call between two
+/// insertions, so the mesh is always valid and conforming (for Lepp-Bisection
+/// the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
+/// never grow past what the size limits allow, so they bound memory too.
+/// A `size` smaller than this layout is refused with
+/// `LEPP_ERR_INVALID_ARGUMENT`; new fields will only ever be appended.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct LeppBudget {
+    /// `sizeof(LeppBudget)` (set by `lepp_budget_default()`).
+    pub size: usize,
+    /// Largest number of vertices the mesh may reach; 0 = no limit.
+    pub max_vertices: usize,
+    /// Largest number of triangles the mesh may reach; 0 = no limit.
+    pub max_triangles: usize,
+    /// Wall-time limit of the call in seconds; 0 = none. Must not be negative or NaN.
+    pub max_seconds: f64,
+    /// Progress callback, or NULL.
+    pub progress: LeppProgressFn,
+    /// Passed to `progress` unchanged.
+    pub user: *mut c_void,
+    /// Insertions between two progress calls (and two readings of the
+    /// clock); 0 = 1024.
+    pub progress_interval: usize,
 }
 
 // ---------------------------------------------------------------------------
@@ -542,32 +620,65 @@ unsafe fn output<'a, T>(
     Ok(std::slice::from_raw_parts_mut(p.cast::<MaybeUninit<T>>(), count * per))
 }
 
-/// Writes `value` into a caller's versioned struct, honouring its `size`
-/// field (read before anything is done: see [`LeppRefineStats`]).
+/// A struct whose first field is `size_t size` and which only ever grows by
+/// appending fields. A caller compiled against an older header passes the
+/// older, smaller size: lepp reads and writes only that many bytes.
+trait Versioned: Copy {
+    /// Sizes of the earlier published layouts, also accepted.
+    const OLDER_SIZES: &'static [usize] = &[];
+}
+
+impl Versioned for LeppRefineStats {
+    // 0.1.0: up to `after`.
+    const OLDER_SIZES: &'static [usize] = &[std::mem::offset_of!(LeppRefineStats, stop)];
+}
+impl Versioned for LeppQualityStats {
+    // 0.1.0: up to `complete`.
+    const OLDER_SIZES: &'static [usize] = &[std::mem::offset_of!(LeppQualityStats, stop)];
+}
+impl Versioned for LeppQuality {}
+impl Versioned for LeppQualityParams {}
+impl Versioned for LeppBudget {}
+
+/// Checks the `size` field of a caller's versioned struct (before anything
+/// is done: see [`LeppRefineStats`]); returns how many bytes of it lepp may
+/// read or write.
 ///
 /// # Safety
-/// `p` points to a struct of type `T` whose first field is `size_t size`, at
-/// least `size` bytes long.
-unsafe fn check_versioned<T>(p: *mut T, arg: &str, type_name: &str) -> Res<()> {
+/// `p` points to a struct whose first field is `size_t size`, at least `size`
+/// bytes long.
+unsafe fn check_versioned<T: Versioned>(p: *const T, arg: &str, type_name: &str) -> Res<usize> {
     if !p.is_aligned() {
         return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, format!("{arg} is not aligned"));
     }
     let size = p.cast::<usize>().read();
-    if size < std::mem::size_of::<T>() {
+    if size < std::mem::size_of::<T>() && !T::OLDER_SIZES.contains(&size) {
         return fail(
             LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
             format!("{arg}->size is {size}; set it to sizeof({type_name}) = {}", std::mem::size_of::<T>()),
         );
     }
-    Ok(())
+    Ok(size.min(std::mem::size_of::<T>()))
 }
 
+/// Writes the first `size` bytes of `value` (its `size` field set to `size`).
+///
 /// # Safety
-/// As [`check_versioned`], which must have succeeded on `p`.
-unsafe fn write_versioned<T>(p: *mut T, value: T) {
-    // `size` was checked to be at least size_of::<T>(): this layout fits.
-    p.write(value);
-    p.cast::<usize>().write(std::mem::size_of::<T>());
+/// `size` came from [`check_versioned`] on `p`.
+unsafe fn write_versioned<T: Versioned>(p: *mut T, value: T, size: usize) {
+    // Bytes, not a typed copy: a caller's older layout is a prefix of `T`.
+    std::ptr::copy_nonoverlapping((&value as *const T).cast::<u8>(), p.cast::<u8>(), size);
+    p.cast::<usize>().write(size);
+}
+
+/// The caller's struct over `defaults`: the fields its `size` covers.
+///
+/// # Safety
+/// `size` came from [`check_versioned`] on `p`.
+unsafe fn read_versioned<T: Versioned>(p: *const T, defaults: T, size: usize) -> T {
+    let mut value = defaults;
+    std::ptr::copy_nonoverlapping(p.cast::<u8>(), (&mut value as *mut T).cast::<u8>(), size);
+    value
 }
 
 // ---------------------------------------------------------------------------
@@ -1104,32 +1215,141 @@ pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
 /// `lepp_mesh_num_marked()` when `stats` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_refine(mesh: *mut LeppMesh, stats: *mut LeppRefineStats) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_refine", mesh, {
-        let h = handle_mut(mesh)?;
-        if stats.is_null() {
-            h.mesh.refine();
-            return Ok(());
+    ffi_boundary!(status "lepp_mesh_refine", mesh, { refine(mesh, std::ptr::null(), stats) })
+}
+
+/// `lepp_mesh_refine()` within `budget` (NULL: no limits; see `LeppBudget`).
+/// When a limit stops it, the call returns `LEPP_OK`, the mesh is conforming
+/// and partly refined, the marks not yet refined stay pending (a later call
+/// goes on with them; the final mesh is the one a single call would give),
+/// `stats->complete` is 0 and `stats->stop` names the limit.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_refine_with_budget(
+    mesh: *mut LeppMesh,
+    budget: *const LeppBudget,
+    stats: *mut LeppRefineStats,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_refine_with_budget", mesh, { refine(mesh, budget, stats) })
+}
+
+/// # Safety
+/// As [`lepp_mesh_refine_with_budget`].
+unsafe fn refine(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut LeppRefineStats) -> Res<()> {
+    let h = handle_mut(mesh)?;
+    let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppRefineStats")? };
+    let budget = caller_budget(budget)?;
+    if stats.is_null() {
+        budget.run(|b| h.mesh.refine_within(b));
+        return Ok(());
+    }
+    let before = h.mesh.statistics();
+    let s = budget.run(|b| h.mesh.refine_within(b));
+    let value = LeppRefineStats {
+        size: std::mem::size_of::<LeppRefineStats>(),
+        targets: s.targets,
+        processed: s.processed,
+        bisections: s.bisections,
+        new_vertices: s.new_vertices,
+        avg_lepp_star: s.avg_lepp_star,
+        max_lepp_length: s.max_lepp_length,
+        complete: i32::from(s.complete),
+        before: statistics(&before),
+        after: statistics(&h.mesh.statistics()),
+        stop: stop_code(s.stop),
+    };
+    write_versioned(stats, value, size);
+    Ok(())
+}
+
+fn stop_code(stop: Stop) -> i32 {
+    match stop {
+        Stop::Finished => LEPP_STOP_FINISHED,
+        Stop::SizeLimit => LEPP_STOP_SIZE_LIMIT,
+        Stop::TimeLimit => LEPP_STOP_TIME_LIMIT,
+        Stop::Cancelled => LEPP_STOP_CANCELLED,
+        Stop::IndexLimit => LEPP_STOP_INDEX_LIMIT,
+        Stop::Precision => LEPP_STOP_PRECISION,
+    }
+}
+
+/// Fills `*budget` with no limits (and `budget->size`). NULL is ignored.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_budget_default(budget: *mut LeppBudget) {
+    ffi_boundary!(value(), {
+        if !budget.is_null() && budget.is_aligned() {
+            budget.write(LeppBudget::default());
         }
-        check_versioned(stats, "stats", "LeppRefineStats")?;
-        let r = h.mesh.refine_with_report();
-        let s = &r.stats;
-        write_versioned(
-            stats,
-            LeppRefineStats {
-                size: std::mem::size_of::<LeppRefineStats>(),
-                targets: s.targets,
-                processed: s.processed,
-                bisections: s.bisections,
-                new_vertices: s.new_vertices,
-                avg_lepp_star: s.avg_lepp_star,
-                max_lepp_length: s.max_lepp_length,
-                complete: i32::from(s.complete),
-                before: statistics(&r.before),
-                after: statistics(&r.after),
-            },
-        );
-        Ok(())
     })
+}
+
+impl Default for LeppBudget {
+    fn default() -> Self {
+        LeppBudget {
+            size: std::mem::size_of::<LeppBudget>(),
+            max_vertices: 0,
+            max_triangles: 0,
+            max_seconds: 0.0,
+            progress: None,
+            user: std::ptr::null_mut(),
+            progress_interval: 0,
+        }
+    }
+}
+
+/// A caller's budget, checked, ready to become the core's [`Budget`].
+struct CallerBudget {
+    limits: LeppBudget,
+    time_limit: Option<std::time::Duration>,
+}
+
+/// # Safety
+/// `budget` is NULL or points to a `LeppBudget` of at least its `size` bytes.
+unsafe fn caller_budget(budget: *const LeppBudget) -> Res<CallerBudget> {
+    if budget.is_null() {
+        return Ok(CallerBudget { limits: LeppBudget::default(), time_limit: None });
+    }
+    let size = check_versioned(budget, "budget", "LeppBudget")?;
+    let limits = read_versioned(budget, LeppBudget::default(), size);
+    let s = limits.max_seconds;
+    if s.is_nan() || s < 0.0 {
+        return fail(
+            LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+            format!("budget->max_seconds = {s}: expected 0 (no limit) or a positive number of seconds"),
+        );
+    }
+    let time_limit = (s > 0.0).then(|| std::time::Duration::try_from_secs_f64(s).unwrap_or(std::time::Duration::MAX));
+    Ok(CallerBudget { limits, time_limit })
+}
+
+impl CallerBudget {
+    /// Runs `f` with the core budget, the C callback behind its progress closure.
+    fn run<R>(&self, f: impl FnOnce(&mut Budget) -> R) -> R {
+        let l = &self.limits;
+        let limit = |n: usize| (n > 0).then_some(n);
+        let mut ask = |p: &Progress| -> bool {
+            let report = LeppProgress {
+                size: std::mem::size_of::<LeppProgress>(),
+                targets: p.targets,
+                processed: p.processed,
+                num_vertices: p.vertices,
+                num_triangles: p.triangles,
+                seconds: p.elapsed.as_secs_f64(),
+            };
+            // SAFETY: the caller's callback, under the contract of `LeppProgressFn`.
+            match l.progress {
+                Some(callback) => unsafe { callback(&report, l.user) == 0 },
+                None => true,
+            }
+        };
+        let mut budget = Budget {
+            max_vertices: limit(l.max_vertices),
+            max_triangles: limit(l.max_triangles),
+            time_limit: self.time_limit,
+            progress: if l.progress.is_some() { Some(&mut ask) } else { None },
+            progress_interval: l.progress_interval,
+        };
+        f(&mut budget)
+    }
 }
 
 /// Copies into `parent` (`capacity` indices, the handle's base) the parent of
@@ -1288,24 +1508,48 @@ pub unsafe extern "C" fn lepp_mesh_refine_quality(
     params: *const LeppQualityParams,
     stats: *mut LeppQualityStats,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_refine_quality", mesh, {
-        let h = handle_mut(mesh)?;
-        let p = if params.is_null() {
-            QualityParams::default()
-        } else {
-            check_versioned(params.cast_mut(), "params", "LeppQualityParams")?;
-            core_quality_params(&params.read())?
-        };
-        if !stats.is_null() {
-            check_versioned(stats, "stats", "LeppQualityStats")?;
-        }
-        // Fails only on bad parameters, before touching the mesh.
-        let s = h.mesh.refine_quality(&p).map_err(|e| mesh_error(e, h.base))?;
-        if !stats.is_null() {
-            write_versioned(stats, quality_stats(&s));
-        }
-        Ok(())
+    ffi_boundary!(status "lepp_mesh_refine_quality", mesh, { refine_quality(mesh, params, std::ptr::null(), stats) })
+}
+
+/// `lepp_mesh_refine_quality()` within `budget` (NULL: no limits beyond
+/// `params->max_new_vertices`; see `LeppBudget`). When a limit stops it, the
+/// call returns `LEPP_OK` with a valid mesh, `stats->complete` is 0 and
+/// `stats->stop` names the limit.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_refine_quality_with_budget(
+    mesh: *mut LeppMesh,
+    params: *const LeppQualityParams,
+    budget: *const LeppBudget,
+    stats: *mut LeppQualityStats,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_refine_quality_with_budget", mesh, {
+        refine_quality(mesh, params, budget, stats)
     })
+}
+
+/// # Safety
+/// As [`lepp_mesh_refine_quality_with_budget`].
+unsafe fn refine_quality(
+    mesh: *mut LeppMesh,
+    params: *const LeppQualityParams,
+    budget: *const LeppBudget,
+    stats: *mut LeppQualityStats,
+) -> Res<()> {
+    let h = handle_mut(mesh)?;
+    let p = if params.is_null() {
+        QualityParams::default()
+    } else {
+        let size = check_versioned(params, "params", "LeppQualityParams")?;
+        core_quality_params(&read_versioned(params, quality_params(&QualityParams::default()), size))?
+    };
+    let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppQualityStats")? };
+    let budget = caller_budget(budget)?;
+    // Fails only on bad parameters, before touching the mesh.
+    let s = budget.run(|b| h.mesh.refine_quality_within(&p, b)).map_err(|e| mesh_error(e, h.base))?;
+    if !stats.is_null() {
+        write_versioned(stats, quality_stats(&s), size);
+    }
+    Ok(())
 }
 
 fn quality_params(p: &QualityParams) -> LeppQualityParams {
@@ -1379,6 +1623,7 @@ fn quality_stats(s: &QualityStats) -> LeppQualityStats {
         set_aside_other: s.set_aside_other,
         budget_exhausted: i32::from(s.budget_exhausted),
         complete: i32::from(s.complete),
+        stop: stop_code(s.stop),
     }
 }
 
@@ -1394,7 +1639,7 @@ pub unsafe extern "C" fn lepp_mesh_quality(mesh: *const LeppMesh, out: *mut Lepp
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }
-        check_versioned(out, "out", "LeppQuality")?;
+        let size = check_versioned(out, "out", "LeppQuality")?;
         let s = h.mesh.statistics();
         let q = &s.quality;
         let n = q.num_triangles;
@@ -1418,6 +1663,7 @@ pub unsafe extern "C" fn lepp_mesh_quality(mesh: *const LeppMesh, out: *mut Lepp
                 num_quasi_equilateral: q.quasi_equilateral,
                 regions: q.regions,
             },
+            size,
         );
         Ok(())
     })

@@ -31,6 +31,7 @@
 //! edge at the start). A vertex budget stops the run; either way the mesh is
 //! valid and the statistics say what is left.
 
+use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::delaunay::Inserter;
 use crate::error::MeshError;
 use crate::geometry::{edges_by_length, min_angle, signed_area, EDGE_CORNERS};
@@ -198,10 +199,14 @@ pub struct QualityStats {
     /// Targets set aside because the point could not be inserted in floating
     /// point, or after too many steps.
     pub set_aside_other: usize,
-    /// The budget of new vertices stopped the run.
+    /// The budget of new vertices (or the vertex/triangle limit of a
+    /// [`Budget`]) stopped the run.
     pub budget_exhausted: bool,
     /// No triangle is left bad.
     pub complete: bool,
+    /// Why the run ended: [`Stop::Finished`] when it ran out of targets
+    /// (whether or not bad triangles are left), or the limit that stopped it.
+    pub stop: Stop,
 }
 
 impl QualityStats {
@@ -279,7 +284,8 @@ enum Rule {
 }
 
 /// State of one refine_quality call.
-struct Refiner {
+struct Refiner<'b, 'a> {
+    watch: Watch<'b, 'a>,
     params: QualityParams,
     crit: Criteria,
     ins: Inserter,
@@ -332,11 +338,22 @@ impl Mesh {
     /// Stopping on the budget is not an error: the mesh is valid, the stats
     /// say `complete = false` and how many triangles are still bad.
     pub fn refine_quality(&mut self, params: &QualityParams) -> Result<QualityStats, MeshError> {
+        self.refine_quality_within(params, &mut Budget::default())
+    }
+
+    /// [`Mesh::refine_quality`] within a budget (on top of the vertex budget
+    /// of `params`). A limit stops the run between two insertions: the mesh
+    /// is valid and `stop` says which limit it was.
+    pub fn refine_quality_within(
+        &mut self,
+        params: &QualityParams,
+        budget: &mut Budget,
+    ) -> Result<QualityStats, MeshError> {
         params.check()?;
         self.clear_marks();
         let newly = self.constrain_features();
         let flips = self.make_delaunay();
-        let mut r = Refiner::new(self, params);
+        let mut r = Refiner::new(self, params, Watch::new(budget));
         r.stats.newly_constrained_edges = newly;
         r.stats.flips = flips;
         for t in (0..self.tris.len() as u32).rev() {
@@ -521,11 +538,14 @@ impl Mesh {
     /// False when refused: budget spent, below the floor (angle-only
     /// targets), or geometrically impossible in floating point.
     fn apply(&mut self, choice: Choice, angle_only: bool, r: &mut Refiner) -> bool {
-        if r.inserted >= r.budget {
+        if let Err(stop) = r.may_insert(self) {
             r.stopped = true;
-            r.stats.budget_exhausted = true;
+            r.stats.stop = stop;
+            r.stats.budget_exhausted = stop == Stop::SizeLimit;
             return false;
         }
+        // Any insertion adds one vertex and at most two triangles.
+        self.make_room(2, 1, &r.watch);
         let (m, on_edge) = match choice {
             Choice::Mid { t, e, rule } => {
                 let p = self.points(t);
@@ -620,8 +640,8 @@ impl Mesh {
     }
 }
 
-impl Refiner {
-    fn new(mesh: &Mesh, params: &QualityParams) -> Refiner {
+impl<'b, 'a> Refiner<'b, 'a> {
+    fn new(mesh: &Mesh, params: &QualityParams, watch: Watch<'b, 'a>) -> Self {
         let crit = Criteria::new(params, mesh);
         let floor = params.min_edge_fraction * feature_scale(mesh, &crit);
         let corners = Corners::new(mesh, params.min_angle_deg.to_radians());
@@ -633,6 +653,7 @@ impl Refiner {
             ..QualityStats::default()
         };
         Refiner {
+            watch,
             budget: params.budget(mesh),
             params: params.clone(),
             crit,
@@ -656,6 +677,23 @@ impl Refiner {
             corners,
             stopped: false,
         }
+    }
+
+    /// Whether the budgets allow one more insertion (one vertex, at most two
+    /// triangles); reads the clock and asks the callback now and then.
+    fn may_insert(&mut self, mesh: &Mesh) -> Result<(), Stop> {
+        if self.inserted >= self.budget {
+            return Err(Stop::SizeLimit);
+        }
+        self.watch.room(mesh, 2, 1)?;
+        let (targets, processed) = (self.stats.targets, self.stats.processed);
+        self.watch.tick(|| Progress {
+            targets,
+            processed,
+            vertices: mesh.num_vertices(),
+            triangles: mesh.num_triangles(),
+            ..Progress::default()
+        })
     }
 
     fn push(&mut self, mesh: &Mesh, t: u32) {

@@ -17,6 +17,7 @@
 #![deny(unsafe_code)]
 
 pub mod bisection;
+pub mod budget;
 pub mod cdt;
 pub mod delaunay;
 pub mod error;
@@ -33,6 +34,7 @@ pub mod pslg;
 pub mod quality;
 
 pub use bisection::RefineStats;
+pub use budget::{Budget, Progress, Stop};
 pub use error::{MeshError, PslgError};
 pub use lepp_delaunay::{QualityParams, QualityStats, Strategy};
 pub use mesh::{Mesh, NONE};

@@ -229,6 +229,15 @@ fn c_pslg() {
     assert_passed(&out, 11);
 }
 
+/// Budgets: size and time limits, the progress/cancel callback, resuming,
+/// older stats layouts (ffi-tests/test_budget.c).
+#[test]
+fn c_budget() {
+    let Some(cc) = compiler("CC", "cc", "C budget tests") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_budget.c"], &[], "test_budget");
+    assert_passed(&out, 9);
+}
+
 #[test]
 fn c_example_refine_front() {
     let Some(cc) = compiler("CC", "cc", "C example refine_front") else { return };

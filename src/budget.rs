@@ -1,0 +1,177 @@
+//! Budgets for the long operations (Lepp-Bisection, Lepp-Delaunay): a size
+//! limit, a wall-time limit and a progress callback that may cancel.
+//!
+//! Both algorithms only ever stop between two insertions, and every insertion
+//! leaves a conforming mesh, so a run cut short by its budget still returns a
+//! valid (partially refined) mesh; the statistics say why it stopped. The
+//! arrays never grow past what the size limit needs, so memory is bounded by
+//! the budget too.
+
+use crate::mesh::{Mesh, MAX_ENTITIES};
+use std::time::{Duration, Instant};
+
+/// How often (in insertions) the clock is read and the callback asked, by default.
+pub const DEFAULT_PROGRESS_INTERVAL: usize = 1024;
+
+/// Limits of one refinement call. [`Budget::default()`] has none (only the
+/// 2^31 - 1 index limit).
+#[derive(Default)]
+pub struct Budget<'a> {
+    /// Largest number of vertices the mesh may reach.
+    pub max_vertices: Option<usize>,
+    /// Largest number of triangles the mesh may reach.
+    pub max_triangles: Option<usize>,
+    /// Wall time the call may take.
+    pub time_limit: Option<Duration>,
+    /// Called every `progress_interval` insertions; returning `false` cancels
+    /// the call (the mesh is left valid, as for the other limits).
+    pub progress: Option<&'a mut dyn FnMut(&Progress) -> bool>,
+    /// Insertions between two progress calls and clock readings; 0 means
+    /// [`DEFAULT_PROGRESS_INTERVAL`].
+    pub progress_interval: usize,
+}
+
+/// What a progress callback is told.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Progress {
+    /// Targets (marked or bad triangles) at the start of the call.
+    pub targets: usize,
+    /// Targets processed so far (quality refinement also processes the bad
+    /// triangles it creates, so this can pass `targets` there).
+    pub processed: usize,
+    /// Vertices and triangles of the mesh now.
+    pub vertices: usize,
+    pub triangles: usize,
+    /// Time since the call started.
+    pub elapsed: Duration,
+}
+
+/// Why a refinement call ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stop {
+    /// It ran to the end.
+    #[default]
+    Finished,
+    /// The vertex or triangle limit of the budget (or the quality run's
+    /// vertex budget) was reached.
+    SizeLimit,
+    /// The time limit passed.
+    TimeLimit,
+    /// The progress callback asked to stop.
+    Cancelled,
+    /// Another insertion would pass the 2^31 - 1 index limit.
+    IndexLimit,
+    /// An edge was too short to split in floating point.
+    Precision,
+}
+
+/// A budget being spent: the limits as counts, the clock, the countdown to
+/// the next progress call.
+pub(crate) struct Watch<'b, 'a> {
+    budget: &'b mut Budget<'a>,
+    start: Instant,
+    countdown: usize,
+    /// Triangle and vertex counts the mesh may reach.
+    pub(crate) max_triangles: usize,
+    pub(crate) max_vertices: usize,
+}
+
+impl<'b, 'a> Watch<'b, 'a> {
+    pub(crate) fn new(budget: &'b mut Budget<'a>) -> Self {
+        let cap = |limit: Option<usize>| limit.map_or(MAX_ENTITIES, |n| n.min(MAX_ENTITIES));
+        Watch {
+            max_triangles: cap(budget.max_triangles),
+            max_vertices: cap(budget.max_vertices),
+            countdown: interval(budget),
+            start: Instant::now(),
+            budget,
+        }
+    }
+
+    /// Whether `triangles` more triangles and `vertices` more vertices fit,
+    /// and if not, which limit says no.
+    #[inline]
+    pub(crate) fn room(&self, mesh: &Mesh, triangles: usize, vertices: usize) -> Result<(), Stop> {
+        let (t, v) = (mesh.num_triangles() + triangles, mesh.num_vertices() + vertices);
+        if t <= self.max_triangles && v <= self.max_vertices {
+            return Ok(());
+        }
+        if t > MAX_ENTITIES || v > MAX_ENTITIES {
+            return Err(Stop::IndexLimit);
+        }
+        Err(Stop::SizeLimit)
+    }
+
+    /// How many more triangles and vertices the limits allow at most. Each
+    /// insertion adds one vertex and one or two triangles, so each limit
+    /// bounds the other count too.
+    pub(crate) fn headroom(&self, mesh: &Mesh) -> (usize, usize) {
+        let t = self.max_triangles.saturating_sub(mesh.num_triangles());
+        let v = self.max_vertices.saturating_sub(mesh.num_vertices());
+        (t.min(v.saturating_mul(2)), v.min(t))
+    }
+
+    /// One insertion: every `progress_interval` of them, reads the clock and
+    /// asks the callback.
+    #[inline]
+    pub(crate) fn tick(&mut self, progress: impl FnOnce() -> Progress) -> Result<(), Stop> {
+        self.countdown -= 1;
+        if self.countdown > 0 {
+            return Ok(());
+        }
+        self.countdown = interval(self.budget);
+        self.check(progress())
+    }
+
+    #[cold]
+    fn check(&mut self, mut p: Progress) -> Result<(), Stop> {
+        p.elapsed = self.start.elapsed();
+        if self.budget.time_limit.is_some_and(|limit| p.elapsed >= limit) {
+            return Err(Stop::TimeLimit);
+        }
+        if let Some(callback) = self.budget.progress.as_mut() {
+            if !callback(&p) {
+                return Err(Stop::Cancelled);
+            }
+        }
+        Ok(())
+    }
+}
+
+fn interval(budget: &Budget) -> usize {
+    if budget.progress_interval == 0 {
+        DEFAULT_PROGRESS_INTERVAL
+    } else {
+        budget.progress_interval
+    }
+}
+
+impl Mesh {
+    /// Room in the arrays for `triangles` more triangles and `vertices` more
+    /// vertices: grows by doubling, but never past the watch's limits, so
+    /// that a budget bounds the memory as well as the counts.
+    #[inline]
+    pub(crate) fn make_room(&mut self, triangles: usize, vertices: usize, watch: &Watch) {
+        if self.tris.len() + triangles > self.tris.capacity()
+            || self.vertices.len() + vertices > self.vertices.capacity()
+        {
+            self.grow(triangles, vertices, watch);
+        }
+    }
+
+    #[cold]
+    fn grow(&mut self, triangles: usize, vertices: usize, watch: &Watch) {
+        let (room_t, room_v) = watch.headroom(self);
+        let more = |len: usize, need: usize, room: usize| len.max(need).min(room).max(need);
+        if self.tris.len() + triangles > self.tris.capacity() {
+            let extra = more(self.tris.len(), triangles, room_t);
+            self.tris.reserve_exact(extra);
+            self.new_triangle_parents.reserve_exact(extra);
+        }
+        if self.vertices.len() + vertices > self.vertices.capacity() {
+            let extra = more(self.vertices.len(), vertices, room_v);
+            self.vertices.reserve_exact(extra);
+            self.new_vertex_parents.reserve_exact(extra);
+        }
+    }
+}

@@ -135,7 +135,8 @@ impl Mesh {
     /// conforming (it stops between two terminal bisections), the marks not
     /// yet refined stay pending, and `stop` says which limit it was.
     pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
-        let marks = std::mem::take(&mut self.marks);
+        let mut marks = std::mem::take(&mut self.marks);
+        self.sort_marks(&mut marks);
         let mut watch = Watch::new(budget);
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
@@ -175,6 +176,18 @@ impl Mesh {
         let before = self.statistics();
         let stats = self.refine();
         RefineReport { stats, before, after: self.statistics() }
+    }
+
+    /// Puts the marks in index order, whatever order they were given in: the
+    /// output arrays (not just the mesh) are then the same for any order of
+    /// the same marks. Many marks: a scan of the MARKED flags; few: a sort.
+    fn sort_marks(&self, marks: &mut Vec<u32>) {
+        if marks.len() > self.tris.len() / 8 {
+            marks.clear();
+            marks.extend((0..self.tris.len() as u32).filter(|&t| self.tris[t as usize].flags & FLAG_MARKED != 0));
+        } else {
+            marks.sort_unstable();
+        }
     }
 
     /// Resets the parent records: the current mesh becomes "the previous mesh".

@@ -1204,7 +1204,8 @@ pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
 
 /// Refines every marked triangle by Lepp-Bisection and consumes the marks. The
 /// mesh stays conforming, no angle drops below half the smallest angle of the
-/// input, and the result does not depend on the order of the marks. Triangles
+/// input, and the result does not depend on the order (or repetition) of the
+/// marks: the output arrays are bit-identical. Triangles
 /// of the previous mesh keep their indices (one child of each bisected
 /// triangle keeps it); new triangles and vertices are appended.
 ///

@@ -3,7 +3,8 @@
 //! * **Lepp-Bisection** ([`bisection`]): refine a marked set of triangles of any
 //!   conforming mesh along longest-edge propagating paths. The mesh stays
 //!   conforming, angles never drop below half the input's smallest, and the
-//!   result does not depend on the order of the marks.
+//!   result does not depend on the order of the marks (the output arrays are
+//!   bit-identical for any order).
 //! * **Lepp-Delaunay** ([`lepp_delaunay`]): quality meshes of planar
 //!   straight-line graphs ([`pslg`]): the constrained Delaunay triangulation
 //!   ([`cdt`]) refined by constrained Delaunay insertion ([`delaunay`]) of

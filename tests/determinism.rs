@@ -1,0 +1,129 @@
+//! Determinism: the same input gives bit-identical output arrays (vertices,
+//! triangles, neighbours, markers, parents) across runs, across threads, and
+//! for any order (and repetition) of the same marks. The output is hashed.
+
+use lepp::generate::{self, Rng};
+use lepp::{Mesh, QualityParams};
+
+/// FNV-1a over everything a caller can read back.
+fn hash(m: &Mesh) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |bytes: &[u8]| {
+        for &b in bytes {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for p in m.vertices() {
+        eat(&p[0].to_bits().to_le_bytes());
+        eat(&p[1].to_bits().to_le_bytes());
+    }
+    for v in 0..m.num_vertices() as u32 {
+        for x in m.vertex_parents(v) {
+            eat(&x.to_le_bytes());
+        }
+    }
+    for t in 0..m.num_triangles() as u32 {
+        for x in m.triangle(t).into_iter().chain(m.neighbors(t)) {
+            eat(&x.to_le_bytes());
+        }
+        for x in m.edge_markers(t) {
+            eat(&x.to_le_bytes());
+        }
+        eat(&m.triangle_marker(t).to_le_bytes());
+        eat(&m.triangle_parent(t).to_le_bytes());
+        eat(&[u8::from(m.is_constrained(t, 0)), u8::from(m.is_constrained(t, 1)), u8::from(m.is_constrained(t, 2))]);
+    }
+    h
+}
+
+/// An adaptive loop: Lepp-Bisection rounds with marks in an order given by
+/// `order_seed` (0: ascending), Lepp-Delaunay, more rounds. The marks of each
+/// round are the same set whatever the order.
+fn pipeline(order_seed: u64) -> Vec<u64> {
+    let mut hashes = Vec::new();
+    let mut m = generate::random_delaunay(3000, 11);
+    let mut choose = Rng::new(5);
+    let mut order = Rng::new(order_seed);
+    for round in 0..8 {
+        let n = m.num_triangles();
+        let mut marks = choose.sample(n, n / 20);
+        if order_seed != 0 {
+            order.shuffle(&mut marks);
+            let again: Vec<u32> = marks.iter().step_by(3).copied().collect();
+            marks.extend(again);
+        } else {
+            marks.sort_unstable();
+        }
+        m.mark(&marks).unwrap();
+        if round == 4 {
+            m.refine_quality(&QualityParams { min_angle_deg: 28.0, ..QualityParams::default() }).unwrap();
+        } else {
+            m.refine();
+        }
+        hashes.push(hash(&m));
+    }
+    let mut q = Mesh::from_pslg(&generate::pslg_square_with_holes(2)).unwrap();
+    q.refine_quality(&QualityParams { min_angle_deg: 30.0, max_area: 1e-3, ..QualityParams::default() }).unwrap();
+    hashes.push(hash(&q));
+    hashes
+}
+
+#[test]
+fn repeated_runs_are_bit_identical() {
+    let first = pipeline(0);
+    assert_eq!(pipeline(0), first);
+    // Sanity: the hash sees a change.
+    let mut m = generate::random_delaunay(3000, 11);
+    let h = hash(&m);
+    m.mark(&[0]).unwrap();
+    m.refine();
+    assert_ne!(hash(&m), h);
+}
+
+#[test]
+fn the_order_of_the_marks_does_not_change_a_bit() {
+    let first = pipeline(0);
+    for seed in [1, 2, 3] {
+        assert_eq!(pipeline(seed), first, "marks shuffled with seed {seed}");
+    }
+}
+
+#[test]
+fn threads_give_the_same_bits() {
+    let serial = pipeline(0);
+    for threads in [2, 8] {
+        let all: Vec<Vec<u64>> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads).map(|i| s.spawn(move || pipeline(i % 3))).collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        assert!(all.iter().all(|h| *h == serial), "{threads} threads");
+    }
+}
+
+/// A separate process gives the same bits: nothing depends on per-process
+/// state (hash seeds, addresses). The `lepp` binary writes its result files.
+#[test]
+fn another_process_gives_the_same_bytes() {
+    let dir = std::env::temp_dir().join(format!("lepp-determinism-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |name: &str| {
+        let out = dir.join(name);
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_lepp"))
+            .args(["demo", "--out"])
+            .arg(&out)
+            .stdout(std::process::Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success());
+        out
+    };
+    let (a, b) = (run("a"), run("b"));
+    let mut files: Vec<_> = std::fs::read_dir(&a).unwrap().map(|e| e.unwrap().file_name()).collect();
+    files.sort();
+    assert!(!files.is_empty());
+    for f in &files {
+        let (x, y) = (std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap());
+        assert!(x == y, "{f:?} differs between two runs");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -92,7 +92,12 @@ impl<'b, 'a> Watch<'b, 'a> {
     /// and if not, which limit says no.
     #[inline]
     pub(crate) fn room(&self, mesh: &Mesh, triangles: usize, vertices: usize) -> Result<(), Stop> {
-        let (t, v) = (mesh.num_triangles() + triangles, mesh.num_vertices() + vertices);
+        self.fits(mesh.num_triangles() + triangles, mesh.num_vertices() + vertices)
+    }
+
+    /// Whether a mesh of `t` triangles and `v` vertices is within the limits.
+    #[inline]
+    fn fits(&self, t: usize, v: usize) -> Result<(), Stop> {
         if t <= self.max_triangles && v <= self.max_vertices {
             return Ok(());
         }
@@ -173,5 +178,39 @@ impl Mesh {
             self.vertices.reserve_exact(extra);
             self.new_vertex_parents.reserve_exact(extra);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Indices never wrap: the 2^31 - 1 limit holds whatever the budget says
+    /// (a mesh that size needs ~100 GB, so the arithmetic is tested alone).
+    #[test]
+    fn the_index_limit_caps_every_budget() {
+        let mut huge =
+            Budget { max_triangles: Some(usize::MAX), max_vertices: Some(u32::MAX as usize), ..Budget::default() };
+        let w = Watch::new(&mut huge);
+        assert_eq!((w.max_triangles, w.max_vertices), (MAX_ENTITIES, MAX_ENTITIES));
+        assert_eq!(w.fits(MAX_ENTITIES, 10), Ok(()));
+        assert_eq!(w.fits(MAX_ENTITIES + 1, 10), Err(Stop::IndexLimit));
+        assert_eq!(w.fits(10, MAX_ENTITIES + 1), Err(Stop::IndexLimit));
+        let mut none = Budget::default();
+        let w = Watch::new(&mut none);
+        assert_eq!(w.fits(MAX_ENTITIES + 1, 0), Err(Stop::IndexLimit));
+        let mut small = Budget { max_triangles: Some(100), ..Budget::default() };
+        let w = Watch::new(&mut small);
+        assert_eq!(w.fits(100, 1 << 30), Ok(()));
+        assert_eq!(w.fits(101, 0), Err(Stop::SizeLimit));
+    }
+
+    #[test]
+    fn headroom_bounds_each_count_by_the_other() {
+        let m = crate::generate::right_isosceles_grid(2); // 9 vertices, 8 triangles
+        let mut b = Budget { max_vertices: Some(12), ..Budget::default() };
+        assert_eq!(Watch::new(&mut b).headroom(&m), (6, 3));
+        let mut b = Budget { max_triangles: Some(10), ..Budget::default() };
+        assert_eq!(Watch::new(&mut b).headroom(&m), (2, 2));
     }
 }

@@ -38,8 +38,9 @@ impl Mesh {
         if pslg.points.len() < 3 {
             return Err(PslgError::DegenerateInput { num_points: pslg.points.len() });
         }
-        let cdt = triangulate(pslg)?;
-        let (triangles, face_to_tri) = inner_triangles(&cdt, pslg)?;
+        let k = spade_scale(&pslg.points)?;
+        let cdt = triangulate(pslg, k)?;
+        let (triangles, face_to_tri) = inner_triangles(&cdt, pslg, k)?;
         if triangles.is_empty() {
             return Err(PslgError::DegenerateInput { num_points: pslg.points.len() });
         }
@@ -57,7 +58,7 @@ impl Mesh {
             }
         }
         for (index, &h) in pslg.holes.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, h, "hole", index)?;
+            let t = locate(&cdt, &face_to_tri, scaled(h, k), "hole", index)?;
             match removed[t as usize] {
                 EXTERIOR => return Err(PslgError::SeedOutsideDomain { what: "hole", index }),
                 HOLE => {} // a second point in the same hole
@@ -69,7 +70,7 @@ impl Mesh {
         }
         let mut region = vec![0i32; mesh.num_triangles()];
         for (index, r) in pslg.regions.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, r.point, "region", index)?;
+            let t = locate(&cdt, &face_to_tri, scaled(r.point, k), "region", index)?;
             if removed[t as usize] != KEPT {
                 return Err(PslgError::SeedOutsideDomain { what: "region", index });
             }
@@ -157,10 +158,72 @@ impl Mesh {
     }
 }
 
-/// spade's CDT of the points and segments; vertex order is kept (the points
-/// are distinct, so spade merges none).
-fn triangulate(pslg: &Pslg) -> Result<Cdt, PslgError> {
-    let vertices: Vec<Point2<f64>> = pslg.points.iter().map(|p| Point2::new(p[0], p[1])).collect();
+/// spade takes coordinates of magnitude 0 or within [2^-142, 2^201] and
+/// refuses the others (`TooSmall`, `TooLarge`); lepp takes any finite
+/// coordinate up to 1e150 (about 2^498), subnormals included. Scaling every
+/// point by one power of two 2^k is exact when no result leaves the normal
+/// range, and keeps every orientation and in-circle sign, so the CDT of the
+/// scaled points is the CDT of the points. `k` is 0 when the points fit
+/// already; no `k` exists when the nonzero magnitudes span more than about
+/// 2^342 (1e103): then the smallest coordinate is reported out of range.
+const SPADE_MIN_EXPONENT: i32 = -142;
+const SPADE_MAX_EXPONENT: i32 = 200;
+
+/// The exponent `k` of the scale 2^k that brings every point into spade's range.
+fn spade_scale(points: &[[f64; 2]]) -> Result<i32, PslgError> {
+    // (magnitude, point, axis) of the largest and of the smallest nonzero coordinate.
+    let mut largest: Option<(f64, usize, usize)> = None;
+    let mut smallest: Option<(f64, usize, usize)> = None;
+    for (i, p) in points.iter().enumerate() {
+        for (axis, c) in p.iter().enumerate() {
+            let a = c.abs();
+            if a == 0.0 {
+                continue;
+            }
+            if largest.map_or(true, |(m, ..)| a > m) {
+                largest = Some((a, i, axis));
+            }
+            if smallest.map_or(true, |(m, ..)| a < m) {
+                smallest = Some((a, i, axis));
+            }
+        }
+    }
+    let (Some((big, ..)), Some((small, vertex, axis))) = (largest, smallest) else { return Ok(0) };
+    // big < 2^(e_big + 1), small >= 2^e_small.
+    let k_max = SPADE_MAX_EXPONENT - exponent(big);
+    let k_min = SPADE_MIN_EXPONENT - exponent(small);
+    if k_min > k_max {
+        return Err(crate::error::MeshError::CoordinateOutOfRange { vertex, axis, value: points[vertex][axis] }.into());
+    }
+    Ok(0.clamp(k_min, k_max))
+}
+
+/// The binary exponent e of a finite nonzero `x`: 2^e <= |x| < 2^(e+1).
+fn exponent(x: f64) -> i32 {
+    let bits = x.abs().to_bits();
+    let biased = (bits >> 52) as i32;
+    if biased == 0 {
+        // Subnormal: the value is mantissa * 2^-1074.
+        let mantissa = bits & ((1 << 52) - 1);
+        63 - mantissa.leading_zeros() as i32 - 1074
+    } else {
+        biased - 1023
+    }
+}
+
+/// `p` scaled by 2^k (exact for the points; seeds may overflow to infinity,
+/// which only ever means "outside").
+fn scaled(p: [f64; 2], k: i32) -> Point2<f64> {
+    // 2^k as two factors, each a normal power of two, so that k in [-1100, 1100] works.
+    let half = |e: i32| f64::from_bits(((e + 1023) as u64) << 52);
+    let (a, b) = (k / 2, k - k / 2);
+    Point2::new(p[0] * half(a) * half(b), p[1] * half(a) * half(b))
+}
+
+/// spade's CDT of the points (scaled by 2^k, see [`spade_scale`]) and
+/// segments; vertex order is kept (the points are distinct, so spade merges none).
+fn triangulate(pslg: &Pslg, k: i32) -> Result<Cdt, PslgError> {
+    let vertices: Vec<Point2<f64>> = pslg.points.iter().map(|&p| scaled(p, k)).collect();
     let edges: Vec<[usize; 2]> = pslg.segments.iter().map(|s| [s[0] as usize, s[1] as usize]).collect();
     let mut conflict = None;
     let cdt = Cdt::try_bulk_load_cdt(vertices, edges, |e| conflict = Some(e))
@@ -175,8 +238,8 @@ fn triangulate(pslg: &Pslg) -> Result<Cdt, PslgError> {
 }
 
 /// The inner faces as index triples, and spade face index -> triangle index.
-fn inner_triangles(cdt: &Cdt, pslg: &Pslg) -> Result<(Vec<[u32; 3]>, Vec<u32>), PslgError> {
-    let index = vertex_map(cdt, pslg);
+fn inner_triangles(cdt: &Cdt, pslg: &Pslg, k: i32) -> Result<(Vec<[u32; 3]>, Vec<u32>), PslgError> {
+    let index = vertex_map(cdt, pslg, k);
     let mut face_to_tri = vec![NONE; cdt.num_all_faces()];
     let mut triangles = Vec::with_capacity(cdt.num_inner_faces());
     for f in cdt.inner_faces() {
@@ -189,27 +252,35 @@ fn inner_triangles(cdt: &Cdt, pslg: &Pslg) -> Result<(Vec<[u32; 3]>, Vec<u32>), 
 /// spade vertex -> point index. spade documents that bulk loading keeps the
 /// input order when nothing is merged; if a future version reorders, map
 /// back through the coordinates.
-fn vertex_map<'a>(cdt: &'a Cdt, pslg: &'a Pslg) -> impl Fn(FixedVertexHandle) -> u32 + 'a {
-    let same_order = cdt.vertices().zip(&pslg.points).all(|(v, p)| v.position().x == p[0] && v.position().y == p[1]);
+fn vertex_map<'a>(cdt: &'a Cdt, pslg: &'a Pslg, k: i32) -> impl Fn(FixedVertexHandle) -> u32 + 'a {
+    let key = |p: Point2<f64>| (p.x.to_bits(), p.y.to_bits());
+    let same_order = cdt.vertices().zip(&pslg.points).all(|(v, &p)| key(v.position()) == key(scaled(p, k)));
     let by_position: HashMap<(u64, u64), u32> = if same_order {
         HashMap::new()
     } else {
-        pslg.points.iter().enumerate().map(|(i, p)| ((p[0].to_bits(), p[1].to_bits()), i as u32)).collect()
+        pslg.points.iter().enumerate().map(|(i, &p)| (key(scaled(p, k)), i as u32)).collect()
     };
     move |h: FixedVertexHandle| {
         if same_order {
             h.index() as u32
         } else {
-            let p = cdt.vertex(h).position();
-            by_position[&(p.x.to_bits(), p.y.to_bits())]
+            by_position[&key(cdt.vertex(h).position())]
         }
     }
 }
 
-/// The triangle containing seed point `p` (exact, via spade's locate).
-fn locate(cdt: &Cdt, face_to_tri: &[u32], p: [f64; 2], what: &'static str, index: usize) -> Result<u32, PslgError> {
+/// The triangle containing seed point `p` (already scaled like the points;
+/// exact, via spade's locate).
+fn locate(cdt: &Cdt, face_to_tri: &[u32], p: Point2<f64>, what: &'static str, index: usize) -> Result<u32, PslgError> {
     let on_boundary = PslgError::SeedOnBoundary { what, index };
-    match cdt.locate(Point2::new(p[0], p[1])) {
+    // Every point lies within 2^201 of the origin (see `spade_scale`): a seed
+    // beyond that is outside, and must not reach spade's predicates, which
+    // would overflow.
+    let limit = f64::from_bits(((SPADE_MAX_EXPONENT + 1 + 1023) as u64) << 52);
+    if !(p.x.abs() <= limit && p.y.abs() <= limit) {
+        return Err(PslgError::SeedOutsideDomain { what, index });
+    }
+    match cdt.locate(p) {
         PositionInTriangulation::OnFace(f) => Ok(face_to_tri[f.index()]),
         PositionInTriangulation::OnEdge(e) => {
             let edge = cdt.directed_edge(e);

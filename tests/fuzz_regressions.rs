@@ -1,0 +1,84 @@
+//! Every crash or hang that `scripts/fuzz.sh` found, as a plain test with its
+//! input inlined (minimised by hand). Each names the fuzz target that found
+//! it; the comment says what went wrong before the fix.
+
+use lepp::{Mesh, Pslg, PslgError, Region};
+
+fn is_internal(e: &PslgError) -> bool {
+    matches!(e, PslgError::Triangulation { .. })
+}
+
+/// ffi_sequence: a PSLG with a subnormal coordinate passed validation, then
+/// spade refused it (`TooSmall`: spade takes only 0 or magnitudes >= 2^-142),
+/// which the C ABI reports as LEPP_ERR_INTERNAL ("a bug in lepp").
+#[test]
+fn pslg_with_a_subnormal_coordinate_is_not_an_internal_error() {
+    let p = Pslg::from_points(vec![[0.0, 0.0], [1.0, 5.0], [1.11e-321, 0.0]]);
+    match Mesh::from_pslg(&p) {
+        Ok(m) => m.verify().unwrap(),
+        Err(e) => assert!(!is_internal(&e), "{e}"),
+    }
+}
+
+/// Same cause, other end: coordinates above spade's 2^201 (but below lepp's
+/// 1e150) were refused as `TooLarge`, and magnitudes below 2^-142 as
+/// `TooSmall`. They are meshed now (scaled by an exact power of two for
+/// spade), seeds included. (Below about 1e-150 the mesh builder's exact
+/// orientation test underflows and reports zero area: not covered here.)
+#[test]
+fn pslg_with_large_coordinates_is_meshed() {
+    // Powers of two, so that dividing by s gives the unit problem exactly.
+    for s in [203, 330, 495, -143, -330, -465].map(|e| 2f64.powi(e)) {
+        let pts = vec![
+            [0.0, 0.0],
+            [4.0 * s, 0.0],
+            [4.0 * s, 4.0 * s],
+            [0.0, 4.0 * s],
+            [s, s],
+            [3.0 * s, s],
+            [2.0 * s, 3.0 * s],
+        ];
+        let p = Pslg {
+            points: pts,
+            segments: vec![[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 4]],
+            holes: vec![[2.0 * s, 1.5 * s]],
+            regions: vec![Region { point: [0.5 * s, 3.5 * s], id: 7, max_area: 0.0 }],
+            ..Pslg::default()
+        };
+        let m = Mesh::from_pslg(&p).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
+        m.verify().unwrap();
+        assert!((0..m.num_triangles() as u32).all(|t| m.triangle_marker(t) == 7), "scale {s:e}");
+        // Scaling is exact: the same triangulation as at scale 1, scaled.
+        let unit = Mesh::from_pslg(&Pslg {
+            points: p.points.iter().map(|q| [q[0] / s, q[1] / s]).collect(),
+            holes: vec![[2.0, 1.5]],
+            regions: vec![Region { point: [0.5, 3.5], id: 7, max_area: 0.0 }],
+            ..p.clone()
+        })
+        .unwrap();
+        let tri = |m: &Mesh| {
+            let mut v: Vec<[u32; 3]> = m.triangles().collect();
+            v.sort_unstable();
+            v
+        };
+        assert_eq!(tri(&m), tri(&unit), "scale {s:e}");
+    }
+}
+
+/// A seed far outside the points, after the scaling of huge coordinates would
+/// overflow spade's predicates: it is outside the domain.
+#[test]
+fn pslg_seed_beyond_the_scaled_range_is_outside() {
+    let s = 1e-140;
+    let p = Pslg { points: vec![[0.0, 0.0], [s, 0.0], [0.0, s]], holes: vec![[1e150, 1e150]], ..Pslg::default() };
+    assert_eq!(Mesh::from_pslg(&p).unwrap_err(), PslgError::SeedOutsideDomain { what: "hole", index: 0 });
+}
+
+/// Nonzero magnitudes more than 2^342 apart cannot be scaled into spade's
+/// range: a coordinate range error naming the smallest, not an internal one.
+#[test]
+fn pslg_with_too_wide_a_coordinate_range_is_refused_by_validation() {
+    let p = Pslg::from_points(vec![[0.0, 0.0], [1.0, 5.0], [1e-300, 0.0]]);
+    let e = Mesh::from_pslg(&p).unwrap_err();
+    assert!(matches!(e, PslgError::Mesh(lepp::MeshError::CoordinateOutOfRange { vertex: 2, axis: 0, .. })), "{e}");
+}

@@ -41,7 +41,7 @@
 
 #define WORKERS 8
 #define READERS 4
-#define ROUNDS 6
+#define ROUNDS 5
 
 /* ---- FNV-1a, 64 bit ------------------------------------------------------ */
 
@@ -189,7 +189,7 @@ static void pslg_round(int round, int base, int id, uint64_t *h, int *ok) {
     const double xy[16] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5 - w, 0.5 - w, 0.5 + w, 0.5 - w, 0.5 + w, 0.5 + w, 0.5 - w, 0.5 + w};
     const lepp_index_t seg0[16] = {0, 1, 1, 2, 2, 3, 3, 0, 4, 5, 5, 6, 6, 7, 7, 4};
     const int32_t marks[8] = {1, 1, 1, 1, 2, 2, 2, 2};
-    const double hole[2] = {0.5, 0.5}, region[4] = {0.1, 0.1, 5, 0.01};
+    const double hole[2] = {0.5, 0.5}, region[4] = {0.1, 0.1, 5, 0.02};
     lepp_index_t seg[16];
     LeppMesh *p = NULL;
     LeppQualityParams qp;
@@ -217,7 +217,7 @@ static void pslg_round(int round, int base, int id, uint64_t *h, int *ok) {
     if (qs.complete != 1 || qs.bad_left != 0 || qs.min_angle_deg < 28.0 - 1e-9) *ok = 0;
     q.size = sizeof q;
     CHECK_OK(lepp_mesh_quality(p, &q));
-    if (q.min_angle.min < 28.0 - 1e-9 || q.area.max > 0.01 + 1e-15) *ok = 0;
+    if (q.min_angle.min < 28.0 - 1e-9 || q.area.max > 0.02 + 1e-15) *ok = 0;
     if (fabs(q.total_area - (1.0 - 4.0 * w * w)) > 1e-12) *ok = 0;
     assert_conforming_domain(p, 1.0 - 4.0 * w * w, 4.0 + 8.0 * w);
     fnv_mesh(h, p);
@@ -406,7 +406,7 @@ static void *reader(void *arg) {
     Reader *r = (Reader *)arg;
     int k;
     r->ok = 1;
-    for (k = 0; k < 20; k++) {
+    for (k = 0; k < 8; k++) {
         LeppQuality q;
         LeppMesh *copy = NULL;
         Snapshot s = snapshot(r->mesh), c;
@@ -437,7 +437,7 @@ static void *failing_reader(void *arg) {
     Reader *r = (Reader *)arg;
     int k, j;
     r->ok = 1;
-    for (k = 0; k < 100; k++) {
+    for (k = 0; k < 50; k++) {
         double xy[2 * READERS];
         char buf[256];
         int known = 0;

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Runs the C (and C++) tests of the C API under AddressSanitizer + UBSan and,
-# when valgrind is installed, under Valgrind's memcheck; the thread test also
-# under ThreadSanitizer. Links the static library, so what is checked is the
-# very archive users link. Exits non-zero on any report.
+# Runs the C (and C++) tests of the C API under AddressSanitizer + UBSan
+# (with LeakSanitizer) and, when valgrind is installed, under Valgrind's
+# memcheck; the thread test also under ThreadSanitizer and Valgrind's
+# Helgrind (with the explained suppressions of ffi-tests/helgrind.supp).
+# Links the static library, so what is checked is the very archive users
+# link. Exits non-zero on any report.
 #
 #   ffi-tests/sanitize.sh            # debug build of liblepp.a
 #   PROFILE=release ffi-tests/sanitize.sh
@@ -44,9 +46,10 @@ failures=0
 run() {
     local name=$1
     shift
+    local start=$SECONDS
     echo "== $name"
     if "$@" > "$OUT/$name.log" 2>&1; then
-        tail -n 1 "$OUT/$name.log"
+        echo "$(tail -n 1 "$OUT/$name.log") ($((SECONDS - start)) s)"
     else
         echo "FAILED ($name, exit $?):"
         cat "$OUT/$name.log"
@@ -58,9 +61,11 @@ run() {
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api-asan"
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads-asan"
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_pslg.c "$LIB" "${LIBS[@]}" -o "$OUT/pslg-asan"
+"$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_hostile.c "$LIB" "${LIBS[@]}" -o "$OUT/hostile-asan"
 run "test_api (asan+ubsan)" "$OUT/api-asan"
 run "test_pslg (asan+ubsan)" "$OUT/pslg-asan"
 run "test_threads (asan+ubsan)" "$OUT/threads-asan"
+run "test_hostile (asan+ubsan)" "$OUT/hostile-asan"
 if command -v "$CXX" > /dev/null 2>&1; then
     "$CXX" "${CXXFLAGS[@]}" "${SAN[@]}" ffi-tests/test_cpp.cpp "$LIB" "${LIBS[@]}" -o "$OUT/cpp-asan"
     run "test_cpp (asan+ubsan)" "$OUT/cpp-asan"
@@ -82,9 +87,18 @@ if command -v valgrind > /dev/null 2>&1; then
     "$CC" "${CFLAGS[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api"
     "$CC" "${CFLAGS[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_pslg.c "$LIB" "${LIBS[@]}" -o "$OUT/pslg"
+    "$CC" "${CFLAGS[@]}" ffi-tests/test_hostile.c "$LIB" "${LIBS[@]}" -o "$OUT/hostile"
     run "test_api (valgrind)" "${VG[@]}" "$OUT/api"
     run "test_pslg (valgrind)" "${VG[@]}" "$OUT/pslg"
     run "test_threads (valgrind)" "${VG[@]}" "$OUT/threads"
+    # test_hostile forks a child per group of cases; memcheck follows a fork
+    # (no exec), and a child with a report exits 1, which fails the run.
+    run "test_hostile (valgrind)" "${VG[@]}" "$OUT/hostile"
+    # Helgrind sees every instruction, the Rust code's included (unlike TSan,
+    # which sees only the instrumented C side). ffi-tests/helgrind.supp says
+    # what it suppresses and why.
+    HG=(valgrind --quiet --tool=helgrind --error-exitcode=1 --suppressions=ffi-tests/helgrind.supp)
+    run "test_threads (helgrind)" "${HG[@]}" "$OUT/threads"
 else
     echo "**********************************************************************"
     echo "SKIPPED: valgrind not found (Debian: apt-get install -y valgrind)"

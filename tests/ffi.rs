@@ -246,11 +246,31 @@ fn c_example_refine_front() {
     assert!(out.lines().count() > 10, "{out}");
 }
 
+/// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
+/// the single-threaded run), 4 threads reading one handle, 4 threads making
+/// failing const calls on one handle. -O1: the estimator is the test's own C.
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
-    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread"], "test_threads");
-    assert_passed(&out, 1);
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread", "-O1"], "test_threads");
+    assert_passed(&out, 3);
+}
+
+/// Hostile input through the C ABI (ffi-tests/test_hostile.c): one `CASE`
+/// line per input. Known bugs print `BUG` lines without failing (they are
+/// shown here); a crash, hang or sanitizer report in a case does fail.
+#[test]
+fn c_hostile() {
+    let Some(cc) = compiler("CC", "cc", "C hostile-input test") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_hostile.c"], &[], "test_hostile");
+    let cases = out.lines().filter(|l| l.starts_with("CASE ")).count();
+    let bugs: Vec<&str> = out.lines().filter(|l| l.starts_with("BUG ")).collect();
+    shout(&format!("test_hostile: {cases} CASE lines, {} BUG lines", bugs.len()));
+    for b in &bugs {
+        shout(b);
+    }
+    assert!(cases >= 100, "expected at least 100 CASE lines, got {cases}:\n{out}");
+    assert_passed(&out, 11);
 }
 
 #[test]

@@ -117,22 +117,24 @@ set -e
     for t in $TARGETS; do
         log=$LOGS/$t.log
         rc=$(cat "$LOGS/$t.rc" 2>/dev/null || echo 1)
-        execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-        rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-        last=$(grep -E '^#[0-9]+' "$log" | grep 'cov:' | tail -1)
-        cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*')
-        ft=$(echo "$last" | grep -o 'ft: [0-9]*' | grep -o '[0-9]*')
-        corp=$(echo "$last" | grep -o 'corp: [0-9]*' | grep -o '[0-9]*')
+        execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
+        rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
+        last=$(grep -E '^#[0-9]+' "$log" | grep 'cov:' | tail -1 || true)
+        cov=$(echo "$last" | grep -o 'cov: [0-9]*' | grep -o '[0-9]*' || true)
+        ft=$(echo "$last" | grep -o 'ft: [0-9]*' | grep -o '[0-9]*' || true)
+        corp=$(echo "$last" | grep -o 'corp: [0-9]*' | grep -o '[0-9]*' || true)
         result=ok
         if [ "$rc" != 0 ]; then
-            if grep -q 'ERROR: libFuzzer: timeout' "$log"; then
+            if grep -q 'failed to build fuzz script' "$log"; then
+                result="BUILD FAILED"
+            elif grep -q 'ERROR: libFuzzer: timeout' "$log"; then
                 result="TIMEOUT"
             elif grep -q 'out-of-memory' "$log"; then
                 result="OOM"
             else
                 result="CRASH"
             fi
-            art=$(grep -o 'Test unit written to [^ ]*' "$log" | tail -1 | sed 's/Test unit written to //')
+            art=$(grep -o 'Test unit written to [^ ]*' "$log" | tail -1 | sed 's/Test unit written to //' || true)
             result="$result (rc $rc) ${art:-see $log}"
         fi
         printf '%-18s %12s %9s %7s %8s %7s  %s\n' "$t" "${execs:-?}" "${rate:-?}" "${cov:-?}" "${ft:-?}" \
@@ -141,12 +143,13 @@ set -e
     echo "sanitizer $SANITIZER, $SECONDS_EACH s per target, $PARALLEL in parallel; build ${build_time}s, total $(($(date +%s) - start))s"
 } >"$SUMMARY"
 cat "$SUMMARY"
-if grep -q -E 'CRASH|TIMEOUT|OOM' "$SUMMARY"; then
+if grep -q -E 'CRASH|TIMEOUT|OOM|BUILD FAILED' "$SUMMARY"; then
     echo "fuzz.sh: FAILED: see the logs in $LOGS (and the panic message there)"
     for t in $TARGETS; do
         if [ "$(cat "$LOGS/$t.rc" 2>/dev/null || echo 1)" != 0 ]; then
             echo "---- $t ----"
-            grep -E -m1 -A 12 'panicked at|ERROR: libFuzzer|ERROR: AddressSanitizer' "$LOGS/$t.log" || tail -30 "$LOGS/$t.log"
+            grep -E -m1 -A 12 'panicked at|ERROR: libFuzzer|ERROR: AddressSanitizer|^error' "$LOGS/$t.log" ||
+                tail -30 "$LOGS/$t.log"
         fi
     done
     exit 1

@@ -450,7 +450,9 @@ fuzz_target!(|input: Input| unsafe {
                     }
                     before = None;
                 } else if let Some(i) = i {
-                    let valid = p.strategy < 3 && p.constrained_first < 2 && p.size == std::mem::size_of_val(&p);
+                    let valid = (0..3).contains(&p.strategy)
+                        && (0..2).contains(&p.constrained_first)
+                        && p.size == std::mem::size_of_val(&p);
                     if valid {
                         assert!(slots[i].shadow.clone().refine_quality(&rust).is_err(), "valid params refused");
                     }

@@ -19,13 +19,28 @@ static LeppMesh *marked_grid(int n, int base) {
     return m;
 }
 
-static void defaults_have_no_limits(void) {
-    LeppBudget b;
-    memset(&b, 0xff, sizeof b);
-    lepp_budget_default(&b);
-    assert(b.size == sizeof b && b.max_vertices == 0 && b.max_triangles == 0 && b.max_seconds == 0);
-    assert(b.progress == NULL && b.user == NULL && b.progress_interval == 0);
-    lepp_budget_default(NULL); /* ignored */
+/* All zero but the size: no limits (the header's recommended initialiser). */
+static LeppBudget no_limits(void) {
+    LeppBudget b = {.size = sizeof b};
+    return b;
+}
+
+static void a_zero_budget_has_no_limits(void) {
+    LeppMesh *a = marked_grid(12, 0), *b = marked_grid(12, 0);
+    LeppBudget none = no_limits();
+    Snapshot x, y;
+    LeppRefineStats st;
+    st.size = sizeof st;
+    CHECK_OK(lepp_mesh_refine(a, NULL));
+    CHECK_OK(lepp_mesh_refine_with_budget(b, &none, &st));
+    assert(st.complete == 1 && st.stop == LEPP_STOP_FINISHED);
+    x = snapshot(a);
+    y = snapshot(b);
+    assert_same(&x, &y);
+    snapshot_free(&x);
+    snapshot_free(&y);
+    lepp_mesh_free(a);
+    lepp_mesh_free(b);
 }
 
 static void triangle_limit_stops_bisection(void) {
@@ -33,7 +48,7 @@ static void triangle_limit_stops_bisection(void) {
     size_t nt0 = lepp_mesh_num_triangles(m);
     LeppBudget b;
     LeppRefineStats st;
-    lepp_budget_default(&b);
+    b = no_limits();
     b.max_triangles = nt0 + 100;
     st.size = sizeof st;
     CHECK_OK(lepp_mesh_refine_with_budget(m, &b, &st));
@@ -54,7 +69,7 @@ static void resumed_refinement_equals_one_call(void) {
     Snapshot a, c;
     int calls = 0;
     CHECK_OK(lepp_mesh_refine(whole, NULL));
-    lepp_budget_default(&b);
+    b = no_limits();
     st.size = sizeof st;
     do {
         b.max_vertices = lepp_mesh_num_vertices(parts) + 37;
@@ -97,7 +112,7 @@ static void callback_cancels_with_user_data(void) {
     Watcher w = {0, 3, 0, 0.0};
     LeppBudget b;
     LeppRefineStats st;
-    lepp_budget_default(&b);
+    b = no_limits();
     b.progress = watch;
     b.user = &w;
     b.progress_interval = 10;
@@ -115,7 +130,7 @@ static void time_limit_stops(void) {
     Snapshot before = snapshot(m);
     LeppBudget b;
     LeppRefineStats st;
-    lepp_budget_default(&b);
+    b = no_limits();
     b.max_seconds = 1e-300; /* passed by the first reading of the clock */
     b.progress_interval = 1;
     st.size = sizeof st;
@@ -130,7 +145,7 @@ static void bad_budgets_change_nothing(void) {
     LeppMesh *m = marked_grid(8, 0);
     Snapshot before = snapshot(m);
     LeppBudget b;
-    lepp_budget_default(&b);
+    b = no_limits();
     b.max_seconds = -1;
     assert(lepp_mesh_refine_with_budget(m, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert_message_has(m, "budget->max_seconds = -1");
@@ -138,7 +153,7 @@ static void bad_budgets_change_nothing(void) {
     assert(lepp_mesh_refine_with_budget(m, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert_message_has(m, "max_seconds = NaN");
     assert(lepp_mesh_refine_quality_with_budget(m, NULL, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
-    lepp_budget_default(&b);
+    b = no_limits();
     b.size = 8;
     assert(lepp_mesh_refine_with_budget(m, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert_message_has(m, "budget->size is 8");
@@ -187,7 +202,7 @@ static void quality_refinement_within_budgets(void) {
     lepp_quality_params_default(&p);
     p.min_angle_deg = 30;
     p.max_area = 1e-4;
-    lepp_budget_default(&b);
+    b = no_limits();
     st.size = sizeof st;
 
     CHECK_OK(lepp_mesh_from_pslg(xy, 4, seg, 4, NULL, NULL, 0, NULL, 0, 0, &m));
@@ -200,7 +215,7 @@ static void quality_refinement_within_budgets(void) {
 
     CHECK_OK(lepp_mesh_from_pslg(xy, 4, seg, 4, NULL, NULL, 0, NULL, 0, 0, &m));
     nv0 = lepp_mesh_num_vertices(m);
-    lepp_budget_default(&b);
+    b = no_limits();
     b.progress = watch;
     b.user = &w;
     b.progress_interval = 25;
@@ -222,7 +237,7 @@ static void stop_codes_are_distinct(void) {
 }
 
 int main(void) {
-    RUN(defaults_have_no_limits);
+    RUN(a_zero_budget_has_no_limits);
     RUN(triangle_limit_stops_bisection);
     RUN(resumed_refinement_equals_one_call);
     RUN(callback_cancels_with_user_data);

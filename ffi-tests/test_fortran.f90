@@ -458,14 +458,13 @@ contains
     call grid(16, xy, tri)
     call lepp_mesh_create(m, xy, tri)
     call lepp_mesh_mark_all(m)
-    b = lepp_budget_default()
-    call check(b%size == storage_size(b, c_size_t)/8 .and. b%max_triangles == 0, 'budget default')
+    call check(b%max_triangles == 0 .and. b%max_seconds == 0, 'a new budget has no limits')
     b%max_triangles = lepp_mesh_num_triangles(m) + 40
     call lepp_mesh_refine_with_budget(m, b, st)
     call check(st%stop == LEPP_STOP_SIZE_LIMIT .and. st%complete == 0, 'size limit stop')
     call check(lepp_mesh_num_triangles(m) <= b%max_triangles .and. lepp_mesh_num_marked(m) > 0, 'within limit')
     call assert_conforming(m)
-    b = lepp_budget_default()
+    b = lepp_budget()
     calls = 0
     b%progress = c_funloc(stop_on_third)
     b%user = c_loc(calls)
@@ -480,7 +479,7 @@ contains
     p = lepp_quality_params_default()
     p%min_angle_deg = 30
     p%max_area = 1e-4_c_double
-    b = lepp_budget_default()
+    b = lepp_budget()
     b%max_vertices = lepp_mesh_num_vertices(m) + 10
     call lepp_mesh_refine_quality_with_budget(m, p, b, qs)
     call check(qs%size == storage_size(qs, c_size_t)/8, 'quality stats layout matches C')

@@ -9,6 +9,9 @@
  * quality refinement of a mesh made from triangles.
  * Built with -std=c11 -Wall -Wextra -Wpedantic -Werror; asserts always fire.
  */
+#include <math.h>
+#include <stddef.h>
+
 #include "common.h"
 
 /*
@@ -443,6 +446,95 @@ static void refine_quality_on_a_mesh_from_triangles(void) {
     }
 }
 
+/* The criterion callback: a size function with user data (the region seen
+ * and the calls made); triangles of region 8 must have edges below h. */
+typedef struct {
+    double h;
+    long calls;
+    int saw_region[9];
+} SizeField;
+
+static double longest_edge(const double *xy) {
+    double l = 0;
+    int i;
+    for (i = 0; i < 3; i++) {
+        const double *a = xy + 2 * i, *b = xy + 2 * ((i + 1) % 3);
+        double d = sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]));
+        if (d > l) l = d;
+    }
+    return l;
+}
+
+static int too_big_in_region_8(const double *xy, int32_t region, void *user) {
+    SizeField *f = (SizeField *)user;
+    f->calls++;
+    if (region >= 0 && region < 9) f->saw_region[region] = 1;
+    return region == 8 && longest_edge(xy) > f->h;
+}
+
+static void caller_criterion_with_user_data(void) {
+    LeppMesh *m = square_with_hole(0);
+    LeppQualityParams p = params_at(25);
+    LeppQualityStats st;
+    SizeField f;
+    size_t t, nt;
+    double *xy;
+    lepp_index_t *tri;
+    int32_t *reg;
+    memset(&f, 0, sizeof f);
+    f.h = 0.1;
+    st.size = sizeof st;
+    CHECK_OK(lepp_mesh_refine_quality_by(m, &p, too_big_in_region_8, &f, NULL, &st));
+    assert(st.complete == 1 && f.calls > 0 && f.saw_region[7] && f.saw_region[8]);
+    nt = lepp_mesh_num_triangles(m);
+    xy = (double *)xmalloc(2 * lepp_mesh_num_vertices(m) * sizeof(double));
+    tri = (lepp_index_t *)xmalloc(3 * nt * sizeof(lepp_index_t));
+    reg = (int32_t *)xmalloc(nt * sizeof(int32_t));
+    CHECK_OK(lepp_mesh_get_vertices(m, xy, lepp_mesh_num_vertices(m)));
+    CHECK_OK(lepp_mesh_get_triangles(m, tri, nt));
+    CHECK_OK(lepp_mesh_get_triangle_markers(m, reg, nt));
+    for (t = 0; t < nt; t++) {
+        double c[6];
+        int k;
+        for (k = 0; k < 3; k++) {
+            c[2 * k] = xy[2 * tri[3 * t + k]];
+            c[2 * k + 1] = xy[2 * tri[3 * t + k] + 1];
+        }
+        if (reg[t] == 8) assert(longest_edge(c) <= f.h);
+    }
+    assert(min_angle(m) >= 25 - 1e-9);
+    assert_pslg_mesh(m, 1);
+    free(xy);
+    free(tri);
+    free(reg);
+    lepp_mesh_free(m);
+}
+
+/* A criterion that never says "enough" ends on the vertex budget; a NULL
+ * criterion is the plain call. */
+static int always(const double *xy, int32_t region, void *user) {
+    (void)xy;
+    (void)region;
+    (void)user;
+    return 1;
+}
+
+static void endless_criterion_ends_on_the_budget(void) {
+    LeppMesh *m = square_with_hole(1);
+    LeppQualityParams p = params_at(20);
+    LeppQualityStats st;
+    LeppBudget b = {.size = sizeof b};
+    size_t nv0 = lepp_mesh_num_vertices(m);
+    b.max_vertices = nv0 + 300;
+    st.size = sizeof st;
+    CHECK_OK(lepp_mesh_refine_quality_by(m, &p, always, NULL, &b, &st));
+    assert(st.stop == LEPP_STOP_SIZE_LIMIT && lepp_mesh_num_vertices(m) == nv0 + 300);
+    CHECK_OK(lepp_mesh_verify(m));
+    CHECK_OK(lepp_mesh_refine_quality_by(m, &p, NULL, NULL, NULL, &st));
+    assert(st.stop == LEPP_STOP_FINISHED);
+    lepp_mesh_free(m);
+}
+
 static void status_strings_of_the_new_codes(void) {
     assert(strcmp(lepp_status_str(LEPP_ERR_DUPLICATE_POINT), "two PSLG points have the same coordinates") == 0);
     assert(strcmp(lepp_status_str(LEPP_ERR_SEED_ON_BOUNDARY), "unknown status") != 0);
@@ -460,6 +552,8 @@ int main(void) {
     RUN(budget_stop_is_ok_with_complete_zero);
     RUN(lepp_bisection_afterwards);
     RUN(refine_quality_on_a_mesh_from_triangles);
+    RUN(caller_criterion_with_user_data);
+    RUN(endless_criterion_ends_on_the_budget);
     RUN(status_strings_of_the_new_codes);
     printf("c pslg: %d passed, 0 failed\n", tests_passed);
     return 0;

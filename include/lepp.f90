@@ -20,7 +20,7 @@
 !> * Distinct meshes may be used from different threads at the same time.
 module lepp
   use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_ptr, c_funptr, &
-                                         c_null_ptr, c_associated, c_loc, c_funloc, c_f_pointer, &
+                                         c_null_ptr, c_null_funptr, c_associated, c_loc, c_funloc, c_f_pointer, &
                                          c_sizeof
   use, intrinsic :: iso_fortran_env, only: error_unit
   implicit none
@@ -140,16 +140,16 @@ module lepp
     integer(c_int32_t) :: budget_exhausted, complete, stop
   end type lepp_quality_stats
 
-  !> Limits of one refinement (LeppBudget): start from lepp_budget_default()
-  !> (no limits). 0 = no limit; progress is c_funloc of a lepp_progress_fn
-  !> or c_null_funptr; user is passed to it unchanged.
+  !> Limits of one refinement (LeppBudget); a new variable has none. 0 = no
+  !> limit; progress is c_funloc of a lepp_progress_fn or c_null_funptr; user
+  !> is passed to it unchanged. `size` is set by the wrappers.
   type, bind(c), public :: lepp_budget
-    integer(c_size_t) :: size
-    integer(c_size_t) :: max_vertices, max_triangles
-    real(c_double) :: max_seconds
-    type(c_funptr) :: progress
-    type(c_ptr) :: user
-    integer(c_size_t) :: progress_interval
+    integer(c_size_t) :: size = 0
+    integer(c_size_t) :: max_vertices = 0, max_triangles = 0
+    real(c_double) :: max_seconds = 0
+    type(c_funptr) :: progress = c_null_funptr
+    type(c_ptr) :: user = c_null_ptr
+    integer(c_size_t) :: progress_interval = 0
   end type lepp_budget
 
   !> What the progress callback is told (LeppProgress).
@@ -184,7 +184,7 @@ module lepp
     end function lepp_progress_fn
   end interface
   public :: lepp_progress_fn
-  public :: lepp_budget_default, lepp_mesh_refine_with_budget, lepp_mesh_refine_quality_with_budget
+  public :: lepp_mesh_refine_with_budget, lepp_mesh_refine_quality_with_budget
 
   public :: lepp_version, lepp_status_str, lepp_last_error
   public :: lepp_mesh_create, lepp_mesh_free, lepp_mesh_clone, lepp_mesh_is_valid
@@ -229,10 +229,6 @@ module lepp
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_pslg
-    subroutine c_budget_default(b) bind(c, name='lepp_budget_default')
-      import :: lepp_budget
-      type(lepp_budget), intent(out) :: b
-    end subroutine c_budget_default
     function c_refine_with_budget(mesh, budget, stats) bind(c, name='lepp_mesh_refine_with_budget') result(s)
       import :: c_ptr, c_int, lepp_budget
       type(c_ptr), value :: mesh
@@ -584,12 +580,6 @@ contains
     call finish(c_refine_quality(mesh%ptr, p, ps), mesh%ptr, stat)
   end subroutine lepp_mesh_refine_quality
 
-  !> A budget without limits.
-  function lepp_budget_default() result(b)
-    type(lepp_budget) :: b
-    call c_budget_default(b)
-  end function lepp_budget_default
-
   !> lepp_mesh_refine within `budget`: a limit stops it with a valid mesh,
   !> stat = LEPP_OK, stats%complete = 0 and stats%stop naming the limit; the
   !> marks not yet refined stay pending.
@@ -598,11 +588,14 @@ contains
     type(lepp_budget), intent(in) :: budget
     type(lepp_refine_stats), intent(out), optional, target :: stats
     integer, intent(out), optional :: stat
+    type(lepp_budget) :: b
+    b = budget
+    b%size = c_sizeof(b)
     if (present(stats)) then
       stats%size = c_sizeof(stats)
-      call finish(c_refine_with_budget(mesh%ptr, budget, c_loc(stats)), mesh%ptr, stat)
+      call finish(c_refine_with_budget(mesh%ptr, b, c_loc(stats)), mesh%ptr, stat)
     else
-      call finish(c_refine_with_budget(mesh%ptr, budget, c_null_ptr), mesh%ptr, stat)
+      call finish(c_refine_with_budget(mesh%ptr, b, c_null_ptr), mesh%ptr, stat)
     end if
   end subroutine lepp_mesh_refine_with_budget
 
@@ -614,12 +607,15 @@ contains
     type(lepp_quality_stats), intent(out), optional, target :: stats
     integer, intent(out), optional :: stat
     type(c_ptr) :: ps
+    type(lepp_budget) :: b
+    b = budget
+    b%size = c_sizeof(b)
     ps = c_null_ptr
     if (present(stats)) then
       stats%size = c_sizeof(stats)
       ps = c_loc(stats)
     end if
-    call finish(c_refine_quality_with_budget(mesh%ptr, params, budget, ps), mesh%ptr, stat)
+    call finish(c_refine_quality_with_budget(mesh%ptr, params, b, ps), mesh%ptr, stat)
   end subroutine lepp_mesh_refine_quality_with_budget
 
   !> Releases the mesh (an unassociated one is fine).

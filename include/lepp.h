@@ -427,8 +427,9 @@ typedef struct LeppProgress {
 typedef int (*LeppProgressFn)(const struct LeppProgress *progress, void *user);
 
 /**
- * Limits of one refinement call. Start from `lepp_budget_default()` (no
- * limits), then set what you need. A limit stops the call between two
+ * Limits of one refinement call. Zero means "no limit" for every field (and
+ * will for fields added later): write `LeppBudget b = {sizeof b};` (C), or
+ * zero it and set `size`, then set what you need. A limit stops the call between two
  * insertions, so the mesh is always valid and conforming (for Lepp-Bisection
  * the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
  * never grow past what the size limits allow, so they bound memory too.
@@ -437,7 +438,7 @@ typedef int (*LeppProgressFn)(const struct LeppProgress *progress, void *user);
  */
 typedef struct LeppBudget {
   /**
-   * `sizeof(LeppBudget)` (set by `lepp_budget_default()`).
+   * `sizeof(LeppBudget)`.
    */
   size_t size;
   /**
@@ -615,6 +616,17 @@ typedef struct LeppQualityStats {
    */
   int32_t stop;
 } LeppQualityStats;
+
+/**
+ * A refinement criterion of your own (`lepp_mesh_refine_quality_by()`): `xy`
+ * holds the triangle's corners `x0, y0, x1, y1, x2, y2` (counter-clockwise),
+ * `region` its triangle marker, `user` the pointer given with it. Return
+ * non-zero to have the triangle refined. Called many times per call, on the
+ * calling thread; the answer should depend only on the arguments (or the
+ * result depends on the order of the calls). It must not call lepp on the
+ * handle being refined, and must not unwind through lepp.
+ */
+typedef int (*LeppCriterionFn)(const double *xy, int32_t region, void *user);
 
 /**
  * Minimum, maximum and mean of one measure over the triangles (all NaN for a
@@ -909,11 +921,6 @@ enum LeppStatus lepp_mesh_refine_with_budget(struct LeppMesh *mesh,
                                              struct LeppRefineStats *stats);
 
 /**
- * Fills `*budget` with no limits (and `budget->size`). NULL is ignored.
- */
-void lepp_budget_default(struct LeppBudget *budget);
-
-/**
  * Copies into `parent` (`capacity` indices, the handle's base) the parent of
  * each triangle: the triangle of the mesh before the last `lepp_mesh_refine()`
  * that contains it (itself before any refinement).
@@ -1027,6 +1034,22 @@ enum LeppStatus lepp_mesh_refine_quality_with_budget(struct LeppMesh *mesh,
                                                      const struct LeppQualityParams *params,
                                                      const struct LeppBudget *budget,
                                                      struct LeppQualityStats *stats);
+
+/**
+ * `lepp_mesh_refine_quality_with_budget()` where a triangle is also refined
+ * when `refine_if` (see `LeppCriterionFn`; NULL: none) returns non-zero for
+ * it, as if it were above its area bound: a size function, or a quality
+ * measure of your own. No edge floor applies to such triangles, so a
+ * criterion that never says "enough" ends on the vertex budget; the floor of
+ * the angle criterion stays relative to the input's features (lower
+ * `params->min_edge_fraction` when the criterion asks for far shorter edges).
+ */
+enum LeppStatus lepp_mesh_refine_quality_by(struct LeppMesh *mesh,
+                                            const struct LeppQualityParams *params,
+                                            LeppCriterionFn refine_if,
+                                            void *user,
+                                            const struct LeppBudget *budget,
+                                            struct LeppQualityStats *stats);
 
 /**
  * Measures the mesh into `*out`; set `out->size = sizeof(LeppQuality)` first.

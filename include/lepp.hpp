@@ -74,10 +74,10 @@ private:
 inline bool library_matches_header() noexcept { return lepp_version() == LEPP_VERSION; }
 
 /// The defaults of lepp_quality_params_default(), with θ = `min_angle_deg`.
-/// A budget without limits (see LeppBudget); set the fields you need.
+/// A budget without limits (all fields zero; see LeppBudget); set the fields you need.
 inline Budget budget() noexcept {
-    Budget b;
-    lepp_budget_default(&b);
+    Budget b{};
+    b.size = sizeof b;
     return b;
 }
 

@@ -312,6 +312,15 @@ pub struct LeppQualityParams {
     pub min_edge_fraction: f64,
 }
 
+/// A refinement criterion of your own (`lepp_mesh_refine_quality_by()`): `xy`
+/// holds the triangle's corners `x0, y0, x1, y1, x2, y2` (counter-clockwise),
+/// `region` its triangle marker, `user` the pointer given with it. Return
+/// non-zero to have the triangle refined. Called many times per call, on the
+/// calling thread; the answer should depend only on the arguments (or the
+/// result depends on the order of the calls). It must not call lepp on the
+/// handle being refined, and must not unwind through lepp.
+pub type LeppCriterionFn = Option<unsafe extern "C" fn(xy: *const f64, region: i32, user: *mut c_void) -> c_int>;
+
 /// What one `lepp_mesh_refine_quality()` did. Set `size =
 /// sizeof(LeppQualityStats)` before the call; the protocol is that of
 /// `LeppRefineStats`.
@@ -415,8 +424,9 @@ pub struct LeppProgress {
 /// fine), and must not unwind (C++ exception, `longjmp`) through lepp.
 pub type LeppProgressFn = Option<unsafe extern "C" fn(progress: *const LeppProgress, user: *mut c_void) -> c_int>;
 
-/// Limits of one refinement call. Start from `lepp_budget_default()` (no
-/// limits), then set what you need. A limit stops the call between two
+/// Limits of one refinement call. Zero means "no limit" for every field (and
+/// will for fields added later): write `LeppBudget b = {sizeof b};` (C), or
+/// zero it and set `size`, then set what you need. A limit stops the call between two
 /// insertions, so the mesh is always valid and conforming (for Lepp-Bisection
 /// the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
 /// never grow past what the size limits allow, so they bound memory too.
@@ -425,7 +435,7 @@ pub type LeppProgressFn = Option<unsafe extern "C" fn(progress: *const LeppProgr
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct LeppBudget {
-    /// `sizeof(LeppBudget)` (set by `lepp_budget_default()`).
+    /// `sizeof(LeppBudget)`.
     pub size: usize,
     /// Largest number of vertices the mesh may reach; 0 = no limit.
     pub max_vertices: usize,
@@ -637,6 +647,8 @@ impl Versioned for LeppQualityStats {
     const OLDER_SIZES: &'static [usize] = &[std::mem::offset_of!(LeppQualityStats, stop)];
 }
 impl Versioned for LeppQuality {}
+// Never grows: `lepp_quality_params_default()` writes it whole, and cannot know
+// the size an older caller allocated. New parameters get new arguments.
 impl Versioned for LeppQualityParams {}
 impl Versioned for LeppBudget {}
 
@@ -1273,16 +1285,6 @@ fn stop_code(stop: Stop) -> i32 {
     }
 }
 
-/// Fills `*budget` with no limits (and `budget->size`). NULL is ignored.
-#[no_mangle]
-pub unsafe extern "C" fn lepp_budget_default(budget: *mut LeppBudget) {
-    ffi_boundary!(value(), {
-        if !budget.is_null() && budget.is_aligned() {
-            budget.write(LeppBudget::default());
-        }
-    })
-}
-
 impl Default for LeppBudget {
     fn default() -> Self {
         LeppBudget {
@@ -1509,7 +1511,9 @@ pub unsafe extern "C" fn lepp_mesh_refine_quality(
     params: *const LeppQualityParams,
     stats: *mut LeppQualityStats,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_refine_quality", mesh, { refine_quality(mesh, params, std::ptr::null(), stats) })
+    ffi_boundary!(status "lepp_mesh_refine_quality", mesh, {
+        refine_quality(mesh, params, None, std::ptr::null_mut(), std::ptr::null(), stats)
+    })
 }
 
 /// `lepp_mesh_refine_quality()` within `budget` (NULL: no limits beyond
@@ -1524,15 +1528,38 @@ pub unsafe extern "C" fn lepp_mesh_refine_quality_with_budget(
     stats: *mut LeppQualityStats,
 ) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_refine_quality_with_budget", mesh, {
-        refine_quality(mesh, params, budget, stats)
+        refine_quality(mesh, params, None, std::ptr::null_mut(), budget, stats)
+    })
+}
+
+/// `lepp_mesh_refine_quality_with_budget()` where a triangle is also refined
+/// when `refine_if` (see `LeppCriterionFn`; NULL: none) returns non-zero for
+/// it, as if it were above its area bound: a size function, or a quality
+/// measure of your own. No edge floor applies to such triangles, so a
+/// criterion that never says "enough" ends on the vertex budget; the floor of
+/// the angle criterion stays relative to the input's features (lower
+/// `params->min_edge_fraction` when the criterion asks for far shorter edges).
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_refine_quality_by(
+    mesh: *mut LeppMesh,
+    params: *const LeppQualityParams,
+    refine_if: LeppCriterionFn,
+    user: *mut c_void,
+    budget: *const LeppBudget,
+    stats: *mut LeppQualityStats,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_refine_quality_by", mesh, {
+        refine_quality(mesh, params, refine_if, user, budget, stats)
     })
 }
 
 /// # Safety
-/// As [`lepp_mesh_refine_quality_with_budget`].
+/// As [`lepp_mesh_refine_quality_by`].
 unsafe fn refine_quality(
     mesh: *mut LeppMesh,
     params: *const LeppQualityParams,
+    refine_if: LeppCriterionFn,
+    user: *mut c_void,
     budget: *const LeppBudget,
     stats: *mut LeppQualityStats,
 ) -> Res<()> {
@@ -1545,8 +1572,14 @@ unsafe fn refine_quality(
     };
     let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppQualityStats")? };
     let budget = caller_budget(budget)?;
+    let ask = |t: &[[f64; 2]; 3], region: i32| match refine_if {
+        // SAFETY: the caller's callback, under the contract of `LeppCriterionFn`.
+        Some(f) => unsafe { f(t.as_ptr().cast::<f64>(), region, user) != 0 },
+        None => false,
+    };
+    let criterion: Option<crate::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
     // Fails only on bad parameters, before touching the mesh.
-    let s = budget.run(|b| h.mesh.refine_quality_within(&p, b)).map_err(|e| mesh_error(e, h.base))?;
+    let s = budget.run(|b| h.mesh.refine_quality_by(&p, b, criterion)).map_err(|e| mesh_error(e, h.base))?;
     if !stats.is_null() {
         write_versioned(stats, quality_stats(&s), size);
     }

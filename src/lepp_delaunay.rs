@@ -142,7 +142,7 @@ impl QualityParams {
         if self.max_new_vertices > 0 {
             return self.max_new_vertices.min(cap);
         }
-        let crit = Criteria::new(self, mesh);
+        let crit = Criteria::new(self, mesh, None);
         let load: f64 = (0..mesh.num_triangles() as u32)
             .map(|t| {
                 let b = crit.area_bound(mesh.triangle_marker(t));
@@ -216,20 +216,26 @@ impl QualityStats {
     }
 }
 
+/// A caller's own refinement criterion: called with a triangle's corners
+/// (counter-clockwise) and its region marker, true means "refine it". It
+/// acts like an area bound (a size function, say): no edge floor applies.
+pub type Criterion<'u> = &'u dyn Fn(&[[f64; 2]; 3], i32) -> bool;
+
 /// The badness tests.
-struct Criteria {
+struct Criteria<'u> {
     /// cos θ (slack included), or 2 when there is no angle criterion.
     cos_theta: f64,
     max_area: f64,
     regions: Vec<(i32, f64)>,
+    user: Option<Criterion<'u>>,
 }
 
-impl Criteria {
-    fn new(p: &QualityParams, mesh: &Mesh) -> Criteria {
+impl<'u> Criteria<'u> {
+    fn new(p: &QualityParams, mesh: &Mesh, user: Option<Criterion<'u>>) -> Self {
         let cos_theta =
             if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
         let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
-        Criteria { cos_theta, max_area, regions: mesh.region_area.clone() }
+        Criteria { cos_theta, max_area, regions: mesh.region_area.clone(), user }
     }
 
     fn area_bound(&self, region: i32) -> f64 {
@@ -253,9 +259,10 @@ impl Criteria {
         b2 + c2 - a2 > 2.0 * self.cos_theta * (b2 * c2).sqrt()
     }
 
+    /// Too large: above the area bound, or refused by the caller's criterion.
     #[inline]
     fn area_bad(&self, p: &[[f64; 2]; 3], region: i32) -> bool {
-        signed_area(p) > self.area_bound(region)
+        signed_area(p) > self.area_bound(region) || self.user.is_some_and(|f| f(p, region))
     }
 }
 
@@ -287,7 +294,7 @@ enum Rule {
 struct Refiner<'b, 'a> {
     watch: Watch<'b, 'a>,
     params: QualityParams,
-    crit: Criteria,
+    crit: Criteria<'b>,
     ins: Inserter,
     stats: QualityStats,
     /// Targets with a constrained edge (popped first under Alg. 5.2), the rest.
@@ -349,11 +356,27 @@ impl Mesh {
         params: &QualityParams,
         budget: &mut Budget,
     ) -> Result<QualityStats, MeshError> {
+        self.refine_quality_by(params, budget, None)
+    }
+
+    /// [`Mesh::refine_quality_within`] where a triangle is also refined when
+    /// the caller's `criterion` says so (a size function, a quality measure of
+    /// one's own). Such triangles are refined like those above an area bound:
+    /// the vertex budget, not the edge floor, bounds the run, so a criterion
+    /// that never says "enough" ends on the budget. The floor of the angle
+    /// criterion stays relative to the input's features: lower
+    /// `min_edge_fraction` when the criterion asks for edges far shorter.
+    pub fn refine_quality_by(
+        &mut self,
+        params: &QualityParams,
+        budget: &mut Budget,
+        criterion: Option<Criterion>,
+    ) -> Result<QualityStats, MeshError> {
         params.check()?;
         self.clear_marks();
         let newly = self.constrain_features();
         let flips = self.make_delaunay();
-        let mut r = Refiner::new(self, params, Watch::new(budget));
+        let mut r = Refiner::new(self, params, Watch::new(budget), criterion);
         r.stats.newly_constrained_edges = newly;
         r.stats.flips = flips;
         for t in (0..self.tris.len() as u32).rev() {
@@ -641,8 +664,8 @@ impl Mesh {
 }
 
 impl<'b, 'a> Refiner<'b, 'a> {
-    fn new(mesh: &Mesh, params: &QualityParams, watch: Watch<'b, 'a>) -> Self {
-        let crit = Criteria::new(params, mesh);
+    fn new(mesh: &Mesh, params: &QualityParams, watch: Watch<'b, 'a>, user: Option<Criterion<'b>>) -> Self {
+        let crit = Criteria::new(params, mesh, user);
         let floor = params.min_edge_fraction * feature_scale(mesh, &crit);
         let corners = Corners::new(mesh, params.min_angle_deg.to_radians());
         let min_input = corners.angle.iter().copied().fold(std::f64::consts::PI, f64::min);

@@ -37,6 +37,6 @@ pub mod quality;
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};
 pub use error::{MeshError, PslgError};
-pub use lepp_delaunay::{QualityParams, QualityStats, Strategy};
+pub use lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
 pub use mesh::{Mesh, NONE};
 pub use pslg::{Pslg, Region};

@@ -541,3 +541,56 @@ fn real_pslgs_conform() {
         }
     }
 }
+
+/// A size function of the caller's (edges shorter near a corner) through the
+/// criterion callback: every triangle ends within it, the angle bound still
+/// holds, the mesh is graded, and the callback sees the region markers.
+#[test]
+fn caller_criterion_drives_a_graded_mesh() {
+    let pslg = generate::pslg_square_with_holes(1);
+    let mut m = Mesh::from_pslg(&pslg).unwrap();
+    let h = |p: [f64; 2]| 0.01 + 0.2 * (p[0] * p[0] + p[1] * p[1]).sqrt();
+    let longest = |t: &[[f64; 2]; 3]| {
+        let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+        d(t[0], t[1]).max(d(t[1], t[2])).max(d(t[2], t[0]))
+    };
+    let centroid = |t: &[[f64; 2]; 3]| [(t[0][0] + t[1][0] + t[2][0]) / 3.0, (t[0][1] + t[1][1] + t[2][1]) / 3.0];
+    let regions = std::cell::RefCell::new(HashSet::new());
+    let too_big = |t: &[[f64; 2]; 3], region: i32| {
+        regions.borrow_mut().insert(region);
+        longest(t) > h(centroid(t))
+    };
+    // The edge floor is relative to the input's features, not to the size
+    // function, which asks for edges 25x shorter than the input's: off (25°
+    // is below the provable bound of 25.66°, so the run terminates anyway).
+    let p = QualityParams { min_edge_fraction: 0.0, ..params(25.0, Strategy::Improved) };
+    let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&too_big)).unwrap();
+    assert!(s.complete && s.bad_left == 0, "{s:?}");
+    m.verify().unwrap();
+    check_refined(&m, &pslg);
+    assert!(smallest_angle_deg(&m) >= 25.0 - 1e-9);
+    for t in 0..m.num_triangles() as u32 {
+        let q = m.points(t);
+        assert!(longest(&q) <= h(centroid(&q)), "triangle {t} is larger than the size function");
+    }
+    // Graded: small triangles near the origin, large ones far from it.
+    let (mut near, mut far) = (f64::MAX, 0.0f64);
+    for t in 0..m.num_triangles() as u32 {
+        let q = m.points(t);
+        let c = centroid(&q);
+        if c[0] + c[1] < 0.2 {
+            near = near.min(longest(&q));
+        } else if c[0] + c[1] > 1.5 {
+            far = far.max(longest(&q));
+        }
+    }
+    assert!(far > 5.0 * near, "not graded: {near} near the corner, {far} far from it");
+    let markers: HashSet<i32> = (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t)).collect();
+    assert_eq!(*regions.borrow(), markers);
+    // A criterion that never says "enough" ends on the vertex budget.
+    let mut m = Mesh::from_pslg(&pslg).unwrap();
+    let p = QualityParams { max_new_vertices: 500, ..params(20.0, Strategy::Improved) };
+    let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&|_: &[[f64; 2]; 3], _: i32| true)).unwrap();
+    assert!(s.budget_exhausted && s.new_vertices() == 500);
+    m.verify().unwrap();
+}

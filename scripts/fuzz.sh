@@ -13,7 +13,7 @@
 #
 # Toolchain: nightly if rustup has it, else the stable compiler with
 # RUSTC_BOOTSTRAP=1; AddressSanitizer when it builds, else --sanitizer none
-# (FUZZ_SANITIZER=address|none forces one). cargo-fuzz is installed into
+# (FUZZ_SANITIZER=address|none forces one; FUZZ_NIGHTLY=0 forces stable). cargo-fuzz is installed into
 # ~/.cargo/bin if missing. FUZZ_TARGETS="a b" runs a subset. The corpus grows
 # in fuzz/corpus/ (not committed; seeds from fuzz/seeds/ and, when present,
 # the small files of ../shared/data).
@@ -39,7 +39,8 @@ if ! cargo fuzz --version >/dev/null 2>&1; then
     cargo install cargo-fuzz --locked --version '^0.13'
 fi
 TOOLCHAIN=()
-if command -v rustup >/dev/null 2>&1 && rustup run nightly rustc --version >/dev/null 2>&1; then
+if [ "${FUZZ_NIGHTLY:-1}" != 0 ] && command -v rustup >/dev/null 2>&1 &&
+    rustup run nightly rustc --version >/dev/null 2>&1; then
     TOOLCHAIN=(+nightly)
     echo "fuzz.sh: $(rustup run nightly rustc --version)"
 else

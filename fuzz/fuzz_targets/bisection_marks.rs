@@ -40,7 +40,7 @@ fuzz_target!(|input: Input| {
     // Lemma 3.1 (checked only where rounding cannot matter: moderate meshes).
     let well_conditioned = match &input.mesh {
         MeshSpec::Grid { placement, .. } | MeshSpec::Hull { placement, .. } => {
-            placement.offset.is_none() && placement.scale_exp.unsigned_abs() < 40
+            placement.offset.is_none() && placement.exponent().abs() < 40
         }
         MeshSpec::Raw { .. } => true,
     };

@@ -35,17 +35,28 @@ impl Coord {
     }
 }
 
-/// A similarity applied to every coordinate: scale 2^k (k in [-60, 60]) and an
+/// A similarity applied to every coordinate: scale 2^k (k in [-60, 60], or
+/// in [-512, 508] when `wide`, near the ends of the supported range) and an
 /// offset, to reach tiny, huge and badly conditioned (far from the origin) meshes.
 #[derive(Arbitrary, Clone, Copy, Debug)]
 pub struct Placement {
     pub scale_exp: i8,
+    pub wide: bool,
     pub offset: Option<(i8, i8, u8)>,
 }
 
 impl Placement {
+    /// The k of the scale 2^k.
+    pub fn exponent(&self) -> i32 {
+        if self.wide {
+            4 * i32::from(self.scale_exp)
+        } else {
+            i32::from(self.scale_exp.clamp(-60, 60))
+        }
+    }
+
     pub fn apply(&self, p: [f64; 2]) -> [f64; 2] {
-        let s = 2f64.powi(i32::from(self.scale_exp.clamp(-60, 60)));
+        let s = 2f64.powi(self.exponent());
         let (ox, oy) = match self.offset {
             None => (0.0, 0.0),
             Some((x, y, e)) => {

@@ -33,6 +33,7 @@ pub mod mesh;
 pub mod predicates;
 pub mod pslg;
 pub mod quality;
+pub mod vtk;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};

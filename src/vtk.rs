@@ -1,0 +1,974 @@
+//! VTK files: the XML `.vtu` format (UnstructuredGrid, ASCII) written by
+//! [`write_vtu`] and read by [`read_vtu`]; the legacy `.vtk` format read by
+//! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
+//! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
+//! written by [`write_legacy`] (the file of [`crate::io::write_vtk`] plus edge
+//! markers and vertex parents).
+//!
+//! Cell data lepp writes: `region` (the triangle marker), `edge_markers`
+//! (3 components: the marker of the edge opposite corner 0, 1, 2), `parent`
+//! (0-based, see [`Mesh::triangle_parent`]) and the measures of
+//! [`crate::quality::triangle_quality`] (`min_angle`, `max_angle` in degrees,
+//! `aspect_ratio`, `radius_ratio`, `edge_ratio`, `shape`, `scaled_jacobian`,
+//! `area`: vtkMeshQuality's definitions). Point data: `vertex_parents`
+//! (2 components, see [`Mesh::vertex_parents`]). Numbers are written in the
+//! shortest form that reads back exactly, so a written mesh reads back
+//! bit-exact.
+//!
+//! The readers keep the triangles (VTK cell type 5, or 3-point polygons),
+//! skip vertex and line cells (counted in [`VtkMesh::skipped_cells`]), and
+//! take triangle markers from a cell array named `region` and edge markers
+//! from a 3-component cell array named `edge_markers` when the file has
+//! them; z is ignored. Errors name the file and line
+//! ([`ReadError::Syntax`]); faults of the mesh itself (zero area, overlaps)
+//! come as [`ReadError::Mesh`]. Counts in headers are never trusted for
+//! allocation: reservations are capped by the length of the input.
+
+use crate::io::ReadError;
+use crate::mesh::Mesh;
+use crate::quality::{triangle_quality, TriangleQuality};
+use std::io::Write;
+
+/// A mesh read from a VTK file.
+pub struct VtkMesh {
+    pub mesh: Mesh,
+    /// Vertex and line cells that were skipped.
+    pub skipped_cells: usize,
+}
+
+type Measure = fn(&TriangleQuality) -> f64;
+
+/// The per-triangle measures written as cell data, with their array names.
+const MEASURES: [(&str, Measure); 8] = [
+    ("min_angle", |q| q.min_angle),
+    ("max_angle", |q| q.max_angle),
+    ("aspect_ratio", |q| q.aspect_ratio),
+    ("radius_ratio", |q| q.radius_ratio),
+    ("edge_ratio", |q| q.edge_ratio),
+    ("shape", |q| q.shape),
+    ("scaled_jacobian", |q| q.scaled_jacobian),
+    ("area", |q| q.area),
+];
+
+/// The shortest decimal that reads back exactly; a non-finite measure (a
+/// triangle too flat for floating point) as the largest finite double, which
+/// VTK's ASCII parser accepts where it rejects `inf`.
+fn real(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else if x > 0.0 {
+        format!("{:?}", f64::MAX)
+    } else if x < 0.0 {
+        format!("{:?}", f64::MIN)
+    } else {
+        "0".into()
+    }
+}
+
+/// Writes `mesh` as a VTK XML UnstructuredGrid (`.vtu`, ASCII): Float64
+/// points with z = 0, triangles as cell type 5, and the cell and point data
+/// listed in the [module docs](self). Unused vertices are written too
+/// (vertex `i` is point `i`).
+pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
+    let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
+    let mut w = std::io::BufWriter::new(out);
+    let array = |w: &mut std::io::BufWriter<_>, kind: &str, name: &str, comps: usize| {
+        writeln!(w, r#"<DataArray type="{kind}" Name="{name}" NumberOfComponents="{comps}" format="ascii">"#)
+    };
+    writeln!(w, r#"<?xml version="1.0"?>"#)?;
+    writeln!(w, r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#)?;
+    writeln!(w, "<UnstructuredGrid>")?;
+    writeln!(w, r#"<Piece NumberOfPoints="{nv}" NumberOfCells="{nt}">"#)?;
+    writeln!(w, "<PointData>")?;
+    array(&mut w, "Int32", "vertex_parents", 2)?;
+    for v in 0..nv as u32 {
+        let [a, b] = mesh.vertex_parents(v);
+        writeln!(w, "{a} {b}")?;
+    }
+    writeln!(w, "</DataArray>\n</PointData>")?;
+    writeln!(w, r#"<CellData Scalars="region">"#)?;
+    array(&mut w, "Int32", "region", 1)?;
+    for t in 0..nt as u32 {
+        writeln!(w, "{}", mesh.triangle_marker(t))?;
+    }
+    writeln!(w, "</DataArray>")?;
+    array(&mut w, "Int32", "edge_markers", 3)?;
+    for t in 0..nt as u32 {
+        let m = mesh.edge_markers(t);
+        writeln!(w, "{} {} {}", m[0], m[1], m[2])?;
+    }
+    writeln!(w, "</DataArray>")?;
+    array(&mut w, "Int32", "parent", 1)?;
+    for t in 0..nt as u32 {
+        writeln!(w, "{}", mesh.triangle_parent(t))?;
+    }
+    writeln!(w, "</DataArray>")?;
+    let q: Vec<TriangleQuality> = (0..nt as u32).map(|t| triangle_quality(&mesh.points(t))).collect();
+    for (name, value) in MEASURES {
+        array(&mut w, "Float64", name, 1)?;
+        for x in &q {
+            writeln!(w, "{}", real(value(x)))?;
+        }
+        writeln!(w, "</DataArray>")?;
+    }
+    writeln!(w, "</CellData>")?;
+    writeln!(w, "<Points>")?;
+    array(&mut w, "Float64", "Points", 3)?;
+    for p in mesh.vertices() {
+        writeln!(w, "{:?} {:?} 0", p[0], p[1])?;
+    }
+    writeln!(w, "</DataArray>\n</Points>")?;
+    writeln!(w, "<Cells>")?;
+    array(&mut w, "Int64", "connectivity", 1)?;
+    for t in mesh.triangles() {
+        writeln!(w, "{} {} {}", t[0], t[1], t[2])?;
+    }
+    writeln!(w, "</DataArray>")?;
+    array(&mut w, "Int64", "offsets", 1)?;
+    for t in 1..=nt {
+        writeln!(w, "{}", 3 * t)?;
+    }
+    writeln!(w, "</DataArray>")?;
+    array(&mut w, "UInt8", "types", 1)?;
+    for _ in 0..nt {
+        writeln!(w, "5")?;
+    }
+    writeln!(w, "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>")?;
+    w.flush()
+}
+
+/// Writes `mesh` as a legacy `.vtk` file: exactly the file of
+/// [`crate::io::write_vtk`] (POLYDATA; cell data `region`, `parent` and four
+/// quality measures), followed by the cell array `edge_markers`
+/// (3 components) and the point array `vertex_parents` (2 components) as
+/// `FIELD` data, so that [`read_vtk`] gets the edge markers back.
+pub fn write_legacy(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
+    crate::io::write_vtk(mesh, out)?;
+    let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "FIELD FieldData 1\nedge_markers 3 {nt} int")?;
+    for t in 0..nt as u32 {
+        let m = mesh.edge_markers(t);
+        writeln!(w, "{} {} {}", m[0], m[1], m[2])?;
+    }
+    writeln!(w, "POINT_DATA {nv}\nFIELD FieldData 1\nvertex_parents 2 {nv} int")?;
+    for v in 0..nv as u32 {
+        let [a, b] = mesh.vertex_parents(v);
+        writeln!(w, "{a} {b}")?;
+    }
+    w.flush()
+}
+
+/// Capacity for `n` items of at least `bytes_each` bytes of `text`: never
+/// more than the text could hold, whatever a header claims.
+fn cap(n: usize, text: &str, bytes_each: usize) -> usize {
+    n.min(text.len() / bytes_each.max(1) + 1)
+}
+
+/// `a * b`, or an error at `line` when it overflows.
+fn times(file: &str, line: usize, a: usize, b: usize, what: &str) -> Result<usize, ReadError> {
+    a.checked_mul(b).ok_or_else(|| ReadError::Syntax {
+        file: file.into(),
+        line,
+        message: format!("{what}: {a} x {b} overflows"),
+    })
+}
+
+/// Cells before they become triangles: VTK cell type (5 triangle, 7 polygon),
+/// corner indices, and the line that gave them (for errors).
+struct Cells {
+    kind: Vec<u8>,
+    start: Vec<usize>,
+    corners: Vec<i64>,
+    line: Vec<usize>,
+}
+
+/// Cell arrays that lepp reads back.
+#[derive(Default)]
+struct CellArrays {
+    region: Option<(Vec<i64>, usize)>,
+    edge_markers: Option<(Vec<i64>, usize)>,
+}
+
+/// The mesh from points, cells (triangles kept, vertices and lines skipped,
+/// anything else an error) and the cell arrays.
+fn assemble(file: &str, xy: Vec<f64>, cells: &Cells, arrays: CellArrays) -> Result<VtkMesh, ReadError> {
+    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let np = xy.len() / 2;
+    let n = cells.kind.len();
+    let mut tri: Vec<i32> = Vec::with_capacity(3 * n);
+    let mut keep: Vec<usize> = Vec::with_capacity(n);
+    let mut skipped = 0;
+    for c in 0..n {
+        let end = if c + 1 < n { cells.start[c + 1] } else { cells.corners.len() };
+        let corners = &cells.corners[cells.start[c]..end];
+        match cells.kind[c] {
+            1..=4 => {
+                skipped += 1;
+                continue;
+            }
+            5 | 7 if corners.len() == 3 => {}
+            5 | 7 => {
+                return Err(syntax(
+                    cells.line[c],
+                    format!("cell {c} has {} points: only triangles are read", corners.len()),
+                ))
+            }
+            k => return Err(syntax(cells.line[c], format!("cell {c} has VTK cell type {k}: only triangles are read"))),
+        }
+        for &v in corners {
+            if v < 0 || v as u64 >= np as u64 {
+                return Err(syntax(
+                    cells.line[c],
+                    format!("cell {c}: point index {v} out of range (the file has {np} points)"),
+                ));
+            }
+            tri.push(v as i32);
+        }
+        keep.push(c);
+    }
+    let mut mesh = Mesh::from_flat(&xy, &tri, 0).map_err(ReadError::Mesh)?;
+    // Clockwise input is stored with corners 1 and 2 swapped; the edge
+    // markers (opposite corners 1 and 2) must follow.
+    let swapped: Vec<bool> = (0..keep.len()).map(|t| mesh.triangle(t as u32)[1] as i32 != tri[3 * t + 1]).collect();
+    let marker = |v: i64, line: usize, what: &str| {
+        i32::try_from(v).map_err(|_| syntax(line, format!("{what} {v} does not fit in 32 bits")))
+    };
+    if let Some((values, line)) = arrays.region {
+        if values.len() != n {
+            return Err(syntax(line, format!("cell array region has {} values for {n} cells", values.len())));
+        }
+        let m: Vec<i32> = keep.iter().map(|&c| marker(values[c], line, "region")).collect::<Result<_, _>>()?;
+        mesh.set_triangle_markers(&m).map_err(ReadError::Mesh)?;
+    }
+    if let Some((values, line)) = arrays.edge_markers {
+        if values.len() != 3 * n {
+            return Err(syntax(line, format!("cell array edge_markers has {} values for {n} cells", values.len() / 3)));
+        }
+        let mut m = Vec::with_capacity(keep.len());
+        for (t, &c) in keep.iter().enumerate() {
+            let mut e = [0i32; 3];
+            for (i, x) in e.iter_mut().enumerate() {
+                *x = marker(values[3 * c + i], line, "edge marker")?;
+            }
+            if swapped[t] {
+                e.swap(1, 2);
+            }
+            m.push(e);
+        }
+        mesh.set_edge_markers(&m).map_err(ReadError::Mesh)?;
+    }
+    Ok(VtkMesh { mesh, skipped_cells: skipped })
+}
+
+/// An integer value, also from a float-typed array if it is integral.
+fn integer(word: &str) -> Option<i64> {
+    word.parse::<i64>().ok().or_else(|| {
+        let x: f64 = word.parse().ok()?;
+        (x.fract() == 0.0 && x.abs() < 9.0e15).then_some(x as i64)
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Legacy .vtk
+
+/// Whitespace-separated words with their line numbers.
+struct Words<'a> {
+    file: &'a str,
+    lines: std::iter::Enumerate<std::str::Lines<'a>>,
+    current: std::str::SplitWhitespace<'a>,
+    line: usize,
+}
+
+impl<'a> Words<'a> {
+    fn err(&self, line: usize, message: String) -> ReadError {
+        ReadError::Syntax { file: self.file.into(), line, message }
+    }
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        loop {
+            if let Some(w) = self.current.next() {
+                return Some((self.line, w));
+            }
+            let (i, l) = self.lines.next()?;
+            self.line = i + 1;
+            self.current = l.split_whitespace();
+        }
+    }
+
+    /// The next word, not consumed.
+    fn peek(&self) -> Option<(usize, &'a str)> {
+        let mut copy =
+            Words { file: self.file, lines: self.lines.clone(), current: self.current.clone(), line: self.line };
+        copy.next()
+    }
+
+    /// The next word, which must exist.
+    fn word(&mut self, what: &str) -> Result<(usize, &'a str), ReadError> {
+        let line = self.line;
+        self.next().ok_or_else(|| self.err(line, format!("file ends, expected {what}")))
+    }
+
+    fn count(&mut self, what: &str) -> Result<(usize, usize), ReadError> {
+        let (l, w) = self.word(what)?;
+        w.parse().map(|n| (l, n)).map_err(|_| self.err(l, format!("{what}: cannot read {w:?} as a count")))
+    }
+
+    fn int(&mut self, what: &str) -> Result<(usize, i64), ReadError> {
+        let (l, w) = self.word(what)?;
+        integer(w).map(|n| (l, n)).ok_or_else(|| self.err(l, format!("{what}: cannot read {w:?} as an integer")))
+    }
+
+    /// `n` integers (reserving no more than the text can hold).
+    fn ints(&mut self, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, Vec<usize>), ReadError> {
+        let mut v = Vec::with_capacity(cap(n, text, 2));
+        let mut lines = Vec::with_capacity(cap(n, text, 2));
+        for _ in 0..n {
+            let (l, x) = self.int(what)?;
+            v.push(x);
+            lines.push(l);
+        }
+        Ok((v, lines))
+    }
+
+    /// Skips `n` values (no allocation).
+    fn skip(&mut self, n: usize, what: &str) -> Result<(), ReadError> {
+        for _ in 0..n {
+            self.word(what)?;
+        }
+        Ok(())
+    }
+
+    /// Skips the rest of the current line and the lines up to and including
+    /// the next blank one (a `METADATA` block).
+    fn skip_block(&mut self) {
+        for (i, l) in self.lines.by_ref() {
+            self.line = i + 1;
+            if l.trim().is_empty() {
+                break;
+            }
+        }
+        self.current = "".split_whitespace();
+    }
+}
+
+/// Reads a legacy VTK file (ASCII; `POLYDATA` with triangles as `POLYGONS`,
+/// or `UNSTRUCTURED_GRID` with triangles of cell type 5); `file` names it in
+/// errors. Vertex `i` is point `i`; triangle `t` is the `t`-th triangle cell.
+pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
+    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let mut head = text.lines();
+    let first = head.next().unwrap_or("");
+    if !first.trim_start().starts_with("# vtk DataFile Version") {
+        return Err(syntax(1, format!("not a legacy VTK file: expected \"# vtk DataFile Version\", found {first:?}")));
+    }
+    let _title = head.next().ok_or_else(|| syntax(1, "file ends after the first line, expected a title".into()))?;
+    let format = head.next().unwrap_or("").trim();
+    if format.eq_ignore_ascii_case("binary") {
+        return Err(syntax(3, "binary legacy VTK files are not read: write them as ASCII".into()));
+    }
+    if !format.eq_ignore_ascii_case("ascii") {
+        return Err(syntax(3, format!("expected ASCII, found {format:?}")));
+    }
+    let mut lines = text.lines().enumerate();
+    for _ in 0..3 {
+        lines.next();
+    }
+    let mut w = Words { file, lines, current: "".split_whitespace(), line: 3 };
+    let mut dataset: Option<(usize, String)> = None;
+    let mut xy: Option<Vec<f64>> = None;
+    // POLYDATA blocks by kind (vertices, lines, polygons, strips); CELLS and CELL_TYPES.
+    let mut blocks: [Option<CellBlock>; 4] = Default::default();
+    let mut cells: Option<CellBlock> = None;
+    let mut types: Option<(Vec<i64>, Vec<usize>, usize)> = None;
+    let mut arrays = CellArrays::default();
+    // The section attributes belong to: (is cell data, count, line).
+    let mut section: Option<(bool, usize, usize)> = None;
+    while let Some((l, key)) = w.next() {
+        let upper = key.to_ascii_uppercase();
+        if dataset.is_none() && upper != "DATASET" && upper != "FIELD" {
+            return Err(syntax(l, format!("expected DATASET, found {key:?}")));
+        }
+        match upper.as_str() {
+            "DATASET" => {
+                let (_, kind) = w.word("a dataset type")?;
+                let kind = kind.to_ascii_uppercase();
+                if kind != "POLYDATA" && kind != "UNSTRUCTURED_GRID" {
+                    return Err(syntax(l, format!("DATASET {kind}: only POLYDATA and UNSTRUCTURED_GRID are read")));
+                }
+                dataset = Some((l, kind));
+            }
+            "POINTS" => {
+                let (_, n) = w.count("the number of points")?;
+                w.word("the point data type")?;
+                let mut v = Vec::with_capacity(cap(n, text, 6).saturating_mul(2));
+                for k in 0..times(file, l, 3, n, "POINTS")? {
+                    let (lx, x) = w.next().ok_or_else(|| {
+                        syntax(w.line, format!("POINTS (line {l}) promises {n} points, the file ends after {}", k / 3))
+                    })?;
+                    let x: f64 = x.parse().map_err(|_| {
+                        let read = k / 3;
+                        syntax(lx, format!("point coordinate: cannot read {x:?} (POINTS, line {l}, promises {n} points; {read} read)"))
+                    })?;
+                    if k % 3 != 2 {
+                        v.push(x);
+                    }
+                }
+                xy = Some(v);
+            }
+            "VERTICES" | "LINES" | "POLYGONS" | "TRIANGLE_STRIPS" | "CELLS" => {
+                let (_, a) = w.count("the number of cells")?;
+                let (_, b) = w.count("the size of the cell list")?;
+                let block = read_cells(&mut w, text, a, b, l)?;
+                let slot = match upper.as_str() {
+                    "VERTICES" => &mut blocks[0],
+                    "LINES" => &mut blocks[1],
+                    "POLYGONS" => &mut blocks[2],
+                    "TRIANGLE_STRIPS" => &mut blocks[3],
+                    _ => &mut cells,
+                };
+                *slot = Some(block);
+            }
+            "CELL_TYPES" => {
+                let (_, n) = w.count("the number of cell types")?;
+                let (v, lines) = w.ints(n, "cell type", text)?;
+                types = Some((v, lines, l));
+            }
+            "CELL_DATA" | "POINT_DATA" => {
+                let (_, n) = w.count("the number of values")?;
+                section = Some((upper == "CELL_DATA", n, l));
+            }
+            "SCALARS"
+            | "VECTORS"
+            | "NORMALS"
+            | "TENSORS"
+            | "TEXTURE_COORDINATES"
+            | "COLOR_SCALARS"
+            | "GLOBAL_IDS"
+            | "PEDIGREE_IDS"
+            | "LOOKUP_TABLE" => {
+                let Some((is_cell, n, _)) = section else {
+                    return Err(syntax(l, format!("{key} before CELL_DATA or POINT_DATA")));
+                };
+                let (_, name) = w.word("an array name")?;
+                let comps = match upper.as_str() {
+                    "SCALARS" => {
+                        w.word("a data type")?;
+                        // The optional component count (same line), then the
+                        // LOOKUP_TABLE line (VTK requires it; lepp does not).
+                        let mut comps = 1;
+                        if let Some((lc, c)) = w.peek() {
+                            if lc == l && c.parse::<usize>().is_ok_and(|k| (1..=4).contains(&k)) {
+                                comps = w.count("the number of components")?.1;
+                            }
+                        }
+                        if w.peek().is_some_and(|(_, t)| t.eq_ignore_ascii_case("LOOKUP_TABLE")) {
+                            w.next();
+                            w.word("a lookup table name")?;
+                        }
+                        comps
+                    }
+                    "VECTORS" | "NORMALS" => {
+                        w.word("a data type")?;
+                        3
+                    }
+                    "TENSORS" => {
+                        w.word("a data type")?;
+                        9
+                    }
+                    "TEXTURE_COORDINATES" => {
+                        let (_, d) = w.count("the texture dimension")?;
+                        w.word("a data type")?;
+                        d.min(3)
+                    }
+                    "COLOR_SCALARS" => w.count("the number of colour components")?.1.min(4),
+                    "LOOKUP_TABLE" => {
+                        // A lookup table's own data: size RGBA entries.
+                        let (_, size) = w.count("the lookup table size")?;
+                        w.skip(times(file, l, 4, size, "lookup table")?, "lookup table entries")?;
+                        continue;
+                    }
+                    _ => {
+                        w.word("a data type")?;
+                        1
+                    }
+                };
+                attribute(&mut w, text, is_cell, name, comps, n, l, &mut arrays)?;
+            }
+            "FIELD" => {
+                w.word("a field name")?;
+                let (_, k) = w.count("the number of arrays")?;
+                for _ in 0..k {
+                    // VTK 9 follows an array's values with its METADATA block.
+                    while w.peek().is_some_and(|(_, m)| m.eq_ignore_ascii_case("METADATA")) {
+                        w.next();
+                        w.skip_block();
+                    }
+                    let (la, name) = w.word("an array name")?;
+                    if name == "NULL_ARRAY" {
+                        continue;
+                    }
+                    let (_, comps) = w.count("the number of components")?;
+                    let (_, tuples) = w.count("the number of tuples")?;
+                    w.word("a data type")?;
+                    let is_cell = section.is_some_and(|s| s.0) && dataset.is_some();
+                    attribute(&mut w, text, is_cell, name, comps, tuples, la, &mut arrays)?;
+                }
+            }
+            "METADATA" => w.skip_block(),
+            _ => return Err(syntax(l, format!("unknown keyword {key:?}"))),
+        }
+    }
+    let Some((dl, kind)) = dataset else { return Err(syntax(w.line, "no DATASET in the file".into())) };
+    let xy = xy.ok_or_else(|| syntax(dl, "no POINTS".into()))?;
+    let mut all = Cells { kind: Vec::new(), start: Vec::new(), corners: Vec::new(), line: Vec::new() };
+    fn append(all: &mut Cells, (start, corners, lines): CellBlock, kind: &dyn Fn(usize) -> u8) {
+        let base = all.corners.len();
+        for (c, s) in start.into_iter().enumerate() {
+            all.kind.push(kind(c));
+            all.start.push(base + s);
+            all.line.push(lines[c]);
+        }
+        all.corners.extend(corners);
+    }
+    if kind == "POLYDATA" {
+        if cells.is_some() || types.is_some() {
+            return Err(syntax(dl, "CELLS and CELL_TYPES belong to an UNSTRUCTURED_GRID, not POLYDATA".into()));
+        }
+        for (k, code) in [1u8, 3, 7, 6].into_iter().enumerate() {
+            if let Some(b) = blocks[k].take() {
+                append(&mut all, b, &|_| code);
+            }
+        }
+    } else {
+        if blocks.iter().any(Option::is_some) {
+            return Err(syntax(dl, "VERTICES, LINES, POLYGONS belong to POLYDATA, not an UNSTRUCTURED_GRID".into()));
+        }
+        let c = cells.ok_or_else(|| syntax(dl, "no CELLS".into()))?;
+        let (t, tl, tline) = types.ok_or_else(|| syntax(dl, "no CELL_TYPES".into()))?;
+        if t.len() != c.0.len() {
+            return Err(syntax(tline, format!("{} cell types for {} cells", t.len(), c.0.len())));
+        }
+        for (k, &x) in t.iter().enumerate() {
+            if !(0..=255).contains(&x) {
+                return Err(syntax(tl[k], format!("cell type {x}")));
+            }
+        }
+        append(&mut all, c, &|k| t[k] as u8);
+    }
+    if let Some((true, n, l)) = section.filter(|s| s.0) {
+        if n != all.kind.len() && (arrays.region.is_some() || arrays.edge_markers.is_some()) {
+            return Err(syntax(l, format!("CELL_DATA {n} for {} cells", all.kind.len())));
+        }
+    }
+    assemble(file, xy, &all, arrays)
+}
+
+/// Cell starts in the corner list, corners, and the line of each cell.
+type CellBlock = (Vec<usize>, Vec<i64>, Vec<usize>);
+
+/// A cell list: `a` cells in `b` integers (`k i1 .. ik` each), or VTK 5.1's
+/// `a` offsets and `b` connectivity entries in `OFFSETS`/`CONNECTIVITY`.
+/// Returns each cell's start in the corner list, the corners, and each cell's line.
+fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Result<CellBlock, ReadError> {
+    if w.peek().is_some_and(|(_, k)| k.eq_ignore_ascii_case("OFFSETS")) {
+        w.next();
+        w.word("the offsets type")?;
+        let (offsets, olines) = w.ints(a, "offset", text)?;
+        let (lc, k) = w.word("CONNECTIVITY")?;
+        if !k.eq_ignore_ascii_case("CONNECTIVITY") {
+            return Err(w.err(lc, format!("expected CONNECTIVITY, found {k:?}")));
+        }
+        w.word("the connectivity type")?;
+        let (corners, clines) = w.ints(b, "point index", text)?;
+        if offsets.first().is_some_and(|&o| o != 0) || offsets.last().is_some_and(|&o| o as u64 != b as u64) {
+            return Err(w.err(line, format!("offsets must run from 0 to {b}")));
+        }
+        let mut start = Vec::with_capacity(offsets.len().saturating_sub(1));
+        let mut lines = Vec::with_capacity(start.capacity());
+        for k in 0..offsets.len().saturating_sub(1) {
+            if offsets[k + 1] < offsets[k] {
+                return Err(w.err(olines[k + 1], format!("offset {} is below the one before it", offsets[k + 1])));
+            }
+            start.push(offsets[k] as usize);
+            lines.push(clines.get(offsets[k] as usize).copied().unwrap_or(olines[k]));
+        }
+        return Ok((start, corners, lines));
+    }
+    let mut start = Vec::with_capacity(cap(a, text, 2));
+    let mut lines = Vec::with_capacity(cap(a, text, 2));
+    let mut corners = Vec::with_capacity(cap(b, text, 2));
+    let mut used = 0usize;
+    for c in 0..a {
+        let (l, k) = w.count("the number of points of a cell")?;
+        used = used.saturating_add(k).saturating_add(1);
+        if used > b {
+            return Err(w.err(l, format!("cell {c} passes the list size {b} of the header (line {line})")));
+        }
+        start.push(corners.len());
+        lines.push(l);
+        for _ in 0..k {
+            corners.push(w.int("point index")?.1);
+        }
+    }
+    if used != b {
+        return Err(w.err(w.line, format!("the cells use {used} integers, the header (line {line}) says {b}")));
+    }
+    Ok((start, corners, lines))
+}
+
+/// Reads (if lepp uses it) or skips an attribute array of `n` tuples of `comps` values.
+#[allow(clippy::too_many_arguments)]
+fn attribute(
+    w: &mut Words,
+    text: &str,
+    is_cell: bool,
+    name: &str,
+    comps: usize,
+    n: usize,
+    line: usize,
+    arrays: &mut CellArrays,
+) -> Result<(), ReadError> {
+    let total = times(w.file, line, comps, n, name)?;
+    let slot = match (is_cell, name, comps) {
+        (true, "region", 1) => &mut arrays.region,
+        (true, "edge_markers", 3) => &mut arrays.edge_markers,
+        _ => return w.skip(total, &format!("values of array {name}")),
+    };
+    let (values, _) = w.ints(total, &format!("value of array {name}"), text)?;
+    *slot = Some((values, line));
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// XML .vtu
+
+/// A `<DataArray>` found in the file.
+struct XmlArray<'a> {
+    /// The enclosing element: Points, Cells, CellData, PointData.
+    parent: String,
+    name: String,
+    comps: usize,
+    /// Byte range of its text and the offset of its tag.
+    body: std::ops::Range<usize>,
+    tag: usize,
+    text: &'a str,
+}
+
+/// Line number of byte `offset`.
+fn line_at(text: &str, offset: usize) -> usize {
+    1 + text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count()
+}
+
+/// `name="value"` pairs of a tag's inside (after its name).
+fn attributes(inside: &str) -> Vec<(&str, &str)> {
+    let mut out = Vec::new();
+    let mut rest = inside;
+    while let Some(eq) = rest.find('=') {
+        let name = rest[..eq].trim();
+        let after = rest[eq + 1..].trim_start();
+        let Some(q) = after.chars().next().filter(|c| *c == '"' || *c == '\'') else { break };
+        let Some(end) = after[1..].find(q) else { break };
+        out.push((name, &after[1..1 + end]));
+        rest = &after[end + 2..];
+    }
+    out
+}
+
+impl<'a> XmlArray<'a> {
+    /// The words of the body with their byte offsets in the file.
+    fn words(&self) -> impl Iterator<Item = (usize, &'a str)> + 'a {
+        let (text, end) = (self.text, self.body.end);
+        let bytes = text.as_bytes();
+        let mut i = self.body.start;
+        std::iter::from_fn(move || {
+            while i < end && bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            if i >= end {
+                return None;
+            }
+            let s = i;
+            while i < end && !bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            Some((s, &text[s..i]))
+        })
+    }
+
+    /// The values, exactly `n` of them, parsed by `parse`.
+    fn values<T>(&self, file: &str, n: usize, parse: impl Fn(&str) -> Option<T>) -> Result<Vec<T>, ReadError> {
+        let err = |offset: usize, message: String| ReadError::Syntax {
+            file: file.into(),
+            line: line_at(self.text, offset),
+            message,
+        };
+        let mut out = Vec::with_capacity(cap(n, &self.text[self.body.clone()], 2));
+        for (at, word) in self.words() {
+            if out.len() == n {
+                return Err(err(at, format!("DataArray {}: more than the {n} values the header promises", self.name)));
+            }
+            out.push(parse(word).ok_or_else(|| err(at, format!("DataArray {}: cannot read {word:?}", self.name)))?);
+        }
+        if out.len() != n {
+            return Err(err(
+                self.body.end,
+                format!("DataArray {}: {} values, the header promises {n}", self.name, out.len()),
+            ));
+        }
+        Ok(out)
+    }
+
+    /// The line of each value whose index is in `at` (increasing).
+    fn lines_of(&self, at: &[usize]) -> Vec<usize> {
+        let mut out = Vec::with_capacity(at.len());
+        let (mut line, mut last) = (line_at(self.text, self.body.start), self.body.start);
+        let bytes = self.text.as_bytes();
+        for (k, (off, _)) in self.words().enumerate() {
+            line += bytes[last..off].iter().filter(|&&b| b == b'\n').count();
+            last = off;
+            while out.len() < at.len() && at[out.len()] == k {
+                out.push(line);
+            }
+            if out.len() == at.len() {
+                break;
+            }
+        }
+        out.resize(at.len(), line);
+        out
+    }
+}
+
+/// Reads a VTK XML UnstructuredGrid file (`.vtu`, one piece, ASCII data
+/// arrays; binary, appended and compressed data are refused with a message);
+/// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
+/// `t`-th triangle cell.
+pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
+    let err =
+        |offset: usize, message: String| ReadError::Syntax { file: file.into(), line: line_at(text, offset), message };
+    let mut stack: Vec<String> = Vec::new();
+    let mut arrays: Vec<XmlArray> = Vec::new();
+    let mut piece: Option<(usize, usize, usize)> = None;
+    let mut seen_root = false;
+    let mut pos = 0;
+    let mut open_array: Option<XmlArray> = None;
+    let mut body_done = false;
+    while let Some(k) = text[pos..].find('<') {
+        let at = pos + k;
+        let rest = &text[at..];
+        if rest.starts_with("<!--") {
+            let end = rest.find("-->").ok_or_else(|| err(at, "comment without -->".into()))?;
+            pos = at + end + 3;
+            continue;
+        }
+        if rest.starts_with("<?") || rest.starts_with("<!") {
+            let end = rest.find('>').ok_or_else(|| err(at, "unterminated declaration".into()))?;
+            pos = at + end + 1;
+            continue;
+        }
+        let end = rest.find('>').ok_or_else(|| err(at, "tag without >".into()))?;
+        let tag = &rest[1..end];
+        pos = at + end + 1;
+        if let Some(name) = tag.strip_prefix('/') {
+            let name = name.trim();
+            match stack.pop() {
+                Some(open) if open == name => {}
+                Some(open) => return Err(err(at, format!("</{name}> closes <{open}>"))),
+                None => return Err(err(at, format!("</{name}> without an opening tag"))),
+            }
+            if name == "DataArray" && stack.last().map(String::as_str) != Some("DataArray") {
+                if let Some(mut a) = open_array.take() {
+                    if !body_done {
+                        a.body.end = at;
+                    }
+                    arrays.push(a);
+                }
+            }
+            continue;
+        }
+        let self_closing = tag.ends_with('/');
+        let tag = tag.trim_end_matches('/');
+        let name_end = tag.find(|c: char| c.is_ascii_whitespace()).unwrap_or(tag.len());
+        let (name, attrs) = (&tag[..name_end], attributes(&tag[name_end..]));
+        let get = |key: &str| attrs.iter().find(|a| a.0 == key).map(|a| a.1);
+        if !seen_root {
+            if name != "VTKFile" {
+                return Err(err(at, format!("not a VTK XML file: expected <VTKFile>, found <{name}>")));
+            }
+            if get("type") != Some("UnstructuredGrid") {
+                return Err(err(at, format!("VTKFile type {:?}: only UnstructuredGrid (.vtu) is read", get("type"))));
+            }
+            seen_root = true;
+        }
+        if let Some(a) = open_array.as_mut() {
+            // Children of a DataArray (VTK's <InformationKey>) end its data.
+            if !body_done {
+                a.body.end = at;
+                body_done = true;
+            }
+            if !self_closing {
+                stack.push(name.to_string());
+            }
+            continue;
+        }
+        match name {
+            "Piece" => {
+                if piece.is_some() {
+                    return Err(err(at, "a second <Piece>: only single-piece files are read".into()));
+                }
+                let count = |key: &str| -> Result<usize, ReadError> {
+                    let v = get(key).ok_or_else(|| err(at, format!("<Piece> without {key}")))?;
+                    v.trim().parse().map_err(|_| err(at, format!("{key}={v:?}: not a count")))
+                };
+                piece = Some((count("NumberOfPoints")?, count("NumberOfCells")?, at));
+            }
+            "DataArray" => {
+                let format = get("format").unwrap_or("ascii");
+                if format != "ascii" {
+                    return Err(err(
+                        at,
+                        format!(
+                            "DataArray format=\"{format}\": only ascii data arrays are read (write the file as ASCII)"
+                        ),
+                    ));
+                }
+                let comps = match get("NumberOfComponents") {
+                    None => 1,
+                    Some(c) => c.trim().parse().map_err(|_| err(at, format!("NumberOfComponents={c:?}")))?,
+                };
+                let a = XmlArray {
+                    parent: stack.last().cloned().unwrap_or_default(),
+                    name: get("Name").or(stack.last().map(String::as_str)).unwrap_or("").to_string(),
+                    comps,
+                    // The end is set at the first child or the closing tag.
+                    body: pos..pos,
+                    tag: at,
+                    text,
+                };
+                if self_closing {
+                    arrays.push(a);
+                } else {
+                    open_array = Some(a);
+                    body_done = false;
+                }
+            }
+            "AppendedData" => return Err(err(at, "appended data is not read: write the file as ASCII".into())),
+            _ => {}
+        }
+        if !self_closing {
+            stack.push(name.to_string());
+        }
+    }
+    if !seen_root {
+        return Err(err(0, "not a VTK XML file: no <VTKFile>".into()));
+    }
+    if let Some(open) = stack.last() {
+        return Err(err(text.len(), format!("file ends inside <{open}>")));
+    }
+    let (np, nc, piece_at) = piece.ok_or_else(|| err(text.len(), "no <Piece>".into()))?;
+    let find = |parent: &str, name: Option<&str>| {
+        arrays.iter().find(|a| a.parent == parent && name.map_or(true, |n| a.name == n))
+    };
+    let points = find("Points", None).ok_or_else(|| err(piece_at, "no <Points> DataArray".into()))?;
+    if points.comps != 3 {
+        return Err(err(points.tag, format!("points have {} components, expected 3", points.comps)));
+    }
+    let p = points
+        .values(file, times(file, line_at(text, piece_at), 3, np, "NumberOfPoints")?, |w| w.parse::<f64>().ok())?;
+    let xy: Vec<f64> = p.chunks_exact(3).flat_map(|c| [c[0], c[1]]).collect();
+    let cell =
+        |name: &str| find("Cells", Some(name)).ok_or_else(|| err(piece_at, format!("no Cells DataArray {name}")));
+    let (conn, offs, types) = (cell("connectivity")?, cell("offsets")?, cell("types")?);
+    let offsets = offs.values(file, nc, integer)?;
+    let kinds = types.values(file, nc, |w| w.parse::<u8>().ok())?;
+    let mut start = Vec::with_capacity(nc);
+    let mut prev = 0i64;
+    for (c, &o) in offsets.iter().enumerate() {
+        if o < prev {
+            let line = offs.lines_of(&[c])[0];
+            return Err(ReadError::Syntax {
+                file: file.into(),
+                line,
+                message: format!("offset {o} of cell {c} is below the one before it ({prev})"),
+            });
+        }
+        start.push(prev as usize);
+        prev = o;
+    }
+    let (total, found) = (prev as u64, conn.words().count());
+    if total != found as u64 {
+        return Err(ReadError::Syntax {
+            file: file.into(),
+            line: offs.lines_of(&[nc.saturating_sub(1)])[0],
+            message: format!("the offsets end at {total}, the connectivity array has {found} values"),
+        });
+    }
+    let corners = conn.values(file, found, integer)?;
+    let line = conn.lines_of(&start);
+    let cells = Cells { kind: kinds, start, corners, line };
+    let mut cd = CellArrays::default();
+    for a in arrays.iter().filter(|a| a.parent == "CellData") {
+        let slot = match (a.name.as_str(), a.comps) {
+            ("region", 1) => &mut cd.region,
+            ("edge_markers", 3) => &mut cd.edge_markers,
+            _ => continue,
+        };
+        *slot = Some((
+            a.values(file, times(file, line_at(text, a.tag), a.comps, nc, &a.name)?, integer)?,
+            line_at(text, a.tag),
+        ));
+    }
+    assemble(file, xy, &cells, cd)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Mesh {
+        let mut m = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &[[0, 1, 2], [0, 2, 3]])
+            .unwrap();
+        m.set_triangle_markers(&[4, 5]).unwrap();
+        m.set_edge_markers(&[[7, 0, 8], [0, 9, 0]]).unwrap();
+        m
+    }
+
+    #[test]
+    fn vtu_round_trip() {
+        let m = square();
+        let mut out = Vec::new();
+        write_vtu(&m, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let back = read_vtu("sq.vtu", &text).unwrap().mesh;
+        assert_eq!(back.vertices(), m.vertices());
+        for t in 0..2 {
+            assert_eq!(back.triangle(t), m.triangle(t));
+            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
+            assert_eq!(back.edge_markers(t), m.edge_markers(t));
+        }
+    }
+
+    #[test]
+    fn legacy_round_trip() {
+        let m = square();
+        let mut out = Vec::new();
+        write_legacy(&m, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let back = read_vtk("sq.vtk", &text).unwrap().mesh;
+        assert_eq!(back.vertices(), m.vertices());
+        for t in 0..2 {
+            assert_eq!(back.triangle(t), m.triangle(t));
+            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
+            assert_eq!(back.edge_markers(t), m.edge_markers(t));
+        }
+    }
+
+    #[test]
+    fn clockwise_cells_keep_their_edge_markers() {
+        let text = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1 0 0 0 1 0\n\
+                    POLYGONS 1 4\n3 0 2 1\nCELL_DATA 1\nFIELD f 1\nedge_markers 3 1 int\n1 2 3\n";
+        let m = read_vtk("cw.vtk", text).unwrap().mesh;
+        assert_eq!(m.triangle(0), [0, 1, 2]);
+        assert_eq!(m.edge_markers(0), [1, 3, 2]);
+    }
+}

@@ -311,6 +311,10 @@ pub enum SvgColour {
     MinAngle,
     /// Region id (triangle marker), one hue per id.
     Region,
+    /// Refinement level read from the triangle markers (the caller stores
+    /// each triangle's level there, e.g. bisections since the input mesh):
+    /// pale yellow at 0 through green to dark blue at `max` and above.
+    Level { max: i32 },
 }
 
 /// Writes `mesh` as an SVG picture `width` pixels wide (y up, as in the
@@ -349,6 +353,7 @@ pub fn write_svg(mesh: &Mesh, colour: SvgColour, width: f64, out: &mut impl std:
         let fill = match colour {
             SvgColour::MinAngle => angle_colour(crate::geometry::min_angle(&mesh.points(t)).to_degrees()),
             SvgColour::Region => region_colour(mesh.triangle_marker(t)),
+            SvgColour::Level { max } => level_colour(mesh.triangle_marker(t), max),
         };
         writeln!(
             w,
@@ -378,6 +383,12 @@ fn angle_colour(deg: f64) -> String {
     let s = (deg / 60.0).clamp(0.0, 1.0);
     let (r, g) = if s < 0.5 { (255.0, 510.0 * s) } else { (510.0 * (1.0 - s), 255.0) };
     format!("rgb({:.0},{:.0},80)", r, g)
+}
+
+/// Pale yellow (level 0) – green – dark blue (level `max`), a sequential scale.
+fn level_colour(level: i32, max: i32) -> String {
+    let s = (f64::from(level) / f64::from(max.max(1))).clamp(0.0, 1.0);
+    format!("hsl({:.0},70%,{:.0}%)", 60.0 + 180.0 * s, 85.0 - 55.0 * s)
 }
 
 /// A distinct pastel hue per region id (golden-angle steps).

@@ -1,6 +1,7 @@
 //! The `lepp` command end to end: runs the built binary on files it writes to
 //! a temporary directory and checks outputs and exit codes.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -172,6 +173,8 @@ fn bad_flags_exit_2() {
         vec!["mesh", &sq, "--strategy", "best", "-o", "x.vtk"],
         vec!["mesh", &sq, "--frobnicate", "-o", "x.vtk"],
         vec!["mesh", &sq, "--colour", "pink", "-o", "x.svg"],
+        vec!["mesh", &sq, "--colour", "level", "-o", "x.svg"],
+        vec!["mesh", &sq, "-o", "x.vtp"],
         vec!["refine", "m", "-o", "x.vtk"],
         vec!["refine", "m", "--area", "1", "--angle", "20", "-o", "x.vtk"],
         vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
@@ -253,4 +256,137 @@ fn msh_in_and_out() {
     assert!(err.contains("bad.msh:3:"), "{err}");
     let o = lepp(&["mesh", &p(&d, "m.msh"), "-o", &p(&d, "x.vtk")]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+}
+
+#[test]
+fn vtk_files_in_and_out() {
+    let d = tmp("vtk");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.01", "-o", &p(&d, "m.vtu")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let vtu = std::fs::read_to_string(d.join("m.vtu")).unwrap();
+    assert!(vtu.starts_with("<?xml") && vtu.contains(r#"<VTKFile type="UnstructuredGrid""#), "{vtu}");
+    let m = lepp::vtk::read_vtu("m.vtu", &vtu).unwrap().mesh;
+    m.verify().unwrap();
+    assert!((0..m.num_triangles() as u32).all(|t| m.triangle_marker(t) == 3));
+    let o = lepp(&["quality", &p(&d, "m.vtu")]);
+    let (q, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(q.contains(&format!("{} triangles", m.num_triangles())), "{q}");
+    // VTK numbers cells from 0: --mark takes 0-based indices here.
+    std::fs::write(d.join("marks.txt"), "0 1\n").unwrap();
+    let o = lepp(&["refine", &p(&d, "m.vtu"), "--mark", &p(&d, "marks.txt"), "-o", &p(&d, "r.vtk")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(out.contains("2 targets"), "{out}");
+    let r = lepp::vtk::read_vtk("r.vtk", &std::fs::read_to_string(d.join("r.vtk")).unwrap()).unwrap().mesh;
+    r.verify().unwrap();
+    assert!(r.num_triangles() > m.num_triangles());
+    // The hole's markers (2) survive .vtu -> .vtk.
+    assert!((0..r.num_triangles() as u32).any(|t| r.edge_markers(t).contains(&2)));
+    let o = lepp(&["refine", &p(&d, "r.vtk"), "--near", "0.5,0.5,0.2", "-o", &p(&d, "r2.vtu")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&["quality", &p(&d, "r2.vtu")]);
+    assert!(o.status.success() && text(&o).0.contains("R_QE"), "{:?}", text(&o));
+    // Malformed: exit 1 with file and line; a VTK file is no PSLG: exit 2.
+    let at = vtu.find("<Points>").unwrap();
+    let line = vtu[..at].lines().count() + 3; // <Points>, <DataArray>, then the first point
+    let tag = r#"Name="Points" NumberOfComponents="3" format="ascii">"#;
+    let bad = vtu.replacen(tag, &format!("{tag}\n0 zero 0"), 1);
+    std::fs::write(d.join("bad.vtu"), bad).unwrap();
+    let o = lepp(&["quality", &p(&d, "bad.vtu")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("bad.vtu:{line}: DataArray Points: cannot read \"zero\"")), "{err}");
+    let o = lepp(&["mesh", &p(&d, "m.vtu"), "-o", &p(&d, "x.vtk")]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+}
+
+#[test]
+fn svg_coloured_by_refinement_level() {
+    let d = tmp("level");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.01", "-o", &p(&d, "m.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&[
+        "refine",
+        &p(&d, "m"),
+        "--near",
+        "0.2,0.2,0.05",
+        "--rounds",
+        "4",
+        "--colour",
+        "level",
+        "-o",
+        &p(&d, "l.svg"),
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let top: u32 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("refinement levels 0.."))
+        .unwrap_or_else(|| panic!("no levels line in\n{out}"))
+        .parse()
+        .unwrap();
+    // Four rounds at a point: at least one bisection per round there.
+    assert!(top >= 4, "{out}");
+    let svg = std::fs::read_to_string(d.join("l.svg")).unwrap();
+    let fills: std::collections::BTreeSet<&str> =
+        svg.split("fill=\"").skip(1).filter_map(|f| f.split('"').next()).filter(|f| f.starts_with("hsl(")).collect();
+    assert!(fills.len() as u32 > top / 2 && fills.contains("hsl(60,70%,85%)"), "{fills:?}");
+}
+
+/// Enough work that the budget callback fires (every 1024 insertions).
+fn big_mesh(d: &std::path::Path) -> String {
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(d, "sq.poly"), "-q", "30", "-a", "0.0001", "-o", &p(d, "big.vtu")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(!err.contains('\r') && !err.contains("Lepp-Delaunay"), "progress while piped: {err:?}");
+    p(d, "big.vtu")
+}
+
+#[test]
+fn no_progress_when_piped() {
+    let d = tmp("piped");
+    let big = big_mesh(&d);
+    let o = lepp(&["refine", &big, "--area", "0.00005", "--rounds", "2", "-o", &p(&d, "fine.vtu")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(!err.contains('\r') && !err.contains("targets"), "progress while piped: {err:?}");
+    assert!(!out.contains('\r'), "{out:?}");
+}
+
+/// On a terminal (a pseudo-terminal from util-linux `script`), the
+/// progress line is drawn with `\r`, and `--quiet` turns it off.
+#[test]
+fn progress_on_a_terminal() {
+    if Command::new("script").arg("--version").output().map(|o| !o.status.success()).unwrap_or(true) {
+        let _ = writeln!(
+            std::io::stderr(),
+            "\n*** SKIPPED: util-linux `script` not installed; terminal progress not checked ***\n"
+        );
+        return;
+    }
+    let d = tmp("tty");
+    let big = big_mesh(&d);
+    let run = |quiet: bool| {
+        let cmd = format!(
+            "'{}' refine '{big}' --area 0.00005 --rounds 2 -o '{}'{}",
+            env!("CARGO_BIN_EXE_lepp"),
+            p(&d, "fine.vtu"),
+            if quiet { " --quiet" } else { "" }
+        );
+        let o = Command::new("script").args(["-qec", &cmd, "/dev/null"]).output().expect("run script");
+        let (out, err) = text(&o);
+        assert!(o.status.success(), "{out}{err}");
+        out
+    };
+    let out = run(false);
+    assert!(out.contains("\rround 1/2 [") && out.contains("targets"), "no progress line on a terminal: {out:?}");
+    assert!(out.contains("round 2: "), "{out:?}");
+    let out = run(true);
+    // (The terminal turns each \n into \r\n; a progress line starts with \r.)
+    assert!(!out.contains("\rround 1/2"), "--quiet: {out:?}");
 }

@@ -1,11 +1,13 @@
 //! `lepp mesh`, `lepp refine`, `lepp quality`: the library on Triangle-format
-//! files and gmsh `.msh`, output as VTK, SVG, Triangle `.node`/`.ele` or gmsh
-//! `.msh` (MSH 4.1).
+//! files, gmsh `.msh` and VTK `.vtk`/`.vtu`, output as VTK (legacy or XML),
+//! SVG, Triangle `.node`/`.ele` or gmsh `.msh` (MSH 4.1).
 
+use crate::progress::Bar;
 use crate::{check_flags, option, CliError};
 use lepp::gmsh::{read_msh, write_msh};
-use lepp::io::{read_ele, read_node, read_poly, write_node_ele, write_svg, write_vtk, NodeFile, SvgColour};
+use lepp::io::{read_ele, read_node, read_poly, write_node_ele, write_svg, NodeFile, SvgColour};
 use lepp::quality::angle_histogram;
+use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu};
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::path::{Path, PathBuf};
 
@@ -22,11 +24,20 @@ fn failed(e: impl std::fmt::Display) -> CliError {
 }
 
 /// Reads a mesh from a `.node`/`.ele` pair given by stem, `.node` or `.ele`
-/// path, or from a gmsh `.msh` file; also returns the number of the first
-/// triangle (the file's numbering: 1 for `.msh`, whose triangles lepp numbers
-/// from 1 in the order of their element tags).
+/// path, from a gmsh `.msh` file or from a VTK `.vtk`/`.vtu` file; also
+/// returns the number of the first triangle (the file's numbering: 1 for
+/// `.msh`, whose triangles lepp numbers from 1 in the order of their element
+/// tags; 0 for VTK, whose triangle cells are numbered from 0 in file order).
 pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     let p = Path::new(arg);
+    if let Some(ext @ ("vtk" | "vtu")) = p.extension().and_then(|e| e.to_str()) {
+        let text = read_text(p)?;
+        let f = if ext == "vtk" { read_vtk(arg, &text) } else { read_vtu(arg, &text) }.map_err(failed)?;
+        if f.skipped_cells > 0 {
+            eprintln!("{arg}: skipped {} vertex and line cells", f.skipped_cells);
+        }
+        return Ok((f.mesh, 0));
+    }
     if p.extension().and_then(|e| e.to_str()) == Some("msh") {
         let f = read_msh(arg, &read_text(p)?).map_err(failed)?;
         if !f.skipped.is_empty() {
@@ -48,9 +59,9 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     Ok((mesh, nodes.first_index))
 }
 
-/// Writes `mesh` to `out` by its extension: `.vtk`, `.svg`, `.msh` (gmsh
-/// MSH 4.1), or `.node` (which writes the `.node` and `.ele` pair). Returns
-/// the files written.
+/// Writes `mesh` to `out` by its extension: `.vtk` (legacy), `.vtu` (VTK
+/// XML), `.svg`, `.msh` (gmsh MSH 4.1), or `.node` (which writes the `.node`
+/// and `.ele` pair). Returns the files written.
 pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathBuf>, CliError> {
     let p = Path::new(out);
     let create = |path: &Path| {
@@ -61,7 +72,11 @@ pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathB
     }
     match p.extension().and_then(|e| e.to_str()) {
         Some("vtk") => {
-            write_vtk(mesh, &mut create(p)?).map_err(io(p))?;
+            write_legacy(mesh, &mut create(p)?).map_err(io(p))?;
+            Ok(vec![p.to_path_buf()])
+        }
+        Some("vtu") => {
+            write_vtu(mesh, &mut create(p)?).map_err(io(p))?;
             Ok(vec![p.to_path_buf()])
         }
         Some("svg") => {
@@ -77,23 +92,33 @@ pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathB
             write_node_ele(mesh, &mut create(p)?, &mut create(&ele)?).map_err(io(p))?;
             Ok(vec![p.to_path_buf(), ele])
         }
-        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg, .msh or .node"))),
+        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .vtu, .svg, .msh or .node"))),
     }
 }
 
-/// `--colour angle|region` (SVG output only; default angle).
-fn colour(args: &[&str]) -> Result<SvgColour, CliError> {
+/// `--colour angle|region|level` (SVG output only; default angle). `level`
+/// (refinement generations since the input) only where `level_ok`.
+fn colour(args: &[&str], level_ok: bool) -> Result<SvgColour, CliError> {
     match option(args, "--colour")? {
         None | Some("angle") => Ok(SvgColour::MinAngle),
         Some("region") => Ok(SvgColour::Region),
-        Some(c) => Err(CliError::Usage(format!("--colour {c}: expected angle or region"))),
+        Some("level") if level_ok => Ok(SvgColour::Level { max: 0 }),
+        Some("level") => Err(CliError::Usage(
+            "--colour level: Lepp-Delaunay flips edges, so its triangles have no refinement level; \
+             use it with lepp refine"
+                .into(),
+        )),
+        Some(c) => Err(CliError::Usage(format!(
+            "--colour {c}: expected angle or region{}",
+            if level_ok { " or level" } else { "" }
+        ))),
     }
 }
 
 fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
-    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,svg,msh,node} is required".into()))?;
-    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "svg" | "msh" | "node")) {
-        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .svg, .msh or .node")));
+    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
+    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node")) {
+        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .vtu, .svg, .msh or .node")));
     }
     Ok(out)
 }
@@ -119,11 +144,12 @@ fn input<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError>
     }
 }
 
-/// Splits the arguments into flags (checked against `with_value`) and the input.
-fn checked<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError> {
+/// Splits the arguments into flags (checked against `known` and
+/// `with_value`) and the input.
+fn checked<'a>(args: &[&'a str], known: &[&str], with_value: &[&str]) -> Result<&'a str, CliError> {
     let inp = input(args, with_value)?;
     let rest: Vec<&str> = args.iter().copied().filter(|a| *a != inp).collect();
-    check_flags(&rest, &[], with_value)?;
+    check_flags(&rest, known, with_value)?;
     Ok(inp)
 }
 
@@ -132,12 +158,13 @@ fn print_written(files: &[PathBuf]) {
     println!("wrote {}", names.join(" and "));
 }
 
-/// `lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT`.
+/// `lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT`.
 pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     let with_value = ["-q", "-a", "--strategy", "-o", "--colour"];
-    let inp = checked(args, &with_value)?;
+    let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
-    let colour = colour(args)?;
+    let colour = colour(args, false)?;
+    let mut bar = Bar::new(args.contains(&"--quiet"));
     let mut params = QualityParams::default();
     if let Some(q) = option(args, "-q")? {
         params.min_angle_deg = number("-q", q)?;
@@ -173,15 +200,22 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
             read_poly(&name, &text, nodes.as_ref()).map_err(failed)?.pslg
         }
         Some("node") => Pslg::from_points(read_node(&name, &read_text(p)?).map_err(failed)?.vertices),
-        Some("msh") => {
+        Some(ext @ ("msh" | "vtk" | "vtu")) => {
             return Err(CliError::Usage(format!(
-                "{inp}: a .msh file is a mesh, not a PSLG: refine it with lepp refine, measure it with lepp quality"
+                "{inp}: a .{ext} file is a mesh, not a PSLG: refine it with lepp refine, measure it with lepp quality"
             )))
         }
         _ => return Err(CliError::Usage(format!("{inp}: the input must be a .poly or .node file"))),
     };
     let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
-    let stats = mesh.refine_quality(&params).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+    bar.phase("Lepp-Delaunay", false);
+    let stats = {
+        let mut show = |p: &lepp::Progress| bar.update(p);
+        let mut budget = lepp::Budget { progress: Some(&mut show), ..lepp::Budget::default() };
+        mesh.refine_quality_within(&params, &mut budget)
+    };
+    bar.finish();
+    let stats = stats.map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
     println!(
         "{name}: {} vertices, {} triangles, angles {:.2}..{:.2} degrees, complete: {}",
         mesh.num_vertices(),
@@ -194,12 +228,13 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT`.
+/// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
     let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o", "--colour"];
-    let inp = checked(args, &with_value)?;
+    let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
-    let colour = colour(args)?;
+    let colour = colour(args, true)?;
+    let mut bar = Bar::new(args.contains(&"--quiet"));
     let rounds: usize = match option(args, "--rounds")? {
         Some(r) => number("--rounds", r)?,
         None => 1,
@@ -239,6 +274,10 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         return Err(CliError::Usage("--mark names triangles of the input mesh: it takes no --rounds".into()));
     }
     let (mut mesh, base) = read_mesh(inp)?;
+    // Refinement level of each triangle (bisections since the input mesh),
+    // tracked only for --colour level.
+    let track = matches!(colour, SvgColour::Level { .. });
+    let mut level = vec![0u32; if track { mesh.num_triangles() } else { 0 }];
     for round in 1..=rounds {
         match &how {
             How::Mark(file) => {
@@ -257,7 +296,20 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             How::Angle(d) => mesh.mark_min_angle_below(*d),
             How::Near(p, r) => mesh.mark_near(*p, *r),
         }
-        let r = mesh.refine_with_report();
+        let areas: Vec<f64> =
+            if track { (0..mesh.num_triangles() as u32).map(|t| area(&mesh, t)).collect() } else { Vec::new() };
+        bar.phase(&if rounds > 1 { format!("round {round}/{rounds}") } else { "refining".into() }, true);
+        let before = mesh.statistics();
+        let stats = {
+            let mut show = |p: &lepp::Progress| bar.update(p);
+            let mut budget = lepp::Budget { progress: Some(&mut show), ..lepp::Budget::default() };
+            mesh.refine_within(&mut budget)
+        };
+        bar.finish();
+        let r = lepp::bisection::RefineReport { stats, before, after: mesh.statistics() };
+        if track {
+            level = next_levels(&mesh, &level, &areas);
+        }
         println!(
             "round {round}: {} targets, {} new triangles ({} total), Avg Lepp* {:.3}, min angle {:.2} -> {:.2} degrees{}",
             r.stats.targets,
@@ -269,13 +321,42 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             if r.stats.complete { "" } else { " (stopped early)" }
         );
     }
-    print_written(&write_mesh(&mesh, out, colour)?);
+    if track && out.ends_with(".svg") {
+        // The picture carries the levels as triangle markers.
+        let mut picture = mesh.clone();
+        let markers: Vec<i32> = level.iter().map(|&l| l.min(i32::MAX as u32) as i32).collect();
+        picture.set_triangle_markers(&markers).map_err(failed)?;
+        let max = markers.iter().copied().max().unwrap_or(0);
+        println!("refinement levels 0..{max}");
+        print_written(&write_mesh(&picture, out, SvgColour::Level { max })?);
+    } else {
+        print_written(&write_mesh(&mesh, out, colour)?);
+    }
     Ok(())
+}
+
+/// Area of triangle `t`.
+fn area(mesh: &Mesh, t: u32) -> f64 {
+    let [a, b, c] = mesh.points(t);
+    0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])).abs()
+}
+
+/// Levels after a refine call: a triangle is `log2(area of its parent / its
+/// area)` bisections (rounded; each bisection halves the area) below its
+/// parent, whose level was `level[parent]`; `areas` are the parents' areas.
+fn next_levels(mesh: &Mesh, level: &[u32], areas: &[f64]) -> Vec<u32> {
+    (0..mesh.num_triangles() as u32)
+        .map(|t| {
+            let p = mesh.triangle_parent(t) as usize;
+            let steps = (areas[p] / area(mesh, t)).log2().round().max(0.0);
+            level[p] + steps as u32
+        })
+        .collect()
 }
 
 /// `lepp quality FILE`.
 pub fn quality(args: &[&str]) -> Result<(), CliError> {
-    let inp = checked(args, &[])?;
+    let inp = checked(args, &[], &[])?;
     let (mesh, _) = read_mesh(inp)?;
     print!("{}", report(&mesh));
     Ok(())

@@ -3,8 +3,8 @@
 //!
 //! ```text
 //! lepp demo [--out DIR]
-//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,msh,node}
-//! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
+//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
+//! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
 //! lepp quality FILE
 //! lepp paper bisection [--quick]          Tables 4.4, 4.5, §4.8.1, Fig. 4.36
 //! lepp bench bisection [--input DIR] [--json FILE] [--skip-d]
@@ -16,6 +16,7 @@ mod commands;
 mod demo;
 mod paper;
 mod paper_delaunay;
+mod progress;
 
 use std::process::ExitCode;
 
@@ -32,30 +33,42 @@ usage:
       PNG copies of the small ones when rsvg-convert is installed.
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
-  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,svg,msh,node} [--colour C]
+  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,vtu,svg,msh,node} [--colour C] [--quiet]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
-      its points' convex hull). Prints vertices, triangles, angle range.
+      its points' convex hull). Prints vertices, triangles, angle range. On a
+      terminal, a progress line on stderr while it runs (none when piped).
       -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
       -a AREA       largest triangle area (default: no bound)
       --strategy S  improved (default), original or centroid point selection
-      -o OUT        .vtk (legacy VTK with quality cell data), .svg (coloured by
-                    smallest angle), .msh (gmsh MSH 4.1: regions and edge
-                    markers as physical tags), or .node (OUT.node + OUT.ele,
-                    Triangle format numbered from 1, region as the triangle
-                    attribute)
+      -o OUT        .vtk (legacy VTK POLYDATA) or .vtu (VTK XML UnstructuredGrid),
+                    both with cell data region, edge_markers (3 components),
+                    parent and the quality measures, point data vertex_parents;
+                    .svg (coloured by smallest angle), .msh (gmsh MSH 4.1:
+                    regions and edge markers as physical tags), or .node
+                    (OUT.node + OUT.ele, Triangle format numbered from 1,
+                    region as the triangle attribute)
       --colour C    SVG fill: angle (smallest angle, default) or region
-  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT
+      --quiet       no progress line
+  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT [--colour C] [--quiet]
       Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, or either
-      file) or of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
-      in element-tag order). Prints targets, new triangles, Avg Lepp*, min angle before/after.
+      file), of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
+      in element-tag order) or of a VTK .vtk (legacy ASCII, POLYDATA or
+      UNSTRUCTURED_GRID) or .vtu (XML, ASCII) file (triangle cells numbered
+      from 0; cell arrays region and edge_markers read when present).
+      Prints targets, new triangles, Avg Lepp*, min angle before/after; on a
+      terminal, a progress bar on stderr while it runs (none when piped).
       --mark FILE   triangle indices (whitespace-separated, the file's numbering)
       --area A      triangles of area > A       --angle DEG  smallest angle < DEG
       --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
-      -o OUT        .vtk, .svg, .msh or .node, and --colour C, as for lepp mesh
+      -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      --colour C    SVG fill: angle, region, or level (bisections since the
+                    input mesh, from the areas of the parents, pale yellow to
+                    dark blue)
+      --quiet       no progress bar
   lepp quality FILE
-      Quality report of a Triangle mesh (.node/.ele) or a gmsh .msh: min/max/mean of the VTK
-      measures, R_T, R_QE, histograms of smallest angles (5 degree bins) and
-      largest angles (10 degree bins).
+      Quality report of a Triangle mesh (.node/.ele), a gmsh .msh or a VTK
+      .vtk/.vtu: min/max/mean of the VTK measures, R_T, R_QE, histograms of
+      smallest angles (5 degree bins) and largest angles (10 degree bins).
   lepp paper bisection [--quick]
       Reproduce the Lepp-Bisection figures of the thesis (Tables 4.4 and 4.5,
       iterated global refinement of §4.8.1, single-Lepp meshes of §4.8.4) on

@@ -53,16 +53,9 @@ const MEASURES: [(&str, Measure); 8] = [
 /// The shortest decimal that reads back exactly; a non-finite measure (a
 /// triangle too flat for floating point) as the largest finite double, which
 /// VTK's ASCII parser accepts where it rejects `inf`.
-fn real(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:?}")
-    } else if x > 0.0 {
-        format!("{:?}", f64::MAX)
-    } else if x < 0.0 {
-        format!("{:?}", f64::MIN)
-    } else {
-        "0".into()
-    }
+fn write_real(w: &mut impl Write, x: f64) -> std::io::Result<()> {
+    let x = if x.is_nan() { 0.0 } else { x.clamp(f64::MIN, f64::MAX) };
+    writeln!(w, "{x:?}")
 }
 
 /// Writes `mesh` as a VTK XML UnstructuredGrid (`.vtu`, ASCII): Float64
@@ -107,7 +100,7 @@ pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     for (name, value) in MEASURES {
         array(&mut w, "Float64", name, 1)?;
         for x in &q {
-            writeln!(w, "{}", real(value(x)))?;
+            write_real(&mut w, value(x))?;
         }
         writeln!(w, "</DataArray>")?;
     }

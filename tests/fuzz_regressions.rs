@@ -82,3 +82,41 @@ fn pslg_with_too_wide_a_coordinate_range_is_refused_by_validation() {
     let e = Mesh::from_pslg(&p).unwrap_err();
     assert!(matches!(e, PslgError::Mesh(lepp::MeshError::CoordinateOutOfRange { vertex: 2, axis: 0, .. })), "{e}");
 }
+
+/// Runs `f` on a thread and fails if it takes longer than `seconds` (a hang
+/// found by the fuzzer must fail the test, not stall the suite).
+fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || tx.send(f()).ok());
+    rx.recv_timeout(std::time::Duration::from_secs(seconds))
+        .unwrap_or_else(|_| panic!("no result after {seconds} s: hangs"))
+}
+
+/// pslg_quality (timeout): quality refinement of the convex hull of 9 points
+/// with coordinates about 1e105 (grid points times 2^344), a tiny area bound
+/// and the centroid strategy never returns: `lepp_terminal`
+/// (src/lepp_delaunay.rs) walks a Lepp that cycles. The same input at scale
+/// 2^100, or with the improved strategy, finishes at once; so does scale 1.
+#[test]
+#[ignore = "hang in Mesh::lepp_terminal (src/lepp_delaunay.rs, not fixed here): Lepp walk cycles at coordinates ~1e105 with Strategy::Centroid"]
+fn quality_refinement_of_huge_coordinates_with_centroids_terminates() {
+    let s = 2f64.powi(344);
+    let grid = [[17, 27], [27, 46], [0, 164], [56, 31], [41, 41], [31, 84], [31, 31], [41, 105], [84, 21]];
+    let points: Vec<[f64; 2]> = grid.iter().map(|p| [f64::from(p[0]) * s, f64::from(p[1]) * s]).collect();
+    let mut m = Mesh::from_pslg(&Pslg { points, convex_hull: true, ..Pslg::default() }).unwrap();
+    let first = lepp::QualityParams { min_angle_deg: 1e-110, max_new_vertices: 32, ..Default::default() };
+    m.refine_quality(&first).unwrap();
+    let second = lepp::QualityParams {
+        min_angle_deg: 1e-110,
+        max_area: 1e-3 * s * s,
+        strategy: lepp::Strategy::Centroid,
+        constrained_first: true,
+        max_new_vertices: 23,
+        min_edge_fraction: 4e-110,
+    };
+    let m = within(30, move || {
+        m.refine_quality(&second).unwrap();
+        m
+    });
+    m.verify().unwrap();
+}

@@ -252,3 +252,14 @@ pub fn edge_marker_set(mesh: &Mesh) -> Vec<([u64; 2], [u64; 2], i32)> {
     out.sort_unstable();
     out
 }
+
+/// Inputs of a known bug, skipped so that a bounded run can find new ones;
+/// each is an `#[ignore]`d test in tests/fuzz_regressions.rs. Delete the
+/// guard when its test passes.
+///
+/// `quality_refinement_of_huge_coordinates_with_centroids_terminates`:
+/// quality refinement with the centroid strategy hangs in `lepp_terminal` on
+/// coordinates of about 1e105 (fine at 1e30).
+pub fn known_quality_hang(mesh: &Mesh, strategy: lepp::Strategy) -> bool {
+    strategy == lepp::Strategy::Centroid && mesh.vertices().iter().flatten().any(|c| c.abs() > 1e75)
+}

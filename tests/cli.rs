@@ -335,6 +335,17 @@ fn svg_coloured_by_refinement_level() {
     let fills: std::collections::BTreeSet<&str> =
         svg.split("fill=\"").skip(1).filter_map(|f| f.split('"').next()).filter(|f| f.starts_with("hsl(")).collect();
     assert!(fills.len() as u32 > top / 2 && fills.contains("hsl(60,70%,85%)"), "{fills:?}");
+
+    // Uniform refinement of a square of two right triangles: every triangle
+    // is bisected once per round, so all are at level 3 after three rounds.
+    std::fs::write(d.join("two.node"), "4 2 0 0\n0 0 0\n1 1 0\n2 1 1\n3 0 1\n").unwrap();
+    std::fs::write(d.join("two.ele"), "2 3 0\n1 0 1 2\n2 0 2 3\n").unwrap();
+    let o =
+        lepp(&["refine", &p(&d, "two"), "--area", "0", "--rounds", "3", "--colour", "level", "-o", &p(&d, "u.svg")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success() && out.contains("(16 total)") && out.contains("refinement levels 0..3"), "{out}{err}");
+    let svg = std::fs::read_to_string(d.join("u.svg")).unwrap();
+    assert_eq!(svg.matches("fill=\"hsl(240,70%,30%)\"").count(), 16, "{svg}");
 }
 
 /// Enough work that the budget callback fires (every 1024 insertions).

@@ -276,7 +276,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
     let (mut mesh, base) = read_mesh(inp)?;
     // Refinement level of each triangle (bisections since the input mesh),
     // tracked only for --colour level.
-    let track = matches!(colour, SvgColour::Level { .. });
+    let track = matches!(colour, SvgColour::Level { .. }) && out.ends_with(".svg");
     let mut level = vec![0u32; if track { mesh.num_triangles() } else { 0 }];
     for round in 1..=rounds {
         match &how {
@@ -321,7 +321,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             if r.stats.complete { "" } else { " (stopped early)" }
         );
     }
-    if track && out.ends_with(".svg") {
+    if track {
         // The picture carries the levels as triangle markers.
         let mut picture = mesh.clone();
         let markers: Vec<i32> = level.iter().map(|&l| l.min(i32::MAX as u32) as i32).collect();

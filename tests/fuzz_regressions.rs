@@ -94,11 +94,11 @@ fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'stati
 
 /// pslg_quality (timeout): quality refinement of the convex hull of 9 points
 /// with coordinates about 1e105 (grid points times 2^344), a tiny area bound
-/// and the centroid strategy never returns: `lepp_terminal`
-/// (src/lepp_delaunay.rs) walks a Lepp that cycles. The same input at scale
-/// 2^100, or with the improved strategy, finishes at once; so does scale 1.
+/// and the centroid strategy never returned: `pair_centroid` multiplied
+/// areas (1e212) by coordinates and overflowed, the infinite/NaN point was
+/// inserted, and `lepp_terminal` then walked a cycle through it. Fixed: the
+/// weights are normalised first, and non-finite points are never inserted.
 #[test]
-#[ignore = "hang in Mesh::lepp_terminal (src/lepp_delaunay.rs, not fixed here): Lepp walk cycles at coordinates ~1e105 with Strategy::Centroid"]
 fn quality_refinement_of_huge_coordinates_with_centroids_terminates() {
     let s = 2f64.powi(344);
     let grid = [[17, 27], [27, 46], [0, 164], [56, 31], [41, 41], [31, 84], [31, 31], [41, 105], [84, 21]];
@@ -119,4 +119,22 @@ fn quality_refinement_of_huge_coordinates_with_centroids_terminates() {
         m
     });
     m.verify().unwrap();
+}
+
+/// pslg_quality (crash): the convex hull of four points, one of them at about
+/// 1e102 and three near the origin, then quality refinement without any
+/// criterion (θ = 0, no area bound): the result has a clockwise triangle
+/// (`verify`: "triangle 0 [0, 3, 1] is not counter-clockwise"). Nothing is
+/// inserted, so it comes from the initial constraining or flips to a
+/// constrained Delaunay mesh (src/lepp_delaunay.rs, src/delaunay.rs).
+#[test]
+#[ignore = "refine_quality makes a clockwise triangle (src/lepp_delaunay.rs / src/delaunay.rs, not fixed here)"]
+fn quality_refinement_of_a_hull_with_a_far_point_stays_counter_clockwise() {
+    let points = vec![[43.0, 10.0], [1.3367103031928166e102, 4.3856655417935764e101], [9.0, 85.0], [85.0, 48.0]];
+    let mut m = Mesh::from_pslg(&Pslg::from_points(points)).unwrap();
+    m.verify().unwrap();
+    let p =
+        lepp::QualityParams { min_angle_deg: 0.0, max_new_vertices: 1, constrained_first: false, ..Default::default() };
+    let s = m.refine_quality(&p).unwrap();
+    m.verify().unwrap_or_else(|e| panic!("{e}; {s:?}"));
 }

@@ -7,7 +7,7 @@
 
 use lepp::{Mesh, QualityParams, Strategy};
 use lepp_fuzz::{
-    check, check_area, known_quality_hang, total_area, PslgSpec, Snapshot, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES,
+    check, check_area, known_quality_bug, total_area, PslgSpec, Snapshot, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES,
 };
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
@@ -46,7 +46,7 @@ struct Input {
 }
 
 fn quality(mesh: &mut Mesh, p: &QualityParams) {
-    if known_quality_hang(mesh, p.strategy) {
+    if known_quality_bug(mesh) {
         return;
     }
     let before = Snapshot::of(mesh);

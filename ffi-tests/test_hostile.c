@@ -19,9 +19,10 @@
  * (the README's table of hostile inputs is made from these lines). Each
  * group of cases runs in a child process with a time limit, so a crash or a
  * hang inside lepp is reported as a BUG line instead of ending the run; a
- * wrong status or message is a BUG line too. BUG lines do not fail the
- * program (they are known bugs, reported); a sanitizer or Valgrind report in
- * a child (its exit code: 1, 86, 87) does.
+ * wrong status or message is a BUG line too. BUG lines do not stop the
+ * program, so one run reports them all; tests/ffi.rs fails on any of them,
+ * and a sanitizer or Valgrind report in a child (its exit code: 1, 86, 87)
+ * fails the program itself.
  *
  * Built with -std=c11 -Wall -Wextra -Wpedantic -Werror.
  */
@@ -273,13 +274,15 @@ static void ft_coordinates(void) {
     {
         double tiny[8];
         int k;
+        /* Below a span of 1e-140 squared lengths underflow: refused. */
         for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-300;
-        ft_accepts("unit square scaled to 1e-300 (area 1e-600 is below the smallest double)", tiny, 4, SQ_TRI, 2, 0,
-                   2, NULL);
+        ft_fails("unit square scaled to 1e-300", tiny, 4, SQ_TRI, 2, 0, LEPP_ERR_COORDINATE_RANGE, "span only 1e-300",
+                 "scale the coordinates");
         for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-150;
-        ft_accepts("unit square scaled to 1e-150", tiny, 4, SQ_TRI, 2, 0, 4, NULL);
-        for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-160;
-        ft_accepts("unit square scaled to 1e-160 (area 1e-320, subnormal)", tiny, 4, SQ_TRI, 2, 0, 2, NULL);
+        ft_fails("unit square scaled to 1e-150", tiny, 4, SQ_TRI, 2, 0, LEPP_ERR_COORDINATE_RANGE, "span only 1e-150",
+                 "below 1e-140");
+        for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-139;
+        ft_accepts("unit square scaled to 1e-139 (just above the smallest span)", tiny, 4, SQ_TRI, 2, 0, 4, NULL);
     }
     {
         /* A triangle 1 by 1e-300: area 5e-301 (a normal double). */
@@ -765,7 +768,10 @@ static void pslg_coordinates_and_counts(void) {
         double tiny[8];
         int k;
         for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-300;
-        pslg_accepts("unit square scaled to 1e-300", tiny, 4, seg, 4, NULL, 0, 0, 20, NULL);
+        pslg_fails("unit square scaled to 1e-300", tiny, 4, seg, 4, NULL, 0, NULL, 0, 0, LEPP_ERR_COORDINATE_RANGE,
+                   "span only 1e-300", "scale the coordinates");
+        for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e-139;
+        pslg_accepts("unit square scaled to 1e-139", tiny, 4, seg, 4, NULL, 0, 0, 20, NULL);
         for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 1e150;
         pslg_accepts("unit square scaled to 1e150 (the documented limit)", tiny, 4, seg, 4, NULL, 0, 0, 20, NULL);
         for (k = 0; k < 8; k++) tiny[k] = SQ[k] * 3e60;

@@ -185,7 +185,8 @@ typedef enum LeppStatus {
    */
   LEPP_ERR_NON_FINITE = 6,
   /**
-   * A coordinate's magnitude exceeds 1e150.
+   * A coordinate's magnitude exceeds 1e150, or all points lie within a
+   * span below 1e-140 (squared lengths would underflow).
    */
   LEPP_ERR_COORDINATE_RANGE = 7,
   /**

@@ -58,7 +58,7 @@ impl Mesh {
             }
         }
         for (index, &h) in pslg.holes.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, scaled(h, k), "hole", index)?;
+            let t = locate(&cdt, &face_to_tri, scaled(h, k), hull_domain, ("hole", index))?;
             match removed[t as usize] {
                 EXTERIOR => return Err(PslgError::SeedOutsideDomain { what: "hole", index }),
                 HOLE => {} // a second point in the same hole
@@ -70,7 +70,7 @@ impl Mesh {
         }
         let mut region = vec![0i32; mesh.num_triangles()];
         for (index, r) in pslg.regions.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, scaled(r.point, k), "region", index)?;
+            let t = locate(&cdt, &face_to_tri, scaled(r.point, k), hull_domain, ("region", index))?;
             if removed[t as usize] != KEPT {
                 return Err(PslgError::SeedOutsideDomain { what: "region", index });
             }
@@ -271,7 +271,16 @@ fn vertex_map<'a>(cdt: &'a Cdt, pslg: &'a Pslg, k: i32) -> impl Fn(FixedVertexHa
 
 /// The triangle containing seed point `p` (already scaled like the points;
 /// exact, via spade's locate).
-fn locate(cdt: &Cdt, face_to_tri: &[u32], p: Point2<f64>, what: &'static str, index: usize) -> Result<u32, PslgError> {
+/// The triangle containing seed `p`. `hull_domain`: the domain is the convex
+/// hull (so the hull is its boundary); otherwise an unconstrained hull edge
+/// borders the exterior, and a seed on it is outside.
+fn locate(
+    cdt: &Cdt,
+    face_to_tri: &[u32],
+    p: Point2<f64>,
+    hull_domain: bool,
+    (what, index): (&'static str, usize),
+) -> Result<u32, PslgError> {
     let on_boundary = PslgError::SeedOnBoundary { what, index };
     // Every point lies within 2^201 of the origin (see `spade_scale`): a seed
     // beyond that is outside, and must not reach spade's predicates, which
@@ -290,7 +299,9 @@ fn locate(cdt: &Cdt, face_to_tri: &[u32], p: Point2<f64>, what: &'static str, in
             let (f, g) = (edge.face(), edge.rev().face());
             match (f.as_inner(), g.as_inner()) {
                 (Some(inner), Some(_)) => Ok(face_to_tri[inner.fix().index()]),
-                _ => Err(on_boundary), // on the convex hull
+                // On the convex hull, no segment there.
+                _ if hull_domain => Err(on_boundary),
+                _ => Err(PslgError::SeedOutsideDomain { what, index }),
             }
         }
         PositionInTriangulation::OnVertex(_) => Err(on_boundary),

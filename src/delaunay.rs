@@ -127,7 +127,8 @@ impl Mesh {
     /// constrained Delaunay property. `None` (mesh untouched) when a child
     /// would not be counter-clockwise or the index limit would be passed.
     pub(crate) fn insert_on_edge(&mut self, t: u32, e: usize, p: [f64; 2], ins: &mut Inserter) -> Option<u32> {
-        if self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
+        let finite = p[0].is_finite() && p[1].is_finite();
+        if !finite || self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
             return None;
         }
         let v = self.tris[t as usize].n[e];
@@ -166,6 +167,10 @@ impl Mesh {
     /// edge), split, then flips. `None` (mesh untouched) when `p` is not
     /// strictly inside one of them or on the open shared edge.
     pub(crate) fn insert_in_pair(&mut self, t: u32, e: usize, p: [f64; 2], ins: &mut Inserter) -> Option<u32> {
+        // A NaN point would pass every "not outside" test below.
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return None;
+        }
         let u = self.tris[t as usize].n[e];
         let [c, a, b] = self.points_from(t, e);
         let side = orient2d(a, b, p);

@@ -11,6 +11,9 @@ pub enum MeshError {
     NonFiniteCoordinate { vertex: usize, axis: usize, value: f64 },
     /// A vertex coordinate lies beyond [`crate::mesh::MAX_COORDINATE`] in magnitude.
     CoordinateOutOfRange { vertex: usize, axis: usize, value: f64 },
+    /// The points span less than [`crate::mesh::MIN_EXTENT`]: lengths that
+    /// small cannot be measured in double precision.
+    ExtentTooSmall { extent: f64 },
     /// A triangle corner names a vertex that does not exist.
     VertexIndexOutOfRange { triangle: usize, corner: usize, index: i64, num_vertices: usize },
     /// A triangle uses the same vertex twice.
@@ -50,6 +53,12 @@ impl fmt::Display for MeshError {
                 axis_name(*axis),
                 crate::mesh::MAX_COORDINATE
             ),
+            ExtentTooSmall { extent } => write!(
+                f,
+                "the points span only {extent:e} (the larger of the x and y ranges), below {:e}: squared lengths \
+                 would underflow; scale the coordinates",
+                crate::mesh::MIN_EXTENT
+            ),
             VertexIndexOutOfRange { triangle, corner, index, num_vertices } => write!(
                 f,
                 "triangle {triangle}, corner {corner}: vertex index {index} out of range (mesh has {num_vertices} vertices)"
@@ -87,7 +96,7 @@ impl fmt::Display for MeshError {
             }
             BadIndexBase { base } => write!(f, "index base {base}: must be 0 or 1"),
             BadParameter { name, value, expected } => {
-                write!(f, "parameter {name} = {value}: expected {expected}")
+                write!(f, "parameter {name} = {}: expected {expected}", short(*value))
             }
         }
     }
@@ -124,8 +133,10 @@ pub enum PslgError {
     OverlappingSegments { segments: [usize; 2] },
     /// A point lies in the interior of a segment it is not an endpoint of.
     SegmentThroughPoint { segment: usize, point: usize },
-    /// A hole or region point is NaN, infinite or out of range.
-    NonFiniteSeed { what: &'static str, index: usize },
+    /// A coordinate of a hole or region point is NaN or infinite.
+    NonFiniteSeed { what: &'static str, index: usize, axis: usize, value: f64 },
+    /// A coordinate of a hole or region point exceeds [`crate::mesh::MAX_COORDINATE`].
+    SeedOutOfRange { what: &'static str, index: usize, axis: usize, value: f64 },
     /// A region's area bound is NaN.
     BadRegionArea { region: usize },
     /// Fewer than three points, or all points on one line.
@@ -164,7 +175,15 @@ impl fmt::Display for PslgError {
             SegmentThroughPoint { segment, point } => {
                 write!(f, "segment {segment} passes through point {point} (split the segment there)")
             }
-            NonFiniteSeed { what, index } => write!(f, "{what} point {index}: coordinates not finite or out of range"),
+            NonFiniteSeed { what, index, axis, value } => {
+                write!(f, "{what} point {index}: coordinate {} is {value} (not finite)", axis_name(*axis))
+            }
+            SeedOutOfRange { what, index, axis, value } => write!(
+                f,
+                "{what} point {index}: coordinate {} = {value:e} exceeds the supported magnitude {:e}",
+                axis_name(*axis),
+                crate::mesh::MAX_COORDINATE
+            ),
             BadRegionArea { region } => write!(f, "region {region}: the area bound is NaN"),
             DegenerateInput { num_points } => {
                 write!(f, "nothing to triangulate: {num_points} points, fewer than three or all on one line")
@@ -188,5 +207,31 @@ impl std::error::Error for PslgError {}
 impl From<MeshError> for PslgError {
     fn from(e: MeshError) -> PslgError {
         PslgError::Mesh(e)
+    }
+}
+
+/// A number as people write it: plain in the usual range, with an exponent
+/// far from 1 (`{}` alone prints 1e-300 with 300 digits).
+fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Far from 1, parameters print with an exponent: a 1e-300 radius once
+    /// printed 300 digits and pushed the "expected" part out of a C buffer.
+    #[test]
+    fn parameters_print_short() {
+        let e = |value| MeshError::BadParameter { name: "radius", value, expected: "a number >= 0" }.to_string();
+        assert_eq!(e(-1e-300), "parameter radius = -1e-300: expected a number >= 0");
+        assert_eq!(e(-2.5), "parameter radius = -2.5: expected a number >= 0");
+        assert_eq!(e(f64::NAN), "parameter radius = NaN: expected a number >= 0");
+        assert_eq!(e(-1e200), "parameter radius = -1e200: expected a number >= 0");
     }
 }

@@ -68,7 +68,8 @@ pub enum LeppStatus {
     LEPP_ERR_INDEX_OUT_OF_RANGE = 5,
     /// A coordinate is NaN or infinite.
     LEPP_ERR_NON_FINITE = 6,
-    /// A coordinate's magnitude exceeds 1e150.
+    /// A coordinate's magnitude exceeds 1e150, or all points lie within a
+    /// span below 1e-140 (squared lengths would underflow).
     LEPP_ERR_COORDINATE_RANGE = 7,
     /// A triangle uses the same vertex twice.
     LEPP_ERR_REPEATED_VERTEX = 8,
@@ -702,7 +703,7 @@ fn status_of(e: &MeshError) -> LeppStatus {
     use MeshError::*;
     match e {
         NonFiniteCoordinate { .. } => LEPP_ERR_NON_FINITE,
-        CoordinateOutOfRange { .. } => LEPP_ERR_COORDINATE_RANGE,
+        CoordinateOutOfRange { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
         VertexIndexOutOfRange { .. } | TriangleIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
         RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
         ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
@@ -747,7 +748,11 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
             other_triangle: other_triangle + b,
             other_marker,
         },
-        other @ (WrongLength { .. } | TooLarge { .. } | BadIndexBase { .. } | BadParameter { .. }) => other,
+        other @ (WrongLength { .. }
+        | TooLarge { .. }
+        | BadIndexBase { .. }
+        | BadParameter { .. }
+        | ExtentTooSmall { .. }) => other,
     }
 }
 
@@ -768,6 +773,7 @@ fn pslg_status(e: &PslgError) -> LeppStatus {
         OverlappingSegments { .. } => LEPP_ERR_SEGMENTS_OVERLAP,
         SegmentThroughPoint { .. } => LEPP_ERR_SEGMENT_THROUGH_POINT,
         NonFiniteSeed { .. } => LEPP_ERR_NON_FINITE,
+        SeedOutOfRange { .. } => LEPP_ERR_COORDINATE_RANGE,
         BadRegionArea { .. } => LEPP_ERR_INVALID_ARGUMENT,
         DegenerateInput { .. } | EmptyDomain => LEPP_ERR_EMPTY_DOMAIN,
         UnboundedDomain => LEPP_ERR_UNBOUNDED_DOMAIN,
@@ -793,7 +799,8 @@ fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
         CrossingSegments { segments } => CrossingSegments { segments: segments.map(|s| s + b) },
         OverlappingSegments { segments } => OverlappingSegments { segments: segments.map(|s| s + b) },
         SegmentThroughPoint { segment, point } => SegmentThroughPoint { segment: segment + b, point: point + b },
-        NonFiniteSeed { what, index } => NonFiniteSeed { what, index: index + b },
+        NonFiniteSeed { what, index, axis, value } => NonFiniteSeed { what, index: index + b, axis, value },
+        SeedOutOfRange { what, index, axis, value } => SeedOutOfRange { what, index: index + b, axis, value },
         BadRegionArea { region } => BadRegionArea { region: region + b },
         SeedOutsideDomain { what, index } => SeedOutsideDomain { what, index: index + b },
         SeedOnBoundary { what, index } => SeedOnBoundary { what, index: index + b },

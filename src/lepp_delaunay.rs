@@ -256,7 +256,7 @@ impl<'u> Criteria<'u> {
         let mut l = [d2(p[1], p[2]), d2(p[2], p[0]), d2(p[0], p[1])];
         l.sort_unstable_by(f64::total_cmp);
         let (a2, b2, c2) = (l[0], l[1], l[2]);
-        b2 + c2 - a2 > 2.0 * self.cos_theta * (b2 * c2).sqrt()
+        b2 + c2 - a2 > 2.0 * self.cos_theta * (b2.sqrt() * c2.sqrt())
     }
 
     /// Too large: above the area bound, or refused by the caller's criterion.
@@ -503,7 +503,7 @@ impl Mesh {
             let len2 = |e: usize| dist2(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
             let (a2, b2, c2) = (len2(short), len2(mid), len2(l));
             let obtuse = c2 > a2 + b2;
-            let cos_min = (b2 + c2 - a2) / (2.0 * (b2 * c2).sqrt());
+            let cos_min = (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()));
             let risky = obtuse
                 && cos_min < CYCLE_ANGLE_DEG.to_radians().cos()
                 && self.tris[t as usize].n[mid] != NONE
@@ -637,7 +637,7 @@ impl Mesh {
             let p = self.points(t);
             let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
             l.sort_unstable_by(f64::total_cmp);
-            let cos_at = |a2: f64, b2: f64, c2: f64| (b2 + c2 - a2) / (2.0 * (b2 * c2).sqrt());
+            let cos_at = |a2: f64, b2: f64, c2: f64| (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()));
             let (cos_min, cos_max) = (cos_at(l[0], l[1], l[2]), cos_at(l[2], l[0], l[1]));
             if cos_min > lo.0 {
                 lo = (cos_min, t);
@@ -730,7 +730,7 @@ impl<'b, 'a> Refiner<'b, 'a> {
             let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
             l.sort_unstable_by(f64::total_cmp);
             // cos of the smallest angle, shifted to [1, 3] so that the bits order like the values.
-            let key = 2.0 + (l[1] + l[2] - l[0]) / (2.0 * (l[1] * l[2]).sqrt());
+            let key = 2.0 + (l[1] + l[2] - l[0]) / (2.0 * (l[1].sqrt() * l[2].sqrt()));
             self.cons_heap.push((key.to_bits(), self.cons.len() as u32));
         }
         self.cons.push(e);
@@ -904,6 +904,7 @@ fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
 fn pair_centroid(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
     let (ap, aq) = (signed_area(p), signed_area(q));
     let c = |t: &[[f64; 2]; 3], k: usize| (t[0][k] + t[1][k] + t[2][k]) / 3.0;
-    let w = ap + aq;
-    [(ap * c(p, 0) + aq * c(q, 0)) / w, (ap * c(p, 1) + aq * c(q, 1)) / w]
+    // Weights first: area times coordinate overflows above about 1e100.
+    let (wp, wq) = (ap / (ap + aq), aq / (ap + aq));
+    [wp * c(p, 0) + wq * c(q, 0), wp * c(p, 1) + wq * c(q, 1)]
 }

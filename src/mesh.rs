@@ -25,6 +25,8 @@ pub const MAX_ENTITIES: usize = i32::MAX as usize;
 /// Largest supported coordinate magnitude; beyond it squared lengths and the
 /// predicates' intermediate products could overflow.
 pub const MAX_COORDINATE: f64 = 1e150;
+/// Smallest span (largest of the x and y ranges) of an input's points.
+pub const MIN_EXTENT: f64 = 1e-140;
 
 /// Per-triangle flag: the triangle is marked for refinement.
 pub(crate) const FLAG_MARKED: u8 = 1;
@@ -460,6 +462,24 @@ pub(crate) fn check_vertices(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
                 return Err(MeshError::CoordinateOutOfRange { vertex: v, axis, value });
             }
         }
+    }
+    check_extent(vertices)
+}
+
+/// Lengths are measured in floating point (squared lengths pick the longest
+/// edge, angles decide quality): below [`MIN_EXTENT`] their squares
+/// underflow, so an input that small is refused rather than mis-measured.
+fn check_extent(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in vertices {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    if extent > 0.0 && extent < MIN_EXTENT {
+        return Err(MeshError::ExtentTooSmall { extent });
     }
     Ok(())
 }

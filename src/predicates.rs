@@ -13,17 +13,56 @@ fn coord(p: [f64; 2]) -> Coord<f64> {
     Coord { x: p[0], y: p[1] }
 }
 
-/// Twice the signed area of `a, b, c`, exact in sign.
+/// Twice the signed area of `a, b, c`, exact in sign (its magnitude is that
+/// of the points as scaled by [`rescaled`]).
 #[inline]
 pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    robust::orient2d(coord(a), coord(b), coord(c))
+    let r = robust::orient2d(coord(a), coord(b), coord(c));
+    // A result this large owes nothing to underflow (coordinates up to
+    // MAX_COORDINATE cannot overflow products of two differences).
+    if r.abs() > 1e-250 {
+        return r;
+    }
+    match rescaled([a, b, c], 1e-90, f64::INFINITY) {
+        Some([a, b, c]) => robust::orient2d(coord(a), coord(b), coord(c)),
+        None => r,
+    }
 }
 
 /// Exact incircle test; positive when `d` is inside the circle through the
 /// counter-clockwise triangle `a, b, c`.
 #[inline]
 pub fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
-    robust::incircle(coord(a), coord(b), coord(c), coord(d))
+    let r = robust::incircle(coord(a), coord(b), coord(c), coord(d));
+    // Finite and this large: no overflow or underflow decided it. Otherwise
+    // (products of four differences go out of range far sooner) rescale.
+    if r.is_finite() && r.abs() > 1e-250 {
+        return r;
+    }
+    match rescaled([a, b, c, d], 1e-60, 1e60) {
+        Some([a, b, c, d]) => robust::incircle(coord(a), coord(b), coord(c), coord(d)),
+        None => r,
+    }
+}
+
+/// Shewchuk's arithmetic is exact only without overflow and underflow: a
+/// result that may be an artefact of either comes here. When the largest
+/// coordinate magnitude is outside `[lo, hi]`, every point is multiplied by
+/// one power of two that brings it to about 1: exact (up to coordinates
+/// below 2^-1022 times the largest, which can only matter for exactly
+/// degenerate inputs) and sign-preserving. `None`: no scaling needed.
+#[cold]
+fn rescaled<const N: usize>(p: [[f64; 2]; N], lo: f64, hi: f64) -> Option<[[f64; 2]; N]> {
+    let m = p.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+    if (lo..=hi).contains(&m) || m == 0.0 {
+        return None;
+    }
+    // m = f * 2^e with f in [0.5, 1); scale by 2^-e in two exact steps
+    // (2^-e alone may not be representable when m is subnormal).
+    let e = m.log2().floor() as i32 + 1;
+    let (k1, k2) = (-e / 2, -e - (-e / 2));
+    let (s1, s2) = (2f64.powi(k1), 2f64.powi(k2));
+    Some(p.map(|q| q.map(|c| c * s1 * s2)))
 }
 
 /// Midpoint of a segment, symmetric in its endpoints (`a + b` commutes in IEEE
@@ -55,6 +94,27 @@ mod tests {
         assert!(incircle(a, b, c, [0.5, 0.5]) > 0.0);
         assert!(incircle(a, b, c, [2.0, 2.0]) < 0.0);
         assert_eq!(incircle(a, b, c, [1.0, 1.0]), 0.0);
+    }
+
+    /// Far from 1 the predicates rescale: a square at 1e-300 (its area 1e-600
+    /// underflows) and incircle at 1e100 (fourth powers overflow) keep their
+    /// signs, and nearly degenerate configurations stay exact.
+    #[test]
+    fn extreme_scales_keep_exact_signs() {
+        for s in [1e-300, 1e-200, 5e-324 * 2f64.powi(60), 1e-100, 1.0, 1e100, 1e150] {
+            let (a, b, c, d) = ([0.0, 0.0], [s, 0.0], [s, s], [0.0, s]);
+            assert!(orient2d(a, b, c) > 0.0, "orient at {s:e}");
+            assert!(orient2d(a, c, b) < 0.0, "orient at {s:e}");
+            assert_eq!(orient2d(a, c, [2.0 * s, 2.0 * s]), 0.0, "collinear at {s:e}");
+            assert_eq!(incircle(a, b, c, d), 0.0, "cocircular at {s:e}");
+            assert!(incircle(a, b, c, [0.5 * s, 0.5 * s]) > 0.0, "inside at {s:e}");
+            assert!(incircle(a, b, c, [3.0 * s, 3.0 * s]) < 0.0, "outside at {s:e}");
+            // One ulp off the circle / the line.
+            let off = [0.0, s * (1.0 + f64::EPSILON)];
+            assert!(incircle(a, b, c, off) < 0.0, "ulp outside at {s:e}");
+            let near = [2.0 * s, 2.0 * s * (1.0 + f64::EPSILON)];
+            assert!(orient2d(a, c, near) > 0.0, "ulp left at {s:e}");
+        }
     }
 
     #[test]

@@ -151,12 +151,22 @@ impl Pslg {
     }
 
     fn check_seeds(&self) -> Result<(), PslgError> {
-        let ok = |p: [f64; 2]| p.iter().all(|c| c.is_finite() && c.abs() <= MAX_COORDINATE);
-        if let Some(index) = self.holes.iter().position(|&p| !ok(p)) {
-            return Err(PslgError::NonFiniteSeed { what: "hole", index });
+        let check = |what: &'static str, index: usize, p: [f64; 2]| {
+            for (axis, &value) in p.iter().enumerate() {
+                if !value.is_finite() {
+                    return Err(PslgError::NonFiniteSeed { what, index, axis, value });
+                }
+                if value.abs() > MAX_COORDINATE {
+                    return Err(PslgError::SeedOutOfRange { what, index, axis, value });
+                }
+            }
+            Ok(())
+        };
+        for (index, &p) in self.holes.iter().enumerate() {
+            check("hole", index, p)?;
         }
-        if let Some(index) = self.regions.iter().position(|r| !ok(r.point)) {
-            return Err(PslgError::NonFiniteSeed { what: "region", index });
+        for (index, r) in self.regions.iter().enumerate() {
+            check("region", index, r.point)?;
         }
         if let Some(region) = self.regions.iter().position(|r| r.max_area.is_nan()) {
             return Err(PslgError::BadRegionArea { region });
@@ -246,18 +256,21 @@ fn point_on_segment(pslg: &Pslg, s: usize, q: u32) -> bool {
     orient2d(pa, pb, pq) == 0.0 && lex_less(lo, pq) && lex_less(pq, hi)
 }
 
-/// A uniform grid over the points' bounding box with about one cell per
-/// segment; each segment is listed in every cell it may touch (one cell of
-/// slack against rounding), each point in its cell.
+/// A uniform grid over the points' bounding box with cells the size of the
+/// mean segment length, stored sparsely: each segment is listed in every cell
+/// it may touch (one cell of slack against rounding), each point in its cell.
+/// The lists total O(segments) entries, and a cell holds O(1) segments even
+/// when they follow a curve (cells of span/√n held √n segments of a fine
+/// polygon, making the check O(n^1.5)).
 struct Grid {
     origin: [f64; 2],
     h: f64,
     nx: usize,
     ny: usize,
     /// (cell, segment), sorted.
-    segs: Vec<(u32, u32)>,
+    segs: Vec<(u64, u32)>,
     /// (cell, point), sorted.
-    pts: Vec<(u32, u32)>,
+    pts: Vec<(u64, u32)>,
 }
 
 impl Grid {
@@ -271,9 +284,18 @@ impl Grid {
             }
         }
         let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
-        let cells = (pslg.segments.len().max(1) as f64).sqrt().ceil().min(4096.0);
-        let h = span / cells;
-        let dim = |k: usize| (((hi[k] - lo[k]) / h).floor() as usize + 1).clamp(1, 4097);
+        let total: f64 = pslg
+            .segments
+            .iter()
+            .map(|s| {
+                let (p, q) = (pslg.points[s[0] as usize], pslg.points[s[1] as usize]);
+                (q[0] - p[0]).hypot(q[1] - p[1])
+            })
+            .sum();
+        let mean = total / pslg.segments.len().max(1) as f64;
+        // At most 2^30 cells a side, so that cell ids fit in a u64.
+        let h = if mean > 0.0 { mean.max(span / (1u64 << 30) as f64) } else { span };
+        let dim = |k: usize| (((hi[k] - lo[k]) / h).floor() as usize + 1).clamp(1, (1 << 30) + 1);
         let mut g = Grid { origin: lo, h, nx: dim(0), ny: dim(1), segs: Vec::new(), pts: Vec::new() };
         for (s, seg) in pslg.segments.iter().enumerate() {
             g.rasterize(pslg.points[seg[0] as usize], pslg.points[seg[1] as usize], s as u32);
@@ -293,8 +315,8 @@ impl Grid {
         (((y - self.origin[1]) / self.h).floor().max(0.0) as usize).min(self.ny - 1)
     }
 
-    fn cell(&self, i: usize, j: usize) -> u32 {
-        (j * self.nx + i) as u32
+    fn cell(&self, i: usize, j: usize) -> u64 {
+        (j as u64) * (self.nx as u64) + i as u64
     }
 
     /// Lists segment `s` in each cell of each column it crosses, over the

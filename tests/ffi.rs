@@ -257,8 +257,9 @@ fn c_threads() {
 }
 
 /// Hostile input through the C ABI (ffi-tests/test_hostile.c): one `CASE`
-/// line per input. Known bugs print `BUG` lines without failing (they are
-/// shown here); a crash, hang or sanitizer report in a case does fail.
+/// line per input (the README's table of bad input comes from them). A
+/// wrong status or message, a crash or a hang prints a `BUG` line, and any
+/// `BUG` line fails the test (the six it found are fixed).
 #[test]
 fn c_hostile() {
     let Some(cc) = compiler("CC", "cc", "C hostile-input test") else { return };
@@ -270,6 +271,7 @@ fn c_hostile() {
         shout(b);
     }
     assert!(cases >= 100, "expected at least 100 CASE lines, got {cases}:\n{out}");
+    assert!(bugs.is_empty(), "{} BUG lines:\n{}", bugs.len(), bugs.join("\n"));
     assert_passed(&out, 11);
 }
 

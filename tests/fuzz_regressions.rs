@@ -124,11 +124,11 @@ fn quality_refinement_of_huge_coordinates_with_centroids_terminates() {
 /// pslg_quality (crash): the convex hull of four points, one of them at about
 /// 1e102 and three near the origin, then quality refinement without any
 /// criterion (θ = 0, no area bound): the result has a clockwise triangle
-/// (`verify`: "triangle 0 [0, 3, 1] is not counter-clockwise"). Nothing is
-/// inserted, so it comes from the initial constraining or flips to a
-/// constrained Delaunay mesh (src/lepp_delaunay.rs, src/delaunay.rs).
+/// (`verify`: "triangle 0 [0, 3, 1] is not counter-clockwise"). Nothing was
+/// inserted: the exact incircle test overflowed (fourth powers of 1e102) and
+/// the initial Lawson flips flipped a non-convex pair. Fixed: the predicates
+/// rescale by a power of two out of range (src/predicates.rs).
 #[test]
-#[ignore = "refine_quality makes a clockwise triangle (src/lepp_delaunay.rs / src/delaunay.rs, not fixed here)"]
 fn quality_refinement_of_a_hull_with_a_far_point_stays_counter_clockwise() {
     let points = vec![[43.0, 10.0], [1.3367103031928166e102, 4.3856655417935764e101], [9.0, 85.0], [85.0, 48.0]];
     let mut m = Mesh::from_pslg(&Pslg::from_points(points)).unwrap();

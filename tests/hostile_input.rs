@@ -115,7 +115,7 @@ proptest! {
 
 #[test]
 fn extreme_but_valid_coordinates_refine() {
-    for scale in [1e-150, 1e-30, 1.0, 1e30, 1e149] {
+    for scale in [1e-139, 1e-30, 1.0, 1e30, 1e149, 1e150] {
         let xy = [0.0, 0.0, scale, 0.0, scale, scale, 0.0, scale];
         let mut m = Mesh::from_flat(&xy, &[0, 1, 2, 0, 2, 3], 0).unwrap();
         for _ in 0..12 {
@@ -124,5 +124,45 @@ fn extreme_but_valid_coordinates_refine() {
         }
         m.verify().unwrap();
         assert_eq!(m.num_triangles(), 2 << 12, "scale {scale:e}: right isosceles halves exactly");
+    }
+}
+
+/// Lepp-Delaunay at the ends of the coordinate range: a square with a hole
+/// at 2^-400 and 1e149 (the corner at 1e150) is meshed like the unit one (the predicates rescale;
+/// the angle test once overflowed above 1e77 and refined nothing), and one at
+/// 1e-300 is refused with a clear error instead of being mis-measured
+/// (ffi-tests/test_hostile.c found it reported as overlapping segments).
+#[test]
+fn extreme_scales_mesh_like_the_unit_square() {
+    let shape = |s: f64| {
+        let mut p = Pslg::from_points(
+            [[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0], [1.0, 1.0], [2.0, 1.0], [2.0, 3.0], [1.0, 2.0]]
+                .iter()
+                .map(|q| [q[0] * s, q[1] * s])
+                .collect(),
+        );
+        p.segments = vec![[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4]];
+        p.holes.push([1.5 * s, 1.5 * s]);
+        p
+    };
+    let params = QualityParams { min_angle_deg: 30.0, ..QualityParams::default() };
+    let mut unit = Mesh::from_pslg(&shape(1.0)).unwrap();
+    unit.refine_quality(&params).unwrap();
+    for s in [1e-300, 1e-141] {
+        let e = Mesh::from_pslg(&shape(s)).unwrap_err().to_string();
+        assert!(e.contains("the points span only") && e.contains("scale the coordinates"), "{e}");
+        let xy = [0.0, 0.0, s, 0.0, s, s];
+        assert!(matches!(Mesh::from_flat(&xy, &[0, 1, 2], 0), Err(lepp::MeshError::ExtentTooSmall { .. })));
+    }
+    for s in [2f64.powi(-400), 1e-100, 1e100, 2.5e149] {
+        let mut m = Mesh::from_pslg(&shape(s)).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
+        let q = m.refine_quality(&params).unwrap();
+        m.verify().unwrap();
+        assert!(q.complete, "scale {s:e}: {q:?}");
+        assert!(q.min_angle_deg >= 30.0 - 1e-9, "scale {s:e}: {}", q.min_angle_deg);
+        if s == 2f64.powi(-400) {
+            // Scaling by a power of two changes no decision.
+            assert_eq!(m.num_triangles(), unit.num_triangles());
+        }
     }
 }

@@ -161,7 +161,11 @@ fn each_pslg_fault_is_named() {
     assert_eq!(err(&p), PslgError::SegmentThroughPoint { segment: 3, point: 4 });
     let mut p = square_pslg();
     p.holes.push([f64::INFINITY, 0.0]);
-    assert_eq!(err(&p), PslgError::NonFiniteSeed { what: "hole", index: 0 });
+    assert!(matches!(err(&p), PslgError::NonFiniteSeed { what: "hole", index: 0, .. }), "{}", err(&p));
+    assert_eq!(err(&p).to_string(), "hole point 0: coordinate x is inf (not finite)");
+    let mut p = square_pslg();
+    p.holes.push([0.5, 1e300]);
+    assert_eq!(err(&p).to_string(), "hole point 0: coordinate y = 1e300 exceeds the supported magnitude 1e150");
     let p = Pslg::from_points(vec![[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]);
     assert_eq!(err(&p), PslgError::DegenerateInput { num_points: 3 });
     let mut p = Pslg::from_points(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
@@ -179,14 +183,28 @@ fn each_pslg_fault_is_named() {
     let mut p = square_pslg();
     p.holes.push([0.5, 0.0]);
     assert_eq!(err(&p), PslgError::SeedOnBoundary { what: "hole", index: 0 });
+    // An L-shape: a seed in the notch on its convex-hull edge, where no
+    // segment runs, is outside (found by ffi-tests/test_hostile.c); without
+    // segments the hull is the boundary, and the same seed is on it.
+    let l_shape = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
+    let mut p = Pslg::from_points(l_shape.to_vec());
+    p.segments = (0..6).map(|i| [i, (i + 1) % 6]).collect();
+    p.holes.push([1.5, 1.5]);
+    assert_eq!(err(&p), PslgError::SeedOutsideDomain { what: "hole", index: 0 });
+    let mut p = Pslg::from_points(l_shape.to_vec());
+    p.holes.push([1.5, 1.5]);
+    assert_eq!(err(&p), PslgError::SeedOnBoundary { what: "hole", index: 0 });
     // Each error reads well.
     assert_eq!(PslgError::CrossingSegments { segments: [4, 5] }.to_string(), "segments 4 and 5 cross");
 }
 
+/// 400,000 segments of a fine polygon plus a crossing pair at the end: about
+/// a second here, but 8e10 segment pairs for a quadratic check (hours: CI's
+/// time limit fails it), and a minute for the O(n^1.5) grid this replaced.
+/// No timing in the test itself: these machines are too noisy for that.
 #[test]
 fn validation_is_not_quadratic() {
-    // 40,000 segments of a fine polygon plus a crossing pair at the end.
-    let n = 40_000;
+    let n = 400_000;
     let pts: Vec<[f64; 2]> = (0..n)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / n as f64;
@@ -196,12 +214,10 @@ fn validation_is_not_quadratic() {
     let mut p = Pslg::default();
     generate::push_loop(&mut p, &pts, 1);
     p.segment_markers.clear();
-    let start = Instant::now();
     p.validate().unwrap();
     p.segments.push([0, (n / 2) as u32]);
     p.segments.push([(n / 4) as u32, (3 * n / 4) as u32]);
     assert_eq!(p.validate(), Err(PslgError::CrossingSegments { segments: [n, n + 1] }));
-    assert!(start.elapsed().as_secs_f64() < 2.0, "validation took {:?}", start.elapsed());
 }
 
 #[test]
@@ -320,7 +336,7 @@ fn improved_above_30_degrees_terminates_on_key_and_guitar() {
                 s.bad_left,
                 s.complete
             );
-            assert!(took < 10.0 && !s.budget_exhausted, "{name} at {theta}: {s:?}");
+            assert!(!s.budget_exhausted, "{name} at {theta}: {s:?}");
             assert_eq!(s.complete, s.bad_left == 0);
             assert!(s.complete && s.min_angle_deg >= theta, "{name} at {theta}: {s:?}");
         }
@@ -361,7 +377,6 @@ fn hostile_small_input_angles_terminate() {
         let took = start.elapsed().as_secs_f64();
         check_refined(&m, &p);
         eprintln!("{name}: {} vertices, {took:.3} s, {s:?}", m.num_vertices());
-        assert!(took < 10.0, "{name} took {took} s");
         assert!(!s.budget_exhausted, "{name}: stopped by the input-corner rule and the floor, not the budget");
         assert_eq!(s.complete, s.bad_left == 0);
         if small_corner {

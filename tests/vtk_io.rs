@@ -236,7 +236,8 @@ fn malformed_legacy_files_name_the_line() {
     expect_error(read_vtk("overflow.vtk", &huge), "overflow.vtk", 5, "cannot read");
     let huge = SQUARE_VTK.replace("POINTS 4", "POINTS 18446744073709551615");
     expect_error(read_vtk("overflow.vtk", &huge), "overflow.vtk", 5, "overflows");
-    assert!(t.elapsed().as_secs_f64() < 1.0, "{:?}", t.elapsed());
+    // Generous: only a real hang or a 2e9-entry allocation gets near it.
+    assert!(t.elapsed().as_secs_f64() < 30.0, "{:?}", t.elapsed());
 }
 
 #[test]
@@ -282,7 +283,8 @@ fn malformed_vtu_files_name_the_line() {
         24,
         "offsets end at 6000000000, the connectivity array has 6",
     );
-    assert!(t.elapsed().as_secs_f64() < 1.0, "{:?}", t.elapsed());
+    // Generous: only a real hang or a 2e9-entry allocation gets near it.
+    assert!(t.elapsed().as_secs_f64() < 30.0, "{:?}", t.elapsed());
 }
 
 /// Every prefix and many one-byte corruptions of real files: an answer

@@ -423,12 +423,8 @@ fuzz_target!(|input: Input| unsafe {
                 if size % 8 == 7 {
                     p.size -= 1;
                 }
-                if let Some(i) = i {
-                    let strategy =
-                        [Strategy::Improved, Strategy::Original, Strategy::Centroid][p.strategy.rem_euclid(3) as usize];
-                    if lepp_fuzz::known_quality_hang(&slots[i].shadow, strategy) {
-                        continue;
-                    }
+                if i.is_some_and(|i| lepp_fuzz::known_quality_bug(&slots[i].shadow)) {
+                    continue;
                 }
                 let mut st = LeppQualityStats { size: std::mem::size_of::<LeppQualityStats>(), ..Default::default() };
                 let sp = if size % 2 == 0 { null_mut() } else { &mut st as *mut _ };

@@ -1258,12 +1258,10 @@ unsafe fn refine(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut Lep
     let h = handle_mut(mesh)?;
     let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppRefineStats")? };
     let budget = caller_budget(budget)?;
-    if stats.is_null() {
-        budget.run(|b| h.mesh.refine_within(b));
-        return Ok(());
-    }
-    let before = h.mesh.statistics();
+    // Without stats, the fast path: no O(n) statistics before and after.
+    let before = (!stats.is_null()).then(|| h.mesh.statistics());
     let s = budget.run(|b| h.mesh.refine_within(b));
+    let Some(before) = before else { return Ok(()) };
     let value = LeppRefineStats {
         size: std::mem::size_of::<LeppRefineStats>(),
         targets: s.targets,

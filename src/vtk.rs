@@ -932,13 +932,7 @@ mod tests {
         let mut out = Vec::new();
         write_vtu(&m, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
-        let back = read_vtu("sq.vtu", &text).unwrap().mesh;
-        assert_eq!(back.vertices(), m.vertices());
-        for t in 0..2 {
-            assert_eq!(back.triangle(t), m.triangle(t));
-            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
-            assert_eq!(back.edge_markers(t), m.edge_markers(t));
-        }
+        assert_same(&read_vtu("sq.vtu", &text).unwrap().mesh, &m);
     }
 
     #[test]
@@ -947,9 +941,12 @@ mod tests {
         let mut out = Vec::new();
         write_legacy(&m, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
-        let back = read_vtk("sq.vtk", &text).unwrap().mesh;
+        assert_same(&read_vtk("sq.vtk", &text).unwrap().mesh, &m);
+    }
+
+    fn assert_same(back: &Mesh, m: &Mesh) {
         assert_eq!(back.vertices(), m.vertices());
-        for t in 0..2 {
+        for t in 0..m.num_triangles() as u32 {
             assert_eq!(back.triangle(t), m.triangle(t));
             assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
             assert_eq!(back.edge_markers(t), m.edge_markers(t));

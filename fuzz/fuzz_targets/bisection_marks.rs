@@ -123,9 +123,6 @@ fuzz_target!(|input: Input| {
                 }
             }
             Op::Quality(angle, budget) => {
-                if lepp_fuzz::known_quality_bug(&mesh) {
-                    continue;
-                }
                 let p = QualityParams {
                     min_angle_deg: f64::from(angle % 121) / 4.0,
                     max_new_vertices: 1 + u64::from(*budget % 32),

@@ -423,9 +423,6 @@ fuzz_target!(|input: Input| unsafe {
                 if size % 8 == 7 {
                     p.size -= 1;
                 }
-                if i.is_some_and(|i| lepp_fuzz::known_quality_bug(&slots[i].shadow)) {
-                    continue;
-                }
                 let mut st = LeppQualityStats { size: std::mem::size_of::<LeppQualityStats>(), ..Default::default() };
                 let sp = if size % 2 == 0 { null_mut() } else { &mut st as *mut _ };
                 if let Some(i) = i {

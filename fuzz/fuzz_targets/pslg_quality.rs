@@ -6,9 +6,7 @@
 #![no_main]
 
 use lepp::{Mesh, QualityParams, Strategy};
-use lepp_fuzz::{
-    check, check_area, known_quality_bug, total_area, PslgSpec, Snapshot, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES,
-};
+use lepp_fuzz::{check, check_area, total_area, PslgSpec, Snapshot, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 
@@ -46,9 +44,6 @@ struct Input {
 }
 
 fn quality(mesh: &mut Mesh, p: &QualityParams) {
-    if known_quality_bug(mesh) {
-        return;
-    }
     let before = Snapshot::of(mesh);
     let (nv, area) = (mesh.num_vertices(), total_area(mesh));
     match mesh.refine_quality(p) {

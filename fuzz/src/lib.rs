@@ -252,16 +252,3 @@ pub fn edge_marker_set(mesh: &Mesh) -> Vec<([u64; 2], [u64; 2], i32)> {
     out.sort_unstable();
     out
 }
-
-/// Inputs of known bugs, skipped so that a bounded run can find new ones;
-/// each is an `#[ignore]`d test in tests/fuzz_regressions.rs. Delete the
-/// guard when those tests pass. Both are quality refinement (Lepp-Delaunay)
-/// of meshes with coordinates above about 1e75, where the in-circle test's
-/// fourth powers overflow:
-/// * `quality_refinement_of_huge_coordinates_with_centroids_terminates`:
-///   the centroid strategy hangs in `lepp_terminal` at about 1e105;
-/// * `quality_refinement_of_a_hull_with_a_far_point_stays_counter_clockwise`:
-///   an initial flip makes a clockwise triangle with one point at 1e102.
-pub fn known_quality_bug(mesh: &Mesh) -> bool {
-    mesh.vertices().iter().flatten().any(|c| c.abs() > 1e75)
-}

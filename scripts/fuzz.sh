@@ -22,7 +22,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 SECONDS_EACH=${FUZZ_SECONDS:-50}
 PARALLEL=${FUZZ_PARALLEL:-2}
-ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh ffi_sequence"
+ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh read_vtk ffi_sequence"
 TARGETS=${FUZZ_TARGETS:-$ALL_TARGETS}
 LOGS=$ROOT/target/fuzz-logs
 SUMMARY=$ROOT/target/fuzz-summary.txt
@@ -78,7 +78,8 @@ seed_dir() {
         case $t in
             read_node_ele) pattern='*.node' ;;
             read_poly) pattern='*.poly' ;;
-            read_msh) pattern='*.msh' ;;
+            read_msh) pattern="*.msh" ;;
+            read_vtk) pattern="*.vt[ku]" ;;
             *) pattern='' ;;
         esac
         if [ -n "$pattern" ]; then

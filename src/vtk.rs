@@ -356,7 +356,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
         return Err(syntax(1, format!("not a legacy VTK file: expected \"# vtk DataFile Version\", found {first:?}")));
     }
     let _title = head.next().ok_or_else(|| syntax(1, "file ends after the first line, expected a title".into()))?;
-    let format = head.next().unwrap_or("").trim();
+    let format = head.next().ok_or_else(|| syntax(2, "file ends after the title, expected ASCII".into()))?.trim();
     if format.eq_ignore_ascii_case("binary") {
         return Err(syntax(3, "binary legacy VTK files are not read: write them as ASCII".into()));
     }
@@ -648,9 +648,11 @@ struct XmlArray<'a> {
     text: &'a str,
 }
 
-/// Line number of byte `offset`.
+/// Line number of byte `offset`; the end of a file that ends with a newline
+/// is on its last line, not on an empty line after it (found by fuzzing).
 fn line_at(text: &str, offset: usize) -> usize {
-    1 + text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count()
+    let offset = offset.min(text.trim_end_matches('\n').len());
+    1 + text.as_bytes()[..offset].iter().filter(|&&b| b == b'\n').count()
 }
 
 /// `name="value"` pairs of a tag's inside (after its name).

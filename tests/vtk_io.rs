@@ -253,7 +253,7 @@ fn malformed_vtu_files_name_the_line() {
             2,
             "only UnstructuredGrid",
         ),
-        ("truncated.vtu", SQUARE_VTU[..SQUARE_VTU.find("1 1 0").unwrap()].into(), 14, "file ends inside <DataArray>"),
+        ("truncated.vtu", SQUARE_VTU[..SQUARE_VTU.find("1 1 0").unwrap()].into(), 13, "file ends inside <DataArray>"),
         (
             "points.vtu",
             SQUARE_VTU.replace("NumberOfPoints=\"4\"", "NumberOfPoints=\"5\""),

@@ -1,0 +1,48 @@
+//! The VTK readers (legacy `.vtk` and XML `.vtu`, ASCII) on arbitrary text:
+//! no panic, errors name a line of the file, every mesh verifies, and writing
+//! it back in the same format and reading that gives the same mesh with the
+//! same markers.
+
+#![no_main]
+
+use lepp::io::ReadError;
+use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu};
+use lepp_fuzz::{check, edge_marker_set};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if data.len() > 4096 {
+        return;
+    }
+    let text = String::from_utf8_lossy(data);
+    // The first byte picks the format, so both readers see every input shape.
+    let xml = data.first().is_some_and(|b| b & 1 == 1) || text.trim_start().starts_with('<');
+    let read = |name: &str, t: &str| if xml { read_vtu(name, t) } else { read_vtk(name, t) };
+    let vtk = match read("in", &text) {
+        Ok(m) => m,
+        Err(ReadError::Syntax { line, message, .. }) => {
+            assert!(!message.is_empty());
+            assert!(line >= 1 && line <= text.lines().count().max(1), "error on line {line}: {message}");
+            return;
+        }
+        Err(ReadError::Mesh(e)) => {
+            assert!(!e.to_string().is_empty());
+            return;
+        }
+    };
+    let mesh = &vtk.mesh;
+    check(mesh, "read_vtk");
+    let mut out = Vec::new();
+    if xml { write_vtu(mesh, &mut out) } else { write_legacy(mesh, &mut out) }.unwrap();
+    let out = String::from_utf8(out).unwrap();
+    let back = read("out", &out).unwrap_or_else(|e| panic!("written file does not read back: {e}\n{out}"));
+    let m2 = &back.mesh;
+    assert!(m2.canonical_form() == mesh.canonical_form(), "write + read changed the mesh");
+    let markers = |m: &lepp::Mesh| {
+        let mut v: Vec<i32> = (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t)).collect();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(markers(m2), markers(mesh), "write + read changed the triangle markers");
+    assert!(edge_marker_set(m2) == edge_marker_set(mesh), "write + read changed the edge markers");
+});

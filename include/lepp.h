@@ -186,7 +186,8 @@ typedef enum LeppStatus {
   LEPP_ERR_NON_FINITE = 6,
   /**
    * A coordinate's magnitude exceeds 1e150, or all points lie within a
-   * span below 1e-140 (squared lengths would underflow).
+   * span below 1e-140 (squared lengths would underflow), or a PSLG point has
+   * a nonzero coordinate more than 2^342 times smaller than the largest.
    */
   LEPP_ERR_COORDINATE_RANGE = 7,
   /**

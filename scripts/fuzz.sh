@@ -14,7 +14,9 @@
 # Toolchain: nightly if rustup has it, else the stable compiler with
 # RUSTC_BOOTSTRAP=1; AddressSanitizer when it builds, else --sanitizer none
 # (FUZZ_SANITIZER=address|none forces one; FUZZ_NIGHTLY=0 forces stable). cargo-fuzz is installed into
-# ~/.cargo/bin if missing. FUZZ_TARGETS="a b" runs a subset. The corpus grows
+# ~/.cargo/bin if missing. FUZZ_TARGETS="a b" runs a subset. FUZZ_SEED=N
+# fixes libFuzzer's seed (CI sets it, so a red run replays the same inputs;
+# default 0 = a new seed each run, for exploring by hand). The corpus grows
 # in fuzz/corpus/ (not committed; seeds from fuzz/seeds/ and, when present,
 # the small files of ../shared/data).
 set -euo pipefail
@@ -93,7 +95,7 @@ run_one() {
     [ "$t" = read_msh ] && extra=(-dict="$ROOT/fuzz/seeds/msh.dict")
     seed_dir "$t"
     fuzz run --sanitizer "$SANITIZER" "$t" "$ROOT/fuzz/corpus/$t" -- \
-        -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+        -max_total_time="$SECONDS_EACH" -seed="${FUZZ_SEED:-0}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
         -max_len=4096 "${extra[@]}" >"$LOGS/$t.log" 2>&1
     echo $? >"$LOGS/$t.rc"
 }

@@ -13,6 +13,7 @@
 use crate::error::PslgError;
 use crate::geometry::EDGE_CORNERS;
 use crate::mesh::{Mesh, NONE};
+use crate::predicates::orient2d;
 use crate::pslg::Pslg;
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
@@ -58,7 +59,7 @@ impl Mesh {
             }
         }
         for (index, &h) in pslg.holes.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, scaled(h, k), hull_domain, ("hole", index))?;
+            let t = locate((&cdt, &face_to_tri, &mesh), (h, scaled(h, k)), hull_domain, ("hole", index))?;
             match removed[t as usize] {
                 EXTERIOR => return Err(PslgError::SeedOutsideDomain { what: "hole", index }),
                 HOLE => {} // a second point in the same hole
@@ -70,7 +71,7 @@ impl Mesh {
         }
         let mut region = vec![0i32; mesh.num_triangles()];
         for (index, r) in pslg.regions.iter().enumerate() {
-            let t = locate(&cdt, &face_to_tri, scaled(r.point, k), hull_domain, ("region", index))?;
+            let t = locate((&cdt, &face_to_tri, &mesh), (r.point, scaled(r.point, k)), hull_domain, ("region", index))?;
             if removed[t as usize] != KEPT {
                 return Err(PslgError::SeedOutsideDomain { what: "region", index });
             }
@@ -189,11 +190,13 @@ fn spade_scale(points: &[[f64; 2]]) -> Result<i32, PslgError> {
         }
     }
     let (Some((big, ..)), Some((small, vertex, axis))) = (largest, smallest) else { return Ok(0) };
+    let too_small =
+        crate::error::MeshError::CoordinateTooSmall { vertex, axis, value: points[vertex][axis], largest: big };
     // big < 2^(e_big + 1), small >= 2^e_small.
     let k_max = SPADE_MAX_EXPONENT - exponent(big);
     let k_min = SPADE_MIN_EXPONENT - exponent(small);
     if k_min > k_max {
-        return Err(crate::error::MeshError::CoordinateOutOfRange { vertex, axis, value: points[vertex][axis] }.into());
+        return Err(too_small.into());
     }
     Ok(0.clamp(k_min, k_max))
 }
@@ -275,9 +278,8 @@ fn vertex_map<'a>(cdt: &'a Cdt, pslg: &'a Pslg, k: i32) -> impl Fn(FixedVertexHa
 /// hull (so the hull is its boundary); otherwise an unconstrained hull edge
 /// borders the exterior, and a seed on it is outside.
 fn locate(
-    cdt: &Cdt,
-    face_to_tri: &[u32],
-    p: Point2<f64>,
+    (cdt, face_to_tri, mesh): (&Cdt, &[u32], &Mesh),
+    (seed, p): ([f64; 2], Point2<f64>),
     hull_domain: bool,
     (what, index): (&'static str, usize),
 ) -> Result<u32, PslgError> {
@@ -288,6 +290,15 @@ fn locate(
     let limit = f64::from_bits(((SPADE_MAX_EXPONENT + 1 + 1023) as u64) << 52);
     if !(p.x.abs() <= limit && p.y.abs() <= limit) {
         return Err(PslgError::SeedOutsideDomain { what, index });
+    }
+    // A tiny nonzero coordinate would underflow spade's predicates (spade then
+    // panics, found by fuzzing): locate it with lepp's own instead.
+    let tiny = f64::from_bits(((SPADE_MIN_EXPONENT + 1023) as u64) << 52);
+    if [p.x, p.y].iter().any(|c| *c != 0.0 && c.abs() < tiny) {
+        return mesh.locate_exactly(seed, hull_domain).map_err(|boundary| match boundary {
+            true => on_boundary,
+            false => PslgError::SeedOutsideDomain { what, index },
+        });
     }
     match cdt.locate(p) {
         PositionInTriangulation::OnFace(f) => Ok(face_to_tri[f.index()]),
@@ -308,5 +319,29 @@ fn locate(
         PositionInTriangulation::OutsideOfConvexHull(_) | PositionInTriangulation::NoTriangulation => {
             Err(PslgError::SeedOutsideDomain { what, index })
         }
+    }
+}
+
+impl Mesh {
+    /// The triangle containing `p` by a scan with the exact predicates (for
+    /// seeds spade cannot take). `Err(true)`: on a segment, a vertex or (for a
+    /// convex-hull domain) the hull; `Err(false)`: outside.
+    fn locate_exactly(&self, p: [f64; 2], hull_domain: bool) -> Result<u32, bool> {
+        for t in 0..self.num_triangles() as u32 {
+            let q = self.points(t);
+            let side = [orient2d(q[1], q[2], p), orient2d(q[2], q[0], p), orient2d(q[0], q[1], p)];
+            if side.iter().any(|&s| s < 0.0) {
+                continue;
+            }
+            let zeros: Vec<usize> = (0..3).filter(|&i| side[i] == 0.0).collect();
+            return match zeros[..] {
+                [] => Ok(t),
+                [i] if self.is_constrained(t, i) => Err(true),
+                [i] if self.neighbors(t)[i] == NONE => Err(hull_domain),
+                [_] => Ok(t),
+                _ => Err(true), // on a vertex
+            };
+        }
+        Err(false)
     }
 }

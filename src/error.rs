@@ -11,6 +11,9 @@ pub enum MeshError {
     NonFiniteCoordinate { vertex: usize, axis: usize, value: f64 },
     /// A vertex coordinate lies beyond [`crate::mesh::MAX_COORDINATE`] in magnitude.
     CoordinateOutOfRange { vertex: usize, axis: usize, value: f64 },
+    /// A nonzero coordinate so much smaller than the largest one (a ratio
+    /// beyond 2^342) that no scaling brings both into the CDT's range.
+    CoordinateTooSmall { vertex: usize, axis: usize, value: f64, largest: f64 },
     /// The points span less than [`crate::mesh::MIN_EXTENT`]: lengths that
     /// small cannot be measured in double precision.
     ExtentTooSmall { extent: f64 },
@@ -52,6 +55,12 @@ impl fmt::Display for MeshError {
                 "vertex {vertex}: coordinate {} = {value:e} exceeds the supported magnitude {:e}",
                 axis_name(*axis),
                 crate::mesh::MAX_COORDINATE
+            ),
+            CoordinateTooSmall { vertex, axis, value, largest } => write!(
+                f,
+                "vertex {vertex}: coordinate {} = {value:e} is nonzero but more than 2^342 times smaller than the \
+                 largest coordinate magnitude {largest:e}: round it to 0",
+                axis_name(*axis)
             ),
             ExtentTooSmall { extent } => write!(
                 f,

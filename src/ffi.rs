@@ -69,7 +69,8 @@ pub enum LeppStatus {
     /// A coordinate is NaN or infinite.
     LEPP_ERR_NON_FINITE = 6,
     /// A coordinate's magnitude exceeds 1e150, or all points lie within a
-    /// span below 1e-140 (squared lengths would underflow).
+    /// span below 1e-140 (squared lengths would underflow), or a PSLG point has
+    /// a nonzero coordinate more than 2^342 times smaller than the largest.
     LEPP_ERR_COORDINATE_RANGE = 7,
     /// A triangle uses the same vertex twice.
     LEPP_ERR_REPEATED_VERTEX = 8,
@@ -703,7 +704,7 @@ fn status_of(e: &MeshError) -> LeppStatus {
     use MeshError::*;
     match e {
         NonFiniteCoordinate { .. } => LEPP_ERR_NON_FINITE,
-        CoordinateOutOfRange { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
+        CoordinateOutOfRange { .. } | CoordinateTooSmall { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
         VertexIndexOutOfRange { .. } | TriangleIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
         RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
         ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
@@ -726,6 +727,9 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
     match e.clone() {
         NonFiniteCoordinate { vertex, axis, value } => NonFiniteCoordinate { vertex: vertex + b, axis, value },
         CoordinateOutOfRange { vertex, axis, value } => CoordinateOutOfRange { vertex: vertex + b, axis, value },
+        CoordinateTooSmall { vertex, axis, value, largest } => {
+            CoordinateTooSmall { vertex: vertex + b, axis, value, largest }
+        }
         VertexIndexOutOfRange { triangle, corner, index, num_vertices } => {
             VertexIndexOutOfRange { triangle: triangle + b, corner: corner + b, index, num_vertices }
         }

@@ -80,7 +80,12 @@ fn pslg_seed_beyond_the_scaled_range_is_outside() {
 fn pslg_with_too_wide_a_coordinate_range_is_refused_by_validation() {
     let p = Pslg::from_points(vec![[0.0, 0.0], [1.0, 5.0], [1e-300, 0.0]]);
     let e = Mesh::from_pslg(&p).unwrap_err();
-    assert!(matches!(e, PslgError::Mesh(lepp::MeshError::CoordinateOutOfRange { vertex: 2, axis: 0, .. })), "{e}");
+    assert!(matches!(e, PslgError::Mesh(lepp::MeshError::CoordinateTooSmall { vertex: 2, axis: 0, .. })), "{e}");
+    assert_eq!(
+        e.to_string(),
+        "point 2: coordinate x = 1e-300 is nonzero but more than 2^342 times smaller than the largest coordinate \
+         magnitude 5e0: round it to 0"
+    );
 }
 
 /// Runs `f` on a thread and fails if it takes longer than `seconds` (a hang
@@ -165,4 +170,27 @@ fn vtk_without_a_format_line_fails_on_a_line_it_has() {
         Err(e) => panic!("expected a syntax error, got {e}"),
         Ok(_) => panic!("a file without a format line was read"),
     }
+}
+
+/// pslg_quality (fuzz, CI): a hole at (8.5e-305, 8.3e-317) beside points of
+/// about 2^-47 reached spade's locate with tiny coordinates, whose predicates
+/// underflowed: spade panicked ("Failed to locate position"). Such seeds are
+/// now located with lepp's exact predicates: above the triangle (outside),
+/// inside it, and on one of its edges.
+#[test]
+fn a_seed_with_tiny_coordinates_is_located_exactly() {
+    let s = 2f64.powi(-51);
+    let points = vec![[17.0 * s, -s], [0.0, -s], [0.0, 0.0]];
+    let hole = [8.488438625679451e-305, 8.2890456e-317];
+    let above = Pslg { points: points.clone(), holes: vec![hole], convex_hull: true, ..Pslg::default() };
+    assert_eq!(Mesh::from_pslg(&above).unwrap_err(), lepp::PslgError::SeedOutsideDomain { what: "hole", index: 0 });
+    let inside = Pslg {
+        points: points.iter().map(|q| [q[0], q[1] + 0.5 * s]).collect(),
+        holes: vec![hole],
+        convex_hull: true,
+        ..Pslg::default()
+    };
+    assert_eq!(Mesh::from_pslg(&inside).unwrap_err(), lepp::PslgError::EmptyDomain);
+    let on_edge = Pslg { points, holes: vec![[0.0, -1e-300]], convex_hull: true, ..Pslg::default() };
+    assert_eq!(Mesh::from_pslg(&on_edge).unwrap_err(), lepp::PslgError::SeedOnBoundary { what: "hole", index: 0 });
 }

@@ -5,16 +5,9 @@
 
 #![no_main]
 
-use lepp::io::{read_ele, read_node, write_node_ele, ReadError};
-use lepp_fuzz::check;
+use lepp::io::{read_ele, read_node, write_node_ele};
+use lepp_fuzz::{check, check_read_error};
 use libfuzzer_sys::fuzz_target;
-
-fn line_ok(e: &ReadError, text: &str) {
-    if let ReadError::Syntax { line, message, .. } = e {
-        assert!(!message.is_empty());
-        assert!(*line >= 1 && *line <= text.lines().count().max(1), "error on line {line} of a shorter file: {e}");
-    }
-}
 
 fuzz_target!(|data: &[u8]| {
     if data.len() > 4096 {
@@ -24,13 +17,13 @@ fuzz_target!(|data: &[u8]| {
     let (node_text, ele_text) = text.split_once('\0').unwrap_or((&text, ""));
     let nodes = match read_node("in.node", node_text) {
         Ok(n) => n,
-        Err(e) => return line_ok(&e, node_text),
+        Err(e) => return check_read_error(&e, node_text),
     };
     assert_eq!(nodes.markers.len(), nodes.vertices.len());
     assert!(nodes.first_index == 0 || nodes.first_index == 1, "first index {}", nodes.first_index);
     let mesh = match read_ele("in.ele", ele_text, &nodes) {
         Ok(m) => m,
-        Err(e) => return line_ok(&e, ele_text),
+        Err(e) => return check_read_error(&e, ele_text),
     };
     check(&mesh, "read_ele");
     let (mut node_out, mut ele_out) = (Vec::new(), Vec::new());

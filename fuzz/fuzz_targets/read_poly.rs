@@ -5,9 +5,9 @@
 
 #![no_main]
 
-use lepp::io::{read_node, read_poly, ReadError};
+use lepp::io::{read_node, read_poly};
 use lepp::Mesh;
-use lepp_fuzz::{check, MAX_POINTS};
+use lepp_fuzz::{check, check_read_error, MAX_POINTS};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -22,15 +22,7 @@ fuzz_target!(|data: &[u8]| {
     let nodes = node_text.and_then(|t| read_node("in.node", t).ok());
     let poly = match read_poly("in.poly", poly_text, nodes.as_ref()) {
         Ok(p) => p,
-        Err(ReadError::Syntax { line, message, .. }) => {
-            assert!(!message.is_empty());
-            assert!(line >= 1 && line <= poly_text.lines().count().max(1), "error on line {line}: {message}");
-            return;
-        }
-        Err(ReadError::Mesh(e)) => {
-            assert!(!e.to_string().is_empty());
-            return;
-        }
+        Err(e) => return check_read_error(&e, poly_text),
     };
     let p = &poly.pslg;
     assert_eq!(poly.point_markers.len(), p.points.len());

@@ -5,9 +5,8 @@
 
 #![no_main]
 
-use lepp::io::ReadError;
 use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu};
-use lepp_fuzz::{check, edge_marker_set};
+use lepp_fuzz::{check, check_read_error, check_round_trip};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -20,15 +19,7 @@ fuzz_target!(|data: &[u8]| {
     let read = |name: &str, t: &str| if xml { read_vtu(name, t) } else { read_vtk(name, t) };
     let vtk = match read("in", &text) {
         Ok(m) => m,
-        Err(ReadError::Syntax { line, message, .. }) => {
-            assert!(!message.is_empty());
-            assert!(line >= 1 && line <= text.lines().count().max(1), "error on line {line}: {message}");
-            return;
-        }
-        Err(ReadError::Mesh(e)) => {
-            assert!(!e.to_string().is_empty());
-            return;
-        }
+        Err(e) => return check_read_error(&e, &text),
     };
     let mesh = &vtk.mesh;
     check(mesh, "read_vtk");
@@ -36,13 +27,5 @@ fuzz_target!(|data: &[u8]| {
     if xml { write_vtu(mesh, &mut out) } else { write_legacy(mesh, &mut out) }.unwrap();
     let out = String::from_utf8(out).unwrap();
     let back = read("out", &out).unwrap_or_else(|e| panic!("written file does not read back: {e}\n{out}"));
-    let m2 = &back.mesh;
-    assert!(m2.canonical_form() == mesh.canonical_form(), "write + read changed the mesh");
-    let markers = |m: &lepp::Mesh| {
-        let mut v: Vec<i32> = (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t)).collect();
-        v.sort_unstable();
-        v
-    };
-    assert_eq!(markers(m2), markers(mesh), "write + read changed the triangle markers");
-    assert!(edge_marker_set(m2) == edge_marker_set(mesh), "write + read changed the edge markers");
+    check_round_trip(&back.mesh, mesh, if xml { ".vtu" } else { ".vtk" });
 });

@@ -4,6 +4,7 @@
 //! area conservation, the smallest-angle bound of Lepp-Bisection).
 
 use lepp::geometry::{min_angle, signed_area};
+use lepp::io::ReadError;
 use lepp::{Mesh, Pslg, Region};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 
@@ -251,4 +252,28 @@ pub fn edge_marker_set(mesh: &Mesh) -> Vec<([u64; 2], [u64; 2], i32)> {
     }
     out.sort_unstable();
     out
+}
+
+/// A reader's error says something and names a line of the file it read.
+pub fn check_read_error(e: &ReadError, text: &str) {
+    match e {
+        ReadError::Syntax { line, message, .. } => {
+            assert!(!message.is_empty());
+            assert!(*line >= 1 && *line <= text.lines().count().max(1), "error on line {line} of a shorter file: {e}");
+        }
+        ReadError::Mesh(m) => assert!(!m.to_string().is_empty()),
+    }
+}
+
+/// A mesh written and read back is the same mesh, with the same triangle and
+/// edge markers.
+pub fn check_round_trip(back: &Mesh, mesh: &Mesh, format: &str) {
+    assert!(back.canonical_form() == mesh.canonical_form(), "{format}: write + read changed the mesh");
+    let markers = |m: &Mesh| {
+        let mut v: Vec<i32> = (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t)).collect();
+        v.sort_unstable();
+        v
+    };
+    assert_eq!(markers(back), markers(mesh), "{format}: write + read changed the triangle markers");
+    assert!(edge_marker_set(back) == edge_marker_set(mesh), "{format}: write + read changed the edge markers");
 }

@@ -98,6 +98,18 @@ pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
     order
 }
 
+/// Smallest and largest x and y of `points` (infinities for none).
+pub fn bounding_box(points: impl IntoIterator<Item = [f64; 2]>) -> ([f64; 2], [f64; 2]) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
+}
+
 /// Signed area (positive for counter-clockwise), floating point: a
 /// measurement, not a decision.
 #[inline]

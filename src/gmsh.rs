@@ -406,13 +406,7 @@ pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
             }
         }
     }
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in mesh.vertices() {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (mut lo, mut hi) = crate::geometry::bounding_box(mesh.vertices().iter().copied());
     if nv == 0 {
         (lo, hi) = ([0.0; 2], [0.0; 2]);
     }

@@ -322,16 +322,8 @@ pub enum SvgColour {
 /// boundary edges drawn thicker, so a reader sees segments and holes.
 pub fn write_svg(mesh: &Mesh, colour: SvgColour, width: f64, out: &mut impl std::io::Write) -> std::io::Result<()> {
     use std::io::Write;
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for t in mesh.triangles() {
-        for v in t {
-            let p = mesh.vertices()[v as usize];
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-    }
+    // Over the vertices of triangles: unused vertices do not widen the picture.
+    let (lo, hi) = crate::geometry::bounding_box(mesh.triangles().flatten().map(|v| mesh.vertices()[v as usize]));
     let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
     let scale = width / span;
     let height = ((hi[1] - lo[1]) * scale).max(1.0);

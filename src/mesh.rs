@@ -470,13 +470,7 @@ pub(crate) fn check_vertices(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
 /// edge, angles decide quality): below [`MIN_EXTENT`] their squares
 /// underflow, so an input that small is refused rather than mis-measured.
 fn check_extent(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in vertices {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    let (lo, hi) = crate::geometry::bounding_box(vertices.iter().copied());
     let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
     if extent > 0.0 && extent < MIN_EXTENT {
         return Err(MeshError::ExtentTooSmall { extent });

@@ -275,14 +275,7 @@ struct Grid {
 
 impl Grid {
     fn new(pslg: &Pslg) -> Grid {
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for p in &pslg.points {
-            for k in 0..2 {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
+        let (lo, hi) = crate::geometry::bounding_box(pslg.points.iter().copied());
         let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(f64::MIN_POSITIVE);
         let total: f64 = pslg
             .segments

@@ -88,15 +88,13 @@ impl Mesh {
     /// Sets the constrained bit and marker of every edge that is a segment;
     /// with a hull domain, hull edges are constrained too (marker 0).
     fn flag_segments(&mut self, pslg: &Pslg) {
-        let key = |a: u32, b: u32| (a.min(b), a.max(b));
-        let segs: HashMap<(u32, u32), usize> =
-            pslg.segments.iter().enumerate().map(|(s, &[a, b])| (key(a, b), s)).collect();
+        let segments = SegmentRows::new(pslg);
         let hull = pslg.convex_hull || pslg.segments.is_empty();
         for t in 0..self.tris.len() {
             for (i, c) in EDGE_CORNERS.iter().enumerate() {
                 let v = self.tris[t].v;
-                let seg = segs.get(&key(v[c[0]], v[c[1]]));
-                if let Some(&s) = seg {
+                let seg = segments.find(v[c[0]], v[c[1]]);
+                if let Some(s) = seg {
                     self.tris[t].mk[i] = pslg.marker(s);
                 }
                 if seg.is_some() || (hull && self.tris[t].n[i] == NONE) {
@@ -238,6 +236,43 @@ fn triangulate(pslg: &Pslg, k: i32) -> Result<Cdt, PslgError> {
         return Err(PslgError::Triangulation { message: "spade merged points".into() });
     }
     Ok(cdt)
+}
+
+/// The segments in rows by their smaller endpoint (a counting sort): an
+/// edge's segment is found by scanning a row of a few entries, without the
+/// hashing of every edge of the mesh that a map would need.
+struct SegmentRows {
+    /// Row of point `a`: `ends[start[a]..start[a + 1]]`.
+    start: Vec<u32>,
+    /// (larger endpoint, segment index).
+    ends: Vec<(u32, u32)>,
+}
+
+impl SegmentRows {
+    fn new(pslg: &Pslg) -> SegmentRows {
+        let mut start = vec![0u32; pslg.points.len() + 1];
+        for s in &pslg.segments {
+            start[s[0].min(s[1]) as usize + 1] += 1;
+        }
+        for a in 1..start.len() {
+            start[a] += start[a - 1];
+        }
+        let mut fill = start.clone();
+        let mut ends = vec![(0, 0); pslg.segments.len()];
+        for (k, s) in pslg.segments.iter().enumerate() {
+            let a = s[0].min(s[1]) as usize;
+            ends[fill[a] as usize] = (s[0].max(s[1]), k as u32);
+            fill[a] += 1;
+        }
+        SegmentRows { start, ends }
+    }
+
+    /// The segment joining points `a` and `b`, if any.
+    fn find(&self, a: u32, b: u32) -> Option<usize> {
+        let (lo, hi) = (a.min(b) as usize, a.max(b));
+        let row = &self.ends[self.start[lo] as usize..self.start[lo + 1] as usize];
+        row.iter().find(|&&(other, _)| other == hi).map(|&(_, s)| s as usize)
+    }
 }
 
 /// The inner faces as index triples, and spade face index -> triangle index.

@@ -253,9 +253,16 @@ impl<'u> Criteria<'u> {
             return false;
         }
         let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
-        let mut l = [d2(p[1], p[2]), d2(p[2], p[0]), d2(p[0], p[1])];
-        l.sort_unstable_by(f64::total_cmp);
-        let (a2, b2, c2) = (l[0], l[1], l[2]);
+        let (x, y, z) = (d2(p[1], p[2]), d2(p[2], p[0]), d2(p[0], p[1]));
+        // The shortest edge a; b and c the other two, in any order (no sort:
+        // this runs on every triangle an insertion touches).
+        let (a2, b2, c2) = if x <= y && x <= z {
+            (x, y, z)
+        } else if y <= z {
+            (y, x, z)
+        } else {
+            (z, x, y)
+        };
         b2 + c2 - a2 > 2.0 * self.cos_theta * (b2.sqrt() * c2.sqrt())
     }
 

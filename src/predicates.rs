@@ -17,6 +17,13 @@ fn coord(p: [f64; 2]) -> Coord<f64> {
 /// of the points as scaled by [`rescaled`]).
 #[inline]
 pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    // Shewchuk's first stage inline (robust repeats it before its exact
+    // stages): most calls end here, without a call into robust.
+    let (l, r) = ((a[0] - c[0]) * (b[1] - c[1]), (a[1] - c[1]) * (b[0] - c[0]));
+    let det = l - r;
+    if det.abs() > 1e-250 && det.abs() >= CCW_BOUND * (l.abs() + r.abs()) {
+        return det;
+    }
     let r = robust::orient2d(coord(a), coord(b), coord(c));
     // A result this large owes nothing to underflow (coordinates up to
     // MAX_COORDINATE cannot overflow products of two differences).
@@ -33,6 +40,9 @@ pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 /// counter-clockwise triangle `a, b, c`.
 #[inline]
 pub fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    if let Some(det) = incircle_filtered(a, b, c, d) {
+        return det;
+    }
     let r = robust::incircle(coord(a), coord(b), coord(c), coord(d));
     // Finite and this large: no overflow or underflow decided it. Otherwise
     // (products of four differences go out of range far sooner) rescale.
@@ -43,6 +53,32 @@ pub fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
         Some([a, b, c, d]) => robust::incircle(coord(a), coord(b), coord(c), coord(d)),
         None => r,
     }
+}
+
+/// Error bounds of Shewchuk's first stages (`ccwerrboundA`, `iccerrboundA`).
+const EPS: f64 = f64::EPSILON / 2.0;
+const CCW_BOUND: f64 = (3.0 + 16.0 * EPS) * EPS;
+const ICC_BOUND: f64 = (10.0 + 96.0 * EPS) * EPS;
+
+/// Shewchuk's first stage of incircle: the floating-point determinant when
+/// its error bound proves the sign, else `None` (then the exact stages
+/// decide). The bound holds without overflow and underflow: a finite
+/// permanent far above the underflow range guarantees both.
+#[inline]
+fn incircle_filtered(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Option<f64> {
+    let (adx, ady, bdx, bdy, cdx, cdy) = (a[0] - d[0], a[1] - d[1], b[0] - d[0], b[1] - d[1], c[0] - d[0], c[1] - d[1]);
+    let (bdxcdy, cdxbdy) = (bdx * cdy, cdx * bdy);
+    let (cdxady, adxcdy) = (cdx * ady, adx * cdy);
+    let (adxbdy, bdxady) = (adx * bdy, bdx * ady);
+    let alift = adx * adx + ady * ady;
+    let blift = bdx * bdx + bdy * bdy;
+    let clift = cdx * cdx + cdy * cdy;
+    let det = alift * (bdxcdy - cdxbdy) + blift * (cdxady - adxcdy) + clift * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * alift
+        + (cdxady.abs() + adxcdy.abs()) * blift
+        + (adxbdy.abs() + bdxady.abs()) * clift;
+    let bound = ICC_BOUND * permanent;
+    (permanent.is_finite() && permanent > 1e-200 && det.abs() > bound).then_some(det)
 }
 
 /// Shewchuk's arithmetic is exact only without overflow and underflow: a
@@ -114,6 +150,36 @@ mod tests {
             assert!(incircle(a, b, c, off) < 0.0, "ulp outside at {s:e}");
             let near = [2.0 * s, 2.0 * s * (1.0 + f64::EPSILON)];
             assert!(orient2d(a, c, near) > 0.0, "ulp left at {s:e}");
+        }
+    }
+
+    use proptest::prelude::*;
+
+    /// Points on a grid of `step` (many exact ties) or a few ulps off a
+    /// circle: where the first stage must hand over to the exact ones.
+    fn near_degenerate() -> impl Strategy<Value = [[f64; 2]; 4]> {
+        let grid = prop::array::uniform4(prop::array::uniform2(-4i32..4))
+            .prop_map(|p| p.map(|q| q.map(|c| f64::from(c) * 0.1)));
+        let circle = (prop::array::uniform4(0.0..std::f64::consts::TAU), prop::array::uniform4(-4i64..4), 1e-3..1e6f64)
+            .prop_map(|(angles, ulps, r)| {
+                let mut k = 0;
+                angles.map(|a| {
+                    k += 1;
+                    let wiggle = 1.0 + ulps[k - 1] as f64 * f64::EPSILON;
+                    [r * a.cos() * wiggle, r * a.sin()]
+                })
+            });
+        prop_oneof![grid, circle]
+    }
+
+    proptest! {
+        /// The inline first stages never disagree with robust's exact signs.
+        #[test]
+        fn filters_agree_with_exact_signs([a, b, c, d] in near_degenerate()) {
+            let exact_in = robust::incircle(coord(a), coord(b), coord(c), coord(d));
+            prop_assert_eq!(incircle(a, b, c, d).partial_cmp(&0.0), exact_in.partial_cmp(&0.0));
+            let exact_or = robust::orient2d(coord(a), coord(b), coord(c));
+            prop_assert_eq!(orient2d(a, b, c).partial_cmp(&0.0), exact_or.partial_cmp(&0.0));
         }
     }
 

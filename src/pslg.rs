@@ -185,17 +185,18 @@ fn lex_less(p: [f64; 2], q: [f64; 2]) -> bool {
 /// Duplicate points by sorting indices by coordinates (`+ 0.0` maps -0.0
 /// to 0.0, which `total_cmp` would otherwise keep apart).
 fn check_duplicates(points: &[[f64; 2]]) -> Result<(), PslgError> {
-    let key = |i: u32| {
-        let p = points[i as usize];
-        (p[0] + 0.0, p[1] + 0.0)
+    // Integer keys that order like f64::total_cmp (-0.0 folded into +0.0):
+    // sorting plain tuples is several times cheaper than a comparator that
+    // looks the points up.
+    let key = |x: f64| {
+        let b = (x + 0.0).to_bits() as i64;
+        b ^ (((b >> 63) as u64) >> 1) as i64
     };
-    let mut order: Vec<u32> = (0..points.len() as u32).collect();
-    order.sort_unstable_by(|&a, &b| {
-        let (p, q) = (key(a), key(b));
-        p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)).then(a.cmp(&b))
-    });
-    match order.windows(2).find(|w| key(w[0]) == key(w[1])) {
-        Some(w) => Err(PslgError::DuplicatePoint { first: w[0] as usize, second: w[1] as usize }),
+    let mut order: Vec<(i64, i64, u32)> =
+        points.iter().enumerate().map(|(i, p)| (key(p[0]), key(p[1]), i as u32)).collect();
+    order.sort_unstable();
+    match order.windows(2).find(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1)) {
+        Some(w) => Err(PslgError::DuplicatePoint { first: w[0].2 as usize, second: w[1].2 as usize }),
         None => Ok(()),
     }
 }

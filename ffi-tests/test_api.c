@@ -3,9 +3,12 @@
  * kind of bad input with its status and message, failed calls that change
  * nothing, buffer sizes, NULL arguments, marking, refinement with a
  * conformity check written in C, parents, markers, quality, the callback, and
- * the panic boundary. Built with -std=c11 -Wall -Wextra -Wpedantic -Werror;
- * asserts always fire (NDEBUG is undefined in common.h).
+ * the panic boundary, writing files. Built with -std=c11 -Wall -Wextra
+ * -Wpedantic -Werror; asserts always fire (NDEBUG is undefined in common.h).
  */
+#define _POSIX_C_SOURCE 200809L /* mkdtemp, rmdir */
+#include <unistd.h>
+
 #include "common.h"
 
 static const double SQUARE_XY[8] = {0, 0, 1, 0, 1, 1, 0, 1};
@@ -26,12 +29,12 @@ static void version_and_status_strings(void) {
     int s, t;
     assert(lepp_version() == LEPP_VERSION);
     assert(LEPP_VERSION == LEPP_VERSION_MAJOR * 10000 + LEPP_VERSION_MINOR * 100 + LEPP_VERSION_PATCH);
-    for (s = LEPP_OK; s <= LEPP_ERR_SEED_ON_BOUNDARY; s++) {
+    for (s = LEPP_OK; s <= LEPP_ERR_IO; s++) {
         const char *a = lepp_status_str(s);
         assert(a != NULL && strlen(a) > 0 && strcmp(a, "unknown status") != 0);
         for (t = 0; t < s; t++) assert(strcmp(a, lepp_status_str(t)) != 0);
     }
-    assert(strcmp(lepp_status_str(LEPP_ERR_SEED_ON_BOUNDARY + 1), "unknown status") == 0);
+    assert(strcmp(lepp_status_str(LEPP_ERR_IO + 1), "unknown status") == 0);
     assert(strcmp(lepp_status_str(-1), "unknown status") == 0);
     assert(strcmp(lepp_status_str(LEPP_OK), "success") == 0);
 }
@@ -873,6 +876,95 @@ static void one_based_end_to_end(void) {
     lepp_mesh_free(m);
 }
 
+/* First line of a file, or "" when it cannot be read. */
+static const char *first_line(const char *path) {
+    static char line[256];
+    FILE *f = fopen(path, "r");
+    line[0] = '\0';
+    if (f != NULL) {
+        if (fgets(line, sizeof line, f) == NULL) line[0] = '\0';
+        fclose(f);
+    }
+    return line;
+}
+
+static int file_exists(const char *path) {
+    FILE *f = fopen(path, "r");
+    if (f != NULL) fclose(f);
+    return f != NULL;
+}
+
+/* lepp_mesh_write: every format by its extension, the .node/.ele pair read
+ * back exactly, and the faults (nothing written, the mesh unchanged). */
+static void write_every_format(void) {
+    LeppMesh *m = grid(3, 1, 1);
+    lepp_index_t t = 2;
+    char dir[] = "/tmp/lepp-write-XXXXXX", path[512];
+    const char *ext[] = {"vtk", "vtu", "msh", "node", "svg"};
+    const char *head[] = {"# vtk DataFile Version 3.0", "<?xml", "$MeshFormat", NULL, "<svg"};
+    size_t nv, k, i, count;
+    double *xy, x, y;
+    int id, dim, attrs, bmarks;
+    FILE *f;
+    Snapshot before;
+
+    CHECK_OK(lepp_mesh_mark(m, &t, 1));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    nv = lepp_mesh_num_vertices(m);
+    assert(mkdtemp(dir) != NULL);
+    for (k = 0; k < 5; k++) {
+        snprintf(path, sizeof path, "%s/mesh.%s", dir, ext[k]);
+        CHECK_OK(lepp_mesh_write(m, path));
+        if (head[k] != NULL && strncmp(first_line(path), head[k], strlen(head[k])) != 0) {
+            fprintf(stderr, "%s starts with \"%s\"\n", path, first_line(path));
+            assert(0 && "unexpected first line");
+        }
+    }
+    /* .node: 1-based, coordinates in a form that reads back exactly. */
+    snprintf(path, sizeof path, "%s/mesh.node", dir);
+    f = fopen(path, "r");
+    assert(f != NULL);
+    assert(fscanf(f, "%zu %d %d %d", &count, &dim, &attrs, &bmarks) == 4);
+    assert(count == nv && dim == 2);
+    xy = (double *)xmalloc(2 * nv * sizeof(double));
+    CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+    for (i = 0; i < nv; i++) {
+        int marker;
+        assert(fscanf(f, "%d %lf %lf %d", &id, &x, &y, &marker) == 4);
+        assert(id == (int)i + 1 && x == xy[2 * i] && y == xy[2 * i + 1]);
+    }
+    fclose(f);
+    free(xy);
+    snprintf(path, sizeof path, "%s/mesh.ele", dir);
+    assert(file_exists(path));
+
+    before = snapshot(m);
+    assert(lepp_mesh_write(m, NULL) == LEPP_ERR_NULL_ARGUMENT);
+    assert_message_has(m, "path is NULL");
+    assert(lepp_mesh_write(NULL, path) == LEPP_ERR_NULL_ARGUMENT);
+    snprintf(path, sizeof path, "%s/mesh.stl", dir);
+    assert(lepp_mesh_write(m, path) == LEPP_ERR_INVALID_ARGUMENT);
+    assert_message_has(m, "mesh.stl: unknown output format");
+    assert(!file_exists(path));
+    snprintf(path, sizeof path, "%s/no-such-dir/mesh.vtk", dir);
+    assert(lepp_mesh_write(m, path) == LEPP_ERR_IO);
+    assert_message_has(m, "lepp_mesh_write");
+    assert_message_has(m, "no-such-dir/mesh.vtk");
+    assert(lepp_mesh_write(m, "\xff\xfe.vtk") == LEPP_ERR_INVALID_ARGUMENT);
+    assert_message_has(m, "UTF-8");
+    assert_unchanged(m, &before);
+    snapshot_free(&before);
+
+    for (k = 0; k < 5; k++) {
+        snprintf(path, sizeof path, "%s/mesh.%s", dir, ext[k]);
+        remove(path);
+    }
+    snprintf(path, sizeof path, "%s/mesh.ele", dir);
+    remove(path);
+    assert(rmdir(dir) == 0);
+    lepp_mesh_free(m);
+}
+
 int main(void) {
     RUN(version_and_status_strings);
     RUN(create_zero_based);
@@ -899,6 +991,7 @@ int main(void) {
     RUN(clone_is_independent);
     RUN(panic_boundary);
     RUN(one_based_end_to_end);
+    RUN(write_every_format);
     printf("c: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

@@ -8,6 +8,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <stdexcept>
@@ -359,6 +360,20 @@ void budgets_and_progress() {
     assert(q.stop == LEPP_STOP_FINISHED && q.complete == 1);
 }
 
+void write_files() {
+    lepp::Mesh m = grid(2, 0);
+    const std::string path = "/tmp/lepp-cpp-write-" + std::to_string(std::rand()) + ".vtu";
+    m.write(path);
+    std::FILE *f = std::fopen(path.c_str(), "r");
+    assert(f != nullptr);
+    char head[6] = {0};
+    assert(std::fread(head, 1, 5, f) == 5 && std::string(head) == "<?xml");
+    std::fclose(f);
+    std::remove(path.c_str());
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "unknown output format", [&] { m.write("/tmp/mesh.stl"); });
+    expect_error(LEPP_ERR_IO, "no-such-dir/m.vtk", [&] { m.write("/tmp/no-such-dir/m.vtk"); });
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -371,6 +386,7 @@ int main() {
     RUN(pslg_and_quality_refinement);
     RUN(pslg_errors_and_budget);
     RUN(budgets_and_progress);
+    RUN(write_files);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

@@ -133,6 +133,7 @@ program test_fortran
   call callback_and_quality()
   call pslg_and_quality()
   call budgets()
+  call write_files()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -175,6 +176,30 @@ contains
     call lepp_mesh_free(m) ! freeing an unassociated mesh is fine
     call done('create_and_read_back')
   end subroutine create_and_read_back
+
+  subroutine write_files()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 4)
+    integer(c_int32_t) :: tri(3, 2)
+    integer :: stat, unit
+    character(len=26) :: head
+    xy = reshape([0, 0, 1, 0, 1, 1, 0, 1], [2, 4])
+    tri = reshape([1, 2, 3, 1, 3, 4], [3, 2])
+    call lepp_mesh_create(m, xy, tri)
+    call lepp_mesh_write(m, '/tmp/lepp-fortran-write.vtk   ', stat)
+    call check(stat == LEPP_OK, 'write .vtk: '//lepp_mesh_last_error(m))
+    open (newunit=unit, file='/tmp/lepp-fortran-write.vtk', status='old', action='read')
+    read (unit, '(a)') head
+    close (unit, status='delete')
+    call check(head == '# vtk DataFile Version 3.0', 'legacy VTK header: '//head)
+    call lepp_mesh_write(m, '/tmp/lepp-fortran-write.stl', stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'unknown extension')
+    call check(index(lepp_mesh_last_error(m), 'unknown output format') > 0, 'message names the fault')
+    call lepp_mesh_write(m, '/tmp/no-such-dir/m.vtk', stat)
+    call check(stat == LEPP_ERR_IO, 'missing directory')
+    call lepp_mesh_free(m)
+    call done('write_files')
+  end subroutine write_files
 
   subroutine errors_through_stat()
     type(lepp_mesh) :: m

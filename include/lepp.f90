@@ -19,7 +19,7 @@
 !>   derived type copies the reference, not the mesh (use lepp_mesh_clone).
 !> * Distinct meshes may be used from different threads at the same time.
 module lepp
-  use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_ptr, c_funptr, &
+  use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_ptr, c_funptr, &
                                          c_null_ptr, c_null_funptr, c_associated, c_loc, c_funloc, c_f_pointer, &
                                          c_sizeof
   use, intrinsic :: iso_fortran_env, only: error_unit
@@ -54,6 +54,7 @@ module lepp
     enumerator :: LEPP_ERR_EMPTY_DOMAIN = 23
     enumerator :: LEPP_ERR_SEED_OUTSIDE_DOMAIN = 24
     enumerator :: LEPP_ERR_SEED_ON_BOUNDARY = 25
+    enumerator :: LEPP_ERR_IO = 26
   end enum
 
   public :: LEPP_OK, LEPP_ERR_NULL_ARGUMENT, LEPP_ERR_INVALID_ARGUMENT, LEPP_ERR_BAD_INDEX_BASE, &
@@ -63,7 +64,8 @@ module lepp
             LEPP_ERR_TOO_LARGE, LEPP_ERR_CALLBACK, LEPP_ERR_INTERNAL, &
             LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_ZERO_LENGTH_SEGMENT, LEPP_ERR_SEGMENTS_CROSS, &
             LEPP_ERR_SEGMENTS_OVERLAP, LEPP_ERR_SEGMENT_THROUGH_POINT, LEPP_ERR_UNBOUNDED_DOMAIN, &
-            LEPP_ERR_EMPTY_DOMAIN, LEPP_ERR_SEED_OUTSIDE_DOMAIN, LEPP_ERR_SEED_ON_BOUNDARY
+            LEPP_ERR_EMPTY_DOMAIN, LEPP_ERR_SEED_OUTSIDE_DOMAIN, LEPP_ERR_SEED_ON_BOUNDARY, &
+            LEPP_ERR_IO
 
   !> Point selection of lepp_mesh_refine_quality (lepp_quality_params%strategy).
   integer(c_int32_t), parameter, public :: LEPP_STRATEGY_IMPROVED = 0, LEPP_STRATEGY_ORIGINAL = 1, &
@@ -195,7 +197,7 @@ module lepp
   public :: lepp_mesh_mark, lepp_mesh_mark_by, lepp_mesh_mark_all, lepp_mesh_mark_area_above
   public :: lepp_mesh_mark_min_angle_below, lepp_mesh_mark_near, lepp_mesh_clear_marks
   public :: lepp_mesh_refine, lepp_mesh_get_triangle_parents, lepp_mesh_get_vertex_parents
-  public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error
+  public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error, lepp_mesh_write
   public :: lepp_mesh_from_pslg, lepp_quality_params_default, lepp_mesh_refine_quality
 
   ! Raw C interfaces (private).
@@ -408,6 +410,12 @@ module lepp
       type(c_ptr), value :: mesh
       integer(c_int) :: s
     end function c_verify
+    function c_write(mesh, path) bind(c, name='lepp_mesh_write') result(s)
+      import :: c_ptr, c_int, c_char
+      type(c_ptr), value :: mesh
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int) :: s
+    end function c_write
     function c_last_error(mesh, buf, capacity) bind(c, name='lepp_mesh_last_error') result(n)
       import :: c_ptr, c_size_t
       type(c_ptr), value :: mesh
@@ -848,6 +856,15 @@ contains
     integer, intent(out), optional :: stat
     call finish(c_verify(mesh%ptr), mesh%ptr, stat)
   end subroutine lepp_mesh_verify
+
+  !> Writes the mesh to a file, the format by the extension of `path`
+  !> (.vtk, .vtu, .msh, .node with its .ele, .svg); trailing blanks are ignored.
+  subroutine lepp_mesh_write(mesh, path, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    character(*), intent(in) :: path
+    integer, intent(out), optional :: stat
+    call finish(c_write(mesh%ptr, trim(path)//c_null_char), mesh%ptr, stat)
+  end subroutine lepp_mesh_write
 
   ! -- Internals -----------------------------------------------------------------
 

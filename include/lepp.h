@@ -83,7 +83,7 @@
 /**
  * Minor version of this header.
  */
-#define LEPP_VERSION_MINOR 2
+#define LEPP_VERSION_MINOR 3
 
 /**
  * Patch version of this header.
@@ -268,6 +268,11 @@ typedef enum LeppStatus {
    * selects is ambiguous.
    */
   LEPP_ERR_SEED_ON_BOUNDARY = 25,
+  /**
+   * A file could not be created or written (`lepp_mesh_write()`); the
+   * message has the path and the system's reason. Since 0.3.0.
+   */
+  LEPP_ERR_IO = 26,
 } LeppStatus;
 
 /**
@@ -1057,6 +1062,29 @@ enum LeppStatus lepp_mesh_refine_quality_by(struct LeppMesh *mesh,
  * Measures the mesh into `*out`; set `out->size = sizeof(LeppQuality)` first.
  */
 enum LeppStatus lepp_mesh_quality(const struct LeppMesh *mesh, struct LeppQuality *out);
+
+/**
+ * Writes the mesh to the file `path` (NUL-terminated, UTF-8), in the format
+ * its extension names:
+ * * `.vtk`: legacy VTK (ParaView, VisIt, `vtkPolyDataReader`), with cell data
+ *   `region` (triangle marker), `parent` and the quality measures
+ *   `min_angle`, `max_angle`, `aspect_ratio`, `radius_ratio` (those of
+ *   `vtkMeshQuality`), plus the edge markers and vertex parents;
+ * * `.vtu`: VTK XML UnstructuredGrid with the same data;
+ * * `.msh`: gmsh MSH 4.1 (one surface per region and one curve per edge
+ *   marker, each with the marker as physical tag);
+ * * `.node`: Triangle's `.node` and `.ele` pair (the `.ele` written next to it);
+ * * `.svg`: a picture, triangles coloured by their smallest angle.
+ *
+ * Vertices and triangles keep their order; numbering inside a file follows
+ * its format (0-based in VTK, 1-based in gmsh and Triangle files), not the
+ * handle's base. An existing file is replaced. Faults:
+ * `LEPP_ERR_NULL_ARGUMENT`, `LEPP_ERR_INVALID_ARGUMENT` (not UTF-8, or an
+ * extension lepp does not write: nothing is written), `LEPP_ERR_IO` (the
+ * message has the path and the system's reason; a file may be left partly
+ * written). The mesh is never changed. Since 0.3.0.
+ */
+enum LeppStatus lepp_mesh_write(const struct LeppMesh *mesh, const char *path);
 
 /**
  * Checks every invariant of the mesh (indices, counter-clockwise orientation,

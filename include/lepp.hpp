@@ -359,6 +359,11 @@ public:
     /// Throws lepp::Error (LEPP_ERR_INTERNAL) if an invariant is broken.
     void verify() const { check(lepp_mesh_verify(mesh_)); }
 
+    /// Writes the mesh to `path`, the format by its extension (.vtk, .vtu,
+    /// .msh, .node with its .ele, .svg). Throws lepp::Error (LEPP_ERR_IO,
+    /// LEPP_ERR_INVALID_ARGUMENT for an unknown extension).
+    void write(const std::string &path) const { check(lepp_mesh_write(mesh_, path.c_str())); }
+
     /// The message of the last failed call on this mesh.
     std::string last_error() const { return detail::last_error(mesh_); }
 

@@ -37,7 +37,7 @@ use std::sync::Mutex;
 /// Major version of this header; see `lepp_version()` for the library's.
 pub const LEPP_VERSION_MAJOR: u32 = 0;
 /// Minor version of this header.
-pub const LEPP_VERSION_MINOR: u32 = 2;
+pub const LEPP_VERSION_MINOR: u32 = 3;
 /// Patch version of this header.
 pub const LEPP_VERSION_PATCH: u32 = 0;
 /// `LEPP_VERSION_MAJOR * 10000 + LEPP_VERSION_MINOR * 100 + LEPP_VERSION_PATCH`,
@@ -114,6 +114,9 @@ pub enum LeppStatus {
     /// A hole or region point lies on a segment or a point, so the side it
     /// selects is ambiguous.
     LEPP_ERR_SEED_ON_BOUNDARY = 25,
+    /// A file could not be created or written (`lepp_mesh_write()`); the
+    /// message has the path and the system's reason. Since 0.3.0.
+    LEPP_ERR_IO = 26,
 }
 
 /// An opaque triangle mesh with its index base, pending marks, parent records
@@ -889,6 +892,7 @@ pub extern "C" fn lepp_status_str(status: c_int) -> *const c_char {
             23 => c"the PSLG domain is empty",
             24 => c"a hole or region point lies outside the domain",
             25 => c"a hole or region point lies on a segment or a point",
+            26 => c"a file could not be created or written",
             _ => c"unknown status",
         };
         s.as_ptr()
@@ -1712,6 +1716,44 @@ pub unsafe extern "C" fn lepp_mesh_quality(mesh: *const LeppMesh, out: *mut Lepp
     })
 }
 
+/// Writes the mesh to the file `path` (NUL-terminated, UTF-8), in the format
+/// its extension names:
+/// * `.vtk`: legacy VTK (ParaView, VisIt, `vtkPolyDataReader`), with cell data
+///   `region` (triangle marker), `parent` and the quality measures
+///   `min_angle`, `max_angle`, `aspect_ratio`, `radius_ratio` (those of
+///   `vtkMeshQuality`), plus the edge markers and vertex parents;
+/// * `.vtu`: VTK XML UnstructuredGrid with the same data;
+/// * `.msh`: gmsh MSH 4.1 (one surface per region and one curve per edge
+///   marker, each with the marker as physical tag);
+/// * `.node`: Triangle's `.node` and `.ele` pair (the `.ele` written next to it);
+/// * `.svg`: a picture, triangles coloured by their smallest angle.
+///
+/// Vertices and triangles keep their order; numbering inside a file follows
+/// its format (0-based in VTK, 1-based in gmsh and Triangle files), not the
+/// handle's base. An existing file is replaced. Faults:
+/// `LEPP_ERR_NULL_ARGUMENT`, `LEPP_ERR_INVALID_ARGUMENT` (not UTF-8, or an
+/// extension lepp does not write: nothing is written), `LEPP_ERR_IO` (the
+/// message has the path and the system's reason; a file may be left partly
+/// written). The mesh is never changed. Since 0.3.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_char) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_write", mesh, {
+        let h = handle(mesh)?;
+        if path.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "path is NULL");
+        }
+        let Ok(path) = std::ffi::CStr::from_ptr(path).to_str() else {
+            return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "path is not valid UTF-8");
+        };
+        let svg = crate::io::SvgColour::MinAngle;
+        match crate::io::write_file(&h.mesh, std::path::Path::new(path), svg) {
+            Ok(_) => Ok(()),
+            Err(e @ crate::io::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+            Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
+        }
+    })
+}
+
 /// Checks every invariant of the mesh (indices, counter-clockwise orientation,
 /// neighbour symmetry, at most two triangles per edge, markers equal on both
 /// sides of an edge, parent records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with
@@ -1799,11 +1841,11 @@ mod tests {
 
     #[test]
     fn status_strings_cover_every_code() {
-        for s in 0..=25 {
+        for s in 0..=26 {
             let text = unsafe { std::ffi::CStr::from_ptr(lepp_status_str(s)) };
             assert_ne!(text.to_str().unwrap(), "unknown status", "{s}");
         }
-        assert_eq!(unsafe { std::ffi::CStr::from_ptr(lepp_status_str(26)) }.to_str().unwrap(), "unknown status");
+        assert_eq!(unsafe { std::ffi::CStr::from_ptr(lepp_status_str(27)) }.to_str().unwrap(), "unknown status");
     }
 
     #[test]

@@ -219,7 +219,7 @@ fn header_compiles_in_c_and_cpp_standards() {
 fn c_api() {
     let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_api.c"], &[], "test_api");
-    assert_passed(&out, 20);
+    assert_passed(&out, 26);
 }
 
 #[test]
@@ -279,14 +279,14 @@ fn c_hostile() {
 fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let out = build_and_run(&cxx, CXX_FLAGS, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, 5);
+    assert_passed(&out, 12);
 }
 
 #[test]
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 3);
+    assert_passed(&out, 8);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.
@@ -358,7 +358,7 @@ fn fortran_status_codes_match_the_header() {
     let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
     let from_h = status_codes(&h, "");
     let from_f = status_codes(&f, "enumerator ::");
-    assert_eq!(from_h.len(), 26, "{from_h:?}");
+    assert_eq!(from_h.len(), 27, "{from_h:?}");
     assert_eq!(from_h, from_f);
 }
 

@@ -4,10 +4,10 @@
 
 use crate::progress::Bar;
 use crate::{check_flags, option, CliError};
-use lepp::gmsh::{read_msh, write_msh};
-use lepp::io::{read_ele, read_node, read_poly, write_node_ele, write_svg, NodeFile, SvgColour};
+use lepp::gmsh::read_msh;
+use lepp::io::{read_ele, read_node, read_poly, write_file, NodeFile, SvgColour, WriteError, WRITE_FORMATS};
 use lepp::quality::angle_histogram;
-use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu};
+use lepp::vtk::{read_vtk, read_vtu};
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::path::{Path, PathBuf};
 
@@ -59,41 +59,15 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     Ok((mesh, nodes.first_index))
 }
 
-/// Writes `mesh` to `out` by its extension: `.vtk` (legacy), `.vtu` (VTK
-/// XML), `.svg`, `.msh` (gmsh MSH 4.1), or `.node` (which writes the `.node`
-/// and `.ele` pair). Returns the files written.
+/// Writes `mesh` to `out` by its extension (see [`write_file`]). Returns
+/// the files written.
 pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathBuf>, CliError> {
-    let p = Path::new(out);
-    let create = |path: &Path| {
-        std::fs::File::create(path).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))
-    };
-    fn io(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-        move |e| CliError::Failed(format!("writing {}: {e}", path.display()))
-    }
-    match p.extension().and_then(|e| e.to_str()) {
-        Some("vtk") => {
-            write_legacy(mesh, &mut create(p)?).map_err(io(p))?;
-            Ok(vec![p.to_path_buf()])
+    write_file(mesh, Path::new(out), colour).map_err(|e| match e {
+        WriteError::UnknownFormat { .. } => {
+            CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}"))
         }
-        Some("vtu") => {
-            write_vtu(mesh, &mut create(p)?).map_err(io(p))?;
-            Ok(vec![p.to_path_buf()])
-        }
-        Some("svg") => {
-            write_svg(mesh, colour, 800.0, &mut create(p)?).map_err(io(p))?;
-            Ok(vec![p.to_path_buf()])
-        }
-        Some("msh") => {
-            write_msh(mesh, &mut create(p)?).map_err(io(p))?;
-            Ok(vec![p.to_path_buf()])
-        }
-        Some("node") => {
-            let ele = p.with_extension("ele");
-            write_node_ele(mesh, &mut create(p)?, &mut create(&ele)?).map_err(io(p))?;
-            Ok(vec![p.to_path_buf(), ele])
-        }
-        _ => Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .vtu, .svg, .msh or .node"))),
-    }
+        e => CliError::Failed(e.to_string()),
+    })
 }
 
 /// `--colour angle|region|level` (SVG output only; default angle). `level`
@@ -118,7 +92,7 @@ fn colour(args: &[&str], level_ok: bool) -> Result<SvgColour, CliError> {
 fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
     let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
     if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node")) {
-        return Err(CliError::Usage(format!("-o {out}: the output must end in .vtk, .vtu, .svg, .msh or .node")));
+        return Err(CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}")));
     }
     Ok(out)
 }

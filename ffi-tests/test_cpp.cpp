@@ -360,6 +360,14 @@ void budgets_and_progress() {
     assert(q.stop == LEPP_STOP_FINISHED && q.complete == 1);
 }
 
+void convex_hull_flag() {
+    const std::vector<double> xy = {0, 0, 1, 0, 1, 1, 0, 1, 0.2, 0.5, 0.8, 0.5};
+    expect_error(LEPP_ERR_UNBOUNDED_DOMAIN, "", [&] { lepp::Mesh::from_pslg(xy, {4, 5}, {7}); });
+    lepp::Mesh m = lepp::Mesh::from_pslg(xy, {4, 5}, {7}, {}, {}, 0, true);
+    assert(m.num_vertices() == 6 && m.num_triangles() > 0);
+    m.verify();
+}
+
 void write_files() {
     lepp::Mesh m = grid(2, 0);
     const std::string path = "/tmp/lepp-cpp-write-" + std::to_string(std::rand()) + ".vtu";
@@ -387,6 +395,7 @@ int main() {
     RUN(pslg_errors_and_budget);
     RUN(budgets_and_progress);
     RUN(write_files);
+    RUN(convex_hull_flag);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

@@ -134,6 +134,7 @@ program test_fortran
   call pslg_and_quality()
   call budgets()
   call write_files()
+  call convex_hull_flag()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -176,6 +177,24 @@ contains
     call lepp_mesh_free(m) ! freeing an unassociated mesh is fine
     call done('create_and_read_back')
   end subroutine create_and_read_back
+
+  subroutine convex_hull_flag()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 6)
+    integer(c_int32_t) :: seg(2, 1)
+    integer :: stat
+    xy = reshape([0.0_c_double, 0.0_c_double, 1.0_c_double, 0.0_c_double, 1.0_c_double, 1.0_c_double, &
+                  0.0_c_double, 1.0_c_double, 0.2_c_double, 0.5_c_double, 0.8_c_double, 0.5_c_double], [2, 6])
+    seg = reshape([5, 6], [2, 1])
+    call lepp_mesh_from_pslg(m, xy, seg, stat)
+    call check(stat == LEPP_ERR_UNBOUNDED_DOMAIN, 'an open segment encloses nothing')
+    call lepp_mesh_from_pslg(m, xy, seg, stat, convex_hull=.true.)
+    call check(stat == LEPP_OK, 'convex hull meshed')
+    call check(lepp_mesh_num_vertices(m) == 6 .and. lepp_mesh_num_triangles(m) > 0, 'hull mesh')
+    call lepp_mesh_verify(m)
+    call lepp_mesh_free(m)
+    call done('convex_hull_flag')
+  end subroutine convex_hull_flag
 
   subroutine write_files()
     type(lepp_mesh) :: m

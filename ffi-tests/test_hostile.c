@@ -67,6 +67,7 @@ static const char *status_name(int s) {
         "LEPP_ERR_EMPTY_DOMAIN",
         "LEPP_ERR_SEED_OUTSIDE_DOMAIN",
         "LEPP_ERR_SEED_ON_BOUNDARY",
+        "LEPP_ERR_IO",
     };
     if (s < 0 || (size_t)s >= sizeof names / sizeof names[0]) return "(unknown status)";
     return names[s];
@@ -881,6 +882,34 @@ typedef struct {
     void (*fn)(void);
 } Group;
 
+/* ---- lepp_mesh_write and PSLG flags -------------------------------------- */
+
+static void files_and_flags(void) {
+    LeppMesh *m = busy_grid(0), *out = SENTINEL;
+    const lepp_index_t seg[2] = {0, 1};
+    ON_HANDLE_FAILS("lepp_mesh_write", "path \"/tmp/lepp-hostile.stl\" (a format lepp does not write)", m,
+                    lepp_mesh_write(m, "/tmp/lepp-hostile.stl"), LEPP_ERR_INVALID_ARGUMENT, "unknown output format",
+                    ".vtk, .vtu");
+    ON_HANDLE_FAILS("lepp_mesh_write", "path \"\" (empty)", m, lepp_mesh_write(m, ""), LEPP_ERR_INVALID_ARGUMENT,
+                    "the path is empty", NULL);
+    ON_HANDLE_FAILS("lepp_mesh_write", "path \"/tmp\" (a directory, no extension)", m, lepp_mesh_write(m, "/tmp"),
+                    LEPP_ERR_INVALID_ARGUMENT, "/tmp: unknown output format", NULL);
+    ON_HANDLE_FAILS("lepp_mesh_write", "path in a directory that does not exist", m,
+                    lepp_mesh_write(m, "/nonexistent-lepp-dir/m.vtk"), LEPP_ERR_IO, "/nonexistent-lepp-dir/m.vtk",
+                    NULL);
+    ON_HANDLE_FAILS("lepp_mesh_write", "path \"/proc/lepp.vtu\" (not creatable)", m,
+                    lepp_mesh_write(m, "/proc/lepp.vtu"), LEPP_ERR_IO, "/proc/lepp.vtu", NULL);
+    ON_HANDLE_FAILS("lepp_mesh_write", "path with bytes that are not UTF-8", m, lepp_mesh_write(m, "/tmp/\xc3\x28.vtk"),
+                    LEPP_ERR_INVALID_ARGUMENT, "UTF-8", NULL);
+    ON_HANDLE_FAILS("lepp_mesh_write", "path NULL", m, lepp_mesh_write(m, NULL), LEPP_ERR_NULL_ARGUMENT, "path",
+                    NULL);
+    verdict("lepp_mesh_from_pslg_with_flags", "flags = 0x80000000 (a bit of a newer library)",
+            lepp_mesh_from_pslg_with_flags(SQ, 4, seg, 1, NULL, NULL, 0, NULL, 0, 0, 0x80000000u, &out),
+            LEPP_ERR_INVALID_ARGUMENT, NULL, "unknown bits 0x80000000", NULL, NULL);
+    if (out != SENTINEL) bug("lepp_mesh_from_pslg_with_flags", "flags = 0x80000000", "*out was written");
+    lepp_mesh_free(m);
+}
+
 static const Group GROUPS[] = {
     {"ft_coordinates", ft_coordinates},
     {"ft_duplicates_and_collinear", ft_duplicates_and_collinear},
@@ -893,6 +922,7 @@ static const Group GROUPS[] = {
     {"pslg_coordinates_and_counts", pslg_coordinates_and_counts},
     {"pslg_holes", pslg_holes},
     {"pslg_small_angles", pslg_small_angles},
+    {"files_and_flags", files_and_flags},
 };
 
 /* Child exit codes: 0 all well, 10 + n for n BUG lines (capped), anything

@@ -541,6 +541,80 @@ static void status_strings_of_the_new_codes(void) {
     assert(LEPP_ERR_DUPLICATE_POINT == 17 && LEPP_ERR_SEED_ON_BOUNDARY == 25);
 }
 
+/* Total area and the total length of the edges carrying `marker`. */
+static void area_and_marked_length(const LeppMesh *m, int32_t marker, double *area, double *length) {
+    size_t nv = lepp_mesh_num_vertices(m), nt = lepp_mesh_num_triangles(m), t;
+    double *xy = (double *)xmalloc(2 * nv * sizeof(double));
+    lepp_index_t *tri = (lepp_index_t *)xmalloc(3 * nt * sizeof(lepp_index_t));
+    lepp_index_t *nbr = (lepp_index_t *)xmalloc(3 * nt * sizeof(lepp_index_t));
+    int32_t *em = (int32_t *)xmalloc(3 * nt * sizeof(int32_t));
+    int i;
+    CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+    CHECK_OK(lepp_mesh_get_triangles(m, tri, nt));
+    CHECK_OK(lepp_mesh_get_neighbors(m, nbr, nt));
+    CHECK_OK(lepp_mesh_get_edge_markers(m, em, nt));
+    *area = *length = 0;
+    for (t = 0; t < nt; t++) {
+        const double *a = &xy[2 * tri[3 * t]], *b = &xy[2 * tri[3 * t + 1]], *c = &xy[2 * tri[3 * t + 2]];
+        *area += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+        for (i = 0; i < 3; i++) {
+            /* Interior edges are seen from both sides: count them once. */
+            const double *p = &xy[2 * tri[3 * t + (i + 1) % 3]], *q = &xy[2 * tri[3 * t + (i + 2) % 3]];
+            if (em[3 * t + i] == marker && (nbr[3 * t + i] == -1 || (size_t)nbr[3 * t + i] > t))
+                *length += hypot(q[0] - p[0], q[1] - p[1]);
+        }
+    }
+    free(xy), free(tri), free(nbr), free(em);
+}
+
+/* LEPP_PSLG_CONVEX_HULL (Triangle's -c): the hull is meshed, segments inside
+ * it are constraints with their markers; unknown flag bits are refused. */
+static void convex_hull_flag(void) {
+    /* An L-shape: without the flag its area is 3, with it the hull's 3.5. */
+    const double l_xy[12] = {0, 0, 2, 0, 2, 1, 1, 1, 1, 2, 0, 2};
+    const lepp_index_t l_seg[12] = {0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 0};
+    const int32_t l_mark[6] = {5, 5, 5, 5, 5, 5};
+    /* Four corners and one open segment: no enclosed domain without the flag. */
+    const double open_xy[12] = {0, 0, 1, 0, 1, 1, 0, 1, 0.2, 0.5, 0.8, 0.5};
+    const lepp_index_t open_seg[2] = {4, 5};
+    const int32_t open_mark[1] = {7};
+    LeppMesh *m = NULL, *sentinel = (LeppMesh *)(void *)&tests_passed, *out = sentinel;
+    LeppQualityParams p;
+    double area, length;
+
+    CHECK_OK(lepp_mesh_from_pslg_with_flags(l_xy, 6, l_seg, 6, l_mark, NULL, 0, NULL, 0, 0, 0, &m));
+    area_and_marked_length(m, 5, &area, &length);
+    assert(area == 3.0 && length == 8.0);
+    lepp_mesh_free(m);
+    CHECK_OK(lepp_mesh_from_pslg_with_flags(l_xy, 6, l_seg, 6, l_mark, NULL, 0, NULL, 0, 0, LEPP_PSLG_CONVEX_HULL, &m));
+    area_and_marked_length(m, 5, &area, &length);
+    assert(area == 3.5 && length == 8.0);
+    lepp_quality_params_default(&p);
+    p.min_angle_deg = 30;
+    CHECK_OK(lepp_mesh_refine_quality(m, &p, NULL));
+    CHECK_OK(lepp_mesh_verify(m));
+    area_and_marked_length(m, 5, &area, &length);
+    assert(fabs(area - 3.5) < 1e-12 && fabs(length - 8.0) < 1e-12);
+    assert(min_angle(m) >= 30.0);
+    lepp_mesh_free(m);
+
+    assert(lepp_mesh_from_pslg(open_xy, 6, open_seg, 1, open_mark, NULL, 0, NULL, 0, 0, &out) ==
+           LEPP_ERR_UNBOUNDED_DOMAIN);
+    assert(out == sentinel);
+    CHECK_OK(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, open_mark, NULL, 0, NULL, 0, 0,
+                                            LEPP_PSLG_CONVEX_HULL, &m));
+    area_and_marked_length(m, 7, &area, &length);
+    assert(area == 1.0 && fabs(length - 0.6) < 1e-15);
+    lepp_mesh_free(m);
+
+    assert(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, NULL, NULL, 0, NULL, 0, 0, 2u, &out) ==
+           LEPP_ERR_INVALID_ARGUMENT);
+    assert(out == sentinel);
+    assert_message_has(NULL, "lepp_mesh_from_pslg_with_flags: flags = 0x2: unknown bits 0x2");
+    assert(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, NULL, NULL, 0, NULL, 0, 0, 1u, NULL) ==
+           LEPP_ERR_NULL_ARGUMENT);
+}
+
 int main(void) {
     RUN(defaults);
     RUN(cdt_of_a_square_with_a_hole);
@@ -555,6 +629,7 @@ int main(void) {
     RUN(caller_criterion_with_user_data);
     RUN(endless_criterion_ends_on_the_budget);
     RUN(status_strings_of_the_new_codes);
+    RUN(convex_hull_flag);
     printf("c pslg: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

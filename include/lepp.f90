@@ -220,14 +220,15 @@ module lepp
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_triangles
-    function c_from_pslg(xy, np, seg, ns, markers, holes, nh, regions, nr, base, out) &
-      bind(c, name='lepp_mesh_from_pslg') result(s)
+    function c_from_pslg(xy, np, seg, ns, markers, holes, nh, regions, nr, base, flags, out) &
+      bind(c, name='lepp_mesh_from_pslg_with_flags') result(s)
       import :: c_double, c_size_t, c_int32_t, c_ptr, c_int
       real(c_double), intent(in) :: xy(*)
       integer(c_size_t), value :: np, ns, nh, nr
       integer(c_int32_t), intent(in) :: seg(*)
       type(c_ptr), value :: markers, holes, regions
       integer(c_int32_t), value :: base
+      integer(c_int32_t), value :: flags ! uint32_t in C; only bit 0 is used
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_pslg
@@ -496,7 +497,8 @@ contains
   !> meshed. `mesh` must not hold a mesh already. On failure `mesh` is left
   !> unassociated and lepp_last_error() names the offending entries
   !> (LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_SEGMENTS_CROSS, ...; see lepp.h).
-  subroutine lepp_mesh_from_pslg(mesh, xy, segments, stat, segment_markers, holes, regions, index_base)
+  subroutine lepp_mesh_from_pslg(mesh, xy, segments, stat, segment_markers, holes, regions, index_base, &
+                                 convex_hull)
     type(lepp_mesh), intent(out) :: mesh
     real(c_double), intent(in) :: xy(:, :)
     integer(c_int32_t), intent(in) :: segments(:, :)
@@ -504,12 +506,18 @@ contains
     integer(c_int32_t), intent(in), optional :: segment_markers(:)
     real(c_double), intent(in), optional :: holes(:, :), regions(:, :)
     integer, intent(in), optional :: index_base
+    !> .true.: mesh the convex hull of the points (LEPP_PSLG_CONVEX_HULL, Triangle's -c).
+    logical, intent(in), optional :: convex_hull
     integer(c_int32_t), allocatable, target :: mk(:)
     real(c_double), allocatable, target :: hl(:), rg(:)
     type(c_ptr) :: p_mk, p_hl, p_rg, out
     integer(c_size_t) :: nh, nr
-    integer(c_int32_t) :: base
+    integer(c_int32_t) :: base, flags
     integer(c_int) :: s
+    flags = 0
+    if (present(convex_hull)) then
+      if (convex_hull) flags = 1
+    end if
     base = 1
     if (present(index_base)) base = int(index_base, c_int32_t)
     p_mk = c_null_ptr
@@ -552,7 +560,7 @@ contains
     end if
     out = c_null_ptr
     s = c_from_pslg(xy, int(size(xy, 2), c_size_t), segments, int(size(segments, 2), c_size_t), p_mk, &
-                    p_hl, nh, p_rg, nr, base, out)
+                    p_hl, nh, p_rg, nr, base, flags, out)
     if (s == LEPP_OK) mesh%ptr = out
     call finish(s, c_null_ptr, stat)
   end subroutine lepp_mesh_from_pslg

@@ -151,6 +151,12 @@
 #define LEPP_STOP_PRECISION 5
 
 /**
+ * Triangle's `-c`: mesh the convex hull of the points, the segments inside
+ * it as constraints (see `lepp_mesh_from_pslg_with_flags()`).
+ */
+#define LEPP_PSLG_CONVEX_HULL 1
+
+/**
  * What a call did. Values are part of the ABI and are never renumbered; new
  * codes are only ever appended. `lepp_status_str()` names each one.
  */
@@ -995,6 +1001,30 @@ enum LeppStatus lepp_mesh_from_pslg(const double *xy,
                                     size_t num_regions,
                                     int32_t index_base,
                                     struct LeppMesh **out);
+
+/**
+ * `lepp_mesh_from_pslg()` with `flags`, a bitwise OR of `LEPP_PSLG_*`:
+ * * `LEPP_PSLG_CONVEX_HULL`: the domain is the convex hull of the points,
+ *   whether or not segments enclose it (Triangle's `-c`). Segments become
+ *   constrained edges inside it, hull edges constrained boundary edges
+ *   (marker 0 unless a segment lies on them); holes still remove what the
+ *   segments around them enclose.
+ *
+ * An unknown bit is `LEPP_ERR_INVALID_ARGUMENT` (flags of a newer library
+ * are refused, not ignored). Since 0.3.0.
+ */
+enum LeppStatus lepp_mesh_from_pslg_with_flags(const double *xy,
+                                               size_t num_points,
+                                               const lepp_index_t *segments,
+                                               size_t num_segments,
+                                               const int32_t *segment_markers,
+                                               const double *holes,
+                                               size_t num_holes,
+                                               const double *regions,
+                                               size_t num_regions,
+                                               int32_t index_base,
+                                               uint32_t flags,
+                                               struct LeppMesh **out);
 
 /**
  * Fills `*params` with the defaults (and `params->size`): θ = 20 degrees, no

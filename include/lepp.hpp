@@ -123,11 +123,13 @@ public:
     /// (see lepp_mesh_from_pslg): `xy` = x0, y0, ...; `segments` = 2 point
     /// indices per segment counted from `index_base`; `segment_markers` one
     /// per segment or empty (all 0); `holes` x, y pairs; `regions` 4 numbers
-    /// each (x, y, region id, max area). Throws lepp::Error on a bad PSLG.
+    /// each (x, y, region id, max area); `convex_hull`: mesh the points'
+    /// convex hull (LEPP_PSLG_CONVEX_HULL, Triangle's -c). Throws
+    /// lepp::Error on a bad PSLG.
     static Mesh from_pslg(const std::vector<double> &xy, const std::vector<index_t> &segments,
                           const std::vector<std::int32_t> &segment_markers = {},
                           const std::vector<double> &holes = {}, const std::vector<double> &regions = {},
-                          int index_base = 0) {
+                          int index_base = 0, bool convex_hull = false) {
         const std::size_t np = flat_size_checked(xy.size(), 2, "xy");
         const std::size_t ns = flat_size_checked(segments.size(), 2, "segments");
         if (!segment_markers.empty() && segment_markers.size() != ns)
@@ -135,10 +137,12 @@ public:
                                                        " segments but " + std::to_string(segment_markers.size()) +
                                                        " segment markers");
         LeppMesh *m = nullptr;
-        detail::check(lepp_mesh_from_pslg(xy.data(), np, segments.data(), ns,
-                                          segment_markers.empty() ? nullptr : segment_markers.data(), holes.data(),
-                                          flat_size_checked(holes.size(), 2, "holes"), regions.data(),
-                                          flat_size_checked(regions.size(), 4, "regions"), index_base, &m),
+        detail::check(lepp_mesh_from_pslg_with_flags(
+                          xy.data(), np, segments.data(), ns,
+                          segment_markers.empty() ? nullptr : segment_markers.data(), holes.data(),
+                          flat_size_checked(holes.size(), 2, "holes"), regions.data(),
+                          flat_size_checked(regions.size(), 4, "regions"), index_base,
+                          convex_hull ? LEPP_PSLG_CONVEX_HULL : 0u, &m),
                       nullptr);
         return Mesh(m);
     }

@@ -1467,21 +1467,78 @@ pub unsafe extern "C" fn lepp_mesh_from_pslg(
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_from_pslg", std::ptr::null(), {
-        if out.is_null() {
-            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
-        }
-        let xy = input_entities(xy, num_points, 2, "xy", "points")?;
-        let seg = input_entities(segments, num_segments, 2, "segments", "segments")?;
-        let markers =
-            if segment_markers.is_null() { None } else { Some(input(segment_markers, num_segments, "segment_markers")?) };
-        let holes = input_entities(holes, num_holes, 2, "holes", "holes")?;
-        let regions = input_entities(regions, num_regions, 4, "regions", "regions")?;
-        let base = if index_base == 1 { 1 } else { 0 };
-        let pslg = Pslg::from_flat(xy, seg, markers, holes, regions, index_base).map_err(|e| pslg_error(e, base))?;
-        let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, base))?;
-        out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
-        Ok(())
+        let pslg = [(xy, num_points), (holes, num_holes), (regions, num_regions)];
+        from_pslg(pslg, (segments, num_segments, segment_markers), index_base, 0, out)
     })
+}
+
+/// Triangle's `-c`: mesh the convex hull of the points, the segments inside
+/// it as constraints (see `lepp_mesh_from_pslg_with_flags()`).
+pub const LEPP_PSLG_CONVEX_HULL: u32 = 1;
+
+/// `lepp_mesh_from_pslg()` with `flags`, a bitwise OR of `LEPP_PSLG_*`:
+/// * `LEPP_PSLG_CONVEX_HULL`: the domain is the convex hull of the points,
+///   whether or not segments enclose it (Triangle's `-c`). Segments become
+///   constrained edges inside it, hull edges constrained boundary edges
+///   (marker 0 unless a segment lies on them); holes still remove what the
+///   segments around them enclose.
+///
+/// An unknown bit is `LEPP_ERR_INVALID_ARGUMENT` (flags of a newer library
+/// are refused, not ignored). Since 0.3.0.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn lepp_mesh_from_pslg_with_flags(
+    xy: *const f64,
+    num_points: usize,
+    segments: *const lepp_index_t,
+    num_segments: usize,
+    segment_markers: *const i32,
+    holes: *const f64,
+    num_holes: usize,
+    regions: *const f64,
+    num_regions: usize,
+    index_base: i32,
+    flags: u32,
+    out: *mut *mut LeppMesh,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_from_pslg_with_flags", std::ptr::null(), {
+        let pslg = [(xy, num_points), (holes, num_holes), (regions, num_regions)];
+        from_pslg(pslg, (segments, num_segments, segment_markers), index_base, flags, out)
+    })
+}
+
+/// The body of both PSLG constructors: `[(xy, n), (holes, n), (regions, n)]`.
+///
+/// # Safety
+/// The pointers hold the counts given (or are NULL with a count of 0).
+unsafe fn from_pslg(
+    [(xy, num_points), (holes, num_holes), (regions, num_regions)]: [(*const f64, usize); 3],
+    (segments, num_segments, segment_markers): (*const lepp_index_t, usize, *const i32),
+    index_base: i32,
+    flags: u32,
+    out: *mut *mut LeppMesh,
+) -> Res<()> {
+    if out.is_null() {
+        return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
+    }
+    if flags & !LEPP_PSLG_CONVEX_HULL != 0 {
+        return fail(
+            LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+            format!("flags = {flags:#x}: unknown bits {:#x} (known: LEPP_PSLG_CONVEX_HULL = 1)", flags & !1),
+        );
+    }
+    let xy = input_entities(xy, num_points, 2, "xy", "points")?;
+    let seg = input_entities(segments, num_segments, 2, "segments", "segments")?;
+    let markers =
+        if segment_markers.is_null() { None } else { Some(input(segment_markers, num_segments, "segment_markers")?) };
+    let holes = input_entities(holes, num_holes, 2, "holes", "holes")?;
+    let regions = input_entities(regions, num_regions, 4, "regions", "regions")?;
+    let base = if index_base == 1 { 1 } else { 0 };
+    let mut pslg = Pslg::from_flat(xy, seg, markers, holes, regions, index_base).map_err(|e| pslg_error(e, base))?;
+    pslg.convex_hull = flags & LEPP_PSLG_CONVEX_HULL != 0;
+    let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, base))?;
+    out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+    Ok(())
 }
 
 /// Fills `*params` with the defaults (and `params->size`): θ = 20 degrees, no

@@ -319,6 +319,9 @@ pub enum WriteError {
 impl fmt::Display for WriteError {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
         match self {
+            WriteError::UnknownFormat { path } if path.is_empty() => {
+                write!(f, "the path is empty; the file name must end in {WRITE_FORMATS}")
+            }
             WriteError::UnknownFormat { path } => {
                 write!(f, "{path}: unknown output format; the file name must end in {WRITE_FORMATS}")
             }

@@ -115,6 +115,29 @@ fn mesh_then_quality_then_refine() {
     assert!(out.contains("4 targets"), "{out}");
 }
 
+/// `-c`: an open segment inside four points is refused (no enclosed
+/// domain) without it and meshed inside the hull with it, marker kept.
+#[test]
+fn convex_hull_flag() {
+    let d = tmp("hull");
+    std::fs::write(d.join("open.poly"), "6 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n5 0.2 0.5\n6 0.8 0.5\n1 1\n1 5 6 7\n0\n")
+        .unwrap();
+    let o = lepp(&["mesh", &p(&d, "open.poly"), "-o", &p(&d, "open.node")]);
+    assert_eq!(o.status.code(), Some(1), "{:?}", text(&o));
+    assert!(text(&o).1.contains("unbounded domain"), "{:?}", text(&o));
+    let o = lepp(&["mesh", &p(&d, "open.poly"), "-c", "-q", "30", "-o", &p(&d, "open.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let node = std::fs::read_to_string(d.join("open.node")).unwrap();
+    let ele = std::fs::read_to_string(d.join("open.ele")).unwrap();
+    let nodes = lepp::io::read_node("open.node", &node).unwrap();
+    let m = lepp::io::read_ele("open.ele", &ele, &nodes).unwrap();
+    let q = lepp::quality::mesh_quality(&m);
+    assert!(q.min_angle.min >= 30.0 && (q.total_area - 1.0).abs() < 1e-12, "{q:?}");
+    // Both segment ends sit on vertices carrying the segment's marker.
+    let markers: Vec<i32> = node.lines().skip(1).filter_map(|l| l.split_whitespace().nth(3)?.parse().ok()).collect();
+    assert_eq!((markers[4], markers[5]), (7, 7), "{node}");
+}
+
 #[test]
 fn poly_without_vertices_takes_the_sibling_node_file() {
     let d = tmp("sibling");

@@ -226,7 +226,7 @@ fn c_api() {
 fn c_pslg() {
     let Some(cc) = compiler("CC", "cc", "C Lepp-Delaunay tests") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_pslg.c"], &[], "test_pslg");
-    assert_passed(&out, 11);
+    assert_passed(&out, 14);
 }
 
 /// Budgets: size and time limits, the progress/cancel callback, resuming,
@@ -279,14 +279,14 @@ fn c_hostile() {
 fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let out = build_and_run(&cxx, CXX_FLAGS, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, 12);
+    assert_passed(&out, 13);
 }
 
 #[test]
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 8);
+    assert_passed(&out, 9);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.

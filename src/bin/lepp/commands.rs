@@ -132,10 +132,10 @@ fn print_written(files: &[PathBuf]) {
     println!("wrote {}", names.join(" and "));
 }
 
-/// `lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT`.
+/// `lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT`.
 pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     let with_value = ["-q", "-a", "--strategy", "-o", "--colour"];
-    let inp = checked(args, &["--quiet"], &with_value)?;
+    let inp = checked(args, &["--quiet", "-c"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, false)?;
     let mut bar = Bar::new(args.contains(&"--quiet"));
@@ -181,6 +181,8 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
         }
         _ => return Err(CliError::Usage(format!("{inp}: the input must be a .poly or .node file"))),
     };
+    let mut pslg = pslg;
+    pslg.convex_hull |= args.contains(&"-c");
     let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
     bar.phase("Lepp-Delaunay", false);
     let stats = {

@@ -33,12 +33,14 @@ usage:
       PNG copies of the small ones when rsvg-convert is installed.
       --out DIR     where the pictures go (default target/lepp-demo)
       --unknowns N  stop once the unknowns reach N (default 30000)
-  lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] -o OUT.{vtk,vtu,svg,msh,node} [--colour C] [--quiet]
+  lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] -o OUT.{vtk,vtu,svg,msh,node} [--colour C] [--quiet]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
       its points' convex hull). Prints vertices, triangles, angle range. On a
       terminal, a progress line on stderr while it runs (none when piped).
       -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
       -a AREA       largest triangle area (default: no bound)
+      -c            mesh the convex hull of the points, segments inside it as
+                    constraints (Triangle's -c)
       --strategy S  improved (default), original or centroid point selection
       -o OUT        .vtk (legacy VTK POLYDATA) or .vtu (VTK XML UnstructuredGrid),
                     both with cell data region, edge_markers (3 components),

@@ -178,16 +178,56 @@ impl Mesh {
         RefineReport { stats, before, after: self.statistics() }
     }
 
-    /// Puts the marks in index order, whatever order they were given in: the
-    /// output arrays (not just the mesh) are then the same for any order of
-    /// the same marks. Many marks: a scan of the MARKED flags; few: a sort.
+    /// Puts the marks in an order that depends only on the mesh and the set
+    /// of marks, not on the order they were given in, so the output arrays
+    /// (not just the mesh) are the same for any order of the same marks:
+    /// index order without duplicates (many marks: a scan of the MARKED
+    /// flags; few: a sort), then, from [`SPATIAL_ORDER_MIN`] marks on, cell
+    /// by cell (see [`Mesh::order_by_cells`]).
     fn sort_marks(&self, marks: &mut Vec<u32>) {
         if marks.len() > self.tris.len() / 8 {
             marks.clear();
             marks.extend((0..self.tris.len() as u32).filter(|&t| self.tris[t as usize].flags & FLAG_MARKED != 0));
         } else {
             marks.sort_unstable();
+            marks.dedup();
         }
+        if marks.len() >= SPATIAL_ORDER_MIN {
+            self.order_by_cells(marks);
+        }
+    }
+
+    /// Reorders `marks` (in index order) cell by cell along a snake over a
+    /// grid of about four marks per cell (by each triangle's first corner;
+    /// a stable counting sort, O(marks)). Consecutive targets are then
+    /// neighbours in the plane, so their Lepps reuse cache lines instead of
+    /// jumping across a mesh stored in its generator's order: 20-25% less
+    /// time on the 250k-triangle benchmark mesh (examples/profile_order).
+    fn order_by_cells(&self, marks: &mut Vec<u32>) {
+        let corner = |t: u32| self.vertices[self.tris[t as usize].v[0] as usize];
+        let (lo, hi) = geometry::bounding_box(marks.iter().map(|&t| corner(t)));
+        let cells = ((marks.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
+        // A zero extent gives an infinite scale; 0 * inf = NaN casts to cell 0.
+        let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
+        let cell = |t: u32| {
+            let p = corner(t);
+            let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
+            (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
+        };
+        let keys: Vec<u32> = marks.iter().map(|&t| cell(t)).collect();
+        let mut start = vec![0u32; cells * cells + 1];
+        for &k in &keys {
+            start[k as usize + 1] += 1;
+        }
+        for c in 1..start.len() {
+            start[c] += start[c - 1];
+        }
+        let mut ordered = vec![0u32; marks.len()];
+        for (&t, &k) in marks.iter().zip(&keys) {
+            ordered[start[k as usize] as usize] = t;
+            start[k as usize] += 1;
+        }
+        *marks = ordered;
     }
 
     /// Resets the parent records: the current mesh becomes "the previous mesh".
@@ -378,6 +418,10 @@ fn clean_split(c: [f64; 2], a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
     let m = a[0].abs() + a[1].abs() + b[0].abs() + b[1].abs() + c[0].abs() + c[1].abs();
     naive > 256.0 * f64::EPSILON * m * m || (orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0)
 }
+
+/// From this many marks on, targets are processed cell by cell rather than
+/// in index order (below it the bucketing costs more than it saves).
+const SPATIAL_ORDER_MIN: usize = 4096;
 
 /// Scratch state of one refine call.
 #[derive(Default)]

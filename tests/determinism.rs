@@ -88,6 +88,35 @@ fn the_order_of_the_marks_does_not_change_a_bit() {
     }
 }
 
+/// Mark sets large enough to be processed cell by cell (4096 marks and
+/// more), through both paths to index order: a scan of the flags (more
+/// than 1/8 of the triangles) and a sort (fewer).
+#[test]
+fn large_mark_sets_in_any_order_give_the_same_bits() {
+    let base = generate::jittered_grid(150, 3);
+    let n = base.num_triangles();
+    for k in [n / 2, n / 9] {
+        assert!(k >= 4096, "{k} marks");
+        let marks = Rng::new(k as u64).sample(n, k);
+        let run = |marks: &[u32]| {
+            let mut m = base.clone();
+            m.mark(marks).unwrap();
+            m.refine();
+            m.verify().unwrap();
+            hash(&m)
+        };
+        let mut sorted = marks.clone();
+        sorted.sort_unstable();
+        let first = run(&sorted);
+        for seed in [1, 2] {
+            let mut shuffled = marks.clone();
+            Rng::new(seed).shuffle(&mut shuffled);
+            shuffled.extend(marks.iter().step_by(5).copied());
+            assert_eq!(run(&shuffled), first, "{k} marks, shuffled with seed {seed}");
+        }
+    }
+}
+
 #[test]
 fn threads_give_the_same_bits() {
     let serial = pipeline(0);

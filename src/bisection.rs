@@ -204,17 +204,20 @@ impl Mesh {
     /// jumping across a mesh stored in its generator's order: 20-25% less
     /// time on the 250k-triangle benchmark mesh (examples/profile_order).
     fn order_by_cells(&self, marks: &mut Vec<u32>) {
-        let corner = |t: u32| self.vertices[self.tris[t as usize].v[0] as usize];
-        let (lo, hi) = geometry::bounding_box(marks.iter().map(|&t| corner(t)));
+        // One (random) vertex fetch per mark; the copies are freed before
+        // the arrays grow for the refinement.
+        let corners: Vec<[f64; 2]> =
+            marks.iter().map(|&t| self.vertices[self.tris[t as usize].v[0] as usize]).collect();
+        let (lo, hi) = geometry::bounding_box(corners.iter().copied());
         let cells = ((marks.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
         // A zero extent gives an infinite scale; 0 * inf = NaN casts to cell 0.
         let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
-        let cell = |t: u32| {
-            let p = corner(t);
+        let cell = |p: &[f64; 2]| {
             let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
             (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
         };
-        let keys: Vec<u32> = marks.iter().map(|&t| cell(t)).collect();
+        let keys: Vec<u32> = corners.iter().map(cell).collect();
+        drop(corners);
         let mut start = vec![0u32; cells * cells + 1];
         for &k in &keys {
             start[k as usize + 1] += 1;

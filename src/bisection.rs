@@ -197,40 +197,19 @@ impl Mesh {
         }
     }
 
-    /// Reorders `marks` (in index order) cell by cell along a snake over a
-    /// grid of about four marks per cell (by each triangle's first corner;
-    /// a stable counting sort, O(marks)). Consecutive targets are then
-    /// neighbours in the plane, so their Lepps reuse cache lines instead of
-    /// jumping across a mesh stored in its generator's order: 20-25% less
-    /// time on the 250k-triangle benchmark mesh (examples/profile_order).
+    /// Reorders `marks` (in index order) cell by cell (see
+    /// [`geometry::snake_order`], by each triangle's first corner).
+    /// Consecutive targets are then neighbours in the plane, so their Lepps
+    /// reuse cache lines instead of jumping across a mesh stored in its
+    /// generator's order: 20-25% less time on the 250k-triangle benchmark
+    /// mesh (examples/profile_order).
     fn order_by_cells(&self, marks: &mut Vec<u32>) {
         // One (random) vertex fetch per mark; the copies are freed before
         // the arrays grow for the refinement.
         let corners: Vec<[f64; 2]> =
             marks.iter().map(|&t| self.vertices[self.tris[t as usize].v[0] as usize]).collect();
-        let (lo, hi) = geometry::bounding_box(corners.iter().copied());
-        let cells = ((marks.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
-        // A zero extent gives an infinite scale; 0 * inf = NaN casts to cell 0.
-        let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
-        let cell = |p: &[f64; 2]| {
-            let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
-            (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
-        };
-        let keys: Vec<u32> = corners.iter().map(cell).collect();
-        drop(corners);
-        let mut start = vec![0u32; cells * cells + 1];
-        for &k in &keys {
-            start[k as usize + 1] += 1;
-        }
-        for c in 1..start.len() {
-            start[c] += start[c - 1];
-        }
-        let mut ordered = vec![0u32; marks.len()];
-        for (&t, &k) in marks.iter().zip(&keys) {
-            ordered[start[k as usize] as usize] = t;
-            start[k as usize] += 1;
-        }
-        *marks = ordered;
+        let order = geometry::snake_order(&corners);
+        *marks = order.iter().map(|&i| marks[i as usize]).collect();
     }
 
     /// Resets the parent records: the current mesh becomes "the previous mesh".

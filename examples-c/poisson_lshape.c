@@ -19,11 +19,14 @@
  *   transfer      u on the new vertices from lepp_mesh_get_vertex_parents,
  *                 the initial guess of the next solve
  *
- * Usage: poisson_lshape [max_unknowns] [--uniform]
+ * Usage: poisson_lshape [max_unknowns] [--uniform] [--out FILE]
  *   max_unknowns  stop once the number of unknowns reaches it (default 1e6)
  *   --uniform     also run uniform refinement (lepp_mesh_mark_all) to a
  *                 comparable size (the first mesh past max_unknowns / 2)
  *                 and print its table
+ *   --out FILE    write the final adaptive mesh with lepp_mesh_write (the
+ *                 format by the extension: .vtu or .vtk for ParaView, .msh,
+ *                 .node, .svg)
  * At the end it fits the convergence rates and checks them; the exit status
  * is non-zero if a check fails.
  *
@@ -645,19 +648,23 @@ static int effectivity_ok(const struct history *h, double lo, double hi) {
 }
 
 static void usage(const char *prog) {
-    printf("usage: %s [max_unknowns] [--uniform]\n"
+    printf("usage: %s [max_unknowns] [--uniform] [--out FILE]\n"
            "  max_unknowns  stop the loop once the unknowns reach it (default 1000000)\n"
-           "  --uniform     also run uniform refinement to a comparable size, for comparison\n",
+           "  --uniform     also run uniform refinement to a comparable size, for comparison\n"
+           "  --out FILE    write the final adaptive mesh (.vtu, .vtk, .msh, .node or .svg)\n",
            prog);
 }
 
 int main(int argc, char **argv) {
     size_t target = 1000000;
     int with_uniform = 0;
+    const char *out = NULL;
     for (int i = 1; i < argc; i++) {
         char *end;
         if (strcmp(argv[i], "--uniform") == 0) {
             with_uniform = 1;
+        } else if (strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+            out = argv[++i];
         } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             usage(argv[0]);
             return 0;
@@ -677,6 +684,12 @@ int main(int argc, char **argv) {
     struct history adaptive = {.name = "adaptive"}, uniform = {.name = "uniform"};
     LEPP_CHECK(initial, lepp_mesh_clone(initial, &mesh));
     int failed = adaptive_loop(mesh, target, 0, &adaptive);
+    if (out != NULL) {
+        /* Cell data region, parent and lepp's quality measures come along. */
+        LEPP_CHECK(mesh, lepp_mesh_write(mesh, out));
+        printf("wrote %s (%zu vertices, %zu triangles)\n", out, lepp_mesh_num_vertices(mesh),
+               lepp_mesh_num_triangles(mesh));
+    }
     lepp_mesh_free(mesh);
     if (with_uniform && !failed) {
         LEPP_CHECK(initial, lepp_mesh_clone(initial, &mesh));

@@ -412,9 +412,10 @@ fn c_example_poisson_lshape() {
         &["examples-c/poisson_lshape.c"],
         &["-O2"],
         "poisson_lshape_c",
-        &poisson_args(),
+        &[&poisson_args()[..], &[std::ffi::OsStr::new("--out"), std::ffi::OsStr::new("final.vtu")]].concat(),
     );
     assert_poisson_passed("poisson_lshape.c", &out);
+    assert!(out.lines().any(|l| l.starts_with("wrote final.vtu (")), "{out}");
 }
 
 /// examples-c/poisson_lshape.cpp: the same loop through lepp.hpp.

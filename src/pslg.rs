@@ -253,6 +253,12 @@ fn point_on_segment(pslg: &Pslg, s: usize, q: u32) -> bool {
         return false;
     }
     let (pa, pb, pq) = (pslg.points[a as usize], pslg.points[b as usize], pslg.points[q as usize]);
+    // Outside the segment's bounding box (exact comparisons): not on it, and
+    // no exact orientation needed (most candidates of a grid cell).
+    let outside = |k: usize| pq[k] < pa[k].min(pb[k]) || pq[k] > pa[k].max(pb[k]);
+    if outside(0) || outside(1) {
+        return false;
+    }
     let (lo, hi) = if lex_less(pa, pb) { (pa, pb) } else { (pb, pa) };
     orient2d(pa, pb, pq) == 0.0 && lex_less(lo, pq) && lex_less(pq, hi)
 }

@@ -228,6 +228,9 @@ struct Criteria<'u> {
     max_area: f64,
     regions: Vec<(i32, f64)>,
     user: Option<Criterion<'u>>,
+    /// No area bound anywhere and no caller's criterion: `area_bad` is false
+    /// without measuring (the common case, on every triangle an insertion touches).
+    no_size: bool,
 }
 
 impl<'u> Criteria<'u> {
@@ -235,7 +238,9 @@ impl<'u> Criteria<'u> {
         let cos_theta =
             if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
         let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
-        Criteria { cos_theta, max_area, regions: mesh.region_area.clone(), user }
+        let regions = mesh.region_area.clone();
+        let no_size = max_area == f64::INFINITY && regions.iter().all(|r| !(r.1 > 0.0)) && user.is_none();
+        Criteria { cos_theta, max_area, regions, user, no_size }
     }
 
     fn area_bound(&self, region: i32) -> f64 {
@@ -269,6 +274,9 @@ impl<'u> Criteria<'u> {
     /// Too large: above the area bound, or refused by the caller's criterion.
     #[inline]
     fn area_bad(&self, p: &[[f64; 2]; 3], region: i32) -> bool {
+        if self.no_size {
+            return false;
+        }
         signed_area(p) > self.area_bound(region) || self.user.is_some_and(|f| f(p, region))
     }
 }

@@ -198,18 +198,14 @@ impl Mesh {
     }
 
     /// Reorders `marks` (in index order) cell by cell (see
-    /// [`geometry::snake_order`], by each triangle's first corner).
+    /// [`geometry::snake_sort`], by each triangle's first corner).
     /// Consecutive targets are then neighbours in the plane, so their Lepps
     /// reuse cache lines instead of jumping across a mesh stored in its
     /// generator's order: 20-25% less time on the 250k-triangle benchmark
-    /// mesh (examples/profile_order).
+    /// mesh (examples/profile_order). The scratch memory (about 9 bytes per
+    /// mark) is freed before the arrays grow for the refinement.
     fn order_by_cells(&self, marks: &mut Vec<u32>) {
-        // One (random) vertex fetch per mark; the copies are freed before
-        // the arrays grow for the refinement.
-        let corners: Vec<[f64; 2]> =
-            marks.iter().map(|&t| self.vertices[self.tris[t as usize].v[0] as usize]).collect();
-        let order = geometry::snake_order(&corners);
-        *marks = order.iter().map(|&i| marks[i as usize]).collect();
+        geometry::snake_sort(marks, |t| self.vertices[self.tris[t as usize].v[0] as usize]);
     }
 
     /// Resets the parent records: the current mesh becomes "the previous mesh".

@@ -98,21 +98,22 @@ pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
     order
 }
 
-/// The indices of `points` ordered cell by cell along a snake (rows
-/// alternately left to right and right to left) over a grid of about four
-/// points per cell on their bounding box; within a cell, in index order (a
-/// stable counting sort, O(n)). Consecutive points are near each other, so
-/// records visited in this order share cache lines.
-pub fn snake_order(points: &[[f64; 2]]) -> Vec<u32> {
-    let (lo, hi) = bounding_box(points.iter().copied());
-    let cells = ((points.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
+/// Reorders `items` cell by cell along a snake (rows alternately left to
+/// right and right to left) over a grid of about four items per cell on the
+/// bounding box of their points `at(item)`; within a cell, in their order
+/// (a stable counting sort, O(n), about 9 bytes per item besides `items`).
+/// Consecutive items are then near each other in the plane, so records
+/// visited in this order share cache lines.
+pub fn snake_sort(items: &mut Vec<u32>, at: impl Fn(u32) -> [f64; 2]) {
+    let (lo, hi) = bounding_box(items.iter().map(|&i| at(i)));
+    let cells = ((items.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
     // A zero extent gives an infinite scale; 0 * inf = NaN casts to cell 0.
     let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
-    let cell = |p: &[f64; 2]| {
+    let cell = |p: [f64; 2]| {
         let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
         (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
     };
-    let keys: Vec<u32> = points.iter().map(cell).collect();
+    let keys: Vec<u32> = items.iter().map(|&i| cell(at(i))).collect();
     let mut start = vec![0u32; cells * cells + 1];
     for &k in &keys {
         start[k as usize + 1] += 1;
@@ -120,12 +121,12 @@ pub fn snake_order(points: &[[f64; 2]]) -> Vec<u32> {
     for c in 1..start.len() {
         start[c] += start[c - 1];
     }
-    let mut order = vec![0u32; points.len()];
-    for (i, &k) in keys.iter().enumerate() {
-        order[start[k as usize] as usize] = i as u32;
+    let mut sorted = vec![0u32; items.len()];
+    for (&i, &k) in items.iter().zip(&keys) {
+        sorted[start[k as usize] as usize] = i;
         start[k as usize] += 1;
     }
-    order
+    *items = sorted;
 }
 
 /// Smallest and largest x and y of `points` (infinities for none).

@@ -239,7 +239,8 @@ impl<'u> Criteria<'u> {
             if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
         let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
         let regions = mesh.region_area.clone();
-        let no_size = max_area == f64::INFINITY && regions.iter().all(|r| !(r.1 > 0.0)) && user.is_none();
+        // Region bounds are only ever stored when positive (set_region_max_area).
+        let no_size = max_area == f64::INFINITY && regions.is_empty() && user.is_none();
         Criteria { cos_theta, max_area, regions, user, no_size }
     }
 

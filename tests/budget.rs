@@ -157,6 +157,7 @@ fn bisection_memory_is_bounded_by_the_budget() {
     let mut free = marked_grid(120);
     let (_, unbounded) = peak_extra(|| free.refine());
     let mut m = marked_grid(120);
+    let marked = m.num_marked();
     let allowed = 2000;
     let limit_t = m.num_triangles() + allowed;
     let (s, bounded) =
@@ -165,9 +166,11 @@ fn bisection_memory_is_bounded_by_the_budget() {
     // Per new triangle: its record (44 bytes) and parent (4); per new vertex
     // (at most one per new triangle): coordinates (16) and parents (8); per
     // touched input triangle, one index (4); the marks left pending (4 per
-    // triangle of the input) are the one cost proportional to the input.
+    // triangle of the input) and ordering them cell by cell (about 9 per
+    // mark, freed before the arrays grow) are the costs proportional to the
+    // input.
     let per_triangle = 44 + 4 + 16 + 8 + 4;
-    let budget_bytes = allowed * per_triangle + 4 * free.num_triangles();
+    let budget_bytes = allowed * per_triangle + 9 * marked + 4 * free.num_triangles();
     eprintln!("peak extra heap: {bounded} B within the budget ({budget_bytes} B allowed), {unbounded} B without");
     assert!(bounded <= budget_bytes, "peak {bounded} bytes over a budget of {budget_bytes}");
     assert!(unbounded > 5 * bounded, "the unbounded run ({unbounded} bytes, bounded {bounded}) should need far more");

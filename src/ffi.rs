@@ -1524,7 +1524,10 @@ unsafe fn from_pslg(
     if flags & !LEPP_PSLG_CONVEX_HULL != 0 {
         return fail(
             LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
-            format!("flags = {flags:#x}: unknown bits {:#x} (known: LEPP_PSLG_CONVEX_HULL = 1)", flags & !1),
+            format!(
+                "flags = {flags:#x}: unknown bits {:#x} (known: LEPP_PSLG_CONVEX_HULL = 1)",
+                flags & !LEPP_PSLG_CONVEX_HULL
+            ),
         );
     }
     let xy = input_entities(xy, num_points, 2, "xy", "points")?;

@@ -307,6 +307,11 @@ pub fn write_node_ele(
 /// The formats [`write_file`] writes, by the extension of the path.
 pub const WRITE_FORMATS: &str = ".vtk, .vtu, .svg, .msh or .node";
 
+/// Whether [`write_file`] knows the format `path`'s extension names.
+pub fn writes_format(path: &std::path::Path) -> bool {
+    matches!(path.extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node"))
+}
+
 /// Why [`write_file`] wrote nothing or not all of it.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum WriteError {
@@ -343,10 +348,10 @@ pub fn write_file(
     path: &std::path::Path,
     colour: SvgColour,
 ) -> Result<Vec<std::path::PathBuf>, WriteError> {
-    let ext = path.extension().and_then(|e| e.to_str());
-    if !matches!(ext, Some("vtk" | "vtu" | "svg" | "msh" | "node")) {
+    if !writes_format(path) {
         return Err(WriteError::UnknownFormat { path: path.display().to_string() });
     }
+    let ext = path.extension().and_then(|e| e.to_str());
     let io = |p: &std::path::Path| {
         let path = p.display().to_string();
         move |e: std::io::Error| WriteError::Io { path: path.clone(), message: e.to_string() }

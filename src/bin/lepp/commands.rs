@@ -5,7 +5,9 @@
 use crate::progress::Bar;
 use crate::{check_flags, option, CliError};
 use lepp::gmsh::read_msh;
-use lepp::io::{read_ele, read_node, read_poly, write_file, NodeFile, SvgColour, WriteError, WRITE_FORMATS};
+use lepp::io::{
+    read_ele, read_node, read_poly, write_file, writes_format, NodeFile, SvgColour, WriteError, WRITE_FORMATS,
+};
 use lepp::quality::angle_histogram;
 use lepp::vtk::{read_vtk, read_vtu};
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -91,7 +93,7 @@ fn colour(args: &[&str], level_ok: bool) -> Result<SvgColour, CliError> {
 
 fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
     let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
-    if !matches!(Path::new(out).extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node")) {
+    if !writes_format(Path::new(out)) {
         return Err(CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}")));
     }
     Ok(out)

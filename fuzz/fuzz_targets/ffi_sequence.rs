@@ -1,6 +1,7 @@
-//! Sequences of C ABI calls (create from triangles or a PSLG, clone, mark in
-//! every way, refine, quality-refine with a small budget, set markers, read
-//! every array back with right and wrong capacities, verify, free) on up to
+//! Sequences of C ABI calls (create from triangles or a PSLG with any flags,
+//! clone, mark in every way, refine, quality-refine with a small budget, set
+//! markers, read every array back with right and wrong capacities, write
+//! files in every format and some unknown ones, verify, free) on up to
 //! four handles, in any order, with NULL handles and bad arguments mixed in.
 //!
 //! After every call: the status is a known code and never
@@ -25,7 +26,7 @@ const MAX_HANDLES: usize = 4;
 enum Call {
     FromSpec(MeshSpec, bool),
     FromArrays { points: Vec<Coord>, triangles: Vec<[i8; 3]>, base: i8, null_out: bool },
-    FromPslg(PslgSpec, bool, bool),
+    FromPslg(PslgSpec, bool, bool, u8),
     Clone(u8, bool),
     Free(u8),
     Mark(u8, Vec<i16>, bool),
@@ -42,6 +43,7 @@ enum Call {
     Get(u8, u8, i8),
     Quality(u8, bool),
     LastError(u8, u8),
+    Write(u8, u8),
 }
 
 #[derive(Arbitrary, Debug)]
@@ -126,7 +128,7 @@ unsafe fn message(h: *const LeppMesh) -> String {
 /// Checks a status: known, not internal, and after a failure a message.
 unsafe fn status(s: LeppStatus, h: *const LeppMesh, call: &str) -> bool {
     let code = s as i32;
-    assert!((0..=25).contains(&code), "{call}: unknown status {code}");
+    assert!((0..=26).contains(&code), "{call}: unknown status {code}");
     let text = std::ffi::CStr::from_ptr(lepp_status_str(code));
     assert!(!text.to_bytes().is_empty(), "{call}: status {code} has no name");
     if s == LeppStatus::LEPP_OK {
@@ -206,7 +208,7 @@ fuzz_target!(|input: Input| unsafe {
                 }
                 None
             }
-            Call::FromPslg(spec, one, markers) => {
+            Call::FromPslg(spec, one, markers, flag_byte) => {
                 let p = spec.build();
                 let base = i32::from(*one);
                 let xy: Vec<f64> = p.points.iter().flatten().copied().collect();
@@ -216,7 +218,13 @@ fuzz_target!(|input: Input| unsafe {
                     p.regions.iter().flat_map(|r| [r.point[0], r.point[1], f64::from(r.id), r.max_area]).collect();
                 let mk = if *markers { p.segment_markers.as_ptr() } else { null() };
                 let mut out = null_mut();
-                let s = lepp_mesh_from_pslg(
+                // Mostly 0 or LEPP_PSLG_CONVEX_HULL; now and then an unknown bit.
+                let flags = match flag_byte % 8 {
+                    0..=3 => 0,
+                    4..=6 => LEPP_PSLG_CONVEX_HULL,
+                    _ => 1 << (flag_byte / 8 % 32),
+                };
+                let s = lepp_mesh_from_pslg_with_flags(
                     xy.as_ptr(),
                     xy.len() / 2,
                     seg.as_ptr(),
@@ -227,14 +235,20 @@ fuzz_target!(|input: Input| unsafe {
                     regions.as_ptr(),
                     regions.len() / 4,
                     base,
+                    flags,
                     &mut out,
                 );
                 let mut pr = p.clone();
                 if !*markers {
                     pr.segment_markers.clear();
                 }
-                pr.convex_hull = false;
-                let rust = Mesh::from_pslg(&pr);
+                pr.convex_hull = flags == LEPP_PSLG_CONVEX_HULL;
+                let rust = if flags & !LEPP_PSLG_CONVEX_HULL != 0 {
+                    assert_eq!(s, LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "unknown flag bits {flags:#x} accepted");
+                    Err(lepp::PslgError::EmptyDomain) // (any error: the C call must fail)
+                } else {
+                    Mesh::from_pslg(&pr)
+                };
                 if status(s, null(), "from_pslg") {
                     let m = rust.expect("the C ABI accepted a PSLG that from_pslg refused");
                     if n == MAX_HANDLES {
@@ -537,6 +551,24 @@ fuzz_target!(|input: Input| unsafe {
                 } else {
                     assert!(i.is_none() || *short);
                 }
+                None
+            }
+            Call::Write(k, ext) => {
+                let i = which(*k);
+                let h = hp(i, &slots);
+                let exts = ["vtk", "vtu", "msh", "node", "svg", "stl", ""];
+                let ext = exts[usize::from(*ext) % exts.len()];
+                let path = std::env::temp_dir().join(format!("lepp-fuzz-{}.{ext}", std::process::id()));
+                let c_path = std::ffi::CString::new(path.to_str().expect("a UTF-8 temp dir")).unwrap();
+                let s = lepp_mesh_write(h, c_path.as_ptr());
+                if status(s, h, "write") {
+                    assert!(std::fs::metadata(&path).map(|m| m.len() > 0).unwrap_or(false), "nothing written to {path:?}");
+                } else if i.is_some() {
+                    assert!(matches!(ext, "stl" | ""), "write .{ext} failed: {}", message(h));
+                    assert_eq!(s, LeppStatus::LEPP_ERR_INVALID_ARGUMENT);
+                }
+                let _ = std::fs::remove_file(&path);
+                let _ = std::fs::remove_file(path.with_extension("ele"));
                 None
             }
             Call::LastError(k, cap) => {

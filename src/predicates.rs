@@ -155,7 +155,7 @@ mod tests {
 
     use proptest::prelude::*;
 
-    /// Points on a grid of `step` (many exact ties) or a few ulps off a
+    /// Points on a grid of spacing 0.1 (many exact ties) or a few ulps off a
     /// circle: where the first stage must hand over to the exact ones.
     fn near_degenerate() -> impl Strategy<Value = [[f64; 2]; 4]> {
         let grid = prop::array::uniform4(prop::array::uniform2(-4i32..4))

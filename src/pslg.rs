@@ -182,12 +182,11 @@ fn lex_less(p: [f64; 2], q: [f64; 2]) -> bool {
     p[0] < q[0] || (p[0] == q[0] && p[1] < q[1])
 }
 
-/// Duplicate points by sorting indices by coordinates (`+ 0.0` maps -0.0
-/// to 0.0, which `total_cmp` would otherwise keep apart).
+/// Duplicate points, by sorting (x, y, index) with the coordinates as
+/// integer keys that order like `f64::total_cmp` (`+ 0.0` first folds -0.0
+/// into 0.0, which `total_cmp` would keep apart): sorting plain tuples is
+/// several times cheaper than a comparator that looks the points up.
 fn check_duplicates(points: &[[f64; 2]]) -> Result<(), PslgError> {
-    // Integer keys that order like f64::total_cmp (-0.0 folded into +0.0):
-    // sorting plain tuples is several times cheaper than a comparator that
-    // looks the points up.
     let key = |x: f64| {
         let b = (x + 0.0).to_bits() as i64;
         b ^ (((b >> 63) as u64) >> 1) as i64

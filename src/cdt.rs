@@ -8,12 +8,18 @@
 //! from the triangle containing each hole point); give each region point's
 //! component its id. Flood fills stop at constrained edges only, so an edge
 //! between two regions, or between the domain and a removed part, is always
-//! constrained.
+//! constrained. Last, the canonical form (see [`Mesh::flip_cocircular`] and
+//! [`Mesh::order_canonically`]): spade's bulk loader inserts the points it
+//! skips on its first sweep (collinear runs seen from its start point) in
+//! the order of a randomly seeded hash set, which changes its triangle order,
+//! corner rotation and, where four or more points are cocircular, its choice
+//! of diagonals from one call to the next. The canonical form depends only
+//! on the points, the segments and the input numbering.
 
 use crate::error::PslgError;
-use crate::geometry::EDGE_CORNERS;
-use crate::mesh::{Mesh, NONE};
-use crate::predicates::orient2d;
+use crate::geometry::{bounding_box, snake_cells, EDGE_CORNERS};
+use crate::mesh::{Mesh, Tri, NONE};
+use crate::predicates::{incircle, orient2d};
 use crate::pslg::Pslg;
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
@@ -47,6 +53,9 @@ impl Mesh {
         }
         let mut mesh = Mesh::from_linked(pslg.points.clone(), triangles, neighbors)?;
         mesh.flag_segments(pslg);
+        // Flips keep every triangle within its component (they cross no
+        // constrained edge), so the seeds' flood fills below are unchanged.
+        mesh.flip_cocircular();
         let hull_domain = pslg.convex_hull || pslg.segments.is_empty();
         let mut removed = vec![KEPT; mesh.num_triangles()];
         if !hull_domain {
@@ -82,6 +91,7 @@ impl Mesh {
             t.region = *r;
         }
         mesh.keep_only(&removed);
+        mesh.order_canonically();
         Ok(mesh)
     }
 
@@ -154,6 +164,133 @@ impl Mesh {
             })
             .collect();
         self.triangle_base = self.tris.len() as u32;
+    }
+
+    /// Makes the choice among the constrained Delaunay triangulations of
+    /// cocircular points canonical: an unconstrained edge whose quadrilateral
+    /// is cocircular (exact incircle 0) is flipped when the perturbed test
+    /// [`perturbed_incircle`] says so. The perturbed points are in general
+    /// position, so their constrained Delaunay triangulation is unique and
+    /// Lawson's flips reach it from any of the unperturbed ones (a cocircular
+    /// quadrilateral is strictly convex, and every flip keeps all edges
+    /// Delaunay for the unperturbed points). Costs one incircle test per edge.
+    fn flip_cocircular(&mut self) {
+        let mut stack: Vec<(u32, usize)> = Vec::new();
+        for t in 0..self.num_triangles() as u32 {
+            for i in 0..3 {
+                // Each edge once from the scan; edges a flip changes from the stack.
+                let n = self.tris[t as usize].n[i];
+                if n == NONE || n < t {
+                    continue;
+                }
+                stack.push((t, i));
+                while let Some((t, i)) = stack.pop() {
+                    if self.must_flip_canonically(t, i) {
+                        let u = self.flip(t, i);
+                        stack.extend([(t, 0), (t, 2), (u, 0), (u, 2)]);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether edge `i` of `t` is interior, unconstrained, and not locally
+    /// Delaunay for the perturbed points.
+    #[inline]
+    fn must_flip_canonically(&self, t: u32, i: usize) -> bool {
+        let r = &self.tris[t as usize];
+        let u = r.n[i];
+        if u == NONE || self.is_constrained(t, i) {
+            return false;
+        }
+        let d = self.tris[u as usize].v[self.shared_edge(u, t)];
+        let p = |k: usize| self.vertices[r.v[(i + k) % 3] as usize];
+        let (a, b, c, d) = (p(0), p(1), p(2), self.vertices[d as usize]);
+        let det = incircle(a, b, c, d);
+        det > 0.0 || (det == 0.0 && perturbed_incircle(a, b, c, d) > 0.0)
+    }
+
+    /// Puts the triangles into an order that depends only on the geometry and
+    /// the vertex numbering: each triangle's corners rotated to start at its
+    /// smallest vertex index, the triangles in cells of a snake order of that
+    /// vertex (neighbours in the plane stay near in memory, as spade's order
+    /// had them; a counting sort), within a cell by their first two corners
+    /// (a directed edge belongs to one triangle, so the order is total).
+    fn order_canonically(&mut self) {
+        let n = self.num_triangles();
+        let rotated: Vec<Tri> = self
+            .tris
+            .iter()
+            .map(|r| {
+                r.rotated(if r.v[0] < r.v[1] {
+                    if r.v[0] < r.v[2] {
+                        0
+                    } else {
+                        2
+                    }
+                } else if r.v[1] < r.v[2] {
+                    1
+                } else {
+                    2
+                })
+            })
+            .collect();
+        let (cells, cell) = snake_cells(n, bounding_box(self.vertices.iter().copied()));
+        let keys: Vec<u32> = rotated.iter().map(|r| cell(self.vertices[r.v[0] as usize])).collect();
+        let mut start = vec![0u32; cells * cells + 1];
+        for &k in &keys {
+            start[k as usize + 1] += 1;
+        }
+        for c in 1..start.len() {
+            start[c] += start[c - 1];
+        }
+        let mut order = vec![0u32; n];
+        let mut fill = start.clone();
+        for (t, &k) in keys.iter().enumerate() {
+            order[fill[k as usize] as usize] = t as u32;
+            fill[k as usize] += 1;
+        }
+        for c in 0..cells * cells {
+            order[start[c] as usize..start[c + 1] as usize].sort_unstable_by_key(|&t| {
+                let v = rotated[t as usize].v;
+                (v[0], v[1])
+            });
+        }
+        let mut new_index = vec![NONE; n];
+        for (k, &t) in order.iter().enumerate() {
+            new_index[t as usize] = k as u32;
+        }
+        self.tris = order
+            .iter()
+            .map(|&t| {
+                let mut tri = rotated[t as usize];
+                tri.n = tri.n.map(|x| if x == NONE { NONE } else { new_index[x as usize] });
+                tri
+            })
+            .collect();
+    }
+}
+
+/// The sign of `incircle(a, b, c, d)` for cocircular points (exactly 0)
+/// under a symbolic perturbation of the lifting map: point p is lifted to
+/// x² + y² + ε^r(p), ε infinitesimal, r(p) its rank in (x, y) order. The
+/// determinant is linear in each lifted height, so the sign is that of the
+/// coefficient of the point of smallest rank: `-orient2d(a, b, c)` for d
+/// and, by the determinant's antisymmetry, `orient2d(d, b, c)`,
+/// `orient2d(a, d, c)`, `orient2d(a, b, d)` for a, b, c. Four distinct
+/// cocircular points have no three collinear, so it is never 0. (The same
+/// scheme as Edelsbrunner and Mücke's simulation of simplicity.)
+fn perturbed_incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    let lowest = [a, b, c, d]
+        .iter()
+        .enumerate()
+        .min_by(|(_, p), (_, q)| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])))
+        .map_or(3, |(k, _)| k);
+    match lowest {
+        0 => orient2d(d, b, c),
+        1 => orient2d(a, d, c),
+        2 => orient2d(a, b, d),
+        _ => -orient2d(a, b, c),
     }
 }
 
@@ -391,5 +528,68 @@ impl Mesh {
             };
         }
         Err(false)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// incircle with point `k` of `p` lifted by +1 above x² + y², in exact
+    /// integer arithmetic (the 4x4 lifting determinant, rows a, b, c, d).
+    fn lifted_incircle(p: [[i64; 2]; 4], k: usize) -> i128 {
+        let row = |i: usize| {
+            let [x, y] = p[i].map(i128::from);
+            [x, y, x * x + y * y + i128::from(i == k), 1]
+        };
+        let m: Vec<[i128; 4]> = (0..4).map(row).collect();
+        let det3 = |r: [usize; 3], c: [usize; 3]| {
+            let e = |i: usize, j: usize| m[r[i]][c[j]];
+            e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) - e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0))
+                + e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0))
+        };
+        // Expansion along the last column of ones.
+        let rows = |skip: usize| {
+            let v: Vec<usize> = (0..4).filter(|&i| i != skip).collect();
+            [v[0], v[1], v[2]]
+        };
+        -det3(rows(0), [0, 1, 2]) + det3(rows(1), [0, 1, 2]) - det3(rows(2), [0, 1, 2]) + det3(rows(3), [0, 1, 2])
+    }
+
+    /// The perturbed sign equals the sign the determinant takes when the
+    /// lowest-ranked point alone is lifted (the determinant is linear in each
+    /// lifted height, and 0 unperturbed), for every ordering of cocircular
+    /// quadruples; and the unperturbed orientation convention matches.
+    #[test]
+    fn perturbed_incircle_is_the_lifted_determinant() {
+        let circle = [[5, 0], [3, 4], [0, 5], [-3, 4], [-4, -3], [4, -3], [0, -5]];
+        let f = |p: [i64; 2]| [p[0] as f64, p[1] as f64];
+        let mut checked = 0;
+        for a in 0..7 {
+            for b in 0..7 {
+                for c in 0..7 {
+                    for d in 0..7 {
+                        let q = [a, b, c, d];
+                        if (0..4).any(|i| (0..i).any(|j| q[i] == q[j])) {
+                            continue;
+                        }
+                        let p = q.map(|i| circle[i]);
+                        assert_eq!(incircle(f(p[0]), f(p[1]), f(p[2]), f(p[3])), 0.0);
+                        let lowest = (0..4).min_by_key(|&i| (p[i][0], p[i][1])).unwrap();
+                        // The 4x4 determinant and incircle differ by a fixed sign: calibrate
+                        // on a point strictly inside.
+                        let s = perturbed_incircle(f(p[0]), f(p[1]), f(p[2]), f(p[3])).signum();
+                        let exact = lifted_incircle(p, lowest).signum() as f64;
+                        let inside = [p[0], p[1], p[2], [0, 0]];
+                        let calib = (incircle(f(inside[0]), f(inside[1]), f(inside[2]), [0.0, 0.0]).signum())
+                            * (lifted_incircle(inside, 4).signum() as f64);
+                        assert_ne!(s, 0.0);
+                        assert_eq!(s, exact * calib, "{p:?}, lowest {lowest}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 7 * 6 * 5 * 4);
     }
 }

@@ -143,14 +143,7 @@ fn edges_by_length_tied(p: &[[f64; 2]; 3]) -> [usize; 3] {
 /// items are then near each other in the plane, so records visited in this
 /// order share cache lines.
 pub fn snake_sort(items: &mut Vec<u32>, at: impl Fn(u32) -> [f64; 2], (lo, hi): ([f64; 2], [f64; 2])) {
-    let cells = ((items.len() as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
-    // A zero extent gives an infinite scale: 0 * inf = NaN casts to cell 0,
-    // and a point beyond the box (+-inf) saturates into an edge cell.
-    let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
-    let cell = |p: [f64; 2]| {
-        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
-        (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
-    };
+    let (cells, cell) = snake_cells(items.len(), (lo, hi));
     let keys: Vec<u32> = items.iter().map(|&i| cell(at(i))).collect();
     let mut start = vec![0u32; cells * cells + 1];
     for &k in &keys {
@@ -165,6 +158,20 @@ pub fn snake_sort(items: &mut Vec<u32>, at: impl Fn(u32) -> [f64; 2], (lo, hi): 
         start[k as usize] += 1;
     }
     *items = sorted;
+}
+
+/// The cells of [`snake_sort`] for `n` items in the box `(lo, hi)`: the
+/// number per side (about 4 items per cell) and a point's cell in snake order.
+pub(crate) fn snake_cells(n: usize, (lo, hi): ([f64; 2], [f64; 2])) -> (usize, impl Fn([f64; 2]) -> u32) {
+    let cells = ((n as f64 / 4.0).sqrt() as usize).clamp(1, 4096);
+    // A zero extent gives an infinite scale: 0 * inf = NaN casts to cell 0,
+    // and a point beyond the box (+-inf) saturates into an edge cell.
+    let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
+    let cell = move |p: [f64; 2]| {
+        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
+        (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
+    };
+    (cells, cell)
 }
 
 /// Smallest and largest x and y of `points` (infinities for none).

@@ -60,6 +60,21 @@ impl Tri {
     fn new(v: [u32; 3], n: [u32; 3]) -> Tri {
         Tri { v, n, mk: [0; 3], region: 0, flags: 0, constrained: 0 }
     }
+
+    /// The same triangle with corner `k` first (still counter-clockwise);
+    /// edges, markers and constrained bits follow their corners, the cached
+    /// longest edge is dropped.
+    pub(crate) fn rotated(&self, k: usize) -> Tri {
+        let at = |j: usize| (j + k) % 3;
+        Tri {
+            v: [0, 1, 2].map(|j| self.v[at(j)]),
+            n: [0, 1, 2].map(|j| self.n[at(j)]),
+            mk: [0, 1, 2].map(|j| self.mk[at(j)]),
+            region: self.region,
+            flags: self.flags & !LONGEST_MASK,
+            constrained: (0..3).fold(0, |bits, j| bits | ((self.constrained >> at(j)) & 1) << j),
+        }
+    }
 }
 
 /// A conforming triangle mesh. See the module documentation for conventions.

@@ -302,10 +302,12 @@ fn shapes_reach_the_angle_bound() {
 /// mesh's vertex counts (8 input points included) stay at or below those
 /// measured with the constrained targets processed worst-first (Alg. 5.2;
 /// before it: 75 and 59 for the midpoint strategies). Triangle: 24 and 32,
-/// CGAL: 48 and 36.
+/// CGAL: 48 and 36. The two squares' corners are cocircular in fours, so the
+/// counts follow the choice among their Delaunay triangulations: measured
+/// with the canonical one (before it, spade's: 63/63/62 and 43/55/46).
 #[test]
 fn grading_annulus_vertex_counts() {
-    for (d, theta, most) in [(148.0, 20.0, [63, 63, 62]), (22.0, 30.0, [43, 55, 46])] {
+    for (d, theta, most) in [(148.0, 20.0, [62, 62, 56]), (22.0, 30.0, [45, 58, 49])] {
         let p = generate::pslg_annulus(d);
         for (strategy, most) in STRATEGIES.into_iter().zip(most) {
             let mut m = Mesh::from_pslg(&p).unwrap();

@@ -20,7 +20,7 @@
  * group of cases runs in a child process with a time limit, so a crash or a
  * hang inside lepp is reported as a BUG line instead of ending the run; a
  * wrong status or message is a BUG line too. BUG lines do not stop the
- * program, so one run reports them all; tests/ffi.rs fails on any of them,
+ * program, so one run reports them all; capi/tests/ffi.rs fails on any of them,
  * and a sanitizer or Valgrind report in a child (its exit code: 1, 86, 87)
  * fails the program itself.
  *

@@ -1,6 +1,6 @@
 /*
  * Thread safety as the header states it, under ThreadSanitizer, Helgrind and
- * ASan (ffi-tests/sanitize.sh) and natively (tests/ffi.rs):
+ * ASan (ffi-tests/sanitize.sh) and natively (capi/tests/ffi.rs):
  *
  * 1. WORKERS threads, each driving handles of its own through a full adaptive
  *    loop at the same time (index base 0 and 1 alternating): create from

@@ -12,17 +12,17 @@
 //! * Quality measures with the definitions of VTK's `vtkMeshQuality` ([`quality`]).
 //!
 //! The core is safe Rust over a compact triangle/neighbour array structure
-//! ([`mesh::Mesh`]); the C ABI lives in its own module and is the only place with
+//! ([`mesh::Mesh`]). The C ABI (`liblepp.so`, `liblepp.a`, `include/lepp.h`)
+//! is the separate crate in `capi/` of the repository, the only place with
 //! `unsafe`.
 
-#![deny(unsafe_code)]
+#![forbid(unsafe_code)]
 
 pub mod bisection;
 pub mod budget;
 pub mod cdt;
 pub mod delaunay;
 pub mod error;
-pub mod ffi;
 pub mod generate;
 pub mod geometry;
 pub mod gmsh;

@@ -12,7 +12,15 @@
 
 #![no_main]
 
-use lepp::ffi::*;
+// The C ABI crate builds only liblepp.so and liblepp.a (no rlib), so its
+// source is compiled into this target, where it reaches the core under the
+// name it uses, `lepp_core`.
+extern crate lepp as lepp_core;
+#[allow(dead_code, unused_imports)]
+#[path = "../../capi/src/lib.rs"]
+mod capi;
+
+use capi::*;
 use lepp::{Mesh, QualityParams, Strategy, NONE};
 use lepp_fuzz::{Coord, MeshSpec, PslgSpec, MAX_POINTS, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES, MAX_TRIANGLES};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 pub fn shared_data(sub: &str, missing: &str) -> Option<PathBuf> {
     let dir = std::env::var_os("LEPP_SHARED")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared"))
+        .unwrap_or_else(|| repository().join("../shared"))
         .join("data")
         .join(sub);
     if dir.is_dir() {
@@ -22,4 +22,15 @@ pub fn shared_data(sub: &str, missing: &str) -> Option<PathBuf> {
     use std::io::Write;
     let _ = writeln!(std::io::stderr(), "\n*** SKIPPED: {} not found; {missing} ***\n", dir.display());
     None
+}
+
+/// The repository root: the including crate's manifest directory, or its
+/// parent for the C-ABI crate in capi/.
+fn repository() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    if dir.ends_with("capi") {
+        dir.parent().map(PathBuf::from).unwrap_or(dir)
+    } else {
+        dir
+    }
 }

@@ -1,11 +1,12 @@
 //! The C ABI from the outside: the committed header is what cbindgen makes of
-//! src/ffi.rs, and the C, C++ and Fortran tests in ffi-tests/ compile against
+//! capi/src/lib.rs, and the C, C++ and Fortran tests in ffi-tests/ compile against
 //! it, link the static library this very `cargo test` built, and pass.
 //!
 //! Compilers: `$CC` (default `cc`), `$CXX` (default `c++`), `$FC` (default
 //! `gfortran`). A missing compiler makes its test print a loud SKIPPED line
 //! and pass, unless `LEPP_REQUIRE_ALL=1` (CI sets it): then it fails.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::io::Write;
@@ -21,8 +22,9 @@ const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-W
 const F_FLAGS: &[&str] =
     &["-std=f2008", "-Wall", "-Wextra", "-Werror", "-Wno-compare-reals", "-fimplicit-none", "-fcheck=all", "-g"];
 
+/// The repository (the workspace root, one above this crate).
 fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("capi/ is inside the repository")
 }
 
 /// The directory of this test executable, `target/<profile>/deps`, where
@@ -129,13 +131,13 @@ fn assert_passed(stdout: &str, at_least: usize) {
 }
 
 #[test]
-fn header_is_generated_from_ffi_rs() {
-    let config = cbindgen::Config::from_file(root().join("cbindgen.toml")).expect("cbindgen.toml");
+fn header_is_generated_from_the_capi_crate() {
+    let config = cbindgen::Config::from_file(root().join("capi/cbindgen.toml")).expect("cbindgen.toml");
     let bindings = cbindgen::Builder::new()
         .with_config(config)
-        .with_src(root().join("src/ffi.rs"))
+        .with_src(root().join("capi/src/lib.rs"))
         .generate()
-        .expect("cbindgen failed on src/ffi.rs");
+        .expect("cbindgen failed on capi/src/lib.rs");
     let mut fresh = Vec::new();
     bindings.write(&mut fresh);
     let path = root().join("include/lepp.h");
@@ -149,8 +151,8 @@ fn header_is_generated_from_ffi_rs() {
         let committed = String::from_utf8_lossy(&committed);
         let first = fresh.lines().zip(committed.lines()).position(|(a, b)| a != b);
         panic!(
-            "include/lepp.h is not what cbindgen 0.29.2 makes of src/ffi.rs (first difference at line {}).\n\
-             Regenerate it with: LEPP_UPDATE_HEADER=1 cargo test --test ffi header",
+            "include/lepp.h is not what cbindgen 0.29.2 makes of capi/src/lib.rs (first difference at line {}).\n\
+             Regenerate it with: LEPP_UPDATE_HEADER=1 cargo test -p lepp-capi --test ffi header",
             first.map_or(fresh.lines().count().min(committed.lines().count()) + 1, |i| i + 1)
         );
     }
@@ -175,7 +177,8 @@ fn header_version_matches_cargo_toml() {
     assert_eq!(define("LEPP_VERSION_MAJOR"), major);
     assert_eq!(define("LEPP_VERSION_MINOR"), minor);
     assert_eq!(define("LEPP_VERSION_PATCH"), patch);
-    assert_eq!(lepp::ffi::lepp_version(), major * 10000 + minor * 100 + patch);
+    // The library against the header: ffi-tests/test_api.c asserts
+    // lepp_version() == LEPP_VERSION.
 }
 
 /// The header alone compiles cleanly in every C and C++ standard we claim.

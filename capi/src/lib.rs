@@ -20,13 +20,13 @@
 // The pointer contract of each function is in its (C-facing) doc comment.
 #![allow(clippy::missing_safety_doc)]
 
-use crate::bisection::MeshStatistics;
-use crate::budget::{Budget, Progress, Stop};
-use crate::error::{MeshError, PslgError};
-use crate::lepp_delaunay::{QualityParams, QualityStats, Strategy};
-use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
-use crate::pslg::Pslg;
-use crate::quality::Summary;
+use lepp_core::bisection::MeshStatistics;
+use lepp_core::budget::{Budget, Progress, Stop};
+use lepp_core::error::{MeshError, PslgError};
+use lepp_core::lepp_delaunay::{QualityParams, QualityStats, Strategy};
+use lepp_core::mesh::{Mesh, MAX_ENTITIES, NONE};
+use lepp_core::pslg::Pslg;
+use lepp_core::quality::Summary;
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_void};
 use std::mem::MaybeUninit;
@@ -1650,7 +1650,7 @@ unsafe fn refine_quality(
         Some(f) => unsafe { f(t.as_ptr().cast::<f64>(), region, user) != 0 },
         None => false,
     };
-    let criterion: Option<crate::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
+    let criterion: Option<lepp_core::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
     // Fails only on bad parameters, before touching the mesh.
     let s = budget.run(|b| h.mesh.refine_quality_by(&p, b, criterion)).map_err(|e| mesh_error(e, h.base))?;
     if !stats.is_null() {
@@ -1805,10 +1805,10 @@ pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_c
         let Ok(path) = std::ffi::CStr::from_ptr(path).to_str() else {
             return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "path is not valid UTF-8");
         };
-        let svg = crate::io::SvgColour::MinAngle;
-        match crate::io::write_file(&h.mesh, std::path::Path::new(path), svg) {
+        let svg = lepp_core::io::SvgColour::MinAngle;
+        match lepp_core::io::write_file(&h.mesh, std::path::Path::new(path), svg) {
             Ok(_) => Ok(()),
-            Err(e @ crate::io::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+            Err(e @ lepp_core::io::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
             Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
         }
     })

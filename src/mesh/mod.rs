@@ -1,0 +1,243 @@
+//! The compact mesh: triangle arrays with neighbour indices.
+//!
+//! ```text
+//!            v2
+//!            /\
+//!     n1    /  \    n0        corners v0, v1, v2 counter-clockwise;
+//!  (edge 1)/    \(edge 0)     neighbour i and edge marker i belong to the
+//!         /      \            edge opposite corner i;
+//!        v0------v1           NONE where the edge is on the boundary.
+//!          n2 (edge 2)
+//! ```
+//!
+//! Vertices are append-only. During a refinement a bisected triangle keeps its
+//! index for one child and appends the other, so the triangles of the previous
+//! mesh keep their indices and parents are cheap to record.
+
+mod build;
+mod verify;
+
+pub(crate) use build::check_vertices;
+pub use verify::VerifyError;
+
+/// "No neighbour" (a boundary edge) and "no index" in general.
+pub const NONE: u32 = u32::MAX;
+/// Largest number of vertices or triangles: indices must fit a C `int32_t`.
+pub const MAX_ENTITIES: usize = i32::MAX as usize;
+/// Largest supported coordinate magnitude; beyond it squared lengths and the
+/// predicates' intermediate products could overflow.
+pub const MAX_COORDINATE: f64 = 1e150;
+/// Smallest span (largest of the x and y ranges) of an input's points.
+pub const MIN_EXTENT: f64 = 1e-140;
+
+/// Per-triangle flag: the triangle is marked for refinement.
+pub(crate) const FLAG_MARKED: u8 = 1;
+/// Per-triangle cache of the longest edge: bits 2-3 hold its local index + 1
+/// (0 = not computed yet). Refinement asks for it several times per triangle.
+pub(crate) const LONGEST_SHIFT: u8 = 2;
+pub(crate) const LONGEST_MASK: u8 = 3 << LONGEST_SHIFT;
+
+/// One triangle's record. Everything refinement reads or writes about a
+/// triangle sits in one 44-byte record, so a visit costs one cache line or
+/// two, not five (separate arrays made large-mesh refinement memory-bound).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Tri {
+    /// Corners, counter-clockwise.
+    pub(crate) v: [u32; 3],
+    /// Neighbour across the edge opposite corner i, or NONE.
+    pub(crate) n: [u32; 3],
+    /// Marker of the edge opposite corner i.
+    pub(crate) mk: [i32; 3],
+    /// Region id.
+    pub(crate) region: i32,
+    /// FLAG_* bits and the cached longest edge.
+    pub(crate) flags: u8,
+    /// Bit i set: the edge opposite corner i is constrained (part of an
+    /// input segment or boundary that Delaunay flips must keep). Fits in the
+    /// record's padding.
+    pub(crate) constrained: u8,
+}
+
+impl Tri {
+    fn new(v: [u32; 3], n: [u32; 3]) -> Tri {
+        Tri { v, n, mk: [0; 3], region: 0, flags: 0, constrained: 0 }
+    }
+
+    /// The same triangle with corner `k` first (still counter-clockwise);
+    /// edges, markers and constrained bits follow their corners, the cached
+    /// longest edge is dropped.
+    pub(crate) fn rotated(&self, k: usize) -> Tri {
+        let at = |j: usize| (j + k) % 3;
+        Tri {
+            v: [0, 1, 2].map(|j| self.v[at(j)]),
+            n: [0, 1, 2].map(|j| self.n[at(j)]),
+            mk: [0, 1, 2].map(|j| self.mk[at(j)]),
+            region: self.region,
+            flags: self.flags & !LONGEST_MASK,
+            constrained: (0..3).fold(0, |bits, j| bits | ((self.constrained >> at(j)) & 1) << j),
+        }
+    }
+}
+
+/// A conforming triangle mesh. See the module documentation for conventions.
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    pub(crate) vertices: Vec<[f64; 2]>,
+    pub(crate) tris: Vec<Tri>,
+    /// Pending marks, each triangle once (its MARKED flag says it is listed).
+    pub(crate) marks: Vec<u32>,
+    /// Triangle and vertex counts before the last refine call.
+    pub(crate) triangle_base: u32,
+    pub(crate) vertex_base: u32,
+    /// Parent (a triangle index of the previous mesh) of triangle `triangle_base + i`.
+    pub(crate) new_triangle_parents: Vec<u32>,
+    /// Edge endpoints on which vertex `vertex_base + i` was born.
+    pub(crate) new_vertex_parents: Vec<[u32; 2]>,
+    /// Area bound per region id (from a PSLG's region list), sorted by id;
+    /// quality refinement splits triangles of that region above it.
+    pub(crate) region_area: Vec<(i32, f64)>,
+}
+
+impl Mesh {
+    pub fn num_vertices(&self) -> usize {
+        self.vertices.len()
+    }
+
+    pub fn num_triangles(&self) -> usize {
+        self.tris.len()
+    }
+
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// Corners of triangle `t`, counter-clockwise.
+    #[inline]
+    pub fn triangle(&self, t: u32) -> [u32; 3] {
+        self.tris[t as usize].v
+    }
+
+    /// Neighbour `i` of triangle `t` lies across the edge opposite corner
+    /// `i`; [`NONE`] on the boundary.
+    #[inline]
+    pub fn neighbors(&self, t: u32) -> [u32; 3] {
+        self.tris[t as usize].n
+    }
+
+    /// Edge marker `i` of triangle `t` belongs to the edge opposite corner `i` (0 = none).
+    #[inline]
+    pub fn edge_markers(&self, t: u32) -> [i32; 3] {
+        self.tris[t as usize].mk
+    }
+
+    /// Whether edge `i` of triangle `t` (opposite corner `i`) is constrained.
+    #[inline]
+    pub fn is_constrained(&self, t: u32, i: usize) -> bool {
+        self.tris[t as usize].constrained & (1 << i) != 0
+    }
+
+    /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
+    pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
+        let n = self.tris[t as usize].n[i];
+        let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };
+        let set = |r: &mut Tri, k: usize| {
+            r.constrained = if on { r.constrained | (1 << k) } else { r.constrained & !(1 << k) }
+        };
+        set(&mut self.tris[t as usize], i);
+        if let Some(j) = j {
+            set(&mut self.tris[n as usize], j);
+        }
+    }
+
+    /// Region id of triangle `t` (0 = none).
+    #[inline]
+    pub fn triangle_marker(&self, t: u32) -> i32 {
+        self.tris[t as usize].region
+    }
+
+    /// The area bound of region `id` for quality refinement, if any.
+    pub fn region_max_area(&self, id: i32) -> Option<f64> {
+        self.region_area.binary_search_by_key(&id, |r| r.0).ok().map(|k| self.region_area[k].1)
+    }
+
+    /// Sets (or, with `max_area <= 0`, removes) the area bound of region `id`
+    /// used by quality refinement.
+    pub fn set_region_max_area(&mut self, id: i32, max_area: f64) {
+        match self.region_area.binary_search_by_key(&id, |r| r.0) {
+            Ok(k) if max_area > 0.0 => self.region_area[k].1 = max_area,
+            Ok(k) => {
+                self.region_area.remove(k);
+            }
+            Err(k) if max_area > 0.0 => self.region_area.insert(k, (id, max_area)),
+            Err(_) => {}
+        }
+    }
+
+    /// All triangles in index order (corners counter-clockwise).
+    pub fn triangles(&self) -> impl ExactSizeIterator<Item = [u32; 3]> + '_ {
+        self.tris.iter().map(|r| r.v)
+    }
+
+    /// The corners of triangle `t`.
+    #[inline]
+    pub fn points(&self, t: u32) -> [[f64; 2]; 3] {
+        let [a, b, c] = self.tris[t as usize].v;
+        [self.vertices[a as usize], self.vertices[b as usize], self.vertices[c as usize]]
+    }
+
+    /// Local index in `t` of the edge shared with neighbour `n`.
+    #[inline]
+    pub(crate) fn shared_edge(&self, t: u32, n: u32) -> usize {
+        let nb = &self.tris[t as usize].n;
+        if nb[0] == n {
+            0
+        } else if nb[1] == n {
+            1
+        } else {
+            debug_assert_eq!(nb[2], n, "triangle {t} is not adjacent to {n}");
+            2
+        }
+    }
+
+    /// The triangle of the mesh before the last refine call that contains
+    /// triangle `t` (`t` itself before any refinement).
+    pub fn triangle_parent(&self, t: u32) -> u32 {
+        if t < self.triangle_base {
+            t
+        } else {
+            self.new_triangle_parents[(t - self.triangle_base) as usize]
+        }
+    }
+
+    /// The endpoints of the edge on which vertex `v` was born in the last
+    /// refine call; `[v, v]` for a vertex that existed before it. Both
+    /// endpoints have smaller indices than `v`, so `u[v] = (u[a] + u[b]) / 2`
+    /// in index order interpolates a P1 field exactly.
+    pub fn vertex_parents(&self, v: u32) -> [u32; 2] {
+        if v < self.vertex_base {
+            [v, v]
+        } else {
+            self.new_vertex_parents[(v - self.vertex_base) as usize]
+        }
+    }
+
+    /// Number of triangles in the mesh before the last refine call.
+    pub fn previous_num_triangles(&self) -> usize {
+        self.triangle_base as usize
+    }
+
+    /// Number of vertices in the mesh before the last refine call.
+    pub fn previous_num_vertices(&self) -> usize {
+        self.vertex_base as usize
+    }
+}
+
+#[cfg(test)]
+mod layout {
+    #[test]
+    fn triangle_record_stays_small() {
+        // 12 + 12 + 12 + 4 + 1 + 1 bytes, padded to 44: the memory budget
+        // (64 bytes per triangle, parents included) depends on it.
+        assert_eq!(std::mem::size_of::<super::Tri>(), 44);
+    }
+}

@@ -1,0 +1,130 @@
+//! The invariants of a mesh, checked: [`Mesh::verify`].
+
+use super::build::{undirected, EdgeTable};
+use super::{Mesh, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use crate::geometry::EDGE_CORNERS;
+use crate::predicates::orient2d;
+
+/// A violated invariant found by [`Mesh::verify`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct VerifyError(pub String);
+
+impl std::fmt::Display for VerifyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for VerifyError {}
+
+impl Mesh {
+    /// Checks every invariant: indices in range, counter-clockwise orientation
+    /// (exact), neighbour symmetry across the same edge, each edge shared by at
+    /// most two triangles, boundary edges really unshared, markers equal on both
+    /// sides, bookkeeping arrays sized consistently.
+    pub fn verify(&self) -> Result<(), VerifyError> {
+        let n = self.tris.len();
+        let fail = |s: String| Err(VerifyError(s));
+        let flagged = self.tris.iter().filter(|r| r.flags & FLAG_MARKED != 0).count();
+        let listed = self.marks.iter().all(|&t| (t as usize) < n && self.tris[t as usize].flags & FLAG_MARKED != 0);
+        if flagged != self.marks.len() || !listed {
+            return fail(format!("mark list ({} entries) and mark flags ({flagged}) disagree", self.marks.len()));
+        }
+        if self.new_triangle_parents.len() + self.triangle_base as usize != n {
+            return fail("triangle parent records do not match the triangle count".into());
+        }
+        if self.new_vertex_parents.len() + self.vertex_base as usize != self.vertices.len() {
+            return fail("vertex parent records do not match the vertex count".into());
+        }
+        for (t, tri) in self.triangles().enumerate() {
+            if tri.iter().any(|&v| v as usize >= self.vertices.len()) {
+                return fail(format!("triangle {t}: vertex index out of range {tri:?}"));
+            }
+            if orient2d(self.vertices[tri[0] as usize], self.vertices[tri[1] as usize], self.vertices[tri[2] as usize])
+                <= 0.0
+            {
+                return fail(format!("triangle {t} {tri:?} is not counter-clockwise"));
+            }
+            for i in 0..3 {
+                self.verify_edge(t, i)?;
+            }
+            let cached = (self.tris[t].flags & LONGEST_MASK) >> LONGEST_SHIFT;
+            let longest = crate::geometry::longest_edge(&self.points(t as u32));
+            if cached != 0 && usize::from(cached - 1) != longest {
+                return fail(format!("triangle {t}: cached longest edge {} is not edge {longest}", cached - 1));
+            }
+        }
+        // Boundary edges must not be shared by another triangle unnoticed.
+        let mut edges = EdgeTable::with_capacity(3 * n);
+        for (t, tri) in self.triangles().enumerate() {
+            for (i, c) in EDGE_CORNERS.iter().enumerate() {
+                let key = undirected(tri[c[0]], tri[c[1]]);
+                let count = edges.bump(key, t as u32, i as u8);
+                if count > 2 {
+                    return fail(format!("edge {key:?} is used by more than two triangles"));
+                }
+            }
+        }
+        for (v, p) in self.new_vertex_parents.iter().enumerate() {
+            let v = v + self.vertex_base as usize;
+            if p[0] as usize >= v || p[1] as usize >= v {
+                return fail(format!("vertex {v}: parents {p:?} are not older vertices"));
+            }
+        }
+        Ok(())
+    }
+
+    fn verify_edge(&self, t: usize, i: usize) -> Result<(), VerifyError> {
+        let tri = self.tris[t].v;
+        let (a, b) = (tri[EDGE_CORNERS[i][0]], tri[EDGE_CORNERS[i][1]]);
+        let nb = self.tris[t].n[i];
+        if nb == NONE {
+            return Ok(());
+        }
+        let Some(other) = self.tris.get(nb as usize).map(|r| r.v) else {
+            return Err(VerifyError(format!("triangle {t}, edge {i}: neighbour {nb} out of range")));
+        };
+        let back = self.tris[nb as usize].n.iter().position(|&x| x == t as u32);
+        let Some(j) = back else {
+            return Err(VerifyError(format!("triangle {t}, edge {i}: neighbour {nb} does not point back")));
+        };
+        let (c, d) = (other[EDGE_CORNERS[j][0]], other[EDGE_CORNERS[j][1]]);
+        if (c, d) != (b, a) {
+            return Err(VerifyError(format!(
+                "triangle {t}, edge {i} ({a}, {b}) and neighbour {nb}, edge {j} ({c}, {d}) are not the same edge in opposite directions"
+            )));
+        }
+        if self.is_constrained(t as u32, i) != self.is_constrained(nb, j) {
+            return Err(VerifyError(format!("edge ({a}, {b}): constrained in only one of triangles {t} and {nb}")));
+        }
+        if self.tris[t].mk[i] != self.tris[nb as usize].mk[j] {
+            return Err(VerifyError(format!(
+                "edge ({a}, {b}): marker {} in triangle {t} but {} in triangle {nb}",
+                self.tris[t].mk[i], self.tris[nb as usize].mk[j]
+            )));
+        }
+        Ok(())
+    }
+
+    /// The mesh as a set of triangles given by their corner coordinates,
+    /// each rotated to start at its lexicographically smallest corner, sorted.
+    /// Two meshes with the same canonical form are the same triangulation,
+    /// whatever their vertex and triangle numbering.
+    pub fn canonical_form(&self) -> Vec<[[u64; 2]; 3]> {
+        let key = |p: [f64; 2]| [p[0].to_bits() ^ (1 << 63), p[1].to_bits() ^ (1 << 63)];
+        let mut out: Vec<[[u64; 2]; 3]> = (0..self.tris.len() as u32)
+            .map(|t| {
+                let p = self.points(t);
+                let mut best = 0;
+                for i in 1..3 {
+                    if (p[i][0], p[i][1]) < (p[best][0], p[best][1]) {
+                        best = i;
+                    }
+                }
+                [key(p[best]), key(p[(best + 1) % 3]), key(p[(best + 2) % 3])]
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+}

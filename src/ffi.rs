@@ -1805,10 +1805,10 @@ pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_c
         let Ok(path) = std::ffi::CStr::from_ptr(path).to_str() else {
             return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "path is not valid UTF-8");
         };
-        let svg = crate::io::SvgColour::MinAngle;
-        match crate::io::write_file(&h.mesh, std::path::Path::new(path), svg) {
+        let svg = crate::formats::SvgColour::MinAngle;
+        match crate::formats::write_file(&h.mesh, std::path::Path::new(path), svg) {
             Ok(_) => Ok(()),
-            Err(e @ crate::io::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+            Err(e @ crate::formats::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
             Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
         }
     })

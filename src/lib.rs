@@ -23,17 +23,15 @@ pub mod cdt;
 pub mod delaunay;
 pub mod error;
 pub mod ffi;
+pub mod formats;
 pub mod generate;
 pub mod geometry;
-pub mod gmsh;
-pub mod io;
 pub mod lepp_delaunay;
 pub mod marking;
 pub mod mesh;
 pub mod predicates;
 pub mod pslg;
 pub mod quality;
-pub mod vtk;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};

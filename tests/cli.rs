@@ -129,8 +129,8 @@ fn convex_hull_flag() {
     assert!(o.status.success(), "{:?}", text(&o));
     let node = std::fs::read_to_string(d.join("open.node")).unwrap();
     let ele = std::fs::read_to_string(d.join("open.ele")).unwrap();
-    let nodes = lepp::io::read_node("open.node", &node).unwrap();
-    let m = lepp::io::read_ele("open.ele", &ele, &nodes).unwrap();
+    let nodes = lepp::formats::read_node("open.node", &node).unwrap();
+    let m = lepp::formats::read_ele("open.ele", &ele, &nodes).unwrap();
     let q = lepp::quality::mesh_quality(&m);
     assert!(q.min_angle.min >= 30.0 && (q.total_area - 1.0).abs() < 1e-12, "{q:?}");
     // Both segment ends sit on vertices carrying the segment's marker.
@@ -255,7 +255,7 @@ fn msh_in_and_out() {
     assert!(o.status.success(), "{out}{err}");
     let msh = std::fs::read_to_string(d.join("m.msh")).unwrap();
     assert!(msh.starts_with("$MeshFormat\n4.1 0 8\n"), "{msh}");
-    let f = lepp::gmsh::read_msh("m.msh", &msh).unwrap();
+    let f = lepp::formats::read_msh("m.msh", &msh).unwrap();
     f.mesh.verify().unwrap();
     assert!((0..f.mesh.num_triangles() as u32).all(|t| f.mesh.triangle_marker(t) == 3));
     let o = lepp(&["quality", &p(&d, "m.msh")]);
@@ -266,7 +266,7 @@ fn msh_in_and_out() {
     let o = lepp(&["refine", &p(&d, "m.msh"), "--mark", &p(&d, "marks.txt"), "-o", &p(&d, "r.msh")]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}{err}");
-    let r = lepp::gmsh::read_msh("r.msh", &std::fs::read_to_string(d.join("r.msh")).unwrap()).unwrap();
+    let r = lepp::formats::read_msh("r.msh", &std::fs::read_to_string(d.join("r.msh")).unwrap()).unwrap();
     r.mesh.verify().unwrap();
     assert!(r.mesh.num_triangles() > f.mesh.num_triangles());
     // The hole's markers (2) survive both trips.
@@ -290,7 +290,7 @@ fn vtk_files_in_and_out() {
     assert!(o.status.success(), "{out}{err}");
     let vtu = std::fs::read_to_string(d.join("m.vtu")).unwrap();
     assert!(vtu.starts_with("<?xml") && vtu.contains(r#"<VTKFile type="UnstructuredGrid""#), "{vtu}");
-    let m = lepp::vtk::read_vtu("m.vtu", &vtu).unwrap().mesh;
+    let m = lepp::formats::read_vtu("m.vtu", &vtu).unwrap().mesh;
     m.verify().unwrap();
     assert!((0..m.num_triangles() as u32).all(|t| m.triangle_marker(t) == 3));
     let o = lepp(&["quality", &p(&d, "m.vtu")]);
@@ -303,7 +303,7 @@ fn vtk_files_in_and_out() {
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}{err}");
     assert!(out.contains("2 targets"), "{out}");
-    let r = lepp::vtk::read_vtk("r.vtk", &std::fs::read_to_string(d.join("r.vtk")).unwrap()).unwrap().mesh;
+    let r = lepp::formats::read_vtk("r.vtk", &std::fs::read_to_string(d.join("r.vtk")).unwrap()).unwrap().mesh;
     r.verify().unwrap();
     assert!(r.num_triangles() > m.num_triangles());
     // The hole's markers (2) survive .vtu -> .vtk.

@@ -4,9 +4,9 @@
 
 mod common;
 
+use lepp::formats::{read_ele, read_node};
 use lepp::generate::Rng;
 use lepp::geometry::min_angle;
-use lepp::io::{read_ele, read_node};
 use lepp::Mesh;
 use std::path::PathBuf;
 

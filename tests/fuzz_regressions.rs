@@ -151,8 +151,8 @@ fn vtu_errors_at_the_end_name_the_last_line() {
     let text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\">\n<UnstructuredGrid>\n\
                 <Piece NumberOfPoints=\"3\" NumberOfCells=\"1\">\n<Points>\n<DataArray type=\"Float64\" \
                 NumberOfComponents=\"3\" format=\"ascii\">\n0 0 0\n";
-    match lepp::vtk::read_vtu("cut.vtu", text) {
-        Err(lepp::io::ReadError::Syntax { line, message, .. }) => {
+    match lepp::formats::read_vtu("cut.vtu", text) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => {
             assert_eq!(line, text.lines().count(), "{message}");
             assert!(message.contains("file ends inside"), "{message}");
         }
@@ -165,8 +165,8 @@ fn vtu_errors_at_the_end_name_the_last_line() {
 #[test]
 fn vtk_without_a_format_line_fails_on_a_line_it_has() {
     let text = "# vtk DataFile Version 3.0\ntitle\n";
-    match lepp::vtk::read_vtk("two.vtk", text) {
-        Err(lepp::io::ReadError::Syntax { line, message, .. }) => assert_eq!(line, 2, "{message}"),
+    match lepp::formats::read_vtk("two.vtk", text) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => assert_eq!(line, 2, "{message}"),
         Err(e) => panic!("expected a syntax error, got {e}"),
         Ok(_) => panic!("a file without a format line was read"),
     }

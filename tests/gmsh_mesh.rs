@@ -8,9 +8,8 @@
 
 mod common;
 
+use lepp::formats::{read_ele, read_msh, read_node, write_msh, write_node_ele, MshFile};
 use lepp::generate;
-use lepp::gmsh::{read_msh, write_msh, MshFile};
-use lepp::io::{read_ele, read_node, write_node_ele};
 use lepp::{Mesh, QualityParams};
 use std::io::Write;
 use std::path::PathBuf;

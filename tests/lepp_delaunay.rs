@@ -5,9 +5,9 @@
 
 mod common;
 
+use lepp::formats::{read_node, read_poly};
 use lepp::generate::{self, Rng};
 use lepp::geometry::{angles, signed_area, EDGE_CORNERS};
-use lepp::io::{read_node, read_poly};
 use lepp::predicates::incircle;
 use lepp::{Mesh, MeshError, Pslg, PslgError, QualityParams, Region, Strategy, NONE};
 use proptest::prelude::*;

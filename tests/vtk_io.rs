@@ -9,8 +9,7 @@
 //! Without python3-vtk9 the VTK tests print "SKIPPED" (uncaptured) and pass,
 //! unless `LEPP_REQUIRE_VTK=1`.
 
-use lepp::io::{write_vtk, ReadError};
-use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu, VtkMesh};
+use lepp::formats::{read_vtk, read_vtu, write_legacy, write_vtk, write_vtu, ReadError, VtkMesh};
 use lepp::{Mesh, QualityParams, Region};
 use std::io::Write;
 use std::path::{Path, PathBuf};

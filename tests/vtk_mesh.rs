@@ -1,4 +1,4 @@
-//! lepp's legacy VTK export (`lepp::io::write_vtk`) read back by a real VTK
+//! lepp's legacy VTK export (`lepp::formats::write_vtk`) read back by a real VTK
 //! (Debian's python3-vtk9, through `tests/vtk_mesh.py`): refined
 //! Lepp-Delaunay meshes of several PSLGs (and one further refined by
 //! Lepp-Bisection) are written, read with `vtkPolyDataReader`, and measured by
@@ -13,8 +13,8 @@
 //! unless `LEPP_REQUIRE_VTK=1`. Run with `--nocapture` to see the measured
 //! discrepancies.
 
+use lepp::formats::write_vtk;
 use lepp::generate;
-use lepp::io::write_vtk;
 use lepp::quality::{mesh_quality, triangle_quality, Summary};
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::io::Write;

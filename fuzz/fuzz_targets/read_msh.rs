@@ -4,7 +4,7 @@
 
 #![no_main]
 
-use lepp::gmsh::{read_msh, write_msh};
+use lepp::formats::{read_msh, write_msh};
 use lepp_fuzz::{check, check_read_error, check_round_trip};
 use libfuzzer_sys::fuzz_target;
 

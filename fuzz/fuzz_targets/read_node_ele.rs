@@ -5,7 +5,7 @@
 
 #![no_main]
 
-use lepp::io::{read_ele, read_node, write_node_ele};
+use lepp::formats::{read_ele, read_node, write_node_ele};
 use lepp_fuzz::{check, check_read_error};
 use libfuzzer_sys::fuzz_target;
 

@@ -5,7 +5,7 @@
 
 #![no_main]
 
-use lepp::io::{read_node, read_poly};
+use lepp::formats::{read_node, read_poly};
 use lepp::Mesh;
 use lepp_fuzz::{check, check_read_error, MAX_POINTS};
 use libfuzzer_sys::fuzz_target;

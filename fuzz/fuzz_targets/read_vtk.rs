@@ -5,7 +5,7 @@
 
 #![no_main]
 
-use lepp::vtk::{read_vtk, read_vtu, write_legacy, write_vtu};
+use lepp::formats::{read_vtk, read_vtu, write_legacy, write_vtu};
 use lepp_fuzz::{check, check_read_error, check_round_trip};
 use libfuzzer_sys::fuzz_target;
 

@@ -4,7 +4,7 @@
 //! area conservation, the smallest-angle bound of Lepp-Bisection).
 
 use lepp::geometry::{min_angle, signed_area};
-use lepp::io::ReadError;
+use lepp::formats::ReadError;
 use lepp::{Mesh, Pslg, Region};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 

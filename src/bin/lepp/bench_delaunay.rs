@@ -9,7 +9,7 @@
 //! checker `check_mesh.py`.
 
 use crate::{check_flags, option, CliError};
-use lepp::io::read_poly;
+use lepp::formats::read_poly;
 use lepp::{Mesh, QualityParams, Strategy};
 use std::io::Write;
 use std::path::Path;

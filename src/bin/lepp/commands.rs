@@ -4,12 +4,11 @@
 
 use crate::progress::Bar;
 use crate::{check_flags, option, CliError};
-use lepp::gmsh::read_msh;
-use lepp::io::{
-    read_ele, read_node, read_poly, write_file, writes_format, NodeFile, SvgColour, WriteError, WRITE_FORMATS,
+use lepp::formats::{
+    read_ele, read_msh, read_node, read_poly, read_vtk, read_vtu, write_file, writes_format, NodeFile, SvgColour,
+    WriteError, WRITE_FORMATS,
 };
 use lepp::quality::angle_histogram;
-use lepp::vtk::{read_vtk, read_vtu};
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::path::{Path, PathBuf};
 

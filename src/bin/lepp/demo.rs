@@ -10,7 +10,7 @@
 //! next initial guess.
 
 use crate::{check_flags, option, CliError};
-use lepp::io::{write_svg, SvgColour};
+use lepp::formats::{write_svg, SvgColour};
 use lepp::{Mesh, Pslg, QualityParams, NONE};
 use std::f64::consts::PI;
 use std::path::Path;

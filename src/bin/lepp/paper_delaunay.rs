@@ -2,8 +2,8 @@
 //! runs above 30° on key- and guitar-like inputs (Figs. 5.40, 5.41).
 
 use crate::{check_flags, CliError};
+use lepp::formats::read_poly;
 use lepp::generate;
-use lepp::io::read_poly;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::time::Instant;
 

@@ -11,7 +11,7 @@
 //! numbered in the order of their node tags, triangles in the order of their
 //! element tags.
 
-use crate::io::ReadError;
+use super::ReadError;
 use crate::mesh::{Mesh, NONE};
 use std::collections::{BTreeMap, HashMap};
 

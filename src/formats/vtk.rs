@@ -2,7 +2,7 @@
 //! [`write_vtu`] and read by [`read_vtu`]; the legacy `.vtk` format read by
 //! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
 //! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
-//! written by [`write_legacy`] (the file of [`crate::io::write_vtk`] plus edge
+//! written by [`write_legacy`] (the file of [`write_vtk`] plus edge
 //! markers and vertex parents).
 //!
 //! Cell data lepp writes: `region` (the triangle marker), `edge_markers`
@@ -24,7 +24,7 @@
 //! come as [`ReadError::Mesh`]. Counts in headers are never trusted for
 //! allocation: reservations are capped by the length of the input.
 
-use crate::io::ReadError;
+use super::ReadError;
 use crate::mesh::Mesh;
 use crate::quality::{triangle_quality, TriangleQuality};
 use std::io::Write;
@@ -130,13 +130,65 @@ pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     w.flush()
 }
 
+/// Writes `mesh` as a legacy VTK file (ASCII, version 3.0, `POLYDATA`: read
+/// it with `vtkPolyDataReader` or open it in ParaView): the vertices (z = 0)
+/// and the triangles as `POLYGONS`, with cell data per triangle: `region`
+/// (the triangle marker), `parent` (0-based, see [`Mesh::triangle_parent`]),
+/// and lepp's [`crate::quality::triangle_quality`] measures `min_angle`,
+/// `max_angle` (degrees), `aspect_ratio` and `radius_ratio`, which are
+/// vtkMeshQuality's `MinAngle`, `MaxAngle`, `AspectRatio` and `RadiusRatio`.
+/// Numbers are written in the shortest form that reads back exactly.
+/// Unused vertices are written too (vertex `i` is point `i`).
+pub fn write_vtk(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
+    use std::io::Write;
+    let nv = mesh.num_vertices();
+    let nt = mesh.num_triangles();
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "# vtk DataFile Version 3.0")?;
+    writeln!(w, "lepp mesh: {nv} vertices, {nt} triangles")?;
+    writeln!(w, "ASCII")?;
+    writeln!(w, "DATASET POLYDATA")?;
+    writeln!(w, "POINTS {nv} double")?;
+    for p in mesh.vertices() {
+        writeln!(w, "{:e} {:e} 0", p[0], p[1])?;
+    }
+    writeln!(w, "POLYGONS {nt} {}", 4 * nt)?;
+    for t in mesh.triangles() {
+        writeln!(w, "3 {} {} {}", t[0], t[1], t[2])?;
+    }
+    writeln!(w, "CELL_DATA {nt}")?;
+    let ints: [(&str, &dyn Fn(u32) -> i64); 2] =
+        [("region", &|t| i64::from(mesh.triangle_marker(t))), ("parent", &|t| i64::from(mesh.triangle_parent(t)))];
+    for (name, value) in ints {
+        writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
+        for t in 0..nt as u32 {
+            writeln!(w, "{}", value(t))?;
+        }
+    }
+    let q: Vec<crate::quality::TriangleQuality> =
+        (0..nt as u32).map(|t| crate::quality::triangle_quality(&mesh.points(t))).collect();
+    let reals: [(&str, Measure); 4] = [
+        ("min_angle", |q| q.min_angle),
+        ("max_angle", |q| q.max_angle),
+        ("aspect_ratio", |q| q.aspect_ratio),
+        ("radius_ratio", |q| q.radius_ratio),
+    ];
+    for (name, value) in reals {
+        writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
+        for x in &q {
+            writeln!(w, "{:e}", value(x))?;
+        }
+    }
+    w.flush()
+}
+
 /// Writes `mesh` as a legacy `.vtk` file: exactly the file of
-/// [`crate::io::write_vtk`] (POLYDATA; cell data `region`, `parent` and four
+/// [`write_vtk`] (POLYDATA; cell data `region`, `parent` and four
 /// quality measures), followed by the cell array `edge_markers`
 /// (3 components) and the point array `vertex_parents` (2 components) as
 /// `FIELD` data, so that [`read_vtk`] gets the edge markers back.
 pub fn write_legacy(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
-    crate::io::write_vtk(mesh, out)?;
+    write_vtk(mesh, out)?;
     let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
     let mut w = std::io::BufWriter::new(out);
     writeln!(w, "FIELD FieldData 1\nedge_markers 3 {nt} int")?;
@@ -953,6 +1005,20 @@ mod tests {
             assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
             assert_eq!(back.edge_markers(t), m.edge_markers(t));
         }
+    }
+
+    #[test]
+    fn writes_legacy_vtk() {
+        let m = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &[[0, 1, 2], [0, 2, 3]])
+            .unwrap();
+        let mut out = Vec::new();
+        write_vtk(&m, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("# vtk DataFile Version 3.0\n"), "{text}");
+        assert!(text.contains("POINTS 4 double\n0e0 0e0 0\n1e0 0e0 0\n"), "{text}");
+        assert!(text.contains("POLYGONS 2 8\n3 0 1 2\n3 0 2 3\nCELL_DATA 2\n"), "{text}");
+        assert!(text.contains("SCALARS parent int 1\nLOOKUP_TABLE default\n0\n1\n"), "{text}");
+        assert!(text.contains("SCALARS max_angle double 1\nLOOKUP_TABLE default\n9e1\n9e1\n"), "{text}");
     }
 
     #[test]

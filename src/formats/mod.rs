@@ -1,0 +1,149 @@
+//! Mesh files, one module per format:
+//!
+//! * [`triangle`]: Triangle's `.node`/`.ele` (read and written) and `.poly`
+//!   (read: the input of quality meshing).
+//! * [`gmsh`]: gmsh `.msh`, MSH 4.1 and 2.x ASCII read, MSH 4.1 written.
+//! * [`vtk`]: VTK, legacy `.vtk` and XML `.vtu` (ASCII), read and written.
+//! * [`svg`]: SVG pictures (written only).
+//!
+//! Readers take the file's name (for errors) and its text, and report a
+//! malformed file as [`ReadError`] with the file and line. [`write_file`]
+//! picks the writer by the path's extension.
+
+pub mod gmsh;
+pub mod svg;
+pub mod triangle;
+pub mod vtk;
+
+pub use gmsh::{read_msh, write_msh, MshFile};
+pub use svg::{write_svg, SvgColour};
+pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile};
+pub use vtk::{read_vtk, read_vtu, write_legacy, write_vtk, write_vtu, VtkMesh};
+
+use crate::error::MeshError;
+use crate::mesh::Mesh;
+use std::fmt;
+
+/// A malformed file: which line, and what was wrong.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReadError {
+    Syntax { file: String, line: usize, message: String },
+    Mesh(MeshError),
+}
+
+impl fmt::Display for ReadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReadError::Syntax { file, line, message } => write!(f, "{file}:{line}: {message}"),
+            ReadError::Mesh(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ReadError {}
+
+/// The formats [`write_file`] writes, by the extension of the path.
+pub const WRITE_FORMATS: &str = ".vtk, .vtu, .svg, .msh or .node";
+
+/// Whether [`write_file`] knows the format `path`'s extension names.
+pub fn writes_format(path: &std::path::Path) -> bool {
+    matches!(path.extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node"))
+}
+
+/// Why [`write_file`] wrote nothing or not all of it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum WriteError {
+    /// The extension names no format lepp writes (see [`WRITE_FORMATS`]).
+    UnknownFormat { path: String },
+    /// A file could not be created or written (the system's reason).
+    Io { path: String, message: String },
+}
+
+impl fmt::Display for WriteError {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        match self {
+            WriteError::UnknownFormat { path } if path.is_empty() => {
+                write!(f, "the path is empty; the file name must end in {WRITE_FORMATS}")
+            }
+            WriteError::UnknownFormat { path } => {
+                write!(f, "{path}: unknown output format; the file name must end in {WRITE_FORMATS}")
+            }
+            WriteError::Io { path, message } => write!(f, "writing {path}: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for WriteError {}
+
+/// Writes `mesh` in the format its extension names: `.vtk` (legacy VTK,
+/// [`vtk::write_legacy`]), `.vtu` (VTK XML, [`vtk::write_vtu`]),
+/// `.svg` ([`write_svg`], 800 units wide, coloured by `colour`), `.msh` (gmsh
+/// MSH 4.1, [`gmsh::write_msh`]) or `.node` (the `.node` and `.ele`
+/// pair of [`write_node_ele`], the `.ele` next to it). Returns the files
+/// written. An unknown extension writes nothing.
+pub fn write_file(
+    mesh: &Mesh,
+    path: &std::path::Path,
+    colour: SvgColour,
+) -> Result<Vec<std::path::PathBuf>, WriteError> {
+    if !writes_format(path) {
+        return Err(WriteError::UnknownFormat { path: path.display().to_string() });
+    }
+    let ext = path.extension().and_then(|e| e.to_str());
+    let io = |p: &std::path::Path| {
+        let path = p.display().to_string();
+        move |e: std::io::Error| WriteError::Io { path: path.clone(), message: e.to_string() }
+    };
+    let create = |p: &std::path::Path| std::fs::File::create(p).map_err(io(p));
+    let mut file = create(path)?;
+    let mut written = vec![path.to_path_buf()];
+    match ext {
+        Some("vtk") => vtk::write_legacy(mesh, &mut file),
+        Some("vtu") => vtk::write_vtu(mesh, &mut file),
+        Some("svg") => svg::write_svg(mesh, colour, 800.0, &mut file),
+        Some("msh") => gmsh::write_msh(mesh, &mut file),
+        _ => {
+            let ele = path.with_extension("ele");
+            let mut ele_file = create(&ele)?;
+            written.push(ele);
+            triangle::write_node_ele(mesh, &mut file, &mut ele_file)
+        }
+    }
+    .map_err(io(path))?;
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each format by its extension; `.node` writes the pair, which reads
+    /// back to the same mesh; an unknown extension or directory writes nothing.
+    #[test]
+    fn write_file_by_extension() {
+        let mut m = crate::generate::random_delaunay(40, 7);
+        m.mark(&[0, 3]).unwrap();
+        m.refine();
+        let dir = std::env::temp_dir().join(format!("lepp-write-file-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for ext in ["vtk", "vtu", "msh", "node", "svg"] {
+            let path = dir.join(format!("m.{ext}"));
+            let written = write_file(&m, &path, SvgColour::MinAngle).unwrap();
+            assert_eq!(written.len(), if ext == "node" { 2 } else { 1 });
+            assert!(written.iter().all(|p| std::fs::metadata(p).unwrap().len() > 0));
+        }
+        let node = std::fs::read_to_string(dir.join("m.node")).unwrap();
+        let ele = std::fs::read_to_string(dir.join("m.ele")).unwrap();
+        let nodes = read_node("m.node", &node).unwrap();
+        let back = read_ele("m.ele", &ele, &nodes).unwrap();
+        assert_eq!(back.vertices(), m.vertices());
+        assert!((0..m.num_triangles() as u32).all(|t| back.triangle(t) == m.triangle(t)));
+        let stl = dir.join("m.stl");
+        assert!(matches!(write_file(&m, &stl, SvgColour::MinAngle), Err(WriteError::UnknownFormat { .. })));
+        assert!(!stl.exists());
+        let missing = dir.join("no-such-dir").join("m.vtk");
+        let e = write_file(&m, &missing, SvgColour::MinAngle).unwrap_err();
+        assert!(matches!(e, WriteError::Io { .. }) && e.to_string().contains("no-such-dir"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

@@ -11,6 +11,7 @@
 //! numbered in the order of their node tags, triangles in the order of their
 //! element tags.
 
+use super::tokens::Tokens;
 use super::ReadError;
 use crate::mesh::{Mesh, NONE};
 use std::collections::{BTreeMap, HashMap};
@@ -26,66 +27,23 @@ pub struct MshFile {
     pub unmatched_lines: usize,
 }
 
-struct Cursor<'a> {
-    file: &'a str,
-    lines: Vec<(usize, Vec<&'a str>)>,
-    pos: usize,
+/// The next line of a section that must not end yet.
+fn data<'a>(t: &mut Tokens<'a>, section: &str, what: &str) -> Result<(usize, Vec<&'a str>), ReadError> {
+    match t.next_line() {
+        None => Err(t.error(t.last(), format!("file ends inside ${section}, expected {what}"))),
+        Some((l, w)) if w[0].starts_with('$') => {
+            Err(t.error(l, format!("${section} ends here ({}), expected {what}", w[0])))
+        }
+        Some(x) => Ok(x),
+    }
 }
 
-impl<'a> Cursor<'a> {
-    fn new(file: &'a str, text: &'a str) -> Self {
-        let lines = text
-            .lines()
-            .enumerate()
-            .filter_map(|(i, l)| {
-                let w: Vec<&str> = l.split_whitespace().collect();
-                (!w.is_empty()).then_some((i + 1, w))
-            })
-            .collect();
-        Cursor { file, lines, pos: 0 }
-    }
-
-    fn err(&self, line: usize, message: String) -> ReadError {
-        ReadError::Syntax { file: self.file.into(), line, message }
-    }
-
-    /// The line number of the last line read (or 1).
-    fn here(&self) -> usize {
-        self.lines.get(self.pos.saturating_sub(1)).map_or(1, |l| l.0)
-    }
-
-    fn peek(&self) -> Option<&(usize, Vec<&'a str>)> {
-        self.lines.get(self.pos)
-    }
-
-    /// The next line of a section that must not end yet.
-    fn data(&mut self, section: &str, what: &str) -> Result<(usize, Vec<&'a str>), ReadError> {
-        match self.lines.get(self.pos) {
-            None => Err(self.err(self.here(), format!("file ends inside ${section}, expected {what}"))),
-            Some((l, w)) if w[0].starts_with('$') => {
-                Err(self.err(*l, format!("${section} ends here ({}), expected {what}", w[0])))
-            }
-            Some(x) => {
-                self.pos += 1;
-                Ok(x.clone())
-            }
-        }
-    }
-
-    fn end(&mut self, section: &str, what: &str) -> Result<(), ReadError> {
-        match self.lines.get(self.pos) {
-            Some((_, w)) if w[0] == format!("$End{section}") => {
-                self.pos += 1;
-                Ok(())
-            }
-            Some((l, w)) => Err(self.err(*l, format!("expected $End{section} after {what}, found {:?}", w.join(" ")))),
-            None => Err(self.err(self.here(), format!("file ends without $End{section}"))),
-        }
-    }
-
-    fn num<T: std::str::FromStr>(&self, line: usize, w: &[&str], k: usize, what: &str) -> Result<T, ReadError> {
-        let word = w.get(k).ok_or_else(|| self.err(line, format!("missing {what}")))?;
-        word.parse().map_err(|_| self.err(line, format!("{what}: cannot read {word:?}")))
+/// The `$End` line of `section`, after `what`.
+fn end(t: &mut Tokens, section: &str, what: &str) -> Result<(), ReadError> {
+    match t.next_line() {
+        Some((_, w)) if w[0] == format!("$End{section}") => Ok(()),
+        Some((l, w)) => Err(t.error(l, format!("expected $End{section} after {what}, found {:?}", w.join(" ")))),
+        None => Err(t.error(t.last(), format!("file ends without $End{section}"))),
     }
 }
 
@@ -100,90 +58,88 @@ struct Element {
 
 /// Reads a gmsh `.msh` file (ASCII, version 2.x or 4.1); `file` names it in errors.
 pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
-    let mut c = Cursor::new(file, text);
+    let mut t = Tokens::new(file, text);
     let mut version: Option<(String, u32)> = None;
     let mut entities: Option<HashMap<(u8, i64), i32>> = None;
     let mut nodes: Vec<(u64, [f64; 2], usize)> = Vec::new();
     let mut elements: Vec<Element> = Vec::new();
     let mut seen_nodes = false;
-    while let Some((l, w)) = c.peek().cloned() {
-        c.pos += 1;
+    while let Some((l, w)) = t.next_line() {
         let name = w[0];
         let Some(section) = name.strip_prefix('$') else {
-            return Err(c.err(l, format!("expected a section ($Name), found {:?}", w.join(" "))));
+            return Err(t.error(l, format!("expected a section ($Name), found {:?}", w.join(" "))));
         };
         if version.is_none() && section != "MeshFormat" {
-            return Err(c.err(l, format!("not a gmsh .msh file: expected $MeshFormat, found {name}")));
+            return Err(t.error(l, format!("not a gmsh .msh file: expected $MeshFormat, found {name}")));
         }
         match section {
             "MeshFormat" => {
-                let (lf, f) = c.data("MeshFormat", "version file-type data-size")?;
+                let (lf, f) = data(&mut t, "MeshFormat", "version file-type data-size")?;
                 let v = f[0];
                 let major = match v.split('.').next() {
                     Some("2") => 2,
                     Some("4") if v == "4.1" => 4,
-                    Some("4") => return Err(c.err(lf, format!("MSH version {v}: only 4.1 and 2.x are read"))),
-                    _ => return Err(c.err(lf, format!("MSH version {v:?}: only 4.1 and 2.x are read"))),
+                    Some("4") => return Err(t.error(lf, format!("MSH version {v}: only 4.1 and 2.x are read"))),
+                    _ => return Err(t.error(lf, format!("MSH version {v:?}: only 4.1 and 2.x are read"))),
                 };
-                let kind: i32 = c.num(lf, &f, 1, "file type")?;
+                let kind: i32 = t.field(lf, &f, 1, "file type")?;
                 if kind != 0 {
-                    return Err(c.err(lf, "binary .msh files are not read (file type 1): save as ASCII".into()));
+                    return Err(t.error(lf, "binary .msh files are not read (file type 1): save as ASCII".into()));
                 }
-                c.end("MeshFormat", "the version line")?;
+                end(&mut t, "MeshFormat", "the version line")?;
                 version = Some((v.to_string(), major));
             }
             "Entities" if version.as_ref().is_some_and(|v| v.1 == 4) => {
-                entities = Some(read_entities(&mut c)?);
+                entities = Some(read_entities(&mut t)?);
             }
             "Nodes" => {
                 if seen_nodes {
-                    return Err(c.err(l, "a second $Nodes section".into()));
+                    return Err(t.error(l, "a second $Nodes section".into()));
                 }
                 seen_nodes = true;
                 if version.as_ref().unwrap().1 == 2 {
-                    read_nodes2(&mut c, &mut nodes)?;
+                    read_nodes2(&mut t, &mut nodes)?;
                 } else {
-                    read_nodes4(&mut c, &mut nodes)?;
+                    read_nodes4(&mut t, &mut nodes)?;
                 }
             }
             "Elements" => {
                 if version.as_ref().unwrap().1 == 2 {
-                    read_elements2(&mut c, &mut elements)?;
+                    read_elements2(&mut t, &mut elements)?;
                 } else {
-                    read_elements4(&mut c, entities.as_ref(), &mut elements)?;
+                    read_elements4(&mut t, entities.as_ref(), &mut elements)?;
                 }
             }
             _ => {
                 // A section lepp does not use ($PhysicalNames, $NodeData, ...).
                 let end = format!("$End{section}");
                 loop {
-                    match c.peek() {
-                        None => return Err(c.err(l, format!("${section} has no {end}"))),
+                    match t.next_line() {
+                        None => return Err(t.error(l, format!("${section} has no {end}"))),
                         Some((_, x)) if x[0] == end => break,
-                        _ => c.pos += 1,
+                        _ => {}
                     }
                 }
-                c.pos += 1;
             }
         }
     }
-    let Some((version, _)) = version else { return Err(c.err(1, "empty file: expected $MeshFormat".into())) };
+    let Some((version, _)) = version else { return Err(t.error(1, "empty file: expected $MeshFormat".into())) };
     if !seen_nodes {
-        return Err(c.err(c.here(), "no $Nodes section".into()));
+        return Err(t.error(t.last(), "no $Nodes section".into()));
     }
     nodes.sort_by_key(|n| n.0);
     let mut index = HashMap::with_capacity(nodes.len());
     for (k, n) in nodes.iter().enumerate() {
         if let Some(first) = index.insert(n.0, k as u32) {
             let line = nodes[first as usize].2.max(n.2);
-            return Err(c.err(line, format!("node tag {} appears twice", n.0)));
+            return Err(t.error(line, format!("node tag {} appears twice", n.0)));
         }
     }
-    let vertex = |e: &Element, t: u64| {
+    let vertex = |e: &Element, tag: u64| {
         index
-            .get(&t)
+            .get(&tag)
             .copied()
-            .ok_or_else(|| c.err(e.line, format!("element {} uses node {t}, which is not in $Nodes", e.tag)))
+            .ok_or_else(|| t.error(e.line, format!("element {} uses node {tag}, which is not in $Nodes", e.tag)))
     };
     elements.sort_by_key(|e| e.tag);
     let mut skipped = BTreeMap::new();
@@ -200,7 +156,7 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
             }
         };
         if e.nodes.len() != want {
-            return Err(c.err(
+            return Err(t.error(
                 e.line,
                 format!("element {} of type {} has {} nodes, expected {want}", e.tag, e.kind, e.nodes.len()),
             ));
@@ -225,7 +181,7 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
         for &(key, m, l) in &lines {
             if let Some(old) = edge.insert(key, m) {
                 if old != m && old != 0 && m != 0 {
-                    return Err(c.err(l, format!("edge {key:?} is given the physical tags {old} and {m}")));
+                    return Err(t.error(l, format!("edge {key:?} is given the physical tags {old} and {m}")));
                 }
                 if m == 0 {
                     edge.insert(key, old);
@@ -256,124 +212,124 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
     Ok(MshFile { mesh, version, skipped, unmatched_lines })
 }
 
-fn read_entities(c: &mut Cursor) -> Result<HashMap<(u8, i64), i32>, ReadError> {
-    let (l, w) = c.data("Entities", "numPoints numCurves numSurfaces numVolumes")?;
+fn read_entities(t: &mut Tokens) -> Result<HashMap<(u8, i64), i32>, ReadError> {
+    let (l, w) = data(t, "Entities", "numPoints numCurves numSurfaces numVolumes")?;
     let mut counts = [0usize; 4];
     for (k, n) in counts.iter_mut().enumerate() {
-        *n = c.num(l, &w, k, "entity count")?;
+        *n = t.field(l, &w, k, "entity count")?;
     }
     let mut out = HashMap::new();
     for (dim, &n) in counts.iter().enumerate() {
         for k in 0..n {
-            let (le, e) = c.data("Entities", &format!("entity {} of dimension {dim} ({n} promised)", k + 1))?;
-            let tag: i64 = c.num(le, &e, 0, "entity tag")?;
+            let (le, e) = data(t, "Entities", &format!("entity {} of dimension {dim} ({n} promised)", k + 1))?;
+            let tag: i64 = t.field(le, &e, 0, "entity tag")?;
             // Points: tag x y z; others: tag minX minY minZ maxX maxY maxZ.
             let at = if dim == 0 { 4 } else { 7 };
-            let np: usize = c.num(le, &e, at, "number of physical tags")?;
-            let physical = if np > 0 { c.num(le, &e, at + 1, "physical tag")? } else { 0 };
+            let np: usize = t.field(le, &e, at, "number of physical tags")?;
+            let physical = if np > 0 { t.field(le, &e, at + 1, "physical tag")? } else { 0 };
             out.insert((dim as u8, tag), physical);
         }
     }
-    c.end("Entities", &format!("{} entities", counts.iter().sum::<usize>()))?;
+    end(t, "Entities", &format!("{} entities", counts.iter().sum::<usize>()))?;
     Ok(out)
 }
 
-fn read_nodes2(c: &mut Cursor, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
-    let (l, w) = c.data("Nodes", "the number of nodes")?;
-    let n: usize = c.num(l, &w, 0, "number of nodes")?;
+fn read_nodes2(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+    let (l, w) = data(t, "Nodes", "the number of nodes")?;
+    let n: usize = t.field(l, &w, 0, "number of nodes")?;
     nodes.reserve(n.min(1 << 24));
     for k in 0..n {
-        let (ln, x) = c.data("Nodes", &format!("node {} ({n} promised on line {l})", k + 1))?;
-        nodes.push((c.num(ln, &x, 0, "node tag")?, [c.num(ln, &x, 1, "x")?, c.num(ln, &x, 2, "y")?], ln));
+        let (ln, x) = data(t, "Nodes", &format!("node {} ({n} promised on line {l})", k + 1))?;
+        nodes.push((t.field(ln, &x, 0, "node tag")?, [t.field(ln, &x, 1, "x")?, t.field(ln, &x, 2, "y")?], ln));
     }
-    c.end("Nodes", &format!("the {n} nodes promised on line {l}"))
+    end(t, "Nodes", &format!("the {n} nodes promised on line {l}"))
 }
 
-fn read_nodes4(c: &mut Cursor, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
-    let (l, w) = c.data("Nodes", "numEntityBlocks numNodes minNodeTag maxNodeTag")?;
-    let blocks: usize = c.num(l, &w, 0, "number of entity blocks")?;
-    let n: usize = c.num(l, &w, 1, "number of nodes")?;
+fn read_nodes4(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+    let (l, w) = data(t, "Nodes", "numEntityBlocks numNodes minNodeTag maxNodeTag")?;
+    let blocks: usize = t.field(l, &w, 0, "number of entity blocks")?;
+    let n: usize = t.field(l, &w, 1, "number of nodes")?;
     nodes.reserve(n.min(1 << 24));
     for _ in 0..blocks {
-        let (lb, b) = c.data("Nodes", "entityDim entityTag parametric numNodesInBlock")?;
-        let m: usize = c.num(lb, &b, 3, "number of nodes in block")?;
+        let (lb, b) = data(t, "Nodes", "entityDim entityTag parametric numNodesInBlock")?;
+        let m: usize = t.field(lb, &b, 3, "number of nodes in block")?;
         let first = nodes.len();
         for k in 0..m {
-            let (ln, x) = c.data("Nodes", &format!("node tag {} of the block on line {lb}", k + 1))?;
-            nodes.push((c.num(ln, &x, 0, "node tag")?, [0.0; 2], ln));
+            let (ln, x) = data(t, "Nodes", &format!("node tag {} of the block on line {lb}", k + 1))?;
+            nodes.push((t.field(ln, &x, 0, "node tag")?, [0.0; 2], ln));
         }
         for k in 0..m {
-            let (ln, x) = c.data("Nodes", &format!("coordinates {} of the block on line {lb}", k + 1))?;
-            nodes[first + k].1 = [c.num(ln, &x, 0, "x")?, c.num(ln, &x, 1, "y")?];
+            let (ln, x) = data(t, "Nodes", &format!("coordinates {} of the block on line {lb}", k + 1))?;
+            nodes[first + k].1 = [t.field(ln, &x, 0, "x")?, t.field(ln, &x, 1, "y")?];
         }
         if nodes.len() > n {
-            return Err(c.err(lb, format!("more nodes than the {n} promised on line {l}")));
+            return Err(t.error(lb, format!("more nodes than the {n} promised on line {l}")));
         }
     }
     if nodes.len() != n {
-        return Err(c.err(l, format!("{n} nodes promised, the {blocks} blocks hold {}", nodes.len())));
+        return Err(t.error(l, format!("{n} nodes promised, the {blocks} blocks hold {}", nodes.len())));
     }
-    c.end("Nodes", &format!("the {blocks} node blocks promised on line {l}"))
+    end(t, "Nodes", &format!("the {blocks} node blocks promised on line {l}"))
 }
 
-fn read_elements2(c: &mut Cursor, out: &mut Vec<Element>) -> Result<(), ReadError> {
-    let (l, w) = c.data("Elements", "the number of elements")?;
-    let n: usize = c.num(l, &w, 0, "number of elements")?;
+fn read_elements2(t: &mut Tokens, out: &mut Vec<Element>) -> Result<(), ReadError> {
+    let (l, w) = data(t, "Elements", "the number of elements")?;
+    let n: usize = t.field(l, &w, 0, "number of elements")?;
     out.reserve(n.min(1 << 24));
     for k in 0..n {
-        let (le, e) = c.data("Elements", &format!("element {} ({n} promised on line {l})", k + 1))?;
-        let ntags: usize = c.num(le, &e, 2, "number of tags")?;
+        let (le, e) = data(t, "Elements", &format!("element {} ({n} promised on line {l})", k + 1))?;
+        let ntags: usize = t.field(le, &e, 2, "number of tags")?;
         if e.len() < 3 + ntags {
-            return Err(c.err(le, format!("{ntags} tags promised, the line has {}", e.len() - 3)));
+            return Err(t.error(le, format!("{ntags} tags promised, the line has {}", e.len() - 3)));
         }
-        let physical = if ntags > 0 { c.num(le, &e, 3, "physical tag")? } else { 0 };
-        let nodes = (3 + ntags..e.len()).map(|k| c.num(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
+        let physical = if ntags > 0 { t.field(le, &e, 3, "physical tag")? } else { 0 };
+        let nodes = (3 + ntags..e.len()).map(|k| t.field(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
         out.push(Element {
             line: le,
-            tag: c.num(le, &e, 0, "element tag")?,
-            kind: c.num(le, &e, 1, "element type")?,
+            tag: t.field(le, &e, 0, "element tag")?,
+            kind: t.field(le, &e, 1, "element type")?,
             physical,
             nodes,
         });
     }
-    c.end("Elements", &format!("the {n} elements promised on line {l}"))
+    end(t, "Elements", &format!("the {n} elements promised on line {l}"))
 }
 
 fn read_elements4(
-    c: &mut Cursor,
+    t: &mut Tokens,
     entities: Option<&HashMap<(u8, i64), i32>>,
     out: &mut Vec<Element>,
 ) -> Result<(), ReadError> {
-    let (l, w) = c.data("Elements", "numEntityBlocks numElements minElementTag maxElementTag")?;
-    let blocks: usize = c.num(l, &w, 0, "number of entity blocks")?;
-    let n: usize = c.num(l, &w, 1, "number of elements")?;
+    let (l, w) = data(t, "Elements", "numEntityBlocks numElements minElementTag maxElementTag")?;
+    let blocks: usize = t.field(l, &w, 0, "number of entity blocks")?;
+    let n: usize = t.field(l, &w, 1, "number of elements")?;
     out.reserve(n.min(1 << 24));
     let first = out.len();
     for _ in 0..blocks {
-        let (lb, b) = c.data("Elements", "entityDim entityTag elementType numElementsInBlock")?;
-        let dim: u8 = c.num(lb, &b, 0, "entity dimension")?;
-        let tag: i64 = c.num(lb, &b, 1, "entity tag")?;
-        let kind: i64 = c.num(lb, &b, 2, "element type")?;
-        let m: usize = c.num(lb, &b, 3, "number of elements in block")?;
+        let (lb, b) = data(t, "Elements", "entityDim entityTag elementType numElementsInBlock")?;
+        let dim: u8 = t.field(lb, &b, 0, "entity dimension")?;
+        let tag: i64 = t.field(lb, &b, 1, "entity tag")?;
+        let kind: i64 = t.field(lb, &b, 2, "element type")?;
+        let m: usize = t.field(lb, &b, 3, "number of elements in block")?;
         let physical = match entities {
             Some(map) => *map
                 .get(&(dim, tag))
-                .ok_or_else(|| c.err(lb, format!("entity {tag} of dimension {dim} is not in $Entities")))?,
-            None => i32::try_from(tag).map_err(|_| c.err(lb, format!("entity tag {tag} too large")))?,
+                .ok_or_else(|| t.error(lb, format!("entity {tag} of dimension {dim} is not in $Entities")))?,
+            None => i32::try_from(tag).map_err(|_| t.error(lb, format!("entity tag {tag} too large")))?,
         };
         for k in 0..m {
-            let (le, e) = c.data("Elements", &format!("element {} of the block on line {lb}", k + 1))?;
-            let nodes = (1..e.len()).map(|k| c.num(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
-            out.push(Element { line: le, tag: c.num(le, &e, 0, "element tag")?, kind, physical, nodes });
+            let (le, e) = data(t, "Elements", &format!("element {} of the block on line {lb}", k + 1))?;
+            let nodes = (1..e.len()).map(|k| t.field(le, &e, k, "node tag")).collect::<Result<_, _>>()?;
+            out.push(Element { line: le, tag: t.field(le, &e, 0, "element tag")?, kind, physical, nodes });
         }
         if out.len() - first > n {
-            return Err(c.err(lb, format!("more elements than the {n} promised on line {l}")));
+            return Err(t.error(lb, format!("more elements than the {n} promised on line {l}")));
         }
     }
     if out.len() - first != n {
-        return Err(c.err(l, format!("{n} elements promised, the {blocks} blocks hold {}", out.len() - first)));
+        return Err(t.error(l, format!("{n} elements promised, the {blocks} blocks hold {}", out.len() - first)));
     }
-    c.end("Elements", &format!("the {blocks} element blocks promised on line {l}"))
+    end(t, "Elements", &format!("the {blocks} element blocks promised on line {l}"))
 }
 
 /// Writes `mesh` as a gmsh MSH 4.1 ASCII file. One surface entity per region

@@ -12,6 +12,7 @@
 
 pub mod gmsh;
 pub mod svg;
+mod tokens;
 pub mod triangle;
 pub mod vtk;
 

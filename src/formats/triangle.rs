@@ -3,6 +3,7 @@
 //! (whichever its first vertex uses, as Triangle's `-z` does); `.ele`
 //! triangles and `.poly` segments use the same numbering.
 
+use super::tokens::Tokens;
 use super::ReadError;
 use crate::mesh::Mesh;
 use crate::pslg::{Pslg, Region};
@@ -15,55 +16,35 @@ pub struct NodeFile {
     pub first_index: i64,
 }
 
-/// Non-empty lines with `#` comments removed, numbered from 1.
-fn lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
-    text.lines().enumerate().filter_map(|(i, l)| {
-        let words: Vec<&str> = l.split('#').next().unwrap_or("").split_whitespace().collect();
-        (!words.is_empty()).then_some((i + 1, words))
-    })
-}
-
-fn parse<T: std::str::FromStr>(file: &str, line: usize, word: Option<&&str>, what: &str) -> Result<T, ReadError> {
-    let syntax = |message: String| ReadError::Syntax { file: file.into(), line, message };
-    let w = word.ok_or_else(|| syntax(format!("missing {what}")))?;
-    w.parse().map_err(|_| syntax(format!("{what}: cannot read {w:?}")))
-}
-
 /// Reads a `.node` file (`file` names it in errors).
 pub fn read_node(file: &str, text: &str) -> Result<NodeFile, ReadError> {
-    let mut it = lines(text);
-    let (l0, head) =
-        it.next().ok_or_else(|| ReadError::Syntax { file: file.into(), line: 1, message: "empty file".into() })?;
-    let n: usize = parse(file, l0, head.first(), "vertex count")?;
-    let attrs: usize = parse(file, l0, head.get(2), "attribute count")?;
-    let has_marker = parse::<usize>(file, l0, head.get(3), "marker flag").unwrap_or(0) == 1;
+    let mut t = Tokens::with_comments(file, text);
+    let (l0, head) = t.next_line().ok_or_else(|| t.error(1, "empty file".into()))?;
+    vertices(&mut t, l0, &head)
+}
+
+/// The vertices after the header `head` (line `l0`) of a `.node` file or of
+/// a `.poly` file's vertex section, which has the same layout.
+fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadError> {
+    let n: usize = t.field(l0, head, 0, "vertex count")?;
+    let attrs: usize = t.field(l0, head, 2, "attribute count")?;
+    let has_marker = t.field::<usize>(l0, head, 3, "marker flag").unwrap_or(0) == 1;
     let mut out = NodeFile { vertices: Vec::with_capacity(n.min(1 << 24)), markers: Vec::new(), first_index: 0 };
     for k in 0..n {
-        let (l, w) = it.next().ok_or_else(|| ReadError::Syntax {
-            file: file.into(),
-            line: l0,
-            message: format!("header promises {n} vertices, file ends after {k}"),
-        })?;
-        let id: i64 = parse(file, l, w.first(), "vertex number")?;
+        let (l, w) =
+            t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} vertices, file ends after {k}")))?;
+        let id: i64 = t.field(l, &w, 0, "vertex number")?;
         if k == 0 {
             out.first_index = id;
         }
         if id != out.first_index + k as i64 {
-            return Err(ReadError::Syntax {
-                file: file.into(),
-                line: l,
-                message: format!("vertex number {id}, expected {}", out.first_index + k as i64),
-            });
+            return Err(t.error(l, format!("vertex number {id}, expected {}", out.first_index + k as i64)));
         }
-        out.vertices.push([parse(file, l, w.get(1), "x")?, parse(file, l, w.get(2), "y")?]);
-        out.markers.push(if has_marker { parse(file, l, w.get(3 + attrs), "boundary marker")? } else { 0 });
+        out.vertices.push([t.field(l, &w, 1, "x")?, t.field(l, &w, 2, "y")?]);
+        out.markers.push(if has_marker { t.field(l, &w, 3 + attrs, "boundary marker")? } else { 0 });
     }
     if !(0..=1).contains(&out.first_index) {
-        return Err(ReadError::Syntax {
-            file: file.into(),
-            line: l0 + 1,
-            message: format!("first vertex is numbered {}, not 0 or 1", out.first_index),
-        });
+        return Err(t.error(l0 + 1, format!("first vertex is numbered {}, not 0 or 1", out.first_index)));
     }
     Ok(out)
 }
@@ -72,32 +53,24 @@ pub fn read_node(file: &str, text: &str) -> Result<NodeFile, ReadError> {
 /// returns the mesh (with the `.ele` region attribute, if any, as triangle
 /// markers).
 pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadError> {
-    let mut it = lines(text);
-    let (l0, head) =
-        it.next().ok_or_else(|| ReadError::Syntax { file: file.into(), line: 1, message: "empty file".into() })?;
-    let n: usize = parse(file, l0, head.first(), "triangle count")?;
-    let per: usize = parse(file, l0, head.get(1), "nodes per triangle")?;
-    let attrs: usize = parse(file, l0, head.get(2), "attribute count").unwrap_or(0);
+    let mut t = Tokens::with_comments(file, text);
+    let (l0, head) = t.next_line().ok_or_else(|| t.error(1, "empty file".into()))?;
+    let n: usize = t.field(l0, &head, 0, "triangle count")?;
+    let per: usize = t.field(l0, &head, 1, "nodes per triangle")?;
+    let attrs: usize = t.field(l0, &head, 2, "attribute count").unwrap_or(0);
     if per < 3 {
-        return Err(ReadError::Syntax { file: file.into(), line: l0, message: format!("{per} nodes per triangle") });
+        return Err(t.error(l0, format!("{per} nodes per triangle")));
     }
     let mut tri = Vec::with_capacity(3 * n.min(1 << 24));
     let mut region = Vec::with_capacity(n.min(1 << 24));
     for k in 0..n {
-        let (l, w) = it.next().ok_or_else(|| ReadError::Syntax {
-            file: file.into(),
-            line: l0,
-            message: format!("header promises {n} triangles, file ends after {k}"),
-        })?;
+        let (l, w) =
+            t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} triangles, file ends after {k}")))?;
         for c in 1..=3 {
-            let v: i64 = parse(file, l, w.get(c), "vertex index")?;
-            tri.push(i32::try_from(v).map_err(|_| ReadError::Syntax {
-                file: file.into(),
-                line: l,
-                message: format!("vertex index {v} too large"),
-            })?);
+            let v: i64 = t.field(l, &w, c, "vertex index")?;
+            tri.push(i32::try_from(v).map_err(|_| t.error(l, format!("vertex index {v} too large")))?);
         }
-        region.push(if attrs > 0 { parse::<f64>(file, l, w.get(1 + per), "region attribute")? as i32 } else { 0 });
+        region.push(if attrs > 0 { t.field::<f64>(l, &w, 1 + per, "region attribute")? as i32 } else { 0 });
     }
     let xy: Vec<f64> = nodes.vertices.iter().flatten().copied().collect();
     let mut mesh = Mesh::from_flat(&xy, &tri, nodes.first_index as i32).map_err(ReadError::Mesh)?;
@@ -119,72 +92,62 @@ pub struct PolyFile {
 /// section may give `x y attribute` with or without a maximum area. The PSLG
 /// itself is checked by [`Mesh::from_pslg`], not here.
 pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<PolyFile, ReadError> {
-    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
-    let mut it = lines(text).peekable();
-    let (l0, head) = it.next().ok_or_else(|| syntax(1, "empty file".into()))?;
-    let n: usize = parse(file, l0, head.first(), "vertex count")?;
+    let mut t = Tokens::with_comments(file, text);
+    let (l0, head) = t.next_line().ok_or_else(|| t.error(1, "empty file".into()))?;
+    let n: usize = t.field(l0, &head, 0, "vertex count")?;
     let mut out = PolyFile { pslg: Pslg::default(), first_index: 0, point_markers: Vec::new() };
     if n == 0 {
-        let nodes = nodes.ok_or_else(|| syntax(l0, "no vertices here and no .node file given".into()))?;
+        let nodes = nodes.ok_or_else(|| t.error(l0, "no vertices here and no .node file given".into()))?;
         out.pslg.points = nodes.vertices.clone();
         out.point_markers = nodes.markers.clone();
         out.first_index = nodes.first_index;
     } else {
-        let mut node_text = String::new();
-        // The vertex section has the layout of a .node file: reuse its reader
-        // on exactly those lines (line numbers kept by padding).
-        let mut last = l0;
-        node_text.push_str(&"\n".repeat(l0 - 1));
-        node_text.push_str(&head.join(" "));
-        for _ in 0..n {
-            let Some((l, w)) = it.next() else { break };
-            node_text.push_str(&"\n".repeat(l - last));
-            node_text.push_str(&w.join(" "));
-            last = l;
-        }
-        let nf = read_node(file, &node_text)?;
+        let nf = vertices(&mut t, l0, &head)?;
         out.pslg.points = nf.vertices;
         out.point_markers = nf.markers;
         out.first_index = nf.first_index;
     }
     let base = out.first_index;
     let count = out.pslg.points.len() as i64;
-    let (ls, shead) = it.next().ok_or_else(|| syntax(l0, "missing segment section".into()))?;
-    let ns: usize = parse(file, ls, shead.first(), "segment count")?;
-    let seg_marker = parse::<usize>(file, ls, shead.get(1), "marker flag").unwrap_or(0) == 1;
+    let (ls, shead) = t.next_line().ok_or_else(|| t.error(l0, "missing segment section".into()))?;
+    let ns: usize = t.field(ls, &shead, 0, "segment count")?;
+    let seg_marker = t.field::<usize>(ls, &shead, 1, "marker flag").unwrap_or(0) == 1;
     for k in 0..ns {
         let (l, w) =
-            it.next().ok_or_else(|| syntax(ls, format!("header promises {ns} segments, file ends after {k}")))?;
+            t.next_line().ok_or_else(|| t.error(ls, format!("header promises {ns} segments, file ends after {k}")))?;
         let mut ends = [0u32; 2];
         for (e, end) in ends.iter_mut().enumerate() {
-            let v: i64 = parse(file, l, w.get(1 + e), "segment endpoint")?;
+            let v: i64 = t.field(l, &w, 1 + e, "segment endpoint")?;
             if v < base || v >= base + count {
-                return Err(syntax(l, format!("segment endpoint {v} is not a vertex ({count} vertices from {base})")));
+                return Err(t.error(l, format!("segment endpoint {v} is not a vertex ({count} vertices from {base})")));
             }
             *end = (v - base) as u32;
         }
         out.pslg.segments.push(ends);
-        out.pslg.segment_markers.push(if seg_marker { parse(file, l, w.get(3), "segment marker")? } else { 0 });
+        out.pslg.segment_markers.push(if seg_marker { t.field(l, &w, 3, "segment marker")? } else { 0 });
     }
-    let (lh, hhead) = it.next().ok_or_else(|| syntax(ls, "missing hole section".into()))?;
-    let nh: usize = parse(file, lh, hhead.first(), "hole count")?;
+    let (lh, hhead) = t.next_line().ok_or_else(|| t.error(ls, "missing hole section".into()))?;
+    let nh: usize = t.field(lh, &hhead, 0, "hole count")?;
     for k in 0..nh {
-        let (l, w) = it.next().ok_or_else(|| syntax(lh, format!("header promises {nh} holes, file ends after {k}")))?;
-        out.pslg.holes.push([parse(file, l, w.get(1), "hole x")?, parse(file, l, w.get(2), "hole y")?]);
+        let (l, w) =
+            t.next_line().ok_or_else(|| t.error(lh, format!("header promises {nh} holes, file ends after {k}")))?;
+        out.pslg.holes.push([t.field(l, &w, 1, "hole x")?, t.field(l, &w, 2, "hole y")?]);
     }
-    if let Some((lr, rhead)) = it.next() {
-        let nr: usize = parse(file, lr, rhead.first(), "region count")?;
+    if let Some((lr, rhead)) = t.next_line() {
+        let nr: usize = t.field(lr, &rhead, 0, "region count")?;
         for k in 0..nr {
-            let (l, w) =
-                it.next().ok_or_else(|| syntax(lr, format!("header promises {nr} regions, file ends after {k}")))?;
-            let point = [parse(file, l, w.get(1), "region x")?, parse(file, l, w.get(2), "region y")?];
-            let id: f64 = parse(file, l, w.get(3), "region attribute")?;
-            let max_area = if w.len() > 4 { parse(file, l, w.get(4), "region maximum area")? } else { -1.0 };
+            let (l, w) = t
+                .next_line()
+                .ok_or_else(|| t.error(lr, format!("header promises {nr} regions, file ends after {k}")))?;
+            let point = [t.field(l, &w, 1, "region x")?, t.field(l, &w, 2, "region y")?];
+            let id: f64 = t.field(l, &w, 3, "region attribute")?;
+            let max_area = if w.len() > 4 { t.field(l, &w, 4, "region maximum area")? } else { -1.0 };
             out.pslg.regions.push(Region { point, id: id as i32, max_area });
         }
     }
     Ok(out)
 }
+
 /// Writes `mesh` as Triangle's `.node` and `.ele` files, numbered from 1 as
 /// Triangle does by default. Vertex boundary markers: the marker of an
 /// incident boundary or constrained edge with a non-zero marker, else 1 on

@@ -24,6 +24,7 @@
 //! come as [`ReadError::Mesh`]. Counts in headers are never trusted for
 //! allocation: reservations are capped by the length of the input.
 
+use super::tokens::{syntax, Tokens};
 use super::ReadError;
 use crate::mesh::Mesh;
 use crate::quality::{triangle_quality, TriangleQuality};
@@ -212,11 +213,7 @@ fn cap(n: usize, text: &str, bytes_each: usize) -> usize {
 
 /// `a * b`, or an error at `line` when it overflows.
 fn times(file: &str, line: usize, a: usize, b: usize, what: &str) -> Result<usize, ReadError> {
-    a.checked_mul(b).ok_or_else(|| ReadError::Syntax {
-        file: file.into(),
-        line,
-        message: format!("{what}: {a} x {b} overflows"),
-    })
+    a.checked_mul(b).ok_or_else(|| syntax(file, line, format!("{what}: {a} x {b} overflows")))
 }
 
 /// Cells before they become triangles: VTK cell type (5 triangle, 7 polygon),
@@ -238,7 +235,7 @@ struct CellArrays {
 /// The mesh from points, cells (triangles kept, vertices and lines skipped,
 /// anything else an error) and the cell arrays.
 fn assemble(file: &str, xy: Vec<f64>, cells: &Cells, arrays: CellArrays) -> Result<VtkMesh, ReadError> {
-    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let syntax = |line: usize, message: String| syntax(file, line, message);
     let np = xy.len() / 2;
     let n = cells.kind.len();
     let mut tri: Vec<i32> = Vec::with_capacity(3 * n);
@@ -317,91 +314,29 @@ fn integer(word: &str) -> Option<i64> {
 // ---------------------------------------------------------------------------
 // Legacy .vtk
 
-/// Whitespace-separated words with their line numbers.
-struct Words<'a> {
-    file: &'a str,
-    lines: std::iter::Enumerate<std::str::Lines<'a>>,
-    current: std::str::SplitWhitespace<'a>,
-    line: usize,
+/// The next word, an integer.
+fn int(w: &mut Tokens, what: &str) -> Result<(usize, i64), ReadError> {
+    let (l, x) = w.word(what)?;
+    integer(x).map(|n| (l, n)).ok_or_else(|| w.error(l, format!("{what}: cannot read {x:?} as an integer")))
 }
 
-impl<'a> Words<'a> {
-    fn err(&self, line: usize, message: String) -> ReadError {
-        ReadError::Syntax { file: self.file.into(), line, message }
+/// `n` integers (reserving no more than the text can hold).
+fn ints(w: &mut Tokens, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, Vec<usize>), ReadError> {
+    let mut v = Vec::with_capacity(cap(n, text, 2));
+    let mut lines = Vec::with_capacity(cap(n, text, 2));
+    for _ in 0..n {
+        let (l, x) = int(w, what)?;
+        v.push(x);
+        lines.push(l);
     }
-
-    fn next(&mut self) -> Option<(usize, &'a str)> {
-        loop {
-            if let Some(w) = self.current.next() {
-                return Some((self.line, w));
-            }
-            let (i, l) = self.lines.next()?;
-            self.line = i + 1;
-            self.current = l.split_whitespace();
-        }
-    }
-
-    /// The next word, not consumed.
-    fn peek(&self) -> Option<(usize, &'a str)> {
-        let mut copy =
-            Words { file: self.file, lines: self.lines.clone(), current: self.current.clone(), line: self.line };
-        copy.next()
-    }
-
-    /// The next word, which must exist.
-    fn word(&mut self, what: &str) -> Result<(usize, &'a str), ReadError> {
-        let line = self.line;
-        self.next().ok_or_else(|| self.err(line, format!("file ends, expected {what}")))
-    }
-
-    fn count(&mut self, what: &str) -> Result<(usize, usize), ReadError> {
-        let (l, w) = self.word(what)?;
-        w.parse().map(|n| (l, n)).map_err(|_| self.err(l, format!("{what}: cannot read {w:?} as a count")))
-    }
-
-    fn int(&mut self, what: &str) -> Result<(usize, i64), ReadError> {
-        let (l, w) = self.word(what)?;
-        integer(w).map(|n| (l, n)).ok_or_else(|| self.err(l, format!("{what}: cannot read {w:?} as an integer")))
-    }
-
-    /// `n` integers (reserving no more than the text can hold).
-    fn ints(&mut self, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, Vec<usize>), ReadError> {
-        let mut v = Vec::with_capacity(cap(n, text, 2));
-        let mut lines = Vec::with_capacity(cap(n, text, 2));
-        for _ in 0..n {
-            let (l, x) = self.int(what)?;
-            v.push(x);
-            lines.push(l);
-        }
-        Ok((v, lines))
-    }
-
-    /// Skips `n` values (no allocation).
-    fn skip(&mut self, n: usize, what: &str) -> Result<(), ReadError> {
-        for _ in 0..n {
-            self.word(what)?;
-        }
-        Ok(())
-    }
-
-    /// Skips the rest of the current line and the lines up to and including
-    /// the next blank one (a `METADATA` block).
-    fn skip_block(&mut self) {
-        for (i, l) in self.lines.by_ref() {
-            self.line = i + 1;
-            if l.trim().is_empty() {
-                break;
-            }
-        }
-        self.current = "".split_whitespace();
-    }
+    Ok((v, lines))
 }
 
 /// Reads a legacy VTK file (ASCII; `POLYDATA` with triangles as `POLYGONS`,
 /// or `UNSTRUCTURED_GRID` with triangles of cell type 5); `file` names it in
 /// errors. Vertex `i` is point `i`; triangle `t` is the `t`-th triangle cell.
 pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
-    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let syntax = |line: usize, message: String| syntax(file, line, message);
     let mut head = text.lines();
     let first = head.next().unwrap_or("");
     if !first.trim_start().starts_with("# vtk DataFile Version") {
@@ -415,11 +350,8 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     if !format.eq_ignore_ascii_case("ascii") {
         return Err(syntax(3, format!("expected ASCII, found {format:?}")));
     }
-    let mut lines = text.lines().enumerate();
-    for _ in 0..3 {
-        lines.next();
-    }
-    let mut w = Words { file, lines, current: "".split_whitespace(), line: 3 };
+    let mut w = Tokens::new(file, text);
+    w.skip_lines(3);
     let mut dataset: Option<(usize, String)> = None;
     let mut xy: Option<Vec<f64>> = None;
     // POLYDATA blocks by kind (vertices, lines, polygons, strips); CELLS and CELL_TYPES.
@@ -429,7 +361,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     let mut arrays = CellArrays::default();
     // The section attributes belong to: (is cell data, count, line).
     let mut section: Option<(bool, usize, usize)> = None;
-    while let Some((l, key)) = w.next() {
+    while let Some((l, key)) = w.next_word() {
         let upper = key.to_ascii_uppercase();
         if dataset.is_none() && upper != "DATASET" && upper != "FIELD" {
             return Err(syntax(l, format!("expected DATASET, found {key:?}")));
@@ -448,8 +380,11 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                 w.word("the point data type")?;
                 let mut v = Vec::with_capacity(cap(n, text, 6).saturating_mul(2));
                 for k in 0..times(file, l, 3, n, "POINTS")? {
-                    let (lx, x) = w.next().ok_or_else(|| {
-                        syntax(w.line, format!("POINTS (line {l}) promises {n} points, the file ends after {}", k / 3))
+                    let (lx, x) = w.next_word().ok_or_else(|| {
+                        syntax(
+                            w.line(),
+                            format!("POINTS (line {l}) promises {n} points, the file ends after {}", k / 3),
+                        )
                     })?;
                     let x: f64 = x.parse().map_err(|_| {
                         let read = k / 3;
@@ -476,7 +411,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             }
             "CELL_TYPES" => {
                 let (_, n) = w.count("the number of cell types")?;
-                let (v, lines) = w.ints(n, "cell type", text)?;
+                let (v, lines) = ints(&mut w, n, "cell type", text)?;
                 types = Some((v, lines, l));
             }
             "CELL_DATA" | "POINT_DATA" => {
@@ -502,13 +437,13 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                         // The optional component count (same line), then the
                         // LOOKUP_TABLE line (VTK requires it; lepp does not).
                         let mut comps = 1;
-                        if let Some((lc, c)) = w.peek() {
+                        if let Some((lc, c)) = w.peek_word() {
                             if lc == l && c.parse::<usize>().is_ok_and(|k| (1..=4).contains(&k)) {
                                 comps = w.count("the number of components")?.1;
                             }
                         }
-                        if w.peek().is_some_and(|(_, t)| t.eq_ignore_ascii_case("LOOKUP_TABLE")) {
-                            w.next();
+                        if w.peek_word().is_some_and(|(_, t)| t.eq_ignore_ascii_case("LOOKUP_TABLE")) {
+                            w.next_word();
                             w.word("a lookup table name")?;
                         }
                         comps
@@ -545,8 +480,8 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                 let (_, k) = w.count("the number of arrays")?;
                 for _ in 0..k {
                     // VTK 9 follows an array's values with its METADATA block.
-                    while w.peek().is_some_and(|(_, m)| m.eq_ignore_ascii_case("METADATA")) {
-                        w.next();
+                    while w.peek_word().is_some_and(|(_, m)| m.eq_ignore_ascii_case("METADATA")) {
+                        w.next_word();
                         w.skip_block();
                     }
                     let (la, name) = w.word("an array name")?;
@@ -564,7 +499,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             _ => return Err(syntax(l, format!("unknown keyword {key:?}"))),
         }
     }
-    let Some((dl, kind)) = dataset else { return Err(syntax(w.line, "no DATASET in the file".into())) };
+    let Some((dl, kind)) = dataset else { return Err(syntax(w.line(), "no DATASET in the file".into())) };
     let xy = xy.ok_or_else(|| syntax(dl, "no POINTS".into()))?;
     let mut all = Cells { kind: Vec::new(), start: Vec::new(), corners: Vec::new(), line: Vec::new() };
     fn append(all: &mut Cells, (start, corners, lines): CellBlock, kind: &dyn Fn(usize) -> u8) {
@@ -615,25 +550,25 @@ type CellBlock = (Vec<usize>, Vec<i64>, Vec<usize>);
 /// A cell list: `a` cells in `b` integers (`k i1 .. ik` each), or VTK 5.1's
 /// `a` offsets and `b` connectivity entries in `OFFSETS`/`CONNECTIVITY`.
 /// Returns each cell's start in the corner list, the corners, and each cell's line.
-fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Result<CellBlock, ReadError> {
-    if w.peek().is_some_and(|(_, k)| k.eq_ignore_ascii_case("OFFSETS")) {
-        w.next();
+fn read_cells(w: &mut Tokens, text: &str, a: usize, b: usize, line: usize) -> Result<CellBlock, ReadError> {
+    if w.peek_word().is_some_and(|(_, k)| k.eq_ignore_ascii_case("OFFSETS")) {
+        w.next_word();
         w.word("the offsets type")?;
-        let (offsets, olines) = w.ints(a, "offset", text)?;
+        let (offsets, olines) = ints(w, a, "offset", text)?;
         let (lc, k) = w.word("CONNECTIVITY")?;
         if !k.eq_ignore_ascii_case("CONNECTIVITY") {
-            return Err(w.err(lc, format!("expected CONNECTIVITY, found {k:?}")));
+            return Err(w.error(lc, format!("expected CONNECTIVITY, found {k:?}")));
         }
         w.word("the connectivity type")?;
-        let (corners, clines) = w.ints(b, "point index", text)?;
+        let (corners, clines) = ints(w, b, "point index", text)?;
         if offsets.first().is_some_and(|&o| o != 0) || offsets.last().is_some_and(|&o| o as u64 != b as u64) {
-            return Err(w.err(line, format!("offsets must run from 0 to {b}")));
+            return Err(w.error(line, format!("offsets must run from 0 to {b}")));
         }
         let mut start = Vec::with_capacity(offsets.len().saturating_sub(1));
         let mut lines = Vec::with_capacity(start.capacity());
         for k in 0..offsets.len().saturating_sub(1) {
             if offsets[k + 1] < offsets[k] {
-                return Err(w.err(olines[k + 1], format!("offset {} is below the one before it", offsets[k + 1])));
+                return Err(w.error(olines[k + 1], format!("offset {} is below the one before it", offsets[k + 1])));
             }
             start.push(offsets[k] as usize);
             lines.push(clines.get(offsets[k] as usize).copied().unwrap_or(olines[k]));
@@ -648,16 +583,16 @@ fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Res
         let (l, k) = w.count("the number of points of a cell")?;
         used = used.saturating_add(k).saturating_add(1);
         if used > b {
-            return Err(w.err(l, format!("cell {c} passes the list size {b} of the header (line {line})")));
+            return Err(w.error(l, format!("cell {c} passes the list size {b} of the header (line {line})")));
         }
         start.push(corners.len());
         lines.push(l);
         for _ in 0..k {
-            corners.push(w.int("point index")?.1);
+            corners.push(int(w, "point index")?.1);
         }
     }
     if used != b {
-        return Err(w.err(w.line, format!("the cells use {used} integers, the header (line {line}) says {b}")));
+        return Err(w.error(w.line(), format!("the cells use {used} integers, the header (line {line}) says {b}")));
     }
     Ok((start, corners, lines))
 }
@@ -665,7 +600,7 @@ fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Res
 /// Reads (if lepp uses it) or skips an attribute array of `n` tuples of `comps` values.
 #[allow(clippy::too_many_arguments)]
 fn attribute(
-    w: &mut Words,
+    w: &mut Tokens,
     text: &str,
     is_cell: bool,
     name: &str,
@@ -674,13 +609,13 @@ fn attribute(
     line: usize,
     arrays: &mut CellArrays,
 ) -> Result<(), ReadError> {
-    let total = times(w.file, line, comps, n, name)?;
+    let total = times(w.file(), line, comps, n, name)?;
     let slot = match (is_cell, name, comps) {
         (true, "region", 1) => &mut arrays.region,
         (true, "edge_markers", 3) => &mut arrays.edge_markers,
         _ => return w.skip(total, &format!("values of array {name}")),
     };
-    let (values, _) = w.ints(total, &format!("value of array {name}"), text)?;
+    let (values, _) = ints(w, total, &format!("value of array {name}"), text)?;
     *slot = Some((values, line));
     Ok(())
 }
@@ -745,11 +680,7 @@ impl<'a> XmlArray<'a> {
 
     /// The values, exactly `n` of them, parsed by `parse`.
     fn values<T>(&self, file: &str, n: usize, parse: impl Fn(&str) -> Option<T>) -> Result<Vec<T>, ReadError> {
-        let err = |offset: usize, message: String| ReadError::Syntax {
-            file: file.into(),
-            line: line_at(self.text, offset),
-            message,
-        };
+        let err = |offset: usize, message: String| syntax(file, line_at(self.text, offset), message);
         let mut out = Vec::with_capacity(cap(n, &self.text[self.body.clone()], 2));
         for (at, word) in self.words() {
             if out.len() == n {
@@ -791,8 +722,7 @@ impl<'a> XmlArray<'a> {
 /// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
 /// `t`-th triangle cell.
 pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
-    let err =
-        |offset: usize, message: String| ReadError::Syntax { file: file.into(), line: line_at(text, offset), message };
+    let err = |offset: usize, message: String| syntax(file, line_at(text, offset), message);
     let mut stack: Vec<String> = Vec::new();
     let mut arrays: Vec<XmlArray> = Vec::new();
     let mut piece: Option<(usize, usize, usize)> = None;
@@ -933,22 +863,19 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     for (c, &o) in offsets.iter().enumerate() {
         if o < prev {
             let line = offs.lines_of(&[c])[0];
-            return Err(ReadError::Syntax {
-                file: file.into(),
-                line,
-                message: format!("offset {o} of cell {c} is below the one before it ({prev})"),
-            });
+            return Err(syntax(file, line, format!("offset {o} of cell {c} is below the one before it ({prev})")));
         }
         start.push(prev as usize);
         prev = o;
     }
     let (total, found) = (prev as u64, conn.words().count());
     if total != found as u64 {
-        return Err(ReadError::Syntax {
-            file: file.into(),
-            line: offs.lines_of(&[nc.saturating_sub(1)])[0],
-            message: format!("the offsets end at {total}, the connectivity array has {found} values"),
-        });
+        let line = offs.lines_of(&[nc.saturating_sub(1)])[0];
+        return Err(syntax(
+            file,
+            line,
+            format!("the offsets end at {total}, the connectivity array has {found} values"),
+        ));
     }
     let corners = conn.values(file, found, integer)?;
     let line = conn.lines_of(&start);

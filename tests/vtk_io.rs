@@ -9,7 +9,7 @@
 //! Without python3-vtk9 the VTK tests print "SKIPPED" (uncaptured) and pass,
 //! unless `LEPP_REQUIRE_VTK=1`.
 
-use lepp::formats::{read_vtk, read_vtu, write_legacy, write_vtk, write_vtu, ReadError, VtkMesh};
+use lepp::formats::{read_vtk, read_vtu, write_vtk, write_vtu, ReadError, VtkMesh};
 use lepp::{Mesh, QualityParams, Region};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -116,15 +116,15 @@ fn vtu_and_vtk_round_trips_are_exact() {
     for (k, m) in meshes.iter().enumerate() {
         let vtu = write(|o| write_vtu(m, o));
         assert_same(&format!("mesh {k} .vtu"), m, &read_vtu("m.vtu", &vtu).unwrap().mesh, true);
-        let vtk = write(|o| write_legacy(m, o));
+        let vtk = write(|o| write_vtk(m, o));
         assert_same(&format!("mesh {k} .vtk"), m, &read_vtk("m.vtk", &vtk).unwrap().mesh, true);
-        // io::write_vtk carries no edge markers: they come back as 0.
-        let plain = write(|o| write_vtk(m, o));
-        assert_same(&format!("mesh {k} io::write_vtk"), m, &read_vtk("m.vtk", &plain).unwrap().mesh, false);
+        // Without its FIELD arrays (a legacy file from elsewhere) the edge markers come back as 0.
+        let plain = &vtk[..vtk.find("FIELD FieldData 1\nedge_markers").unwrap()];
+        assert_same(&format!("mesh {k} .vtk without FIELD"), m, &read_vtk("m.vtk", plain).unwrap().mesh, false);
     }
     let m = marked_mesh();
     let vtu = write(|o| write_vtu(&m, o));
-    let vtk = write(|o| write_legacy(&m, o));
+    let vtk = write(|o| write_vtk(&m, o));
     eprintln!(
         "vtk_io: {} triangles, {} vertices: .vtu {} bytes, .vtk {} bytes",
         m.num_triangles(),
@@ -291,7 +291,7 @@ fn malformed_vtu_files_name_the_line() {
 #[test]
 fn cut_and_corrupted_files_never_panic() {
     let m = awkward_meshes().swap_remove(0);
-    for (name, text) in [("m.vtu", write(|o| write_vtu(&m, o))), ("m.vtk", write(|o| write_legacy(&m, o)))] {
+    for (name, text) in [("m.vtu", write(|o| write_vtu(&m, o))), ("m.vtk", write(|o| write_vtk(&m, o)))] {
         let read =
             |t: &str| if name.ends_with("vtu") { read_vtu(name, t).map(|_| ()) } else { read_vtk(name, t).map(|_| ()) };
         let mut errors = 0;
@@ -377,7 +377,7 @@ fn vtk_reads_lepp_files_and_lepp_reads_vtk_files() {
     let m = marked_mesh();
     let (vtu, vtk) = (d.join("lepp.vtu"), d.join("lepp.vtk"));
     write_vtu(&m, &mut std::fs::File::create(&vtu).unwrap()).unwrap();
-    std::fs::write(&vtk, write(|o| write_legacy(&m, o))).unwrap();
+    std::fs::write(&vtk, write(|o| write_vtk(&m, o))).unwrap();
     let (nv, nt) = (m.num_vertices(), m.num_triangles());
 
     // VTK reads lepp's .vtu: counts, array names and sizes, values.

@@ -5,7 +5,7 @@
 
 #![no_main]
 
-use lepp::formats::{read_vtk, read_vtu, write_legacy, write_vtu};
+use lepp::formats::{read_vtk, read_vtu, write_vtk, write_vtu};
 use lepp_fuzz::{check, check_read_error, check_round_trip};
 use libfuzzer_sys::fuzz_target;
 
@@ -24,7 +24,7 @@ fuzz_target!(|data: &[u8]| {
     let mesh = &vtk.mesh;
     check(mesh, "read_vtk");
     let mut out = Vec::new();
-    if xml { write_vtu(mesh, &mut out) } else { write_legacy(mesh, &mut out) }.unwrap();
+    if xml { write_vtu(mesh, &mut out) } else { write_vtk(mesh, &mut out) }.unwrap();
     let out = String::from_utf8(out).unwrap();
     let back = read("out", &out).unwrap_or_else(|e| panic!("written file does not read back: {e}\n{out}"));
     check_round_trip(&back.mesh, mesh, if xml { ".vtu" } else { ".vtk" });

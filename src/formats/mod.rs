@@ -19,7 +19,7 @@ pub mod vtk;
 pub use gmsh::{read_msh, write_msh, MshFile};
 pub use svg::{write_svg, SvgColour};
 pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile};
-pub use vtk::{read_vtk, read_vtu, write_legacy, write_vtk, write_vtu, VtkMesh};
+pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, VtkMesh};
 
 use crate::error::MeshError;
 use crate::mesh::Mesh;
@@ -77,7 +77,7 @@ impl fmt::Display for WriteError {
 impl std::error::Error for WriteError {}
 
 /// Writes `mesh` in the format its extension names: `.vtk` (legacy VTK,
-/// [`vtk::write_legacy`]), `.vtu` (VTK XML, [`vtk::write_vtu`]),
+/// [`vtk::write_vtk`]), `.vtu` (VTK XML, [`vtk::write_vtu`]),
 /// `.svg` ([`write_svg`], 800 units wide, coloured by `colour`), `.msh` (gmsh
 /// MSH 4.1, [`gmsh::write_msh`]) or `.node` (the `.node` and `.ele`
 /// pair of [`write_node_ele`], the `.ele` next to it). Returns the files
@@ -99,7 +99,7 @@ pub fn write_file(
     let mut file = create(path)?;
     let mut written = vec![path.to_path_buf()];
     match ext {
-        Some("vtk") => vtk::write_legacy(mesh, &mut file),
+        Some("vtk") => vtk::write_vtk(mesh, &mut file),
         Some("vtu") => vtk::write_vtu(mesh, &mut file),
         Some("svg") => svg::write_svg(mesh, colour, 800.0, &mut file),
         Some("msh") => gmsh::write_msh(mesh, &mut file),

@@ -2,15 +2,15 @@
 //! [`write_vtu`] and read by [`read_vtu`]; the legacy `.vtk` format read by
 //! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
 //! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
-//! written by [`write_legacy`] (the file of [`write_vtk`] plus edge
-//! markers and vertex parents).
+//! written by [`write_vtk`] (`POLYDATA`).
 //!
 //! Cell data lepp writes: `region` (the triangle marker), `edge_markers`
 //! (3 components: the marker of the edge opposite corner 0, 1, 2), `parent`
 //! (0-based, see [`Mesh::triangle_parent`]) and the measures of
-//! [`crate::quality::triangle_quality`] (`min_angle`, `max_angle` in degrees,
-//! `aspect_ratio`, `radius_ratio`, `edge_ratio`, `shape`, `scaled_jacobian`,
-//! `area`: vtkMeshQuality's definitions). Point data: `vertex_parents`
+//! [`crate::quality::triangle_quality`] in [`MEASURES`] (`min_angle`,
+//! `max_angle` in degrees, `aspect_ratio`, `radius_ratio`, `edge_ratio`,
+//! `shape`, `scaled_jacobian`, `area`: vtkMeshQuality's definitions; the
+//! legacy file has the first four). Point data: `vertex_parents`
 //! (2 components, see [`Mesh::vertex_parents`]). Numbers are written in the
 //! shortest form that reads back exactly, so a written mesh reads back
 //! bit-exact.
@@ -133,17 +133,14 @@ pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
 
 /// Writes `mesh` as a legacy VTK file (ASCII, version 3.0, `POLYDATA`: read
 /// it with `vtkPolyDataReader` or open it in ParaView): the vertices (z = 0)
-/// and the triangles as `POLYGONS`, with cell data per triangle: `region`
-/// (the triangle marker), `parent` (0-based, see [`Mesh::triangle_parent`]),
-/// and lepp's [`crate::quality::triangle_quality`] measures `min_angle`,
-/// `max_angle` (degrees), `aspect_ratio` and `radius_ratio`, which are
-/// vtkMeshQuality's `MinAngle`, `MaxAngle`, `AspectRatio` and `RadiusRatio`.
-/// Numbers are written in the shortest form that reads back exactly.
-/// Unused vertices are written too (vertex `i` is point `i`).
-pub fn write_vtk(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
-    use std::io::Write;
-    let nv = mesh.num_vertices();
-    let nt = mesh.num_triangles();
+/// and the triangles as `POLYGONS`; cell data `region`, `parent` and the
+/// first four [`MEASURES`] (vtkMeshQuality's `MinAngle`, `MaxAngle`,
+/// `AspectRatio`, `RadiusRatio`) as `SCALARS`, then the cell array
+/// `edge_markers` (3 components) and the point array `vertex_parents`
+/// (2 components) as `FIELD` data, so that [`read_vtk`] gets the edge
+/// markers back. Unused vertices are written too (vertex `i` is point `i`).
+pub fn write_vtk(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
+    let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
     let mut w = std::io::BufWriter::new(out);
     writeln!(w, "# vtk DataFile Version 3.0")?;
     writeln!(w, "lepp mesh: {nv} vertices, {nt} triangles")?;
@@ -166,32 +163,15 @@ pub fn write_vtk(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
             writeln!(w, "{}", value(t))?;
         }
     }
-    let q: Vec<crate::quality::TriangleQuality> =
-        (0..nt as u32).map(|t| crate::quality::triangle_quality(&mesh.points(t))).collect();
-    let reals: [(&str, Measure); 4] = [
-        ("min_angle", |q| q.min_angle),
-        ("max_angle", |q| q.max_angle),
-        ("aspect_ratio", |q| q.aspect_ratio),
-        ("radius_ratio", |q| q.radius_ratio),
-    ];
-    for (name, value) in reals {
+    let q: Vec<TriangleQuality> = (0..nt as u32).map(|t| triangle_quality(&mesh.points(t))).collect();
+    // The first four measures in `{:e}` form, as legacy files have always had
+    // them (the `.vtu` has all eight).
+    for (name, value) in &MEASURES[..4] {
         writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
         for x in &q {
             writeln!(w, "{:e}", value(x))?;
         }
     }
-    w.flush()
-}
-
-/// Writes `mesh` as a legacy `.vtk` file: exactly the file of
-/// [`write_vtk`] (POLYDATA; cell data `region`, `parent` and four
-/// quality measures), followed by the cell array `edge_markers`
-/// (3 components) and the point array `vertex_parents` (2 components) as
-/// `FIELD` data, so that [`read_vtk`] gets the edge markers back.
-pub fn write_legacy(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
-    write_vtk(mesh, out)?;
-    let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
-    let mut w = std::io::BufWriter::new(out);
     writeln!(w, "FIELD FieldData 1\nedge_markers 3 {nt} int")?;
     for t in 0..nt as u32 {
         let m = mesh.edge_markers(t);
@@ -920,7 +900,7 @@ mod tests {
     fn legacy_round_trip() {
         let m = square();
         let mut out = Vec::new();
-        write_legacy(&m, &mut out).unwrap();
+        write_vtk(&m, &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert_same(&read_vtk("sq.vtk", &text).unwrap().mesh, &m);
     }

@@ -1,14 +1,21 @@
-//! Mesh files, one module per format:
+//! Mesh files, one module per format. Each uses [`ReadError`], the shared
+//! tokenizer and the mesh types, never another format's module.
 //!
-//! * [`triangle`]: Triangle's `.node`/`.ele` (read and written) and `.poly`
-//!   (read: the input of quality meshing).
-//! * [`gmsh`]: gmsh `.msh`, MSH 4.1 and 2.x ASCII read, MSH 4.1 written.
-//! * [`vtk`]: VTK, legacy `.vtk` and XML `.vtu` (ASCII), read and written.
-//! * [`svg`]: SVG pictures (written only).
+//! * [`triangle`]: Triangle's `.node` + `.ele` ([`read_node`], [`read_ele`],
+//!   [`write_node_ele`]) and `.poly` ([`read_poly`], the input of quality
+//!   meshing).
+//! * [`gmsh`]: gmsh `.msh`, MSH 4.1 and 2.x ASCII read ([`read_msh`]), MSH 4.1
+//!   written ([`write_msh`]); regions and edge markers as physical tags.
+//! * [`vtk`]: legacy `.vtk` ([`read_vtk`], [`write_vtk`]) and XML `.vtu`
+//!   ([`read_vtu`], [`write_vtu`]), ASCII; regions, edge markers, parents
+//!   and quality measures as cell data.
+//! * [`svg`]: pictures ([`write_svg`]), written only.
 //!
-//! Readers take the file's name (for errors) and its text, and report a
-//! malformed file as [`ReadError`] with the file and line. [`write_file`]
-//! picks the writer by the path's extension.
+//! The readers take the file's name (for errors) and its text, and report a
+//! malformed file as a [`ReadError`] with the file and line; the
+//! line-oriented ones (Triangle, gmsh, legacy VTK) share one tokenizer.
+//! [`write_file`] writes the format a path's extension names (the CLI's
+//! `-o`, the C ABI's `lepp_mesh_write`).
 
 pub mod gmsh;
 pub mod svg;

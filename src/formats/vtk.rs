@@ -7,11 +7,11 @@
 //! Cell data lepp writes: `region` (the triangle marker), `edge_markers`
 //! (3 components: the marker of the edge opposite corner 0, 1, 2), `parent`
 //! (0-based, see [`Mesh::triangle_parent`]) and the measures of
-//! [`crate::quality::triangle_quality`] in [`MEASURES`] (`min_angle`,
-//! `max_angle` in degrees, `aspect_ratio`, `radius_ratio`, `edge_ratio`,
-//! `shape`, `scaled_jacobian`, `area`: vtkMeshQuality's definitions; the
-//! legacy file has the first four). Point data: `vertex_parents`
-//! (2 components, see [`Mesh::vertex_parents`]). Numbers are written in the
+//! [`crate::quality::triangle_quality`] (`min_angle`, `max_angle` in
+//! degrees, `aspect_ratio`, `radius_ratio`, `edge_ratio`, `shape`,
+//! `scaled_jacobian`, `area`: vtkMeshQuality's definitions; the legacy file
+//! has the first four). Point data: `vertex_parents` (2 components, see
+//! [`Mesh::vertex_parents`]). Numbers are written in the
 //! shortest form that reads back exactly, so a written mesh reads back
 //! bit-exact.
 //!
@@ -134,11 +134,12 @@ pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
 /// Writes `mesh` as a legacy VTK file (ASCII, version 3.0, `POLYDATA`: read
 /// it with `vtkPolyDataReader` or open it in ParaView): the vertices (z = 0)
 /// and the triangles as `POLYGONS`; cell data `region`, `parent` and the
-/// first four [`MEASURES`] (vtkMeshQuality's `MinAngle`, `MaxAngle`,
-/// `AspectRatio`, `RadiusRatio`) as `SCALARS`, then the cell array
-/// `edge_markers` (3 components) and the point array `vertex_parents`
-/// (2 components) as `FIELD` data, so that [`read_vtk`] gets the edge
-/// markers back. Unused vertices are written too (vertex `i` is point `i`).
+/// first four measures (`min_angle`, `max_angle`, `aspect_ratio`,
+/// `radius_ratio`: vtkMeshQuality's `MinAngle`, `MaxAngle`, `AspectRatio`,
+/// `RadiusRatio`) as `SCALARS`, then the cell array `edge_markers`
+/// (3 components) and the point array `vertex_parents` (2 components) as
+/// `FIELD` data, so that [`read_vtk`] gets the edge markers back. Unused
+/// vertices are written too (vertex `i` is point `i`).
 pub fn write_vtk(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
     let mut w = std::io::BufWriter::new(out);

@@ -888,45 +888,37 @@ mod tests {
         m
     }
 
-    #[test]
-    fn vtu_round_trip() {
-        let m = square();
-        let mut out = Vec::new();
-        write_vtu(&m, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        assert_same(&read_vtu("sq.vtu", &text).unwrap().mesh, &m);
-    }
+    type WriteFn = fn(&Mesh, &mut Vec<u8>) -> std::io::Result<()>;
+    type ReadFn = fn(&str, &str) -> Result<VtkMesh, ReadError>;
 
     #[test]
-    fn legacy_round_trip() {
+    fn round_trips() {
         let m = square();
-        let mut out = Vec::new();
-        write_vtk(&m, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        assert_same(&read_vtk("sq.vtk", &text).unwrap().mesh, &m);
-    }
-
-    fn assert_same(back: &Mesh, m: &Mesh) {
-        assert_eq!(back.vertices(), m.vertices());
-        for t in 0..m.num_triangles() as u32 {
-            assert_eq!(back.triangle(t), m.triangle(t));
-            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
-            assert_eq!(back.edge_markers(t), m.edge_markers(t));
+        let formats: [(WriteFn, ReadFn); 2] = [(write_vtu, read_vtu), (write_vtk, read_vtk)];
+        for (write, read) in formats {
+            let mut out = Vec::new();
+            write(&m, &mut out).unwrap();
+            let back = read("sq", std::str::from_utf8(&out).unwrap()).unwrap().mesh;
+            assert_eq!(back.vertices(), m.vertices());
+            for t in 0..m.num_triangles() as u32 {
+                assert_eq!(back.triangle(t), m.triangle(t));
+                assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
+                assert_eq!(back.edge_markers(t), m.edge_markers(t));
+            }
         }
     }
 
     #[test]
     fn writes_legacy_vtk() {
-        let m = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], &[[0, 1, 2], [0, 2, 3]])
-            .unwrap();
         let mut out = Vec::new();
-        write_vtk(&m, &mut out).unwrap();
+        write_vtk(&square(), &mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert!(text.starts_with("# vtk DataFile Version 3.0\n"), "{text}");
         assert!(text.contains("POINTS 4 double\n0e0 0e0 0\n1e0 0e0 0\n"), "{text}");
         assert!(text.contains("POLYGONS 2 8\n3 0 1 2\n3 0 2 3\nCELL_DATA 2\n"), "{text}");
         assert!(text.contains("SCALARS parent int 1\nLOOKUP_TABLE default\n0\n1\n"), "{text}");
         assert!(text.contains("SCALARS max_angle double 1\nLOOKUP_TABLE default\n9e1\n9e1\n"), "{text}");
+        assert!(text.contains("FIELD FieldData 1\nedge_markers 3 2 int\n7 0 8\n0 9 0\nPOINT_DATA 4\n"), "{text}");
     }
 
     #[test]

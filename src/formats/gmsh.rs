@@ -112,11 +112,11 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
             }
             _ => {
                 // A section lepp does not use ($PhysicalNames, $NodeData, ...).
-                let end = format!("$End{section}");
+                let closing = format!("$End{section}");
                 loop {
                     match t.next_line() {
-                        None => return Err(t.error(l, format!("${section} has no {end}"))),
-                        Some((_, x)) if x[0] == end => break,
+                        None => return Err(t.error(l, format!("${section} has no {closing}"))),
+                        Some((_, x)) if x[0] == closing => break,
                         _ => {}
                     }
                 }

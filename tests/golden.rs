@@ -278,7 +278,7 @@ fn name(f: &Path) -> String {
 
 fn shared_quality(f: &Path) -> String {
     let text = std::fs::read_to_string(f).unwrap();
-    match lepp::io::read_poly(&f.display().to_string(), &text, None) {
+    match lepp::formats::read_poly(&f.display().to_string(), &text, None) {
         Ok(poly) => match Mesh::from_pslg(&poly.pslg) {
             Ok(_) => quality(&poly.pslg, 25.0, 0.0, Strategy::Improved),
             Err(e) => format!("error: {e}"),

@@ -2,16 +2,16 @@
 //! [`write_vtu`] and read by [`read_vtu`]; the legacy `.vtk` format read by
 //! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
 //! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
-//! written by [`write_legacy`] (the file of [`crate::io::write_vtk`] plus edge
-//! markers and vertex parents).
+//! written by [`write_vtk`] (`POLYDATA`).
 //!
 //! Cell data lepp writes: `region` (the triangle marker), `edge_markers`
 //! (3 components: the marker of the edge opposite corner 0, 1, 2), `parent`
 //! (0-based, see [`Mesh::triangle_parent`]) and the measures of
-//! [`crate::quality::triangle_quality`] (`min_angle`, `max_angle` in degrees,
-//! `aspect_ratio`, `radius_ratio`, `edge_ratio`, `shape`, `scaled_jacobian`,
-//! `area`: vtkMeshQuality's definitions). Point data: `vertex_parents`
-//! (2 components, see [`Mesh::vertex_parents`]). Numbers are written in the
+//! [`crate::quality::triangle_quality`] (`min_angle`, `max_angle` in
+//! degrees, `aspect_ratio`, `radius_ratio`, `edge_ratio`, `shape`,
+//! `scaled_jacobian`, `area`: vtkMeshQuality's definitions; the legacy file
+//! has the first four). Point data: `vertex_parents` (2 components, see
+//! [`Mesh::vertex_parents`]). Numbers are written in the
 //! shortest form that reads back exactly, so a written mesh reads back
 //! bit-exact.
 //!
@@ -24,7 +24,8 @@
 //! come as [`ReadError::Mesh`]. Counts in headers are never trusted for
 //! allocation: reservations are capped by the length of the input.
 
-use crate::io::ReadError;
+use super::tokens::{syntax, Tokens};
+use super::ReadError;
 use crate::mesh::Mesh;
 use crate::quality::{triangle_quality, TriangleQuality};
 use std::io::Write;
@@ -130,15 +131,48 @@ pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     w.flush()
 }
 
-/// Writes `mesh` as a legacy `.vtk` file: exactly the file of
-/// [`crate::io::write_vtk`] (POLYDATA; cell data `region`, `parent` and four
-/// quality measures), followed by the cell array `edge_markers`
+/// Writes `mesh` as a legacy VTK file (ASCII, version 3.0, `POLYDATA`: read
+/// it with `vtkPolyDataReader` or open it in ParaView): the vertices (z = 0)
+/// and the triangles as `POLYGONS`; cell data `region`, `parent` and the
+/// first four measures (`min_angle`, `max_angle`, `aspect_ratio`,
+/// `radius_ratio`: vtkMeshQuality's `MinAngle`, `MaxAngle`, `AspectRatio`,
+/// `RadiusRatio`) as `SCALARS`, then the cell array `edge_markers`
 /// (3 components) and the point array `vertex_parents` (2 components) as
-/// `FIELD` data, so that [`read_vtk`] gets the edge markers back.
-pub fn write_legacy(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
-    crate::io::write_vtk(mesh, out)?;
+/// `FIELD` data, so that [`read_vtk`] gets the edge markers back. Unused
+/// vertices are written too (vertex `i` is point `i`).
+pub fn write_vtk(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
     let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "# vtk DataFile Version 3.0")?;
+    writeln!(w, "lepp mesh: {nv} vertices, {nt} triangles")?;
+    writeln!(w, "ASCII")?;
+    writeln!(w, "DATASET POLYDATA")?;
+    writeln!(w, "POINTS {nv} double")?;
+    for p in mesh.vertices() {
+        writeln!(w, "{:e} {:e} 0", p[0], p[1])?;
+    }
+    writeln!(w, "POLYGONS {nt} {}", 4 * nt)?;
+    for t in mesh.triangles() {
+        writeln!(w, "3 {} {} {}", t[0], t[1], t[2])?;
+    }
+    writeln!(w, "CELL_DATA {nt}")?;
+    let ints: [(&str, &dyn Fn(u32) -> i64); 2] =
+        [("region", &|t| i64::from(mesh.triangle_marker(t))), ("parent", &|t| i64::from(mesh.triangle_parent(t)))];
+    for (name, value) in ints {
+        writeln!(w, "SCALARS {name} int 1\nLOOKUP_TABLE default")?;
+        for t in 0..nt as u32 {
+            writeln!(w, "{}", value(t))?;
+        }
+    }
+    let q: Vec<TriangleQuality> = (0..nt as u32).map(|t| triangle_quality(&mesh.points(t))).collect();
+    // The first four measures in `{:e}` form, as legacy files have always had
+    // them (the `.vtu` has all eight).
+    for (name, value) in &MEASURES[..4] {
+        writeln!(w, "SCALARS {name} double 1\nLOOKUP_TABLE default")?;
+        for x in &q {
+            writeln!(w, "{:e}", value(x))?;
+        }
+    }
     writeln!(w, "FIELD FieldData 1\nedge_markers 3 {nt} int")?;
     for t in 0..nt as u32 {
         let m = mesh.edge_markers(t);
@@ -160,11 +194,7 @@ fn cap(n: usize, text: &str, bytes_each: usize) -> usize {
 
 /// `a * b`, or an error at `line` when it overflows.
 fn times(file: &str, line: usize, a: usize, b: usize, what: &str) -> Result<usize, ReadError> {
-    a.checked_mul(b).ok_or_else(|| ReadError::Syntax {
-        file: file.into(),
-        line,
-        message: format!("{what}: {a} x {b} overflows"),
-    })
+    a.checked_mul(b).ok_or_else(|| syntax(file, line, format!("{what}: {a} x {b} overflows")))
 }
 
 /// Cells before they become triangles: VTK cell type (5 triangle, 7 polygon),
@@ -186,7 +216,7 @@ struct CellArrays {
 /// The mesh from points, cells (triangles kept, vertices and lines skipped,
 /// anything else an error) and the cell arrays.
 fn assemble(file: &str, xy: Vec<f64>, cells: &Cells, arrays: CellArrays) -> Result<VtkMesh, ReadError> {
-    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let syntax = |line: usize, message: String| syntax(file, line, message);
     let np = xy.len() / 2;
     let n = cells.kind.len();
     let mut tri: Vec<i32> = Vec::with_capacity(3 * n);
@@ -265,91 +295,29 @@ fn integer(word: &str) -> Option<i64> {
 // ---------------------------------------------------------------------------
 // Legacy .vtk
 
-/// Whitespace-separated words with their line numbers.
-struct Words<'a> {
-    file: &'a str,
-    lines: std::iter::Enumerate<std::str::Lines<'a>>,
-    current: std::str::SplitWhitespace<'a>,
-    line: usize,
+/// The next word, an integer.
+fn int(w: &mut Tokens, what: &str) -> Result<(usize, i64), ReadError> {
+    let (l, x) = w.word(what)?;
+    integer(x).map(|n| (l, n)).ok_or_else(|| w.error(l, format!("{what}: cannot read {x:?} as an integer")))
 }
 
-impl<'a> Words<'a> {
-    fn err(&self, line: usize, message: String) -> ReadError {
-        ReadError::Syntax { file: self.file.into(), line, message }
+/// `n` integers (reserving no more than the text can hold).
+fn ints(w: &mut Tokens, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, Vec<usize>), ReadError> {
+    let mut v = Vec::with_capacity(cap(n, text, 2));
+    let mut lines = Vec::with_capacity(cap(n, text, 2));
+    for _ in 0..n {
+        let (l, x) = int(w, what)?;
+        v.push(x);
+        lines.push(l);
     }
-
-    fn next(&mut self) -> Option<(usize, &'a str)> {
-        loop {
-            if let Some(w) = self.current.next() {
-                return Some((self.line, w));
-            }
-            let (i, l) = self.lines.next()?;
-            self.line = i + 1;
-            self.current = l.split_whitespace();
-        }
-    }
-
-    /// The next word, not consumed.
-    fn peek(&self) -> Option<(usize, &'a str)> {
-        let mut copy =
-            Words { file: self.file, lines: self.lines.clone(), current: self.current.clone(), line: self.line };
-        copy.next()
-    }
-
-    /// The next word, which must exist.
-    fn word(&mut self, what: &str) -> Result<(usize, &'a str), ReadError> {
-        let line = self.line;
-        self.next().ok_or_else(|| self.err(line, format!("file ends, expected {what}")))
-    }
-
-    fn count(&mut self, what: &str) -> Result<(usize, usize), ReadError> {
-        let (l, w) = self.word(what)?;
-        w.parse().map(|n| (l, n)).map_err(|_| self.err(l, format!("{what}: cannot read {w:?} as a count")))
-    }
-
-    fn int(&mut self, what: &str) -> Result<(usize, i64), ReadError> {
-        let (l, w) = self.word(what)?;
-        integer(w).map(|n| (l, n)).ok_or_else(|| self.err(l, format!("{what}: cannot read {w:?} as an integer")))
-    }
-
-    /// `n` integers (reserving no more than the text can hold).
-    fn ints(&mut self, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, Vec<usize>), ReadError> {
-        let mut v = Vec::with_capacity(cap(n, text, 2));
-        let mut lines = Vec::with_capacity(cap(n, text, 2));
-        for _ in 0..n {
-            let (l, x) = self.int(what)?;
-            v.push(x);
-            lines.push(l);
-        }
-        Ok((v, lines))
-    }
-
-    /// Skips `n` values (no allocation).
-    fn skip(&mut self, n: usize, what: &str) -> Result<(), ReadError> {
-        for _ in 0..n {
-            self.word(what)?;
-        }
-        Ok(())
-    }
-
-    /// Skips the rest of the current line and the lines up to and including
-    /// the next blank one (a `METADATA` block).
-    fn skip_block(&mut self) {
-        for (i, l) in self.lines.by_ref() {
-            self.line = i + 1;
-            if l.trim().is_empty() {
-                break;
-            }
-        }
-        self.current = "".split_whitespace();
-    }
+    Ok((v, lines))
 }
 
 /// Reads a legacy VTK file (ASCII; `POLYDATA` with triangles as `POLYGONS`,
 /// or `UNSTRUCTURED_GRID` with triangles of cell type 5); `file` names it in
 /// errors. Vertex `i` is point `i`; triangle `t` is the `t`-th triangle cell.
 pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
-    let syntax = |line: usize, message: String| ReadError::Syntax { file: file.into(), line, message };
+    let syntax = |line: usize, message: String| syntax(file, line, message);
     let mut head = text.lines();
     let first = head.next().unwrap_or("");
     if !first.trim_start().starts_with("# vtk DataFile Version") {
@@ -363,11 +331,8 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     if !format.eq_ignore_ascii_case("ascii") {
         return Err(syntax(3, format!("expected ASCII, found {format:?}")));
     }
-    let mut lines = text.lines().enumerate();
-    for _ in 0..3 {
-        lines.next();
-    }
-    let mut w = Words { file, lines, current: "".split_whitespace(), line: 3 };
+    let mut w = Tokens::new(file, text);
+    w.skip_lines(3);
     let mut dataset: Option<(usize, String)> = None;
     let mut xy: Option<Vec<f64>> = None;
     // POLYDATA blocks by kind (vertices, lines, polygons, strips); CELLS and CELL_TYPES.
@@ -377,7 +342,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     let mut arrays = CellArrays::default();
     // The section attributes belong to: (is cell data, count, line).
     let mut section: Option<(bool, usize, usize)> = None;
-    while let Some((l, key)) = w.next() {
+    while let Some((l, key)) = w.next_word() {
         let upper = key.to_ascii_uppercase();
         if dataset.is_none() && upper != "DATASET" && upper != "FIELD" {
             return Err(syntax(l, format!("expected DATASET, found {key:?}")));
@@ -396,8 +361,11 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                 w.word("the point data type")?;
                 let mut v = Vec::with_capacity(cap(n, text, 6).saturating_mul(2));
                 for k in 0..times(file, l, 3, n, "POINTS")? {
-                    let (lx, x) = w.next().ok_or_else(|| {
-                        syntax(w.line, format!("POINTS (line {l}) promises {n} points, the file ends after {}", k / 3))
+                    let (lx, x) = w.next_word().ok_or_else(|| {
+                        syntax(
+                            w.line(),
+                            format!("POINTS (line {l}) promises {n} points, the file ends after {}", k / 3),
+                        )
                     })?;
                     let x: f64 = x.parse().map_err(|_| {
                         let read = k / 3;
@@ -424,7 +392,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             }
             "CELL_TYPES" => {
                 let (_, n) = w.count("the number of cell types")?;
-                let (v, lines) = w.ints(n, "cell type", text)?;
+                let (v, lines) = ints(&mut w, n, "cell type", text)?;
                 types = Some((v, lines, l));
             }
             "CELL_DATA" | "POINT_DATA" => {
@@ -450,13 +418,13 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                         // The optional component count (same line), then the
                         // LOOKUP_TABLE line (VTK requires it; lepp does not).
                         let mut comps = 1;
-                        if let Some((lc, c)) = w.peek() {
+                        if let Some((lc, c)) = w.peek_word() {
                             if lc == l && c.parse::<usize>().is_ok_and(|k| (1..=4).contains(&k)) {
                                 comps = w.count("the number of components")?.1;
                             }
                         }
-                        if w.peek().is_some_and(|(_, t)| t.eq_ignore_ascii_case("LOOKUP_TABLE")) {
-                            w.next();
+                        if w.peek_word().is_some_and(|(_, t)| t.eq_ignore_ascii_case("LOOKUP_TABLE")) {
+                            w.next_word();
                             w.word("a lookup table name")?;
                         }
                         comps
@@ -493,8 +461,8 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                 let (_, k) = w.count("the number of arrays")?;
                 for _ in 0..k {
                     // VTK 9 follows an array's values with its METADATA block.
-                    while w.peek().is_some_and(|(_, m)| m.eq_ignore_ascii_case("METADATA")) {
-                        w.next();
+                    while w.peek_word().is_some_and(|(_, m)| m.eq_ignore_ascii_case("METADATA")) {
+                        w.next_word();
                         w.skip_block();
                     }
                     let (la, name) = w.word("an array name")?;
@@ -512,7 +480,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             _ => return Err(syntax(l, format!("unknown keyword {key:?}"))),
         }
     }
-    let Some((dl, kind)) = dataset else { return Err(syntax(w.line, "no DATASET in the file".into())) };
+    let Some((dl, kind)) = dataset else { return Err(syntax(w.line(), "no DATASET in the file".into())) };
     let xy = xy.ok_or_else(|| syntax(dl, "no POINTS".into()))?;
     let mut all = Cells { kind: Vec::new(), start: Vec::new(), corners: Vec::new(), line: Vec::new() };
     fn append(all: &mut Cells, (start, corners, lines): CellBlock, kind: &dyn Fn(usize) -> u8) {
@@ -563,25 +531,25 @@ type CellBlock = (Vec<usize>, Vec<i64>, Vec<usize>);
 /// A cell list: `a` cells in `b` integers (`k i1 .. ik` each), or VTK 5.1's
 /// `a` offsets and `b` connectivity entries in `OFFSETS`/`CONNECTIVITY`.
 /// Returns each cell's start in the corner list, the corners, and each cell's line.
-fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Result<CellBlock, ReadError> {
-    if w.peek().is_some_and(|(_, k)| k.eq_ignore_ascii_case("OFFSETS")) {
-        w.next();
+fn read_cells(w: &mut Tokens, text: &str, a: usize, b: usize, line: usize) -> Result<CellBlock, ReadError> {
+    if w.peek_word().is_some_and(|(_, k)| k.eq_ignore_ascii_case("OFFSETS")) {
+        w.next_word();
         w.word("the offsets type")?;
-        let (offsets, olines) = w.ints(a, "offset", text)?;
+        let (offsets, olines) = ints(w, a, "offset", text)?;
         let (lc, k) = w.word("CONNECTIVITY")?;
         if !k.eq_ignore_ascii_case("CONNECTIVITY") {
-            return Err(w.err(lc, format!("expected CONNECTIVITY, found {k:?}")));
+            return Err(w.error(lc, format!("expected CONNECTIVITY, found {k:?}")));
         }
         w.word("the connectivity type")?;
-        let (corners, clines) = w.ints(b, "point index", text)?;
+        let (corners, clines) = ints(w, b, "point index", text)?;
         if offsets.first().is_some_and(|&o| o != 0) || offsets.last().is_some_and(|&o| o as u64 != b as u64) {
-            return Err(w.err(line, format!("offsets must run from 0 to {b}")));
+            return Err(w.error(line, format!("offsets must run from 0 to {b}")));
         }
         let mut start = Vec::with_capacity(offsets.len().saturating_sub(1));
         let mut lines = Vec::with_capacity(start.capacity());
         for k in 0..offsets.len().saturating_sub(1) {
             if offsets[k + 1] < offsets[k] {
-                return Err(w.err(olines[k + 1], format!("offset {} is below the one before it", offsets[k + 1])));
+                return Err(w.error(olines[k + 1], format!("offset {} is below the one before it", offsets[k + 1])));
             }
             start.push(offsets[k] as usize);
             lines.push(clines.get(offsets[k] as usize).copied().unwrap_or(olines[k]));
@@ -596,16 +564,16 @@ fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Res
         let (l, k) = w.count("the number of points of a cell")?;
         used = used.saturating_add(k).saturating_add(1);
         if used > b {
-            return Err(w.err(l, format!("cell {c} passes the list size {b} of the header (line {line})")));
+            return Err(w.error(l, format!("cell {c} passes the list size {b} of the header (line {line})")));
         }
         start.push(corners.len());
         lines.push(l);
         for _ in 0..k {
-            corners.push(w.int("point index")?.1);
+            corners.push(int(w, "point index")?.1);
         }
     }
     if used != b {
-        return Err(w.err(w.line, format!("the cells use {used} integers, the header (line {line}) says {b}")));
+        return Err(w.error(w.line(), format!("the cells use {used} integers, the header (line {line}) says {b}")));
     }
     Ok((start, corners, lines))
 }
@@ -613,7 +581,7 @@ fn read_cells(w: &mut Words, text: &str, a: usize, b: usize, line: usize) -> Res
 /// Reads (if lepp uses it) or skips an attribute array of `n` tuples of `comps` values.
 #[allow(clippy::too_many_arguments)]
 fn attribute(
-    w: &mut Words,
+    w: &mut Tokens,
     text: &str,
     is_cell: bool,
     name: &str,
@@ -622,13 +590,13 @@ fn attribute(
     line: usize,
     arrays: &mut CellArrays,
 ) -> Result<(), ReadError> {
-    let total = times(w.file, line, comps, n, name)?;
+    let total = times(w.file(), line, comps, n, name)?;
     let slot = match (is_cell, name, comps) {
         (true, "region", 1) => &mut arrays.region,
         (true, "edge_markers", 3) => &mut arrays.edge_markers,
         _ => return w.skip(total, &format!("values of array {name}")),
     };
-    let (values, _) = w.ints(total, &format!("value of array {name}"), text)?;
+    let (values, _) = ints(w, total, &format!("value of array {name}"), text)?;
     *slot = Some((values, line));
     Ok(())
 }
@@ -693,11 +661,7 @@ impl<'a> XmlArray<'a> {
 
     /// The values, exactly `n` of them, parsed by `parse`.
     fn values<T>(&self, file: &str, n: usize, parse: impl Fn(&str) -> Option<T>) -> Result<Vec<T>, ReadError> {
-        let err = |offset: usize, message: String| ReadError::Syntax {
-            file: file.into(),
-            line: line_at(self.text, offset),
-            message,
-        };
+        let err = |offset: usize, message: String| syntax(file, line_at(self.text, offset), message);
         let mut out = Vec::with_capacity(cap(n, &self.text[self.body.clone()], 2));
         for (at, word) in self.words() {
             if out.len() == n {
@@ -739,8 +703,7 @@ impl<'a> XmlArray<'a> {
 /// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
 /// `t`-th triangle cell.
 pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
-    let err =
-        |offset: usize, message: String| ReadError::Syntax { file: file.into(), line: line_at(text, offset), message };
+    let err = |offset: usize, message: String| syntax(file, line_at(text, offset), message);
     let mut stack: Vec<String> = Vec::new();
     let mut arrays: Vec<XmlArray> = Vec::new();
     let mut piece: Option<(usize, usize, usize)> = None;
@@ -881,22 +844,19 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     for (c, &o) in offsets.iter().enumerate() {
         if o < prev {
             let line = offs.lines_of(&[c])[0];
-            return Err(ReadError::Syntax {
-                file: file.into(),
-                line,
-                message: format!("offset {o} of cell {c} is below the one before it ({prev})"),
-            });
+            return Err(syntax(file, line, format!("offset {o} of cell {c} is below the one before it ({prev})")));
         }
         start.push(prev as usize);
         prev = o;
     }
     let (total, found) = (prev as u64, conn.words().count());
     if total != found as u64 {
-        return Err(ReadError::Syntax {
-            file: file.into(),
-            line: offs.lines_of(&[nc.saturating_sub(1)])[0],
-            message: format!("the offsets end at {total}, the connectivity array has {found} values"),
-        });
+        let line = offs.lines_of(&[nc.saturating_sub(1)])[0];
+        return Err(syntax(
+            file,
+            line,
+            format!("the offsets end at {total}, the connectivity array has {found} values"),
+        ));
     }
     let corners = conn.values(file, found, integer)?;
     let line = conn.lines_of(&start);
@@ -928,31 +888,37 @@ mod tests {
         m
     }
 
-    #[test]
-    fn vtu_round_trip() {
-        let m = square();
-        let mut out = Vec::new();
-        write_vtu(&m, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        assert_same(&read_vtu("sq.vtu", &text).unwrap().mesh, &m);
-    }
+    type WriteFn = fn(&Mesh, &mut Vec<u8>) -> std::io::Result<()>;
+    type ReadFn = fn(&str, &str) -> Result<VtkMesh, ReadError>;
 
     #[test]
-    fn legacy_round_trip() {
+    fn round_trips() {
         let m = square();
-        let mut out = Vec::new();
-        write_legacy(&m, &mut out).unwrap();
-        let text = String::from_utf8(out).unwrap();
-        assert_same(&read_vtk("sq.vtk", &text).unwrap().mesh, &m);
-    }
-
-    fn assert_same(back: &Mesh, m: &Mesh) {
-        assert_eq!(back.vertices(), m.vertices());
-        for t in 0..m.num_triangles() as u32 {
-            assert_eq!(back.triangle(t), m.triangle(t));
-            assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
-            assert_eq!(back.edge_markers(t), m.edge_markers(t));
+        let formats: [(WriteFn, ReadFn); 2] = [(write_vtu, read_vtu), (write_vtk, read_vtk)];
+        for (write, read) in formats {
+            let mut out = Vec::new();
+            write(&m, &mut out).unwrap();
+            let back = read("sq", std::str::from_utf8(&out).unwrap()).unwrap().mesh;
+            assert_eq!(back.vertices(), m.vertices());
+            for t in 0..m.num_triangles() as u32 {
+                assert_eq!(back.triangle(t), m.triangle(t));
+                assert_eq!(back.triangle_marker(t), m.triangle_marker(t));
+                assert_eq!(back.edge_markers(t), m.edge_markers(t));
+            }
         }
+    }
+
+    #[test]
+    fn writes_legacy_vtk() {
+        let mut out = Vec::new();
+        write_vtk(&square(), &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        assert!(text.starts_with("# vtk DataFile Version 3.0\n"), "{text}");
+        assert!(text.contains("POINTS 4 double\n0e0 0e0 0\n1e0 0e0 0\n"), "{text}");
+        assert!(text.contains("POLYGONS 2 8\n3 0 1 2\n3 0 2 3\nCELL_DATA 2\n"), "{text}");
+        assert!(text.contains("SCALARS parent int 1\nLOOKUP_TABLE default\n0\n1\n"), "{text}");
+        assert!(text.contains("SCALARS max_angle double 1\nLOOKUP_TABLE default\n9e1\n9e1\n"), "{text}");
+        assert!(text.contains("FIELD FieldData 1\nedge_markers 3 2 int\n7 0 8\n0 9 0\nPOINT_DATA 4\n"), "{text}");
     }
 
     #[test]

@@ -18,8 +18,8 @@
 //! ```
 
 use crate::budget::{Budget, Progress, Stop, Watch};
-use crate::geometry::{self, EDGE_CORNERS};
-use crate::mesh::{Mesh, Tri, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use crate::geometry;
+use crate::mesh::{lepp_step, LeppStep, Mesh};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -68,30 +68,10 @@ pub struct MeshStatistics {
 }
 
 impl Mesh {
-    /// Local index of the longest edge of triangle `t` (admissible total order).
-    #[inline]
-    pub fn longest_edge(&self, t: u32) -> usize {
-        geometry::longest_edge(&self.points(t))
-    }
-
-    /// [`Mesh::longest_edge`] through the per-triangle cache.
-    #[inline]
-    pub(crate) fn longest_edge_cached(&mut self, t: u32) -> usize {
-        let f = self.tris[t as usize].flags;
-        let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
-        if cached != 0 {
-            return (cached - 1) as usize;
-        }
-        let e = self.longest_edge(t);
-        self.tris[t as usize].flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
-        e
-    }
-
     /// A triangle is terminal when its longest edge is a terminal edge: on the
     /// boundary, or the longest edge of the neighbour across it too (Def. 3.5).
     pub fn is_terminal(&self, t: u32) -> bool {
-        let v = self.tris[t as usize].n[self.longest_edge(t)];
-        v == NONE || self.tris[v as usize].n[self.longest_edge(v)] == t
+        matches!(lepp_step(self, t), LeppStep::Terminal { .. })
     }
 
     /// The longest-edge propagating path Lepp(t) (Def. 3.6), from `t` to the
@@ -100,13 +80,12 @@ impl Mesh {
         let mut path = vec![t];
         loop {
             let u = *path.last().unwrap_or(&t);
-            let v = self.tris[u as usize].n[self.longest_edge(u)];
-            if v == NONE {
-                return path;
-            }
-            path.push(v);
-            if self.tris[v as usize].n[self.longest_edge(v)] == u {
-                return path;
+            match lepp_step(self, u) {
+                LeppStep::Terminal { pair, .. } => {
+                    path.extend(pair.map(|(v, _)| v));
+                    return path;
+                }
+                LeppStep::Next(v) => path.push(v),
             }
         }
     }
@@ -135,7 +114,7 @@ impl Mesh {
     /// conforming (it stops between two terminal bisections), the marks not
     /// yet refined stay pending, and `stop` says which limit it was.
     pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
-        let mut marks = std::mem::take(&mut self.marks);
+        let mut marks = self.take_marks();
         self.sort_marks(&mut marks);
         let mut watch = Watch::new(budget);
         self.start_refinement();
@@ -144,23 +123,23 @@ impl Mesh {
         let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
         for (k, &t) in marks.iter().enumerate() {
-            if self.tris[t as usize].flags & FLAG_MARKED == 0 {
+            if !self.is_marked(t) {
                 continue; // split indirectly already
             }
             run.processed += 1;
             run.lepp_star = 0;
             if let Err(stop) = self.refine_target(t, &mut run, &mut watch) {
                 (stats.complete, stats.stop) = (false, stop);
-                self.marks =
-                    marks[k..].iter().copied().filter(|&u| self.tris[u as usize].flags & FLAG_MARKED != 0).collect();
+                let left = marks[k..].iter().copied().filter(|&u| self.is_marked(u)).collect();
+                self.restore_marks(left);
                 break;
             }
             lepp_star_total += run.lepp_star;
         }
         // A target stopped half-way is not counted as processed.
         stats.processed = run.processed - usize::from(!stats.complete);
-        stats.bisections = self.tris.len() - self.triangle_base as usize;
-        stats.new_vertices = self.vertices.len() - self.vertex_base as usize;
+        stats.bisections = self.num_triangles() - self.previous_num_triangles();
+        stats.new_vertices = self.num_vertices() - self.previous_num_vertices();
         stats.max_lepp_length = run.max_depth;
         if stats.processed > 0 {
             stats.avg_lepp_star = lepp_star_total as f64 / stats.processed as f64;
@@ -182,9 +161,9 @@ impl Mesh {
     /// flags; few: a sort), then, from [`SPATIAL_ORDER_MIN`] marks on, cell
     /// by cell (see [`Mesh::order_by_cells`]).
     fn sort_marks(&self, marks: &mut Vec<u32>) {
-        if marks.len() > self.tris.len() / 8 {
+        if marks.len() > self.num_triangles() / 8 {
             marks.clear();
-            marks.extend((0..self.tris.len() as u32).filter(|&t| self.tris[t as usize].flags & FLAG_MARKED != 0));
+            marks.extend((0..self.num_triangles() as u32).filter(|&t| self.is_marked(t)));
         } else {
             marks.sort_unstable();
             marks.dedup();
@@ -206,17 +185,9 @@ impl Mesh {
     /// for the box cost 15 % (all of the 250k mesh marked) and 13 % (10 %
     /// marked) more L1 data misses.
     fn order_by_cells(&self, marks: &mut Vec<u32>) {
-        let at = |t: u32| self.vertices[self.tris[t as usize].v[0] as usize];
+        let at = |t: u32| self.vertex(self.triangle(t)[0]);
         let bbox = geometry::bounding_box(marks.iter().step_by(16).map(|&t| at(t)));
         geometry::snake_sort(marks, at, bbox);
-    }
-
-    /// Resets the parent records: the current mesh becomes "the previous mesh".
-    fn start_refinement(&mut self) {
-        self.triangle_base = self.tris.len() as u32;
-        self.vertex_base = self.vertices.len() as u32;
-        self.new_triangle_parents.clear();
-        self.new_vertex_parents.clear();
     }
 
     /// Grows the arrays once, to about what `targets` need, instead of
@@ -226,19 +197,12 @@ impl Mesh {
     /// at 10 %, 3.0 below 3 % (targets far apart share no Lepp); half as
     /// many new vertices.
     fn reserve_for(&mut self, targets: usize, watch: &Watch) {
-        let density = (targets as f64 / self.tris.len().max(1) as f64).min(1.0);
+        let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
         let tris = (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize;
         // Never past the budget's limits: memory stays bounded by the budget.
         let (room_t, room_v) = watch.headroom(self);
         let (tris, verts) = (tris.min(room_t), tris.div_ceil(2).min(room_v));
-        if self.tris.capacity() - self.tris.len() < tris {
-            self.tris.reserve_exact(tris);
-            self.new_triangle_parents.reserve_exact(tris);
-        }
-        if self.vertices.capacity() - self.vertices.len() < verts {
-            self.vertices.reserve_exact(verts);
-            self.new_vertex_parents.reserve_exact(verts);
-        }
+        self.reserve_exact(tris, verts);
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
@@ -247,19 +211,12 @@ impl Mesh {
         run.stack.push(t);
         while let Some(&u) = run.stack.last() {
             run.max_depth = run.max_depth.max(run.stack.len());
-            let e = self.longest_edge_cached(u);
-            let v = self.tris[u as usize].n[e];
-            if v == NONE {
-                self.bisect_terminal(u, e, None, run, watch)?;
-                run.stack.pop();
-                continue;
-            }
-            let f = self.longest_edge_cached(v);
-            if self.tris[v as usize].n[f] == u {
-                self.bisect_terminal(u, e, Some((v, f)), run, watch)?;
-                run.stack.pop();
-            } else {
-                run.stack.push(v);
+            match lepp_step(&mut *self, u) {
+                LeppStep::Terminal { e, pair } => {
+                    self.bisect_terminal(u, e, pair, run, watch)?;
+                    run.stack.pop();
+                }
+                LeppStep::Next(v) => run.stack.push(v),
             }
         }
         Ok(())
@@ -282,14 +239,14 @@ impl Mesh {
         watch.tick(|| run.progress(self))?;
         // Corners are loaded once here and handed to the splits.
         let (c, a, b) = self.corners(u, e);
-        let [pc, pa, pb] = [c, a, b].map(|i| self.vertices[i as usize]);
+        let [pc, pa, pb] = [c, a, b].map(|i| self.vertex(i));
         let p = midpoint(pa, pb);
         if !clean_split(pc, pa, pb, p) {
             return Err(Stop::Precision);
         }
         let pd = match v {
             Some((v, f)) => {
-                let pd = self.vertices[self.tris[v as usize].v[f] as usize];
+                let pd = self.vertex(self.triangle(v)[f]);
                 if !clean_split(pd, pb, pa, p) {
                     return Err(Stop::Precision);
                 }
@@ -298,24 +255,8 @@ impl Mesh {
             None => pc,
         };
         self.make_room(new_triangles, 1, watch);
-        let m = self.vertices.len() as u32;
-        self.vertices.push(p);
-        self.new_vertex_parents.push([a.min(b), a.max(b)]);
-        let (u1, u2) = (u, self.split_at(u, e, m, [pc, pa, pb, p], run));
-        match v {
-            None => {
-                self.tris[u1 as usize].n[0] = NONE;
-                self.tris[u2 as usize].n[0] = NONE;
-            }
-            Some((v, f)) => {
-                // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
-                let (v1, v2) = (v, self.split_at(v, f, m, [pd, pb, pa, p], run));
-                self.tris[u1 as usize].n[0] = v2;
-                self.tris[v2 as usize].n[0] = u1;
-                self.tris[u2 as usize].n[0] = v1;
-                self.tris[v1 as usize].n[0] = u2;
-            }
-        }
+        let m = self.push_vertex(p, [a, b]);
+        run.lepp_star += self.split_terminal(u, e, v, m, [pc, pa, pb, p], pd).first_splits;
         Ok(())
     }
 
@@ -323,82 +264,7 @@ impl Mesh {
     /// (see [`clean_split`]).
     pub(crate) fn splits_cleanly(&self, t: u32, e: usize, p: [f64; 2]) -> bool {
         let (c, a, b) = self.corners(t, e);
-        clean_split(self.vertices[c as usize], self.vertices[a as usize], self.vertices[b as usize], p)
-    }
-
-    /// Corners `(c, a, b)` of triangle `t` named from its edge `e = ab`.
-    #[inline]
-    fn corners(&self, t: u32, e: usize) -> (u32, u32, u32) {
-        let v = self.tris[t as usize].v;
-        (v[e], v[EDGE_CORNERS[e][0]], v[EDGE_CORNERS[e][1]])
-    }
-
-    /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
-    /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended and its
-    /// index returned. Local edge 0 of both children is the half of `ab`; the
-    /// caller links it.
-    pub(crate) fn split(&mut self, t: u32, e: usize, m: u32, run: &mut Run) -> u32 {
-        let (c, a, b) = self.corners(t, e);
-        let pts = [c, a, b, m].map(|i| self.vertices[i as usize]);
-        self.split_at(t, e, m, pts, run)
-    }
-
-    /// [`Mesh::split`] with the coordinates of `c, a, b, m` already at hand.
-    #[inline]
-    fn split_at(&mut self, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4], run: &mut Run) -> u32 {
-        // One copy per edge, so that the corner indices are constants.
-        match e {
-            0 => self.split_edge::<0>(t, m, pts, run),
-            1 => self.split_edge::<1>(t, m, pts, run),
-            _ => self.split_edge::<2>(t, m, pts, run),
-        }
-    }
-
-    /// [`Mesh::split_at`] for edge `E`.
-    #[inline]
-    fn split_edge<const E: usize>(&mut self, t: u32, m: u32, [pc, pa, pb, pm]: [[f64; 2]; 4], run: &mut Run) -> u32 {
-        let ti = t as usize;
-        let [ic, ia, ib] = [E, EDGE_CORNERS[E][0], EDGE_CORNERS[E][1]];
-        let old = self.tris[ti];
-        let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
-        let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
-        let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
-        // Halves of a constrained edge stay constrained; the new edge cm is not.
-        let bit = |i: usize| (old.constrained >> i) & 1;
-        let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
-        let t2 = self.tris.len() as u32;
-        // An input triangle of this call is bisected for the first time when
-        // all its corners are old: every split leaves a new vertex in the
-        // record that keeps the index, so no flag (and no reset) is needed.
-        if t < self.triangle_base && [c, a, b].iter().all(|&x| x < self.vertex_base) {
-            run.lepp_star += 1;
-        }
-        let parent = self.triangle_parent(t);
-        // The corners are at hand: fill the children's longest-edge cache
-        // now rather than fetch the vertices again on a later visit.
-        let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
-        self.tris[ti] = Tri {
-            v: [c, a, m],
-            n: [NONE, t2, n_ca],
-            mk: [m_ab, 0, m_ca],
-            region: old.region,
-            flags: l1,
-            constrained: c_ab | c_ca << 2,
-        };
-        self.tris.push(Tri {
-            v: [c, m, b],
-            n: [NONE, n_bc, t],
-            mk: [m_ab, m_bc, 0],
-            region: old.region,
-            flags: l2,
-            constrained: c_ab | c_bc << 1,
-        });
-        self.new_triangle_parents.push(parent);
-        if n_bc != NONE {
-            let j = self.shared_edge(n_bc, t);
-            self.tris[n_bc as usize].n[j] = t2;
-        }
-        t2
+        clean_split(self.vertex(c), self.vertex(a), self.vertex(b), p)
     }
 }
 
@@ -447,6 +313,7 @@ impl Run {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::EDGE_CORNERS;
 
     fn two_triangles() -> Mesh {
         let v = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]];

@@ -157,26 +157,8 @@ impl Mesh {
     /// that a budget bounds the memory as well as the counts.
     #[inline]
     pub(crate) fn make_room(&mut self, triangles: usize, vertices: usize, watch: &Watch) {
-        if self.tris.len() + triangles > self.tris.capacity()
-            || self.vertices.len() + vertices > self.vertices.capacity()
-        {
-            self.grow(triangles, vertices, watch);
-        }
-    }
-
-    #[cold]
-    fn grow(&mut self, triangles: usize, vertices: usize, watch: &Watch) {
-        let (room_t, room_v) = watch.headroom(self);
-        let more = |len: usize, need: usize, room: usize| len.max(need).min(room).max(need);
-        if self.tris.len() + triangles > self.tris.capacity() {
-            let extra = more(self.tris.len(), triangles, room_t);
-            self.tris.reserve_exact(extra);
-            self.new_triangle_parents.reserve_exact(extra);
-        }
-        if self.vertices.len() + vertices > self.vertices.capacity() {
-            let extra = more(self.vertices.len(), vertices, room_v);
-            self.vertices.reserve_exact(extra);
-            self.new_vertex_parents.reserve_exact(extra);
+        if !self.has_room(triangles, vertices) {
+            self.grow(triangles, vertices, watch.headroom(self));
         }
     }
 }

@@ -18,7 +18,7 @@
 
 use crate::error::PslgError;
 use crate::geometry::{bounding_box, snake_cells, EDGE_CORNERS};
-use crate::mesh::{Mesh, Tri, NONE};
+use crate::mesh::{Mesh, NONE};
 use crate::predicates::{incircle, orient2d};
 use crate::pslg::Pslg;
 use spade::handles::FixedVertexHandle;
@@ -60,7 +60,7 @@ impl Mesh {
         let mut removed = vec![KEPT; mesh.num_triangles()];
         if !hull_domain {
             let seeds: Vec<u32> = (0..mesh.num_triangles() as u32)
-                .filter(|&t| (0..3).any(|i| mesh.tris[t as usize].n[i] == NONE && !mesh.is_constrained(t, i)))
+                .filter(|&t| (0..3).any(|i| mesh.neighbor(t, i) == NONE && !mesh.is_constrained(t, i)))
                 .collect();
             mesh.flood(&seeds, &mut removed, EXTERIOR, KEPT);
             if removed.iter().all(|&r| r != KEPT) {
@@ -87,10 +87,10 @@ impl Mesh {
             mesh.assign_region(t, r.id, &removed, &mut region);
             mesh.set_region_max_area(r.id, r.max_area);
         }
-        for (t, r) in mesh.tris.iter_mut().zip(&region) {
-            t.region = *r;
+        for (t, &r) in region.iter().enumerate() {
+            mesh.set_region(t as u32, r);
         }
-        mesh.keep_only(&removed);
+        mesh.retain_triangles(&removed.iter().map(|&r| r == KEPT).collect::<Vec<bool>>());
         mesh.order_canonically();
         Ok(mesh)
     }
@@ -100,15 +100,16 @@ impl Mesh {
     fn flag_segments(&mut self, pslg: &Pslg) {
         let segments = SegmentRows::new(pslg);
         let hull = pslg.convex_hull || pslg.segments.is_empty();
-        for t in 0..self.tris.len() {
+        for t in 0..self.num_triangles() as u32 {
             for (i, c) in EDGE_CORNERS.iter().enumerate() {
-                let v = self.tris[t].v;
+                let v = self.triangle(t);
                 let seg = segments.find(v[c[0]], v[c[1]]);
                 if let Some(s) = seg {
-                    self.tris[t].mk[i] = pslg.marker(s);
+                    // Each side of the edge is visited: both get the marker.
+                    self.set_edge_marker_one_side(t, i, pslg.marker(s));
                 }
-                if seg.is_some() || (hull && self.tris[t].n[i] == NONE) {
-                    self.set_constrained(t as u32, i, true);
+                if seg.is_some() || (hull && self.neighbor(t, i) == NONE) {
+                    self.set_constrained(t, i, true);
                 }
             }
         }
@@ -123,7 +124,7 @@ impl Mesh {
         }
         while let Some(t) = stack.pop() {
             for i in 0..3 {
-                let n = self.tris[t as usize].n[i];
+                let n = self.neighbor(t, i);
                 if n != NONE && !self.is_constrained(t, i) && state[n as usize] == free {
                     state[n as usize] = tag;
                     stack.push(n);
@@ -143,29 +144,6 @@ impl Mesh {
         }
     }
 
-    /// Drops the removed triangles, renumbering the rest in order.
-    fn keep_only(&mut self, removed: &[u8]) {
-        let mut new_index = vec![NONE; self.tris.len()];
-        let mut k = 0u32;
-        for (t, &r) in removed.iter().enumerate() {
-            if r == KEPT {
-                new_index[t] = k;
-                k += 1;
-            }
-        }
-        let old = std::mem::take(&mut self.tris);
-        self.tris = old
-            .into_iter()
-            .zip(removed)
-            .filter(|(_, &r)| r == KEPT)
-            .map(|(mut tri, _)| {
-                tri.n = tri.n.map(|n| if n == NONE { NONE } else { new_index[n as usize] });
-                tri
-            })
-            .collect();
-        self.triangle_base = self.tris.len() as u32;
-    }
-
     /// Makes the choice among the constrained Delaunay triangulations of
     /// cocircular points canonical: an unconstrained edge whose quadrilateral
     /// is cocircular (exact incircle 0) is flipped when the perturbed test
@@ -179,7 +157,7 @@ impl Mesh {
         for t in 0..self.num_triangles() as u32 {
             for i in 0..3 {
                 // Each edge once from the scan; edges a flip changes from the stack.
-                let n = self.tris[t as usize].n[i];
+                let n = self.neighbor(t, i);
                 if n == NONE || n < t {
                     continue;
                 }
@@ -198,14 +176,14 @@ impl Mesh {
     /// Delaunay for the perturbed points.
     #[inline]
     fn must_flip_canonically(&self, t: u32, i: usize) -> bool {
-        let r = &self.tris[t as usize];
-        let u = r.n[i];
+        let u = self.neighbor(t, i);
         if u == NONE || self.is_constrained(t, i) {
             return false;
         }
-        let d = self.tris[u as usize].v[self.shared_edge(u, t)];
-        let p = |k: usize| self.vertices[r.v[(i + k) % 3] as usize];
-        let (a, b, c, d) = (p(0), p(1), p(2), self.vertices[d as usize]);
+        let v = self.triangle(t);
+        let d = self.triangle(u)[self.shared_edge(u, t)];
+        let p = |k: usize| self.vertex(v[(i + k) % 3]);
+        let (a, b, c, d) = (p(0), p(1), p(2), self.vertex(d));
         let det = incircle(a, b, c, d);
         det > 0.0 || (det == 0.0 && perturbed_incircle(a, b, c, d) > 0.0)
     }
@@ -218,25 +196,27 @@ impl Mesh {
     /// (a directed edge belongs to one triangle, so the order is total).
     fn order_canonically(&mut self) {
         let n = self.num_triangles();
-        let rotated: Vec<Tri> = self
-            .tris
-            .iter()
-            .map(|r| {
-                r.rotated(if r.v[0] < r.v[1] {
-                    if r.v[0] < r.v[2] {
+        // The corner with the smallest vertex index, and the triangle's
+        // first two corners from it (the key within a cell).
+        let (rotation, first): (Vec<u8>, Vec<(u32, u32)>) = self
+            .triangles()
+            .map(|v| {
+                let k = if v[0] < v[1] {
+                    if v[0] < v[2] {
                         0
                     } else {
                         2
                     }
-                } else if r.v[1] < r.v[2] {
+                } else if v[1] < v[2] {
                     1
                 } else {
                     2
-                })
+                };
+                (k as u8, (v[k], v[(k + 1) % 3]))
             })
-            .collect();
-        let (cells, cell) = snake_cells(n, bounding_box(self.vertices.iter().copied()));
-        let keys: Vec<u32> = rotated.iter().map(|r| cell(self.vertices[r.v[0] as usize])).collect();
+            .unzip();
+        let (cells, cell) = snake_cells(n, bounding_box(self.vertices().iter().copied()));
+        let keys: Vec<u32> = first.iter().map(|&(v, _)| cell(self.vertex(v))).collect();
         let mut start = vec![0u32; cells * cells + 1];
         for &k in &keys {
             start[k as usize + 1] += 1;
@@ -251,23 +231,9 @@ impl Mesh {
             fill[k as usize] += 1;
         }
         for c in 0..cells * cells {
-            order[start[c] as usize..start[c + 1] as usize].sort_unstable_by_key(|&t| {
-                let v = rotated[t as usize].v;
-                (v[0], v[1])
-            });
+            order[start[c] as usize..start[c + 1] as usize].sort_unstable_by_key(|&t| first[t as usize]);
         }
-        let mut new_index = vec![NONE; n];
-        for (k, &t) in order.iter().enumerate() {
-            new_index[t as usize] = k as u32;
-        }
-        self.tris = order
-            .iter()
-            .map(|&t| {
-                let mut tri = rotated[t as usize];
-                tri.n = tri.n.map(|x| if x == NONE { NONE } else { new_index[x as usize] });
-                tri
-            })
-            .collect();
+        self.permute_triangles(&order, &rotation);
     }
 }
 

@@ -3,9 +3,9 @@
 //! the exact incircle test. No point location: the caller always knows where
 //! the point goes. Constrained edges are never flipped.
 //!
-//! An edge is split with [`Mesh::split`], the very step Lepp-Bisection uses,
-//! so markers and constrained bits of the halves are kept the same way. A
-//! flip of the shared edge `bc` of `t(a, b, c)` and `u(d, c, b)`:
+//! An edge is split with the very step Lepp-Bisection uses (the mesh's
+//! `split_terminal`), so markers and constrained bits of the halves are kept
+//! the same way. A flip of the shared edge `bc` of `t(a, b, c)` and `u(d, c, b)`:
 //!
 //! ```text
 //!        a                a
@@ -17,14 +17,12 @@
 //!        d                d
 //! ```
 
-use crate::bisection::Run;
-use crate::mesh::{Mesh, Tri, FLAG_MARKED, LONGEST_MASK, MAX_ENTITIES, NONE};
+use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::{incircle, orient2d};
 
 /// Scratch state of a sequence of insertions.
 #[derive(Default)]
 pub(crate) struct Inserter {
-    pub(crate) run: Run,
     stack: Vec<u32>,
     /// Triangles created or changed by the last insertion; after it, all of
     /// them are incident to the new vertex.
@@ -36,66 +34,21 @@ impl Mesh {
     /// The corners of `t` rotated to start at corner `k` (still counter-clockwise).
     #[inline]
     fn points_from(&self, t: u32, k: usize) -> [[f64; 2]; 3] {
-        let v = self.tris[t as usize].v;
-        [0, 1, 2].map(|s| self.vertices[v[(k + s) % 3] as usize])
+        let v = self.triangle(t);
+        [0, 1, 2].map(|s| self.vertex(v[(k + s) % 3]))
     }
 
     /// Whether the unconstrained edge `i` of `t` fails the Delaunay test: the
     /// neighbour's far vertex lies strictly inside `t`'s circumcircle.
     #[inline]
     fn must_flip(&self, t: u32, i: usize) -> bool {
-        let u = self.tris[t as usize].n[i];
+        let u = self.neighbor(t, i);
         if u == NONE || self.is_constrained(t, i) {
             return false;
         }
-        let d = self.tris[u as usize].v[self.shared_edge(u, t)];
+        let d = self.triangle(u)[self.shared_edge(u, t)];
         let [a, b, c] = self.points_from(t, i);
-        incircle(a, b, c, self.vertices[d as usize]) > 0.0
-    }
-
-    /// Flips edge `i` of `t` (unconstrained, interior, and failing the
-    /// incircle test, so the quadrilateral is strictly convex). Both
-    /// triangles keep their indices; returns the neighbour's.
-    pub(crate) fn flip(&mut self, t: u32, i: usize) -> u32 {
-        let u = self.tris[t as usize].n[i];
-        let j = self.shared_edge(u, t);
-        let (tt, uu) = (self.tris[t as usize], self.tris[u as usize]);
-        let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
-        let (a, b, c, d) = (tt.v[i], tt.v[i1], tt.v[i2], uu.v[j]);
-        debug_assert_eq!((uu.v[j1], uu.v[j2]), (c, b));
-        debug_assert_eq!(tt.region, uu.region, "an edge between regions must be constrained");
-        let bit = |r: &Tri, k: usize| (r.constrained >> k) & 1;
-        // The cached longest edge no longer applies; marks are meaningless now.
-        let flags = |f: u8| f & !(LONGEST_MASK | FLAG_MARKED);
-        self.tris[t as usize] = Tri {
-            v: [a, b, d],
-            n: [uu.n[j1], u, tt.n[i2]],
-            mk: [uu.mk[j1], 0, tt.mk[i2]],
-            region: tt.region,
-            flags: flags(tt.flags),
-            constrained: bit(&uu, j1) | bit(&tt, i2) << 2,
-        };
-        self.tris[u as usize] = Tri {
-            v: [d, c, a],
-            n: [tt.n[i1], t, uu.n[j2]],
-            mk: [tt.mk[i1], 0, uu.mk[j2]],
-            region: uu.region,
-            flags: flags(uu.flags),
-            constrained: bit(&tt, i1) | bit(&uu, j2) << 2,
-        };
-        // Edge bd moved from u to t, edge ca from t to u.
-        self.relink(uu.n[j1], u, t);
-        self.relink(tt.n[i1], t, u);
-        u
-    }
-
-    /// Makes `n`'s link to `old` point to `new` (nothing for a boundary).
-    #[inline]
-    fn relink(&mut self, n: u32, old: u32, new: u32) {
-        if n != NONE {
-            let k = self.shared_edge(n, old);
-            self.tris[n as usize].n[k] = new;
-        }
+        incircle(a, b, c, self.vertex(d)) > 0.0
     }
 
     /// Lawson flips around the new vertex `m`, starting from the triangles
@@ -104,7 +57,7 @@ impl Mesh {
     /// are tested in turn.
     fn legalize(&mut self, m: u32, ins: &mut Inserter) {
         while let Some(x) = ins.stack.pop() {
-            let Some(k) = self.tris[x as usize].v.iter().position(|&v| v == m) else { continue };
+            let Some(k) = self.triangle(x).iter().position(|&v| v == m) else { continue };
             if self.must_flip(x, k) {
                 let y = self.flip(x, k);
                 ins.flips += 1;
@@ -114,47 +67,28 @@ impl Mesh {
         }
     }
 
-    /// Appends vertex `p`, born on the edge `parents` (bookkeeping only).
-    fn push_vertex(&mut self, p: [f64; 2], parents: [u32; 2]) -> u32 {
-        let m = self.vertices.len() as u32;
-        self.vertices.push(p);
-        self.new_vertex_parents.push([parents[0].min(parents[1]), parents[0].max(parents[1])]);
-        m
-    }
-
     /// Inserts `p`, a point of edge `e` of `t` (its midpoint, or a point
     /// exactly on it), splitting `t` and its neighbour, then restores the
     /// constrained Delaunay property. `None` (mesh untouched) when a child
     /// would not be counter-clockwise or the index limit would be passed.
     pub(crate) fn insert_on_edge(&mut self, t: u32, e: usize, p: [f64; 2], ins: &mut Inserter) -> Option<u32> {
         let finite = p[0].is_finite() && p[1].is_finite();
-        if !finite || self.tris.len() + 2 > MAX_ENTITIES || self.vertices.len() + 1 > MAX_ENTITIES {
+        if !finite || self.num_triangles() + 2 > MAX_ENTITIES || self.num_vertices() + 1 > MAX_ENTITIES {
             return None;
         }
-        let v = self.tris[t as usize].n[e];
-        let f = (v != NONE).then(|| self.shared_edge(v, t));
-        if !self.splits_cleanly(t, e, p) || f.is_some_and(|f| !self.splits_cleanly(v, f, p)) {
+        let v = self.neighbor(t, e);
+        let pair = (v != NONE).then(|| (v, self.shared_edge(v, t)));
+        if !self.splits_cleanly(t, e, p) || pair.is_some_and(|(v, f)| !self.splits_cleanly(v, f, p)) {
             return None;
         }
-        let tri = self.tris[t as usize].v;
-        let m = self.push_vertex(p, [tri[(e + 1) % 3], tri[(e + 2) % 3]]);
-        let (u1, u2) = (t, self.split(t, e, m, &mut ins.run));
+        let (c, a, b) = self.corners(t, e);
+        let pd = pair.map_or([0.0; 2], |(v, f)| self.vertex(self.triangle(v)[f]));
+        let m = self.push_vertex(p, [a, b]);
+        let split = self.split_terminal(t, e, pair, m, [self.vertex(c), self.vertex(a), self.vertex(b), p], pd);
         ins.changed.clear();
-        ins.changed.extend([u1, u2]);
-        match f {
-            None => {
-                self.tris[u1 as usize].n[0] = NONE;
-                self.tris[u2 as usize].n[0] = NONE;
-            }
-            Some(f) => {
-                // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
-                let (v1, v2) = (v, self.split(v, f, m, &mut ins.run));
-                self.tris[u1 as usize].n[0] = v2;
-                self.tris[v2 as usize].n[0] = u1;
-                self.tris[u2 as usize].n[0] = v1;
-                self.tris[v1 as usize].n[0] = u2;
-                ins.changed.extend([v1, v2]);
-            }
+        ins.changed.extend([t, split.u2]);
+        if let (Some((v1, _)), Some(v2)) = (pair, split.v2) {
+            ins.changed.extend([v1, v2]);
         }
         ins.stack.clear();
         ins.stack.extend_from_slice(&ins.changed);
@@ -171,7 +105,7 @@ impl Mesh {
         if !(p[0].is_finite() && p[1].is_finite()) {
             return None;
         }
-        let u = self.tris[t as usize].n[e];
+        let u = self.neighbor(t, e);
         let [c, a, b] = self.points_from(t, e);
         let side = orient2d(a, b, p);
         if side == 0.0 {
@@ -183,11 +117,12 @@ impl Mesh {
             return None;
         }
         let [_, x, y] = self.points_from(host, k);
-        let apex = self.vertices[self.tris[host as usize].v[k] as usize];
+        let apex = self.vertex(self.triangle(host)[k]);
         if orient2d(y, apex, p) <= 0.0 || orient2d(apex, x, p) <= 0.0 || orient2d(x, y, p) <= 0.0 {
             return None;
         }
-        let parents = [self.tris[host as usize].v[(k + 1) % 3], self.tris[host as usize].v[(k + 2) % 3]];
+        let v = self.triangle(host);
+        let parents = [v[(k + 1) % 3], v[(k + 2) % 3]];
         Some(self.split_in_three(host, p, parents, ins))
     }
 
@@ -195,25 +130,7 @@ impl Mesh {
     /// index `t`), `(b, c, p)` and `(c, a, p)` (appended), then flips.
     fn split_in_three(&mut self, t: u32, p: [f64; 2], parents: [u32; 2], ins: &mut Inserter) -> u32 {
         let m = self.push_vertex(p, parents);
-        let old = self.tris[t as usize];
-        let [a, b, c] = old.v;
-        let (t2, t3) = (self.tris.len() as u32, self.tris.len() as u32 + 1);
-        let bit = |k: usize| ((old.constrained >> k) & 1) << 2;
-        let child = |v: [u32; 3], n: [u32; 3], k: usize, flags: u8| Tri {
-            v,
-            n,
-            mk: [0, 0, old.mk[k]],
-            region: old.region,
-            flags,
-            constrained: bit(k),
-        };
-        self.tris[t as usize] = child([a, b, m], [t2, t3, old.n[2]], 2, old.flags & !(LONGEST_MASK | FLAG_MARKED));
-        self.tris.push(child([b, c, m], [t3, t, old.n[0]], 0, 0));
-        self.tris.push(child([c, a, m], [t, t2, old.n[1]], 1, 0));
-        let parent = self.triangle_parent(t);
-        self.new_triangle_parents.extend([parent, parent]);
-        self.relink(old.n[0], t, t2);
-        self.relink(old.n[1], t, t3);
+        let (t2, t3) = self.split_in_three_at(t, m);
         ins.changed.clear();
         ins.changed.extend([t, t2, t3]);
         ins.stack.clear();
@@ -227,9 +144,9 @@ impl Mesh {
     /// A Delaunay mesh costs one incircle test per edge.
     pub(crate) fn make_delaunay(&mut self) -> usize {
         let mut stack: Vec<(u32, u8)> = Vec::new();
-        for t in 0..self.tris.len() as u32 {
+        for t in 0..self.num_triangles() as u32 {
             for i in 0..3u8 {
-                let n = self.tris[t as usize].n[i as usize];
+                let n = self.neighbor(t, i as usize);
                 if n != NONE && n > t {
                     stack.push((t, i));
                 }
@@ -248,7 +165,7 @@ impl Mesh {
 
     /// Whether every unconstrained interior edge is locally Delaunay (exact).
     pub fn is_constrained_delaunay(&self) -> bool {
-        (0..self.tris.len() as u32).all(|t| (0..3).all(|i| !self.must_flip(t, i)))
+        (0..self.num_triangles() as u32).all(|t| (0..3).all(|i| !self.must_flip(t, i)))
     }
 }
 

@@ -199,6 +199,14 @@ pub fn signed_area(p: &[[f64; 2]; 3]) -> f64 {
     0.5 * ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]))
 }
 
+/// The cosine of a triangle's angle opposite the edge of squared length
+/// `a2`, the other two edges' squared lengths `b2`, `c2` (law of cosines; a
+/// measurement without trigonometry).
+#[inline]
+pub(crate) fn cos_angle(a2: f64, b2: f64, c2: f64) -> f64 {
+    (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()))
+}
+
 /// Interior angle at each corner, in radians, from the law of cosines via
 /// `atan2` (accurate also for needle-like triangles).
 #[inline]

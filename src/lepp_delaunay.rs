@@ -34,8 +34,8 @@
 use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::delaunay::Inserter;
 use crate::error::MeshError;
-use crate::geometry::{dist2, edges_by_length, min_angle, signed_area, EDGE_CORNERS};
-use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
+use crate::geometry::{cos_angle, dist2, edges_by_length, min_angle, signed_area, EDGE_CORNERS};
+use crate::mesh::{lepp_step, LeppStep, Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::midpoint;
 use std::collections::{BinaryHeap, HashMap};
 
@@ -238,7 +238,7 @@ impl<'u> Criteria<'u> {
         let cos_theta =
             if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
         let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
-        let regions = mesh.region_area.clone();
+        let regions = mesh.region_areas().to_vec();
         // Region bounds are only ever stored when positive (set_region_max_area).
         let no_size = max_area == f64::INFINITY && regions.is_empty() && user.is_none();
         Criteria { cos_theta, max_area, regions, user, no_size }
@@ -268,6 +268,7 @@ impl<'u> Criteria<'u> {
         } else {
             (z, x, y)
         };
+        // cos_angle(a2, b2, c2) > cos θ, without the division.
         b2 + c2 - a2 > 2.0 * self.cos_theta * (b2.sqrt() * c2.sqrt())
     }
 
@@ -394,7 +395,7 @@ impl Mesh {
         let mut r = Refiner::new(self, params, Watch::new(budget), criterion);
         r.stats.newly_constrained_edges = newly;
         r.stats.flips = flips;
-        for t in (0..self.tris.len() as u32).rev() {
+        for t in (0..self.num_triangles() as u32).rev() {
             if self.is_bad(t, &r.crit) {
                 r.push(self, t);
             }
@@ -404,7 +405,7 @@ impl Mesh {
             if r.stopped {
                 break;
             }
-            if self.tris[e.t as usize].v == e.v {
+            if self.triangle(e.t) == e.v {
                 r.stats.processed += 1;
                 self.process(e.t, &mut r);
             }
@@ -418,14 +419,15 @@ impl Mesh {
     /// regions; returns how many were not constrained yet.
     fn constrain_features(&mut self) -> usize {
         let mut count = 0;
-        for t in 0..self.tris.len() {
+        for t in 0..self.num_triangles() as u32 {
             for i in 0..3 {
-                let n = self.tris[t].n[i];
+                let n = self.neighbor(t, i);
                 let feature =
-                    n == NONE || self.tris[t].mk[i] != 0 || self.tris[n as usize].region != self.tris[t].region;
-                if feature && self.tris[t].constrained & (1 << i) == 0 {
-                    self.tris[t].constrained |= 1 << i;
-                    count += usize::from(n == NONE || (n as usize) > t);
+                    n == NONE || self.edge_markers(t)[i] != 0 || self.triangle_marker(n) != self.triangle_marker(t);
+                if feature && !self.is_constrained(t, i) {
+                    // Both sides at once: the other side is then not counted again.
+                    self.set_constrained(t, i, true);
+                    count += 1;
                 }
             }
         }
@@ -434,14 +436,14 @@ impl Mesh {
 
     fn is_bad(&self, t: u32, crit: &Criteria) -> bool {
         let p = self.points(t);
-        crit.angle_bad(&p) || crit.area_bad(&p, self.tris[t as usize].region)
+        crit.angle_bad(&p) || crit.area_bad(&p, self.triangle_marker(t))
     }
 
     /// Algorithm 3.4, lines 4-12, for one target.
     fn process(&mut self, t: u32, r: &mut Refiner) {
         let p = self.points(t);
         let angle_bad = r.crit.angle_bad(&p);
-        let angle_only = angle_bad && !r.crit.area_bad(&p, self.tris[t as usize].region);
+        let angle_only = angle_bad && !r.crit.area_bad(&p, self.triangle_marker(t));
         let [l, mid, short] = edges_by_length(&p);
         if angle_only && r.corners.hopeless(self, t, [l, mid, short]) {
             return;
@@ -452,9 +454,9 @@ impl Mesh {
                 return;
             }
         }
-        let v = self.tris[t as usize].v;
+        let v = self.triangle(t);
         let mut steps = 0;
-        while self.tris[t as usize].v == v && !r.stopped && steps < MAX_STEPS_PER_TARGET {
+        while self.triangle(t) == v && !r.stopped && steps < MAX_STEPS_PER_TARGET {
             steps += 1;
             let (ti, ei) = self.lepp_terminal(t);
             let choice = match self.cycle_triangle(ti, ei, &r.params, &r.crit) {
@@ -477,16 +479,10 @@ impl Mesh {
     fn lepp_terminal(&mut self, t: u32) -> (u32, usize) {
         let mut u = t;
         loop {
-            let e = self.longest_edge_cached(u);
-            let v = self.tris[u as usize].n[e];
-            if v == NONE {
-                return (u, e);
+            match lepp_step(&mut *self, u) {
+                LeppStep::Terminal { e, .. } => return (u, e),
+                LeppStep::Next(v) => u = v,
             }
-            let f = self.longest_edge_cached(v);
-            if self.tris[v as usize].n[f] == u {
-                return (u, e);
-            }
-            u = v;
         }
     }
 
@@ -506,7 +502,7 @@ impl Mesh {
         if self.is_constrained(ti, ei) {
             return None;
         }
-        let tj = self.tris[ti as usize].n[ei];
+        let tj = self.neighbor(ti, ei);
         [ti, tj].into_iter().filter(|&t| t != NONE).find_map(|t| {
             let p = self.points(t);
             if !crit.angle_bad(&p) {
@@ -518,10 +514,10 @@ impl Mesh {
             let len2 = |e: usize| dist2(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
             let (a2, b2, c2) = (len2(short), len2(mid), len2(l));
             let obtuse = c2 > a2 + b2;
-            let cos_min = (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()));
+            let cos_min = cos_angle(a2, b2, c2);
             let risky = obtuse
                 && cos_min < CYCLE_ANGLE_DEG.to_radians().cos()
-                && self.tris[t as usize].n[mid] != NONE
+                && self.neighbor(t, mid) != NONE
                 && !self.is_constrained(t, mid);
             risky.then_some((t, mid))
         })
@@ -531,7 +527,7 @@ impl Mesh {
     /// (Algorithms 3.5 and 5.1; centroid variant).
     fn select(&self, ti: u32, ei: usize, params: &QualityParams, crit: &Criteria) -> Choice {
         let terminal = Choice::Mid { t: ti, e: ei, rule: Rule::Terminal };
-        let tj = self.tris[ti as usize].n[ei];
+        let tj = self.neighbor(ti, ei);
         if self.is_constrained(ti, ei) {
             return terminal;
         }
@@ -555,7 +551,7 @@ impl Mesh {
                     let (mc, ml) = (edge_midpoint(&p, c), edge_midpoint(&p, l));
                     let len_c = dist(p[EDGE_CORNERS[c][0]], p[EDGE_CORNERS[c][1]]);
                     let near = dist(mc, ml) < len_c / (2.0 * 3f64.sqrt());
-                    let bad = crit.angle_bad(&p) || crit.area_bad(&p, self.tris[tk as usize].region);
+                    let bad = crit.angle_bad(&p) || crit.area_bad(&p, self.triangle_marker(tk));
                     return if bad || near { split_c } else { self.non_constrained_choice(ti, ei, params) };
                 }
             }
@@ -564,7 +560,7 @@ impl Mesh {
     }
 
     fn non_constrained_choice(&self, ti: u32, ei: usize, params: &QualityParams) -> Choice {
-        let tj = self.tris[ti as usize].n[ei];
+        let tj = self.neighbor(ti, ei);
         if params.strategy == Strategy::Centroid && tj != NONE {
             Choice::Centroid { t: ti, e: ei }
         } else {
@@ -592,7 +588,7 @@ impl Mesh {
                     r.stats.set_aside_at_floor += 1;
                     return false;
                 }
-                let tri = self.tris[t as usize].v;
+                let tri = self.triangle(t);
                 let ends = [tri[EDGE_CORNERS[e][0]], tri[EDGE_CORNERS[e][1]]];
                 let on_edge = if self.is_constrained(t, e) { r.corners.original_edge(ends) } else { [NONE; 2] };
                 let Some(m) = self.insert_on_edge(t, e, midpoint(a, b), &mut r.ins) else {
@@ -607,7 +603,7 @@ impl Mesh {
                 (m, on_edge)
             }
             Choice::Centroid { t, e } => {
-                let u = self.tris[t as usize].n[e];
+                let u = self.neighbor(t, e);
                 let (p, q) = (self.points(t), self.points(u));
                 let c = pair_centroid(&p, &q);
                 if angle_only && p.iter().chain(&q).any(|&x| 4.0 * dist2(x, c) < r.split_floor2) {
@@ -628,7 +624,7 @@ impl Mesh {
         changed.sort_unstable();
         changed.dedup();
         for &x in &changed {
-            if self.tris[x as usize].v.contains(&m) && self.is_bad(x, &r.crit) {
+            if self.triangle(x).contains(&m) && self.is_bad(x, &r.crit) {
                 r.push(self, x);
             }
         }
@@ -638,19 +634,15 @@ impl Mesh {
 
     /// Final statistics; bookkeeping reset (see [`Mesh::refine_quality`]).
     fn finish_quality(&mut self, r: &mut Refiner) {
-        self.triangle_base = self.tris.len() as u32;
-        self.vertex_base = self.vertices.len() as u32;
-        self.new_triangle_parents.clear();
-        self.new_vertex_parents.clear();
+        self.start_refinement();
         // The extreme triangles by the cosines of their smallest and largest
         // angles (law of cosines); the angles themselves only for those two.
         let (mut lo, mut hi) = ((f64::NEG_INFINITY, NONE), (f64::INFINITY, NONE));
-        for t in 0..self.tris.len() as u32 {
+        for t in 0..self.num_triangles() as u32 {
             let p = self.points(t);
             let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
             l.sort_unstable_by(f64::total_cmp);
-            let cos_at = |a2: f64, b2: f64, c2: f64| (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()));
-            let (cos_min, cos_max) = (cos_at(l[0], l[1], l[2]), cos_at(l[2], l[0], l[1]));
+            let (cos_min, cos_max) = (cos_angle(l[0], l[1], l[2]), cos_angle(l[2], l[0], l[1]));
             if cos_min > lo.0 {
                 lo = (cos_min, t);
             }
@@ -659,7 +651,7 @@ impl Mesh {
             }
             if self.is_bad(t, &r.crit) {
                 r.stats.bad_left += 1;
-                let angle_only = r.crit.angle_bad(&p) && !r.crit.area_bad(&p, self.tris[t as usize].region);
+                let angle_only = r.crit.angle_bad(&p) && !r.crit.area_bad(&p, self.triangle_marker(t));
                 if angle_only && r.corners.hopeless(self, t, edges_by_length(&p)) {
                     r.stats.bad_at_input_corners += 1;
                 }
@@ -732,8 +724,8 @@ impl<'b, 'a> Refiner<'b, 'a> {
     }
 
     fn push(&mut self, mesh: &Mesh, t: u32) {
-        let e = Entry { t, v: mesh.tris[t as usize].v };
-        if !(self.params.constrained_first && mesh.tris[t as usize].constrained != 0) {
+        let e = Entry { t, v: mesh.triangle(t) };
+        if !(self.params.constrained_first && mesh.has_constrained_edge(t)) {
             self.free.push(e);
             return;
         }
@@ -768,7 +760,7 @@ impl Corners {
             for k in 0..3 {
                 // A sector starts where the edge (v, next corner) is constrained.
                 if mesh.is_constrained(t, (k + 2) % 3) {
-                    let v = mesh.tris[t as usize].v[k] as usize;
+                    let v = mesh.triangle(t)[k] as usize;
                     angle[v] = angle[v].min(sector_angle(mesh, t, k));
                 }
             }
@@ -776,11 +768,11 @@ impl Corners {
         let mut c = Corners { n0, angle, small: theta, on_edge: Vec::new(), apex_of: HashMap::new() };
         for t in 0..mesh.num_triangles() as u32 {
             for i in 0..3 {
-                let n = mesh.tris[t as usize].n[i];
+                let n = mesh.neighbor(t, i);
                 if !mesh.is_constrained(t, i) || (n != NONE && n < t) {
                     continue;
                 }
-                let v = mesh.tris[t as usize].v;
+                let v = mesh.triangle(t);
                 let (a, b) = (v[EDGE_CORNERS[i][0]], v[EDGE_CORNERS[i][1]]);
                 for (x, y) in [(a, b), (b, a)] {
                     if c.is_small(x) {
@@ -840,7 +832,7 @@ impl Corners {
         if mesh.is_constrained(t, short) {
             return false;
         }
-        let v = mesh.tris[t as usize].v;
+        let v = mesh.triangle(t);
         let (p, q) = (v[EDGE_CORNERS[short][0]], v[EDGE_CORNERS[short][1]]);
         let apexes: Vec<u32> = if p >= self.n0 {
             self.on_edge[(p - self.n0) as usize].to_vec()
@@ -875,18 +867,18 @@ fn feature_scale(mesh: &Mesh, crit: &Criteria) -> f64 {
 /// The angle at corner `k` of `t` swept counter-clockwise from the
 /// constrained edge (v, next corner) to the next constrained edge.
 fn sector_angle(mesh: &Mesh, t: u32, k: usize) -> f64 {
-    let v = mesh.tris[t as usize].v[k];
+    let v = mesh.triangle(t)[k];
     let (mut t, mut k) = (t, k);
     let mut total = 0.0;
     for _ in 0..mesh.num_triangles() {
         total += crate::geometry::angles(&mesh.points(t))[k];
         let out = (k + 1) % 3;
-        let n = mesh.tris[t as usize].n[out];
+        let n = mesh.neighbor(t, out);
         if mesh.is_constrained(t, out) || n == NONE {
             break;
         }
         t = n;
-        k = mesh.tris[t as usize].v.iter().position(|&x| x == v).unwrap_or(0);
+        k = mesh.triangle(t).iter().position(|&x| x == v).unwrap_or(0);
     }
     total
 }

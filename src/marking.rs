@@ -4,7 +4,7 @@
 
 use crate::error::MeshError;
 use crate::geometry::{distance_to_triangle, min_angle, signed_area};
-use crate::mesh::{Mesh, FLAG_MARKED};
+use crate::mesh::Mesh;
 
 impl Mesh {
     /// Marks the listed triangles (0-based).
@@ -35,15 +35,6 @@ impl Mesh {
             self.mark_one((raw(k) - base) as u32);
         }
         Ok(())
-    }
-
-    #[inline]
-    fn mark_one(&mut self, t: u32) {
-        let f = &mut self.tris[t as usize].flags;
-        if *f & FLAG_MARKED == 0 {
-            *f |= FLAG_MARKED;
-            self.marks.push(t);
-        }
     }
 
     /// Marks every triangle for which `pick(index, corners)` is true, in index order.
@@ -87,24 +78,6 @@ impl Mesh {
     /// Marks triangles within `radius` of `point` (touching it counts).
     pub fn mark_near(&mut self, point: [f64; 2], radius: f64) {
         self.mark_where(|_, p| distance_to_triangle(p, point) <= radius);
-    }
-
-    /// Drops all pending marks.
-    pub fn clear_marks(&mut self) {
-        for &t in &self.marks {
-            self.tris[t as usize].flags &= !FLAG_MARKED;
-        }
-        self.marks.clear();
-    }
-
-    /// Number of distinct triangles marked.
-    pub fn num_marked(&self) -> usize {
-        self.marks.len()
-    }
-
-    /// The marked triangles, in the order they were first marked.
-    pub fn marked(&self) -> &[u32] {
-        &self.marks
     }
 }
 

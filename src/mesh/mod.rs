@@ -15,9 +15,13 @@
 //! mesh keep their indices and parents are cheap to record.
 
 mod build;
+mod topology;
 mod verify;
 
+use crate::geometry::EDGE_CORNERS;
+
 pub(crate) use build::check_vertices;
+pub(crate) use topology::{lepp_step, LeppStep};
 pub use verify::VerifyError;
 
 /// "No neighbour" (a boundary edge) and "no index" in general.
@@ -43,19 +47,19 @@ pub(crate) const LONGEST_MASK: u8 = 3 << LONGEST_SHIFT;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Tri {
     /// Corners, counter-clockwise.
-    pub(crate) v: [u32; 3],
+    pub(in crate::mesh) v: [u32; 3],
     /// Neighbour across the edge opposite corner i, or NONE.
-    pub(crate) n: [u32; 3],
+    pub(in crate::mesh) n: [u32; 3],
     /// Marker of the edge opposite corner i.
-    pub(crate) mk: [i32; 3],
+    pub(in crate::mesh) mk: [i32; 3],
     /// Region id.
-    pub(crate) region: i32,
+    pub(in crate::mesh) region: i32,
     /// FLAG_* bits and the cached longest edge.
-    pub(crate) flags: u8,
+    pub(in crate::mesh) flags: u8,
     /// Bit i set: the edge opposite corner i is constrained (part of an
     /// input segment or boundary that Delaunay flips must keep). Fits in the
     /// record's padding.
-    pub(crate) constrained: u8,
+    pub(in crate::mesh) constrained: u8,
 }
 
 impl Tri {
@@ -66,6 +70,7 @@ impl Tri {
     /// The same triangle with corner `k` first (still counter-clockwise);
     /// edges, markers and constrained bits follow their corners, the cached
     /// longest edge is dropped.
+    #[inline]
     pub(crate) fn rotated(&self, k: usize) -> Tri {
         let at = |j: usize| (j + k) % 3;
         Tri {
@@ -82,31 +87,34 @@ impl Tri {
 /// A conforming triangle mesh. See the module documentation for conventions.
 #[derive(Clone, Debug)]
 pub struct Mesh {
-    pub(crate) vertices: Vec<[f64; 2]>,
-    pub(crate) tris: Vec<Tri>,
+    pub(in crate::mesh) vertices: Vec<[f64; 2]>,
+    pub(in crate::mesh) tris: Vec<Tri>,
     /// Pending marks, each triangle once (its MARKED flag says it is listed).
-    pub(crate) marks: Vec<u32>,
+    pub(in crate::mesh) marks: Vec<u32>,
     /// Triangle and vertex counts before the last refine call.
-    pub(crate) triangle_base: u32,
-    pub(crate) vertex_base: u32,
+    pub(in crate::mesh) triangle_base: u32,
+    pub(in crate::mesh) vertex_base: u32,
     /// Parent (a triangle index of the previous mesh) of triangle `triangle_base + i`.
-    pub(crate) new_triangle_parents: Vec<u32>,
+    pub(in crate::mesh) new_triangle_parents: Vec<u32>,
     /// Edge endpoints on which vertex `vertex_base + i` was born.
-    pub(crate) new_vertex_parents: Vec<[u32; 2]>,
+    pub(in crate::mesh) new_vertex_parents: Vec<[u32; 2]>,
     /// Area bound per region id (from a PSLG's region list), sorted by id;
     /// quality refinement splits triangles of that region above it.
-    pub(crate) region_area: Vec<(i32, f64)>,
+    pub(in crate::mesh) region_area: Vec<(i32, f64)>,
 }
 
 impl Mesh {
+    #[inline]
     pub fn num_vertices(&self) -> usize {
         self.vertices.len()
     }
 
+    #[inline]
     pub fn num_triangles(&self) -> usize {
         self.tris.len()
     }
 
+    #[inline]
     pub fn vertices(&self) -> &[[f64; 2]] {
         &self.vertices
     }
@@ -136,19 +144,6 @@ impl Mesh {
         self.tris[t as usize].constrained & (1 << i) != 0
     }
 
-    /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
-    pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
-        let n = self.tris[t as usize].n[i];
-        let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };
-        let set = |r: &mut Tri, k: usize| {
-            r.constrained = if on { r.constrained | (1 << k) } else { r.constrained & !(1 << k) }
-        };
-        set(&mut self.tris[t as usize], i);
-        if let Some(j) = j {
-            set(&mut self.tris[n as usize], j);
-        }
-    }
-
     /// Region id of triangle `t` (0 = none).
     #[inline]
     pub fn triangle_marker(&self, t: u32) -> i32 {
@@ -156,6 +151,7 @@ impl Mesh {
     }
 
     /// The area bound of region `id` for quality refinement, if any.
+    #[inline]
     pub fn region_max_area(&self, id: i32) -> Option<f64> {
         self.region_area.binary_search_by_key(&id, |r| r.0).ok().map(|k| self.region_area[k].1)
     }
@@ -174,6 +170,7 @@ impl Mesh {
     }
 
     /// All triangles in index order (corners counter-clockwise).
+    #[inline]
     pub fn triangles(&self) -> impl ExactSizeIterator<Item = [u32; 3]> + '_ {
         self.tris.iter().map(|r| r.v)
     }
@@ -201,6 +198,7 @@ impl Mesh {
 
     /// The triangle of the mesh before the last refine call that contains
     /// triangle `t` (`t` itself before any refinement).
+    #[inline]
     pub fn triangle_parent(&self, t: u32) -> u32 {
         if t < self.triangle_base {
             t
@@ -213,6 +211,7 @@ impl Mesh {
     /// refine call; `[v, v]` for a vertex that existed before it. Both
     /// endpoints have smaller indices than `v`, so `u[v] = (u[a] + u[b]) / 2`
     /// in index order interpolates a P1 field exactly.
+    #[inline]
     pub fn vertex_parents(&self, v: u32) -> [u32; 2] {
         if v < self.vertex_base {
             [v, v]
@@ -222,13 +221,70 @@ impl Mesh {
     }
 
     /// Number of triangles in the mesh before the last refine call.
+    #[inline]
     pub fn previous_num_triangles(&self) -> usize {
         self.triangle_base as usize
     }
 
     /// Number of vertices in the mesh before the last refine call.
+    #[inline]
     pub fn previous_num_vertices(&self) -> usize {
         self.vertex_base as usize
+    }
+
+    /// Vertex `v`'s coordinates.
+    #[inline]
+    pub(crate) fn vertex(&self, v: u32) -> [f64; 2] {
+        self.vertices[v as usize]
+    }
+
+    /// Neighbour of `t` across its edge `i` (opposite corner `i`), or NONE.
+    #[inline]
+    pub(crate) fn neighbor(&self, t: u32, i: usize) -> u32 {
+        self.tris[t as usize].n[i]
+    }
+
+    /// Corners `(c, a, b)` of triangle `t` named from its edge `e = ab`.
+    #[inline]
+    pub(crate) fn corners(&self, t: u32, e: usize) -> (u32, u32, u32) {
+        let v = self.tris[t as usize].v;
+        (v[e], v[EDGE_CORNERS[e][0]], v[EDGE_CORNERS[e][1]])
+    }
+
+    /// The area bounds by region id (sorted by id).
+    #[inline]
+    pub(crate) fn region_areas(&self) -> &[(i32, f64)] {
+        &self.region_area
+    }
+
+    /// Whether any edge of `t` is constrained.
+    #[inline]
+    pub(crate) fn has_constrained_edge(&self, t: u32) -> bool {
+        self.tris[t as usize].constrained != 0
+    }
+
+    /// Whether `t` is marked for refinement.
+    #[inline]
+    pub(crate) fn is_marked(&self, t: u32) -> bool {
+        self.tris[t as usize].flags & FLAG_MARKED != 0
+    }
+
+    /// Number of distinct triangles marked.
+    #[inline]
+    pub fn num_marked(&self) -> usize {
+        self.marks.len()
+    }
+
+    /// The marked triangles, in the order they were first marked.
+    #[inline]
+    pub fn marked(&self) -> &[u32] {
+        &self.marks
+    }
+
+    /// Local index of the longest edge of triangle `t` (admissible total order).
+    #[inline]
+    pub fn longest_edge(&self, t: u32) -> usize {
+        crate::geometry::longest_edge(&self.points(t))
     }
 }
 

@@ -1,0 +1,406 @@
+//! The only writer of triangle records. Every change of the mesh's topology
+//! (an edge split on one or both sides, a split in three, a flip, a pushed
+//! vertex, reset parents, marks, constrained bits, markers, regions, a
+//! renumbering) happens here, so the invariants of [`Mesh::verify`] are kept
+//! in one place; the algorithms (`bisection`, `delaunay`, `lepp_delaunay`,
+//! `cdt`, `marking`) decide what to change and call these. The one Lepp walk
+//! (thesis Def. 3.6) lives here too, as a single step all walks share.
+
+use super::{Mesh, Tri, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use crate::geometry::{self, EDGE_CORNERS};
+
+/// One step of the Lepp walk from a triangle `u`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum LeppStep {
+    /// `u`'s longest edge `e` is terminal: on the boundary (`pair` is
+    /// `None`) or the longest edge `f` of the neighbour `v` too.
+    Terminal { e: usize, pair: Option<(u32, usize)> },
+    /// The walk goes on to `v`, the neighbour across `u`'s longest edge.
+    Next(u32),
+}
+
+/// Where a Lepp walk takes longest edges from: the cache (`&mut Mesh`, the
+/// refinements) or the geometry alone (`&Mesh`, queries).
+pub(crate) trait LongestEdges {
+    fn mesh(&self) -> &Mesh;
+    fn longest(&mut self, t: u32) -> usize;
+}
+
+impl LongestEdges for &Mesh {
+    #[inline]
+    fn mesh(&self) -> &Mesh {
+        self
+    }
+    #[inline]
+    fn longest(&mut self, t: u32) -> usize {
+        self.longest_edge(t)
+    }
+}
+
+impl LongestEdges for &mut Mesh {
+    #[inline]
+    fn mesh(&self) -> &Mesh {
+        self
+    }
+    #[inline]
+    fn longest(&mut self, t: u32) -> usize {
+        self.longest_edge_cached(t)
+    }
+}
+
+/// The step of the Lepp walk from `u` (Def. 3.6): terminal when the longest
+/// edge is on the boundary or is the neighbour's longest edge too.
+#[inline]
+pub(crate) fn lepp_step(mut m: impl LongestEdges, u: u32) -> LeppStep {
+    let e = m.longest(u);
+    let v = m.mesh().tris[u as usize].n[e];
+    if v == NONE {
+        return LeppStep::Terminal { e, pair: None };
+    }
+    let f = m.longest(v);
+    if m.mesh().tris[v as usize].n[f] == u {
+        LeppStep::Terminal { e, pair: Some((v, f)) }
+    } else {
+        LeppStep::Next(v)
+    }
+}
+
+/// What a split of a terminal edge made: the appended halves of `u` and of
+/// the pair's other triangle, and how many of the two were triangles of the
+/// previous mesh split for the first time (the thesis's Lepp* count).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Split {
+    pub(crate) u2: u32,
+    pub(crate) v2: Option<u32>,
+    pub(crate) first_splits: usize,
+}
+
+impl Mesh {
+    /// [`Mesh::longest_edge`] through the per-triangle cache.
+    #[inline]
+    pub(crate) fn longest_edge_cached(&mut self, t: u32) -> usize {
+        let f = self.tris[t as usize].flags;
+        let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
+        if cached != 0 {
+            return (cached - 1) as usize;
+        }
+        let e = self.longest_edge(t);
+        self.tris[t as usize].flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
+        e
+    }
+
+    /// Resets the parent records: the current mesh becomes "the previous mesh".
+    pub(crate) fn start_refinement(&mut self) {
+        self.triangle_base = self.tris.len() as u32;
+        self.vertex_base = self.vertices.len() as u32;
+        self.new_triangle_parents.clear();
+        self.new_vertex_parents.clear();
+    }
+
+    /// Room for `tris` more triangles and `verts` more vertices (exactly,
+    /// with their parent records), when there is less than that.
+    pub(crate) fn reserve_exact(&mut self, tris: usize, verts: usize) {
+        if self.tris.capacity() - self.tris.len() < tris {
+            self.tris.reserve_exact(tris);
+            self.new_triangle_parents.reserve_exact(tris);
+        }
+        if self.vertices.capacity() - self.vertices.len() < verts {
+            self.vertices.reserve_exact(verts);
+            self.new_vertex_parents.reserve_exact(verts);
+        }
+    }
+
+    /// Whether `tris` more triangles and `verts` more vertices fit without growing.
+    #[inline]
+    pub(crate) fn has_room(&self, tris: usize, verts: usize) -> bool {
+        self.tris.len() + tris <= self.tris.capacity() && self.vertices.len() + verts <= self.vertices.capacity()
+    }
+
+    /// Room for `tris` more triangles and `verts` more vertices, by doubling
+    /// but never past `(room_t, room_v)` (a budget's headroom), so that a
+    /// budget bounds the memory as well as the counts.
+    #[cold]
+    pub(crate) fn grow(&mut self, tris: usize, verts: usize, (room_t, room_v): (usize, usize)) {
+        let more = |len: usize, need: usize, room: usize| len.max(need).min(room).max(need);
+        if self.tris.len() + tris > self.tris.capacity() {
+            let extra = more(self.tris.len(), tris, room_t);
+            self.tris.reserve_exact(extra);
+            self.new_triangle_parents.reserve_exact(extra);
+        }
+        if self.vertices.len() + verts > self.vertices.capacity() {
+            let extra = more(self.vertices.len(), verts, room_v);
+            self.vertices.reserve_exact(extra);
+            self.new_vertex_parents.reserve_exact(extra);
+        }
+    }
+
+    /// Appends vertex `p`, born on the edge `parents`.
+    #[inline]
+    pub(crate) fn push_vertex(&mut self, p: [f64; 2], parents: [u32; 2]) -> u32 {
+        let m = self.vertices.len() as u32;
+        self.vertices.push(p);
+        self.new_vertex_parents.push([parents[0].min(parents[1]), parents[0].max(parents[1])]);
+        m
+    }
+
+    /// Splits the terminal edge `e` of `u` at the new vertex `m`, on both
+    /// sides when `pair = (v, f)` shares it, and links the four (two)
+    /// children. `pts`: the coordinates of `u`'s corners `(c, a, b)` named
+    /// from `e = ab`, and of `m`; `pd`: the pair's far corner.
+    #[inline]
+    pub(crate) fn split_terminal(
+        &mut self,
+        u: u32,
+        e: usize,
+        pair: Option<(u32, usize)>,
+        m: u32,
+        [pc, pa, pb, pm]: [[f64; 2]; 4],
+        pd: [f64; 2],
+    ) -> Split {
+        let (u1, (u2, first_u)) = (u, self.split_at(u, e, m, [pc, pa, pb, pm]));
+        match pair {
+            None => {
+                self.tris[u1 as usize].n[0] = NONE;
+                self.tris[u2 as usize].n[0] = NONE;
+                Split { u2, v2: None, first_splits: first_u }
+            }
+            Some((v, f)) => {
+                // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
+                let (v1, (v2, first_v)) = (v, self.split_at(v, f, m, [pd, pb, pa, pm]));
+                self.tris[u1 as usize].n[0] = v2;
+                self.tris[v2 as usize].n[0] = u1;
+                self.tris[u2 as usize].n[0] = v1;
+                self.tris[v1 as usize].n[0] = u2;
+                Split { u2, v2: Some(v2), first_splits: first_u + first_v }
+            }
+        }
+    }
+
+    /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
+    /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended; local
+    /// edge 0 of both children is the half of `ab`, which the caller links.
+    /// Returns the new index and 1 if `t` was split for the first time.
+    #[inline]
+    fn split_at(&mut self, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
+        // One copy per edge, so that the corner indices are constants.
+        match e {
+            0 => self.split_edge::<0>(t, m, pts),
+            1 => self.split_edge::<1>(t, m, pts),
+            _ => self.split_edge::<2>(t, m, pts),
+        }
+    }
+
+    /// [`Mesh::split_at`] for edge `E`.
+    #[inline]
+    fn split_edge<const E: usize>(&mut self, t: u32, m: u32, [pc, pa, pb, pm]: [[f64; 2]; 4]) -> (u32, usize) {
+        let ti = t as usize;
+        let [ic, ia, ib] = [E, EDGE_CORNERS[E][0], EDGE_CORNERS[E][1]];
+        let old = self.tris[ti];
+        let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
+        let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
+        let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
+        // Halves of a constrained edge stay constrained; the new edge cm is not.
+        let bit = |i: usize| (old.constrained >> i) & 1;
+        let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
+        let t2 = self.tris.len() as u32;
+        // An input triangle of this call is bisected for the first time when
+        // all its corners are old: every split leaves a new vertex in the
+        // record that keeps the index, so no flag (and no reset) is needed.
+        let first = t < self.triangle_base && [c, a, b].iter().all(|&x| x < self.vertex_base);
+        let parent = self.triangle_parent(t);
+        // The corners are at hand: fill the children's longest-edge cache
+        // now rather than fetch the vertices again on a later visit.
+        let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
+        self.tris[ti] = Tri {
+            v: [c, a, m],
+            n: [NONE, t2, n_ca],
+            mk: [m_ab, 0, m_ca],
+            region: old.region,
+            flags: l1,
+            constrained: c_ab | c_ca << 2,
+        };
+        self.tris.push(Tri {
+            v: [c, m, b],
+            n: [NONE, n_bc, t],
+            mk: [m_ab, m_bc, 0],
+            region: old.region,
+            flags: l2,
+            constrained: c_ab | c_bc << 1,
+        });
+        self.new_triangle_parents.push(parent);
+        if n_bc != NONE {
+            let j = self.shared_edge(n_bc, t);
+            self.tris[n_bc as usize].n[j] = t2;
+        }
+        (t2, usize::from(first))
+    }
+
+    /// Splits `t(a, b, c)` at its interior vertex `m` into `(a, b, m)` (keeps
+    /// index `t`), `(b, c, m)` and `(c, a, m)` (appended, returned).
+    pub(crate) fn split_in_three_at(&mut self, t: u32, m: u32) -> (u32, u32) {
+        let old = self.tris[t as usize];
+        let [a, b, c] = old.v;
+        let (t2, t3) = (self.tris.len() as u32, self.tris.len() as u32 + 1);
+        let bit = |k: usize| ((old.constrained >> k) & 1) << 2;
+        let child = |v: [u32; 3], n: [u32; 3], k: usize, flags: u8| Tri {
+            v,
+            n,
+            mk: [0, 0, old.mk[k]],
+            region: old.region,
+            flags,
+            constrained: bit(k),
+        };
+        self.tris[t as usize] = child([a, b, m], [t2, t3, old.n[2]], 2, old.flags & !(LONGEST_MASK | FLAG_MARKED));
+        self.tris.push(child([b, c, m], [t3, t, old.n[0]], 0, 0));
+        self.tris.push(child([c, a, m], [t, t2, old.n[1]], 1, 0));
+        let parent = self.triangle_parent(t);
+        self.new_triangle_parents.extend([parent, parent]);
+        self.relink(old.n[0], t, t2);
+        self.relink(old.n[1], t, t3);
+        (t2, t3)
+    }
+
+    /// Flips edge `i` of `t` (unconstrained, interior, its quadrilateral
+    /// strictly convex): `t(a, b, c)` and `u(d, c, b)` become `(a, b, d)` and
+    /// `(d, c, a)`; the new edge `ad` is unconstrained with marker 0, outer
+    /// edges keep their markers and bits. Both keep their indices; returns `u`.
+    pub(crate) fn flip(&mut self, t: u32, i: usize) -> u32 {
+        let u = self.tris[t as usize].n[i];
+        let j = self.shared_edge(u, t);
+        let (tt, uu) = (self.tris[t as usize], self.tris[u as usize]);
+        let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
+        let (a, b, c, d) = (tt.v[i], tt.v[i1], tt.v[i2], uu.v[j]);
+        debug_assert_eq!((uu.v[j1], uu.v[j2]), (c, b));
+        debug_assert_eq!(tt.region, uu.region, "an edge between regions must be constrained");
+        let bit = |r: &Tri, k: usize| (r.constrained >> k) & 1;
+        // The cached longest edge no longer applies; marks are meaningless now.
+        let flags = |f: u8| f & !(LONGEST_MASK | FLAG_MARKED);
+        self.tris[t as usize] = Tri {
+            v: [a, b, d],
+            n: [uu.n[j1], u, tt.n[i2]],
+            mk: [uu.mk[j1], 0, tt.mk[i2]],
+            region: tt.region,
+            flags: flags(tt.flags),
+            constrained: bit(&uu, j1) | bit(&tt, i2) << 2,
+        };
+        self.tris[u as usize] = Tri {
+            v: [d, c, a],
+            n: [tt.n[i1], t, uu.n[j2]],
+            mk: [tt.mk[i1], 0, uu.mk[j2]],
+            region: uu.region,
+            flags: flags(uu.flags),
+            constrained: bit(&tt, i1) | bit(&uu, j2) << 2,
+        };
+        // Edge bd moved from u to t, edge ca from t to u.
+        self.relink(uu.n[j1], u, t);
+        self.relink(tt.n[i1], t, u);
+        u
+    }
+
+    /// Makes `n`'s link to `old` point to `new` (nothing for a boundary).
+    #[inline]
+    fn relink(&mut self, n: u32, old: u32, new: u32) {
+        if n != NONE {
+            let k = self.shared_edge(n, old);
+            self.tris[n as usize].n[k] = new;
+        }
+    }
+
+    /// Marks edge `i` of triangle `t` constrained (or not), on both sides.
+    pub(crate) fn set_constrained(&mut self, t: u32, i: usize, on: bool) {
+        let n = self.tris[t as usize].n[i];
+        let j = if n == NONE { None } else { Some(self.shared_edge(n, t)) };
+        let set = |r: &mut Tri, k: usize| {
+            r.constrained = if on { r.constrained | (1 << k) } else { r.constrained & !(1 << k) }
+        };
+        set(&mut self.tris[t as usize], i);
+        if let Some(j) = j {
+            set(&mut self.tris[n as usize], j);
+        }
+    }
+
+    /// Sets the marker of edge `i` of `t` on this side only (the caller
+    /// sets the other side too, or the edge is on the boundary).
+    pub(crate) fn set_edge_marker_one_side(&mut self, t: u32, i: usize, marker: i32) {
+        self.tris[t as usize].mk[i] = marker;
+    }
+
+    /// Sets the region id (triangle marker) of `t`.
+    pub(crate) fn set_region(&mut self, t: u32, region: i32) {
+        self.tris[t as usize].region = region;
+    }
+
+    /// Lists `t` as marked for refinement (once).
+    #[inline]
+    pub(crate) fn mark_one(&mut self, t: u32) {
+        let f = &mut self.tris[t as usize].flags;
+        if *f & FLAG_MARKED == 0 {
+            *f |= FLAG_MARKED;
+            self.marks.push(t);
+        }
+    }
+
+    /// Drops all pending marks.
+    pub fn clear_marks(&mut self) {
+        for &t in &self.marks {
+            self.tris[t as usize].flags &= !FLAG_MARKED;
+        }
+        self.marks.clear();
+    }
+
+    /// Takes the pending marks (their flags stay set until the triangles are split).
+    pub(crate) fn take_marks(&mut self) -> Vec<u32> {
+        std::mem::take(&mut self.marks)
+    }
+
+    /// Puts back the marks a stopped call did not reach (flags still set).
+    pub(crate) fn restore_marks(&mut self, marks: Vec<u32>) {
+        debug_assert!(marks.iter().all(|&t| self.is_marked(t)));
+        self.marks = marks;
+    }
+
+    /// Drops the triangles where `keep` is false, renumbering the rest in
+    /// order (neighbours across a dropped triangle become boundary).
+    pub(crate) fn retain_triangles(&mut self, keep: &[bool]) {
+        let mut new_index = vec![NONE; self.tris.len()];
+        let mut k = 0u32;
+        for (t, &kept) in keep.iter().enumerate() {
+            if kept {
+                new_index[t] = k;
+                k += 1;
+            }
+        }
+        let old = std::mem::take(&mut self.tris);
+        self.tris = old
+            .into_iter()
+            .zip(keep)
+            .filter(|(_, &kept)| kept)
+            .map(|(mut tri, _)| {
+                tri.n = tri.n.map(|n| if n == NONE { NONE } else { new_index[n as usize] });
+                tri
+            })
+            .collect();
+        self.triangle_base = self.tris.len() as u32;
+    }
+
+    /// Renumbers the triangles: new triangle `k` is old triangle `order[k]`
+    /// with its corners rotated to start at corner `rotation[order[k]]`
+    /// (edges, markers and constrained bits follow their corners). For a
+    /// mesh without parent records (fresh from a constructor).
+    pub(crate) fn permute_triangles(&mut self, order: &[u32], rotation: &[u8]) {
+        debug_assert!(self.new_triangle_parents.is_empty());
+        let mut new_index = vec![NONE; order.len()];
+        for (k, &t) in order.iter().enumerate() {
+            new_index[t as usize] = k as u32;
+        }
+        let old = std::mem::take(&mut self.tris);
+        self.tris = order
+            .iter()
+            .map(|&t| {
+                let mut tri = old[t as usize].rotated(rotation[t as usize] as usize);
+                tri.n = tri.n.map(|x| if x == NONE { NONE } else { new_index[x as usize] });
+                tri
+            })
+            .collect();
+    }
+}

@@ -23,6 +23,9 @@ pub mod budget;
 pub mod cdt;
 pub mod delaunay;
 pub mod error;
+/// Meshes and PSLGs made in code and a seeded RNG, for tests and reports:
+/// behind the `fixtures` feature, not part of the default API.
+#[cfg(any(test, feature = "fixtures"))]
 pub mod generate;
 pub mod geometry;
 pub mod gmsh;

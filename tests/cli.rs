@@ -1,5 +1,6 @@
 //! The `lepp` command end to end: runs the built binary on files it writes to
-//! a temporary directory and checks outputs and exit codes.
+//! a temporary directory and checks outputs and exit codes. Also the other
+//! two programs, `lepp-demo` and `lepp-report`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -7,6 +8,14 @@ use std::process::{Command, Output};
 
 fn lepp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lepp")).args(args).output().expect("run lepp")
+}
+
+fn lepp_demo(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lepp-demo")).args(args).output().expect("run lepp-demo")
+}
+
+fn lepp_report(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lepp-report")).args(args).output().expect("run lepp-report")
 }
 
 fn text(o: &Output) -> (String, String) {
@@ -202,7 +211,8 @@ fn bad_flags_exit_2() {
         vec!["refine", "m", "--area", "1", "--angle", "20", "-o", "x.vtk"],
         vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
         vec!["quality"],
-        vec!["demo", "--bogus"],
+        vec!["demo"],
+        vec!["paper", "bisection"],
         vec!["frobnicate"],
     ] {
         let o = lepp(&args);
@@ -210,16 +220,34 @@ fn bad_flags_exit_2() {
         assert!(text(&o).1.contains("usage:"), "{args:?}");
     }
     assert!(lepp(&["--help"]).status.success());
-    for cmd in ["demo", "mesh", "refine", "quality"] {
+    for cmd in ["mesh", "refine", "quality"] {
         let o = lepp(&[cmd, "--help"]);
         assert!(o.status.success() && text(&o).0.contains("--near X,Y,R"), "{cmd} --help");
     }
+    assert!(text(&lepp(&["demo"])).1.contains("lepp-demo"), "the moved command names its program");
+}
+
+/// The other two programs: their own usage, the same exit codes.
+#[test]
+fn demo_and_report_usage() {
+    let o = lepp_demo(&["--bogus"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).1.contains("usage:\n  lepp-demo [--out DIR]"), "{:?}", text(&o));
+    let o = lepp_demo(&["--help"]);
+    assert!(o.status.success() && text(&o).0.contains("--unknowns N") && !text(&o).0.contains("lepp mesh"));
+    for args in [vec![], vec!["paper"], vec!["bench", "bisection", "--bogus"], vec!["mesh"]] {
+        let o = lepp_report(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
+        assert!(text(&o).1.contains("usage:\n  lepp-report paper bisection"), "{args:?}");
+    }
+    let o = lepp_report(&["--help"]);
+    assert!(o.status.success() && text(&o).0.contains("lepp-report bench delaunay --input DIR"));
 }
 
 #[test]
 fn demo_writes_pictures_and_converges() {
     let d = tmp("demo");
-    let o = lepp(&["demo", "--out", d.to_str().unwrap()]);
+    let o = lepp_demo(&["--out", d.to_str().unwrap()]);
     let (out, err) = text(&o);
     assert!(o.status.success(), "{out}\n{err}");
     let rate: f64 = out

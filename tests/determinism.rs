@@ -130,15 +130,15 @@ fn threads_give_the_same_bits() {
 }
 
 /// A separate process gives the same bits: nothing depends on per-process
-/// state (hash seeds, addresses). The `lepp` binary writes its result files.
+/// state (hash seeds, addresses). The `lepp-demo` binary writes its result files.
 #[test]
 fn another_process_gives_the_same_bytes() {
     let dir = std::env::temp_dir().join(format!("lepp-determinism-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let run = |name: &str| {
         let out = dir.join(name);
-        let status = std::process::Command::new(env!("CARGO_BIN_EXE_lepp"))
-            .args(["demo", "--out"])
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_lepp-demo"))
+            .arg("--out")
             .arg(&out)
             .stdout(std::process::Stdio::null())
             .status()

@@ -2,8 +2,8 @@
 //! files, gmsh `.msh` and VTK `.vtk`/`.vtu`, output as VTK (legacy or XML),
 //! SVG, Triangle `.node`/`.ele` or gmsh `.msh` (MSH 4.1).
 
+use crate::cli::{check_flags, option, CliError};
 use crate::progress::Bar;
-use crate::{check_flags, option, CliError};
 use lepp::gmsh::read_msh;
 use lepp::io::{
     read_ele, read_node, read_poly, write_file, writes_format, NodeFile, SvgColour, WriteError, WRITE_FORMATS,

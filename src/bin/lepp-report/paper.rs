@@ -1,7 +1,7 @@
-//! `lepp paper bisection`: the Lepp-Bisection figures of thesis §4.8 next
+//! `lepp-report paper bisection`: the Lepp-Bisection figures of thesis §4.8 next
 //! to the published numbers.
 
-use crate::{check_flags, CliError};
+use crate::cli::{check_flags, CliError};
 use lepp::generate::{self, Rng};
 use lepp::Mesh;
 

@@ -1,8 +1,8 @@
-//! `lepp bench bisection`: the refine call on the peer benchmark's workloads
+//! `lepp-report bench bisection`: the refine call on the peer benchmark's workloads
 //! (a) all of 250k, (b) 10 % random of 250k, (c) 20 rounds around a point on
 //! 2k, (d) 10 rounds of 10 % random from 10k. Only mark + refine is timed.
 
-use crate::{check_flags, option, CliError};
+use crate::cli::{check_flags, option, CliError};
 use lepp::generate::{self, Rng};
 use lepp::geometry::distance_to_triangle;
 use lepp::{Mesh, NONE};
@@ -251,7 +251,7 @@ fn workload_rounds(input: &Mesh) -> Row {
     Row::new("d_random_rounds", input, &m, marked, total, 1)
 }
 
-/// Runs `lepp bench bisection --probe-memory W` in a child process, so the
+/// Runs `lepp-report bench bisection --probe-memory W` in a child process, so the
 /// peak is that of one refine call alone. Returns (bytes per output
 /// triangle, peak / (64 B per triangle + 24 B per vertex)).
 fn measure_peak(workload: &str, input: Option<&str>) -> Option<(f64, f64)> {

@@ -1,4 +1,4 @@
-//! `lepp bench delaunay`: Lepp-Delaunay on the workloads of the peer meshing
+//! `lepp-report bench delaunay`: Lepp-Delaunay on the workloads of the peer meshing
 //! benchmark (`../shared/peers/meshing`, driven by `bench/meshing/run.sh`).
 //!
 //! Inputs are the harness's Triangle `.poly` files (`inputs/NAME.poly`).
@@ -8,7 +8,7 @@
 //! format (`b"MSH1"`, u64 nv, u64 nt, f64[nv][2], u32[nt][3]) for its
 //! checker `check_mesh.py`.
 
-use crate::{check_flags, option, CliError};
+use crate::cli::{check_flags, option, CliError};
 use lepp::io::read_poly;
 use lepp::{Mesh, QualityParams, Strategy};
 use std::io::Write;

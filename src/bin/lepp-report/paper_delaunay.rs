@@ -1,7 +1,7 @@
-//! `lepp paper delaunay`: Ruppert's grading test (thesis §5.7.4) and the
+//! `lepp-report paper delaunay`: Ruppert's grading test (thesis §5.7.4) and the
 //! runs above 30° on key- and guitar-like inputs (Figs. 5.40, 5.41).
 
-use crate::{check_flags, CliError};
+use crate::cli::{check_flags, CliError};
 use lepp::generate;
 use lepp::io::read_poly;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};

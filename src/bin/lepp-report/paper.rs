@@ -8,14 +8,19 @@ use lepp::Mesh;
 /// Triangles sampled per mesh for the isolated Avg Lepp* statistic.
 const LEPP_SAMPLE: usize = 1000;
 
+/// A published row: mesh, size, avg α, Avg Lepp*, terminal %, QE %.
+type Published = (&'static str, f64, f64, f64, f64, f64);
+/// A column of Tables 4.4/4.5: its name, our value, the published one.
+type Column = (&'static str, fn(&Row) -> f64, fn(&Published) -> f64);
+
 /// Table 4.4 of the thesis: size, avg α, Avg Lepp*, terminal %, QE %.
-const TABLE_4_4: [(&str, f64, f64, f64, f64, f64); 3] = [
+const TABLE_4_4: [Published; 3] = [
     ("D1k", 1981.0, 29.53, 3.66, 28.82, 44.67),
     ("D5k", 9969.0, 30.36, 3.71, 29.38, 46.37),
     ("D10k", 19976.0, 30.19, 3.68, 29.45, 45.71),
 ];
 /// Table 4.5 of the thesis.
-const TABLE_4_5: [(&str, f64, f64, f64, f64, f64); 3] = [
+const TABLE_4_5: [Published; 3] = [
     ("D1k", 5670.0, 33.85, 3.10, 41.64, 71.13),
     ("D5k", 28479.0, 34.23, 3.13, 41.11, 72.38),
     ("D10k", 56885.0, 34.62, 3.15, 40.57, 73.39),
@@ -33,27 +38,47 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
          random triangles of the input triangles bisected when that triangle alone is refined (Def. 4.11).\n"
     );
     let sizes = [1000, 5000, 10000];
-    let mut finals = Vec::new();
+    let (mut finals, mut finals_stepwise) = (Vec::new(), Vec::new());
     println!("## Table 4.4 — initial meshes (lepp | thesis)\n");
     print_header();
     for (k, &n) in sizes.iter().enumerate() {
         let mut rows = Vec::new();
         let mut refined = Vec::new();
+        let mut stepwise = Vec::new();
         for seed in 1..=meshes_per_size as u64 {
             let m = generate::random_delaunay(n, seed);
             rows.push(Row::of(&m, seed));
+            stepwise.push(stepwise_refinement(m.clone(), seed));
             refined.push(random_refinement(m, seed));
         }
         print_row(TABLE_4_4[k], &Row::mean(&rows));
         finals.push(refined);
+        finals_stepwise.push(stepwise);
     }
     println!(
         "\n## Table 4.5 — after as many random draws from the initial triangles as the mesh has (refined ones skipped) (lepp | thesis)\n"
     );
+    let initial_draws = table_4_5(&finals);
+    println!(
+        "\n## Table 4.5, second reading — one random triangle of the current triangulation per step, as many steps as the initial mesh has triangles (lepp | thesis)\n"
+    );
+    let current_draws = table_4_5(&finals_stepwise);
+    println!("\n{}", closer_reading(&initial_draws, &current_draws));
+    global_refinement(global_limit);
+    single_lepp();
+    Ok(())
+}
+
+/// Prints Table 4.5 for one reading of §4.8.2 (the final meshes of each
+/// size, with their seeds and the Avg Lepp* of their runs) and returns the
+/// mean rows.
+fn table_4_5(finals: &[Vec<(Mesh, u64, f64)>]) -> Vec<Row> {
     print_header();
+    let mut means = Vec::new();
     for (k, refined) in finals.iter().enumerate() {
         let rows: Vec<Row> = refined.iter().map(|(m, seed, _)| Row::of(m, *seed)).collect();
-        print_row(TABLE_4_5[k], &Row::mean(&rows));
+        means.push(Row::mean(&rows));
+        print_row(TABLE_4_5[k], &means[k]);
     }
     let in_run: Vec<f64> = finals.iter().map(|r| r.iter().map(|x| x.2).sum::<f64>() / r.len() as f64).collect();
     println!(
@@ -61,9 +86,35 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
          D1k {:.2}, D5k {:.2}, D10k {:.2}.",
         in_run[0], in_run[1], in_run[2]
     );
-    global_refinement(global_limit);
-    single_lepp();
-    Ok(())
+    means
+}
+
+/// Which reading of §4.8.2 is nearer the published Table 4.5, column by
+/// column (mean relative difference over D1k, D5k, D10k).
+fn closer_reading(initial: &[Row], current: &[Row]) -> String {
+    let columns: [Column; 5] = [
+        ("triangles", |r| r.size, |p| p.1),
+        ("avg α", |r| r.mean_alpha, |p| p.2),
+        ("Avg Lepp*", |r| r.lepp_star, |p| p.3),
+        ("terminal %", |r| r.terminal, |p| p.4),
+        ("quasi-equilateral %", |r| r.quasi_eq, |p| p.5),
+    ];
+    let off = |rows: &[Row], ours: fn(&Row) -> f64, theirs: fn(&Published) -> f64| {
+        rows.iter().zip(&TABLE_4_5).map(|(r, p)| (ours(r) / theirs(p) - 1.0).abs()).sum::<f64>() / rows.len() as f64
+    };
+    let verdicts: Vec<String> = columns
+        .iter()
+        .map(|&(name, ours, theirs)| {
+            let (a, b) = (off(initial, ours, theirs), off(current, ours, theirs));
+            let nearer = if a <= b { "initial triangles" } else { "current triangulation" };
+            format!("{name}: {nearer} ({:.1} % vs {:.1} % off)", 100.0 * a, 100.0 * b)
+        })
+        .collect();
+    format!(
+        "Nearer the published Table 4.5 per column (mean relative difference, draws from the initial triangles vs \
+         from the current triangulation): {}.",
+        verdicts.join("; ")
+    )
 }
 
 /// Statistics of one mesh as in Tables 4.4/4.5.
@@ -106,7 +157,7 @@ fn print_header() {
     println!("|---|---:|---:|---:|---:|---:|");
 }
 
-fn print_row(paper: (&str, f64, f64, f64, f64, f64), r: &Row) {
+fn print_row(paper: Published, r: &Row) {
     let (name, size, alpha, lepp, term, qe) = paper;
     println!(
         "| {name} | {:.0} \\| {size:.0} | {:.2} \\| {alpha:.2} | {:.2} \\| {lepp:.2} | {:.2} \\| {term:.2} | {:.2} \\| {qe:.2} |",
@@ -140,6 +191,24 @@ fn random_refinement(mut m: Mesh, seed: u64) -> (Mesh, u64, f64) {
     m.mark(&draws).expect("indices are in range");
     let lepp = m.refine().avg_lepp_star;
     (m, seed, lepp)
+}
+
+/// §4.8.2 read literally: "at each step ... refine one random triangle of
+/// the current triangulation", as many steps as the initial mesh has
+/// triangles. One refine call per step on a triangle drawn (with
+/// replacement) from the mesh of that moment, new triangles included, with
+/// the same seeded RNG as [`random_refinement`]. Returns the mesh, its seed
+/// and the mean Avg Lepp* of the steps.
+fn stepwise_refinement(mut m: Mesh, seed: u64) -> (Mesh, u64, f64) {
+    let mut rng = Rng::new(seed.wrapping_mul(7919));
+    let n = m.num_triangles();
+    let mut lepp_total = 0.0;
+    for _ in 0..n {
+        let t = rng.below(m.num_triangles()) as u32;
+        m.mark(&[t]).expect("the index is in range");
+        lepp_total += m.refine().avg_lepp_star;
+    }
+    (m, seed, lepp_total / n as f64)
 }
 
 /// §4.8.1: refine every triangle, repeat until the mesh passes `limit`.

@@ -24,6 +24,9 @@ pub mod cdt;
 pub mod delaunay;
 pub mod error;
 pub mod formats;
+/// Meshes and PSLGs made in code and a seeded RNG, for tests and reports:
+/// behind the `fixtures` feature, not part of the default API.
+#[cfg(any(test, feature = "fixtures"))]
 pub mod generate;
 pub mod geometry;
 pub mod lepp_delaunay;

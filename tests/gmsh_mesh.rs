@@ -1,4 +1,4 @@
-//! gmsh `.msh` files (`lepp::gmsh`): the real gmsh 2.2 meshes of
+//! gmsh `.msh` files (`lepp::formats::gmsh`): the real gmsh 2.2 meshes of
 //! `../shared/data/meshes` read, verify and refine (skipped loudly when the
 //! folder is absent unless `LEPP_REQUIRE_SHARED=1`); Triangle `.node/.ele` ->
 //! lepp -> MSH 4.1 -> lepp round trips are exact; and Debian's `gmsh` reads

@@ -1,4 +1,4 @@
-//! VTK files (`lepp::vtk`): round trips of `.vtu` and legacy `.vtk`
+//! VTK files (`lepp::formats::vtk`): round trips of `.vtu` and legacy `.vtk`
 //! (vertices bit-exact, triangles, triangle and edge markers), malformed
 //! files (errors with file:line, never a panic, a hang or a huge
 //! allocation), and a real VTK (Debian's python3-vtk9 through

@@ -1,4 +1,4 @@
-//! Lepp-Bisection (SPEC §2; thesis §3.2.2, Algorithm 3.3).
+//! Lepp-Bisection (thesis §3.2.2, Algorithm 3.3, its practical form).
 //!
 //! For each target still present, a stack follows the longest-edge propagating
 //! path Lepp(t) until the top of the stack is terminal; the terminal pair (or

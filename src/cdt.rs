@@ -8,8 +8,8 @@
 //! from the triangle containing each hole point); give each region point's
 //! component its id. Flood fills stop at constrained edges only, so an edge
 //! between two regions, or between the domain and a removed part, is always
-//! constrained. Last, the canonical form (see [`Mesh::flip_cocircular`] and
-//! [`Mesh::order_canonically`]): spade's bulk loader inserts the points it
+//! constrained. Last, the canonical form (see `Mesh::flip_cocircular` and
+//! `Mesh::order_canonically`): spade's bulk loader inserts the points it
 //! skips on its first sweep (collinear runs seen from its start point) in
 //! the order of a randomly seeded hash set, which changes its triangle order,
 //! corner rotation and, where four or more points are cocircular, its choice

@@ -1,4 +1,4 @@
-//! The admissible total order on edges (SPEC §1, thesis §4.1.1) and the
+//! The admissible total order on edges (thesis §4.1.1) and the
 //! longest edge of a triangle under it.
 //!
 //! Ties between equally long edges are broken by the edge's own coordinates,

@@ -1,4 +1,4 @@
-//! Lepp-Delaunay quality refinement (SPEC §3; thesis Algorithms 3.4, 3.5,
+//! Lepp-Delaunay quality refinement (thesis §3.3; Algorithms 3.4, 3.5,
 //! 5.1, 5.2 and the centroid variant of §3.3.7).
 //!
 //! Targets are triangles whose smallest angle is below θ or whose area is

@@ -14,7 +14,7 @@ fn coord(p: [f64; 2]) -> Coord<f64> {
 }
 
 /// Twice the signed area of `a, b, c`, exact in sign (its magnitude is that
-/// of the points as scaled by [`rescaled`]).
+/// of the points as scaled by `rescaled`).
 #[inline]
 pub fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     // Shewchuk's first stage inline (robust repeats it before its exact

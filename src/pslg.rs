@@ -1,4 +1,4 @@
-//! Planar straight-line graphs: the input of quality meshing (SPEC §3).
+//! Planar straight-line graphs (thesis Definition 3.9): the input of quality meshing.
 //!
 //! A PSLG is points, segments between them (each with a marker carried by the
 //! mesh edges it becomes), hole points and region points. [`Pslg::validate`]

@@ -5,7 +5,7 @@
 //! Timed like the peers: inside the process, around building the CDT and
 //! refining (reading and writing excluded). Each run prints one JSON line;
 //! `--out FILE` writes the in-domain triangles in the harness's `MSH1`
-//! format (`b"MSH1"`, u64 nv, u64 nt, f64[nv][2], u32[nt][3]) for its
+//! format (`b"MSH1"`, u64 nv, u64 nt, `f64[nv][2]`, `u32[nt][3]`) for its
 //! checker `check_mesh.py`.
 
 use crate::cli::{check_flags, option, CliError};

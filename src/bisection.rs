@@ -177,13 +177,11 @@ impl Mesh {
     /// [`geometry::snake_sort`], by each triangle's first corner).
     /// Consecutive targets are then neighbours in the plane, so their Lepps
     /// reuse cache lines instead of jumping across a mesh stored in its
-    /// generator's order: 20-25% less time on the 250k-triangle benchmark
-    /// mesh (examples/profile_order). The scratch memory (about 9 bytes per
-    /// mark) is freed before the arrays grow for the refinement. The grid
-    /// is laid on the box of every 16th mark's corner (corners outside it
-    /// fall into the edge cells): a pass through every mark's corner only
-    /// for the box cost 15 % (all of the 250k mesh marked) and 13 % (10 %
-    /// marked) more L1 data misses.
+    /// generator's order. The scratch memory (about 9 bytes per mark) is
+    /// freed before the arrays grow for the refinement. The grid is laid on
+    /// the box of every 16th mark's corner (corners outside it fall into the
+    /// edge cells): a pass through every corner for the box costs more cache
+    /// misses than it saves (docs/design-measurements.md).
     fn order_by_cells(&self, marks: &mut Vec<u32>) {
         let at = |t: u32| self.vertex(self.triangle(t)[0]);
         let bbox = geometry::bounding_box(marks.iter().step_by(16).map(|&t| at(t)));
@@ -192,10 +190,9 @@ impl Mesh {
 
     /// Grows the arrays once, to about what `targets` need, instead of
     /// doubling: keeps the peak memory near the need, and a second growth
-    /// (a copy of every array) rare. Measured on Delaunay meshes of jittered
-    /// grid points: 1.37 new triangles per target when all are marked, 2.8
-    /// at 10 %, 3.0 below 3 % (targets far apart share no Lepp); half as
-    /// many new vertices.
+    /// (a copy of every array) rare. The new triangles per target fall from
+    /// about 3 for sparse marks (far apart, sharing no Lepp) to 1.4 when all
+    /// are marked; half as many new vertices (docs/design-measurements.md).
     fn reserve_for(&mut self, targets: usize, watch: &Watch) {
         let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
         let tris = (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize;

@@ -689,13 +689,10 @@ impl<'b, 'a> Refiner<'b, 'a> {
             cons: Vec::new(),
             free: Vec::new(),
             cons_heap: BinaryHeap::new(),
-            // Measured (bench/meshing): worst-first among the constrained
-            // targets saves points at graded corners and along segments for
-            // the midpoint strategies at θ <= 30° (annulus d = 148 at 20°:
-            // 75 -> 63; d = 22 at 30°: 59 -> 43; comb: 1,715 -> 1,610; random
-            // points: rand100k +0.06%, rand10k +0.8%). Not above 30° (key and guitar at 32°-34°:
-            // more points, and guitar at 34° stops on the floor) nor for the
-            // centroid strategy (d = 22: 46 -> 54).
+            // Worst-first among the constrained targets saves points at
+            // graded corners and along segments for the midpoint strategies
+            // at θ <= 30°; above 30°, and for centroids, it costs points
+            // (docs/design-measurements.md).
             worst_first: params.constrained_first
                 && params.strategy != Strategy::Centroid
                 && params.min_angle_deg <= 30.0,

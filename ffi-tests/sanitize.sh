@@ -4,25 +4,29 @@
 # memcheck; the thread test also under ThreadSanitizer and Valgrind's
 # Helgrind (with the explained suppressions of ffi-tests/helgrind.supp).
 # Links the static library, so what is checked is the very archive users
-# link. Exits non-zero on any report.
+# link, plus the test exports (the `test-exports` feature, lepp_debug_panic,
+# for the panic-boundary tests). Exits non-zero on any report.
 #
 #   ffi-tests/sanitize.sh            # debug build of liblepp.a
 #   PROFILE=release ffi-tests/sanitize.sh
 #   LEPP_REQUIRE_ALL=1 ...           # a missing valgrind is an error (CI)
 #
-# Honours CC, CXX and CARGO_TARGET_DIR.
+# Honours CC, CXX and CARGO_TARGET_DIR (builds in its test-exports/).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
 PROFILE=${PROFILE:-debug}
 CC=${CC:-cc}
 CXX=${CXX:-c++}
-TARGET_DIR=${CARGO_TARGET_DIR:-target}
-
+# With the test exports (lepp_debug_panic), for the panic-boundary tests; the
+# archive is otherwise the one users link. In a directory of its own: cargo
+# writes liblepp.a under one name whatever the features.
+TARGET_DIR=${CARGO_TARGET_DIR:-target}/test-exports
+export CARGO_TARGET_DIR=$TARGET_DIR
 if [ "$PROFILE" = release ]; then
-    cargo build --lib --release
+    cargo build --lib --release --features lepp-capi/test-exports
 else
-    cargo build --lib
+    cargo build --lib --features lepp-capi/test-exports
 fi
 LIB="$TARGET_DIR/$PROFILE/liblepp.a"
 [ -f "$LIB" ] || { echo "sanitize.sh: $LIB not found" >&2; exit 1; }
@@ -31,8 +35,8 @@ OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 
 LIBS=(-lpthread -ldl -lm)
-CFLAGS=(-std=c11 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude)
-CXXFLAGS=(-std=c++17 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude)
+CFLAGS=(-std=c11 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude -DLEPP_TEST_EXPORTS)
+CXXFLAGS=(-std=c++17 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude -DLEPP_TEST_EXPORTS)
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=all)
 
 # Rust prints a backtrace for the deliberate panic of the boundary test when

@@ -813,9 +813,11 @@ static void clone_is_independent(void) {
     snapshot_free(&before);
 }
 
+#if defined(LEPP_TEST_EXPORTS)
 /* A panic inside lepp comes back as LEPP_ERR_INTERNAL: the process lives on,
  * the handle is poisoned, other handles are unaffected. (Rust prints the
- * panic message to stderr; that is expected.) */
+ * panic message to stderr; that is expected.) Needs lepp_debug_panic, which
+ * only a library built with the test-exports feature has. */
 static void panic_boundary(void) {
     LeppMesh *m = square(0), *other = square(1);
     double xy[8];
@@ -839,6 +841,7 @@ static void panic_boundary(void) {
     assert_conforming_unit_square(other);
     lepp_mesh_free(other);
 }
+#endif
 
 /* 1-based from end to end: input, marks, output, messages. */
 static void one_based_end_to_end(void) {
@@ -989,7 +992,9 @@ int main(void) {
     RUN(inconsistent_edge_markers);
     RUN(quality_of_a_square);
     RUN(clone_is_independent);
+#if defined(LEPP_TEST_EXPORTS)
     RUN(panic_boundary);
+#endif
     RUN(one_based_end_to_end);
     RUN(write_every_format);
     printf("c: %d passed, 0 failed\n", tests_passed);

@@ -243,6 +243,8 @@ void one_based_mesh() {
     assert_conforming(m);
 }
 
+#if defined(LEPP_TEST_EXPORTS)
+// Needs lepp_debug_panic: only a library built with the test-exports feature has it.
 void panic_boundary_through_the_wrapper() {
     lepp::Mesh m(SQUARE_XY, SQUARE_TRI);
     std::fprintf(stderr, "(test_cpp: a deliberate panic message follows)\n");
@@ -250,6 +252,7 @@ void panic_boundary_through_the_wrapper() {
     expect_error(LEPP_ERR_INTERNAL, "poisoned", [&] { m.mark_all(); });
     // The destructor still frees the poisoned handle.
 }
+#endif
 
 // The square [0,1]^2 with a diamond hole, markers 1 (outer) and 2 (hole).
 lepp::Mesh square_with_diamond(int base) {
@@ -390,7 +393,9 @@ int main() {
     RUN(refine_with_stats_and_parents);
     RUN(quality_and_clone);
     RUN(one_based_mesh);
+#if defined(LEPP_TEST_EXPORTS)
     RUN(panic_boundary_through_the_wrapper);
+#endif
     RUN(pslg_and_quality_refinement);
     RUN(pslg_errors_and_budget);
     RUN(budgets_and_progress);

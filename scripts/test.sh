@@ -6,8 +6,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
+# Lints without and with the test exports of the C ABI (`lepp_debug_panic`,
+# only in builds with lepp-capi's `test-exports` feature).
 cargo clippy --release --all-targets -- -D warnings
-cargo test --release
+cargo clippy --release --all-targets --features lepp-capi/test-exports -- -D warnings
+# With the test exports, so the panic-boundary tests of the C ABI run. In a
+# target directory of their own: cargo writes liblepp.so and liblepp.a under
+# one name whatever the features, and a later `cargo build --release` could
+# call them fresh and leave the test export in target/release.
+TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
+CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
 if [ -f ffi-tests/sanitize.sh ]; then
   bash ffi-tests/sanitize.sh
 fi
@@ -15,6 +23,7 @@ fi
 # script installs cargo-fuzz if needed and fails on any crash, hang or OOM).
 bash scripts/fuzz.sh
 # The report command must keep working (quick mode: seconds).
-cargo run --release --quiet --bin lepp -- paper bisection --quick > target/paper-quick.md
+CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo run --release --quiet --bin lepp -- paper bisection --quick \
+  > target/paper-quick.md
 grep -q "Table 4.4" target/paper-quick.md
 echo "scripts/test.sh: all checks passed"

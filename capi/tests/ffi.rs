@@ -1,10 +1,16 @@
 //! The C ABI from the outside: the committed header is what cbindgen makes of
-//! capi/src/lib.rs, and the C, C++ and Fortran tests in ffi-tests/ compile against
+//! capi/src/, and the C, C++ and Fortran tests in ffi-tests/ compile against
 //! it, link the static library this very `cargo test` built, and pass.
 //!
 //! Compilers: `$CC` (default `cc`), `$CXX` (default `c++`), `$FC` (default
 //! `gfortran`). A missing compiler makes its test print a loud SKIPPED line
 //! and pass, unless `LEPP_REQUIRE_ALL=1` (CI sets it): then it fails.
+//!
+//! The panic-boundary tests call `lepp_debug_panic`, which only a library
+//! built with the `test-exports` feature has: run
+//! `cargo test --release --features lepp-capi/test-exports` (as
+//! scripts/test.sh does). Without it they are left out with a loud SKIPPED
+//! line, or fail under `LEPP_REQUIRE_ALL=1`.
 
 #[path = "../../tests/common/mod.rs"]
 mod common;
@@ -34,14 +40,36 @@ fn deps_dir() -> PathBuf {
 }
 
 fn static_lib() -> PathBuf {
-    let deps = deps_dir();
-    let candidates = [deps.join("liblepp.a"), deps.parent().expect("profile dir").join("liblepp.a")];
-    for c in &candidates {
-        if c.exists() {
-            return c.clone();
-        }
-    }
-    panic!("liblepp.a not found in {candidates:?}: is `staticlib` still in [lib] crate-type?");
+    static LIB: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    LIB.get_or_init(|| {
+        let deps = deps_dir();
+        let candidates = [deps.join("liblepp.a"), deps.parent().expect("profile dir").join("liblepp.a")];
+        let Some(lib) = candidates.iter().find(|c| c.exists()) else {
+            panic!("liblepp.a not found in {candidates:?}: is `staticlib` still in [lib] crate-type?");
+        };
+        check_test_exports(lib);
+        lib.clone()
+    })
+    .clone()
+}
+
+/// cargo writes liblepp.a (and .so) under one name whatever lepp-capi's
+/// features, so a build with other features can leave its archive in place
+/// while cargo calls this build's fresh. Say so, rather than fail to link.
+fn check_test_exports(lib: &Path) {
+    let bytes = std::fs::read(lib).expect("read liblepp.a");
+    let has = bytes.windows(16).any(|w| w == b"lepp_debug_panic");
+    let want = cfg!(feature = "test-exports");
+    assert_eq!(
+        has,
+        want,
+        "{} is left over from a build {} the test-exports feature, but this test was built {} it \
+         (cargo keeps one liblepp.a for every feature set). Touch capi/src/lib.rs and rerun, or give \
+         the feature builds a CARGO_TARGET_DIR of their own, as scripts/test.sh does.",
+        lib.display(),
+        if has { "with" } else { "without" },
+        if want { "with" } else { "without" },
+    );
 }
 
 /// A scratch directory for this test run (unique per process, so engineers
@@ -137,7 +165,7 @@ fn header_is_generated_from_the_capi_crate() {
         .with_config(config)
         .with_src(root().join("capi/src/lib.rs"))
         .generate()
-        .expect("cbindgen failed on capi/src/lib.rs");
+        .expect("cbindgen failed on capi/src/");
     let mut fresh = Vec::new();
     bindings.write(&mut fresh);
     let path = root().join("include/lepp.h");
@@ -151,7 +179,7 @@ fn header_is_generated_from_the_capi_crate() {
         let committed = String::from_utf8_lossy(&committed);
         let first = fresh.lines().zip(committed.lines()).position(|(a, b)| a != b);
         panic!(
-            "include/lepp.h is not what cbindgen 0.29.2 makes of capi/src/lib.rs (first difference at line {}).\n\
+            "include/lepp.h is not what cbindgen 0.29.2 makes of capi/src/ (first difference at line {}).\n\
              Regenerate it with: LEPP_UPDATE_HEADER=1 cargo test -p lepp-capi --test ffi header",
             first.map_or(fresh.lines().count().min(committed.lines().count()) + 1, |i| i + 1)
         );
@@ -218,11 +246,33 @@ fn header_compiles_in_c_and_cpp_standards() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `-DLEPP_TEST_EXPORTS` when the library has the test exports (the
+/// `test-exports` feature), so that `what` includes its panic-boundary test;
+/// otherwise nothing, and a loud SKIPPED (a failure under LEPP_REQUIRE_ALL=1).
+fn test_exports(what: &str) -> Vec<&'static str> {
+    if cfg!(feature = "test-exports") {
+        return vec!["-DLEPP_TEST_EXPORTS"];
+    }
+    if std::env::var("LEPP_REQUIRE_ALL").as_deref() == Ok("1") {
+        panic!("{what}: built without the test-exports feature and LEPP_REQUIRE_ALL=1");
+    }
+    shout(&format!(
+        "\n**********************************************************************\n\
+         *** SKIPPED: the panic-boundary test of {what}: lepp-capi was built\n\
+         *** without the test-exports feature. Run cargo test --features\n\
+         *** lepp-capi/test-exports (as scripts/test.sh does), or set\n\
+         *** LEPP_REQUIRE_ALL=1 to make this fail.\n\
+         **********************************************************************\n"
+    ));
+    Vec::new()
+}
+
 #[test]
 fn c_api() {
     let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
-    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_api.c"], &[], "test_api");
-    assert_passed(&out, 26);
+    let flags = [C_FLAGS, &test_exports("test_api.c")].concat();
+    let out = build_and_run(&cc, &flags, &["ffi-tests/test_api.c"], &[], "test_api");
+    assert_passed(&out, if cfg!(feature = "test-exports") { 26 } else { 25 });
 }
 
 #[test]
@@ -281,8 +331,9 @@ fn c_hostile() {
 #[test]
 fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
-    let out = build_and_run(&cxx, CXX_FLAGS, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, 13);
+    let flags = [CXX_FLAGS, &test_exports("test_cpp.cpp")].concat();
+    let out = build_and_run(&cxx, &flags, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
+    assert_passed(&out, if cfg!(feature = "test-exports") { 13 } else { 12 });
 }
 
 #[test]

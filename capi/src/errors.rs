@@ -1,0 +1,128 @@
+//! Errors of the core as the caller sees them: a status code, and a message
+//! whose positions count from the handle's index base.
+
+use super::boundary::Fail;
+use super::status::LeppStatus;
+use lepp_core::error::{MeshError, PslgError};
+
+fn status_of(e: &MeshError) -> LeppStatus {
+    use LeppStatus::*;
+    use MeshError::*;
+    match e {
+        NonFiniteCoordinate { .. } => LEPP_ERR_NON_FINITE,
+        CoordinateOutOfRange { .. } | CoordinateTooSmall { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
+        VertexIndexOutOfRange { .. } | TriangleIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
+        ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
+        NonManifoldEdge { .. } => LEPP_ERR_NON_MANIFOLD,
+        OverlappingTriangles { .. } => LEPP_ERR_OVERLAP,
+        DuplicateTriangle { .. } => LEPP_ERR_DUPLICATE,
+        InconsistentEdgeMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
+        TooLarge { .. } => LEPP_ERR_TOO_LARGE,
+        BadIndexBase { .. } => LEPP_ERR_BAD_INDEX_BASE,
+        WrongLength { .. } | BadParameter { .. } => LEPP_ERR_INVALID_ARGUMENT,
+    }
+}
+
+/// The error with its positions (triangles, vertices, corners, edges, array
+/// entries) counted from `base`, as the caller counts them. Raw indices the
+/// caller gave are already in the caller's numbering and stay as they are.
+fn in_base(e: &MeshError, base: i32) -> MeshError {
+    use MeshError::*;
+    let (b, bv) = (base as usize, base as u32);
+    match e.clone() {
+        NonFiniteCoordinate { vertex, axis, value } => NonFiniteCoordinate { vertex: vertex + b, axis, value },
+        CoordinateOutOfRange { vertex, axis, value } => CoordinateOutOfRange { vertex: vertex + b, axis, value },
+        CoordinateTooSmall { vertex, axis, value, largest } => {
+            CoordinateTooSmall { vertex: vertex + b, axis, value, largest }
+        }
+        VertexIndexOutOfRange { triangle, corner, index, num_vertices } => {
+            VertexIndexOutOfRange { triangle: triangle + b, corner: corner + b, index, num_vertices }
+        }
+        RepeatedVertex { triangle, vertex } => RepeatedVertex { triangle: triangle + b, vertex: vertex + bv },
+        ZeroArea { triangle } => ZeroArea { triangle: triangle + b },
+        NonManifoldEdge { edge, triangles } => {
+            NonManifoldEdge { edge: edge.map(|v| v + bv), triangles: triangles.map(|t| t + b) }
+        }
+        OverlappingTriangles { edge, triangles } => {
+            OverlappingTriangles { edge: edge.map(|v| v + bv), triangles: triangles.map(|t| t + b) }
+        }
+        DuplicateTriangle { triangles } => DuplicateTriangle { triangles: triangles.map(|t| t + b) },
+        TriangleIndexOutOfRange { position, index, num_triangles } => {
+            TriangleIndexOutOfRange { position: position + b, index, num_triangles }
+        }
+        InconsistentEdgeMarker { triangle, edge, marker, other_triangle, other_marker } => InconsistentEdgeMarker {
+            triangle: triangle + b,
+            edge: edge + b,
+            marker,
+            other_triangle: other_triangle + b,
+            other_marker,
+        },
+        other @ (WrongLength { .. }
+        | TooLarge { .. }
+        | BadIndexBase { .. }
+        | BadParameter { .. }
+        | ExtentTooSmall { .. }) => other,
+    }
+}
+
+pub(super) fn mesh_error(e: MeshError, base: i32) -> Fail {
+    let message = in_base(&e, base).to_string();
+    Fail { status: status_of(&e), message }
+}
+
+fn pslg_status(e: &PslgError) -> LeppStatus {
+    use LeppStatus::*;
+    use PslgError::*;
+    match e {
+        Mesh(m) => status_of(m),
+        DuplicatePoint { .. } => LEPP_ERR_DUPLICATE_POINT,
+        SegmentIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        ZeroLengthSegment { .. } => LEPP_ERR_ZERO_LENGTH_SEGMENT,
+        CrossingSegments { .. } => LEPP_ERR_SEGMENTS_CROSS,
+        OverlappingSegments { .. } => LEPP_ERR_SEGMENTS_OVERLAP,
+        SegmentThroughPoint { .. } => LEPP_ERR_SEGMENT_THROUGH_POINT,
+        NonFiniteSeed { .. } => LEPP_ERR_NON_FINITE,
+        SeedOutOfRange { .. } => LEPP_ERR_COORDINATE_RANGE,
+        BadRegionArea { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        DegenerateInput { .. } | EmptyDomain => LEPP_ERR_EMPTY_DOMAIN,
+        UnboundedDomain => LEPP_ERR_UNBOUNDED_DOMAIN,
+        SeedOutsideDomain { .. } => LEPP_ERR_SEED_OUTSIDE_DOMAIN,
+        SeedOnBoundary { .. } => LEPP_ERR_SEED_ON_BOUNDARY,
+        // Validated input that spade refuses would be a bug in lepp.
+        Triangulation { .. } => LEPP_ERR_INTERNAL,
+    }
+}
+
+/// The PSLG error with its positions (points, segments, segment ends, hole
+/// and region entries) counted from `base`; raw indices stay as given.
+fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
+    use PslgError::*;
+    let b = base as usize;
+    match e.clone() {
+        Mesh(m) => Mesh(in_base(&m, base)),
+        DuplicatePoint { first, second } => DuplicatePoint { first: first + b, second: second + b },
+        SegmentIndexOutOfRange { segment, end, index, num_points } => {
+            SegmentIndexOutOfRange { segment: segment + b, end: end + b, index, num_points }
+        }
+        ZeroLengthSegment { segment, point } => ZeroLengthSegment { segment: segment + b, point: point + b },
+        CrossingSegments { segments } => CrossingSegments { segments: segments.map(|s| s + b) },
+        OverlappingSegments { segments } => OverlappingSegments { segments: segments.map(|s| s + b) },
+        SegmentThroughPoint { segment, point } => SegmentThroughPoint { segment: segment + b, point: point + b },
+        NonFiniteSeed { what, index, axis, value } => NonFiniteSeed { what, index: index + b, axis, value },
+        SeedOutOfRange { what, index, axis, value } => SeedOutOfRange { what, index: index + b, axis, value },
+        BadRegionArea { region } => BadRegionArea { region: region + b },
+        SeedOutsideDomain { what, index } => SeedOutsideDomain { what, index: index + b },
+        SeedOnBoundary { what, index } => SeedOnBoundary { what, index: index + b },
+        other @ (DegenerateInput { .. } | UnboundedDomain | EmptyDomain | Triangulation { .. }) => other,
+    }
+}
+
+pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
+    let message = pslg_in_base(&e, base).to_string();
+    Fail { status: pslg_status(&e), message }
+}
+
+pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
+    mesh_error(MeshError::BadParameter { name, value, expected }, 0)
+}

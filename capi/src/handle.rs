@@ -1,0 +1,61 @@
+//! The opaque handle and the checks every export makes before using one.
+
+use super::boundary::{fail, Res};
+use super::status::LeppStatus;
+use super::types::lepp_index_t;
+use lepp_core::mesh::{Mesh, NONE};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+/// An opaque triangle mesh with its index base, pending marks, parent records
+/// and last error message. Create it with `lepp_mesh_from_triangles()` or
+/// `lepp_mesh_clone()`, release it with `lepp_mesh_free()`.
+pub struct LeppMesh {
+    pub(super) mesh: Mesh,
+    pub(super) base: i32,
+    pub(super) error: Mutex<String>,
+    pub(super) poisoned: AtomicBool,
+}
+
+impl LeppMesh {
+    pub(super) fn new(mesh: Mesh, base: i32) -> Box<LeppMesh> {
+        Box::new(LeppMesh { mesh, base, error: Mutex::new(String::new()), poisoned: AtomicBool::new(false) })
+    }
+
+    pub(super) fn set_error(&self, message: String) {
+        *self.error.lock().unwrap_or_else(|e| e.into_inner()) = message;
+    }
+
+    /// A 0-based internal index as the caller numbers it.
+    #[inline]
+    pub(super) fn user(&self, i: u32) -> lepp_index_t {
+        if i == NONE {
+            -1
+        } else {
+            i as i32 + self.base
+        }
+    }
+}
+
+/// The handle behind `p` for reading.
+///
+/// # Safety
+/// `p` is NULL or a live handle not being modified by another thread.
+pub(super) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
+    let Some(h) = p.as_ref() else {
+        return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "mesh is NULL");
+    };
+    if h.poisoned.load(Ordering::SeqCst) {
+        return fail(LeppStatus::LEPP_ERR_INTERNAL, "the handle is poisoned by an earlier internal error; free it");
+    }
+    Ok(h)
+}
+
+/// The handle behind `p` for writing.
+///
+/// # Safety
+/// `p` is NULL or a live handle used by no other thread.
+pub(super) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+    handle(p)?;
+    Ok(&mut *p)
+}

@@ -1,0 +1,17 @@
+//! The invariant check of a mesh (`lepp_mesh_verify`).
+
+use super::boundary::{ffi_boundary, Fail};
+use super::handle::{handle, LeppMesh};
+use super::status::LeppStatus;
+
+/// Checks every invariant of the mesh (indices, counter-clockwise orientation,
+/// neighbour symmetry, at most two triangles per edge, markers equal on both
+/// sides of an edge, parent records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with
+/// the broken invariant in the message: that would be a bug in lepp. O(n).
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_verify(mesh: *const LeppMesh) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_verify", mesh, {
+        let h = handle(mesh)?;
+        h.mesh.verify().map_err(|e| Fail { status: LeppStatus::LEPP_ERR_INTERNAL, message: e.to_string() })
+    })
+}

@@ -15,6 +15,26 @@ pub const DEFAULT_PROGRESS_INTERVAL: usize = 1024;
 
 /// Limits of one refinement call. [`Budget::default()`] has none (only the
 /// 2^31 - 1 index limit).
+///
+/// ```
+/// use lepp::{Budget, Mesh, Stop};
+///
+/// let points = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+/// let mut mesh = Mesh::from_triangles(points, &[[0, 1, 2], [0, 2, 3]])?;
+/// for _ in 0..8 {
+///     mesh.mark_all();
+///     mesh.refine();
+/// }
+/// // Refine everything again, but stop at 700 triangles: the mesh stays
+/// // conforming and the marks not reached stay pending.
+/// mesh.mark_all();
+/// let mut budget = Budget { max_triangles: Some(700), ..Budget::default() };
+/// let stats = mesh.refine_within(&mut budget);
+/// assert_eq!(stats.stop, Stop::SizeLimit);
+/// assert!(mesh.num_triangles() <= 700 && mesh.num_marked() > 0);
+/// mesh.verify()?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Default)]
 pub struct Budget<'a> {
     /// Largest number of vertices the mesh may reach.

@@ -23,6 +23,23 @@ pub struct Region {
 }
 
 /// A planar straight-line graph.
+///
+/// ```
+/// use lepp::{Mesh, Pslg, QualityParams};
+///
+/// // A unit square with marker 1 on its sides, meshed with angles >= 30°.
+/// let pslg = Pslg {
+///     points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+///     segments: vec![[0, 1], [1, 2], [2, 3], [3, 0]],
+///     segment_markers: vec![1; 4],
+///     ..Pslg::default()
+/// };
+/// let mut mesh = Mesh::from_pslg(&pslg)?;
+/// let params = QualityParams { min_angle_deg: 30.0, max_area: 0.01, ..QualityParams::default() };
+/// let stats = mesh.refine_quality(&params)?;
+/// assert!(stats.complete && stats.min_angle_deg >= 30.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Pslg {
     /// Mesh vertex `i` is point `i`.

@@ -85,6 +85,22 @@ impl Tri {
 }
 
 /// A conforming triangle mesh. See the module documentation for conventions.
+///
+/// ```
+/// use lepp::Mesh;
+///
+/// // Two triangles of the unit square, refined along their Lepp.
+/// let points = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+/// let mut mesh = Mesh::from_triangles(points, &[[0, 1, 2], [0, 2, 3]])?;
+/// mesh.mark(&[0])?;
+/// let stats = mesh.refine();
+/// assert_eq!(stats.new_vertices, 1); // the diagonal's midpoint
+/// assert_eq!(mesh.num_triangles(), 4);
+/// // The new vertex was born on the edge (0, 2): a P1 field interpolates there.
+/// assert_eq!(mesh.vertex_parents(4), [0, 2]);
+/// mesh.verify()?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct Mesh {
     pub(in crate::mesh) vertices: Vec<[f64; 2]>,

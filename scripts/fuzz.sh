@@ -17,8 +17,11 @@
 # ~/.cargo/bin if missing. FUZZ_TARGETS="a b" runs a subset. FUZZ_SEED=N
 # fixes libFuzzer's seed (CI sets it, so a red run replays the same inputs;
 # default 0 = a new seed each run, for exploring by hand). The corpus grows
-# in fuzz/corpus/ (not committed; seeds from fuzz/seeds/ and, when present,
-# the small files of ../shared/data).
+# in fuzz/corpus/ (not committed; it starts from fuzz/seeds/, the minimised
+# corpus of the campaigns in fuzz/corpus-seed/TARGET.tar.gz and, when present,
+# the small files of ../shared/data). To refresh fuzz/corpus-seed after a
+# long run: cargo fuzz cmin TARGET fuzz/corpus/TARGET, then
+# tar -C fuzz/corpus -czf fuzz/corpus-seed/TARGET.tar.gz TARGET.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -75,6 +78,11 @@ seed_dir() {
     local t=$1 dir=$ROOT/fuzz/corpus/$t
     mkdir -p "$dir"
     [ -d "$ROOT/fuzz/seeds/$t" ] && cp -n "$ROOT/fuzz/seeds/$t"/* "$dir"/ 2>/dev/null || true
+    # The minimised corpus of the longer runs by hand (README, Fuzzing): CI
+    # starts from the coverage they reached instead of from nothing.
+    if [ -f "$ROOT/fuzz/corpus-seed/$t.tar.gz" ]; then
+        tar -xzf "$ROOT/fuzz/corpus-seed/$t.tar.gz" -C "$ROOT/fuzz/corpus" --skip-old-files
+    fi
     if [ -d "$shared" ]; then
         local pattern
         case $t in

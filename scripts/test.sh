@@ -16,7 +16,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 # target directory of their own: cargo writes liblepp.so and liblepp.a under
 # one name whatever the features, and a later `cargo build --release` could
 # call them fresh and leave the test export in target/release.
+# `cargo test` does not build the C library (lepp-capi has no rlib): build it.
 TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
+CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo build --release --features lepp-capi/test-exports
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
 if [ -f ffi-tests/sanitize.sh ]; then
   bash ffi-tests/sanitize.sh

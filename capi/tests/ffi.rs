@@ -33,22 +33,52 @@ fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("capi/ is inside the repository")
 }
 
-/// The directory of this test executable, `target/<profile>/deps`, where
-/// `cargo test` has just built liblepp.a and liblepp.so along with the rlib.
+/// The directory of this test executable, `target/<profile>/deps`.
 fn deps_dir() -> PathBuf {
     std::env::current_exe().expect("current_exe").parent().expect("deps dir").to_path_buf()
+}
+
+/// The C library `name` (liblepp.a, liblepp.so) of this profile. `cargo
+/// test` does not build it: lepp-capi has no rlib, so its integration tests
+/// do not depend on its library target. `cargo build` (scripts/test.sh does,
+/// with the same features) must have, after the last change of a source.
+fn c_library(name: &str) -> PathBuf {
+    let deps = deps_dir();
+    let profile = deps.parent().expect("profile dir");
+    let candidates = [profile.join(name), deps.join(name)];
+    let Some(lib) = candidates.iter().find(|c| c.exists()) else {
+        panic!(
+            "{name} not found in {candidates:?}: `cargo test` does not build lepp-capi's C library; \
+             run `cargo build --release` (with this test's features) first, as scripts/test.sh does"
+        );
+    };
+    check_fresh(lib);
+    lib.clone()
+}
+
+/// A library older than a source of the core or the C ABI would test old
+/// code: refuse it.
+fn check_fresh(lib: &Path) {
+    let built = std::fs::metadata(lib).and_then(|m| m.modified()).expect("library mtime");
+    let mut dirs = vec![root().join("src"), root().join("capi/src")];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).expect("read source dir").flatten() {
+            let path = entry.path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if entry.metadata().and_then(|m| m.modified()).is_ok_and(|t| t > built) {
+                panic!("{} is older than {}: run `cargo build --release` again", lib.display(), path.display());
+            }
+        }
+    }
 }
 
 fn static_lib() -> PathBuf {
     static LIB: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     LIB.get_or_init(|| {
-        let deps = deps_dir();
-        let candidates = [deps.join("liblepp.a"), deps.parent().expect("profile dir").join("liblepp.a")];
-        let Some(lib) = candidates.iter().find(|c| c.exists()) else {
-            panic!("liblepp.a not found in {candidates:?}: is `staticlib` still in [lib] crate-type?");
-        };
-        check_test_exports(lib);
-        lib.clone()
+        let lib = c_library("liblepp.a");
+        check_test_exports(&lib);
+        lib
     })
     .clone()
 }
@@ -420,10 +450,7 @@ fn fortran_status_codes_match_the_header() {
 #[cfg(target_os = "linux")]
 #[test]
 fn shared_library_has_soname() {
-    let so = deps_dir().join("liblepp.so");
-    if !so.exists() {
-        panic!("{} not built: is `cdylib` still in [lib] crate-type?", so.display());
-    }
+    let so = c_library("liblepp.so");
     let Ok(out) = Command::new("readelf").arg("-d").arg(&so).output() else {
         shout("SKIPPED: shared_library_has_soname: readelf not found");
         return;

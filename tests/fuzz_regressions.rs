@@ -194,3 +194,28 @@ fn a_seed_with_tiny_coordinates_is_located_exactly() {
     let on_edge = Pslg { points, holes: vec![[0.0, -1e-300]], convex_hull: true, ..Pslg::default() };
     assert_eq!(Mesh::from_pslg(&on_edge).unwrap_err(), lepp::PslgError::SeedOnBoundary { what: "hole", index: 0 });
 }
+
+/// pslg_quality and ffi_sequence (the second campaign of issue 18): four
+/// points spanning 1e-135 to 5e-50 (one coordinate underflowed to 0 by the
+/// placement's 2^-448). The canonical form flipped an edge whose
+/// quadrilateral is not convex (the incircle test's sign is not exact when
+/// its products underflow), which broke the neighbour links (a debug
+/// assertion in the flip; a wrong mesh in release). Flips now need a
+/// strictly convex quadrilateral by the exact orientation test.
+#[test]
+fn canonical_flips_keep_the_mesh_valid_at_underflowing_scales() {
+    let s = 2f64.powi(-448);
+    let mut p = Pslg::from_points(vec![
+        [-122.0 * s, 49.0 * s],
+        [7.597801054053627e-304 * s, 3.364245422781439e85 * s],
+        [-104.0 * s, 112.0 * s],
+        [0.0, 0.0],
+    ]);
+    p.regions.push(Region { point: [-9.0 * s, -9.0 * s], id: 30, max_area: 29.0 });
+    for _ in 0..5 {
+        match Mesh::from_pslg(&p) {
+            Ok(m) => m.verify().unwrap(),
+            Err(e) => assert!(!is_internal(&e), "{e}"),
+        }
+    }
+}

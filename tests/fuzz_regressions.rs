@@ -212,10 +212,25 @@ fn canonical_flips_keep_the_mesh_valid_at_underflowing_scales() {
         [0.0, 0.0],
     ]);
     p.regions.push(Region { point: [-9.0 * s, -9.0 * s], id: 30, max_area: 29.0 });
-    for _ in 0..5 {
-        match Mesh::from_pslg(&p) {
-            Ok(m) => m.verify().unwrap(),
-            Err(e) => assert!(!is_internal(&e), "{e}"),
+    // ffi_sequence's input: a hull of five points at 2^-452.
+    let s = 2f64.powi(-452);
+    let q = Pslg::from_points(
+        [
+            [3.95e-322, 3.275873033949236e83],
+            [69.0, 81.0],
+            [69.0, 9.0],
+            [1.02316e-319, 2.672955545174883e24],
+            [-17.0, -113.0],
+        ]
+        .map(|c| [c[0] * s, c[1] * s])
+        .to_vec(),
+    );
+    for input in [&p, &q] {
+        for _ in 0..5 {
+            match Mesh::from_pslg(input) {
+                Ok(m) => m.verify().unwrap(),
+                Err(e) => assert!(!is_internal(&e), "{e}"),
+            }
         }
     }
 }

@@ -41,12 +41,17 @@ pub struct RefineStats {
     pub avg_lepp_star: f64,
     /// Longest propagating path seen (stack depth).
     pub max_lepp_length: usize,
-    /// False when the call stopped early (see `stop`). The mesh is
-    /// conforming either way; unprocessed marks stay pending.
-    pub complete: bool,
     /// Why the call ended: [`Stop::Finished`], a limit of the budget, the 2^31 - 1
     /// index limit, or an edge too short to split in floating point.
     pub stop: Stop,
+}
+
+impl RefineStats {
+    /// The call ran to the end (`stop` is [`Stop::Finished`]). When not, the
+    /// mesh is conforming all the same and the unprocessed marks stay pending.
+    pub fn is_complete(&self) -> bool {
+        self.stop == Stop::Finished
+    }
 }
 
 /// Refinement statistics with the mesh quality before and after.
@@ -120,7 +125,7 @@ impl Mesh {
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
         let mut run = Run { targets: marks.len(), ..Run::default() };
-        let mut stats = RefineStats { targets: marks.len(), complete: true, ..RefineStats::default() };
+        let mut stats = RefineStats { targets: marks.len(), ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
         for (k, &t) in marks.iter().enumerate() {
             if !self.is_marked(t) {
@@ -129,7 +134,7 @@ impl Mesh {
             run.processed += 1;
             run.lepp_star = 0;
             if let Err(stop) = self.refine_target(t, &mut run, &mut watch) {
-                (stats.complete, stats.stop) = (false, stop);
+                stats.stop = stop;
                 let left = marks[k..].iter().copied().filter(|&u| self.is_marked(u)).collect();
                 self.restore_marks(left);
                 break;
@@ -137,7 +142,7 @@ impl Mesh {
             lepp_star_total += run.lepp_star;
         }
         // A target stopped half-way is not counted as processed.
-        stats.processed = run.processed - usize::from(!stats.complete);
+        stats.processed = run.processed - usize::from(!stats.is_complete());
         stats.bisections = self.num_triangles() - self.previous_num_triangles();
         stats.new_vertices = self.num_vertices() - self.previous_num_vertices();
         stats.max_lepp_length = run.max_depth;
@@ -360,7 +365,7 @@ mod tests {
         m.mark(&[1]).unwrap();
         let s = m.refine();
         m.verify().unwrap();
-        assert!(s.complete);
+        assert!(s.is_complete());
         assert!(m.num_triangles() >= 3);
     }
 }

@@ -199,17 +199,19 @@ pub struct QualityStats {
     /// Targets set aside because the point could not be inserted in floating
     /// point, or after too many steps.
     pub set_aside_other: usize,
-    /// The budget of new vertices (or the vertex/triangle limit of a
-    /// [`Budget`]) stopped the run.
-    pub budget_exhausted: bool,
-    /// No triangle is left bad.
-    pub complete: bool,
     /// Why the run ended: [`Stop::Finished`] when it ran out of targets
-    /// (whether or not bad triangles are left), or the limit that stopped it.
+    /// (whether or not bad triangles are left), or the limit that stopped it
+    /// ([`Stop::SizeLimit`]: the budget of new vertices, or the vertex or
+    /// triangle limit of a [`Budget`]).
     pub stop: Stop,
 }
 
 impl QualityStats {
+    /// No triangle is left bad (whether the run ended by itself or on a limit).
+    pub fn is_complete(&self) -> bool {
+        self.bad_left == 0
+    }
+
     /// All points inserted.
     pub fn new_vertices(&self) -> usize {
         self.terminal_midpoints + self.constrained_midpoints + self.midsize_midpoints + self.centroids
@@ -359,7 +361,7 @@ impl Mesh {
     /// own parent and every vertex its own (as after construction).
     ///
     /// Stopping on the budget is not an error: the mesh is valid, the stats
-    /// say `complete = false` and how many triangles are still bad.
+    /// say `is_complete()` is false and how many triangles are still bad.
     pub fn refine_quality(&mut self, params: &QualityParams) -> Result<QualityStats, MeshError> {
         self.refine_quality_within(params, &mut Budget::default())
     }
@@ -575,7 +577,6 @@ impl Mesh {
         if let Err(stop) = r.may_insert(self) {
             r.stopped = true;
             r.stats.stop = stop;
-            r.stats.budget_exhausted = stop == Stop::SizeLimit;
             return false;
         }
         // Any insertion adds one vertex and at most two triangles.
@@ -663,7 +664,6 @@ impl Mesh {
         };
         r.stats.min_angle_deg = if lo.1 == NONE { 0.0 } else { extreme(lo.1, f64::min) };
         r.stats.max_angle_deg = if hi.1 == NONE { 0.0 } else { extreme(hi.1, f64::max) };
-        r.stats.complete = r.stats.bad_left == 0;
     }
 }
 

@@ -37,7 +37,7 @@ pub struct Region {
 /// let mut mesh = Mesh::from_pslg(&pslg)?;
 /// let params = QualityParams { min_angle_deg: 30.0, max_area: 0.01, ..QualityParams::default() };
 /// let stats = mesh.refine_quality(&params)?;
-/// assert!(stats.complete && stats.min_angle_deg >= 30.0);
+/// assert!(stats.is_complete() && stats.min_angle_deg >= 30.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Debug, Default, PartialEq)]

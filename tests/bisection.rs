@@ -35,7 +35,7 @@ fn refine_and_check(m: &mut Mesh, targets: &[u32]) {
     let area0 = total_area(m);
     m.mark(targets).unwrap();
     let stats = m.refine();
-    assert!(stats.complete);
+    assert!(stats.is_complete());
     m.verify().unwrap();
     assert_eq!(stats.bisections, m.num_triangles() - before.num_triangles());
     // Lemma 3.1: angles never drop below half the input's smallest.
@@ -263,7 +263,7 @@ fn slivers_refine_without_trouble() {
         for _ in 0..4 {
             m.mark(&[0, 7, 19]).unwrap();
             let s = m.refine();
-            assert!(s.complete);
+            assert!(s.is_complete());
             m.verify().unwrap();
         }
     }

@@ -65,7 +65,7 @@ fn triangle_limit_stops_bisection_with_a_conforming_mesh() {
     let limit = n0 + 1000;
     let s = m.refine_within(&mut Budget { max_triangles: Some(limit), ..Budget::default() });
     assert_eq!(s.stop, Stop::SizeLimit);
-    assert!(!s.complete);
+    assert!(!s.is_complete());
     m.verify().unwrap();
     assert!(m.num_triangles() <= limit, "{} triangles past the limit {limit}", m.num_triangles());
     assert!(m.num_triangles() >= limit - 1, "stopped at {} well before the limit {limit}", m.num_triangles());
@@ -97,7 +97,7 @@ fn resuming_after_a_budget_stop_gives_the_same_mesh() {
         let s = parts.refine_within(&mut Budget { max_triangles: Some(limit), ..Budget::default() });
         parts.verify().unwrap();
         calls += 1;
-        if s.complete {
+        if s.is_complete() {
             assert_eq!(s.stop, Stop::Finished);
             break;
         }
@@ -194,8 +194,8 @@ fn limits_stop_lepp_delaunay_with_a_valid_mesh() {
         let mut m = quality_input();
         let s = m.refine_quality_within(&fine(), &mut budget).unwrap();
         assert_eq!(s.stop, want);
-        assert!(!s.complete && s.bad_left > 0);
-        assert_eq!(s.budget_exhausted, want == Stop::SizeLimit);
+        assert!(!s.is_complete() && s.bad_left > 0);
+        assert_eq!((s.stop == Stop::SizeLimit), want == Stop::SizeLimit);
         m.verify().unwrap();
         assert!(m.num_vertices() <= budget.max_vertices.unwrap_or(usize::MAX));
         assert!(m.num_triangles() <= budget.max_triangles.unwrap_or(usize::MAX));
@@ -272,7 +272,7 @@ fn random_budgets_always_leave_a_valid_mesh() {
         let s = m.refine_within(&mut Budget { max_triangles: Some(limit), ..Budget::default() });
         m.verify().unwrap_or_else(|e| panic!("case {case}: {e}"));
         assert!(m.num_triangles() <= limit);
-        assert_eq!(s.complete, m.num_marked() == 0, "case {case}");
-        assert_eq!(s.complete, s.stop == Stop::Finished);
+        assert_eq!(s.is_complete(), m.num_marked() == 0, "case {case}");
+        assert_eq!(s.is_complete(), s.stop == Stop::Finished);
     }
 }

@@ -96,7 +96,7 @@ fn meshes() -> Vec<(&'static str, Mesh)> {
     ] {
         let mut m = Mesh::from_pslg(&pslg).unwrap();
         let s = m.refine_quality(&QualityParams { min_angle_deg: 25.0, ..QualityParams::default() }).unwrap();
-        assert!(s.complete, "{name}");
+        assert!(s.is_complete(), "{name}");
         // Regions and markers that are not all the same (key: region 0, as
         // from a .poly without regions).
         if name != "key" {

@@ -71,7 +71,7 @@ impl Fnv {
             self.u(x as u64);
         }
         self.f(s.avg_lepp_star);
-        self.u(u64::from(s.complete));
+        self.u(u64::from(s.is_complete()));
         self.stop(s.stop);
     }
     fn quality_stats(&mut self, s: &QualityStats) {
@@ -95,7 +95,7 @@ impl Fnv {
         for x in [s.min_input_angle_deg, s.min_angle_deg, s.max_angle_deg] {
             self.f(x);
         }
-        self.u(u64::from(s.complete));
+        self.u(u64::from(s.is_complete()));
         self.stop(s.stop);
     }
 }

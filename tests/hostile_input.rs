@@ -120,7 +120,7 @@ fn extreme_but_valid_coordinates_refine() {
         let mut m = Mesh::from_flat(&xy, &[0, 1, 2, 0, 2, 3], 0).unwrap();
         for _ in 0..12 {
             m.mark_all();
-            assert!(m.refine().complete, "scale {scale:e}");
+            assert!(m.refine().is_complete(), "scale {scale:e}");
         }
         m.verify().unwrap();
         assert_eq!(m.num_triangles(), 2 << 12, "scale {scale:e}: right isosceles halves exactly");
@@ -158,7 +158,7 @@ fn extreme_scales_mesh_like_the_unit_square() {
         let mut m = Mesh::from_pslg(&shape(s)).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
         let q = m.refine_quality(&params).unwrap();
         m.verify().unwrap();
-        assert!(q.complete, "scale {s:e}: {q:?}");
+        assert!(q.is_complete(), "scale {s:e}: {q:?}");
         assert!(q.min_angle_deg >= 30.0 - 1e-9, "scale {s:e}: {}", q.min_angle_deg);
         if s == 2f64.powi(-400) {
             // Scaling by a power of two changes no decision.

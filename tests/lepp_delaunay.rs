@@ -9,7 +9,7 @@ use lepp::formats::{read_node, read_poly};
 use lepp::generate::{self, Rng};
 use lepp::geometry::{angles, signed_area, EDGE_CORNERS};
 use lepp::predicates::incircle;
-use lepp::{Mesh, MeshError, Pslg, PslgError, QualityParams, Region, Strategy, NONE};
+use lepp::{Mesh, MeshError, Pslg, PslgError, QualityParams, Region, Stop, Strategy, NONE};
 use proptest::prelude::*;
 use std::collections::HashSet;
 use std::path::PathBuf;
@@ -255,7 +255,7 @@ fn regions_split_by_a_segment() {
     ];
     let mut m = Mesh::from_pslg(&p).unwrap();
     let s = m.refine_quality(&params(25.0, Strategy::Improved)).unwrap();
-    assert!(s.complete, "{s:?}");
+    assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
     for t in 0..m.num_triangles() as u32 {
         let c = m.points(t).iter().fold(0.0, |x, q| x + q[0]) / 3.0;
@@ -289,7 +289,7 @@ fn shapes_reach_the_angle_bound() {
                 let mut m = Mesh::from_pslg(&p).unwrap();
                 let s = m.refine_quality(&params(theta, strategy)).unwrap();
                 check_refined(&m, &p);
-                assert!(s.complete, "{name} at {theta} with {strategy:?}: {s:?}");
+                assert!(s.is_complete(), "{name} at {theta} with {strategy:?}: {s:?}");
                 let lo = smallest_angle_deg(&m);
                 assert!(lo >= theta - 1e-7, "{name} at {theta} with {strategy:?}: min angle {lo}");
                 assert!((s.min_angle_deg - lo).abs() < 1e-9);
@@ -313,7 +313,7 @@ fn grading_annulus_vertex_counts() {
             let mut m = Mesh::from_pslg(&p).unwrap();
             let s = m.refine_quality(&params(theta, strategy)).unwrap();
             check_refined(&m, &p);
-            assert!(s.complete && s.min_angle_deg >= theta, "d = {d} with {strategy:?}: {s:?}");
+            assert!(s.is_complete() && s.min_angle_deg >= theta, "d = {d} with {strategy:?}: {s:?}");
             assert!(m.num_vertices() <= most, "d = {d} with {strategy:?}: {} vertices > {most}", m.num_vertices());
         }
     }
@@ -336,11 +336,11 @@ fn improved_above_30_degrees_terminates_on_key_and_guitar() {
                 m.num_vertices(),
                 s.min_angle_deg,
                 s.bad_left,
-                s.complete
+                s.is_complete()
             );
-            assert!(!s.budget_exhausted, "{name} at {theta}: {s:?}");
-            assert_eq!(s.complete, s.bad_left == 0);
-            assert!(s.complete && s.min_angle_deg >= theta, "{name} at {theta}: {s:?}");
+            assert!((s.stop != Stop::SizeLimit), "{name} at {theta}: {s:?}");
+            assert_eq!(s.is_complete(), s.bad_left == 0);
+            assert!(s.is_complete() && s.min_angle_deg >= theta, "{name} at {theta}: {s:?}");
         }
     }
 }
@@ -351,7 +351,7 @@ fn area_bounds_are_met() {
     let mut m = Mesh::from_pslg(&p).unwrap();
     let s =
         m.refine_quality(&QualityParams { min_angle_deg: 28.0, max_area: 1e-4, ..QualityParams::default() }).unwrap();
-    assert!(s.complete, "{s:?}");
+    assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
     assert!((0..m.num_triangles() as u32).all(|t| signed_area(&m.points(t)) <= 1e-4));
     assert!(m.num_triangles() > 5000);
@@ -379,10 +379,10 @@ fn hostile_small_input_angles_terminate() {
         let took = start.elapsed().as_secs_f64();
         check_refined(&m, &p);
         eprintln!("{name}: {} vertices, {took:.3} s, {s:?}", m.num_vertices());
-        assert!(!s.budget_exhausted, "{name}: stopped by the input-corner rule and the floor, not the budget");
-        assert_eq!(s.complete, s.bad_left == 0);
+        assert!((s.stop != Stop::SizeLimit), "{name}: stopped by the input-corner rule and the floor, not the budget");
+        assert_eq!(s.is_complete(), s.bad_left == 0);
         if small_corner {
-            assert!(!s.complete && s.bad_at_input_corners > 0, "{name}: {s:?}");
+            assert!(!s.is_complete() && s.bad_at_input_corners > 0, "{name}: {s:?}");
             assert!(s.small_input_angles > 0 && s.min_input_angle_deg < theta);
         }
     }
@@ -394,7 +394,7 @@ fn budget_stops_the_run_with_a_valid_mesh() {
     let mut m = Mesh::from_pslg(&p).unwrap();
     let s = m.refine_quality(&QualityParams { min_angle_deg: 30.0, max_new_vertices: 5, ..QualityParams::default() });
     let s = s.unwrap();
-    assert!(s.budget_exhausted && !s.complete && s.bad_left > 0, "{s:?}");
+    assert!((s.stop == Stop::SizeLimit) && !s.is_complete() && s.bad_left > 0, "{s:?}");
     assert_eq!(s.new_vertices(), 5);
     check_refined(&m, &p);
 }
@@ -422,12 +422,12 @@ fn refined_mesh_takes_lepp_bisection() {
     let before = m.num_triangles();
     m.mark_near([2.0, -0.4], 0.3);
     let s = m.refine();
-    assert!(s.complete && m.num_triangles() > before);
+    assert!(s.is_complete() && m.num_triangles() > before);
     m.verify().unwrap();
     assert_segments_covered(&m, &p);
     // Quality refinement again on top of the bisected mesh.
     let s = m.refine_quality(&params(28.0, Strategy::Improved)).unwrap();
-    assert!(s.complete, "{s:?}");
+    assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
 }
 
@@ -454,7 +454,7 @@ fn meshes_from_triangles_are_refined_too() {
     let s = d.refine_quality(&params(30.0, Strategy::Centroid)).unwrap();
     d.verify().unwrap();
     assert_locally_delaunay(&d);
-    assert!(s.complete, "{s:?}");
+    assert!(s.is_complete(), "{s:?}");
 }
 
 proptest! {
@@ -484,8 +484,8 @@ proptest! {
         let mut m = Mesh::from_pslg(&p).unwrap();
         let s = m.refine_quality(&params(theta, STRATEGIES[k])).unwrap();
         check_refined(&m, &p);
-        prop_assert_eq!(s.complete, s.bad_left == 0);
-        if s.complete {
+        prop_assert_eq!(s.is_complete(), s.bad_left == 0);
+        if s.is_complete() {
             prop_assert!(smallest_angle_deg(&m) >= theta - 1e-7);
         }
     }
@@ -544,13 +544,13 @@ fn real_pslgs_conform() {
                 m.num_vertices(),
                 s.min_angle_deg,
                 s.bad_left,
-                s.complete,
+                s.is_complete(),
                 took.as_secs_f64()
             );
-            assert_eq!(s.complete, s.bad_left == 0);
-            assert!(!s.budget_exhausted, "{stem} at {theta}: {s:?}");
+            assert_eq!(s.is_complete(), s.bad_left == 0);
+            assert!((s.stop != Stop::SizeLimit), "{stem} at {theta}: {s:?}");
             if s.min_input_angle_deg >= 35.0 {
-                assert!(s.complete, "{stem} at {theta} has no small input angle: {s:?}");
+                assert!(s.is_complete(), "{stem} at {theta} has no small input angle: {s:?}");
             } else {
                 // Only triangles tied to small input angles may stay bad.
                 assert_eq!(s.bad_left, s.bad_at_input_corners, "{stem} at {theta}: {s:?}");
@@ -582,7 +582,7 @@ fn caller_criterion_drives_a_graded_mesh() {
     // is below the provable bound of 25.66°, so the run terminates anyway).
     let p = QualityParams { min_edge_fraction: 0.0, ..params(25.0, Strategy::Improved) };
     let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&too_big)).unwrap();
-    assert!(s.complete && s.bad_left == 0, "{s:?}");
+    assert!(s.is_complete() && s.bad_left == 0, "{s:?}");
     m.verify().unwrap();
     check_refined(&m, &pslg);
     assert!(smallest_angle_deg(&m) >= 25.0 - 1e-9);
@@ -608,6 +608,6 @@ fn caller_criterion_drives_a_graded_mesh() {
     let mut m = Mesh::from_pslg(&pslg).unwrap();
     let p = QualityParams { max_new_vertices: 500, ..params(20.0, Strategy::Improved) };
     let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&|_: &[[f64; 2]; 3], _: i32| true)).unwrap();
-    assert!(s.budget_exhausted && s.new_vertices() == 500);
+    assert!((s.stop == Stop::SizeLimit) && s.new_vertices() == 500);
     m.verify().unwrap();
 }

@@ -22,7 +22,7 @@ fn million_triangles_hundred_rounds_of_random_marks() {
         let marks = rng.sample(nt, nt / 1000);
         m.mark(&marks).unwrap();
         let s = m.refine();
-        assert!(s.complete && s.bisections >= marks.len(), "round {round}: {s:?}");
+        assert!(s.is_complete() && s.bisections >= marks.len(), "round {round}: {s:?}");
         m.verify().unwrap_or_else(|e| panic!("round {round}: {e}"));
         // Parents: every new triangle lies in the parent's triangle (spot check).
         for t in (nt as u32..m.num_triangles() as u32).step_by(97) {

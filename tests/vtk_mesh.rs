@@ -40,7 +40,7 @@ fn meshes() -> Vec<(String, Mesh)> {
         let mut m = Mesh::from_pslg(&pslg).unwrap_or_else(|e| panic!("{name}: {e}"));
         let p = QualityParams { min_angle_deg: theta, max_area, strategy, ..QualityParams::default() };
         let s = m.refine_quality(&p).unwrap();
-        assert!(s.complete, "{name}: {s:?}");
+        assert!(s.is_complete(), "{name}: {s:?}");
         (name.to_string(), m)
     };
     let mut out = vec![

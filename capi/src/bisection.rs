@@ -181,7 +181,7 @@ unsafe fn refine(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut Lep
         new_vertices: s.new_vertices,
         avg_lepp_star: s.avg_lepp_star,
         max_lepp_length: s.max_lepp_length,
-        complete: i32::from(s.complete),
+        complete: i32::from(s.is_complete()),
         before: statistics(&before),
         after: statistics(&h.mesh.statistics()),
         stop: stop_code(s.stop),

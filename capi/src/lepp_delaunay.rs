@@ -325,8 +325,8 @@ fn quality_stats(s: &QualityStats) -> LeppQualityStats {
         bad_at_input_corners: s.bad_at_input_corners,
         set_aside_at_floor: s.set_aside_at_floor,
         set_aside_other: s.set_aside_other,
-        budget_exhausted: i32::from(s.budget_exhausted),
-        complete: i32::from(s.complete),
+        budget_exhausted: i32::from(s.stop == lepp_core::Stop::SizeLimit),
+        complete: i32::from(s.is_complete()),
         stop: stop_code(s.stop),
     }
 }

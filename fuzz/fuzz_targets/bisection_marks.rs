@@ -110,8 +110,8 @@ fuzz_target!(|input: Input| {
                 assert_eq!(s.targets, targets, "{s:?}");
                 assert_eq!(s.bisections, mesh.num_triangles() - nt, "{s:?}");
                 assert_eq!(s.new_vertices, mesh.num_vertices() - nv, "{s:?}");
-                assert!(s.complete || mesh.num_marked() > 0, "incomplete without pending marks: {s:?}");
-                if s.complete {
+                assert!(s.is_complete() || mesh.num_marked() > 0, "incomplete without pending marks: {s:?}");
+                if s.is_complete() {
                     assert_eq!(mesh.num_marked(), 0);
                 }
                 if let Some(other) = reversed {

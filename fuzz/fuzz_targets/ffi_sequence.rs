@@ -415,7 +415,7 @@ fuzz_target!(|input: Input| unsafe {
                             (st.targets, st.bisections, st.new_vertices),
                             (r.targets, r.bisections, r.new_vertices)
                         );
-                        assert_eq!(st.complete, i32::from(r.complete));
+                        assert_eq!(st.complete, i32::from(r.is_complete()));
                     }
                     before = None;
                 } else {
@@ -468,7 +468,7 @@ fuzz_target!(|input: Input| unsafe {
                     let r = slots[i.unwrap()].shadow.refine_quality(&rust).expect("the C ABI accepted bad params");
                     if !sp.is_null() {
                         assert_eq!(st.new_vertices, r.new_vertices());
-                        assert_eq!(st.complete, i32::from(r.complete));
+                        assert_eq!(st.complete, i32::from(r.is_complete()));
                     }
                     before = None;
                 } else if let Some(i) = i {

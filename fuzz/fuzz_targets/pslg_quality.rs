@@ -56,7 +56,6 @@ fn quality(mesh: &mut Mesh, p: &QualityParams) {
             check_area(area, mesh, "refine_quality");
             assert_eq!(mesh.num_vertices() - nv, s.new_vertices(), "new vertices miscounted: {s:?}");
             assert!(s.new_vertices() as u64 <= p.max_new_vertices, "budget {} exceeded: {s:?}", p.max_new_vertices);
-            assert!(!s.complete || s.bad_left == 0, "complete with bad triangles left: {s:?}");
             assert!(s.bad_at_input_corners <= s.bad_left, "{s:?}");
             assert_eq!(mesh.num_marked(), 0);
         }
@@ -84,6 +83,6 @@ fuzz_target!(|input: Input| {
         let s = mesh.refine();
         check(&mesh, "refine after refine_quality");
         check_area(area, &mesh, "refine after refine_quality");
-        assert!(s.complete || mesh.num_marked() > 0, "{s:?}");
+        assert!(s.is_complete() || mesh.num_marked() > 0, "{s:?}");
     }
 });

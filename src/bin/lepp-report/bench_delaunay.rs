@@ -72,7 +72,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
                 mesh.num_triangles(),
                 s.min_angle_deg,
                 s.max_angle_deg,
-                s.complete,
+                s.is_complete(),
                 s.bad_left,
                 s.centroids
             );

@@ -76,7 +76,7 @@ fn grading_test() -> Result<(), CliError> {
             let (m, s, _) = refine(&generate::pslg_annulus(d), 20.0, *strategy)?;
             let ratio = m.num_vertices() as f64 / opt as f64;
             sums[k] += ratio;
-            let flag = if s.complete { "" } else { " (incomplete)" };
+            let flag = if s.is_complete() { "" } else { " (incomplete)" };
             row += &format!(" {}{flag} | {ratio:.2}x |", m.num_vertices());
             if k == 0 {
                 min_angle = s.min_angle_deg;
@@ -197,7 +197,7 @@ fn above_30() -> Result<(), CliError> {
                     s.min_angle_deg,
                     s.max_angle_deg,
                     s.bad_left,
-                    s.complete,
+                    s.is_complete(),
                     secs * 1e3
                 );
             }

@@ -199,7 +199,7 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
         mesh.num_triangles(),
         stats.min_angle_deg,
         stats.max_angle_deg,
-        if stats.complete { "yes" } else { "no" }
+        if stats.is_complete() { "yes" } else { "no" }
     );
     print_written(&write_mesh(&mesh, out, colour)?);
     Ok(())
@@ -295,7 +295,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             r.stats.avg_lepp_star,
             r.before.quality.min_angle.min,
             r.after.quality.min_angle.min,
-            if r.stats.complete { "" } else { " (stopped early)" }
+            if r.stats.is_complete() { "" } else { " (stopped early)" }
         );
     }
     if track {

@@ -153,20 +153,15 @@ impl Mesh {
     /// quadrilateral is strictly convex, and every flip keeps all edges
     /// Delaunay for the unperturbed points). Costs one incircle test per edge.
     fn flip_cocircular(&mut self) {
-        let mut stack: Vec<(u32, usize)> = Vec::new();
+        let mut stack = Vec::new();
         for t in 0..self.num_triangles() as u32 {
-            for i in 0..3 {
-                // Each edge once from the scan; edges a flip changes from the stack.
-                let n = self.neighbor(t, i);
-                if n == NONE || n < t {
-                    continue;
-                }
-                stack.push((t, i));
-                while let Some((t, i)) = stack.pop() {
-                    if self.must_flip_canonically(t, i) {
-                        let u = self.flip(t, i);
-                        stack.extend([(t, 0), (t, 2), (u, 0), (u, 2)]);
-                    }
+            for i in 0..3u8 {
+                // Each edge once from the scan; edges a flip changes from the
+                // stack (no stack of every edge: the CDT is nearly canonical).
+                let n = self.neighbor(t, i as usize);
+                if n != NONE && n > t {
+                    stack.push((t, i));
+                    self.flip_from(&mut stack, Mesh::must_flip_canonically);
                 }
             }
         }

@@ -152,9 +152,21 @@ impl Mesh {
                 }
             }
         }
+        self.flip_from(&mut stack, Mesh::must_flip)
+    }
+
+    /// Lawson's loop: pops edges from `stack`, flips each one `illegal`
+    /// calls so and pushes its four outer edges (the new diagonal is edge 1
+    /// of both triangles and legal). Returns the flip count.
+    #[inline]
+    pub(crate) fn flip_from(
+        &mut self,
+        stack: &mut Vec<(u32, u8)>,
+        illegal: impl Fn(&Mesh, u32, usize) -> bool,
+    ) -> usize {
         let mut flips = 0;
         while let Some((t, i)) = stack.pop() {
-            if self.must_flip(t, i as usize) {
+            if illegal(self, t, i as usize) {
                 let u = self.flip(t, i as usize);
                 flips += 1;
                 stack.extend([(t, 0), (t, 2), (u, 0), (u, 2)]);

@@ -2,39 +2,10 @@
 //! triangles, neighbours, markers, parents) across runs, across threads, and
 //! for any order (and repetition) of the same marks. The output is hashed.
 
+mod hash;
+
 use lepp::generate::{self, Rng};
 use lepp::{Mesh, QualityParams};
-
-/// FNV-1a over everything a caller can read back.
-fn hash(m: &Mesh) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for p in m.vertices() {
-        eat(&p[0].to_bits().to_le_bytes());
-        eat(&p[1].to_bits().to_le_bytes());
-    }
-    for v in 0..m.num_vertices() as u32 {
-        for x in m.vertex_parents(v) {
-            eat(&x.to_le_bytes());
-        }
-    }
-    for t in 0..m.num_triangles() as u32 {
-        for x in m.triangle(t).into_iter().chain(m.neighbors(t)) {
-            eat(&x.to_le_bytes());
-        }
-        for x in m.edge_markers(t) {
-            eat(&x.to_le_bytes());
-        }
-        eat(&m.triangle_marker(t).to_le_bytes());
-        eat(&m.triangle_parent(t).to_le_bytes());
-        eat(&[u8::from(m.is_constrained(t, 0)), u8::from(m.is_constrained(t, 1)), u8::from(m.is_constrained(t, 2))]);
-    }
-    h
-}
 
 /// An adaptive loop: Lepp-Bisection rounds with marks in an order given by
 /// `order_seed` (0: ascending), Lepp-Delaunay, more rounds. The marks of each
@@ -60,11 +31,11 @@ fn pipeline(order_seed: u64) -> Vec<u64> {
         } else {
             m.refine();
         }
-        hashes.push(hash(&m));
+        hashes.push(hash::of(&m));
     }
     let mut q = Mesh::from_pslg(&generate::pslg_square_with_holes(2)).unwrap();
     q.refine_quality(&QualityParams { min_angle_deg: 30.0, max_area: 1e-3, ..QualityParams::default() }).unwrap();
-    hashes.push(hash(&q));
+    hashes.push(hash::of(&q));
     hashes
 }
 
@@ -74,10 +45,10 @@ fn repeated_runs_are_bit_identical() {
     assert_eq!(pipeline(0), first);
     // Sanity: the hash sees a change.
     let mut m = generate::random_delaunay(3000, 11);
-    let h = hash(&m);
+    let h = hash::of(&m);
     m.mark(&[0]).unwrap();
     m.refine();
-    assert_ne!(hash(&m), h);
+    assert_ne!(hash::of(&m), h);
 }
 
 #[test]
@@ -103,7 +74,7 @@ fn large_mark_sets_in_any_order_give_the_same_bits() {
             m.mark(marks).unwrap();
             m.refine();
             m.verify().unwrap();
-            hash(&m)
+            hash::of(&m)
         };
         let mut sorted = marks.clone();
         sorted.sort_unstable();

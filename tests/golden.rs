@@ -10,59 +10,23 @@
 //! them those lines are skipped (loudly), unless `LEPP_REQUIRE_SHARED=1`.
 
 mod common;
+mod hash;
 
+use hash::Fnv;
 use lepp::budget::{Budget, Stop};
 use lepp::generate::{self, Rng};
 use lepp::{Mesh, Pslg, QualityParams, QualityStats, RefineStats, Strategy};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// FNV-1a, fed field by field.
-struct Fnv(u64);
+/// The statistics of the calls, hashed next to the arrays.
+trait StatsHash {
+    fn stop(&mut self, s: Stop);
+    fn refine_stats(&mut self, s: &RefineStats);
+    fn quality_stats(&mut self, s: &QualityStats);
+}
 
-impl Fnv {
-    fn new() -> Fnv {
-        Fnv(0xcbf2_9ce4_8422_2325)
-    }
-    fn bytes(&mut self, b: &[u8]) {
-        for &x in b {
-            self.0 = (self.0 ^ u64::from(x)).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    fn u(&mut self, x: u64) {
-        self.bytes(&x.to_le_bytes());
-    }
-    fn f(&mut self, x: f64) {
-        self.u(x.to_bits());
-    }
-    fn mesh(&mut self, m: &Mesh) {
-        self.u(m.num_vertices() as u64);
-        self.u(m.num_triangles() as u64);
-        for p in m.vertices() {
-            self.f(p[0]);
-            self.f(p[1]);
-        }
-        for v in 0..m.num_vertices() as u32 {
-            for x in m.vertex_parents(v) {
-                self.u(u64::from(x));
-            }
-        }
-        for t in 0..m.num_triangles() as u32 {
-            for x in m.triangle(t).into_iter().chain(m.neighbors(t)) {
-                self.u(u64::from(x));
-            }
-            for x in m.edge_markers(t) {
-                self.u(x as u64);
-            }
-            self.u(m.triangle_marker(t) as u64);
-            self.u(u64::from(m.triangle_parent(t)));
-            for i in 0..3 {
-                self.u(u64::from(m.is_constrained(t, i)));
-            }
-        }
-        self.u(m.previous_num_triangles() as u64);
-        self.u(m.previous_num_vertices() as u64);
-    }
+impl StatsHash for Fnv {
     fn stop(&mut self, s: Stop) {
         self.bytes(format!("{s:?}").as_bytes());
     }

@@ -5,34 +5,14 @@
 //! on its first sweep: collinear runs, cocircular sets, grids, near-duplicate
 //! points and far points.
 
+mod hash;
+
 use lepp::{Mesh, Pslg, QualityParams};
 use proptest::prelude::*;
 
-/// FNV-1a over every array a caller reads back from a meshed PSLG.
-fn hash(m: &Mesh) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
-    };
-    for p in m.vertices() {
-        eat(&p[0].to_bits().to_le_bytes());
-        eat(&p[1].to_bits().to_le_bytes());
-    }
-    for t in 0..m.num_triangles() as u32 {
-        for x in m.triangle(t).into_iter().chain(m.neighbors(t)).chain(m.edge_markers(t).map(|k| k as u32)) {
-            eat(&x.to_le_bytes());
-        }
-        eat(&m.triangle_marker(t).to_le_bytes());
-        eat(&[0, 1, 2].map(|i| u8::from(m.is_constrained(t, i))));
-    }
-    h
-}
-
 /// The outcome of meshing, comparable across calls: the hash or the error text.
 fn outcome(pslg: &Pslg) -> Result<u64, String> {
-    Mesh::from_pslg(pslg).map(|m| hash(&m)).map_err(|e| e.to_string())
+    Mesh::from_pslg(pslg).map(|m| hash::of(&m)).map_err(|e| e.to_string())
 }
 
 /// The reproducer of the fuzzing find: five collinear points, one far point;
@@ -57,7 +37,7 @@ fn collinear_run_and_far_point_mesh_the_same_every_call() {
     first.verify().unwrap();
     assert_eq!(first.num_triangles(), 13);
     for _ in 0..20 {
-        assert_eq!(outcome(&reproducer()), Ok(hash(&first)));
+        assert_eq!(outcome(&reproducer()), Ok(hash::of(&first)));
     }
 }
 
@@ -217,7 +197,7 @@ proptest! {
         }
         let q = |mut m: Mesh| {
             m.refine_quality(&QualityParams { min_angle_deg: 28.0, ..QualityParams::default() }).unwrap();
-            hash(&m)
+            hash::of(&m)
         };
         prop_assert_eq!(q(m), q(Mesh::from_pslg(&pslg).unwrap()));
     }

@@ -171,21 +171,10 @@ impl Mesh {
     /// Delaunay for the perturbed points.
     #[inline]
     fn must_flip_canonically(&self, t: u32, i: usize) -> bool {
-        let u = self.neighbor(t, i);
-        if u == NONE || self.is_constrained(t, i) {
-            return false;
-        }
-        let v = self.triangle(t);
-        let d = self.triangle(u)[self.shared_edge(u, t)];
-        let p = |k: usize| self.vertex(v[(i + k) % 3]);
-        let (a, b, c, d) = (p(0), p(1), p(2), self.vertex(d));
-        let det = incircle(a, b, c, d);
-        let illegal = det > 0.0 || (det == 0.0 && perturbed_incircle(a, b, c, d) > 0.0);
-        // An illegal edge's quadrilateral is strictly convex in exact
-        // arithmetic; incircle's products can underflow where orient2d's do
-        // not (coordinates of 1e-135 beside 1e-50, found by fuzzing), so the
-        // flip's two triangles are checked before it is made.
-        illegal && orient2d(a, b, d) > 0.0 && orient2d(d, c, a) > 0.0
+        self.flippable_by(t, i, |a, b, c, d| {
+            let det = incircle(a, b, c, d);
+            det > 0.0 || (det == 0.0 && perturbed_incircle(a, b, c, d) > 0.0)
+        })
     }
 
     /// Puts the triangles into an order that depends only on the geometry and

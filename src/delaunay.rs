@@ -42,13 +42,30 @@ impl Mesh {
     /// neighbour's far vertex lies strictly inside `t`'s circumcircle.
     #[inline]
     fn must_flip(&self, t: u32, i: usize) -> bool {
+        self.flippable_by(t, i, |a, b, c, d| incircle(a, b, c, d) > 0.0)
+    }
+
+    /// Whether the interior unconstrained edge `i` of `t(a, b, c)` (edge
+    /// `bc`, far vertex `d` of the neighbour) is one `illegal(a, b, c, d)`
+    /// calls so and the flip can be made. An illegal edge's quadrilateral is
+    /// strictly convex in exact arithmetic, but incircle's products can
+    /// underflow where orient2d's do not (coordinates of 1e-135 beside
+    /// 1e-50, found by fuzzing): the flip's two triangles are checked, so a
+    /// wrong sign can cost a flip but never fold the mesh.
+    #[inline]
+    pub(crate) fn flippable_by(
+        &self,
+        t: u32,
+        i: usize,
+        illegal: impl Fn([f64; 2], [f64; 2], [f64; 2], [f64; 2]) -> bool,
+    ) -> bool {
         let u = self.neighbor(t, i);
         if u == NONE || self.is_constrained(t, i) {
             return false;
         }
-        let d = self.triangle(u)[self.shared_edge(u, t)];
+        let d = self.vertex(self.triangle(u)[self.shared_edge(u, t)]);
         let [a, b, c] = self.points_from(t, i);
-        incircle(a, b, c, self.vertex(d)) > 0.0
+        illegal(a, b, c, d) && orient2d(a, b, d) > 0.0 && orient2d(d, c, a) > 0.0
     }
 
     /// Lawson flips around the new vertex `m`, starting from the triangles

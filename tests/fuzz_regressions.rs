@@ -234,3 +234,28 @@ fn canonical_flips_keep_the_mesh_valid_at_underflowing_scales() {
         }
     }
 }
+
+/// pslg_quality (CI's fixed seed, from the committed corpus): the same
+/// underflow one step later. The CDT was valid; `refine_quality`'s Lawson
+/// flips (`make_delaunay`) folded a triangle. Every Delaunay flip now needs
+/// the strictly convex quadrilateral the canonical form already checked.
+#[test]
+fn quality_flips_keep_the_mesh_valid_at_underflowing_scales() {
+    let s = 2f64.powi(-448);
+    let p = Pslg {
+        convex_hull: true,
+        ..Pslg::from_points(
+            [[67.0, 65.0], [0.0, 0.0], [4.692726216657305e-307, 5.261108873799422e83], [-1.0, -1.0]]
+                .map(|c| [c[0] * s, c[1] * s])
+                .to_vec(),
+        )
+    };
+    for theta in [0.0, 20.0] {
+        let Ok(mut m) = Mesh::from_pslg(&p) else { continue };
+        m.verify().unwrap();
+        let params = lepp::QualityParams { min_angle_deg: theta, ..lepp::QualityParams::default() };
+        if m.refine_quality(&params).is_ok() {
+            m.verify().unwrap();
+        }
+    }
+}

@@ -83,37 +83,47 @@ pub enum Strategy {
     Centroid,
 }
 
-/// What [`Mesh::refine_quality`] aims for, and its limits.
+/// What [`Mesh::refine_quality`] aims for, and its limits. `None` switches a
+/// criterion or limit off (or, for the vertex budget, picks the default).
+///
+/// ```
+/// use lepp::{QualityParams, Strategy};
+/// let params = QualityParams { min_angle_deg: Some(30.0), max_area: Some(0.01), ..QualityParams::default() };
+/// assert_eq!(params.strategy, Strategy::Improved);
+/// assert_eq!(QualityParams::default().min_angle_deg, Some(20.0));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct QualityParams {
-    /// θ in degrees, in [0, 60): triangles with a smaller angle are refined (0 = no angle criterion).
-    pub min_angle_deg: f64,
-    /// Global area bound; `<= 0`: none. Region bounds of the mesh apply too.
-    pub max_area: f64,
+    /// θ in degrees, in [0, 60): triangles with a smaller angle are refined.
+    /// `None` (or 0): no angle criterion.
+    pub min_angle_deg: Option<f64>,
+    /// Global area bound, positive and finite; `None`: none. Region bounds of
+    /// the mesh apply too.
+    pub max_area: Option<f64>,
     pub strategy: Strategy,
     /// Algorithm 5.2: process targets with a constrained edge first.
     pub constrained_first: bool,
-    /// Budget of new vertices; 0 = the default of [`QualityParams::budget`].
-    pub max_new_vertices: u64,
-    /// Floor on edge length for angle-driven refinement, as a fraction of the
-    /// input's feature scale: the shortest edge at the start, or the shortest
-    /// distance from a vertex to a constrained edge of its triangle, or the
-    /// side of the smallest area bound, whichever is least. 0 = no floor.
-    /// Theory (Thm 5.30) keeps edges above 1/√3 of the shortest input
-    /// distance for θ ≤ 25.66°; the default 1/8 is meant to stop only the
-    /// cascades at small input angles.
-    pub min_edge_fraction: f64,
+    /// Budget of new vertices; `None`: the default of [`QualityParams::budget`].
+    pub max_new_vertices: Option<u64>,
+    /// Floor on edge length for angle-driven refinement, as a fraction in
+    /// [0, 1) of the input's feature scale: the shortest edge at the start, or
+    /// the shortest distance from a vertex to a constrained edge of its
+    /// triangle, or the side of the smallest area bound, whichever is least.
+    /// `None` (or 0): no floor. Theory (Thm 5.30) keeps edges above 1/√3 of
+    /// the shortest input distance for θ ≤ 25.66°; the default 1/8 is meant
+    /// to stop only the cascades at small input angles.
+    pub min_edge_fraction: Option<f64>,
 }
 
 impl Default for QualityParams {
     fn default() -> Self {
         QualityParams {
-            min_angle_deg: 20.0,
-            max_area: 0.0,
+            min_angle_deg: Some(20.0),
+            max_area: None,
             strategy: Strategy::Improved,
             constrained_first: true,
-            max_new_vertices: 0,
-            min_edge_fraction: 0.125,
+            max_new_vertices: None,
+            min_edge_fraction: Some(0.125),
         }
     }
 }
@@ -121,16 +131,25 @@ impl Default for QualityParams {
 impl QualityParams {
     fn check(&self) -> Result<(), MeshError> {
         let bad = |name, value, expected| Err(MeshError::BadParameter { name, value, expected });
-        if !(0.0..60.0).contains(&self.min_angle_deg) {
-            return bad("min_angle_deg", self.min_angle_deg, "0 <= value < 60");
+        if !(0.0..60.0).contains(&self.theta_deg()) {
+            return bad("min_angle_deg", self.theta_deg(), "0 <= value < 60");
         }
-        if self.max_area.is_nan() || self.max_area == f64::INFINITY {
-            return bad("max_area", self.max_area, "a finite number (<= 0: no bound)");
+        if let Some(a) = self.max_area.filter(|a| !(a.is_finite() && *a > 0.0)) {
+            return bad("max_area", a, "a positive finite number (None: no bound)");
         }
-        if !(self.min_edge_fraction >= 0.0 && self.min_edge_fraction < 1.0) {
-            return bad("min_edge_fraction", self.min_edge_fraction, "0 <= value < 1");
+        if !(0.0..1.0).contains(&self.edge_fraction()) {
+            return bad("min_edge_fraction", self.edge_fraction(), "0 <= value < 1");
         }
         Ok(())
+    }
+
+    /// θ in degrees, 0 without an angle criterion.
+    fn theta_deg(&self) -> f64 {
+        self.min_angle_deg.unwrap_or(0.0)
+    }
+
+    fn edge_fraction(&self) -> f64 {
+        self.min_edge_fraction.unwrap_or(0.0)
     }
 
     /// The vertex budget for `mesh`: `max_new_vertices`, or by default
@@ -139,8 +158,8 @@ impl QualityParams {
     /// limit.
     pub fn budget(&self, mesh: &Mesh) -> u64 {
         let cap = (MAX_ENTITIES / 2 - mesh.num_vertices().min(MAX_ENTITIES / 2)) as u64;
-        if self.max_new_vertices > 0 {
-            return self.max_new_vertices.min(cap);
+        if let Some(n) = self.max_new_vertices {
+            return n.min(cap);
         }
         let crit = Criteria::new(self, mesh, None);
         let load: f64 = (0..mesh.num_triangles() as u32)
@@ -237,9 +256,9 @@ struct Criteria<'u> {
 
 impl<'u> Criteria<'u> {
     fn new(p: &QualityParams, mesh: &Mesh, user: Option<Criterion<'u>>) -> Self {
-        let cos_theta =
-            if p.min_angle_deg > 0.0 { (p.min_angle_deg - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
-        let max_area = if p.max_area > 0.0 { p.max_area } else { f64::INFINITY };
+        let theta = p.theta_deg();
+        let cos_theta = if theta > 0.0 { (theta - ANGLE_SLACK_DEG).to_radians().cos() } else { 2.0 };
+        let max_area = p.max_area.unwrap_or(f64::INFINITY);
         let regions = mesh.region_areas().to_vec();
         // Region bounds are only ever stored when positive (set_region_max_area).
         let no_size = max_area == f64::INFINITY && regions.is_empty() && user.is_none();
@@ -360,36 +379,36 @@ impl Mesh {
     /// containing this one" meaningless, so afterwards every triangle is its
     /// own parent and every vertex its own (as after construction).
     ///
-    /// Stopping on the budget is not an error: the mesh is valid, the stats
-    /// say `is_complete()` is false and how many triangles are still bad.
-    pub fn refine_quality(&mut self, params: &QualityParams) -> Result<QualityStats, MeshError> {
-        self.refine_quality_within(params, &mut Budget::default())
-    }
-
-    /// [`Mesh::refine_quality`] within a budget (on top of the vertex budget
-    /// of `params`). A limit stops the run between two insertions: the mesh
-    /// is valid and `stop` says which limit it was.
-    pub fn refine_quality_within(
+    /// `budget` adds limits (time, size, progress, cancel) on top of the
+    /// vertex budget of `params`; a limit stops the run between two
+    /// insertions. Stopping on a limit is not an error: the mesh is valid,
+    /// `stop` says which limit it was, and the stats say whether bad
+    /// triangles are left (`is_complete()`).
+    ///
+    /// `criterion`, when given, also marks a triangle for refinement when it
+    /// says so (a size function, a quality measure of one's own). Such
+    /// triangles are refined like those above an area bound: the vertex
+    /// budget, not the edge floor, bounds the run, so a criterion that never
+    /// says "enough" ends on the budget. The floor of the angle criterion
+    /// stays relative to the input's features: lower `min_edge_fraction` when
+    /// the criterion asks for edges far shorter.
+    ///
+    /// ```
+    /// use lepp::{Mesh, QualityParams};
+    /// let mut mesh = Mesh::from_triangles(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], &[[0, 1, 2]])?;
+    /// let params = QualityParams { min_angle_deg: Some(30.0), max_area: Some(0.01), ..QualityParams::default() };
+    /// let stats = mesh.refine_quality(&params, None, None)?;
+    /// assert!(stats.is_complete() && mesh.num_triangles() >= 50);
+    /// # Ok::<(), lepp::MeshError>(())
+    /// ```
+    pub fn refine_quality(
         &mut self,
         params: &QualityParams,
-        budget: &mut Budget,
-    ) -> Result<QualityStats, MeshError> {
-        self.refine_quality_by(params, budget, None)
-    }
-
-    /// [`Mesh::refine_quality_within`] where a triangle is also refined when
-    /// the caller's `criterion` says so (a size function, a quality measure of
-    /// one's own). Such triangles are refined like those above an area bound:
-    /// the vertex budget, not the edge floor, bounds the run, so a criterion
-    /// that never says "enough" ends on the budget. The floor of the angle
-    /// criterion stays relative to the input's features: lower
-    /// `min_edge_fraction` when the criterion asks for edges far shorter.
-    pub fn refine_quality_by(
-        &mut self,
-        params: &QualityParams,
-        budget: &mut Budget,
+        budget: Option<&mut Budget>,
         criterion: Option<Criterion>,
     ) -> Result<QualityStats, MeshError> {
+        let mut unlimited = Budget::default();
+        let budget = budget.unwrap_or(&mut unlimited);
         params.check()?;
         self.clear_marks();
         let newly = self.constrain_features();
@@ -498,7 +517,7 @@ impl Mesh {
     /// its midsize edge. Not used by the centroid strategy (its point is not
     /// a bisection), nor for θ ≤ 22.24°, where the cycle cannot arise.
     fn cycle_triangle(&self, ti: u32, ei: usize, params: &QualityParams, crit: &Criteria) -> Option<(u32, usize)> {
-        if params.strategy == Strategy::Centroid || params.min_angle_deg <= CYCLE_ANGLE_DEG {
+        if params.strategy == Strategy::Centroid || params.theta_deg() <= CYCLE_ANGLE_DEG {
             return None;
         }
         if self.is_constrained(ti, ei) {
@@ -670,10 +689,10 @@ impl Mesh {
 impl<'b, 'a> Refiner<'b, 'a> {
     fn new(mesh: &Mesh, params: &QualityParams, watch: Watch<'b, 'a>, user: Option<Criterion<'b>>) -> Self {
         let crit = Criteria::new(params, mesh, user);
-        let floor = params.min_edge_fraction * feature_scale(mesh, &crit);
-        let corners = Corners::new(mesh, params.min_angle_deg.to_radians());
+        let floor = params.edge_fraction() * feature_scale(mesh, &crit);
+        let corners = Corners::new(mesh, params.theta_deg().to_radians());
         let min_input = corners.angle.iter().copied().fold(std::f64::consts::PI, f64::min);
-        let bound = params.min_angle_deg.max(PROVABLE_INPUT_ANGLE_DEG).to_radians();
+        let bound = params.theta_deg().max(PROVABLE_INPUT_ANGLE_DEG).to_radians();
         let stats = QualityStats {
             min_input_angle_deg: min_input.to_degrees(),
             small_input_angles: corners.count_below(mesh, bound),
@@ -695,7 +714,7 @@ impl<'b, 'a> Refiner<'b, 'a> {
             // (docs/design-measurements.md).
             worst_first: params.constrained_first
                 && params.strategy != Strategy::Centroid
-                && params.min_angle_deg <= 30.0,
+                && params.theta_deg() <= 30.0,
             inserted: 0,
             split_floor2: 4.0 * floor * floor,
             corners,

@@ -35,8 +35,8 @@ pub struct Region {
 ///     ..Pslg::default()
 /// };
 /// let mut mesh = Mesh::from_pslg(&pslg)?;
-/// let params = QualityParams { min_angle_deg: 30.0, max_area: 0.01, ..QualityParams::default() };
-/// let stats = mesh.refine_quality(&params)?;
+/// let params = QualityParams { min_angle_deg: Some(30.0), max_area: Some(0.01), ..QualityParams::default() };
+/// let stats = mesh.refine_quality(&params, None, None)?;
 /// assert!(stats.is_complete() && stats.min_angle_deg >= 30.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

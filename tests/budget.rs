@@ -180,7 +180,7 @@ fn quality_input() -> Mesh {
 }
 
 fn fine() -> QualityParams {
-    QualityParams { min_angle_deg: 30.0, max_area: 1e-5, ..QualityParams::default() }
+    QualityParams { min_angle_deg: Some(30.0), max_area: Some(1e-5), ..QualityParams::default() }
 }
 
 #[test]
@@ -192,7 +192,7 @@ fn limits_stop_lepp_delaunay_with_a_valid_mesh() {
     ] {
         let mut budget = budget;
         let mut m = quality_input();
-        let s = m.refine_quality_within(&fine(), &mut budget).unwrap();
+        let s = m.refine_quality(&fine(), Some(&mut budget), None).unwrap();
         assert_eq!(s.stop, want);
         assert!(!s.is_complete() && s.bad_left > 0);
         assert_eq!((s.stop == Stop::SizeLimit), want == Stop::SizeLimit);
@@ -214,9 +214,10 @@ fn cancel_stops_lepp_delaunay_exactly() {
         calls < 5
     };
     let s = m
-        .refine_quality_within(
+        .refine_quality(
             &fine(),
-            &mut Budget { progress: Some(&mut cb), progress_interval: 50, ..Budget::default() },
+            Some(&mut Budget { progress: Some(&mut cb), progress_interval: 50, ..Budget::default() }),
+            None,
         )
         .unwrap();
     assert_eq!(s.stop, Stop::Cancelled);
@@ -230,9 +231,10 @@ fn cancel_stops_lepp_delaunay_exactly() {
 fn an_unlimited_budget_changes_nothing() {
     let mut a = quality_input();
     let mut b = quality_input();
-    let sa = a.refine_quality(&fine()).unwrap();
+    let sa = a.refine_quality(&fine(), None, None).unwrap();
     let mut yes = |_: &Progress| true;
-    let sb = b.refine_quality_within(&fine(), &mut Budget { progress: Some(&mut yes), ..Budget::default() }).unwrap();
+    let sb =
+        b.refine_quality(&fine(), Some(&mut Budget { progress: Some(&mut yes), ..Budget::default() }), None).unwrap();
     assert_eq!(sa, sb);
     assert_eq!(sa.stop, Stop::Finished);
     assert_eq!(a.canonical_form(), b.canonical_form());
@@ -240,14 +242,14 @@ fn an_unlimited_budget_changes_nothing() {
 
 #[test]
 fn lepp_delaunay_memory_is_bounded_by_the_budget() {
-    let params = QualityParams { min_angle_deg: 30.0, max_area: 1e-6, ..QualityParams::default() };
+    let params = QualityParams { min_angle_deg: Some(30.0), max_area: Some(1e-6), ..QualityParams::default() };
     let mut free = quality_input();
-    let (_, unbounded) = peak_extra(|| free.refine_quality(&params).unwrap());
+    let (_, unbounded) = peak_extra(|| free.refine_quality(&params, None, None).unwrap());
     let mut m = quality_input();
     let (n0, t0) = (m.num_vertices(), m.num_triangles());
     let allowed = 1000;
     let budget = &mut Budget { max_vertices: Some(n0 + allowed), ..Budget::default() };
-    let (s, bounded) = peak_extra(|| m.refine_quality_within(&params, budget).unwrap());
+    let (s, bounded) = peak_extra(|| m.refine_quality(&params, Some(budget), None).unwrap());
     assert_eq!(s.stop, Stop::SizeLimit);
     // Per inserted vertex: its coordinates and parents, two new triangles
     // and their parents, a few queue entries and the flip stack; plus

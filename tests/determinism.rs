@@ -27,14 +27,20 @@ fn pipeline(order_seed: u64) -> Vec<u64> {
         }
         m.mark(&marks).unwrap();
         if round == 4 {
-            m.refine_quality(&QualityParams { min_angle_deg: 28.0, ..QualityParams::default() }).unwrap();
+            m.refine_quality(&QualityParams { min_angle_deg: Some(28.0), ..QualityParams::default() }, None, None)
+                .unwrap();
         } else {
             m.refine();
         }
         hashes.push(hash::of(&m));
     }
     let mut q = Mesh::from_pslg(&generate::pslg_square_with_holes(2)).unwrap();
-    q.refine_quality(&QualityParams { min_angle_deg: 30.0, max_area: 1e-3, ..QualityParams::default() }).unwrap();
+    q.refine_quality(
+        &QualityParams { min_angle_deg: Some(30.0), max_area: Some(1e-3), ..QualityParams::default() },
+        None,
+        None,
+    )
+    .unwrap();
     hashes.push(hash::of(&q));
     hashes
 }

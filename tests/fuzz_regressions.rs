@@ -109,18 +109,18 @@ fn quality_refinement_of_huge_coordinates_with_centroids_terminates() {
     let grid = [[17, 27], [27, 46], [0, 164], [56, 31], [41, 41], [31, 84], [31, 31], [41, 105], [84, 21]];
     let points: Vec<[f64; 2]> = grid.iter().map(|p| [f64::from(p[0]) * s, f64::from(p[1]) * s]).collect();
     let mut m = Mesh::from_pslg(&Pslg { points, convex_hull: true, ..Pslg::default() }).unwrap();
-    let first = lepp::QualityParams { min_angle_deg: 1e-110, max_new_vertices: 32, ..Default::default() };
-    m.refine_quality(&first).unwrap();
+    let first = lepp::QualityParams { min_angle_deg: Some(1e-110), max_new_vertices: Some(32), ..Default::default() };
+    m.refine_quality(&first, None, None).unwrap();
     let second = lepp::QualityParams {
-        min_angle_deg: 1e-110,
-        max_area: 1e-3 * s * s,
+        min_angle_deg: Some(1e-110),
+        max_area: Some(1e-3 * s * s),
         strategy: lepp::Strategy::Centroid,
         constrained_first: true,
-        max_new_vertices: 23,
-        min_edge_fraction: 4e-110,
+        max_new_vertices: Some(23),
+        min_edge_fraction: Some(4e-110),
     };
     let m = within(30, move || {
-        m.refine_quality(&second).unwrap();
+        m.refine_quality(&second, None, None).unwrap();
         m
     });
     m.verify().unwrap();
@@ -138,9 +138,13 @@ fn quality_refinement_of_a_hull_with_a_far_point_stays_counter_clockwise() {
     let points = vec![[43.0, 10.0], [1.3367103031928166e102, 4.3856655417935764e101], [9.0, 85.0], [85.0, 48.0]];
     let mut m = Mesh::from_pslg(&Pslg::from_points(points)).unwrap();
     m.verify().unwrap();
-    let p =
-        lepp::QualityParams { min_angle_deg: 0.0, max_new_vertices: 1, constrained_first: false, ..Default::default() };
-    let s = m.refine_quality(&p).unwrap();
+    let p = lepp::QualityParams {
+        min_angle_deg: Some(0.0),
+        max_new_vertices: Some(1),
+        constrained_first: false,
+        ..Default::default()
+    };
+    let s = m.refine_quality(&p, None, None).unwrap();
     m.verify().unwrap_or_else(|e| panic!("{e}; {s:?}"));
 }
 
@@ -253,8 +257,8 @@ fn quality_flips_keep_the_mesh_valid_at_underflowing_scales() {
     for theta in [0.0, 20.0] {
         let Ok(mut m) = Mesh::from_pslg(&p) else { continue };
         m.verify().unwrap();
-        let params = lepp::QualityParams { min_angle_deg: theta, ..lepp::QualityParams::default() };
-        if m.refine_quality(&params).is_ok() {
+        let params = lepp::QualityParams { min_angle_deg: Some(theta), ..lepp::QualityParams::default() };
+        if m.refine_quality(&params, None, None).is_ok() {
             m.verify().unwrap();
         }
     }

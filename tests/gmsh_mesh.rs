@@ -95,7 +95,9 @@ fn meshes() -> Vec<(&'static str, Mesh)> {
         ("key", generate::pslg_key()),
     ] {
         let mut m = Mesh::from_pslg(&pslg).unwrap();
-        let s = m.refine_quality(&QualityParams { min_angle_deg: 25.0, ..QualityParams::default() }).unwrap();
+        let s = m
+            .refine_quality(&QualityParams { min_angle_deg: Some(25.0), ..QualityParams::default() }, None, None)
+            .unwrap();
         assert!(s.is_complete(), "{name}");
         // Regions and markers that are not all the same (key: region 0, as
         // from a .poly without regions).

@@ -105,7 +105,9 @@ fn adaptive_loop() -> String {
         let marks = choose.sample(n, n / 20);
         m.mark(&marks).unwrap();
         if round == 4 {
-            let s = m.refine_quality(&QualityParams { min_angle_deg: 28.0, ..QualityParams::default() }).unwrap();
+            let s = m
+                .refine_quality(&QualityParams { min_angle_deg: Some(28.0), ..QualityParams::default() }, None, None)
+                .unwrap();
             h.quality_stats(&s);
         } else {
             h.refine_stats(&m.refine());
@@ -122,7 +124,16 @@ fn quality(p: &Pslg, theta: f64, area: f64, strategy: Strategy) -> String {
     let mut m = Mesh::from_pslg(p).unwrap();
     h.mesh(&m);
     let s = m
-        .refine_quality(&QualityParams { min_angle_deg: theta, max_area: area, strategy, ..QualityParams::default() })
+        .refine_quality(
+            &QualityParams {
+                min_angle_deg: Some(theta),
+                max_area: Some(area).filter(|&a| a > 0.0),
+                strategy,
+                ..QualityParams::default()
+            },
+            None,
+            None,
+        )
         .unwrap();
     h.quality_stats(&s);
     h.mesh(&m);
@@ -133,12 +144,12 @@ fn quality(p: &Pslg, theta: f64, area: f64, strategy: Strategy) -> String {
 fn budgeted() -> String {
     let mut h = Fnv::new();
     let mut m = Mesh::from_pslg(&generate::pslg_key()).unwrap();
-    let params = QualityParams { min_angle_deg: 30.0, max_area: 1e-3, ..QualityParams::default() };
+    let params = QualityParams { min_angle_deg: Some(30.0), max_area: Some(1e-3), ..QualityParams::default() };
     let mut budget = Budget { max_vertices: Some(300), ..Budget::default() };
-    let s = m.refine_quality_within(&params, &mut budget).unwrap();
+    let s = m.refine_quality(&params, Some(&mut budget), None).unwrap();
     h.quality_stats(&s);
     h.mesh(&m);
-    let s = m.refine_quality(&params).unwrap();
+    let s = m.refine_quality(&params, None, None).unwrap();
     h.quality_stats(&s);
     h.mesh(&m);
     let mut b = generate::jittered_grid(60, 4);

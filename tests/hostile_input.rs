@@ -106,8 +106,8 @@ proptest! {
         prop_assert!(mesh.is_ok() || !corruptions.is_empty(), "the uncorrupted PSLG was refused");
         let Ok(mut m) = mesh else { return Ok(()) };
         prop_assert!(m.verify().is_ok());
-        let params = QualityParams { min_angle_deg: theta, max_new_vertices: 2000, ..Default::default() };
-        if m.refine_quality(&params).is_ok() {
+        let params = QualityParams { min_angle_deg: Some(theta), max_new_vertices: Some(2000), ..Default::default() };
+        if m.refine_quality(&params, None, None).is_ok() {
             prop_assert!(m.verify().is_ok());
         }
     }
@@ -145,9 +145,9 @@ fn extreme_scales_mesh_like_the_unit_square() {
         p.holes.push([1.5 * s, 1.5 * s]);
         p
     };
-    let params = QualityParams { min_angle_deg: 30.0, ..QualityParams::default() };
+    let params = QualityParams { min_angle_deg: Some(30.0), ..QualityParams::default() };
     let mut unit = Mesh::from_pslg(&shape(1.0)).unwrap();
-    unit.refine_quality(&params).unwrap();
+    unit.refine_quality(&params, None, None).unwrap();
     for s in [1e-300, 1e-141] {
         let e = Mesh::from_pslg(&shape(s)).unwrap_err().to_string();
         assert!(e.contains("the points span only") && e.contains("scale the coordinates"), "{e}");
@@ -156,7 +156,7 @@ fn extreme_scales_mesh_like_the_unit_square() {
     }
     for s in [2f64.powi(-400), 1e-100, 1e100, 2.5e149] {
         let mut m = Mesh::from_pslg(&shape(s)).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));
-        let q = m.refine_quality(&params).unwrap();
+        let q = m.refine_quality(&params, None, None).unwrap();
         m.verify().unwrap();
         assert!(q.is_complete(), "scale {s:e}: {q:?}");
         assert!(q.min_angle_deg >= 30.0 - 1e-9, "scale {s:e}: {}", q.min_angle_deg);

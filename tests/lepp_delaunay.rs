@@ -18,7 +18,7 @@ use std::time::Instant;
 const STRATEGIES: [Strategy; 3] = [Strategy::Improved, Strategy::Original, Strategy::Centroid];
 
 fn params(theta: f64, strategy: Strategy) -> QualityParams {
-    QualityParams { min_angle_deg: theta, strategy, ..QualityParams::default() }
+    QualityParams { min_angle_deg: Some(theta), strategy, ..QualityParams::default() }
 }
 
 /// Every unconstrained interior edge is locally Delaunay (exact incircle <= 0).
@@ -254,7 +254,7 @@ fn regions_split_by_a_segment() {
         Region { point: [0.75, 0.5], id: 2, max_area: 0.0 },
     ];
     let mut m = Mesh::from_pslg(&p).unwrap();
-    let s = m.refine_quality(&params(25.0, Strategy::Improved)).unwrap();
+    let s = m.refine_quality(&params(25.0, Strategy::Improved), None, None).unwrap();
     assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
     for t in 0..m.num_triangles() as u32 {
@@ -287,7 +287,7 @@ fn shapes_reach_the_angle_bound() {
         for theta in [20.0, 25.0, 30.0] {
             for strategy in STRATEGIES {
                 let mut m = Mesh::from_pslg(&p).unwrap();
-                let s = m.refine_quality(&params(theta, strategy)).unwrap();
+                let s = m.refine_quality(&params(theta, strategy), None, None).unwrap();
                 check_refined(&m, &p);
                 assert!(s.is_complete(), "{name} at {theta} with {strategy:?}: {s:?}");
                 let lo = smallest_angle_deg(&m);
@@ -311,7 +311,7 @@ fn grading_annulus_vertex_counts() {
         let p = generate::pslg_annulus(d);
         for (strategy, most) in STRATEGIES.into_iter().zip(most) {
             let mut m = Mesh::from_pslg(&p).unwrap();
-            let s = m.refine_quality(&params(theta, strategy)).unwrap();
+            let s = m.refine_quality(&params(theta, strategy), None, None).unwrap();
             check_refined(&m, &p);
             assert!(s.is_complete() && s.min_angle_deg >= theta, "d = {d} with {strategy:?}: {s:?}");
             assert!(m.num_vertices() <= most, "d = {d} with {strategy:?}: {} vertices > {most}", m.num_vertices());
@@ -328,7 +328,7 @@ fn improved_above_30_degrees_terminates_on_key_and_guitar() {
         for theta in [32.0, 33.0, 34.0] {
             let start = Instant::now();
             let mut m = Mesh::from_pslg(&p).unwrap();
-            let s = m.refine_quality(&params(theta, Strategy::Improved)).unwrap();
+            let s = m.refine_quality(&params(theta, Strategy::Improved), None, None).unwrap();
             let took = start.elapsed().as_secs_f64();
             check_refined(&m, &p);
             eprintln!(
@@ -349,8 +349,13 @@ fn improved_above_30_degrees_terminates_on_key_and_guitar() {
 fn area_bounds_are_met() {
     let p = generate::pslg_square_with_holes(2);
     let mut m = Mesh::from_pslg(&p).unwrap();
-    let s =
-        m.refine_quality(&QualityParams { min_angle_deg: 28.0, max_area: 1e-4, ..QualityParams::default() }).unwrap();
+    let s = m
+        .refine_quality(
+            &QualityParams { min_angle_deg: Some(28.0), max_area: Some(1e-4), ..QualityParams::default() },
+            None,
+            None,
+        )
+        .unwrap();
     assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
     assert!((0..m.num_triangles() as u32).all(|t| signed_area(&m.points(t)) <= 1e-4));
@@ -375,7 +380,7 @@ fn hostile_small_input_angles_terminate() {
     for (name, p, theta, strategy, small_corner) in cases {
         let start = Instant::now();
         let mut m = Mesh::from_pslg(&p).unwrap();
-        let s = m.refine_quality(&params(theta, strategy)).unwrap();
+        let s = m.refine_quality(&params(theta, strategy), None, None).unwrap();
         let took = start.elapsed().as_secs_f64();
         check_refined(&m, &p);
         eprintln!("{name}: {} vertices, {took:.3} s, {s:?}", m.num_vertices());
@@ -392,7 +397,11 @@ fn hostile_small_input_angles_terminate() {
 fn budget_stops_the_run_with_a_valid_mesh() {
     let p = generate::pslg_annulus(100.0);
     let mut m = Mesh::from_pslg(&p).unwrap();
-    let s = m.refine_quality(&QualityParams { min_angle_deg: 30.0, max_new_vertices: 5, ..QualityParams::default() });
+    let s = m.refine_quality(
+        &QualityParams { min_angle_deg: Some(30.0), max_new_vertices: Some(5), ..QualityParams::default() },
+        None,
+        None,
+    );
     let s = s.unwrap();
     assert!((s.stop == Stop::SizeLimit) && !s.is_complete() && s.bad_left > 0, "{s:?}");
     assert_eq!(s.new_vertices(), 5);
@@ -403,12 +412,12 @@ fn budget_stops_the_run_with_a_valid_mesh() {
 fn bad_parameters_are_rejected() {
     let mut m = Mesh::from_pslg(&square_pslg()).unwrap();
     for bad in [
-        QualityParams { min_angle_deg: 61.0, ..QualityParams::default() },
-        QualityParams { min_angle_deg: f64::NAN, ..QualityParams::default() },
-        QualityParams { max_area: f64::NAN, ..QualityParams::default() },
-        QualityParams { min_edge_fraction: -1.0, ..QualityParams::default() },
+        QualityParams { min_angle_deg: Some(61.0), ..QualityParams::default() },
+        QualityParams { min_angle_deg: Some(f64::NAN), ..QualityParams::default() },
+        QualityParams { max_area: Some(f64::NAN), ..QualityParams::default() },
+        QualityParams { min_edge_fraction: Some(-1.0), ..QualityParams::default() },
     ] {
-        assert!(matches!(m.refine_quality(&bad), Err(MeshError::BadParameter { .. })));
+        assert!(matches!(m.refine_quality(&bad, None, None), Err(MeshError::BadParameter { .. })));
     }
 }
 
@@ -416,7 +425,7 @@ fn bad_parameters_are_rejected() {
 fn refined_mesh_takes_lepp_bisection() {
     let p = generate::pslg_key();
     let mut m = Mesh::from_pslg(&p).unwrap();
-    m.refine_quality(&params(30.0, Strategy::Improved)).unwrap();
+    m.refine_quality(&params(30.0, Strategy::Improved), None, None).unwrap();
     assert_eq!(m.previous_num_triangles(), m.num_triangles(), "parents were reset");
     assert_eq!(m.vertex_parents(m.num_vertices() as u32 - 1), [m.num_vertices() as u32 - 1; 2]);
     let before = m.num_triangles();
@@ -426,7 +435,7 @@ fn refined_mesh_takes_lepp_bisection() {
     m.verify().unwrap();
     assert_segments_covered(&m, &p);
     // Quality refinement again on top of the bisected mesh.
-    let s = m.refine_quality(&params(28.0, Strategy::Improved)).unwrap();
+    let s = m.refine_quality(&params(28.0, Strategy::Improved), None, None).unwrap();
     assert!(s.is_complete(), "{s:?}");
     check_refined(&m, &p);
 }
@@ -444,14 +453,14 @@ fn meshes_from_triangles_are_refined_too() {
             .sum::<f64>()
     };
     let before = region_area(&m);
-    let s = m.refine_quality(&params(28.0, Strategy::Improved)).unwrap();
+    let s = m.refine_quality(&params(28.0, Strategy::Improved), None, None).unwrap();
     m.verify().unwrap();
     assert_locally_delaunay(&m);
     assert!((region_area(&m) - before).abs() < 1e-9 * before, "region 1 keeps its area");
     // The strip's ends are 5.7° boundary corners: those stay, nothing else.
     assert!(s.newly_constrained_edges > 0 && s.bad_left == s.bad_at_input_corners, "{s:?}");
     let mut d = generate::random_delaunay(300, 2);
-    let s = d.refine_quality(&params(30.0, Strategy::Centroid)).unwrap();
+    let s = d.refine_quality(&params(30.0, Strategy::Centroid), None, None).unwrap();
     d.verify().unwrap();
     assert_locally_delaunay(&d);
     assert!(s.is_complete(), "{s:?}");
@@ -482,7 +491,7 @@ proptest! {
             }
         }
         let mut m = Mesh::from_pslg(&p).unwrap();
-        let s = m.refine_quality(&params(theta, STRATEGIES[k])).unwrap();
+        let s = m.refine_quality(&params(theta, STRATEGIES[k]), None, None).unwrap();
         check_refined(&m, &p);
         prop_assert_eq!(s.is_complete(), s.bad_left == 0);
         if s.is_complete() {
@@ -536,7 +545,7 @@ fn real_pslgs_conform() {
         for theta in [20.0, 25.0, 30.0] {
             let mut m = cdt.clone();
             let start = Instant::now();
-            let s = m.refine_quality(&params(theta, Strategy::Improved)).unwrap();
+            let s = m.refine_quality(&params(theta, Strategy::Improved), None, None).unwrap();
             let took = start.elapsed();
             check_refined(&m, pslg);
             eprintln!(
@@ -580,8 +589,8 @@ fn caller_criterion_drives_a_graded_mesh() {
     // The edge floor is relative to the input's features, not to the size
     // function, which asks for edges 25x shorter than the input's: off (25°
     // is below the provable bound of 25.66°, so the run terminates anyway).
-    let p = QualityParams { min_edge_fraction: 0.0, ..params(25.0, Strategy::Improved) };
-    let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&too_big)).unwrap();
+    let p = QualityParams { min_edge_fraction: Some(0.0), ..params(25.0, Strategy::Improved) };
+    let s = m.refine_quality(&p, Some(&mut lepp::Budget::default()), Some(&too_big)).unwrap();
     assert!(s.is_complete() && s.bad_left == 0, "{s:?}");
     m.verify().unwrap();
     check_refined(&m, &pslg);
@@ -606,8 +615,8 @@ fn caller_criterion_drives_a_graded_mesh() {
     assert_eq!(*regions.borrow(), markers);
     // A criterion that never says "enough" ends on the vertex budget.
     let mut m = Mesh::from_pslg(&pslg).unwrap();
-    let p = QualityParams { max_new_vertices: 500, ..params(20.0, Strategy::Improved) };
-    let s = m.refine_quality_by(&p, &mut lepp::Budget::default(), Some(&|_: &[[f64; 2]; 3], _: i32| true)).unwrap();
+    let p = QualityParams { max_new_vertices: Some(500), ..params(20.0, Strategy::Improved) };
+    let s = m.refine_quality(&p, Some(&mut lepp::Budget::default()), Some(&|_: &[[f64; 2]; 3], _: i32| true)).unwrap();
     assert!((s.stop == Stop::SizeLimit) && s.new_vertices() == 500);
     m.verify().unwrap();
 }

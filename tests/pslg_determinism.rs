@@ -196,7 +196,7 @@ proptest! {
             return Ok(());
         }
         let q = |mut m: Mesh| {
-            m.refine_quality(&QualityParams { min_angle_deg: 28.0, ..QualityParams::default() }).unwrap();
+            m.refine_quality(&QualityParams { min_angle_deg: Some(28.0), ..QualityParams::default() }, None, None).unwrap();
             hash::of(&m)
         };
         prop_assert_eq!(q(m), q(Mesh::from_pslg(&pslg).unwrap()));

@@ -42,7 +42,12 @@ fn marked_mesh() -> Mesh {
     p.segment_markers = (0..p.segments.len() as i32).map(|k| 1 + k % 4).collect();
     p.regions.push(Region { point: [1e-3, 1e-3], id: 4, max_area: -1.0 });
     let mut m = Mesh::from_pslg(&p).unwrap();
-    m.refine_quality(&QualityParams { min_angle_deg: 28.0, max_area: 0.002, ..Default::default() }).unwrap();
+    m.refine_quality(
+        &QualityParams { min_angle_deg: Some(28.0), max_area: Some(0.002), ..Default::default() },
+        None,
+        None,
+    )
+    .unwrap();
     m.mark_near([0.3, 0.7], 0.1);
     m.refine();
     assert!((0..m.num_triangles() as u32).any(|t| m.triangle_marker(t) == 4));

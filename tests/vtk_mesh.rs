@@ -38,8 +38,13 @@ fn vtk_available() -> bool {
 fn meshes() -> Vec<(String, Mesh)> {
     let refine = |name: &str, pslg: Pslg, theta: f64, max_area: f64, strategy: Strategy| {
         let mut m = Mesh::from_pslg(&pslg).unwrap_or_else(|e| panic!("{name}: {e}"));
-        let p = QualityParams { min_angle_deg: theta, max_area, strategy, ..QualityParams::default() };
-        let s = m.refine_quality(&p).unwrap();
+        let p = QualityParams {
+            min_angle_deg: Some(theta),
+            max_area: Some(max_area).filter(|&a| a > 0.0),
+            strategy,
+            ..QualityParams::default()
+        };
+        let s = m.refine_quality(&p, None, None).unwrap();
         assert!(s.is_complete(), "{name}: {s:?}");
         (name.to_string(), m)
     };

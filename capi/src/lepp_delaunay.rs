@@ -4,7 +4,7 @@
 use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, input_entities};
-use super::errors::{mesh_error, pslg_error};
+use super::errors::{bad_parameter, mesh_error, pslg_error};
 use super::handle::{handle_mut, LeppMesh};
 use super::status::LeppStatus;
 use super::types::*;
@@ -249,7 +249,7 @@ unsafe fn refine_quality(
     };
     let criterion: Option<lepp_core::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
     // Fails only on bad parameters, before touching the mesh.
-    let s = budget.run(|b| h.mesh.refine_quality_by(&p, b, criterion)).map_err(|e| mesh_error(e, h.base))?;
+    let s = budget.run(|b| h.mesh.refine_quality(&p, Some(b), criterion)).map_err(|e| mesh_error(e, h.base))?;
     if !stats.is_null() {
         write_versioned(stats, quality_stats(&s), size);
     }
@@ -259,21 +259,22 @@ unsafe fn refine_quality(
 fn quality_params(p: &QualityParams) -> LeppQualityParams {
     LeppQualityParams {
         size: std::mem::size_of::<LeppQualityParams>(),
-        min_angle_deg: p.min_angle_deg,
-        max_area: p.max_area,
+        min_angle_deg: p.min_angle_deg.unwrap_or(0.0),
+        max_area: p.max_area.unwrap_or(0.0),
         strategy: match p.strategy {
             Strategy::Improved => LEPP_STRATEGY_IMPROVED,
             Strategy::Original => LEPP_STRATEGY_ORIGINAL,
             Strategy::Centroid => LEPP_STRATEGY_CENTROID,
         },
         constrained_first: i32::from(p.constrained_first),
-        max_new_vertices: p.max_new_vertices,
-        min_edge_fraction: p.min_edge_fraction,
+        max_new_vertices: p.max_new_vertices.unwrap_or(0),
+        min_edge_fraction: p.min_edge_fraction.unwrap_or(0.0),
     }
 }
 
 /// The caller's parameters for the core; the integer fields are checked here,
-/// the real ones by the core (before it changes anything).
+/// the sentinels mapped, the real values checked by the core (before it
+/// changes anything).
 fn core_quality_params(p: &LeppQualityParams) -> Res<QualityParams> {
     let strategy = match p.strategy {
         LEPP_STRATEGY_IMPROVED => Strategy::Improved,
@@ -295,13 +296,18 @@ fn core_quality_params(p: &LeppQualityParams) -> Res<QualityParams> {
             format!("params->constrained_first = {}: expected 0 or 1", p.constrained_first),
         );
     }
+    // The C sentinels: max_area <= 0 is no bound, max_new_vertices 0 the
+    // default budget; 0 for the angle or the floor already means none.
+    if p.max_area.is_nan() || p.max_area == f64::INFINITY {
+        return Err(bad_parameter("max_area", p.max_area, "a finite number (<= 0: no bound)"));
+    }
     Ok(QualityParams {
-        min_angle_deg: p.min_angle_deg,
-        max_area: p.max_area,
+        min_angle_deg: Some(p.min_angle_deg),
+        max_area: Some(p.max_area).filter(|&a| a > 0.0),
         strategy,
         constrained_first: p.constrained_first == 1,
-        max_new_vertices: p.max_new_vertices,
-        min_edge_fraction: p.min_edge_fraction,
+        max_new_vertices: Some(p.max_new_vertices).filter(|&n| n > 0),
+        min_edge_fraction: Some(p.min_edge_fraction),
     })
 }
 

@@ -124,15 +124,15 @@ fuzz_target!(|input: Input| {
             }
             Op::Quality(angle, budget) => {
                 let p = QualityParams {
-                    min_angle_deg: f64::from(angle % 121) / 4.0,
-                    max_new_vertices: 1 + u64::from(*budget % 32),
+                    min_angle_deg: Some(f64::from(angle % 121) / 4.0),
+                    max_new_vertices: Some(1 + u64::from(*budget % 32)),
                     ..QualityParams::default()
                 };
                 let area = total_area(&mesh);
-                let s = mesh.refine_quality(&p).expect("valid parameters refused");
+                let s = mesh.refine_quality(&p, None, None).expect("valid parameters refused");
                 check(&mesh, "refine_quality");
                 check_area(area, &mesh, "refine_quality");
-                assert!(s.new_vertices() as u64 <= p.max_new_vertices);
+                assert!(Some(s.new_vertices() as u64) <= p.max_new_vertices);
                 alpha = alpha.min(mesh_min_angle(&mesh));
             }
         }

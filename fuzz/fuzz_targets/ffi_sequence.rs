@@ -453,19 +453,20 @@ fuzz_target!(|input: Input| unsafe {
                 target = h;
                 let s = lepp_mesh_refine_quality(h, &p, sp);
                 let rust = QualityParams {
-                    min_angle_deg: p.min_angle_deg,
-                    max_area: p.max_area,
+                    min_angle_deg: Some(p.min_angle_deg),
+                    // C: <= 0 is no bound (NaN and +inf are refused by both).
+                    max_area: if p.max_area <= 0.0 { None } else { Some(p.max_area) },
                     strategy: match p.strategy {
                         0 => Strategy::Improved,
                         1 => Strategy::Original,
                         _ => Strategy::Centroid,
                     },
                     constrained_first: p.constrained_first == 1,
-                    max_new_vertices: p.max_new_vertices,
-                    min_edge_fraction: p.min_edge_fraction,
+                    max_new_vertices: Some(p.max_new_vertices).filter(|&n| n > 0),
+                    min_edge_fraction: Some(p.min_edge_fraction),
                 };
                 if s == LeppStatus::LEPP_OK {
-                    let r = slots[i.unwrap()].shadow.refine_quality(&rust).expect("the C ABI accepted bad params");
+                    let r = slots[i.unwrap()].shadow.refine_quality(&rust, None, None).expect("the C ABI accepted bad params");
                     if !sp.is_null() {
                         assert_eq!(st.new_vertices, r.new_vertices());
                         assert_eq!(st.complete, i32::from(r.is_complete()));
@@ -476,7 +477,7 @@ fuzz_target!(|input: Input| unsafe {
                         && (0..2).contains(&p.constrained_first)
                         && p.size == std::mem::size_of_val(&p);
                     if valid {
-                        assert!(slots[i].shadow.clone().refine_quality(&rust).is_err(), "valid params refused");
+                        assert!(slots[i].shadow.clone().refine_quality(&rust, None, None).is_err(), "valid params refused");
                     }
                 }
                 Some(s)

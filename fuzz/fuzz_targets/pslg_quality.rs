@@ -25,12 +25,12 @@ struct Params {
 impl Params {
     fn build(&self) -> QualityParams {
         QualityParams {
-            min_angle_deg: self.raw_angle.unwrap_or(f64::from(self.angle % 161) / 4.0),
-            max_area: self.max_area.unwrap_or(0.0),
+            min_angle_deg: Some(self.raw_angle.unwrap_or(f64::from(self.angle % 161) / 4.0)),
+            max_area: self.max_area,
             strategy: [Strategy::Improved, Strategy::Original, Strategy::Centroid][usize::from(self.strategy % 3)],
             constrained_first: self.constrained_first,
-            max_new_vertices: 1 + u64::from(self.budget) % MAX_QUALITY_BUDGET,
-            min_edge_fraction: self.edge_fraction.unwrap_or(0.125),
+            max_new_vertices: Some(1 + u64::from(self.budget) % MAX_QUALITY_BUDGET),
+            min_edge_fraction: Some(self.edge_fraction.unwrap_or(0.125)),
         }
     }
 }
@@ -46,7 +46,7 @@ struct Input {
 fn quality(mesh: &mut Mesh, p: &QualityParams) {
     let before = Snapshot::of(mesh);
     let (nv, area) = (mesh.num_vertices(), total_area(mesh));
-    match mesh.refine_quality(p) {
+    match mesh.refine_quality(p, None, None) {
         Err(e) => {
             assert!(!e.to_string().is_empty());
             assert_eq!(Snapshot::of(mesh), before, "a refused refine_quality changed the mesh ({e})");
@@ -55,7 +55,8 @@ fn quality(mesh: &mut Mesh, p: &QualityParams) {
             check(mesh, "refine_quality");
             check_area(area, mesh, "refine_quality");
             assert_eq!(mesh.num_vertices() - nv, s.new_vertices(), "new vertices miscounted: {s:?}");
-            assert!(s.new_vertices() as u64 <= p.max_new_vertices, "budget {} exceeded: {s:?}", p.max_new_vertices);
+            let budget = p.max_new_vertices.expect("the fuzz target sets a budget");
+            assert!(s.new_vertices() as u64 <= budget, "budget {budget} exceeded: {s:?}");
             assert!(s.bad_at_input_corners <= s.bad_left, "{s:?}");
             assert_eq!(mesh.num_marked(), 0);
         }

@@ -237,7 +237,12 @@ mod tests {
         let mut p = crate::generate::pslg_square_with_holes(2);
         p.regions.push(Region { point: [1e-3, 1e-3], id: 4, max_area: -1.0 });
         let mut m = Mesh::from_pslg(&p).unwrap();
-        m.refine_quality(&crate::QualityParams { min_angle_deg: 25.0, max_area: 0.01, ..Default::default() }).unwrap();
+        m.refine_quality(
+            &crate::QualityParams { min_angle_deg: Some(25.0), max_area: Some(0.01), ..Default::default() },
+            None,
+            None,
+        )
+        .unwrap();
         m.mark_near([0.3, 0.7], 0.1);
         m.refine();
         let (mut node, mut ele) = (Vec::new(), Vec::new());

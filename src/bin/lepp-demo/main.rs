@@ -63,11 +63,12 @@ fn run(args: &[&str]) -> Result<(), CliError> {
     let failed = |e: lepp::MeshError| CliError::Failed(e.to_string());
     println!("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3) on the boundary; P1 elements");
     let mut mesh = Mesh::from_pslg(&lshape()).map_err(|e| CliError::Failed(e.to_string()))?;
-    let params = QualityParams { min_angle_deg: 28.0, max_area: 0.02, ..QualityParams::default() };
-    let q = mesh.refine_quality(&params).map_err(failed)?;
+    let (theta, area) = (28.0, 0.02);
+    let params = QualityParams { min_angle_deg: Some(theta), max_area: Some(area), ..QualityParams::default() };
+    let q = mesh.refine_quality(&params, None, None).map_err(failed)?;
     println!(
         "initial mesh: Lepp-Delaunay (Mesh::from_pslg + refine_quality) at {:.0} degrees, max area {}: {} triangles, {} vertices, angles {:.1}..{:.1} degrees",
-        params.min_angle_deg, params.max_area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
+        theta, area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
     );
     let initial = mesh.clone();
     let initial_svg = dir.join("initial-mesh.svg");

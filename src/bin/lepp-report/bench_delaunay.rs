@@ -61,8 +61,13 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
             let start = Instant::now();
             let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{input}: {e}")))?;
             let t_cdt = start.elapsed().as_secs_f64();
-            let params = QualityParams { min_angle_deg: theta, max_area: area, strategy, ..QualityParams::default() };
-            let s = mesh.refine_quality(&params).map_err(|e| CliError::Failed(e.to_string()))?;
+            let params = QualityParams {
+                min_angle_deg: Some(theta),
+                max_area: Some(area).filter(|&a| a > 0.0),
+                strategy,
+                ..QualityParams::default()
+            };
+            let s = mesh.refine_quality(&params, None, None).map_err(|e| CliError::Failed(e.to_string()))?;
             let t_mesh = start.elapsed().as_secs_f64();
             let line = format!(
                 "{{\"peer\":\"lepp-{label}\",\"workload\":\"{name}\",\"input\":\"{input}\",\"angle\":{theta},\

@@ -43,8 +43,8 @@ fn optimal_points(d: f64) -> usize {
 fn refine(pslg: &Pslg, theta: f64, strategy: Strategy) -> Result<(Mesh, lepp::QualityStats, f64), CliError> {
     let mut m = Mesh::from_pslg(pslg).map_err(|e| CliError::Failed(e.to_string()))?;
     let start = Instant::now();
-    let p = QualityParams { min_angle_deg: theta, strategy, ..QualityParams::default() };
-    let s = m.refine_quality(&p).map_err(|e| CliError::Failed(e.to_string()))?;
+    let p = QualityParams { min_angle_deg: Some(theta), strategy, ..QualityParams::default() };
+    let s = m.refine_quality(&p, None, None).map_err(|e| CliError::Failed(e.to_string()))?;
     Ok((m, s, start.elapsed().as_secs_f64()))
 }
 

@@ -142,16 +142,19 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     let mut bar = Bar::new(args.contains(&"--quiet"));
     let mut params = QualityParams::default();
     if let Some(q) = option(args, "-q")? {
-        params.min_angle_deg = number("-q", q)?;
-        if !(0.0..60.0).contains(&params.min_angle_deg) {
+        let theta: f64 = number("-q", q)?;
+        if !(0.0..60.0).contains(&theta) {
             return Err(CliError::Usage(format!("-q {q}: the angle must be in [0, 60)")));
         }
+        params.min_angle_deg = Some(theta);
     }
     if let Some(a) = option(args, "-a")? {
-        params.max_area = number("-a", a)?;
-        if !params.max_area.is_finite() {
+        let area: f64 = number("-a", a)?;
+        if !area.is_finite() {
             return Err(CliError::Usage(format!("-a {a}: the area must be finite")));
         }
+        // As before: an area <= 0 means no bound.
+        params.max_area = Some(area).filter(|&a| a > 0.0);
     }
     params.strategy = match option(args, "--strategy")? {
         None | Some("improved") => Strategy::Improved,
@@ -189,7 +192,7 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     let stats = {
         let mut show = |p: &lepp::Progress| bar.update(p);
         let mut budget = lepp::Budget { progress: Some(&mut show), ..lepp::Budget::default() };
-        mesh.refine_quality_within(&params, &mut budget)
+        mesh.refine_quality(&params, Some(&mut budget), None)
     };
     bar.finish();
     let stats = stats.map_err(|e| CliError::Failed(format!("{name}: {e}")))?;

@@ -29,7 +29,12 @@ fn time_all(m: &lepp::Mesh, reps: usize, order: Option<&[u32]>) -> f64 {
 fn main() {
     let path = std::env::args().nth(1).expect("LEPPMSH1 file");
     let (xy, t) = read(&path);
-    let given = lepp::Mesh::from_flat(&xy, &t, 0).unwrap();
+    let mesh = |flat: &[i32]| {
+        let v = xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        let t: Vec<[u32; 3]> = flat.chunks_exact(3).map(|c| [c[0] as u32, c[1] as u32, c[2] as u32]).collect();
+        lepp::Mesh::from_triangles(v, &t).unwrap()
+    };
+    let given = mesh(&t);
     let mut tris: Vec<[i32; 3]> = t.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
     let key = |c: &[i32; 3]| {
         let x = (c.iter().map(|&v| xy[2 * v as usize]).sum::<f64>() / 3.0 * 65535.0) as u32;
@@ -40,7 +45,7 @@ fn main() {
     by_z.sort_by_key(|&i| key(&tris[i as usize]));
     tris.sort_by_key(key);
     let flat: Vec<i32> = tris.iter().flatten().copied().collect();
-    let sorted = lepp::Mesh::from_flat(&xy, &flat, 0).unwrap();
+    let sorted = mesh(&flat);
     if let Some(marks) = std::env::args().nth(3) {
         // LEPPIDX1 marks file: time refining those marks (workload b).
         let b = std::fs::read(&marks).expect("marks file");

@@ -37,8 +37,6 @@ pub enum MeshError {
     InconsistentEdgeMarker { triangle: usize, edge: usize, marker: i32, other_triangle: usize, other_marker: i32 },
     /// A size would pass the 2^31 - 1 limit of the C ABI's indices.
     TooLarge { what: &'static str, count: usize },
-    /// The index base is neither 0 nor 1.
-    BadIndexBase { base: i64 },
     /// A parameter is out of its domain.
     BadParameter { name: &'static str, value: f64, expected: &'static str },
 }
@@ -103,7 +101,6 @@ impl fmt::Display for MeshError {
             TooLarge { what, count } => {
                 write!(f, "{what}: {count} exceeds the limit of 2147483647 (32-bit signed indices)")
             }
-            BadIndexBase { base } => write!(f, "index base {base}: must be 0 or 1"),
             BadParameter { name, value, expected } => {
                 write!(f, "parameter {name} = {}: expected {expected}", short(*value))
             }

@@ -12,14 +12,6 @@ impl Mesh {
         self.mark_checked(triangles.len(), 0, |k| i64::from(triangles[k]))
     }
 
-    /// Marks the listed triangles, numbered from `index_base` (0 or 1).
-    pub fn mark_with_base(&mut self, triangles: &[i32], index_base: i32) -> Result<(), MeshError> {
-        if index_base != 0 && index_base != 1 {
-            return Err(MeshError::BadIndexBase { base: i64::from(index_base) });
-        }
-        self.mark_checked(triangles.len(), i64::from(index_base), |k| i64::from(triangles[k]))
-    }
-
     /// `raw(k)` is the k-th index as the caller numbers it (from `base`);
     /// errors report it that way.
     fn mark_checked(&mut self, n: usize, base: i64, raw: impl Fn(usize) -> i64) -> Result<(), MeshError> {
@@ -93,7 +85,6 @@ mod tests {
         assert_eq!(m.num_marked(), 0);
         m.mark(&[0, 0]).unwrap();
         assert_eq!(m.num_marked(), 1);
-        assert!(m.mark_with_base(&[0], 1).is_err());
         m.clear_marks();
         assert_eq!(m.num_marked(), 0);
     }

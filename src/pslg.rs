@@ -63,65 +63,6 @@ impl Pslg {
         Pslg { points, ..Pslg::default() }
     }
 
-    /// Builds a PSLG from flat arrays as the C ABI passes them: `xy` holds
-    /// `x0, y0, x1, y1, ...`; `segments` two point indices per segment counted
-    /// from `index_base`; `segment_markers` one per segment (`None`: all 0);
-    /// `holes` x, y pairs; `regions` 4 numbers each: x, y, region id, max area
-    /// (`<= 0`: no bound), as in Triangle's region list.
-    pub fn from_flat(
-        xy: &[f64],
-        segments: &[i32],
-        segment_markers: Option<&[i32]>,
-        holes: &[f64],
-        regions: &[f64],
-        index_base: i32,
-    ) -> Result<Pslg, PslgError> {
-        use crate::error::MeshError::{BadIndexBase, WrongLength};
-        if index_base != 0 && index_base != 1 {
-            return Err(BadIndexBase { base: i64::from(index_base) }.into());
-        }
-        let multiple = |what: &'static str, len: usize, k: usize| {
-            if len % k == 0 {
-                Ok(())
-            } else {
-                Err(PslgError::from(WrongLength { what, expected: len - len % k + k, got: len }))
-            }
-        };
-        multiple("point coordinates", xy.len(), 2)?;
-        multiple("segment indices", segments.len(), 2)?;
-        multiple("hole coordinates", holes.len(), 2)?;
-        multiple("region entries", regions.len(), 4)?;
-        let n = xy.len() / 2;
-        let mut segs = Vec::with_capacity(segments.len() / 2);
-        for (s, pair) in segments.chunks_exact(2).enumerate() {
-            let mut out = [0u32; 2];
-            for end in 0..2 {
-                let index = i64::from(pair[end]);
-                let i = index - i64::from(index_base);
-                if i < 0 || i as u64 >= n as u64 {
-                    return Err(PslgError::SegmentIndexOutOfRange { segment: s, end, index, num_points: n });
-                }
-                out[end] = i as u32;
-            }
-            segs.push(out);
-        }
-        let markers = match segment_markers {
-            None => Vec::new(),
-            Some(m) if m.len() == segs.len() => m.to_vec(),
-            Some(m) => return Err(WrongLength { what: "segment markers", expected: segs.len(), got: m.len() }.into()),
-        };
-        let regions =
-            regions.chunks_exact(4).map(|r| Region { point: [r[0], r[1]], id: r[2] as i32, max_area: r[3] }).collect();
-        Ok(Pslg {
-            points: xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
-            segments: segs,
-            segment_markers: markers,
-            holes: holes.chunks_exact(2).map(|c| [c[0], c[1]]).collect(),
-            regions,
-            convex_hull: false,
-        })
-    }
-
     /// Marker of segment `s`.
     pub fn marker(&self, s: usize) -> i32 {
         self.segment_markers.get(s).copied().unwrap_or(0)
@@ -448,15 +389,5 @@ mod tests {
         };
         // Point 2 lies inside segment 0: the pair test names the overlap first.
         assert_eq!(p.validate(), Err(PslgError::OverlappingSegments { segments: [0, 1] }));
-    }
-
-    #[test]
-    fn flat_input() {
-        let xy = [0.0, 0.0, 1.0, 0.0, 0.0, 1.0];
-        let p = Pslg::from_flat(&xy, &[1, 2, 2, 3, 3, 1], None, &[], &[0.2, 0.2, 5.0, 0.1], 1).unwrap();
-        assert_eq!(p.segments, vec![[0, 1], [1, 2], [2, 0]]);
-        assert_eq!(p.regions[0].id, 5);
-        let e = Pslg::from_flat(&xy, &[1, 2, 2, 4], None, &[], &[], 1).unwrap_err();
-        assert!(matches!(e, PslgError::SegmentIndexOutOfRange { segment: 1, end: 1, index: 4, .. }), "{e}");
     }
 }

@@ -16,6 +16,16 @@ fn coordinate() -> impl Strategy<Value = f64> {
     ]
 }
 
+fn points(xy: &[f64]) -> Vec<[f64; 2]> {
+    xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect()
+}
+
+/// Triangles of a flat list; a negative index arrives as a huge u32, as
+/// from a caller who casts carelessly.
+fn triples(flat: &[i32]) -> Vec<[u32; 3]> {
+    flat.chunks_exact(3).map(|c| [c[0] as u32, c[1] as u32, c[2] as u32]).collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -29,11 +39,10 @@ proptest! {
         n in 2usize..8,
         seed in 0u64..1000,
         corruptions in prop::collection::vec((0u8..5, 0usize..10_000, -2i32..100, coordinate()), 0..5),
-        base in 0i32..2,
     ) {
         let mesh = lepp::generate::jittered_grid(n, seed);
         let mut xy: Vec<f64> = mesh.vertices().iter().flatten().copied().collect();
-        let mut tri: Vec<i32> = mesh.triangles().flatten().map(|v| v as i32 + base).collect();
+        let mut tri: Vec<i32> = mesh.triangles().flatten().map(|v| v as i32).collect();
         for &(kind, at, value, c) in &corruptions {
             match kind {
                 0 => { let k = at % tri.len(); tri[k] = value; }
@@ -43,7 +52,7 @@ proptest! {
                 _ => { let t = at % (tri.len() / 3); tri.swap(3 * t + 1, 3 * t + 2); }
             }
         }
-        match Mesh::from_flat(&xy, &tri, base) {
+        match Mesh::from_triangles(points(&xy), &triples(&tri)) {
             Ok(mut m) => {
                 prop_assert!(m.verify().is_ok());
                 m.mark_all();
@@ -58,7 +67,8 @@ proptest! {
     fn bad_marks_change_nothing(n in 2usize..12, marks in prop::collection::vec(-3i32..400, 1..30)) {
         let mut m = lepp::generate::jittered_grid(n, 5);
         let before = m.canonical_form();
-        let result = m.mark_with_base(&marks, 0);
+        // A negative index arrives as a huge u32.
+        let result = m.mark(&marks.iter().map(|&t| t as u32).collect::<Vec<_>>());
         let in_range = marks.iter().all(|&t| t >= 0 && (t as usize) < m.num_triangles());
         prop_assert_eq!(result.is_ok(), in_range);
         if !in_range {
@@ -98,9 +108,11 @@ proptest! {
                 _ => {}
             }
         }
-        let Ok(pslg) = Pslg::from_flat(&xy, &seg, None, &holes, &[], 0) else {
-            prop_assert!(!corruptions.is_empty());
-            return Ok(());
+        let pslg = Pslg {
+            points: points(&xy),
+            segments: seg.chunks_exact(2).map(|s| [s[0] as u32, s[1] as u32]).collect(),
+            holes: points(&holes),
+            ..Pslg::default()
         };
         let mesh = Mesh::from_pslg(&pslg);
         prop_assert!(mesh.is_ok() || !corruptions.is_empty(), "the uncorrupted PSLG was refused");
@@ -116,8 +128,8 @@ proptest! {
 #[test]
 fn extreme_but_valid_coordinates_refine() {
     for scale in [1e-139, 1e-30, 1.0, 1e30, 1e149, 1e150] {
-        let xy = [0.0, 0.0, scale, 0.0, scale, scale, 0.0, scale];
-        let mut m = Mesh::from_flat(&xy, &[0, 1, 2, 0, 2, 3], 0).unwrap();
+        let xy = vec![[0.0, 0.0], [scale, 0.0], [scale, scale], [0.0, scale]];
+        let mut m = Mesh::from_triangles(xy, &[[0, 1, 2], [0, 2, 3]]).unwrap();
         for _ in 0..12 {
             m.mark_all();
             assert!(m.refine().is_complete(), "scale {scale:e}");
@@ -151,8 +163,8 @@ fn extreme_scales_mesh_like_the_unit_square() {
     for s in [1e-300, 1e-141] {
         let e = Mesh::from_pslg(&shape(s)).unwrap_err().to_string();
         assert!(e.contains("the points span only") && e.contains("scale the coordinates"), "{e}");
-        let xy = [0.0, 0.0, s, 0.0, s, s];
-        assert!(matches!(Mesh::from_flat(&xy, &[0, 1, 2], 0), Err(lepp::MeshError::ExtentTooSmall { .. })));
+        let xy = vec![[0.0, 0.0], [s, 0.0], [s, s]];
+        assert!(matches!(Mesh::from_triangles(xy, &[[0, 1, 2]]), Err(lepp::MeshError::ExtentTooSmall { .. })));
     }
     for s in [2f64.powi(-400), 1e-100, 1e100, 2.5e149] {
         let mut m = Mesh::from_pslg(&shape(s)).unwrap_or_else(|e| panic!("scale {s:e}: {e}"));

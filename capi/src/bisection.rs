@@ -6,6 +6,7 @@ use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, output};
 use super::errors::{bad_parameter, mesh_error};
 use super::handle::{handle, handle_mut, LeppMesh};
+use super::numbering::mark;
 use super::status::LeppStatus;
 use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
 use super::versioned::{check_versioned, write_versioned};
@@ -21,7 +22,7 @@ pub unsafe extern "C" fn lepp_mesh_mark(mesh: *mut LeppMesh, triangles: *const l
     ffi_boundary!(status "lepp_mesh_mark", mesh, {
         let h = handle_mut(mesh)?;
         let t = input(triangles, n, "triangles")?;
-        h.mesh.mark_with_base(t, h.base).map_err(|e| mesh_error(e, h.base))
+        mark(&mut h.mesh, t, h.base)
     })
 }
 

@@ -9,6 +9,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::Ordering;
 
 /// A failed call: its status and what to tell the caller.
+#[derive(Debug)]
 pub(super) struct Fail {
     pub(super) status: LeppStatus,
     pub(super) message: String,

@@ -19,7 +19,6 @@ fn status_of(e: &MeshError) -> LeppStatus {
         DuplicateTriangle { .. } => LEPP_ERR_DUPLICATE,
         InconsistentEdgeMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
         TooLarge { .. } => LEPP_ERR_TOO_LARGE,
-        BadIndexBase { .. } => LEPP_ERR_BAD_INDEX_BASE,
         WrongLength { .. } | BadParameter { .. } => LEPP_ERR_INVALID_ARGUMENT,
     }
 }
@@ -58,11 +57,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
             other_triangle: other_triangle + b,
             other_marker,
         },
-        other @ (WrongLength { .. }
-        | TooLarge { .. }
-        | BadIndexBase { .. }
-        | BadParameter { .. }
-        | ExtentTooSmall { .. }) => other,
+        other @ (WrongLength { .. } | TooLarge { .. } | BadParameter { .. } | ExtentTooSmall { .. }) => other,
     }
 }
 

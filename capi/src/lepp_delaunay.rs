@@ -6,12 +6,12 @@ use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, input_entities};
 use super::errors::{bad_parameter, mesh_error, pslg_error};
 use super::handle::{handle_mut, LeppMesh};
+use super::numbering::pslg_from_flat;
 use super::status::LeppStatus;
 use super::types::*;
 use super::versioned::{check_versioned, read_versioned, write_versioned};
 use lepp_core::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use lepp_core::mesh::Mesh;
-use lepp_core::pslg::Pslg;
 use std::ffi::c_void;
 
 /// Creates the constrained Delaunay triangulation of a planar straight-line
@@ -133,10 +133,9 @@ unsafe fn from_pslg(
         if segment_markers.is_null() { None } else { Some(input(segment_markers, num_segments, "segment_markers")?) };
     let holes = input_entities(holes, num_holes, 2, "holes", "holes")?;
     let regions = input_entities(regions, num_regions, 4, "regions", "regions")?;
-    let base = if index_base == 1 { 1 } else { 0 };
-    let mut pslg = Pslg::from_flat(xy, seg, markers, holes, regions, index_base).map_err(|e| pslg_error(e, base))?;
+    let mut pslg = pslg_from_flat(xy, seg, markers, holes, regions, index_base)?;
     pslg.convex_hull = flags & LEPP_PSLG_CONVEX_HULL != 0;
-    let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, base))?;
+    let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, index_base))?;
     out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
     Ok(())
 }

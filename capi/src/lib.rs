@@ -50,6 +50,7 @@ mod test_exports; // lepp_debug_panic
 mod budget; // LeppBudget as the core's Budget; LEPP_STOP_* of a run
 mod buffer; // the caller's arrays in and out
 mod errors; // core errors as a status and a message in the caller's base
+mod numbering; // index bases and flat arrays to the core's 0-based records
 mod versioned; // structs that begin with `size_t size`
 
 #[cfg(test)]

@@ -4,9 +4,9 @@ use super::boundary::{fail, ffi_boundary};
 use super::buffer::{input_entities, output, per_triangle};
 use super::errors::mesh_error;
 use super::handle::{handle, handle_mut, LeppMesh};
+use super::numbering::mesh_from_flat;
 use super::status::LeppStatus;
 use super::types::lepp_index_t;
-use lepp_core::mesh::Mesh;
 
 /// Creates a mesh from flat arrays. `xy` holds `2 * num_vertices` doubles
 /// `x0, y0, x1, y1, ...`; `triangles` holds `3 * num_triangles` vertex indices
@@ -38,8 +38,7 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles(
         }
         let xy = input_entities(xy, num_vertices, 2, "xy", "vertices")?;
         let tri = input_entities(triangles, num_triangles, 3, "triangles", "triangles")?;
-        let base = if index_base == 1 { 1 } else { 0 };
-        let mesh = Mesh::from_flat(xy, tri, index_base).map_err(|e| mesh_error(e, base))?;
+        let mesh = mesh_from_flat(xy, tri, index_base)?;
         out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
         Ok(())
     })

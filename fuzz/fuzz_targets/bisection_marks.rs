@@ -64,7 +64,7 @@ fuzz_target!(|input: Input| {
                 let base = i32::from(*base % 3);
                 let before = Snapshot::of(&mesh);
                 let valid = (base == 0 || base == 1) && list.iter().all(|&t| t >= base && ((t - base) as usize) < nt);
-                match mesh.mark_with_base(&list, base) {
+                match lepp_fuzz::mark_from_c(&mut mesh, &list, base) {
                     Ok(()) => assert!(valid, "invalid marks {list:?} (base {base}) accepted"),
                     Err(_) => {
                         assert!(!valid, "valid marks refused");

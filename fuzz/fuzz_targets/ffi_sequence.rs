@@ -188,7 +188,7 @@ fuzz_target!(|input: Input| unsafe {
                 let s =
                     lepp_mesh_from_triangles(xy.as_ptr(), xy.len() / 2, tri.as_ptr(), tri.len() / 3, base, &mut out);
                 if status(s, null(), "from_triangles") {
-                    slots.push(Slot { h: out, shadow: Mesh::from_flat(&xy, &tri, base).unwrap(), base });
+                    slots.push(Slot { h: out, shadow: lepp_fuzz::mesh_from_c(&xy, &tri, base).unwrap(), base });
                 } else {
                     panic!("from_triangles refused a mesh that from_flat built: {}", message(null()));
                 }
@@ -201,7 +201,7 @@ fuzz_target!(|input: Input| unsafe {
                 let mut out = null_mut();
                 let outp = if *null_out { null_mut() } else { &mut out as *mut _ };
                 let s = lepp_mesh_from_triangles(xy.as_ptr(), xy.len() / 2, tri.as_ptr(), tri.len() / 3, base, outp);
-                let rust = Mesh::from_flat(&xy, &tri, base);
+                let rust = lepp_fuzz::mesh_from_c(&xy, &tri, base);
                 if status(s, null(), "from_triangles") {
                     assert!(!null_out);
                     let m = rust.expect("the C ABI accepted what from_flat refused");
@@ -318,11 +318,11 @@ fuzz_target!(|input: Input| unsafe {
                 let s = lepp_mesh_mark(h, p, list.len());
                 if s == LeppStatus::LEPP_OK {
                     let sl = &mut slots[i.unwrap()];
-                    sl.shadow.mark_with_base(&list, sl.base).expect("the C ABI accepted marks the Rust API refuses");
+                    lepp_fuzz::mark_from_c(&mut sl.shadow, &list, sl.base).expect("the C ABI accepted marks the Rust API refuses");
                     before = None;
                 } else if let (Some(i), false) = (i, *misaligned && !list.is_empty()) {
                     let sl = &mut slots[i];
-                    assert!(sl.shadow.clone().mark_with_base(&list, sl.base).is_err(), "valid marks refused");
+                    assert!(lepp_fuzz::mark_from_c(&mut sl.shadow.clone(), &list, sl.base).is_err(), "valid marks refused");
                 }
                 Some(s)
             }

@@ -37,7 +37,7 @@ fuzz_target!(|input: Input| {
         b if b % 16 == 0 => i32::from(b),
         b => i32::from(b.rem_euclid(2)),
     };
-    let flat = Mesh::from_flat(&xy, &tri, base);
+    let flat = lepp_fuzz::mesh_from_c(&xy, &tri, base);
     if base != 0 && base != 1 {
         assert!(flat.is_err(), "index base {base} accepted");
         return;

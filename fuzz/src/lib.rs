@@ -124,9 +124,9 @@ impl MeshSpec {
             }
             MeshSpec::Raw { points, triangles } => {
                 let pts: Vec<[f64; 2]> = points.iter().take(MAX_POINTS).map(|c| c.xy()).collect();
-                let tri: Vec<i32> = triangles.iter().take(MAX_TRIANGLES).flat_map(|t| t.map(i32::from)).collect();
-                let xy: Vec<f64> = pts.iter().flatten().copied().collect();
-                Mesh::from_flat(&xy, &tri, 0).ok()
+                // A negative index becomes a huge one: refused, as before.
+                let tri: Vec<[u32; 3]> = triangles.iter().take(MAX_TRIANGLES).map(|t| t.map(|i| i as u32)).collect();
+                Mesh::from_triangles(pts, &tri).ok()
             }
         }
     }
@@ -276,4 +276,31 @@ pub fn check_round_trip(back: &Mesh, mesh: &Mesh, format: &str) {
     };
     assert_eq!(markers(back), markers(mesh), "{format}: write + read changed the triangle markers");
     assert!(edge_marker_set(back) == edge_marker_set(mesh), "{format}: write + read changed the edge markers");
+}
+
+/// The C ABI's numbering, modelled apart from `capi/`: a flat list counted
+/// from `base` as the core's 0-based indices; `None` for a base other than
+/// 0 and 1 or an index below the base.
+pub fn zero_based(flat: &[i32], base: i32) -> Option<Vec<u32>> {
+    if base != 0 && base != 1 {
+        return None;
+    }
+    flat.iter().map(|&i| u32::try_from(i64::from(i) - i64::from(base)).ok()).collect()
+}
+
+/// A mesh from flat C arrays counted from `base`, as `lepp_mesh_from_triangles` takes them.
+pub fn mesh_from_c(xy: &[f64], tri: &[i32], base: i32) -> Result<Mesh, String> {
+    if xy.len() % 2 != 0 || tri.len() % 3 != 0 {
+        return Err(format!("{} coordinates, {} indices: not whole records", xy.len(), tri.len()));
+    }
+    let t = zero_based(tri, base).ok_or_else(|| format!("index base {base} or an index below it"))?;
+    let points = xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    let t: Vec<[u32; 3]> = t.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    Mesh::from_triangles(points, &t).map_err(|e| e.to_string())
+}
+
+/// `lepp_mesh_mark`'s list counted from `base`, on the Rust API.
+pub fn mark_from_c(mesh: &mut Mesh, list: &[i32], base: i32) -> Result<(), String> {
+    let l = zero_based(list, base).ok_or_else(|| format!("index base {base} or an index below it"))?;
+    mesh.mark(&l).map_err(|e| e.to_string())
 }

@@ -72,8 +72,7 @@ pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadEr
         }
         region.push(if attrs > 0 { t.field::<f64>(l, &w, 1 + per, "region attribute")? as i32 } else { 0 });
     }
-    let xy: Vec<f64> = nodes.vertices.iter().flatten().copied().collect();
-    let mut mesh = Mesh::from_flat(&xy, &tri, nodes.first_index as i32).map_err(ReadError::Mesh)?;
+    let mut mesh = Mesh::from_numbered(nodes.vertices.clone(), &tri, nodes.first_index).map_err(ReadError::Mesh)?;
     mesh.set_triangle_markers(&region).map_err(ReadError::Mesh)?;
     Ok(mesh)
 }

@@ -250,7 +250,8 @@ fn assemble(file: &str, xy: Vec<f64>, cells: &Cells, arrays: CellArrays) -> Resu
         }
         keep.push(c);
     }
-    let mut mesh = Mesh::from_flat(&xy, &tri, 0).map_err(ReadError::Mesh)?;
+    let mut mesh =
+        Mesh::from_numbered(xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect(), &tri, 0).map_err(ReadError::Mesh)?;
     // Clockwise input is stored with corners 1 and 2 swapped; the edge
     // markers (opposite corners 1 and 2) must follow.
     let swapped: Vec<bool> = (0..keep.len()).map(|t| mesh.triangle(t as u32)[1] as i32 != tri[3 * t + 1]).collect();

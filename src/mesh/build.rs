@@ -16,23 +16,16 @@ impl Mesh {
         Self::build(vertices, triangles.len(), 0, |t, k| i64::from(triangles[t][k]))
     }
 
-    /// Builds a mesh from flat arrays as the C ABI passes them: `xy` holds
-    /// `x0, y0, x1, y1, ...`, `triangles` three indices per triangle counted
-    /// from `index_base` (0 or 1).
-    pub fn from_flat(xy: &[f64], triangles: &[i32], index_base: i32) -> Result<Mesh, MeshError> {
-        check_base(index_base)?;
-        if xy.len() % 2 != 0 {
-            return Err(MeshError::WrongLength { what: "vertex coordinates", expected: xy.len() + 1, got: xy.len() });
-        }
-        if triangles.len() % 3 != 0 {
-            return Err(MeshError::WrongLength {
-                what: "triangle indices",
-                expected: triangles.len() - triangles.len() % 3 + 3,
-                got: triangles.len(),
-            });
-        }
-        let vertices = xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-        Self::build(vertices, triangles.len() / 3, i64::from(index_base), |t, k| i64::from(triangles[3 * t + k]))
+    /// A mesh from a file's flat triangle list (three vertex numbers each,
+    /// counted from `first_index`, which the reader has checked is 0 or 1);
+    /// errors name the index as the file has it.
+    pub(crate) fn from_numbered(
+        vertices: Vec<[f64; 2]>,
+        triangles: &[i32],
+        first_index: i64,
+    ) -> Result<Mesh, MeshError> {
+        debug_assert!(triangles.len() % 3 == 0 && (0..=1).contains(&first_index));
+        Self::build(vertices, triangles.len() / 3, first_index, |t, k| i64::from(triangles[3 * t + k]))
     }
 
     /// `raw(t, k)` is corner `k` of triangle `t` as the caller numbers it
@@ -127,14 +120,6 @@ impl Mesh {
             r.region = m;
         }
         Ok(())
-    }
-}
-
-fn check_base(base: i32) -> Result<(), MeshError> {
-    if base == 0 || base == 1 {
-        Ok(())
-    } else {
-        Err(MeshError::BadIndexBase { base: i64::from(base) })
     }
 }
 
@@ -349,13 +334,12 @@ mod tests {
     }
 
     #[test]
-    fn flat_input_with_base_one() {
-        let xy = [0.0, 0.0, 1.0, 0.0, 1.0, 1.0, 0.0, 1.0];
-        let m = Mesh::from_flat(&xy, &[1, 2, 3, 1, 3, 4], 1).unwrap();
+    fn file_numbering_from_one() {
+        let v = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        let m = Mesh::from_numbered(v.clone(), &[1, 2, 3, 1, 3, 4], 1).unwrap();
         assert_eq!(m.triangle(1), [0, 2, 3]);
-        let e = Mesh::from_flat(&xy, &[0, 2, 3], 1).unwrap_err();
+        let e = Mesh::from_numbered(v, &[0, 2, 3], 1).unwrap_err();
         assert!(matches!(e, MeshError::VertexIndexOutOfRange { index: 0, .. }), "{e}");
-        assert!(Mesh::from_flat(&xy, &[1, 2, 3], 2).is_err());
     }
 
     #[test]

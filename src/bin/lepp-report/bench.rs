@@ -105,9 +105,12 @@ fn read_mesh(path: &Path) -> Result<Mesh, CliError> {
     if b.len() != tri_end {
         return Err(bad());
     }
-    let xy: Vec<f64> = b[24..xy_end].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().expect("8"))).collect();
-    let tri: Vec<i32> = b[xy_end..].chunks_exact(4).map(|c| i32::from_le_bytes(c.try_into().expect("4"))).collect();
-    Mesh::from_flat(&xy, &tri, 0).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
+    let f = |c: &[u8]| f64::from_le_bytes(c.try_into().expect("8"));
+    let xy: Vec<[f64; 2]> = b[24..xy_end].chunks_exact(16).map(|c| [f(&c[..8]), f(&c[8..])]).collect();
+    // Indices are i32 on file: a negative one reads as a huge u32, refused as out of range.
+    let i = |c: &[u8]| u32::from_le_bytes(c.try_into().expect("4"));
+    let tri: Vec<[u32; 3]> = b[xy_end..].chunks_exact(12).map(|c| [i(&c[..4]), i(&c[4..8]), i(&c[8..])]).collect();
+    Mesh::from_triangles(xy, &tri).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))
 }
 
 fn read_marks(path: &Path) -> Result<Vec<u32>, CliError> {

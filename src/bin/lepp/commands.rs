@@ -262,15 +262,21 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         match &how {
             How::Mark(file) => {
                 let text = read_text(Path::new(file))?;
+                // Numbered like the mesh file (from `base`).
+                let (first, n) = (base, mesh.num_triangles() as i64);
                 let mut ids = Vec::new();
                 for (l, line) in text.lines().enumerate() {
                     for w in line.split('#').next().unwrap_or("").split_whitespace() {
-                        ids.push(w.parse::<i32>().map_err(|_| {
-                            CliError::Failed(format!("{file}:{}: cannot read {w:?} as a triangle index", l + 1))
-                        })?);
+                        let at = |what: String| CliError::Failed(format!("{file}:{}: {what}", l + 1));
+                        let raw = w.parse::<i64>().map_err(|_| at(format!("cannot read {w:?} as a triangle index")))?;
+                        if !(first..first + n).contains(&raw) {
+                            let last = first + n - 1;
+                            return Err(at(format!("triangle {raw} out of range (the mesh has {first}..={last})")));
+                        }
+                        ids.push((raw - first) as u32);
                     }
                 }
-                mesh.mark_with_base(&ids, base as i32).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
+                mesh.mark(&ids).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
             }
             How::Area(a) => mesh.mark_area_above(*a),
             How::Angle(d) => mesh.mark_min_angle_below(*d),

@@ -4,7 +4,7 @@
 #   make                                   build into $(CARGO_TARGET_DIR)/install/
 #   make install PREFIX=/opt/lepp          (also DESTDIR=, LIBDIR=, INCLUDEDIR=)
 #   make uninstall PREFIX=/opt/lepp        removes exactly what install wrote
-#   make dist                              lepp-VERSION.tar.gz, crates vendored
+#   make dist [DISTDIR=.]                  DISTDIR/lepp-VERSION.tar.gz, crates vendored
 #   make check-install                     ffi-tests/install/run.sh
 #
 # Plain make over cargo, not cargo-c: cargo-c is not installed here and would
@@ -45,6 +45,7 @@ endif
 REL := $(CARGO_TARGET_DIR)/release
 B := $(CARGO_TARGET_DIR)/install
 DIST := lepp-$(VERSION)
+DISTDIR ?= .
 
 .PHONY: all build install uninstall dist check-install clean-install print-version
 all: build
@@ -120,9 +121,10 @@ dist:
 	git archive --format=tar --prefix=$(DIST)/ HEAD | tar -x -C $(B)/dist
 	mkdir -p $(B)/dist/$(DIST)/.cargo
 	cd $(B)/dist/$(DIST) && $(CARGO) vendor --locked --versioned-dirs vendor > .cargo/config.toml
-	tar -C $(B)/dist -czf $(DIST).tar.gz $(DIST)
+	mkdir -p $(DISTDIR)
+	tar -C $(B)/dist -czf $(DISTDIR)/$(DIST).tar.gz $(DIST)
 	rm -rf $(B)/dist
-	@echo "wrote $(DIST).tar.gz ($$(du -h $(DIST).tar.gz | cut -f1))"
+	@echo "wrote $(DISTDIR)/$(DIST).tar.gz ($$(du -h $(DISTDIR)/$(DIST).tar.gz | cut -f1))"
 
 check-install:
 	bash ffi-tests/install/run.sh

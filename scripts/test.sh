@@ -20,6 +20,12 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo build --release --features lepp-capi/test-exports
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
+# What `make install` gives a user, from the outside: a CMake, a pkg-config
+# and a Fortran project over a temporary prefix, two Rust static libraries in
+# one program, a plugin .so (default features, in target/release; about 10 s
+# after the build). With LEPP_REQUIRE_ALL=1 (CI) also `make dist` and an
+# offline build of the tarball (about 30 s more).
+bash ffi-tests/install/run.sh
 if [ -f ffi-tests/sanitize.sh ]; then
   bash ffi-tests/sanitize.sh
 fi

@@ -23,8 +23,9 @@
 #
 # A missing tool (cmake, pkg-config, gfortran, g++) is a loud SKIPPED, or a
 # failure under LEPP_REQUIRE_ALL=1. Closing line: "install: N passed, M failed".
-set -euo pipefail
-cd "$(dirname "$0")/../.."
+# No `set -e`: a failed check is counted and the others still run.
+set -uo pipefail
+cd "$(dirname "$0")/../.." || exit 1
 ROOT=$PWD
 HERE=$ROOT/ffi-tests/install
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-$ROOT/target}
@@ -38,7 +39,8 @@ FAILURES=()
 
 pass() { PASSED=$((PASSED + 1)); echo "ok: $1"; }
 fail() { FAILED=$((FAILED + 1)); FAILURES+=("$1"); echo "FAILED: $1" >&2; }
-# check WHAT CMD...: runs CMD with its output in the log, passes if it exits 0.
+# check WHAT CMD...: runs CMD with its output in the log, passes if it exits
+# 0; returns CMD's success, so that `if check ...` guards what depends on it.
 check() {
   local what=$1
   shift
@@ -47,6 +49,7 @@ check() {
   else
     cat "$WORK/log" >&2
     fail "$what"
+    return 1
   fi
 }
 # have TOOL WHAT INSTALL: the tool runs, or a loud SKIPPED (a failure in CI).
@@ -63,10 +66,11 @@ have() {
 }
 
 mkdir -p "$CARGO_TARGET_DIR"
-WORK=$(mktemp -d "$CARGO_TARGET_DIR/install-test.XXXXXX")
+WORK=$(mktemp -d "$CARGO_TARGET_DIR/install-test.XXXXXX") || exit 1
 trap 'rm -rf "$WORK"' EXIT
 PREFIX=$WORK/prefix
 VERSION=$(make -s --no-print-directory print-version)
+[ -n "$VERSION" ] || { echo "run.sh: no version from make print-version" >&2; exit 1; }
 MAJOR=${VERSION%%.*}
 MINOR=${VERSION#*.}
 MINOR=${MINOR%%.*}
@@ -177,26 +181,32 @@ fi
 T=$WORK/two-rust
 mkdir -p "$T"
 cp -r "$HERE/other-rust" "$T/src"
-"$CC" -std=c11 -Wall -Wextra -Werror -I"$PREFIX/include" -I"$HERE" -c "$HERE/two_rust.c" -o "$T/two_rust.o"
 TOOLCHAINS=("")
 if rustup run nightly rustc --version >/dev/null 2>&1; then
   TOOLCHAINS+=("+nightly")
 else
   printf '\n*** SKIPPED: the other Rust static library built by nightly: rustup has no nightly toolchain\n\n' >&2
 fi
-for tc in "${TOOLCHAINS[@]}"; do
+check "two_rust.c compiles against the installed header" \
+  "$CC" -std=c11 -Wall -Wextra -Werror -I"$PREFIX/include" -I"$HERE" -c "$HERE/two_rust.c" -o "$T/two_rust.o" ||
+  TOOLCHAINS=()
+for tc in "${TOOLCHAINS[@]+"${TOOLCHAINS[@]}"}"; do
   name=${tc:-default}
   name=${name#+}
   # shellcheck disable=SC2086 # $tc is empty or one word
   if check "other-rust: cargo ${tc:+$tc }build --release --offline ($(rustc ${tc} --version 2>/dev/null | cut -d' ' -f2))" \
     cargo $tc build --release --offline --quiet --manifest-path "$T/src/Cargo.toml" --target-dir "$T/target-$name"; then
     other=$T/target-$name/release/libother_rust.a
-    check "two Rust libs ($name): liblepp.a libother_rust.a" \
-      "$CC" "$T/two_rust.o" "$PREFIX/lib/liblepp.a" "$other" $STATIC_DEPS -o "$T/plain-$name"
-    [ -x "$T/plain-$name" ] && check "two Rust libs ($name): runs" "$T/plain-$name"
-    check "two Rust libs ($name): --whole-archive liblepp.a libother_rust.a" \
-      "$CC" "$T/two_rust.o" -Wl,--whole-archive "$PREFIX/lib/liblepp.a" "$other" -Wl,--no-whole-archive $STATIC_DEPS -o "$T/whole-$name"
-    [ -x "$T/whole-$name" ] && check "two Rust libs ($name, --whole-archive): runs" "$T/whole-$name"
+    # shellcheck disable=SC2086 # $STATIC_DEPS is a list of -l flags
+    if check "two Rust libs ($name): liblepp.a libother_rust.a" \
+      "$CC" "$T/two_rust.o" "$PREFIX/lib/liblepp.a" "$other" $STATIC_DEPS -o "$T/plain-$name"; then
+      check "two Rust libs ($name): runs" "$T/plain-$name"
+    fi
+    # shellcheck disable=SC2086
+    if check "two Rust libs ($name): --whole-archive liblepp.a libother_rust.a" \
+      "$CC" "$T/two_rust.o" -Wl,--whole-archive "$PREFIX/lib/liblepp.a" "$other" -Wl,--no-whole-archive $STATIC_DEPS -o "$T/whole-$name"; then
+      check "two Rust libs ($name, --whole-archive): runs" "$T/whole-$name"
+    fi
     # For comparison only (not a check): cargo's own staticlib fails here.
     if "$CC" "$T/two_rust.o" -Wl,--whole-archive "$CARGO_TARGET_DIR/release/liblepp.a" "$other" -Wl,--no-whole-archive \
       $STATIC_DEPS -o "$T/raw-$name" >"$WORK/raw.log" 2>&1; then

@@ -9,7 +9,7 @@
 # 2. symbols: every global defined in liblepp.a is lepp_*, liblepp.so exports
 #    only lepp_*, the two sets are equal, no test export;
 # 3. a CMake project (find_package(lepp X.Y CONFIG REQUIRED); lepp::lepp,
-#    lepp::lepp_static, C and C++; other minors refused);
+#    lepp::lepp_static, C and C++; newer or other majors refused);
 # 4. a Makefile project over pkg-config (shared, --static) and a Fortran
 #    program compiling the installed lepp.f90;
 # 5. two Rust static libraries in one C program (liblepp.a and
@@ -141,11 +141,11 @@ no_so() { ! readelf -d "$1" | grep -q 'NEEDED.*liblepp'; }
 # 3. CMake.
 if have cmake "CMake project (find_package(lepp))" cmake && have "$CXX" "CMake project (C++)" g++; then
   B=$WORK/cmake-build
-  if check "cmake: find_package(lepp $MAJOR.$MINOR CONFIG REQUIRED), refuses $MAJOR.$((MINOR + 1)), $((MAJOR + 1)).0$([ "$MINOR" -gt 0 ] && echo ", $MAJOR.$((MINOR - 1))")" \
+  if check "cmake: find_package(lepp $MAJOR.$MINOR CONFIG REQUIRED), refuses $MAJOR.$((MINOR + 1)), $((MAJOR + 1)).0" \
     cmake -S "$HERE/cmake" -B "$B" -DCMAKE_PREFIX_PATH="$PREFIX" -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_C_COMPILER="$CC" -DCMAKE_CXX_COMPILER="$CXX" \
     -DLEPP_REQUEST="$MAJOR.$MINOR" -DLEPP_EXPECT_VERSION="$VERSION" \
-    -DLEPP_REFUSE="$MAJOR.$((MINOR + 1));$((MAJOR + 1)).0$([ "$MINOR" -gt 0 ] && echo ";$MAJOR.$((MINOR - 1))")"; then
+    -DLEPP_REFUSE="$MAJOR.$((MINOR + 1));$((MAJOR + 1)).0"; then
     check "cmake --build (lepp::lepp, lepp::lepp_static, C and C++)" cmake --build "$B"
     check "cmake: app_shared runs" "$B/app_shared" cmake-shared
     check "cmake: app_shared needs liblepp.so.$MAJOR" needs_so "$B/app_shared"

@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.16)
 project(lepp_outside C CXX)
 
-# Requests the package must refuse (0.x: another minor, or newer than installed).
+# Requests the package must refuse (another major, or newer than installed).
 foreach(v IN LISTS LEPP_REFUSE)
   find_package(lepp ${v} CONFIG QUIET)
   if(lepp_FOUND)

@@ -7,13 +7,13 @@
  * Usable from C99 and later and from C++; include/lepp.hpp wraps it for
  * C++17, include/lepp.f90 for Fortran 2008.
  *
- * Linking
- *   Shared:  -llepp   (liblepp.so, SONAME liblepp.so.0)
- *   Static:  liblepp.a -lpthread -ldl -lm
- *            (the Rust standard library inside liblepp.a needs these; rustc's
- *            full list, `cargo rustc -- --print native-static-libs`, is
- *            -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc; the C compiler driver
- *            adds libgcc_s and libc itself).
+ * Linking (after `make install PREFIX=...`)
+ *   pkg-config: `pkg-config --cflags --libs lepp` (shared; liblepp.so, SONAME
+ *            liblepp.so.0); static: liblepp.a plus `pkg-config --static
+ *            --libs-only-l lepp` (-lgcc_s -lutil -lrt -lpthread -lm -ldl -lc).
+ *   CMake:   find_package(lepp 0.3 CONFIG REQUIRED), then lepp::lepp or
+ *            lepp::lepp_static. The installed liblepp.a defines only lepp_*
+ *            globals: it links beside other Rust static libraries.
  *
  * Conventions
  *   - Every handle has an index base, 0 or 1, fixed at creation. Every index

@@ -815,16 +815,33 @@ static void clone_is_independent(void) {
 
 #if defined(LEPP_TEST_EXPORTS)
 /* A panic inside lepp comes back as LEPP_ERR_INTERNAL: the process lives on,
- * the handle is poisoned, other handles are unaffected. (Rust prints the
- * panic message to stderr; that is expected.) Needs lepp_debug_panic, which
- * only a library built with the test-exports feature has. */
+ * the handle is poisoned, other handles are unaffected, and nothing is
+ * written to the host's stderr, not even with RUST_BACKTRACE set (the
+ * message, with where it happened, goes to the handle). Needs
+ * lepp_debug_panic, which only a library built with the test-exports feature
+ * has. */
 static void panic_boundary(void) {
     LeppMesh *m = square(0), *other = square(1);
     double xy[8];
-    fprintf(stderr, "(test_api: a deliberate panic message follows)\n");
+    FILE *capture = tmpfile();
+    int saved = dup(STDERR_FILENO);
+    assert(capture != NULL && saved >= 0);
+    setenv("RUST_BACKTRACE", "full", 1);
+    fflush(stderr);
+    assert(dup2(fileno(capture), STDERR_FILENO) >= 0);
     assert(lepp_debug_panic(m) == LEPP_ERR_INTERNAL);
+    fflush(stderr);
+    assert(dup2(saved, STDERR_FILENO) >= 0);
+    close(saved);
+    unsetenv("RUST_BACKTRACE");
+    if (ftell(capture) != 0 || fseek(capture, 0, SEEK_END) != 0 || ftell(capture) != 0) {
+        fprintf(stderr, "a caught panic wrote %ld bytes to stderr\n", ftell(capture));
+        assert(!"a caught panic wrote to the host's stderr");
+    }
+    fclose(capture);
     assert_message_has(m, "lepp_debug_panic: internal error");
     assert_message_has(m, "deliberate panic");
+    assert_message_has(m, "panic at capi/src/test_exports.rs:");
     /* Poisoned: every status call refuses; counts and the message still work. */
     assert(lepp_mesh_mark_all(m) == LEPP_ERR_INTERNAL);
     assert_message_has(m, "poisoned");

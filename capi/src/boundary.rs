@@ -3,10 +3,11 @@
 
 use super::handle::LeppMesh;
 use super::status::LeppStatus;
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::Ordering;
+use std::sync::Once;
 
 /// A failed call: its status and what to tell the caller.
 #[derive(Debug)]
@@ -24,6 +25,43 @@ pub(super) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> 
 thread_local! {
     /// The last failure on this thread of a call that had no handle to keep it.
     static LAST_ERROR: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+thread_local! {
+    /// How many lepp calls this thread is inside (callbacks can nest them).
+    static DEPTH: Cell<u32> = const { Cell::new(0) };
+    /// Where the last panic inside a lepp call happened, for its message.
+    static PANIC_AT: RefCell<String> = const { RefCell::new(String::new()) };
+}
+
+/// A library must not write to its host's terminal: Rust's default panic
+/// hook prints "thread panicked at ..." (and a backtrace) on stderr. The hook
+/// installed here, once, stays silent for panics inside a lepp call, keeps
+/// their location for the message, and hands every other panic to the hook
+/// that was there before (the host's own, or Rust's default). A host that
+/// sets a hook later replaces this one, as it chose to.
+fn silence_panics_inside_lepp() {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if DEPTH.with(Cell::get) > 0 {
+                let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+                PANIC_AT.with(|p| *p.borrow_mut() = at);
+            } else {
+                previous(info);
+            }
+        }));
+    });
+}
+
+/// Runs `body` as a lepp call: caught panics say nothing on stderr.
+fn inside_lepp<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
+    silence_panics_inside_lepp();
+    DEPTH.with(|d| d.set(d.get() + 1));
+    let r = catch_unwind(AssertUnwindSafe(body));
+    DEPTH.with(|d| d.set(d.get() - 1));
+    r
 }
 
 /// Records `message` on the handle, or on the thread when there is none.
@@ -56,12 +94,13 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic payload".into());
+    let at = PANIC_AT.with(|p| std::mem::take(&mut *p.borrow_mut()));
     if let Some(h) = handle.as_ref() {
         h.poisoned.store(true, Ordering::SeqCst);
     }
     record(
         handle,
-        format!("{name}: internal error (a bug in lepp, please report it): panic: {what}; the handle is poisoned"),
+        format!("{name}: internal error (a bug in lepp, please report it): panic{at}: {what}; the handle is poisoned"),
     );
     LeppStatus::LEPP_ERR_INTERNAL
 }
@@ -73,7 +112,7 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
 /// # Safety
 /// `handle` is NULL or a live handle.
 pub(super) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: impl FnOnce() -> Res<()>) -> LeppStatus {
-    match catch_unwind(AssertUnwindSafe(body)) {
+    match inside_lepp(body) {
         Ok(Ok(())) => LeppStatus::LEPP_OK,
         Ok(Err(f)) => failed(name, handle, f),
         Err(payload) => panicked(name, handle, payload),
@@ -83,7 +122,7 @@ pub(super) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: imp
 /// Runs `body`, the body of an exported function returning a plain value; a
 /// panic returns `default`.
 pub(super) fn guard_value<T>(default: T, body: impl FnOnce() -> T) -> T {
-    catch_unwind(AssertUnwindSafe(body)).unwrap_or(default)
+    inside_lepp(body).unwrap_or(default)
 }
 
 /// Runs the body of an exported function so that no panic leaves it.

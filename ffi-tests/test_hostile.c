@@ -359,8 +359,8 @@ static void ft_topology(void) {
         /* Two triangles overlapping without a shared edge or vertex. */
         const double xy[12] = {0, 0, 1, 0, 0, 1, 0.25, 0.25, 1.25, 0.25, 0.25, 1.25};
         const lepp_index_t t[6] = {0, 1, 2, 3, 4, 5};
-        ft_accepts("two triangles overlapping, no shared vertex", xy, 6, t, 2, 0, 1,
-                   "not detected: LEPP_ERR_OVERLAP is only checked across a shared edge");
+        ft_fails("two triangles overlapping, no shared vertex", xy, 6, t, 2, 0, LEPP_ERR_OVERLAP,
+                 "triangles 0 and 1 overlap", "share no edge");
     }
     {
         /* A fan whose third triangle laps over the first (shares only vertex 0). */
@@ -373,8 +373,21 @@ static void ft_topology(void) {
         /* One triangle inside another, sharing one vertex only. */
         const double xy[10] = {0, 0, 1, 0, 0, 1, 0.2, 0.1, 0.1, 0.2};
         const lepp_index_t t[6] = {0, 1, 2, 0, 3, 4};
-        ft_accepts("triangle (0,3,4) inside triangle (0,1,2), sharing vertex 0 only", xy, 5, t, 2, 0, 1,
-                   "not detected: LEPP_ERR_OVERLAP is only checked across a shared edge");
+        ft_fails("triangle (0,3,4) inside triangle (0,1,2), sharing vertex 0 only", xy, 5, t, 2, 0, LEPP_ERR_OVERLAP,
+                 "triangles 0 and 1 overlap", "share no edge");
+    }
+    {
+        /* A square inside a square, no vertex or edge shared (base 1). */
+        const double xy[16] = {0, 0, 4, 0, 4, 4, 0, 4, 1, 1, 2, 1, 2, 2, 1, 2};
+        const lepp_index_t t[12] = {1, 2, 3, 1, 3, 4, 5, 6, 7, 5, 7, 8};
+        ft_fails("unit square lying inside a 4x4 square, sharing nothing, base 1", xy, 8, t, 4, 1, LEPP_ERR_OVERLAP,
+                 "overlap", "share no edge");
+    }
+    {
+        /* Two squares side by side, each with its own vertices, offset by half a side: they touch, no overlap. */
+        const double xy[16] = {0, 0, 1, 0, 1, 1, 0, 1, 1, 0.5, 2, 0.5, 2, 1.5, 1, 1.5};
+        const lepp_index_t t[12] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+        ft_accepts("two unit squares side by side, own vertices, offset by 0.5 (touching only)", xy, 8, t, 4, 0, 1, NULL);
     }
     {
         /* Edge (0, 1) in four triangles. */

@@ -27,6 +27,10 @@ pub enum MeshError {
     NonManifoldEdge { edge: [u32; 2], triangles: [usize; 3] },
     /// Two triangles lie on the same side of their shared edge.
     OverlappingTriangles { edge: [u32; 2], triangles: [usize; 2] },
+    /// Two triangles that share no edge cover a common area (two parts of
+    /// the mesh over each other, or the triangles of a vertex turning around
+    /// it twice).
+    TrianglesOverlap { triangles: [usize; 2] },
     /// Two triangles have the same three vertices.
     DuplicateTriangle { triangles: [usize; 2] },
     /// A triangle index (in a mark list or similar) does not exist.
@@ -78,6 +82,11 @@ impl fmt::Display for MeshError {
                 f,
                 "edge ({}, {}) is shared by more than two triangles ({}, {}, {})",
                 edge[0], edge[1], triangles[0], triangles[1], triangles[2]
+            ),
+            TrianglesOverlap { triangles } => write!(
+                f,
+                "triangles {} and {} overlap (they share no edge; exact test)",
+                triangles[0], triangles[1]
             ),
             OverlappingTriangles { edge, triangles } => write!(
                 f,

@@ -15,7 +15,7 @@ fn status_of(e: &MeshError) -> LeppStatus {
         RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
         ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
         NonManifoldEdge { .. } => LEPP_ERR_NON_MANIFOLD,
-        OverlappingTriangles { .. } => LEPP_ERR_OVERLAP,
+        OverlappingTriangles { .. } | TrianglesOverlap { .. } => LEPP_ERR_OVERLAP,
         DuplicateTriangle { .. } => LEPP_ERR_DUPLICATE,
         InconsistentEdgeMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
         TooLarge { .. } => LEPP_ERR_TOO_LARGE,
@@ -43,6 +43,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
         NonManifoldEdge { edge, triangles } => {
             NonManifoldEdge { edge: edge.map(|v| v + bv), triangles: triangles.map(|t| t + b) }
         }
+        TrianglesOverlap { triangles } => TrianglesOverlap { triangles: triangles.map(|t| t + b) },
         OverlappingTriangles { edge, triangles } => {
             OverlappingTriangles { edge: edge.map(|v| v + bv), triangles: triangles.map(|t| t + b) }
         }

@@ -20,7 +20,9 @@ use super::types::lepp_index_t;
 /// (`LEPP_ERR_INDEX_OUT_OF_RANGE`), a vertex used twice in a triangle
 /// (`LEPP_ERR_REPEATED_VERTEX`), zero area (`LEPP_ERR_DEGENERATE_TRIANGLE`),
 /// edges of three or more triangles (`LEPP_ERR_NON_MANIFOLD`), overlapping
-/// (`LEPP_ERR_OVERLAP`) or duplicate (`LEPP_ERR_DUPLICATE`) triangles.
+/// triangles (`LEPP_ERR_OVERLAP`: two on the same side of their shared edge,
+/// or any two that share no edge and cover a common area; touching is fine)
+/// and duplicate triangles (`LEPP_ERR_DUPLICATE`).
 /// On success `*out` receives the new handle; on failure `*out` is untouched and
 /// `lepp_mesh_last_error(NULL, ...)` on the same thread tells what was wrong.
 #[no_mangle]

@@ -45,6 +45,7 @@ impl Mesh {
             triangles.push(checked_triangle(&vertices, t, base, [raw(t, 0), raw(t, 1), raw(t, 2)])?);
         }
         let neighbors = link_neighbors(&triangles)?;
+        super::overlap::check(&vertices, &triangles, &neighbors)?;
         Ok(Mesh {
             vertex_base: vertices.len() as u32,
             triangle_base: triangles.len() as u32,

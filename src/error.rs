@@ -31,6 +31,8 @@ pub enum MeshError {
     DuplicateTriangle { triangles: [usize; 2] },
     /// A triangle index (in a mark list or similar) does not exist.
     TriangleIndexOutOfRange { position: usize, index: i64, num_triangles: usize },
+    /// A vertex pair (entry `position` of a list) is not an edge of the mesh.
+    EdgeNotFound { position: usize, edge: [u32; 2] },
     /// An array has the wrong number of entries.
     WrongLength { what: &'static str, expected: usize, got: usize },
     /// The two sides of an edge carry different non-zero markers.
@@ -93,6 +95,9 @@ impl fmt::Display for MeshError {
                 f,
                 "entry {position}: triangle index {index} out of range (mesh has {num_triangles} triangles)"
             ),
+            EdgeNotFound { position, edge } => {
+                write!(f, "entry {position}: ({}, {}) is not an edge of the mesh", edge[0], edge[1])
+            }
             WrongLength { what, expected, got } => {
                 write!(f, "{what}: expected {expected} entries, got {got}")
             }

@@ -35,6 +35,7 @@ pub mod mesh;
 pub mod predicates;
 pub mod pslg;
 pub mod quality;
+pub mod transfer;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};

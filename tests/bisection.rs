@@ -328,3 +328,59 @@ proptest! {
         prop_assert_eq!(a.canonical_form(), other.canonical_form());
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// `Mesh::interpolate` carries a linear field with two components
+    /// through a refine call exactly (to rounding), on every mesh family.
+    #[test]
+    fn interpolate_is_exact_for_linear_fields(kind in 0u8..6, size in 4usize..300, seed in 0u64..1000, frac in 0.0f64..1.0) {
+        let mut m = mesh_of(kind, size, seed);
+        let mut rng = Rng::new(seed ^ 0x5EED);
+        let f = |q: &[f64; 2]| [3.0 * q[0] - 2.0 * q[1] + 0.25, q[1] - 0.5 * q[0]];
+        let u0: Vec<f64> = m.vertices().iter().flat_map(f).collect();
+        let k = ((m.num_triangles() as f64 * frac) as usize).max(1);
+        m.mark(&rng.sample(m.num_triangles(), k)).unwrap();
+        m.refine();
+        let u = m.interpolate(&u0, 2).unwrap();
+        for (v, q) in m.vertices().iter().enumerate() {
+            let scale = 1.0 + 3.0 * q[0].abs() + 2.0 * q[1].abs();
+            for c in 0..2 {
+                prop_assert!((u[2 * v + c] - f(q)[c]).abs() <= 1e-13 * scale, "vertex {} component {}", v, c);
+            }
+        }
+    }
+
+    /// Markers set by vertex pair on the boundary survive refinement: each
+    /// boundary edge afterwards lies on one input boundary edge (its
+    /// triangle's parent's) and carries that edge's marker.
+    #[test]
+    fn boundary_markers_by_pair_survive_refinement(kind in 0u8..6, size in 4usize..300, seed in 0u64..1000, frac in 0.0f64..1.0) {
+        let mut m = mesh_of(kind, size, seed);
+        let input: Vec<([u32; 2], i32)> =
+            m.boundary_edges().iter().enumerate().map(|(k, &(e, _))| (e, 1 + k as i32)).collect();
+        m.set_edge_markers_by_vertices(&input).unwrap();
+        prop_assert_eq!(m.boundary_edges(), input.clone());
+        let before = m.clone();
+        let mut rng = Rng::new(seed ^ 0xB0DE);
+        let k = ((m.num_triangles() as f64 * frac) as usize).max(1);
+        m.mark(&rng.sample(m.num_triangles(), k)).unwrap();
+        m.refine();
+        m.verify().unwrap();
+        for ([a, b], marker) in m.boundary_edges() {
+            let ([p, q], _) = input[(marker - 1) as usize];
+            let (pp, qq) = (before.vertices()[p as usize], before.vertices()[q as usize]);
+            // On the input edge, to rounding (midpoints are rounded).
+            let len2 = (qq[0] - pp[0]).powi(2) + (qq[1] - pp[1]).powi(2);
+            let mag = pp.iter().chain(&qq).fold(1.0f64, |s, c| s.max(c.abs()));
+            for v in [a, b] {
+                let x = m.vertices()[v as usize];
+                let off = orient2d(pp, qq, x).abs() / len2.sqrt();
+                prop_assert!(off <= 64.0 * f64::EPSILON * mag, "vertex {} off edge {} by {:e}", v, marker, off);
+            }
+        }
+        let pieces: usize = m.boundary_edges().len();
+        prop_assert!(pieces >= input.len());
+    }
+}

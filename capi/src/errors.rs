@@ -12,6 +12,9 @@ fn status_of(e: &MeshError) -> LeppStatus {
         NonFiniteCoordinate { .. } => LEPP_ERR_NON_FINITE,
         CoordinateOutOfRange { .. } | CoordinateTooSmall { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
         VertexIndexOutOfRange { .. } | TriangleIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        // A pair of valid vertex indices that are not joined by an edge, or
+        // an index past the vertices: either way the argument is wrong.
+        EdgeNotFound { .. } => LEPP_ERR_INVALID_ARGUMENT,
         RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
         ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
         NonManifoldEdge { .. } => LEPP_ERR_NON_MANIFOLD,
@@ -51,6 +54,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
         TriangleIndexOutOfRange { position, index, num_triangles } => {
             TriangleIndexOutOfRange { position: position + b, index, num_triangles }
         }
+        EdgeNotFound { position, edge } => EdgeNotFound { position: position + b, edge: edge.map(|v| v + bv) },
         InconsistentEdgeMarker { triangle, edge, marker, other_triangle, other_marker } => InconsistentEdgeMarker {
             triangle: triangle + b,
             edge: edge + b,

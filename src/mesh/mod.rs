@@ -15,6 +15,7 @@
 //! mesh keep their indices and parents are cheap to record.
 
 mod build;
+mod markers;
 mod topology;
 mod verify;
 

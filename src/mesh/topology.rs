@@ -319,6 +319,16 @@ impl Mesh {
         }
     }
 
+    /// Sets the marker of edge `i` of `t` on both sides.
+    pub(crate) fn set_edge_marker(&mut self, t: u32, i: usize, marker: i32) {
+        let n = self.tris[t as usize].n[i];
+        self.tris[t as usize].mk[i] = marker;
+        if n != NONE {
+            let j = self.shared_edge(n, t);
+            self.tris[n as usize].mk[j] = marker;
+        }
+    }
+
     /// Sets the marker of edge `i` of `t` on this side only (the caller
     /// sets the other side too, or the edge is on the boundary).
     pub(crate) fn set_edge_marker_one_side(&mut self, t: u32, i: usize, marker: i32) {

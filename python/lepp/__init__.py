@@ -1,0 +1,684 @@
+"""lepp: Rivara's longest-edge (Lepp) triangle mesh refinement and generation.
+
+A NumPy-first binding of the Rust library (``lepp._lepp``, built by PyO3)::
+
+    import numpy as np, lepp
+
+    mesh = lepp.Mesh([[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 1, 2], [0, 2, 3]])
+    mesh.mark([0])
+    stats = mesh.refine()             # Lepp-Bisection; the mesh stays conforming
+    u = mesh.interpolate(u_old)        # P1 data of the previous mesh, exactly
+
+Conventions:
+
+* Coordinates are float64 arrays of shape (n, 2). Inputs may be any
+  array-like of that shape (lists, any float or integer dtype, C or Fortran
+  order); they are converted once.
+* Index inputs may be any integer dtype; index outputs are **int32** arrays
+  (lepp's indices fit a C ``int32_t``, as in the C ABI), 0-based, with ``-1``
+  for "none" (a boundary side in ``neighbors``).
+* Output arrays are copies: changing them does not change the mesh.
+* A fault lepp finds raises :class:`LeppError` (a ``ValueError``) with lepp's
+  message naming the culprit (the triangle, vertex, entry, ...); a call that
+  raises leaves the mesh as it was. Wrong dtypes (floats as indices, ...)
+  raise ``TypeError``; file system faults ``OSError``.
+* Refinement and meshing release the GIL. A ``progress`` callable is called
+  every ``progress_interval`` insertions with a :class:`Progress`; returning
+  ``False`` cancels (the mesh stays valid and conforming), and an exception
+  raised in it cancels too and is re-raised by the call.
+
+Coarsening: not in this version (TODO: ``mesh.coarsen(...)`` once the Rust
+coarsening lands; it will be documented here and in ``__init__.pyi``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _lepp
+from ._lepp import LeppError
+
+__version__ = _lepp.__version__
+
+__all__ = [
+    "Mesh",
+    "LeppError",
+    "RefineStats",
+    "QualityStats",
+    "Progress",
+    "read",
+    "to_skfem",
+    "__version__",
+]
+
+
+# ---------------------------------------------------------------- arrays in
+
+
+def _float_rows(a: Any, cols: int, what: str) -> np.ndarray:
+    """A float64 array of shape (n, cols), refusing the transpose by name."""
+    arr = np.asarray(a)
+    if arr.dtype == object or not (
+        np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
+    ) or arr.dtype == np.bool_:
+        raise TypeError(f"{what}: expected real numbers, got dtype {arr.dtype}")
+    if arr.size == 0 and arr.ndim == 1:
+        arr = arr.reshape(0, cols)
+    _check_shape(arr, cols, what)
+    return np.asarray(arr, dtype=np.float64)
+
+
+def _int_rows(a: Any, cols: int, what: str) -> np.ndarray:
+    """An int64 array of shape (n, cols) from any integer array-like."""
+    arr = np.asarray(a)
+    if arr.size == 0 and arr.ndim == 1:
+        arr = arr.reshape(0, cols)
+    if not np.issubdtype(arr.dtype, np.integer) or arr.dtype == np.bool_:
+        raise TypeError(f"{what}: expected integer indices, got dtype {arr.dtype}")
+    _check_shape(arr, cols, what)
+    return _as_int64(arr, what)
+
+
+def _int_vector(a: Any, what: str) -> np.ndarray:
+    arr = np.asarray(a)
+    if arr.ndim == 0:
+        arr = arr.reshape(1)
+    if arr.size == 0:
+        arr = arr.reshape(0).astype(np.int64)
+    if not np.issubdtype(arr.dtype, np.integer) or arr.dtype == np.bool_:
+        raise TypeError(f"{what}: expected integers, got dtype {arr.dtype}")
+    if arr.ndim != 1:
+        raise LeppError(f"{what}: expected a 1-D array, got shape {arr.shape}")
+    return _as_int64(arr, what)
+
+
+def _as_int64(arr: np.ndarray, what: str) -> np.ndarray:
+    if arr.dtype == np.uint64 and arr.size and int(arr.max()) > np.iinfo(np.int64).max:
+        k = int(np.argmax(arr > np.iinfo(np.int64).max))
+        raise LeppError(f"{what}: entry {k} = {int(arr.reshape(-1)[k])} is out of range")
+    return np.asarray(arr, dtype=np.int64)
+
+
+def _check_shape(arr: np.ndarray, cols: int, what: str) -> None:
+    if arr.ndim == 2 and arr.shape[1] == cols:
+        return
+    if arr.ndim == 2 and arr.shape[0] == cols:
+        raise LeppError(
+            f"{what}: expected shape (n, {cols}), got {arr.shape}: this looks like the "
+            f"transpose; pass {what}.T"
+        )
+    raise LeppError(f"{what}: expected shape (n, {cols}), got {arr.shape}")
+
+
+# ------------------------------------------------------------- results out
+
+
+@dataclasses.dataclass(frozen=True)
+class RefineStats:
+    """What one :meth:`Mesh.refine` call did (the Rust ``RefineStats``)."""
+
+    targets: int
+    """Distinct marked triangles at the start of the call."""
+    processed: int
+    """Targets still present when their turn came."""
+    bisections: int
+    """Triangles bisected (= new triangles)."""
+    new_vertices: int
+    """Vertices inserted."""
+    avg_lepp_star: float
+    """Mean |Lepp*(t)| over processed targets."""
+    max_lepp_length: int
+    """Longest propagating path seen."""
+    stop: str
+    """Why the call ended: ``"finished"``, ``"size_limit"``, ``"time_limit"``,
+    ``"cancelled"``, ``"index_limit"`` or ``"precision"``."""
+    seconds: float
+    """Time of the refinement itself, measured in Rust (without the binding)."""
+
+    @property
+    def complete(self) -> bool:
+        """The call ran to the end (``stop == "finished"``)."""
+        return self.stop == "finished"
+
+
+@dataclasses.dataclass(frozen=True)
+class QualityStats:
+    """What one :meth:`Mesh.refine_quality` call did (the Rust ``QualityStats``)."""
+
+    targets: int
+    processed: int
+    new_vertices: int
+    terminal_midpoints: int
+    constrained_midpoints: int
+    midsize_midpoints: int
+    centroids: int
+    flips: int
+    newly_constrained_edges: int
+    min_input_angle: float
+    """Smallest angle between input segments, degrees."""
+    small_input_angles: int
+    min_angle: float
+    """Smallest angle of the result, degrees."""
+    max_angle: float
+    bad_left: int
+    """Triangles still failing the criteria."""
+    bad_at_input_corners: int
+    set_aside_at_floor: int
+    set_aside_other: int
+    stop: str
+    seconds: float
+
+    @property
+    def complete(self) -> bool:
+        return self.stop == "finished"
+
+
+@dataclasses.dataclass(frozen=True)
+class Progress:
+    """What a progress callback is told."""
+
+    targets: int
+    processed: int
+    vertices: int
+    triangles: int
+    elapsed: float
+    """Seconds since the call started."""
+
+
+def _progress_adapter(progress: Optional[Callable[[Progress], Any]]):
+    if progress is None:
+        return None
+    if not callable(progress):
+        raise TypeError("progress: expected a callable or None")
+    return lambda d: progress(Progress(**d))
+
+
+def _count(value: Optional[int], what: str) -> Optional[int]:
+    if value is None:
+        return None
+    v = int(value)
+    if v < 0:
+        raise LeppError(f"{what} = {v}: expected a count >= 0 (None: no limit)")
+    return v
+
+
+# -------------------------------------------------------------------- mesh
+
+
+class Mesh:
+    """A conforming triangle mesh.
+
+    ``Mesh(points, triangles, *, edge_markers=None, triangle_markers=None)``
+    builds one from vertex coordinates (n, 2) and triangles (m, 3) of vertex
+    indices (0-based, any integer dtype). Clockwise triangles are stored
+    counter-clockwise; every index, orientation, neighbour and manifold fault
+    raises :class:`LeppError` naming the triangle. ``edge_markers`` (m, 3)
+    gives the marker of edge ``i`` of each triangle (opposite corner ``i``);
+    ``triangle_markers`` (m,) the region id of each triangle.
+    """
+
+    __slots__ = ("_m",)
+
+    def __init__(
+        self,
+        points: Any,
+        triangles: Any,
+        *,
+        edge_markers: Any = None,
+        triangle_markers: Any = None,
+    ) -> None:
+        raw = _lepp.RawMesh(_float_rows(points, 2, "points"), _int_rows(triangles, 3, "triangles"))
+        if edge_markers is not None:
+            raw.set_edge_markers(_int_rows(edge_markers, 3, "edge_markers"))
+        if triangle_markers is not None:
+            raw.set_triangle_markers(_int_vector(triangle_markers, "triangle_markers"))
+        self._m = raw
+
+    @classmethod
+    def _wrap(cls, raw: Any) -> "Mesh":
+        mesh = cls.__new__(cls)
+        mesh._m = raw
+        return mesh
+
+    # ---- construction from a PSLG
+
+    @classmethod
+    def from_pslg(
+        cls,
+        points: Any,
+        segments: Any = None,
+        *,
+        segment_markers: Any = None,
+        holes: Any = None,
+        regions: Any = None,
+        convex_hull: bool = False,
+    ) -> "Mesh":
+        """The constrained Delaunay triangulation of a planar straight-line graph.
+
+        ``points`` (n, 2); ``segments`` (k, 2) point indices (None: mesh the
+        convex hull of the points); ``segment_markers`` (k,) carried by the
+        mesh edges each segment becomes; ``holes`` (h, 2) points whose
+        component is removed; ``regions`` (r, 3) or (r, 4) rows ``x, y, id[,
+        max_area]``: the component containing ``(x, y)`` gets triangle marker
+        ``id`` and, with ``max_area > 0``, that area bound for
+        :meth:`refine_quality`. Every fault of the graph (NaN, duplicate
+        points, crossing segments, ...) raises :class:`LeppError` naming it.
+        Runs without the GIL.
+        """
+        pts = _float_rows(points, 2, "points")
+        segs = np.zeros((0, 2), np.int64) if segments is None else _int_rows(segments, 2, "segments")
+        marks = None if segment_markers is None else _int_vector(segment_markers, "segment_markers")
+        hole_pts = np.zeros((0, 2)) if holes is None else _float_rows(holes, 2, "holes")
+        if regions is None:
+            reg = np.zeros((0, 4))
+        else:
+            reg = np.asarray(regions, dtype=np.float64)
+            if reg.ndim == 2 and reg.shape[1] == 3:
+                reg = np.hstack([reg, np.zeros((reg.shape[0], 1))])
+            reg = _float_rows(reg, 4, "regions")
+        return cls._wrap(_lepp.RawMesh.from_pslg(pts, segs, marks, hole_pts, reg, bool(convex_hull)))
+
+    def copy(self) -> "Mesh":
+        """An independent copy (marks and parent records included)."""
+        return Mesh._wrap(self._m.copy())
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "Mesh":
+        return self.copy()
+
+    def __repr__(self) -> str:
+        return f"<lepp.Mesh: {self.num_vertices} vertices, {self.num_triangles} triangles>"
+
+    # ---- arrays
+
+    @property
+    def num_vertices(self) -> int:
+        return self._m.num_vertices()
+
+    @property
+    def num_triangles(self) -> int:
+        return self._m.num_triangles()
+
+    @property
+    def points(self) -> np.ndarray:
+        """Vertex coordinates, float64 (n, 2)."""
+        return self._m.points()
+
+    @property
+    def triangles(self) -> np.ndarray:
+        """Corners of each triangle, counter-clockwise, int32 (m, 3)."""
+        return self._m.triangles()
+
+    @property
+    def neighbors(self) -> np.ndarray:
+        """Neighbour ``i`` of each triangle lies across the edge opposite
+        corner ``i``; -1 on the boundary. int32 (m, 3)."""
+        return self._m.neighbors()
+
+    @property
+    def edge_markers(self) -> np.ndarray:
+        """Marker of edge ``i`` (opposite corner ``i``) of each triangle, int32
+        (m, 3); 0 = none. Settable with an (m, 3) array (the two sides of an
+        interior edge must agree, or one may be 0)."""
+        return self._m.edge_markers()
+
+    @edge_markers.setter
+    def edge_markers(self, markers: Any) -> None:
+        self._m.set_edge_markers(_int_rows(markers, 3, "edge_markers"))
+
+    @property
+    def triangle_markers(self) -> np.ndarray:
+        """Region id of each triangle, int32 (m,). Settable."""
+        return self._m.triangle_markers()
+
+    @triangle_markers.setter
+    def triangle_markers(self, markers: Any) -> None:
+        self._m.set_triangle_markers(_int_vector(markers, "triangle_markers"))
+
+    @property
+    def constrained(self) -> np.ndarray:
+        """Whether edge ``i`` of each triangle is constrained, bool (m, 3)."""
+        return self._m.constrained()
+
+    @property
+    def corners(self) -> np.ndarray:
+        """Corner coordinates of each triangle, float64 (m, 3, 2)."""
+        return self.points[self.triangles]
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """Centroid of each triangle, float64 (m, 2)."""
+        return self.corners.mean(axis=1)
+
+    # ---- boundary markers by vertex pairs
+
+    def set_boundary_markers(self, edges: Any, markers: Any) -> None:
+        """Sets the marker of each edge given by its two vertices (k, 2), in
+        either order, on both sides of the edge (interior edges too).
+        ``markers`` is (k,) or one integer for all. A pair that is not an edge
+        raises :class:`LeppError` naming its entry; nothing changes then.
+        The markers survive refinement: both halves of a split edge keep it."""
+        e = _int_rows(edges, 2, "edges")
+        m = np.asarray(markers)
+        if m.ndim == 0:
+            m = np.full(e.shape[0], int(m), dtype=np.int64)
+        self._m.set_edge_markers_by_vertices(e, _int_vector(m, "markers"))
+
+    def boundary_edges(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Every boundary edge once: ``(edges, markers)``, int32 (b, 2) and
+        (b,), in triangle order, each with the domain on its left
+        (counter-clockwise around the outer boundary)."""
+        return self._m.boundary_edges()
+
+    # ---- marking and refinement
+
+    def mark(self, indices: Any) -> None:
+        """Marks triangles for the next :meth:`refine` (any integer array;
+        duplicates are fine). A negative or too large index raises
+        :class:`LeppError` naming its entry and value; nothing is marked then."""
+        self._m.mark(_int_vector(indices, "indices"))
+
+    def mark_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
+        """Marks the triangles where the vectorised ``predicate`` is true.
+
+        ``predicate`` is called once, with the centroids (m, 2) (``on="centroids"``)
+        or the corner coordinates (m, 3, 2) (``on="corners"``), and returns a
+        bool mask (m,). Returns how many triangles the mask selects."""
+        if on == "centroids":
+            arg = self.centroids
+        elif on == "corners":
+            arg = self.corners
+        else:
+            raise LeppError(f'on={on!r}: expected "centroids" or "corners"')
+        mask = np.asarray(predicate(arg))
+        if mask.dtype != np.bool_:
+            raise TypeError(f"mark_where: the predicate must return a bool mask, got dtype {mask.dtype}")
+        if mask.shape != (self.num_triangles,):
+            raise LeppError(
+                f"mark_where: the predicate returned shape {mask.shape}, expected ({self.num_triangles},)"
+            )
+        self._m.mark_mask(np.ascontiguousarray(mask))
+        return int(mask.sum())
+
+    def mark_all(self) -> None:
+        """Marks every triangle (one round of uniform refinement)."""
+        self._m.mark_all()
+
+    def clear_marks(self) -> None:
+        self._m.clear_marks()
+
+    @property
+    def marked(self) -> np.ndarray:
+        """The pending marks, int32, in the order first marked."""
+        return self._m.marked()
+
+    def refine(
+        self,
+        *,
+        max_seconds: Optional[float] = None,
+        max_triangles: Optional[int] = None,
+        max_vertices: Optional[int] = None,
+        progress: Optional[Callable[[Progress], Any]] = None,
+        progress_interval: int = 0,
+    ) -> RefineStats:
+        """Refines the marked triangles by Lepp-Bisection (without the GIL).
+
+        The result does not depend on the order of the marks. A limit
+        (``max_seconds``, ``max_triangles``, ``max_vertices``, or ``progress``
+        returning ``False``) stops between two bisections: the mesh is
+        conforming and the marks not reached stay pending; ``stats.stop``
+        says why. Afterwards :attr:`triangle_parents`, :attr:`vertex_parents`
+        and :meth:`interpolate` refer to the mesh before this call."""
+        d = self._m.refine(
+            max_seconds,
+            _count(max_triangles, "max_triangles"),
+            _count(max_vertices, "max_vertices"),
+            _progress_adapter(progress),
+            _count(progress_interval, "progress_interval") or 0,
+        )
+        return RefineStats(**d)
+
+    def refine_quality(
+        self,
+        min_angle: Optional[float] = 20.0,
+        max_area: Optional[float] = None,
+        *,
+        strategy: str = "improved",
+        constrained_first: bool = True,
+        max_new_vertices: Optional[int] = None,
+        min_edge_fraction: Optional[float] = 0.125,
+        max_seconds: Optional[float] = None,
+        max_triangles: Optional[int] = None,
+        max_vertices: Optional[int] = None,
+        progress: Optional[Callable[[Progress], Any]] = None,
+        progress_interval: int = 0,
+    ) -> QualityStats:
+        """Quality refinement by Lepp-Delaunay (without the GIL) until no
+        angle is below ``min_angle`` degrees (in [0, 60); None: no angle
+        criterion) and no triangle is larger than ``max_area`` (None: none;
+        region bounds from :meth:`from_pslg` apply too). ``strategy``:
+        ``"improved"``, ``"original"`` or ``"centroid"``. Budget arguments as
+        for :meth:`refine`. Parents are not recorded by this call."""
+        d = self._m.refine_quality(
+            None if min_angle is None else float(min_angle),
+            None if max_area is None else float(max_area),
+            strategy,
+            bool(constrained_first),
+            _count(max_new_vertices, "max_new_vertices"),
+            None if min_edge_fraction is None else float(min_edge_fraction),
+            max_seconds,
+            _count(max_triangles, "max_triangles"),
+            _count(max_vertices, "max_vertices"),
+            _progress_adapter(progress),
+            _count(progress_interval, "progress_interval") or 0,
+        )
+        return QualityStats(**d)
+
+    # ---- the last refine call
+
+    @property
+    def previous_num_vertices(self) -> int:
+        """Vertices of the mesh before the last refine call."""
+        return self._m.previous_num_vertices()
+
+    @property
+    def previous_num_triangles(self) -> int:
+        """Triangles of the mesh before the last refine call."""
+        return self._m.previous_num_triangles()
+
+    @property
+    def triangle_parents(self) -> np.ndarray:
+        """For each triangle, the triangle of the mesh before the last refine
+        call that contains it (itself for an old index), int32 (m,)."""
+        return self._m.triangle_parents()
+
+    @property
+    def vertex_parents(self) -> np.ndarray:
+        """For each vertex, the endpoints of the edge it was born on in the
+        last refine call (``[v, v]`` for older vertices), int32 (n, 2). Both
+        are smaller than ``v``."""
+        return self._m.vertex_parents()
+
+    def interpolate(self, values: Any) -> np.ndarray:
+        """P1 transfer: ``values`` per vertex of the mesh before the last
+        refine call, shape (n_prev,) or (n_prev, k) for k components; returns
+        the same for every current vertex (a new vertex gets the mean of its
+        two vertex parents, in index order: exact for linear fields)."""
+        v = np.asarray(values, dtype=np.float64)
+        if v.ndim == 1:
+            return self._m.interpolate(v.reshape(-1, 1))[:, 0]
+        if v.ndim != 2:
+            raise LeppError(f"values: expected shape (n,) or (n, k), got {v.shape}")
+        return self._m.interpolate(v)
+
+    # ---- quality, checks, files
+
+    def quality(self) -> Dict[str, np.ndarray]:
+        """The eight ``vtkMeshQuality`` measures of each triangle, float64 (m,)
+        arrays by name: ``min_angle``, ``max_angle`` (degrees),
+        ``aspect_ratio``, ``radius_ratio``, ``edge_ratio``, ``shape``,
+        ``scaled_jacobian``, ``area``."""
+        return self._m.quality()
+
+    def min_angles(self) -> np.ndarray:
+        """Smallest angle of each triangle, degrees."""
+        return self.quality()["min_angle"]
+
+    def max_angles(self) -> np.ndarray:
+        """Largest angle of each triangle, degrees."""
+        return self.quality()["max_angle"]
+
+    def areas(self) -> np.ndarray:
+        return self.quality()["area"]
+
+    def aspect_ratios(self) -> np.ndarray:
+        return self.quality()["aspect_ratio"]
+
+    def radius_ratios(self) -> np.ndarray:
+        return self.quality()["radius_ratio"]
+
+    def edge_ratios(self) -> np.ndarray:
+        return self.quality()["edge_ratio"]
+
+    def verify(self) -> None:
+        """Checks every invariant (orientation, neighbours, markers, ...);
+        raises :class:`LeppError` on the first violation."""
+        self._m.verify()
+
+    def write(self, path: Any) -> list:
+        """Writes the mesh in the format the extension names: ``.vtk``,
+        ``.vtu``, ``.msh`` (gmsh 4.1), ``.node`` (with ``.ele``) or ``.svg``.
+        Returns the files written."""
+        return self._m.write(str(path))
+
+    # ---- interop
+
+    @classmethod
+    def from_meshio(
+        cls,
+        m: Any,
+        *,
+        triangle_marker_key: Optional[str] = None,
+        edge_marker_key: Optional[str] = None,
+    ) -> "Mesh":
+        """A mesh from a ``meshio.Mesh``: its triangle cells (z must be 0),
+        triangle markers from the cell data ``triangle_marker_key`` (default:
+        the first of ``"region"``, ``"gmsh:physical"``, ``"medit:ref"``
+        present) and edge markers from its line cells with the cell data
+        ``edge_marker_key`` (default: the first of ``"edge_marker"``,
+        ``"gmsh:physical"``, ``"medit:ref"``). Other cell types are ignored."""
+        pts = np.asarray(m.points, dtype=np.float64)
+        if pts.ndim == 2 and pts.shape[1] == 3:
+            if pts.size and np.any(pts[:, 2] != 0):
+                k = int(np.argmax(pts[:, 2] != 0))
+                raise LeppError(f"point {k}: z = {pts[k, 2]} is not 0 (lepp meshes are planar)")
+            pts = pts[:, :2]
+        tri_key = triangle_marker_key or _first_key(m, ("region", "gmsh:physical", "medit:ref"))
+        line_key = edge_marker_key or _first_key(m, ("edge_marker", "gmsh:physical", "medit:ref"))
+        tris, tri_marks, lines, line_marks = [], [], [], []
+        for k, block in enumerate(m.cells):
+            data = np.asarray(block.data)
+            if block.type == "triangle":
+                tris.append(data)
+                if tri_key is not None:
+                    tri_marks.append(np.asarray(m.cell_data[tri_key][k]).reshape(-1))
+            elif block.type == "line" and line_key is not None:
+                lines.append(data)
+                line_marks.append(np.asarray(m.cell_data[line_key][k]).reshape(-1))
+        if not tris:
+            raise LeppError("the meshio mesh has no triangle cells")
+        mesh = cls(pts, np.concatenate(tris))
+        if tri_key is not None:
+            mesh.triangle_markers = np.concatenate(tri_marks).astype(np.int64)
+        if lines:
+            mesh.set_boundary_markers(np.concatenate(lines), np.concatenate(line_marks).astype(np.int64))
+        return mesh
+
+    def to_meshio(self) -> Any:
+        """A ``meshio.Mesh``: points (n, 2), a ``triangle`` block with cell
+        data ``region`` (triangle markers), and a ``line`` block of every
+        boundary edge and every marked interior edge with cell data
+        ``edge_marker`` (0 on the triangles; 0 region on the lines)."""
+        import meshio
+
+        edges, marks = self.edge_list()
+        tris = self.triangles
+        return meshio.Mesh(
+            self.points,
+            [("triangle", tris), ("line", edges)],
+            cell_data={
+                "region": [self.triangle_markers, np.zeros(len(edges), np.int32)],
+                "edge_marker": [np.zeros(len(tris), np.int32), marks],
+            },
+        )
+
+    def edge_list(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Every boundary edge (domain on the left) and every interior edge
+        with a nonzero marker (once, lower vertex first): ``(edges, markers)``,
+        int32 (e, 2) and (e,)."""
+        b_edges, b_marks = self.boundary_edges()
+        t, mk, nb = self.triangles, self.edge_markers, self.neighbors
+        rows, cols = np.nonzero((mk != 0) & (nb >= 0))
+        a = t[rows, (cols + 1) % 3]
+        b = t[rows, (cols + 2) % 3]
+        keep = a < b  # each interior edge from one side
+        inner = np.stack([a[keep], b[keep]], axis=1).astype(np.int32)
+        return (
+            np.concatenate([b_edges, inner.reshape(-1, 2)]),
+            np.concatenate([b_marks, mk[rows, cols][keep].astype(np.int32)]),
+        )
+
+
+def _first_key(m: Any, keys: Sequence[str]) -> Optional[str]:
+    for key in keys:
+        if key in getattr(m, "cell_data", {}):
+            return key
+    return None
+
+
+def read(path: Any) -> Mesh:
+    """Reads a mesh: ``.vtk``, ``.vtu``, ``.msh`` (gmsh 2.x or 4.1 ASCII),
+    ``.node``/``.ele`` (a Triangle pair, by either name or the stem) or
+    ``.poly`` (a PSLG, returned as its constrained Delaunay triangulation).
+    Malformed files raise :class:`LeppError` with the file and line."""
+    return Mesh._wrap(_lepp.RawMesh.read(str(path)))
+
+
+def to_skfem(mesh: Mesh, names: Optional[Dict[int, str]] = None) -> Any:
+    """A scikit-fem ``MeshTri`` of ``mesh`` with its boundaries and subdomains.
+
+    Each nonzero edge marker ``k`` becomes a boundary (named ``names[k]``, or
+    ``str(k)``) holding the facets that carry it, and each nonzero triangle
+    marker ``r`` a subdomain (``names[r]`` or ``str(r)``, by element index).
+    Elements keep lepp's triangle order, so element ``i`` of the result is
+    lepp triangle ``i`` (mark skfem's elements with :meth:`Mesh.mark`)."""
+    import skfem
+
+    names = names or {}
+    m = skfem.MeshTri(mesh.points.T.copy(), mesh.triangles.T.astype(np.int64))
+    edges, marks = mesh.edge_list()
+    facets = m.facets  # (2, nf), each column sorted
+    n = np.int64(m.p.shape[1])
+    keys = facets[0].astype(np.int64) * n + facets[1]
+    order = np.argsort(keys)
+    lo, hi = np.minimum(edges[:, 0], edges[:, 1]), np.maximum(edges[:, 0], edges[:, 1])
+    want = lo.astype(np.int64) * n + hi
+    pos = order[np.searchsorted(keys, want, sorter=order)]
+    boundaries = {}
+    for k in np.unique(marks):
+        if k != 0:
+            boundaries[names.get(int(k), str(int(k)))] = np.sort(pos[marks == k])
+    subdomains = {}
+    regions = mesh.triangle_markers
+    for r in np.unique(regions):
+        if r != 0:
+            subdomains[names.get(int(r), str(int(r)))] = np.nonzero(regions == r)[0]
+    if boundaries:
+        m = m.with_boundaries(boundaries)
+    if subdomains:
+        m = m.with_subdomains(subdomains)
+    return m

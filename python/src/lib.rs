@@ -1,0 +1,555 @@
+//! `lepp._lepp`: the native half of the Python package, over the Rust API
+//! (not the C ABI). The Python half (`python/lepp/__init__.py`) turns
+//! array-likes into the NumPy arrays taken here (float64 coordinates, int64
+//! indices, any memory order), wraps the results in classes and documents
+//! them; this module does the work and every check of values, so that no
+//! input reaches the core unchecked.
+//!
+//! Output arrays are fresh copies (int32 indices, as in the C ABI; -1 for
+//! "none"). Refinement and meshing run without the GIL; a progress callback
+//! takes it back for each call.
+
+use lepp::budget::Progress;
+use lepp::formats::{self, SvgColour, WriteError};
+use lepp::quality::triangle_quality;
+use lepp::{Budget, Mesh, MeshError, Pslg, QualityParams, Region, Stop, Strategy, NONE};
+use numpy::ndarray::{Array1, Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+create_exception!(_lepp, LeppError, PyValueError, "A fault lepp found, with lepp's message naming the culprit.");
+
+fn err(e: impl std::fmt::Display) -> PyErr {
+    LeppError::new_err(e.to_string())
+}
+
+fn check_cols<T>(what: &str, a: &ArrayView2<T>, cols: usize) -> PyResult<()> {
+    if a.ncols() != cols {
+        return Err(err(format!("{what}: expected shape (n, {cols}), got {:?}", a.shape())));
+    }
+    Ok(())
+}
+
+fn points_of(what: &str, a: &PyReadonlyArray2<f64>) -> PyResult<Vec<[f64; 2]>> {
+    let a = a.as_array();
+    check_cols(what, &a, 2)?;
+    Ok(a.rows().into_iter().map(|r| [r[0], r[1]]).collect())
+}
+
+/// Index rows as `u32`, refusing negative and too large entries with the
+/// core's message for an index out of range (`out_of_range(row, col, value)`).
+fn index_rows<const K: usize>(
+    what: &str,
+    a: &PyReadonlyArray2<i64>,
+    limit: usize,
+    out_of_range: impl Fn(usize, usize, i64) -> String,
+) -> PyResult<Vec<[u32; K]>> {
+    let a = a.as_array();
+    check_cols(what, &a, K)?;
+    let mut out = Vec::with_capacity(a.nrows());
+    for (row, r) in a.rows().into_iter().enumerate() {
+        let mut x = [0u32; K];
+        for (col, &v) in r.iter().enumerate() {
+            if v < 0 || v as u64 >= limit as u64 {
+                return Err(err(out_of_range(row, col, v)));
+            }
+            x[col] = v as u32;
+        }
+        out.push(x);
+    }
+    Ok(out)
+}
+
+fn i32_vec(what: &'static str, a: &PyReadonlyArray1<i64>, expected: usize) -> PyResult<Vec<i32>> {
+    let a = a.as_array();
+    if a.len() != expected {
+        return Err(err(MeshError::WrongLength { what, expected, got: a.len() }));
+    }
+    a.iter()
+        .enumerate()
+        .map(|(k, &v)| {
+            i32::try_from(v).map_err(|_| err(format!("{what}: entry {k} = {v} does not fit a 32-bit marker")))
+        })
+        .collect()
+}
+
+fn stop_name(s: Stop) -> &'static str {
+    match s {
+        Stop::Finished => "finished",
+        Stop::SizeLimit => "size_limit",
+        Stop::TimeLimit => "time_limit",
+        Stop::Cancelled => "cancelled",
+        Stop::IndexLimit => "index_limit",
+        Stop::Precision => "precision",
+    }
+}
+
+fn matrix<T: numpy::Element>(py: Python<'_>, rows: usize, cols: usize, v: Vec<T>) -> Bound<'_, PyArray2<T>> {
+    Array2::from_shape_vec((rows, cols), v).expect("rows * cols entries").into_pyarray(py)
+}
+
+fn index(v: u32) -> i32 {
+    if v == NONE {
+        -1
+    } else {
+        v as i32
+    }
+}
+
+/// The limits of one call (the Python budget's fields).
+#[derive(Clone, Copy)]
+struct Limits {
+    max_seconds: Option<f64>,
+    max_triangles: Option<usize>,
+    max_vertices: Option<usize>,
+    progress_interval: usize,
+}
+
+impl Limits {
+    fn check(&self) -> PyResult<()> {
+        if let Some(s) = self.max_seconds.filter(|s| !(s.is_finite() && *s >= 0.0)) {
+            return Err(err(MeshError::BadParameter {
+                name: "max_seconds",
+                value: s,
+                expected: "a finite number >= 0 (None: no limit)",
+            }));
+        }
+        Ok(())
+    }
+}
+
+/// Runs `f` without the GIL under a budget made of `limits` and the Python
+/// `progress` callable (called with a dict; `False` cancels; an exception
+/// cancels and is raised afterwards). Returns `f`'s result and its time in
+/// seconds, measured in Rust around `f` alone.
+fn run_budgeted<R: Send>(
+    py: Python<'_>,
+    limits: Limits,
+    progress: Option<PyObject>,
+    f: impl FnOnce(&mut Budget) -> R + Send,
+) -> PyResult<(R, f64)> {
+    limits.check()?;
+    let (r, error, secs) = py.allow_threads(move || {
+        let mut error: Option<PyErr> = None;
+        let mut call = |p: &Progress| -> bool {
+            let Some(cb) = progress.as_ref() else { return true };
+            Python::with_gil(|py| {
+                let d = PyDict::new(py);
+                let info = (|| -> PyResult<Py<PyAny>> {
+                    d.set_item("targets", p.targets)?;
+                    d.set_item("processed", p.processed)?;
+                    d.set_item("vertices", p.vertices)?;
+                    d.set_item("triangles", p.triangles)?;
+                    d.set_item("elapsed", p.elapsed.as_secs_f64())?;
+                    cb.call1(py, (d,))
+                })();
+                match info {
+                    Ok(v) => !v.bind(py).is(&*pyo3::types::PyBool::new(py, false)),
+                    Err(e) => {
+                        error = Some(e);
+                        false
+                    }
+                }
+            })
+        };
+        let has_progress = progress.is_some();
+        let mut budget = Budget {
+            max_vertices: limits.max_vertices,
+            max_triangles: limits.max_triangles,
+            time_limit: limits.max_seconds.map(Duration::from_secs_f64),
+            progress: if has_progress { Some(&mut call) } else { None },
+            progress_interval: limits.progress_interval,
+        };
+        let start = Instant::now();
+        let r = f(&mut budget);
+        let secs = start.elapsed().as_secs_f64();
+        (r, error, secs)
+    });
+    match error {
+        Some(e) => Err(e),
+        None => Ok((r, secs)),
+    }
+}
+
+/// The mesh (`lepp.Mesh` wraps it).
+#[pyclass(module = "lepp._lepp")]
+#[derive(Clone)]
+struct RawMesh {
+    mesh: Mesh,
+}
+
+#[pymethods]
+impl RawMesh {
+    #[new]
+    fn new(points: PyReadonlyArray2<f64>, triangles: PyReadonlyArray2<i64>) -> PyResult<Self> {
+        let vertices = points_of("points", &points)?;
+        let n = vertices.len();
+        let tris = index_rows::<3>("triangles", &triangles, n, |t, corner, index| {
+            MeshError::VertexIndexOutOfRange { triangle: t, corner, index, num_vertices: n }.to_string()
+        })?;
+        Ok(RawMesh { mesh: Mesh::from_triangles(vertices, &tris).map_err(err)? })
+    }
+
+    #[staticmethod]
+    #[pyo3(signature = (points, segments, segment_markers, holes, regions, convex_hull))]
+    fn from_pslg(
+        py: Python<'_>,
+        points: PyReadonlyArray2<f64>,
+        segments: PyReadonlyArray2<i64>,
+        segment_markers: Option<PyReadonlyArray1<i64>>,
+        holes: PyReadonlyArray2<f64>,
+        regions: PyReadonlyArray2<f64>,
+        convex_hull: bool,
+    ) -> PyResult<Self> {
+        let points = points_of("points", &points)?;
+        let n = points.len();
+        let segs = index_rows::<2>("segments", &segments, n, |s, end, index| {
+            lepp::PslgError::SegmentIndexOutOfRange { segment: s, end, index, num_points: n }.to_string()
+        })?;
+        let segment_markers = match segment_markers {
+            Some(m) => i32_vec("segment markers", &m, segs.len())?,
+            None => Vec::new(),
+        };
+        let holes = points_of("holes", &holes)?;
+        let regions_view = regions.as_array();
+        check_cols("regions", &regions_view, 4)?;
+        let mut region_list = Vec::with_capacity(regions_view.nrows());
+        for (k, r) in regions_view.rows().into_iter().enumerate() {
+            if !(r[2].fract() == 0.0 && (f64::from(i32::MIN)..=f64::from(i32::MAX)).contains(&r[2])) {
+                return Err(err(format!("region {k}: id {} is not a 32-bit integer", r[2])));
+            }
+            region_list.push(Region { point: [r[0], r[1]], id: r[2] as i32, max_area: r[3] });
+        }
+        let pslg = Pslg { points, segments: segs, segment_markers, holes, regions: region_list, convex_hull };
+        let mesh = py.allow_threads(|| Mesh::from_pslg(&pslg)).map_err(err)?;
+        Ok(RawMesh { mesh })
+    }
+
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    fn num_vertices(&self) -> usize {
+        self.mesh.num_vertices()
+    }
+
+    fn num_triangles(&self) -> usize {
+        self.mesh.num_triangles()
+    }
+
+    fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let v = self.mesh.vertices();
+        matrix(py, v.len(), 2, v.iter().flatten().copied().collect())
+    }
+
+    fn triangles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        matrix(py, m.num_triangles(), 3, m.triangles().flatten().map(index).collect())
+    }
+
+    fn neighbors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_triangles() as u32).flat_map(|t| m.neighbors(t)).map(index).collect();
+        matrix(py, m.num_triangles(), 3, v)
+    }
+
+    fn edge_markers<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        matrix(py, m.num_triangles(), 3, (0..m.num_triangles() as u32).flat_map(|t| m.edge_markers(t)).collect())
+    }
+
+    fn set_edge_markers(&mut self, markers: PyReadonlyArray2<i64>) -> PyResult<()> {
+        let a = markers.as_array();
+        check_cols("edge markers", &a, 3)?;
+        if a.nrows() != self.mesh.num_triangles() {
+            return Err(err(MeshError::WrongLength {
+                what: "edge markers (rows)",
+                expected: self.mesh.num_triangles(),
+                got: a.nrows(),
+            }));
+        }
+        let mut rows = Vec::with_capacity(a.nrows());
+        for (t, r) in a.rows().into_iter().enumerate() {
+            let mut x = [0i32; 3];
+            for (i, &v) in r.iter().enumerate() {
+                x[i] = i32::try_from(v).map_err(|_| {
+                    err(format!("edge markers: triangle {t}, edge {i}: {v} does not fit a 32-bit marker"))
+                })?;
+            }
+            rows.push(x);
+        }
+        self.mesh.set_edge_markers(&rows).map_err(err)
+    }
+
+    fn constrained<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<bool>> {
+        let m = &self.mesh;
+        let v = (0..m.num_triangles() as u32).flat_map(|t| (0..3).map(move |i| m.is_constrained(t, i))).collect();
+        matrix(py, m.num_triangles(), 3, v)
+    }
+
+    fn triangle_markers<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let m = &self.mesh;
+        Array1::from_iter((0..m.num_triangles() as u32).map(|t| m.triangle_marker(t))).into_pyarray(py)
+    }
+
+    fn set_triangle_markers(&mut self, markers: PyReadonlyArray1<i64>) -> PyResult<()> {
+        let v = i32_vec("triangle markers", &markers, self.mesh.num_triangles())?;
+        self.mesh.set_triangle_markers(&v).map_err(err)
+    }
+
+    fn set_edge_markers_by_vertices(
+        &mut self,
+        edges: PyReadonlyArray2<i64>,
+        markers: PyReadonlyArray1<i64>,
+    ) -> PyResult<()> {
+        let n = self.mesh.num_vertices();
+        let pairs = index_rows::<2>("edges", &edges, n, |k, _, v| {
+            format!("entry {k}: vertex index {v} out of range (mesh has {n} vertices)")
+        })?;
+        let markers = i32_vec("markers", &markers, pairs.len())?;
+        let list: Vec<([u32; 2], i32)> = pairs.into_iter().zip(markers).collect();
+        self.mesh.set_edge_markers_by_vertices(&list).map_err(err)
+    }
+
+    fn boundary_edges<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray2<i32>>, Bound<'py, PyArray1<i32>>) {
+        let b = self.mesh.boundary_edges();
+        let edges = matrix(py, b.len(), 2, b.iter().flat_map(|e| e.0).map(index).collect());
+        (edges, Array1::from_iter(b.iter().map(|e| e.1)).into_pyarray(py))
+    }
+
+    fn mark(&mut self, indices: PyReadonlyArray1<i64>) -> PyResult<()> {
+        let a = indices.as_array();
+        let m = self.mesh.num_triangles();
+        let mut list = Vec::with_capacity(a.len());
+        for (position, &index) in a.iter().enumerate() {
+            if index < 0 || index as u64 >= m as u64 {
+                return Err(err(MeshError::TriangleIndexOutOfRange { position, index, num_triangles: m }));
+            }
+            list.push(index as u32);
+        }
+        self.mesh.mark(&list).map_err(err)
+    }
+
+    fn mark_mask(&mut self, mask: PyReadonlyArray1<bool>) -> PyResult<()> {
+        let a = mask.as_array();
+        if a.len() != self.mesh.num_triangles() {
+            return Err(err(MeshError::WrongLength {
+                what: "mask",
+                expected: self.mesh.num_triangles(),
+                got: a.len(),
+            }));
+        }
+        let list: Vec<u32> = a.iter().enumerate().filter(|(_, &b)| b).map(|(t, _)| t as u32).collect();
+        self.mesh.mark(&list).map_err(err)
+    }
+
+    fn mark_all(&mut self) {
+        self.mesh.mark_all();
+    }
+
+    fn clear_marks(&mut self) {
+        self.mesh.clear_marks();
+    }
+
+    fn marked<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        Array1::from_iter(self.mesh.marked().iter().map(|&t| index(t))).into_pyarray(py)
+    }
+
+    /// Lepp-Bisection of the marked triangles without the GIL. Returns the
+    /// statistics as a dict, with `seconds`: the refine's own time in Rust.
+    #[pyo3(signature = (max_seconds, max_triangles, max_vertices, progress, progress_interval))]
+    fn refine<'py>(
+        &mut self,
+        py: Python<'py>,
+        max_seconds: Option<f64>,
+        max_triangles: Option<usize>,
+        max_vertices: Option<usize>,
+        progress: Option<PyObject>,
+        progress_interval: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let limits = Limits { max_seconds, max_triangles, max_vertices, progress_interval };
+        let mesh = &mut self.mesh;
+        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.refine_within(b))?;
+        let d = PyDict::new(py);
+        d.set_item("targets", s.targets)?;
+        d.set_item("processed", s.processed)?;
+        d.set_item("bisections", s.bisections)?;
+        d.set_item("new_vertices", s.new_vertices)?;
+        d.set_item("avg_lepp_star", s.avg_lepp_star)?;
+        d.set_item("max_lepp_length", s.max_lepp_length)?;
+        d.set_item("stop", stop_name(s.stop))?;
+        d.set_item("seconds", secs)?;
+        Ok(d)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (min_angle, max_area, strategy, constrained_first, max_new_vertices, min_edge_fraction,
+                        max_seconds, max_triangles, max_vertices, progress, progress_interval))]
+    fn refine_quality<'py>(
+        &mut self,
+        py: Python<'py>,
+        min_angle: Option<f64>,
+        max_area: Option<f64>,
+        strategy: &str,
+        constrained_first: bool,
+        max_new_vertices: Option<u64>,
+        min_edge_fraction: Option<f64>,
+        max_seconds: Option<f64>,
+        max_triangles: Option<usize>,
+        max_vertices: Option<usize>,
+        progress: Option<PyObject>,
+        progress_interval: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let strategy = match strategy {
+            "improved" => Strategy::Improved,
+            "original" => Strategy::Original,
+            "centroid" => Strategy::Centroid,
+            other => {
+                return Err(err(format!("strategy {other:?}: expected \"improved\", \"original\" or \"centroid\"")))
+            }
+        };
+        let params = QualityParams {
+            min_angle_deg: min_angle,
+            max_area,
+            strategy,
+            constrained_first,
+            max_new_vertices,
+            min_edge_fraction,
+        };
+        let limits = Limits { max_seconds, max_triangles, max_vertices, progress_interval };
+        let mesh = &mut self.mesh;
+        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.refine_quality(&params, Some(b), None))?;
+        let s = s.map_err(err)?;
+        let d = PyDict::new(py);
+        d.set_item("targets", s.targets)?;
+        d.set_item("processed", s.processed)?;
+        d.set_item("new_vertices", s.new_vertices())?;
+        d.set_item("terminal_midpoints", s.terminal_midpoints)?;
+        d.set_item("constrained_midpoints", s.constrained_midpoints)?;
+        d.set_item("midsize_midpoints", s.midsize_midpoints)?;
+        d.set_item("centroids", s.centroids)?;
+        d.set_item("flips", s.flips)?;
+        d.set_item("newly_constrained_edges", s.newly_constrained_edges)?;
+        d.set_item("min_input_angle", s.min_input_angle_deg)?;
+        d.set_item("small_input_angles", s.small_input_angles)?;
+        d.set_item("min_angle", s.min_angle_deg)?;
+        d.set_item("max_angle", s.max_angle_deg)?;
+        d.set_item("bad_left", s.bad_left)?;
+        d.set_item("bad_at_input_corners", s.bad_at_input_corners)?;
+        d.set_item("set_aside_at_floor", s.set_aside_at_floor)?;
+        d.set_item("set_aside_other", s.set_aside_other)?;
+        d.set_item("stop", stop_name(s.stop))?;
+        d.set_item("seconds", secs)?;
+        Ok(d)
+    }
+
+    fn previous_num_vertices(&self) -> usize {
+        self.mesh.previous_num_vertices()
+    }
+
+    fn previous_num_triangles(&self) -> usize {
+        self.mesh.previous_num_triangles()
+    }
+
+    fn triangle_parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let m = &self.mesh;
+        Array1::from_iter((0..m.num_triangles() as u32).map(|t| index(m.triangle_parent(t)))).into_pyarray(py)
+    }
+
+    fn vertex_parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_vertices() as u32).flat_map(|v| m.vertex_parents(v)).map(index).collect();
+        matrix(py, m.num_vertices(), 2, v)
+    }
+
+    fn interpolate<'py>(&self, py: Python<'py>, values: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let a = values.as_array();
+        let k = a.ncols();
+        let flat: Vec<f64> = a.iter().copied().collect(); // row-major whatever the layout
+        if a.nrows() != self.mesh.previous_num_vertices() {
+            return Err(err(format!(
+                "values: expected {} rows (the vertices before the last refine), got {}",
+                self.mesh.previous_num_vertices(),
+                a.nrows()
+            )));
+        }
+        let out = self.mesh.interpolate(&flat, k).map_err(err)?;
+        Ok(matrix(py, self.mesh.num_vertices(), k, out))
+    }
+
+    /// The eight quality measures of every triangle, as arrays by name.
+    fn quality<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = &self.mesh;
+        let q: Vec<_> = (0..m.num_triangles() as u32).map(|t| triangle_quality(&m.points(t))).collect();
+        let d = PyDict::new(py);
+        type Measure = fn(&lepp::quality::TriangleQuality) -> f64;
+        let measures: [(&str, Measure); 8] = [
+            ("min_angle", |x| x.min_angle),
+            ("max_angle", |x| x.max_angle),
+            ("aspect_ratio", |x| x.aspect_ratio),
+            ("radius_ratio", |x| x.radius_ratio),
+            ("edge_ratio", |x| x.edge_ratio),
+            ("shape", |x| x.shape),
+            ("scaled_jacobian", |x| x.scaled_jacobian),
+            ("area", |x| x.area),
+        ];
+        for (name, f) in measures {
+            d.set_item(name, Array1::from_iter(q.iter().map(f)).into_pyarray(py))?;
+        }
+        Ok(d)
+    }
+
+    fn verify(&self) -> PyResult<()> {
+        self.mesh.verify().map_err(err)
+    }
+
+    fn write(&self, path: &str) -> PyResult<Vec<String>> {
+        match formats::write_file(&self.mesh, Path::new(path), SvgColour::MinAngle) {
+            Ok(files) => Ok(files.iter().map(|p| p.display().to_string()).collect()),
+            Err(e @ WriteError::UnknownFormat { .. }) => Err(err(e)),
+            Err(e) => Err(PyOSError::new_err(e.to_string())),
+        }
+    }
+
+    #[staticmethod]
+    fn read(py: Python<'_>, path: &str) -> PyResult<Self> {
+        let text = |p: &Path| {
+            std::fs::read_to_string(p).map_err(|e| PyOSError::new_err(format!("cannot read {}: {e}", p.display())))
+        };
+        let p = Path::new(path);
+        let mesh = match p.extension().and_then(|e| e.to_str()) {
+            Some("vtk") => formats::read_vtk(path, &text(p)?).map_err(err)?.mesh,
+            Some("vtu") => formats::read_vtu(path, &text(p)?).map_err(err)?.mesh,
+            Some("msh") => formats::read_msh(path, &text(p)?).map_err(err)?.mesh,
+            Some("poly") => {
+                let poly = formats::read_poly(path, &text(p)?, None).map_err(err)?;
+                py.allow_threads(|| Mesh::from_pslg(&poly.pslg)).map_err(err)?
+            }
+            Some("node" | "ele") | None => {
+                let stem = p.with_extension("");
+                let (node, ele) = (stem.with_extension("node"), stem.with_extension("ele"));
+                let nodes = formats::read_node(&node.display().to_string(), &text(&node)?).map_err(err)?;
+                formats::read_ele(&ele.display().to_string(), &text(&ele)?, &nodes).map_err(err)?
+            }
+            Some(_) => {
+                return Err(err(format!(
+                    "{path}: unknown input format; the file name must end in .vtk, .vtu, .msh, .poly, .node or .ele"
+                )))
+            }
+        };
+        Ok(RawMesh { mesh })
+    }
+}
+
+#[pymodule]
+fn _lepp(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("LeppError", m.py().get_type::<LeppError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<RawMesh>()?;
+    Ok(())
+}

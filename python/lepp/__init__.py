@@ -659,7 +659,7 @@ def to_skfem(mesh: Mesh, names: Optional[Dict[int, str]] = None) -> Any:
     import skfem
 
     names = names or {}
-    m = skfem.MeshTri(mesh.points.T.copy(), mesh.triangles.T.astype(np.int64))
+    m = skfem.MeshTri(np.ascontiguousarray(mesh.points.T), np.ascontiguousarray(mesh.triangles.T, dtype=np.int64))
     edges, marks = mesh.edge_list()
     facets = m.facets  # (2, nf), each column sorted
     n = np.int64(m.p.shape[1])

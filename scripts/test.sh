@@ -2,7 +2,7 @@
 # The full test suite: formatting, lints, every cargo test (Rust property
 # tests, the C/C++/Fortran tests of the C ABI, VTK and data conformance
 # checks), then the C tests under the sanitizers and Valgrind, then the
-# fuzz targets.
+# fuzz targets. The Python package is tested by scripts/python-test.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
@@ -20,6 +20,8 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo build --release --features lepp-capi/test-exports
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
+# The Python package: pip install ., pytest, the scikit-fem example (small).
+bash scripts/python-test.sh
 if [ -f ffi-tests/sanitize.sh ]; then
   bash ffi-tests/sanitize.sh
 fi

@@ -130,3 +130,19 @@ pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
 pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A vertex pair that is no edge: an invalid argument, its entry and
+    /// vertices counted from the caller's base.
+    #[test]
+    fn edge_not_found_in_the_callers_base() {
+        let e = MeshError::EdgeNotFound { position: 1, edge: [1, 3] };
+        let f = mesh_error(e.clone(), 1);
+        assert_eq!(f.status, LeppStatus::LEPP_ERR_INVALID_ARGUMENT);
+        assert_eq!(f.message, "entry 2: (2, 4) is not an edge of the mesh");
+        assert_eq!(mesh_error(e, 0).message, "entry 1: (1, 3) is not an edge of the mesh");
+    }
+}

@@ -12,6 +12,9 @@ fn status_of(e: &MeshError) -> LeppStatus {
         NonFiniteCoordinate { .. } => LEPP_ERR_NON_FINITE,
         CoordinateOutOfRange { .. } | CoordinateTooSmall { .. } | ExtentTooSmall { .. } => LEPP_ERR_COORDINATE_RANGE,
         VertexIndexOutOfRange { .. } | TriangleIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        // A pair of valid vertex indices that are not joined by an edge, or
+        // an index past the vertices: either way the argument is wrong.
+        EdgeNotFound { .. } => LEPP_ERR_INVALID_ARGUMENT,
         RepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
         ZeroArea { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
         NonManifoldEdge { .. } => LEPP_ERR_NON_MANIFOLD,
@@ -51,6 +54,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
         TriangleIndexOutOfRange { position, index, num_triangles } => {
             TriangleIndexOutOfRange { position: position + b, index, num_triangles }
         }
+        EdgeNotFound { position, edge } => EdgeNotFound { position: position + b, edge: edge.map(|v| v + bv) },
         InconsistentEdgeMarker { triangle, edge, marker, other_triangle, other_marker } => InconsistentEdgeMarker {
             triangle: triangle + b,
             edge: edge + b,
@@ -121,4 +125,20 @@ pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
 
 pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A vertex pair that is no edge: an invalid argument, its entry and
+    /// vertices counted from the caller's base.
+    #[test]
+    fn edge_not_found_in_the_callers_base() {
+        let e = MeshError::EdgeNotFound { position: 1, edge: [1, 3] };
+        let f = mesh_error(e.clone(), 1);
+        assert_eq!(f.status, LeppStatus::LEPP_ERR_INVALID_ARGUMENT);
+        assert_eq!(f.message, "entry 2: (2, 4) is not an edge of the mesh");
+        assert_eq!(mesh_error(e, 0).message, "entry 1: (1, 3) is not an edge of the mesh");
+    }
 }

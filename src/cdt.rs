@@ -27,6 +27,16 @@ use std::collections::HashMap;
 
 type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>>;
 
+/// What [`Mesh::from_pslg_with_report`] accepted that [`Mesh::from_pslg`]
+/// refuses.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct PslgReport {
+    /// The hole points (0-based, increasing) that lie outside the domain:
+    /// outside the convex hull or in the exterior. They removed nothing.
+    pub exterior_holes: Vec<usize>,
+}
+
 /// Why a triangle was removed.
 const KEPT: u8 = 0;
 const EXTERIOR: u8 = 1;
@@ -40,7 +50,46 @@ impl Mesh {
     /// (0 where no region point lies) and the mesh remembers the regions'
     /// area bounds for [`Mesh::refine_quality`]. Parents: every triangle and
     /// vertex is its own.
+    ///
+    /// A hole point outside the domain (outside the convex hull, or in the
+    /// exterior) is an error here ([`PslgError::SeedOutsideDomain`]); see
+    /// [`Mesh::from_pslg_with_report`] for Triangle's behaviour, which ignores
+    /// it.
     pub fn from_pslg(pslg: &Pslg) -> Result<Mesh, PslgError> {
+        Mesh::build_from_pslg(pslg, true).map(|(mesh, _)| mesh)
+    }
+
+    /// As [`Mesh::from_pslg`], but a hole point that lies outside the domain
+    /// (outside the convex hull, or in the exterior, which is removed anyway)
+    /// is ignored, as Triangle does, and listed in
+    /// [`PslgReport::exterior_holes`]; the mesh is the one `from_pslg` gives
+    /// without those holes. Real `.poly` files have such holes (Triangle's
+    /// `guitar.poly`). Every other fault is still an error: a hole point that
+    /// is not finite, beyond the coordinate range, or on a segment or point;
+    /// a region point outside the domain.
+    ///
+    /// ```
+    /// use lepp::{Mesh, Pslg};
+    ///
+    /// let pslg = Pslg {
+    ///     points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+    ///     segments: vec![[0, 1], [1, 2], [2, 3], [3, 0]],
+    ///     holes: vec![[3.0, 0.5]],
+    ///     ..Pslg::default()
+    /// };
+    /// assert!(Mesh::from_pslg(&pslg).is_err());
+    /// let (mesh, report) = Mesh::from_pslg_with_report(&pslg)?;
+    /// assert_eq!((mesh.num_triangles(), report.exterior_holes), (2, vec![0]));
+    /// # Ok::<(), lepp::PslgError>(())
+    /// ```
+    pub fn from_pslg_with_report(pslg: &Pslg) -> Result<(Mesh, PslgReport), PslgError> {
+        Mesh::build_from_pslg(pslg, false)
+    }
+
+    /// [`Mesh::from_pslg`] (`strict`: a hole outside the domain is an error)
+    /// or [`Mesh::from_pslg_with_report`].
+    fn build_from_pslg(pslg: &Pslg, strict: bool) -> Result<(Mesh, PslgReport), PslgError> {
+        let mut report = PslgReport::default();
         pslg.validate()?;
         if pslg.points.len() < 3 {
             return Err(PslgError::DegenerateInput { num_points: pslg.points.len() });
@@ -68,9 +117,17 @@ impl Mesh {
             }
         }
         for (index, &h) in pslg.holes.iter().enumerate() {
-            let t = locate((&cdt, &face_to_tri, &mesh), (h, scaled(h, k)), hull_domain, ("hole", index))?;
+            let outside = PslgError::SeedOutsideDomain { what: "hole", index };
+            let t = match locate((&cdt, &face_to_tri, &mesh), (h, scaled(h, k)), hull_domain, ("hole", index)) {
+                Err(e) if e == outside && !strict => {
+                    report.exterior_holes.push(index);
+                    continue;
+                }
+                t => t?,
+            };
             match removed[t as usize] {
-                EXTERIOR => return Err(PslgError::SeedOutsideDomain { what: "hole", index }),
+                EXTERIOR if strict => return Err(outside),
+                EXTERIOR => report.exterior_holes.push(index),
                 HOLE => {} // a second point in the same hole
                 _ => mesh.flood(&[t], &mut removed, HOLE, KEPT),
             }
@@ -92,7 +149,7 @@ impl Mesh {
         }
         mesh.retain_triangles(&removed.iter().map(|&r| r == KEPT).collect::<Vec<bool>>());
         mesh.order_canonically();
-        Ok(mesh)
+        Ok((mesh, report))
     }
 
     /// Sets the constrained bit and marker of every edge that is a segment;

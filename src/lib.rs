@@ -38,6 +38,7 @@ pub mod quality;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};
+pub use cdt::PslgReport;
 pub use error::{MeshError, PslgError};
 pub use lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
 pub use mesh::{Mesh, NONE};

@@ -198,6 +198,63 @@ fn each_pslg_fault_is_named() {
     assert_eq!(PslgError::CrossingSegments { segments: [4, 5] }.to_string(), "segments 4 and 5 cross");
 }
 
+/// Triangle ignores a hole point outside the domain (real `.poly` files have
+/// them: the guitar's fourth hole lies outside its body); so does
+/// `from_pslg_with_report`, which names it, while `from_pslg` still refuses
+/// it. The mesh is the one without that hole; every other seed fault is
+/// still an error.
+#[test]
+fn exterior_holes_are_ignored_and_reported() {
+    let with_report = |p: &Pslg| Mesh::from_pslg_with_report(p).map(|(m, r)| (m, r.exterior_holes));
+    let same = |a: &Mesh, b: &Mesh| {
+        assert_eq!(a.vertices(), b.vertices());
+        assert!(a.num_triangles() == b.num_triangles());
+        assert!((0..a.num_triangles() as u32).all(|t| a.triangle(t) == b.triangle(t)));
+    };
+    // A square with one real hole (index 1) between two outside it: right of
+    // the square and far away, beyond the scaled range; then an L-shape's notch.
+    let mut p = generate::pslg_square_with_holes(1);
+    let plain = Mesh::from_pslg(&p).unwrap();
+    let mut no_holes = p.clone();
+    no_holes.holes.clear();
+    let no_holes = Mesh::from_pslg(&no_holes).unwrap();
+    p.holes.insert(0, [3.0, 0.5]);
+    p.holes.push([1e150, -1e150]);
+    assert_eq!(Mesh::from_pslg(&p).unwrap_err(), PslgError::SeedOutsideDomain { what: "hole", index: 0 });
+    let (m, outside) = with_report(&p).unwrap();
+    assert_eq!(outside, vec![0, 2]);
+    same(&m, &plain);
+    assert!(m.num_triangles() < no_holes.num_triangles());
+    let l_shape = [[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]];
+    let mut l = Pslg::from_points(l_shape.to_vec());
+    l.segments = (0..6).map(|i| [i, (i + 1) % 6]).collect();
+    let bare = Mesh::from_pslg(&l).unwrap();
+    l.holes = vec![[1.25, 1.5], [1.5, 1.5], [-100.0, -100.0]]; // in the notch, on its hull edge, far out
+    let (m, outside) = with_report(&l).unwrap();
+    assert_eq!(outside, vec![0, 1, 2]);
+    same(&m, &bare);
+    // With the convex hull as the domain, only points outside the hull are outside.
+    l.convex_hull = true;
+    l.holes = vec![[3.0, 3.0]];
+    assert_eq!(with_report(&l).unwrap().1, vec![0]);
+    // Still errors: on the hull of a hull domain, on a segment, not finite, a region outside.
+    l.holes = vec![[1.5, 1.5]];
+    assert_eq!(with_report(&l).unwrap_err(), PslgError::SeedOnBoundary { what: "hole", index: 0 });
+    let mut p = square_pslg();
+    p.holes = vec![[5.0, 5.0], [0.5, 0.0]];
+    assert_eq!(with_report(&p).unwrap_err(), PslgError::SeedOnBoundary { what: "hole", index: 1 });
+    p.holes = vec![[5.0, 5.0], [f64::NAN, 0.5]];
+    assert!(matches!(with_report(&p).unwrap_err(), PslgError::NonFiniteSeed { what: "hole", index: 1, .. }));
+    p.holes = vec![[5.0, 5.0]];
+    p.regions.push(Region { point: [3.0, 0.5], id: 3, max_area: 0.0 });
+    assert_eq!(with_report(&p).unwrap_err(), PslgError::SeedOutsideDomain { what: "region", index: 0 });
+    // Nothing outside: an empty report, the same mesh as from_pslg.
+    let p = generate::pslg_square_with_holes(2);
+    let (m, outside) = with_report(&p).unwrap();
+    assert!(outside.is_empty());
+    same(&m, &Mesh::from_pslg(&p).unwrap());
+}
+
 /// 400,000 segments of a fine polygon plus a crossing pair at the end: about
 /// a second here, but 8e10 segment pairs for a quadratic check (hours: CI's
 /// time limit fails it), and a minute for the O(n^1.5) grid this replaced.

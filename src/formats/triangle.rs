@@ -5,6 +5,7 @@
 
 use super::tokens::Tokens;
 use super::ReadError;
+use crate::error::{MeshError, PslgError};
 use crate::mesh::Mesh;
 use crate::pslg::{Pslg, Region};
 
@@ -14,6 +15,9 @@ pub struct NodeFile {
     /// Boundary markers per vertex (0 where the file has none).
     pub markers: Vec<i32>,
     pub first_index: i64,
+    /// The file's name, as given to [`read_node`], and the line of each vertex.
+    pub file: String,
+    pub lines: Vec<usize>,
 }
 
 /// Reads a `.node` file (`file` names it in errors).
@@ -29,7 +33,13 @@ fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadEr
     let n: usize = t.field(l0, head, 0, "vertex count")?;
     let attrs: usize = t.field(l0, head, 2, "attribute count")?;
     let has_marker = t.field::<usize>(l0, head, 3, "marker flag").unwrap_or(0) == 1;
-    let mut out = NodeFile { vertices: Vec::with_capacity(n.min(1 << 24)), markers: Vec::new(), first_index: 0 };
+    let mut out = NodeFile {
+        vertices: Vec::with_capacity(n.min(1 << 24)),
+        markers: Vec::new(),
+        first_index: 0,
+        file: t.file().to_string(),
+        lines: Vec::with_capacity(n.min(1 << 24)),
+    };
     for k in 0..n {
         let (l, w) =
             t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} vertices, file ends after {k}")))?;
@@ -42,6 +52,7 @@ fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadEr
         }
         out.vertices.push([t.field(l, &w, 1, "x")?, t.field(l, &w, 2, "y")?]);
         out.markers.push(if has_marker { t.field(l, &w, 3 + attrs, "boundary marker")? } else { 0 });
+        out.lines.push(l);
     }
     if !(0..=1).contains(&out.first_index) {
         return Err(t.error(l0 + 1, format!("first vertex is numbered {}, not 0 or 1", out.first_index)));
@@ -78,11 +89,26 @@ pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadEr
 }
 
 /// A `.poly` file: the PSLG, the numbering of its first vertex and the
-/// vertex boundary markers (0 where the file has none).
+/// vertex boundary markers (0 where the file has none), and where each entity
+/// was written ([`PolyFile::explain`] and [`PolyFile::hole`] name them so).
 pub struct PolyFile {
     pub pslg: Pslg,
     pub first_index: i64,
     pub point_markers: Vec<i32>,
+    pub lines: PolyLines,
+}
+
+/// The line of each point, segment, hole and region of a `.poly` file; the
+/// points' lines are in `point_file`, the `.node` file's when the `.poly`
+/// has no vertices of its own.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct PolyLines {
+    pub file: String,
+    pub point_file: String,
+    pub points: Vec<usize>,
+    pub segments: Vec<usize>,
+    pub holes: Vec<usize>,
+    pub regions: Vec<usize>,
 }
 
 /// Reads a Triangle `.poly` file. A file whose vertex section is empty (count
@@ -94,17 +120,22 @@ pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<Pol
     let mut t = Tokens::with_comments(file, text);
     let (l0, head) = t.next_line().ok_or_else(|| t.error(1, "empty file".into()))?;
     let n: usize = t.field(l0, &head, 0, "vertex count")?;
-    let mut out = PolyFile { pslg: Pslg::default(), first_index: 0, point_markers: Vec::new() };
+    let lines = PolyLines { file: file.to_string(), ..PolyLines::default() };
+    let mut out = PolyFile { pslg: Pslg::default(), first_index: 0, point_markers: Vec::new(), lines };
     if n == 0 {
         let nodes = nodes.ok_or_else(|| t.error(l0, "no vertices here and no .node file given".into()))?;
         out.pslg.points = nodes.vertices.clone();
         out.point_markers = nodes.markers.clone();
         out.first_index = nodes.first_index;
+        out.lines.point_file = nodes.file.clone();
+        out.lines.points = nodes.lines.clone();
     } else {
         let nf = vertices(&mut t, l0, &head)?;
         out.pslg.points = nf.vertices;
         out.point_markers = nf.markers;
         out.first_index = nf.first_index;
+        out.lines.point_file = file.to_string();
+        out.lines.points = nf.lines;
     }
     let base = out.first_index;
     let count = out.pslg.points.len() as i64;
@@ -123,6 +154,7 @@ pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<Pol
             *end = (v - base) as u32;
         }
         out.pslg.segments.push(ends);
+        out.lines.segments.push(l);
         out.pslg.segment_markers.push(if seg_marker { t.field(l, &w, 3, "segment marker")? } else { 0 });
     }
     let (lh, hhead) = t.next_line().ok_or_else(|| t.error(ls, "missing hole section".into()))?;
@@ -131,6 +163,7 @@ pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<Pol
         let (l, w) =
             t.next_line().ok_or_else(|| t.error(lh, format!("header promises {nh} holes, file ends after {k}")))?;
         out.pslg.holes.push([t.field(l, &w, 1, "hole x")?, t.field(l, &w, 2, "hole y")?]);
+        out.lines.holes.push(l);
     }
     if let Some((lr, rhead)) = t.next_line() {
         let nr: usize = t.field(lr, &rhead, 0, "region count")?;
@@ -142,9 +175,108 @@ pub fn read_poly(file: &str, text: &str, nodes: Option<&NodeFile>) -> Result<Pol
             let id: f64 = t.field(l, &w, 3, "region attribute")?;
             let max_area = if w.len() > 4 { t.field(l, &w, 4, "region maximum area")? } else { -1.0 };
             out.pslg.regions.push(Region { point, id: id as i32, max_area });
+            out.lines.regions.push(l);
         }
     }
     Ok(out)
+}
+
+impl PolyFile {
+    /// `e` (an error of [`Mesh::from_pslg`] on this file's PSLG, whose
+    /// points, segments, holes and regions are counted from 0) as the file
+    /// numbers them (from [`PolyFile::first_index`], as Triangle does) and
+    /// prefixed by the file and line of the entity it names, e.g.
+    /// `box.poly:12: segments 3 and 5 cross (lines 12 and 14)`.
+    pub fn explain(&self, e: &PslgError) -> String {
+        use PslgError::*;
+        let b = self.first_index.max(0) as usize;
+        let l = &self.lines;
+        let at = |file: &str, lines: &[usize], i: usize| match lines.get(i) {
+            Some(line) => format!("{file}:{line}"),
+            None => file.to_string(),
+        };
+        let point = |i: usize| at(&l.point_file, &l.points, i);
+        let segment = |i: usize| at(&l.file, &l.segments, i);
+        let seed = |what: &str, i: usize| at(&l.file, if what == "hole" { &l.holes } else { &l.regions }, i);
+        // Where the second entity an error names is: "; point 3 is at sq.node:6".
+        let also = |what: &str, i: usize, lines: &[usize], file: &str| match lines.get(i) {
+            Some(line) => format!("; {what} {} is at {file}:{line}", i + b),
+            None => String::new(),
+        };
+        let pair = |s: [usize; 2]| also("segment", s[1], &l.segments, &l.file);
+        let (place, renumbered, extra) = match e.clone() {
+            Mesh(m) => {
+                let vertex = match &m {
+                    MeshError::NonFiniteCoordinate { vertex, .. }
+                    | MeshError::CoordinateOutOfRange { vertex, .. }
+                    | MeshError::CoordinateTooSmall { vertex, .. } => Some(*vertex),
+                    _ => None,
+                };
+                let m = match m {
+                    MeshError::NonFiniteCoordinate { vertex, axis, value } => {
+                        MeshError::NonFiniteCoordinate { vertex: vertex + b, axis, value }
+                    }
+                    MeshError::CoordinateOutOfRange { vertex, axis, value } => {
+                        MeshError::CoordinateOutOfRange { vertex: vertex + b, axis, value }
+                    }
+                    MeshError::CoordinateTooSmall { vertex, axis, value, largest } => {
+                        MeshError::CoordinateTooSmall { vertex: vertex + b, axis, value, largest }
+                    }
+                    m => m,
+                };
+                (vertex.map_or(l.point_file.clone(), point), Mesh(m), String::new())
+            }
+            DuplicatePoint { first, second } => {
+                let other = also("point", first, &l.points, &l.point_file);
+                (point(second), DuplicatePoint { first: first + b, second: second + b }, other)
+            }
+            SegmentIndexOutOfRange { segment: s, end, index, num_points } => {
+                let index = index + b as i64;
+                (segment(s), SegmentIndexOutOfRange { segment: s + b, end, index, num_points }, String::new())
+            }
+            ZeroLengthSegment { segment: s, point } => {
+                (segment(s), ZeroLengthSegment { segment: s + b, point: point + b }, String::new())
+            }
+            CrossingSegments { segments } => {
+                (segment(segments[0]), CrossingSegments { segments: segments.map(|s| s + b) }, pair(segments))
+            }
+            OverlappingSegments { segments } => {
+                (segment(segments[0]), OverlappingSegments { segments: segments.map(|s| s + b) }, pair(segments))
+            }
+            SegmentThroughPoint { segment: s, point: p } => {
+                let other = also("point", p, &l.points, &l.point_file);
+                (segment(s), SegmentThroughPoint { segment: s + b, point: p + b }, other)
+            }
+            NonFiniteSeed { what, index, axis, value } => {
+                (seed(what, index), NonFiniteSeed { what, index: index + b, axis, value }, String::new())
+            }
+            SeedOutOfRange { what, index, axis, value } => {
+                (seed(what, index), SeedOutOfRange { what, index: index + b, axis, value }, String::new())
+            }
+            BadRegionArea { region } => (seed("region", region), BadRegionArea { region: region + b }, String::new()),
+            SeedOutsideDomain { what, index } => {
+                (seed(what, index), SeedOutsideDomain { what, index: index + b }, String::new())
+            }
+            SeedOnBoundary { what, index } => {
+                (seed(what, index), SeedOnBoundary { what, index: index + b }, String::new())
+            }
+            other @ (DegenerateInput { .. } | UnboundedDomain | EmptyDomain | Triangulation { .. }) => {
+                (l.file.clone(), other, String::new())
+            }
+        };
+        format!("{place}: {renumbered}{extra}")
+    }
+
+    /// Hole `index` (0-based, as [`crate::PslgReport::exterior_holes`] has
+    /// it) as the file names it: `file:line: hole N`, N counted from
+    /// [`PolyFile::first_index`].
+    pub fn hole(&self, index: usize) -> String {
+        let n = index as i64 + self.first_index;
+        match self.lines.holes.get(index) {
+            Some(line) => format!("{}:{line}: hole {n}", self.lines.file),
+            None => format!("{}: hole {n}", self.lines.file),
+        }
+    }
 }
 
 /// Writes `mesh` as Triangle's `.node` and `.ele` files, numbered from 1 as
@@ -229,6 +361,44 @@ mod tests {
         let bad = text.replace("2 1 0 1", "2 1 x 1");
         let e = read_poly("sq.poly", &bad, None).err().unwrap();
         assert!(e.to_string().starts_with("sq.poly:5: y"), "{e}");
+    }
+
+    /// Errors of the core (0-based) come back in the file's numbering, at
+    /// the line of what they name; a hole outside is named the same way.
+    #[test]
+    fn pslg_errors_in_the_file_numbering() {
+        let text = "4 2 0 0\n1 0 0\n2 1 0\n3 1 1\n4 0 1\n# segments\n5 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n\
+                    5 1 3\n2\n1 0.5 0.25\n2 5 5\n";
+        let p = read_poly("sq.poly", text, None).unwrap();
+        assert_eq!(p.lines.points, vec![2, 3, 4, 5]);
+        assert_eq!(p.lines.segments, vec![8, 9, 10, 11, 12]);
+        assert_eq!(p.lines.holes, vec![14, 15]);
+        let mut q = p.pslg.clone();
+        q.segments.push([1, 3]);
+        q.segment_markers.push(0);
+        let e = Mesh::from_pslg(&q).unwrap_err();
+        assert_eq!(e, PslgError::CrossingSegments { segments: [4, 5] });
+        assert_eq!(p.explain(&e), "sq.poly:12: segments 5 and 6 cross");
+        let e = PslgError::CrossingSegments { segments: [1, 4] };
+        assert_eq!(p.explain(&e), "sq.poly:9: segments 2 and 5 cross; segment 5 is at sq.poly:12");
+        let mut q = p.pslg.clone();
+        q.segments.pop();
+        q.segment_markers.pop();
+        assert_eq!(p.explain(&Mesh::from_pslg(&q).unwrap_err()), "sq.poly:15: hole point 2 lies outside the domain");
+        assert_eq!(p.hole(1), "sq.poly:15: hole 2");
+        let e = PslgError::Mesh(MeshError::NonFiniteCoordinate { vertex: 2, axis: 1, value: f64::NAN });
+        assert_eq!(p.explain(&e), "sq.poly:4: point 3: coordinate y is NaN (not finite)");
+        let e = PslgError::DuplicatePoint { first: 0, second: 3 };
+        assert_eq!(p.explain(&e), "sq.poly:5: points 1 and 4 have the same coordinates; point 1 is at sq.poly:2");
+        assert_eq!(p.explain(&PslgError::UnboundedDomain).split(':').next(), Some("sq.poly"));
+        // Vertices from a .node file are named there.
+        let nodes = read_node("sq.node", "4 2 0 0\n0 0 0\n1 1 0\n2 1 1\n\n3 0 1\n").unwrap();
+        let p = read_poly("sq.poly", "0 2 0 0\n1 0\n0 0 1\n0\n", Some(&nodes)).unwrap();
+        let e = PslgError::SegmentThroughPoint { segment: 0, point: 3 };
+        let want = "sq.poly:3: segment 0 passes through point 3 (split the segment there); point 3 is at sq.node:6";
+        assert_eq!(p.explain(&e), want);
+        let e = PslgError::Mesh(MeshError::CoordinateOutOfRange { vertex: 3, axis: 0, value: 1e200 });
+        assert!(p.explain(&e).starts_with("sq.node:6: point 3: coordinate x"), "{}", p.explain(&e));
     }
 
     #[test]

@@ -11,7 +11,10 @@
       cells <i j k ...>                          (connectivity)
   vtk_io.py rewrite IN.vtu DIR   read lepp's file and write it again with
                              VTK's own writers: DIR/vtk-ascii.vtu
-                             (vtkXMLUnstructuredGridWriter, ASCII) and
+                             (vtkXMLUnstructuredGridWriter, ASCII),
+                             DIR/vtk-binary.vtu and DIR/vtk-zlib.vtu (inline
+                             binary, raw and zlib, UInt64 headers),
+                             DIR/vtk-binary32.vtu (zlib, UInt32 headers) and
                              DIR/vtk-ugrid.vtk (vtkUnstructuredGridWriter)
   vtk_io.py make DIR         a triangle mesh made by VTK (vtkPlaneSource +
                              vtkTriangleFilter, a "region" cell array),
@@ -77,6 +80,20 @@ def main():
         w.SetInputData(grid)
         w.SetDataModeToAscii()
         w.Write()
+        for name, zlib, header64 in (("binary", False, True), ("zlib", True, True), ("binary32", True, False)):
+            w = vtkXMLUnstructuredGridWriter()
+            w.SetFileName(d + "/vtk-%s.vtu" % name)
+            w.SetInputData(grid)
+            w.SetDataModeToBinary()
+            if zlib:
+                w.SetCompressorTypeToZLib()
+            else:
+                w.SetCompressorTypeToNone()
+            if header64:
+                w.SetHeaderTypeToUInt64()
+            else:
+                w.SetHeaderTypeToUInt32()
+            w.Write()
         w = vtkUnstructuredGridWriter()
         w.SetFileName(d + "/vtk-ugrid.vtk")
         w.SetInputData(grid)

@@ -9,7 +9,7 @@
 //! Without python3-vtk9 the VTK tests print "SKIPPED" (uncaptured) and pass,
 //! unless `LEPP_REQUIRE_VTK=1`.
 
-use lepp::formats::{read_vtk, read_vtu, write_vtk, write_vtu, ReadError, VtkMesh};
+use lepp::formats::{read_vtk, read_vtu, write_vtk, write_vtu, write_vtu_encoded, ReadError, VtkEncoding, VtkMesh};
 use lepp::{Mesh, QualityParams, Region};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -121,6 +121,11 @@ fn vtu_and_vtk_round_trips_are_exact() {
     for (k, m) in meshes.iter().enumerate() {
         let vtu = write(|o| write_vtu(m, o));
         assert_same(&format!("mesh {k} .vtu"), m, &read_vtu("m.vtu", &vtu).unwrap().mesh, true);
+        assert_eq!(write(|o| write_vtu_encoded(m, VtkEncoding::Ascii, o)), vtu);
+        for e in [VtkEncoding::Base64, VtkEncoding::Zlib] {
+            let bin = write(|o| write_vtu_encoded(m, e, o));
+            assert_same(&format!("mesh {k} .vtu {e:?}"), m, &read_vtu("m.vtu", &bin).unwrap().mesh, true);
+        }
         let vtk = write(|o| write_vtk(m, o));
         assert_same(&format!("mesh {k} .vtk"), m, &read_vtk("m.vtk", &vtk).unwrap().mesh, true);
         // Without its FIELD arrays (a legacy file from elsewhere) the edge markers come back as 0.
@@ -130,11 +135,15 @@ fn vtu_and_vtk_round_trips_are_exact() {
     let m = marked_mesh();
     let vtu = write(|o| write_vtu(&m, o));
     let vtk = write(|o| write_vtk(&m, o));
+    let bin = write(|o| write_vtu_encoded(&m, VtkEncoding::Base64, o));
+    let zlib = write(|o| write_vtu_encoded(&m, VtkEncoding::Zlib, o));
     eprintln!(
-        "vtk_io: {} triangles, {} vertices: .vtu {} bytes, .vtk {} bytes",
+        "vtk_io: {} triangles, {} vertices: .vtu {} bytes (binary {}, zlib {}), .vtk {} bytes",
         m.num_triangles(),
         m.num_vertices(),
         vtu.len(),
+        bin.len(),
+        zlib.len(),
         vtk.len()
     );
 }
@@ -248,7 +257,7 @@ fn malformed_legacy_files_name_the_line() {
 fn malformed_vtu_files_name_the_line() {
     let ok = read_vtu("sq.vtu", SQUARE_VTU).unwrap().mesh;
     assert_eq!((ok.num_triangles(), ok.triangle_marker(1)), (2, 6));
-    let cases: [(&str, String, usize, &str); 12] = [
+    let cases: [(&str, String, usize, &str); 13] = [
         ("empty.vtu", String::new(), 1, "no <VTKFile>"),
         ("garbage.vtu", "garbage\n<html>\n".into(), 2, "expected <VTKFile>"),
         (
@@ -268,7 +277,13 @@ fn malformed_vtu_files_name_the_line() {
         ("coord.vtu", SQUARE_VTU.replace("1 1 0", "1 one 0"), 14, "DataArray Points: cannot read \"one\""),
         ("range.vtu", SQUARE_VTU.replace("0 2 3\n", "0 2 9\n"), 21, "point index 9 out of range"),
         ("offsets.vtu", SQUARE_VTU.replace("3 6\n", "3 2\n"), 24, "below the one before it"),
-        ("binary.vtu", SQUARE_VTU.replace("format=\"ascii\">\n5 6", "format=\"binary\">\n5 6"), 6, "only ascii"),
+        ("binary.vtu", SQUARE_VTU.replace("format=\"ascii\">\n5 6", "format=\"binary\">\n5 6"), 6, "partial group"),
+        (
+            "appended.vtu",
+            SQUARE_VTU.replace("format=\"ascii\">\n5 6", "format=\"appended\">\n5 6"),
+            6,
+            "only ascii and binary",
+        ),
         ("type.vtu", SQUARE_VTU.replace("5 5\n", "5 10\n"), 21, "VTK cell type 10"),
         ("close.vtu", SQUARE_VTU.replace("</Cells>", "</Points>"), 29, "</Points> closes <Cells>"),
     ];
@@ -293,10 +308,41 @@ fn malformed_vtu_files_name_the_line() {
 
 /// Every prefix and many one-byte corruptions of real files: an answer
 /// (usually an error), never a panic.
+/// Binary arrays that do not hold what their header says: errors at the
+/// array's line, never a panic.
+#[test]
+fn malformed_binary_vtu_files_name_the_line() {
+    let m = awkward_meshes().swap_remove(0);
+    for (e, what) in [(VtkEncoding::Base64, "the header gives"), (VtkEncoding::Zlib, "compressed block 0")] {
+        let good = write(|o| write_vtu_encoded(&m, e, o));
+        let tag = good.find(r#"Name="region""#).unwrap();
+        let line = good[..tag].lines().count();
+        // Drop the last 8 characters (6 bytes) of the region array's data.
+        let start = tag + good[tag..].find('\n').unwrap() + 1;
+        let end = start + good[start..].find('\n').unwrap();
+        let cut = format!("{}{}", &good[..end - 8], &good[end..]);
+        let err = read_vtu("cut.vtu", &cut).err().unwrap_or_else(|| panic!("{e:?}: read a cut array")).to_string();
+        assert!(err.starts_with(&format!("cut.vtu:{line}: DataArray region: ")) && err.contains(what), "{e:?}: {err}");
+        let bad = format!("{}{}{}", &good[..start], "A*AA", &good[start + 4..]);
+        let err = read_vtu("bad.vtu", &bad).err().unwrap().to_string();
+        assert!(err.starts_with(&format!("bad.vtu:{line}: DataArray region: not base64")), "{err}");
+    }
+    let zlib = write(|o| write_vtu_encoded(&m, VtkEncoding::Zlib, o));
+    let other = zlib.replace("vtkZLibDataCompressor", "vtkLZ4DataCompressor");
+    expect_error(read_vtu("lz4.vtu", &other), "lz4.vtu", 2, "only vtkZLibDataCompressor");
+}
+
 #[test]
 fn cut_and_corrupted_files_never_panic() {
     let m = awkward_meshes().swap_remove(0);
-    for (name, text) in [("m.vtu", write(|o| write_vtu(&m, o))), ("m.vtk", write(|o| write_vtk(&m, o)))] {
+    let bin = write(|o| write_vtu_encoded(&m, VtkEncoding::Base64, o));
+    let zlib = write(|o| write_vtu_encoded(&m, VtkEncoding::Zlib, o));
+    for (name, text) in [
+        ("m.vtu", write(|o| write_vtu(&m, o))),
+        ("m.vtk", write(|o| write_vtk(&m, o))),
+        ("b.vtu", bin),
+        ("z.vtu", zlib),
+    ] {
         let read =
             |t: &str| if name.ends_with("vtu") { read_vtu(name, t).map(|_| ()) } else { read_vtk(name, t).map(|_| ()) };
         let mut errors = 0;
@@ -385,8 +431,19 @@ fn vtk_reads_lepp_files_and_lepp_reads_vtk_files() {
     std::fs::write(&vtk, write(|o| write_vtk(&m, o))).unwrap();
     let (nv, nt) = (m.num_vertices(), m.num_triangles());
 
-    // VTK reads lepp's .vtu: counts, array names and sizes, values.
-    let seen = parse_seen(&python(&["check", s(&vtu)]));
+    let (bin, zlib) = (d.join("lepp-binary.vtu"), d.join("lepp-zlib.vtu"));
+    write_vtu_encoded(&m, VtkEncoding::Base64, &mut std::fs::File::create(&bin).unwrap()).unwrap();
+    write_vtu_encoded(&m, VtkEncoding::Zlib, &mut std::fs::File::create(&zlib).unwrap()).unwrap();
+
+    // VTK reads lepp's .vtu, ASCII, binary and zlib: counts, array names and sizes, values.
+    let seen = parse_seen(&python(&["check", s(&vtu), s(&bin), s(&zlib)]));
+    assert_eq!(seen.len(), 3);
+    for (k, other) in seen[1..].iter().enumerate() {
+        let what = ["binary", "zlib"][k];
+        let (a, b) = (&seen[0], other);
+        assert_eq!((b.counts, &b.cell_types, &b.arrays), (a.counts, &a.cell_types, &a.arrays), "{what}");
+        assert_eq!(b.values, a.values, "VTK read the same values from lepp's {what} .vtu");
+    }
     let v = &seen[0];
     assert_eq!(v.counts, (nv, nt));
     assert_eq!(v.cell_types, "5");
@@ -423,8 +480,10 @@ fn vtk_reads_lepp_files_and_lepp_reads_vtk_files() {
 
     // VTK rewrites lepp's .vtu with its own writers; lepp reads those back.
     python(&["rewrite", s(&vtu), s(&d)]);
-    let back = read_vtu("vtk-ascii.vtu", &std::fs::read_to_string(d.join("vtk-ascii.vtu")).unwrap()).unwrap();
-    assert_same("VTK's .vtu", &m, &back.mesh, true);
+    for f in ["vtk-ascii.vtu", "vtk-binary.vtu", "vtk-zlib.vtu", "vtk-binary32.vtu"] {
+        let back = read_vtu(f, &std::fs::read_to_string(d.join(f)).unwrap()).unwrap_or_else(|e| panic!("{e}"));
+        assert_same(&format!("VTK's {f}"), &m, &back.mesh, true);
+    }
     let legacy = read_vtk("vtk-ugrid.vtk", &std::fs::read_to_string(d.join("vtk-ugrid.vtk")).unwrap()).unwrap().mesh;
     // VTK's legacy writer keeps 11 significant digits.
     assert_eq!((legacy.num_vertices(), legacy.num_triangles()), (nv, nt));

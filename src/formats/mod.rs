@@ -6,9 +6,10 @@
 //!   meshing).
 //! * [`gmsh`]: gmsh `.msh`, MSH 4.1 and 2.x ASCII read ([`read_msh`]), MSH 4.1
 //!   written ([`write_msh`]); regions and edge markers as physical tags.
-//! * [`vtk`]: legacy `.vtk` ([`read_vtk`], [`write_vtk`]) and XML `.vtu`
-//!   ([`read_vtu`], [`write_vtu`]), ASCII; regions, edge markers, parents
-//!   and quality measures as cell data.
+//! * [`vtk`]: legacy `.vtk` ([`read_vtk`], [`write_vtk`], ASCII) and XML
+//!   `.vtu` ([`read_vtu`], [`write_vtu`], [`write_vtu_encoded`]: ASCII,
+//!   base64 binary or zlib-compressed, [`VtkEncoding`]); regions, edge
+//!   markers, parents and quality measures as cell data.
 //! * [`svg`]: pictures ([`write_svg`]), written only.
 //!
 //! The readers take the file's name (for errors) and its text, and report a
@@ -25,8 +26,8 @@ pub mod vtk;
 
 pub use gmsh::{read_msh, write_msh, MshFile};
 pub use svg::{write_svg, SvgColour};
-pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile};
-pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, VtkMesh};
+pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile, PolyLines};
+pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, write_vtu_encoded, VtkEncoding, VtkMesh};
 
 use crate::error::MeshError;
 use crate::mesh::Mesh;
@@ -83,16 +84,34 @@ impl fmt::Display for WriteError {
 
 impl std::error::Error for WriteError {}
 
-/// Writes `mesh` in the format its extension names: `.vtk` (legacy VTK,
-/// [`vtk::write_vtk`]), `.vtu` (VTK XML, [`vtk::write_vtu`]),
-/// `.svg` ([`write_svg`], 800 units wide, coloured by `colour`), `.msh` (gmsh
-/// MSH 4.1, [`gmsh::write_msh`]) or `.node` (the `.node` and `.ele`
-/// pair of [`write_node_ele`], the `.ele` next to it). Returns the files
-/// written. An unknown extension writes nothing.
+/// How [`write_file_with`] writes: the SVG colouring and the encoding of
+/// `.vtu` data arrays (each used only by its format).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WriteOptions {
+    pub colour: SvgColour,
+    pub vtk_encoding: VtkEncoding,
+}
+
+/// [`write_file_with`] with the SVG colour `colour` and ASCII `.vtu` files.
 pub fn write_file(
     mesh: &Mesh,
     path: &std::path::Path,
     colour: SvgColour,
+) -> Result<Vec<std::path::PathBuf>, WriteError> {
+    write_file_with(mesh, path, &WriteOptions { colour, ..WriteOptions::default() })
+}
+
+/// Writes `mesh` in the format its extension names: `.vtk` (legacy VTK,
+/// [`vtk::write_vtk`]), `.vtu` (VTK XML, [`vtk::write_vtu_encoded`] with
+/// `options.vtk_encoding`),
+/// `.svg` ([`write_svg`], 800 units wide, coloured by `options.colour`), `.msh` (gmsh
+/// MSH 4.1, [`gmsh::write_msh`]) or `.node` (the `.node` and `.ele`
+/// pair of [`write_node_ele`], the `.ele` next to it). Returns the files
+/// written. An unknown extension writes nothing.
+pub fn write_file_with(
+    mesh: &Mesh,
+    path: &std::path::Path,
+    options: &WriteOptions,
 ) -> Result<Vec<std::path::PathBuf>, WriteError> {
     if !writes_format(path) {
         return Err(WriteError::UnknownFormat { path: path.display().to_string() });
@@ -107,8 +126,8 @@ pub fn write_file(
     let mut written = vec![path.to_path_buf()];
     match ext {
         Some("vtk") => vtk::write_vtk(mesh, &mut file),
-        Some("vtu") => vtk::write_vtu(mesh, &mut file),
-        Some("svg") => svg::write_svg(mesh, colour, 800.0, &mut file),
+        Some("vtu") => vtk::write_vtu_encoded(mesh, options.vtk_encoding, &mut file),
+        Some("svg") => svg::write_svg(mesh, options.colour, 800.0, &mut file),
         Some("msh") => gmsh::write_msh(mesh, &mut file),
         _ => {
             let ele = path.with_extension("ele");

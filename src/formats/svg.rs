@@ -4,9 +4,10 @@
 use crate::mesh::Mesh;
 
 /// How [`write_svg`] colours the triangles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SvgColour {
     /// Smallest angle: red at 0°, through yellow at 30°, to green at 60°.
+    #[default]
     MinAngle,
     /// Region id (triangle marker), one hue per id.
     Region,

@@ -1,5 +1,7 @@
-//! VTK files: the XML `.vtu` format (UnstructuredGrid, ASCII) written by
-//! [`write_vtu`] and read by [`read_vtu`]; the legacy `.vtk` format read by
+//! VTK files: the XML `.vtu` format (UnstructuredGrid) written by
+//! [`write_vtu`] (ASCII) or [`write_vtu_encoded`] (ASCII, base64 binary or
+//! zlib-compressed binary, [`VtkEncoding`]) and read by [`read_vtu`] (all
+//! three); the legacy `.vtk` format read by
 //! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
 //! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
 //! written by [`write_vtk`] (`POLYDATA`).
@@ -59,10 +61,166 @@ fn write_real(w: &mut impl Write, x: f64) -> std::io::Result<()> {
     writeln!(w, "{x:?}")
 }
 
+/// How [`write_vtu_encoded`] writes the data arrays of a `.vtu` file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VtkEncoding {
+    /// `format="ascii"`: numbers as text (the shortest form that reads back
+    /// exactly). What [`write_vtu`] writes.
+    #[default]
+    Ascii,
+    /// `format="binary"`: the little-endian bytes of each array after a
+    /// UInt64 byte count, base64 encoded (VTK's inline binary data). About
+    /// 0.6 of the ASCII size, no decimal conversion.
+    Base64,
+    /// `format="binary"` with `compressor="vtkZLibDataCompressor"`: each
+    /// array in zlib-compressed blocks of 32 KiB after VTK's block header
+    /// (number of blocks, block size, last block size, compressed sizes;
+    /// UInt64), header and blocks base64 encoded.
+    Zlib,
+}
+
+/// The size of the blocks VTK's zlib compressor cuts an array into.
+const ZLIB_BLOCK: usize = 1 << 15;
+
+/// Writes `mesh` as a VTK XML UnstructuredGrid (`.vtu`) with its data arrays
+/// encoded as `encoding` says; the same arrays and values as [`write_vtu`]
+/// (Float64 and Int64 where it writes them: a binary file reads back
+/// bit-exact too).
+pub fn write_vtu_encoded(mesh: &Mesh, encoding: VtkEncoding, out: &mut impl Write) -> std::io::Result<()> {
+    if encoding == VtkEncoding::Ascii {
+        return write_vtu(mesh, out);
+    }
+    let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
+    let zlib = encoding == VtkEncoding::Zlib;
+    let mut w = std::io::BufWriter::new(out);
+    let array = |w: &mut std::io::BufWriter<_>, kind: &str, name: &str, comps: usize, bytes: Vec<u8>| {
+        writeln!(w, r#"<DataArray type="{kind}" Name="{name}" NumberOfComponents="{comps}" format="binary">"#)?;
+        writeln!(w, "{}", binary_body(&bytes, zlib)?)?;
+        writeln!(w, "</DataArray>")
+    };
+    let i32s = |values: &mut dyn Iterator<Item = i32>| values.flat_map(i32::to_le_bytes).collect::<Vec<u8>>();
+    let compressor = if zlib { r#" compressor="vtkZLibDataCompressor""# } else { "" };
+    writeln!(w, r#"<?xml version="1.0"?>"#)?;
+    writeln!(
+        w,
+        r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt64"{compressor}>"#
+    )?;
+    writeln!(w, "<UnstructuredGrid>")?;
+    writeln!(w, r#"<Piece NumberOfPoints="{nv}" NumberOfCells="{nt}">"#)?;
+    writeln!(w, "<PointData>")?;
+    let parents = i32s(&mut (0..nv as u32).flat_map(|v| mesh.vertex_parents(v)).map(|p| p as i32));
+    array(&mut w, "Int32", "vertex_parents", 2, parents)?;
+    writeln!(w, "</PointData>")?;
+    writeln!(w, r#"<CellData Scalars="region">"#)?;
+    array(&mut w, "Int32", "region", 1, i32s(&mut (0..nt as u32).map(|t| mesh.triangle_marker(t))))?;
+    array(&mut w, "Int32", "edge_markers", 3, i32s(&mut (0..nt as u32).flat_map(|t| mesh.edge_markers(t))))?;
+    array(&mut w, "Int32", "parent", 1, i32s(&mut (0..nt as u32).map(|t| mesh.triangle_parent(t) as i32)))?;
+    let q: Vec<TriangleQuality> = (0..nt as u32).map(|t| triangle_quality(&mesh.points(t))).collect();
+    for (name, value) in MEASURES {
+        // As written to ASCII files (see `write_real`).
+        let finite = |x: f64| if x.is_nan() { 0.0 } else { x.clamp(f64::MIN, f64::MAX) };
+        let bytes = q.iter().flat_map(|x| finite(value(x)).to_le_bytes()).collect();
+        array(&mut w, "Float64", name, 1, bytes)?;
+    }
+    writeln!(w, "</CellData>")?;
+    writeln!(w, "<Points>")?;
+    let xyz = mesh.vertices().iter().flat_map(|p| [p[0], p[1], 0.0]).flat_map(f64::to_le_bytes).collect();
+    array(&mut w, "Float64", "Points", 3, xyz)?;
+    writeln!(w, "</Points>")?;
+    writeln!(w, "<Cells>")?;
+    let conn = mesh.triangles().flatten().flat_map(|v| i64::from(v).to_le_bytes()).collect();
+    array(&mut w, "Int64", "connectivity", 1, conn)?;
+    array(&mut w, "Int64", "offsets", 1, (1..=nt as i64).flat_map(|t| (3 * t).to_le_bytes()).collect())?;
+    array(&mut w, "UInt8", "types", 1, vec![5u8; nt])?;
+    writeln!(w, "</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>")?;
+    w.flush()
+}
+
+/// The text of a binary data array: base64 of a UInt64 byte count and the
+/// bytes; with `zlib`, base64 of VTK's block header, then base64 of the
+/// compressed blocks (two streams, as VTK writes them).
+fn binary_body(bytes: &[u8], zlib: bool) -> std::io::Result<String> {
+    if !zlib {
+        let mut all = (bytes.len() as u64).to_le_bytes().to_vec();
+        all.extend_from_slice(bytes);
+        return Ok(base64(&all));
+    }
+    let blocks: Vec<&[u8]> = bytes.chunks(ZLIB_BLOCK).collect();
+    let mut header = vec![blocks.len() as u64, ZLIB_BLOCK as u64, (bytes.len() % ZLIB_BLOCK) as u64];
+    let mut data = Vec::new();
+    for b in &blocks {
+        let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::default());
+        z.write_all(b)?;
+        let c = z.finish()?;
+        header.push(c.len() as u64);
+        data.extend_from_slice(&c);
+    }
+    let header: Vec<u8> = header.iter().flat_map(|h| h.to_le_bytes()).collect();
+    Ok(base64(&header) + &base64(&data))
+}
+
+const BASE64: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+/// Standard base64 with `=` padding.
+fn base64(bytes: &[u8]) -> String {
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n =
+            (u32::from(c[0]) << 16) | (u32::from(*c.get(1).unwrap_or(&0)) << 8) | u32::from(*c.get(2).unwrap_or(&0));
+        for k in 0..4 {
+            if k <= c.len() {
+                out.push(BASE64[((n >> (18 - 6 * k)) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// Decodes base64 text, white space ignored, in groups of four characters,
+/// each of which may end in padding: so two streams written one after the
+/// other (VTK's header and data) decode as their bytes one after the other.
+fn unbase64(text: &str) -> Result<Vec<u8>, String> {
+    let mut out = Vec::with_capacity(text.len() / 4 * 3);
+    let mut group = [0u8; 4];
+    let mut k = 0;
+    for (at, c) in text.bytes().enumerate().filter(|(_, c)| !c.is_ascii_whitespace()) {
+        group[k] = c;
+        k += 1;
+        if k < 4 {
+            continue;
+        }
+        k = 0;
+        let pad = group.iter().rev().take_while(|&&c| c == b'=').count();
+        if pad > 2 {
+            return Err(format!("not base64 at character {at}"));
+        }
+        let mut n = 0u32;
+        for &c in &group[..4 - pad] {
+            let v = match c {
+                b'A'..=b'Z' => c - b'A',
+                b'a'..=b'z' => c - b'a' + 26,
+                b'0'..=b'9' => c - b'0' + 52,
+                b'+' => 62,
+                b'/' => 63,
+                _ => return Err(format!("not base64: {:?} at character {at}", c as char)),
+            };
+            n = (n << 6) | u32::from(v);
+        }
+        n <<= 6 * pad as u32;
+        out.extend_from_slice(&n.to_be_bytes()[1..4 - pad]);
+    }
+    if k != 0 {
+        return Err(format!("base64 text ends in a partial group of {k} characters"));
+    }
+    Ok(out)
+}
+
 /// Writes `mesh` as a VTK XML UnstructuredGrid (`.vtu`, ASCII): Float64
 /// points with z = 0, triangles as cell type 5, and the cell and point data
 /// listed in the [module docs](self). Unused vertices are written too
-/// (vertex `i` is point `i`).
+/// (vertex `i` is point `i`). [`write_vtu_encoded`] writes binary data arrays.
 pub fn write_vtu(mesh: &Mesh, out: &mut impl Write) -> std::io::Result<()> {
     let (nv, nt) = (mesh.num_vertices(), mesh.num_triangles());
     let mut w = std::io::BufWriter::new(out);
@@ -615,6 +773,152 @@ struct XmlArray<'a> {
     body: std::ops::Range<usize>,
     tag: usize,
     text: &'a str,
+    /// For `format="binary"`: its type and the file's encoding.
+    binary: Option<Binary>,
+}
+
+/// How a binary data array is stored: its VTK type, and from the
+/// `<VTKFile>` element the header type, the compressor and the byte order.
+#[derive(Clone, Debug)]
+struct Binary {
+    kind: String,
+    header64: bool,
+    zlib: bool,
+    big_endian: bool,
+}
+
+/// A value of a binary array.
+#[derive(Clone, Copy)]
+enum Num {
+    Int(i64),
+    Real(f64),
+}
+
+/// What the reader takes from a data array: from a word of an ASCII array or
+/// from a value of a binary one.
+trait Value: Sized {
+    fn word(w: &str) -> Option<Self>;
+    fn num(x: Num) -> Option<Self>;
+}
+
+impl Value for f64 {
+    fn word(w: &str) -> Option<f64> {
+        w.parse().ok()
+    }
+    fn num(x: Num) -> Option<f64> {
+        Some(match x {
+            Num::Int(i) => i as f64,
+            Num::Real(r) => r,
+        })
+    }
+}
+
+impl Value for i64 {
+    fn word(w: &str) -> Option<i64> {
+        integer(w)
+    }
+    fn num(x: Num) -> Option<i64> {
+        match x {
+            Num::Int(i) => Some(i),
+            Num::Real(r) => (r.fract() == 0.0 && r.abs() < 9.0e15).then_some(r as i64),
+        }
+    }
+}
+
+impl Value for u8 {
+    fn word(w: &str) -> Option<u8> {
+        w.parse().ok()
+    }
+    fn num(x: Num) -> Option<u8> {
+        i64::num(x).and_then(|i| u8::try_from(i).ok())
+    }
+}
+
+impl Binary {
+    /// The values of the body `text` (base64; with zlib, VTK's block header
+    /// and the compressed blocks).
+    fn decode(&self, text: &str) -> Result<Vec<Num>, String> {
+        let raw = unbase64(text)?;
+        let h = if self.header64 { 8 } else { 4 };
+        let mut at = 0;
+        let mut header = |raw: &[u8]| -> Result<u64, String> {
+            let b = raw.get(at..at + h).ok_or_else(|| "the data ends inside its header".to_string())?;
+            at += h;
+            let mut x = [0u8; 8];
+            if self.big_endian {
+                x[8 - h..].copy_from_slice(b);
+                Ok(u64::from_be_bytes(x))
+            } else {
+                x[..h].copy_from_slice(b);
+                Ok(u64::from_le_bytes(x))
+            }
+        };
+        let bytes = if !self.zlib {
+            let n = header(&raw)?;
+            let data = &raw[at..];
+            if n != data.len() as u64 {
+                return Err(format!("the header gives {n} bytes, the data has {}", data.len()));
+            }
+            data.to_vec()
+        } else {
+            let (blocks, size, last) = (header(&raw)?, header(&raw)?, header(&raw)?);
+            if blocks > raw.len() as u64 || size == 0 || last > size {
+                return Err(format!("bad compression header ({blocks} blocks of {size} bytes, the last {last})"));
+            }
+            let sizes: Vec<u64> = (0..blocks).map(|_| header(&raw)).collect::<Result<_, _>>()?;
+            let mut out = Vec::new();
+            let mut pos = at as u64;
+            for (k, &c) in sizes.iter().enumerate() {
+                let end = pos.checked_add(c).filter(|&e| e <= raw.len() as u64);
+                let end = end.ok_or_else(|| format!("compressed block {k} of {c} bytes runs past the data"))?;
+                let want = if k + 1 == sizes.len() && last != 0 { last } else { size };
+                let mut block = Vec::new();
+                let z = flate2::read::ZlibDecoder::new(&raw[pos as usize..end as usize]);
+                std::io::Read::read_to_end(&mut std::io::Read::take(z, want + 1), &mut block)
+                    .map_err(|e| format!("compressed block {k}: {e}"))?;
+                if block.len() as u64 != want {
+                    return Err(format!("compressed block {k} holds {} bytes, expected {want}", block.len()));
+                }
+                out.extend_from_slice(&block);
+                pos = end;
+            }
+            out
+        };
+        let (width, int, signed) = match self.kind.as_str() {
+            "Int8" => (1, true, true),
+            "UInt8" => (1, true, false),
+            "Int16" => (2, true, true),
+            "UInt16" => (2, true, false),
+            "Int32" => (4, true, true),
+            "UInt32" => (4, true, false),
+            "Int64" => (8, true, true),
+            "UInt64" => (8, true, false),
+            "Float32" => (4, false, true),
+            "Float64" => (8, false, true),
+            k => return Err(format!("type {k:?} is not a VTK data type")),
+        };
+        if bytes.len() % width != 0 {
+            return Err(format!("{} bytes are no whole number of {} values", bytes.len(), self.kind));
+        }
+        bytes
+            .chunks_exact(width)
+            .map(|c| {
+                let mut x = [0u8; 8];
+                if self.big_endian {
+                    x[..width].copy_from_slice(&c.iter().rev().copied().collect::<Vec<u8>>());
+                } else {
+                    x[..width].copy_from_slice(c);
+                }
+                let u = u64::from_le_bytes(x);
+                Ok(match (int, signed, width) {
+                    (true, true, _) => Num::Int(((u << (64 - 8 * width)) as i64) >> (64 - 8 * width)),
+                    (true, false, _) => Num::Int(i64::try_from(u).map_err(|_| format!("UInt64 value {u} too large"))?),
+                    (false, _, 4) => Num::Real(f64::from(f32::from_bits(u as u32))),
+                    _ => Num::Real(f64::from_bits(u)),
+                })
+            })
+            .collect()
+    }
 }
 
 /// Line number of byte `offset`; the end of a file that ends with a newline
@@ -660,9 +964,38 @@ impl<'a> XmlArray<'a> {
         })
     }
 
-    /// The values, exactly `n` of them, parsed by `parse`.
-    fn values<T>(&self, file: &str, n: usize, parse: impl Fn(&str) -> Option<T>) -> Result<Vec<T>, ReadError> {
+    /// The values of a binary array (errors at the line of its tag).
+    fn decoded<T: Value>(&self, file: &str, b: &Binary) -> Result<Vec<T>, ReadError> {
+        let err =
+            |message: String| syntax(file, line_at(self.text, self.tag), format!("DataArray {}: {message}", self.name));
+        let nums = b.decode(&self.text[self.body.clone()]).map_err(err)?;
+        nums.into_iter()
+            .map(|x| T::num(x).ok_or_else(|| err(format!("value out of range for {}", std::any::type_name::<T>()))))
+            .collect()
+    }
+
+    /// All the values, however many.
+    fn all<T: Value>(&self, file: &str) -> Result<Vec<T>, ReadError> {
+        match &self.binary {
+            Some(b) => self.decoded(file, b),
+            None => self.values(file, self.words().count()),
+        }
+    }
+
+    /// The values, exactly `n` of them.
+    fn values<T: Value>(&self, file: &str, n: usize) -> Result<Vec<T>, ReadError> {
         let err = |offset: usize, message: String| syntax(file, line_at(self.text, offset), message);
+        if let Some(b) = &self.binary {
+            let v = self.decoded(file, b)?;
+            if v.len() != n {
+                return Err(err(
+                    self.tag,
+                    format!("DataArray {}: {} values, the header promises {n}", self.name, v.len()),
+                ));
+            }
+            return Ok(v);
+        }
+        let parse = T::word;
         let mut out = Vec::with_capacity(cap(n, &self.text[self.body.clone()], 2));
         for (at, word) in self.words() {
             if out.len() == n {
@@ -679,8 +1012,12 @@ impl<'a> XmlArray<'a> {
         Ok(out)
     }
 
-    /// The line of each value whose index is in `at` (increasing).
+    /// The line of each value whose index is in `at` (increasing); for a
+    /// binary array, the line of its tag.
     fn lines_of(&self, at: &[usize]) -> Vec<usize> {
+        if self.binary.is_some() {
+            return vec![line_at(self.text, self.tag); at.len()];
+        }
         let mut out = Vec::with_capacity(at.len());
         let (mut line, mut last) = (line_at(self.text, self.body.start), self.body.start);
         let bytes = self.text.as_bytes();
@@ -699,8 +1036,10 @@ impl<'a> XmlArray<'a> {
     }
 }
 
-/// Reads a VTK XML UnstructuredGrid file (`.vtu`, one piece, ASCII data
-/// arrays; binary, appended and compressed data are refused with a message);
+/// Reads a VTK XML UnstructuredGrid file (`.vtu`, one piece; data arrays in
+/// ASCII or inline binary, base64 encoded, raw or zlib-compressed, with a
+/// UInt32 or UInt64 header, either byte order; appended data and other
+/// compressors are refused with a message);
 /// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
 /// `t`-th triangle cell.
 pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
@@ -712,6 +1051,8 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     let mut pos = 0;
     let mut open_array: Option<XmlArray> = None;
     let mut body_done = false;
+    // From <VTKFile>: UInt64 headers, zlib, big-endian.
+    let mut encoding = (false, false, false);
     while let Some(k) = text[pos..].find('<') {
         let at = pos + k;
         let rest = &text[at..];
@@ -757,6 +1098,22 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             if get("type") != Some("UnstructuredGrid") {
                 return Err(err(at, format!("VTKFile type {:?}: only UnstructuredGrid (.vtu) is read", get("type"))));
             }
+            let header64 = match get("header_type") {
+                None | Some("UInt32") => false,
+                Some("UInt64") => true,
+                Some(h) => return Err(err(at, format!("header_type {h:?}: expected UInt32 or UInt64"))),
+            };
+            let zlib = match get("compressor") {
+                None | Some("") => false,
+                Some("vtkZLibDataCompressor") => true,
+                Some(c) => return Err(err(at, format!("compressor {c:?}: only vtkZLibDataCompressor is read"))),
+            };
+            let big_endian = match get("byte_order") {
+                None | Some("LittleEndian") => false,
+                Some("BigEndian") => true,
+                Some(b) => return Err(err(at, format!("byte_order {b:?}: expected LittleEndian or BigEndian"))),
+            };
+            encoding = (header64, zlib, big_endian);
             seen_root = true;
         }
         if let Some(a) = open_array.as_mut() {
@@ -782,15 +1139,23 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                 piece = Some((count("NumberOfPoints")?, count("NumberOfCells")?, at));
             }
             "DataArray" => {
-                let format = get("format").unwrap_or("ascii");
-                if format != "ascii" {
-                    return Err(err(
-                        at,
-                        format!(
-                            "DataArray format=\"{format}\": only ascii data arrays are read (write the file as ASCII)"
-                        ),
-                    ));
-                }
+                let binary = match get("format").unwrap_or("ascii") {
+                    "ascii" => None,
+                    "binary" => {
+                        let kind = get("type").ok_or_else(|| err(at, "binary DataArray without a type".into()))?;
+                        let (header64, zlib, big_endian) = encoding;
+                        Some(Binary { kind: kind.to_string(), header64, zlib, big_endian })
+                    }
+                    format => {
+                        return Err(err(
+                            at,
+                            format!(
+                                "DataArray format=\"{format}\": only ascii and binary (inline base64) data arrays \
+                                 are read"
+                            ),
+                        ))
+                    }
+                };
                 let comps = match get("NumberOfComponents") {
                     None => 1,
                     Some(c) => c.trim().parse().map_err(|_| err(at, format!("NumberOfComponents={c:?}")))?,
@@ -803,6 +1168,7 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                     body: pos..pos,
                     tag: at,
                     text,
+                    binary,
                 };
                 if self_closing {
                     arrays.push(a);
@@ -832,14 +1198,13 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     if points.comps != 3 {
         return Err(err(points.tag, format!("points have {} components, expected 3", points.comps)));
     }
-    let p = points
-        .values(file, times(file, line_at(text, piece_at), 3, np, "NumberOfPoints")?, |w| w.parse::<f64>().ok())?;
+    let p: Vec<f64> = points.values(file, times(file, line_at(text, piece_at), 3, np, "NumberOfPoints")?)?;
     let xy: Vec<f64> = p.chunks_exact(3).flat_map(|c| [c[0], c[1]]).collect();
     let cell =
         |name: &str| find("Cells", Some(name)).ok_or_else(|| err(piece_at, format!("no Cells DataArray {name}")));
     let (conn, offs, types) = (cell("connectivity")?, cell("offsets")?, cell("types")?);
-    let offsets = offs.values(file, nc, integer)?;
-    let kinds = types.values(file, nc, |w| w.parse::<u8>().ok())?;
+    let offsets: Vec<i64> = offs.values(file, nc)?;
+    let kinds: Vec<u8> = types.values(file, nc)?;
     let mut start = Vec::with_capacity(nc);
     let mut prev = 0i64;
     for (c, &o) in offsets.iter().enumerate() {
@@ -850,7 +1215,8 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
         start.push(prev as usize);
         prev = o;
     }
-    let (total, found) = (prev as u64, conn.words().count());
+    let corners: Vec<i64> = conn.all(file)?;
+    let (total, found) = (prev as u64, corners.len());
     if total != found as u64 {
         let line = offs.lines_of(&[nc.saturating_sub(1)])[0];
         return Err(syntax(
@@ -859,7 +1225,6 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             format!("the offsets end at {total}, the connectivity array has {found} values"),
         ));
     }
-    let corners = conn.values(file, found, integer)?;
     let line = conn.lines_of(&start);
     let cells = Cells { kind: kinds, start, corners, line };
     let mut cd = CellArrays::default();
@@ -869,10 +1234,7 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             ("edge_markers", 3) => &mut cd.edge_markers,
             _ => continue,
         };
-        *slot = Some((
-            a.values(file, times(file, line_at(text, a.tag), a.comps, nc, &a.name)?, integer)?,
-            line_at(text, a.tag),
-        ));
+        *slot = Some((a.values(file, times(file, line_at(text, a.tag), a.comps, nc, &a.name)?)?, line_at(text, a.tag)));
     }
     assemble(file, xy, &cells, cd)
 }

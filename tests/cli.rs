@@ -2,6 +2,8 @@
 //! a temporary directory and checks outputs and exit codes. Also the other
 //! two programs, `lepp-demo` and `lepp-report`.
 
+mod common;
+
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -210,19 +212,40 @@ fn bad_flags_exit_2() {
         vec!["refine", "m", "-o", "x.vtk"],
         vec!["refine", "m", "--area", "1", "--angle", "20", "-o", "x.vtk"],
         vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
+        vec!["mesh", &sq, "-o", "x.vtk", "--vtk-encoding", "zlib"],
+        vec!["mesh", &sq, "-o", "x.vtu", "--vtk-encoding", "gzip"],
+        vec!["mesh", &sq, "-c", "-r", "-o", "x.vtu"],
         vec!["quality"],
         vec!["demo"],
         vec!["paper", "bisection"],
         vec!["frobnicate"],
+        vec![],
     ] {
         let o = lepp(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
-        assert!(text(&o).1.contains("usage:"), "{args:?}");
+        // One line naming the command, and where its help is; not the whole usage.
+        let err = text(&o).1;
+        let cmd = match args.first().copied() {
+            Some(c @ ("mesh" | "refine" | "quality")) => format!("lepp {c}"),
+            _ => "lepp".into(),
+        };
+        assert!(err.starts_with(&format!("{cmd}: ")) && err.ends_with(&format!("; see `{cmd} --help`\n")), "{err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
     }
-    assert!(lepp(&["--help"]).status.success());
-    for cmd in ["mesh", "refine", "quality"] {
-        let o = lepp(&[cmd, "--help"]);
-        assert!(o.status.success() && text(&o).0.contains("--near X,Y,R"), "{cmd} --help");
+    let (_, err) = text(&lepp(&["mesh", &sq, "-o", "x.vtk", "-q"]));
+    assert_eq!(err, "lepp mesh: -q needs a value; see `lepp mesh --help`\n");
+    let o = lepp(&["--help"]);
+    assert!(o.status.success() && ["lepp mesh", "lepp refine", "lepp quality"].iter().all(|c| text(&o).0.contains(c)));
+    // A command's help is that command's only.
+    for (cmd, own, other) in
+        [("mesh", "-q DEG", "--near X,Y,R"), ("refine", "--near X,Y,R", "-q DEG"), ("quality", "histograms", "-o OUT")]
+    {
+        for args in [vec![cmd, "--help"], vec![cmd, &sq, "-h"], vec!["help", cmd]] {
+            let o = lepp(&args);
+            let out = text(&o).0;
+            assert!(o.status.success() && out.contains(own) && !out.contains(other), "{args:?}: {out}");
+            assert!(out.starts_with(&format!("usage:\n  lepp {cmd} ")), "{out}");
+        }
     }
     assert!(text(&lepp(&["demo"])).1.contains("lepp-demo"), "the moved command names its program");
 }
@@ -299,14 +322,15 @@ fn msh_in_and_out() {
     assert!(r.mesh.num_triangles() > f.mesh.num_triangles());
     // The hole's markers (2) survive both trips.
     assert!((0..r.mesh.num_triangles() as u32).any(|t| r.mesh.edge_markers(t).contains(&2)));
-    // Malformed .msh: exit 1 with file and line; a .msh is no PSLG: exit 2.
+    // Malformed .msh: exit 1 with file and line, from lepp mesh too (a .msh
+    // is a mesh: -r is implied).
     std::fs::write(d.join("bad.msh"), msh.replacen("4.1 0 8", "4.1 0 8\nextra", 1)).unwrap();
-    let o = lepp(&["quality", &p(&d, "bad.msh")]);
-    let (_, err) = text(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("bad.msh:3:"), "{err}");
-    let o = lepp(&["mesh", &p(&d, "m.msh"), "-o", &p(&d, "x.vtk")]);
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+    for args in [vec!["quality", &p(&d, "bad.msh")], vec!["mesh", &p(&d, "bad.msh"), "-o", &p(&d, "x.vtk")]] {
+        let o = lepp(&args);
+        let (_, err) = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("bad.msh:3:"), "{err}");
+    }
 }
 
 #[test]
@@ -350,8 +374,185 @@ fn vtk_files_in_and_out() {
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains(&format!("bad.vtu:{line}: DataArray Points: cannot read \"zero\"")), "{err}");
-    let o = lepp(&["mesh", &p(&d, "m.vtu"), "-o", &p(&d, "x.vtk")]);
-    assert_eq!(o.status.code(), Some(2), "{}", text(&o).1);
+    // A .vtu is a mesh: lepp mesh refines its quality (Triangle's -rq).
+    let o = lepp(&["mesh", &p(&d, "m.vtu"), "-q", "32", "-o", &p(&d, "x.vtk")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let x = lepp::formats::read_vtk("x.vtk", &std::fs::read_to_string(d.join("x.vtk")).unwrap()).unwrap().mesh;
+    assert!(lepp::quality::mesh_quality(&x).min_angle.min >= 32.0 && x.num_triangles() > m.num_triangles());
+}
+
+/// `--vtk-encoding binary|zlib`: base64 (and zlib-compressed) data arrays
+/// that read back to the same mesh as the ASCII file, through lepp refine
+/// and lepp quality too.
+#[test]
+fn vtu_binary_and_zlib_output() {
+    let d = tmp("vtu-encoding");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let mut sizes = Vec::new();
+    let mut meshes = Vec::new();
+    for e in ["ascii", "binary", "zlib"] {
+        let f = format!("m-{e}.vtu");
+        let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.001", "--vtk-encoding", e, "-o", &p(&d, &f)]);
+        assert!(o.status.success(), "{e}: {:?}", text(&o));
+        let t = std::fs::read_to_string(d.join(&f)).unwrap();
+        assert_eq!(t.contains(r#"format="binary""#), e != "ascii", "{e}");
+        assert_eq!(t.contains(r#"compressor="vtkZLibDataCompressor""#), e == "zlib", "{e}");
+        sizes.push(t.len());
+        meshes.push(lepp::formats::read_vtu(&f, &t).unwrap().mesh);
+        let o = lepp(&["refine", &p(&d, &f), "--area", "0.0005", "--vtk-encoding", e, "-o", &p(&d, &format!("r-{f}"))]);
+        assert!(o.status.success(), "{e}: {:?}", text(&o));
+        assert!(text(&lepp(&["quality", &p(&d, &format!("r-{f}"))])).0.contains("R_QE"));
+    }
+    for m in &meshes[1..] {
+        assert_eq!(m.vertices(), meshes[0].vertices());
+        assert!((0..m.num_triangles() as u32).all(|t| m.triangle(t) == meshes[0].triangle(t)
+            && m.triangle_marker(t) == meshes[0].triangle_marker(t)
+            && m.edge_markers(t) == meshes[0].edge_markers(t)));
+    }
+    eprintln!(
+        "cli: .vtu of {} triangles: ascii {} bytes, binary {}, zlib {}",
+        meshes[0].num_triangles(),
+        sizes[0],
+        sizes[1],
+        sizes[2]
+    );
+    assert!(sizes[2] < sizes[0] / 2, "{sizes:?}");
+}
+
+/// Triangle's numbered names: `box.1` (or `box.1.node`, `.ele`, `.poly`)
+/// is `box.1.node` + `box.1.ele`, not `box.node` (a different mesh here).
+#[test]
+fn numbered_triangle_names() {
+    let d = tmp("numbered");
+    std::fs::write(d.join("box.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "box.poly"), "-q", "20", "-o", &p(&d, "box.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&["mesh", &p(&d, "box.poly"), "-q", "30", "-a", "0.01", "-o", &p(&d, "box.1.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    assert!(d.join("box.1.ele").exists());
+    let count = |f: &str| -> usize {
+        let ele = std::fs::read_to_string(d.join(f)).unwrap();
+        ele.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let (n0, n1) = (count("box.ele"), count("box.1.ele"));
+    assert_ne!(n0, n1);
+    for arg in ["box.1", "box.1.node", "box.1.ele", "box.1.poly"] {
+        let o = lepp(&["quality", &p(&d, arg)]);
+        assert!(o.status.success() && text(&o).0.contains(&format!(" {n1} triangles")), "{arg}: {:?}", text(&o));
+        let o = lepp(&["refine", &p(&d, arg), "--area", "1", "-o", &p(&d, "box.2.node")]);
+        assert!(o.status.success() && text(&o).0.contains(&format!("({n1} total)")), "{arg}: {:?}", text(&o));
+        assert_eq!(count("box.2.ele"), n1);
+    }
+    let o = lepp(&["quality", &p(&d, "box.3")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).1.contains("box.3.node"), "{:?}", text(&o));
+}
+
+/// `lepp --version` and `-V`.
+#[test]
+fn version() {
+    for flag in ["--version", "-V"] {
+        let o = lepp(&[flag]);
+        assert!(o.status.success());
+        assert_eq!(text(&o).0, format!("lepp {}\n", env!("CARGO_PKG_VERSION")));
+    }
+}
+
+/// Quality refinement of an existing mesh (Triangle's -rq): `lepp mesh -r`
+/// on a .node/.ele stem or .node file, implied by .ele, .msh and .vtu; the
+/// regions and the boundary (with its markers) are kept.
+#[test]
+fn mesh_refines_an_existing_mesh() {
+    let d = tmp("rq");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "0", "-o", &p(&d, "coarse.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let read = |f: &str| {
+        let stem = d.join(f).display().to_string();
+        let nodes = lepp::formats::read_node("n", &std::fs::read_to_string(format!("{stem}.node")).unwrap()).unwrap();
+        lepp::formats::read_ele("e", &std::fs::read_to_string(format!("{stem}.ele")).unwrap(), &nodes).unwrap()
+    };
+    let coarse = read("coarse");
+    let q0 = lepp::quality::mesh_quality(&coarse);
+    assert!(q0.min_angle.min < 30.0, "{q0:?}");
+    let o = lepp(&["mesh", &p(&d, "coarse.node"), "-o", &p(&d, "pts.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    assert!(
+        read("pts").num_triangles() != coarse.num_triangles() || {
+            // Without -r a .node file is points: their convex hull, no hole.
+            let q = lepp::quality::mesh_quality(&read("pts"));
+            (q.total_area - 1.0).abs() < 1e-12
+        }
+    );
+    for (input, flag) in [("coarse.node", "-r"), ("coarse", "-r"), ("coarse.ele", "--quiet")] {
+        let o = lepp(&["mesh", flag, &p(&d, input), "-q", "30", "-a", "0.002", "-o", &p(&d, "fine.node")]);
+        let (out, err) = text(&o);
+        assert!(o.status.success() && out.contains("complete: yes"), "{input}: {out}{err}");
+        let fine = read("fine");
+        fine.verify().unwrap();
+        let q = lepp::quality::mesh_quality(&fine);
+        assert!(q.min_angle.min >= 30.0 && (q.total_area - q0.total_area).abs() < 1e-12, "{input}: {q:?}");
+        assert!(fine.num_triangles() > coarse.num_triangles());
+        assert!((0..fine.num_triangles() as u32).all(|t| fine.triangle_marker(t) == 3), "{input}: region kept");
+    }
+    let o = lepp(&["refine", &p(&d, "coarse"), "--area", "1", "-o", &p(&d, "c.msh")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&["mesh", &p(&d, "c.msh"), "-q", "30", "-o", &p(&d, "c2.vtu")]);
+    assert!(o.status.success() && text(&o).0.contains("complete: yes"), "{:?}", text(&o));
+}
+
+/// Errors of a .poly file name the file, the line and the file's numbering
+/// (the core counts from 0); a hole point outside the domain is a warning
+/// with file:line, and the mesh is made, as Triangle makes it.
+#[test]
+fn poly_errors_and_warnings_in_the_file_numbering() {
+    let d = tmp("poly-numbering");
+    // Segments 9 and 10, the diagonals of the hole, cross; numbered from 1.
+    let crossing =
+        SQUARE_POLY.replace("8 1\n1 1 2 1", "10 1\n1 1 2 1").replace("8 8 5 2\n", "8 8 5 2\n9 5 7 2\n10 6 8 2\n");
+    std::fs::write(d.join("x.poly"), &crossing).unwrap();
+    let o = lepp(&["mesh", &p(&d, "x.poly"), "-o", &p(&d, "x.vtk")]);
+    let (_, err) = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    let line = |needle: &str| 1 + crossing.lines().position(|l| l == needle).unwrap();
+    let x = p(&d, "x.poly");
+    let (l9, l10) = (line("9 5 7 2"), line("10 6 8 2"));
+    assert_eq!(err, format!("lepp: {x}:{l9}: segments 9 and 10 cross; segment 10 is at {x}:{l10}\n"));
+    // A hole point outside (second of two): a warning naming hole 2 at its line.
+    let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");
+    std::fs::write(d.join("h.poly"), &outside).unwrap();
+    let o = lepp(&["mesh", &p(&d, "h.poly"), "-q", "25", "-o", &p(&d, "h.vtk")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    let h = p(&d, "h.poly");
+    let l = 1 + outside.lines().position(|l| l == "2 7 7").unwrap();
+    assert_eq!(err, format!("warning: {h}:{l}: hole 2 lies outside the domain: ignored, as Triangle does\n"));
+    // A hole on a segment is still an error, in the file's numbering.
+    let on = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 0.5 0\n");
+    std::fs::write(d.join("on.poly"), &on).unwrap();
+    let (_, err) = text(&lepp(&["mesh", &p(&d, "on.poly"), "-o", &p(&d, "h.vtk")]));
+    let l = 1 + on.lines().position(|l| l == "2 0.5 0").unwrap();
+    assert!(err.starts_with(&format!("lepp: {}:{l}: hole point 2 lies on a segment", p(&d, "on.poly"))), "{err}");
+}
+
+/// Triangle's own guitar.poly (shared data): its fourth hole lies outside
+/// the body. Triangle meshes it; so does lepp mesh, with a warning.
+#[test]
+fn shared_guitar_poly_meshes_with_a_warning() {
+    let Some(dir) = common::shared_data("pslg", "lepp mesh on the shared guitar.poly not run") else { return };
+    let guitar = dir.join("guitar.poly");
+    let d = tmp("guitar");
+    let o = lepp(&["mesh", guitar.to_str().unwrap(), "-q", "30", "-o", &p(&d, "g.vtu"), "--vtk-encoding", "zlib"]);
+    let (out, err) = text(&o);
+    assert!(o.status.success() && out.contains("complete: yes"), "{out}{err}");
+    let text = std::fs::read_to_string(&guitar).unwrap();
+    let line = 1 + text.lines().position(|l| l.split_whitespace().collect::<Vec<_>>() == ["4", "11", "1.8"]).unwrap();
+    let want =
+        format!("warning: {}:{line}: hole 4 lies outside the domain: ignored, as Triangle does\n", guitar.display());
+    assert_eq!(err, want);
+    let m = lepp::formats::read_vtu("g.vtu", &std::fs::read_to_string(d.join("g.vtu")).unwrap()).unwrap().mesh;
+    m.verify().unwrap();
+    assert!(lepp::quality::mesh_quality(&m).min_angle.min >= 30.0);
 }
 
 #[test]

@@ -39,7 +39,7 @@ usage:
 exit codes: 0 success, 2 bad command line, 1 other failure";
 
 fn main() -> ExitCode {
-    cli::main("lepp-demo", USAGE, run)
+    cli::main("lepp-demo", &cli::Help { usage: USAGE, commands: &[] }, run)
 }
 
 fn write_file(path: &Path, f: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>) -> Result<(), CliError> {

@@ -47,7 +47,7 @@ usage:
 exit codes: 0 success, 2 bad command line, 1 other failure";
 
 fn main() -> ExitCode {
-    cli::main("lepp-report", USAGE, |words| match words {
+    cli::main("lepp-report", &cli::Help { usage: USAGE, commands: &[] }, |words| match words {
         ["paper", "bisection", rest @ ..] => paper::run(rest),
         ["paper", "delaunay", rest @ ..] => paper_delaunay::run(rest),
         ["bench", "bisection", rest @ ..] => bench::run(rest),

@@ -5,8 +5,8 @@
 use crate::cli::{check_flags, option, CliError};
 use crate::progress::Bar;
 use lepp::formats::{
-    read_ele, read_msh, read_node, read_poly, read_vtk, read_vtu, write_file, writes_format, NodeFile, SvgColour,
-    WriteError, WRITE_FORMATS,
+    read_ele, read_msh, read_node, read_poly, read_vtk, read_vtu, write_file_with, writes_format, NodeFile, PolyFile,
+    PolyLines, SvgColour, VtkEncoding, WriteError, WriteOptions, WRITE_FORMATS,
 };
 use lepp::quality::angle_histogram;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -24,8 +24,10 @@ fn failed(e: impl std::fmt::Display) -> CliError {
     CliError::Failed(e.to_string())
 }
 
-/// Reads a mesh from a `.node`/`.ele` pair given by stem, `.node` or `.ele`
-/// path, from a gmsh `.msh` file or from a VTK `.vtk`/`.vtu` file; also
+/// Reads a mesh from a `.node`/`.ele` pair given by stem (Triangle's
+/// numbered names included: `box.1` is `box.1.node` + `box.1.ele`) or by
+/// its `.node`, `.ele` or `.poly` path, from a gmsh `.msh` file or from a
+/// VTK `.vtk`/`.vtu` file; also
 /// returns the number of the first triangle (the file's numbering: 1 for
 /// `.msh`, whose triangles lepp numbers from 1 in the order of their element
 /// tags; 0 for VTK, whose triangle cells are numbered from 0 in file order).
@@ -50,20 +52,19 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
         }
         return Ok((f.mesh, 1));
     }
-    let stem = match p.extension().and_then(|e| e.to_str()) {
-        Some("ele" | "node") => p.with_extension(""),
-        _ => p.to_path_buf(),
-    };
-    let (node_path, ele_path) = (stem.with_extension("node"), stem.with_extension("ele"));
+    // The stem as given: `Path::with_extension` would take `box.1` for the
+    // stem `box` with extension `1`.
+    let stem = [".node", ".ele", ".poly"].iter().find_map(|e| arg.strip_suffix(e)).unwrap_or(arg);
+    let (node_path, ele_path) = (PathBuf::from(format!("{stem}.node")), PathBuf::from(format!("{stem}.ele")));
     let nodes = read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?;
     let mesh = read_ele(&ele_path.display().to_string(), &read_text(&ele_path)?, &nodes).map_err(failed)?;
     Ok((mesh, nodes.first_index))
 }
 
-/// Writes `mesh` to `out` by its extension (see [`write_file`]). Returns
-/// the files written.
-pub fn write_mesh(mesh: &Mesh, out: &str, colour: SvgColour) -> Result<Vec<PathBuf>, CliError> {
-    write_file(mesh, Path::new(out), colour).map_err(|e| match e {
+/// Writes `mesh` to `out` by its extension (see [`write_file_with`]).
+/// Returns the files written.
+pub fn write_mesh(mesh: &Mesh, out: &str, options: &WriteOptions) -> Result<Vec<PathBuf>, CliError> {
+    write_file_with(mesh, Path::new(out), options).map_err(|e| match e {
         WriteError::UnknownFormat { .. } => {
             CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}"))
         }
@@ -90,6 +91,21 @@ fn colour(args: &[&str], level_ok: bool) -> Result<SvgColour, CliError> {
     }
 }
 
+/// `--vtk-encoding ascii|binary|zlib` (`.vtu` output only; default ascii).
+fn vtk_encoding(args: &[&str], out: &str) -> Result<VtkEncoding, CliError> {
+    let e = match option(args, "--vtk-encoding")? {
+        None => return Ok(VtkEncoding::Ascii),
+        Some("ascii") => VtkEncoding::Ascii,
+        Some("binary") => VtkEncoding::Base64,
+        Some("zlib") => VtkEncoding::Zlib,
+        Some(e) => return Err(CliError::Usage(format!("--vtk-encoding {e}: expected ascii, binary or zlib"))),
+    };
+    if !out.ends_with(".vtu") {
+        return Err(CliError::Usage(format!("--vtk-encoding is for .vtu output, not {out}")));
+    }
+    Ok(e)
+}
+
 fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
     let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
     if !writes_format(Path::new(out)) {
@@ -104,6 +120,9 @@ fn input<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError>
     let mut i = 0;
     while i < args.len() {
         if with_value.contains(&args[i]) {
+            if i + 1 == args.len() {
+                return Err(CliError::Usage(format!("{} needs a value", args[i])));
+            }
             i += 2;
             continue;
         }
@@ -133,13 +152,14 @@ fn print_written(files: &[PathBuf]) {
     println!("wrote {}", names.join(" and "));
 }
 
-/// `lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT`.
+/// `lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT`,
+/// or `lepp mesh -r IN ...` (also implied by a mesh file: `.ele`, `.msh`,
+/// `.vtk`, `.vtu`): Triangle's `-rq`, quality refinement of an existing mesh.
 pub fn mesh(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["-q", "-a", "--strategy", "-o", "--colour"];
-    let inp = checked(args, &["--quiet", "-c"], &with_value)?;
+    let with_value = ["-q", "-a", "--strategy", "-o", "--colour", "--vtk-encoding"];
+    let inp = checked(args, &["--quiet", "-c", "-r"], &with_value)?;
     let out = output(args)?;
-    let colour = colour(args, false)?;
-    let mut bar = Bar::new(args.contains(&"--quiet"));
+    let options = WriteOptions { colour: colour(args, false)?, vtk_encoding: vtk_encoding(args, out)? };
     let mut params = QualityParams::default();
     if let Some(q) = option(args, "-q")? {
         let theta: f64 = number("-q", q)?;
@@ -164,30 +184,17 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     };
     let p = Path::new(inp);
     let name = p.display().to_string();
-    let pslg = match p.extension().and_then(|e| e.to_str()) {
-        Some("poly") => {
-            let text = read_text(p)?;
-            let node_path = p.with_extension("node");
-            // A .poly with an empty vertex section takes the sibling .node.
-            let first_word = text.lines().flat_map(|l| l.split('#').next().unwrap_or("").split_whitespace()).next();
-            let nodes: Option<NodeFile> = if first_word == Some("0") && node_path.exists() {
-                Some(read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?)
-            } else {
-                None
-            };
-            read_poly(&name, &text, nodes.as_ref()).map_err(failed)?.pslg
+    let ext = p.extension().and_then(|e| e.to_str());
+    let existing = args.contains(&"-r") || matches!(ext, Some("ele" | "msh" | "vtk" | "vtu"));
+    let mut mesh = if existing {
+        if args.contains(&"-c") {
+            return Err(CliError::Usage(format!("-c meshes a PSLG's convex hull; {inp} is a mesh (-r)")));
         }
-        Some("node") => Pslg::from_points(read_node(&name, &read_text(p)?).map_err(failed)?.vertices),
-        Some(ext @ ("msh" | "vtk" | "vtu")) => {
-            return Err(CliError::Usage(format!(
-                "{inp}: a .{ext} file is a mesh, not a PSLG: refine it with lepp refine, measure it with lepp quality"
-            )))
-        }
-        _ => return Err(CliError::Usage(format!("{inp}: the input must be a .poly or .node file"))),
+        read_mesh(inp)?.0
+    } else {
+        pslg_mesh(inp, args.contains(&"-c"))?
     };
-    let mut pslg = pslg;
-    pslg.convex_hull |= args.contains(&"-c");
-    let mut mesh = Mesh::from_pslg(&pslg).map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
+    let mut bar = Bar::new(args.contains(&"--quiet"));
     bar.phase("Lepp-Delaunay", false);
     let stats = {
         let mut show = |p: &lepp::Progress| bar.update(p);
@@ -204,16 +211,63 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
         stats.max_angle_deg,
         if stats.is_complete() { "yes" } else { "no" }
     );
-    print_written(&write_mesh(&mesh, out, colour)?);
+    print_written(&write_mesh(&mesh, out, &options)?);
     Ok(())
+}
+
+/// The constrained Delaunay mesh of the PSLG of a `.poly` file (or of a
+/// `.node` file's points). Errors and the warnings about hole points outside
+/// the domain (ignored, as Triangle does) name the file, the line and the
+/// file's numbering.
+fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
+    let p = Path::new(inp);
+    let name = p.display().to_string();
+    let mut poly = match p.extension().and_then(|e| e.to_str()) {
+        Some("poly") => {
+            let text = read_text(p)?;
+            let node_path = p.with_extension("node");
+            // A .poly with an empty vertex section takes the sibling .node.
+            let first_word = text.lines().flat_map(|l| l.split('#').next().unwrap_or("").split_whitespace()).next();
+            let nodes: Option<NodeFile> = if first_word == Some("0") && node_path.exists() {
+                Some(read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?)
+            } else {
+                None
+            };
+            read_poly(&name, &text, nodes.as_ref()).map_err(failed)?
+        }
+        Some("node") => {
+            let nodes = read_node(&name, &read_text(p)?).map_err(failed)?;
+            let lines =
+                PolyLines { file: name.clone(), point_file: name.clone(), points: nodes.lines, ..PolyLines::default() };
+            PolyFile {
+                pslg: Pslg::from_points(nodes.vertices),
+                first_index: nodes.first_index,
+                point_markers: nodes.markers,
+                lines,
+            }
+        }
+        _ => {
+            return Err(CliError::Usage(format!(
+                "{inp}: the input must be a .poly or .node file, or a mesh with -r (a .node/.ele stem, .ele, .msh, \
+                 .vtk or .vtu)"
+            )))
+        }
+    };
+    poly.pslg.convex_hull |= convex_hull;
+    let (mesh, report) = Mesh::from_pslg_with_report(&poly.pslg).map_err(|e| CliError::Failed(poly.explain(&e)))?;
+    for &h in &report.exterior_holes {
+        eprintln!("warning: {} lies outside the domain: ignored, as Triangle does", poly.hole(h));
+    }
+    Ok(mesh)
 }
 
 /// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o", "--colour"];
+    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding"];
     let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, true)?;
+    let vtk_encoding = vtk_encoding(args, out)?;
     let mut bar = Bar::new(args.contains(&"--quiet"));
     let rounds: usize = match option(args, "--rounds")? {
         Some(r) => number("--rounds", r)?,
@@ -314,9 +368,9 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         picture.set_triangle_markers(&markers).map_err(failed)?;
         let max = markers.iter().copied().max().unwrap_or(0);
         println!("refinement levels 0..{max}");
-        print_written(&write_mesh(&picture, out, SvgColour::Level { max })?);
+        print_written(&write_mesh(&picture, out, &WriteOptions { colour: SvgColour::Level { max }, vtk_encoding })?);
     } else {
-        print_written(&write_mesh(&mesh, out, colour)?);
+        print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding })?);
     }
     Ok(())
 }

@@ -2,8 +2,10 @@
 //!
 //! ```text
 //! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
+//! lepp mesh -r IN [-q DEG] [-a AREA] ... -o OUT    (an existing mesh: Triangle's -rq)
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
 //! lepp quality FILE
+//! lepp --version | --help | COMMAND --help
 //! ```
 //!
 //! The adaptive finite-element demo is the program `lepp-demo`; the reports
@@ -17,16 +19,23 @@ mod progress;
 use cli::CliError;
 use std::process::ExitCode;
 
-const USAGE: &str = "\
-usage:
-  lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] -o OUT.{vtk,vtu,svg,msh,node} [--colour C] [--quiet]
+const MESH: &str =
+    "  lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
+  lepp mesh -r IN [-q DEG] [-a AREA] [--strategy S] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
-      its points' convex hull). Prints vertices, triangles, angle range. On a
-      terminal, a progress line on stderr while it runs (none when piped).
+      its points' convex hull). Hole points outside the domain are ignored,
+      as Triangle does, with a warning naming them (file:line). With -r, or
+      when IN is a .ele, .msh, .vtk or .vtu file, IN is an existing mesh
+      (read as for lepp refine; Triangle's -rq): its quality is refined, its
+      boundary, edge markers and regions kept. Prints vertices, triangles,
+      angle range. On a terminal, a progress line on stderr while it runs
+      (none when piped).
       -q DEG        smallest angle wanted, 0 <= DEG < 60 (default 20)
       -a AREA       largest triangle area (default: no bound)
       -c            mesh the convex hull of the points, segments inside it as
                     constraints (Triangle's -c)
+      -r            IN is a mesh (Triangle's .node/.ele stem, or a file as for
+                    lepp refine), not a PSLG
       --strategy S  improved (default), original or centroid point selection
       -o OUT        .vtk (legacy VTK POLYDATA) or .vtu (VTK XML UnstructuredGrid),
                     both with cell data region, edge_markers (3 components),
@@ -35,36 +44,52 @@ usage:
                     regions and edge markers as physical tags), or .node
                     (OUT.node + OUT.ele, Triangle format numbered from 1,
                     region as the triangle attribute)
+      --vtk-encoding E  .vtu data arrays: ascii (default), binary (base64) or
+                    zlib (base64 of zlib-compressed blocks)
       --colour C    SVG fill: angle (smallest angle, default) or region
       --quiet       no progress line
-  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT [--colour C] [--quiet]
-      Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, or either
-      file), of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
+";
+
+const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
+      Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, numbered
+      names such as box.1 included, or the .node, .ele or .poly file of that
+      stem), of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
       in element-tag order) or of a VTK .vtk (legacy ASCII, POLYDATA or
-      UNSTRUCTURED_GRID) or .vtu (XML, ASCII) file (triangle cells numbered
-      from 0; cell arrays region and edge_markers read when present).
+      UNSTRUCTURED_GRID) or .vtu (XML: ascii, binary or zlib data arrays) file
+      (triangle cells numbered from 0; cell arrays region and edge_markers
+      read when present).
       Prints targets, new triangles, Avg Lepp*, min angle before/after; on a
       terminal, a progress bar on stderr while it runs (none when piped).
       --mark FILE   triangle indices (whitespace-separated, the file's numbering)
       --area A      triangles of area > A       --angle DEG  smallest angle < DEG
       --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
       -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      --vtk-encoding E  ascii, binary or zlib, as for lepp mesh
       --colour C    SVG fill: angle, region, or level (bisections since the
                     input mesh, from the areas of the parents, pale yellow to
                     dark blue)
       --quiet       no progress bar
-  lepp quality FILE
+";
+
+const QUALITY: &str = "  lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele), a gmsh .msh or a VTK
       .vtk/.vtu: min/max/mean of the VTK measures, R_T, R_QE, histograms of
       smallest angles (5 degree bins) and largest angles (10 degree bins).
+";
 
+const OTHER: &str = "\
 The adaptive finite-element demo is lepp-demo (cargo run --release --bin lepp-demo);
 the thesis reports and the benchmarks are lepp-report (--features fixtures).
+lepp --version prints the version; lepp COMMAND --help that command's help.
 
 exit codes: 0 success, 2 bad command line, 1 other failure";
 
 fn main() -> ExitCode {
-    cli::main("lepp", USAGE, |words| match words {
+    let usage = format!("usage:\n{MESH}{REFINE}{QUALITY}\n{OTHER}");
+    let one = |text: &str| format!("usage:\n{text}\nexit codes: 0 success, 2 bad command line, 1 other failure");
+    let (mesh, refine, quality) = (one(MESH), one(REFINE), one(QUALITY));
+    let commands = [("mesh", mesh.as_str()), ("refine", refine.as_str()), ("quality", quality.as_str())];
+    cli::main("lepp", &cli::Help { usage: &usage, commands: &commands }, |words| match words {
         ["mesh", rest @ ..] => commands::mesh(rest),
         ["refine", rest @ ..] => commands::refine(rest),
         ["quality", rest @ ..] => commands::quality(rest),
@@ -72,6 +97,7 @@ fn main() -> ExitCode {
             let program = if *moved == "demo" { "lepp-demo" } else { "lepp-report" };
             Err(CliError::Usage(format!("{moved:?} is now the program {program}")))
         }
+        [] => Err(CliError::Usage("no command given".into())),
         _ => Err(CliError::Usage(format!("unknown command {:?}", words.join(" ")))),
     })
 }

@@ -69,13 +69,16 @@ pub enum VtkEncoding {
     #[default]
     Ascii,
     /// `format="binary"`: the little-endian bytes of each array after a
-    /// UInt64 byte count, base64 encoded (VTK's inline binary data). About
-    /// 0.6 of the ASCII size, no decimal conversion.
+    /// UInt64 byte count, base64 encoded (VTK's inline binary data). No
+    /// decimal conversion; about the size of the ASCII file (0.95 of it for
+    /// a Lepp-Delaunay mesh: base64 doubles take 10.7 characters, small
+    /// integers take more than as text).
     Base64,
     /// `format="binary"` with `compressor="vtkZLibDataCompressor"`: each
     /// array in zlib-compressed blocks of 32 KiB after VTK's block header
     /// (number of blocks, block size, last block size, compressed sizes;
-    /// UInt64), header and blocks base64 encoded.
+    /// UInt64), header and blocks base64 encoded. About a quarter of the
+    /// ASCII size.
     Zlib,
 }
 

@@ -77,8 +77,8 @@ pub enum VtkEncoding {
     /// `format="binary"` with `compressor="vtkZLibDataCompressor"`: each
     /// array in zlib-compressed blocks of 32 KiB after VTK's block header
     /// (number of blocks, block size, last block size, compressed sizes;
-    /// UInt64), header and blocks base64 encoded. About a quarter of the
-    /// ASCII size.
+    /// UInt64), header and blocks base64 encoded. A quarter to a half of the
+    /// ASCII size (0.23 and 0.46 measured on two Lepp-Delaunay meshes).
     Zlib,
 }
 

@@ -985,6 +985,261 @@ static void write_every_format(void) {
     lepp_mesh_free(m);
 }
 
+/* ---- 0.4.0: markers in the caller's corner order, by vertex pair; P1
+ * transfer; reading files; hole points outside the domain ---------------- */
+
+/* Side of the unit square a segment lies on: 1 bottom, 2 right, 3 top,
+ * 4 left, 0 none (exact: grid coordinates are dyadic). */
+static int square_side(const double *p, const double *q) {
+    if (p[1] == 0 && q[1] == 0) return 1;
+    if (p[0] == 1 && q[0] == 1) return 2;
+    if (p[1] == 1 && q[1] == 1) return 3;
+    if (p[0] == 0 && q[0] == 0) return 4;
+    return 0;
+}
+
+/* How many edge markers of `m` differ from the side their edge lies on. */
+static size_t markers_off_sides(const LeppMesh *m) {
+    Snapshot s = snapshot(m);
+    int base = lepp_mesh_index_base(m);
+    size_t t, off = 0;
+    int k;
+    for (t = 0; t < s.nt; t++) {
+        for (k = 0; k < 3; k++) {
+            const double *p = s.xy + 2 * (s.tri[3 * t + (k + 1) % 3] - base);
+            const double *q = s.xy + 2 * (s.tri[3 * t + (k + 2) % 3] - base);
+            off += s.emark[3 * t + k] != square_side(p, q);
+        }
+    }
+    snapshot_free(&s);
+    return off;
+}
+
+static void assert_markers_on_sides(const LeppMesh *m) {
+    size_t off = markers_off_sides(m);
+    if (off != 0) {
+        fprintf(stderr, "%zu edge markers lie on the wrong edges\n", off);
+        assert(0 && "an edge marker is on the wrong edge");
+    }
+}
+
+/* scikit-fem sorts each triangle's corners, so half arrive clockwise; the
+ * markers it computed in its corner order must land on the right edges. */
+static void markers_in_the_callers_corner_order(void) {
+    Arrays a = grid_arrays(4, 1, 0);
+    int32_t *em = (int32_t *)xmalloc(3 * a.nt * sizeof(int32_t));
+    lepp_index_t *flipped;
+    size_t t, nflip = 0, k;
+    LeppMesh *m = NULL, *plain = NULL;
+    for (t = 0; t < a.nt; t++) {
+        lepp_index_t *c = a.tri + 3 * t, x;
+        const double *p[3];
+        int i;
+        /* Sort the corners (a bubble sort of three). */
+        if (c[0] > c[1]) { x = c[0]; c[0] = c[1]; c[1] = x; }
+        if (c[1] > c[2]) { x = c[1]; c[1] = c[2]; c[2] = x; }
+        if (c[0] > c[1]) { x = c[0]; c[0] = c[1]; c[1] = x; }
+        for (i = 0; i < 3; i++) p[i] = a.xy + 2 * (c[i] - 1);
+        if ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]) < 0) nflip++;
+        for (i = 0; i < 3; i++) em[3 * t + i] = square_side(p[(i + 1) % 3], p[(i + 2) % 3]);
+    }
+    assert(nflip > 0 && nflip < a.nt);
+    CHECK_OK(lepp_mesh_from_triangles_with_markers(a.xy, a.nv, a.tri, a.nt, em, NULL, 1, &m));
+    assert_markers_on_sides(m);
+    assert(lepp_mesh_num_flipped_input(m) == nflip);
+    flipped = (lepp_index_t *)xmalloc(nflip * sizeof(lepp_index_t));
+    CHECK_OK(lepp_mesh_get_flipped_input(m, flipped, nflip));
+    for (k = 1; k < nflip; k++) assert(flipped[k - 1] < flipped[k] && flipped[0] >= 1);
+    /* The markers stay put through refinement. */
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    assert_markers_on_sides(m);
+    /* The trap this avoids: the same markers through set_edge_markers land
+     * wrong on the flipped triangles. */
+    CHECK_OK(lepp_mesh_from_triangles(a.xy, a.nv, a.tri, a.nt, 1, &plain));
+    if (lepp_mesh_set_edge_markers(plain, em, a.nt) == LEPP_OK) assert(markers_off_sides(plain) > 0);
+    /* Bad input: NULL markers with triangles is fine (none); a conflict names
+     * the edge in the caller's order. */
+    lepp_mesh_free(m);
+    m = NULL;
+    em[0] = 7;
+    {
+        LeppStatus st = lepp_mesh_from_triangles_with_markers(a.xy, a.nv, a.tri, a.nt, em, NULL, 1, &m);
+        assert(st == LEPP_OK || st == LEPP_ERR_INCONSISTENT_MARKER);
+        if (st == LEPP_ERR_INCONSISTENT_MARKER) assert(m == NULL);
+    }
+    lepp_mesh_free(m);
+    lepp_mesh_free(plain);
+    free(flipped);
+    free(em);
+    arrays_free(&a);
+}
+
+static void markers_by_vertex_pairs(void) {
+    LeppMesh *m = grid(2, 1, 0);
+    /* Vertex (i, j) is j*3 + i + 1 (base 1): the bottom side 1-2-3, right 3-6-9, top 7-8-9, left 1-4-7. */
+    const lepp_index_t edges[16] = {1, 2, 3, 2, 3, 6, 9, 6, 8, 9, 7, 8, 4, 7, 1, 4};
+    const int32_t ids[8] = {1, 1, 2, 2, 3, 3, 4, 4};
+    const lepp_index_t not_edge[2] = {1, 9}, out_of_range[2] = {1, 1000};
+    lepp_index_t *be;
+    int32_t *bm;
+    size_t nb, k;
+    Snapshot before;
+    CHECK_OK(lepp_mesh_set_edge_markers_by_vertices(m, edges, ids, 8));
+    assert_markers_on_sides(m);
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    assert_markers_on_sides(m);
+    nb = lepp_mesh_num_boundary_edges(m);
+    assert(nb == 16);
+    be = (lepp_index_t *)xmalloc(2 * nb * sizeof(lepp_index_t));
+    bm = (int32_t *)xmalloc(nb * sizeof(int32_t));
+    assert(lepp_mesh_get_boundary_edges(m, be, bm, nb - 1) == LEPP_ERR_BUFFER_TOO_SMALL);
+    CHECK_OK(lepp_mesh_get_boundary_edges(m, be, bm, nb));
+    {
+        size_t nv = lepp_mesh_num_vertices(m);
+        double *xy = (double *)xmalloc(2 * nv * sizeof(double));
+        CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+        for (k = 0; k < nb; k++) {
+            assert(bm[k] == square_side(xy + 2 * (be[2 * k] - 1), xy + 2 * (be[2 * k + 1] - 1)));
+            assert(bm[k] != 0);
+        }
+        free(xy);
+    }
+    CHECK_OK(lepp_mesh_get_boundary_edges(m, be, NULL, nb));
+    /* Bad pairs change nothing. */
+    before = snapshot(m);
+    assert(lepp_mesh_set_edge_markers_by_vertices(m, not_edge, ids, 1) == LEPP_ERR_INVALID_ARGUMENT);
+    assert_message_has(m, "lepp_mesh_set_edge_markers_by_vertices");
+    assert_message_has(m, "(1, 9)");
+    {
+        /* A good pair first, then a bad one: still nothing. */
+        const lepp_index_t mixed[4] = {1, 10, 1, 9};
+        const int32_t two[2] = {5, 5};
+        assert(lepp_mesh_set_edge_markers_by_vertices(m, mixed, two, 2) == LEPP_ERR_INVALID_ARGUMENT);
+    }
+    assert(lepp_mesh_set_edge_markers_by_vertices(m, out_of_range, ids, 1) == LEPP_ERR_INDEX_OUT_OF_RANGE);
+    assert_message_has(m, "vertex index");
+    assert(lepp_mesh_set_edge_markers_by_vertices(m, NULL, ids, 1) == LEPP_ERR_NULL_ARGUMENT);
+    assert(lepp_mesh_set_edge_markers_by_vertices(m, edges, NULL, 1) == LEPP_ERR_NULL_ARGUMENT);
+    assert_unchanged(m, &before);
+    snapshot_free(&before);
+    assert(lepp_mesh_num_boundary_edges(NULL) == 0);
+    free(be);
+    free(bm);
+    lepp_mesh_free(m);
+}
+
+static void interpolate_carries_a_linear_field(void) {
+    LeppMesh *m = grid(3, 0, 1);
+    size_t nv0 = lepp_mesh_num_vertices(m), nv, v;
+    double *xy0 = (double *)xmalloc(2 * nv0 * sizeof(double)), *u0, *u, *xy;
+    const lepp_index_t marks[3] = {0, 5, 11};
+    CHECK_OK(lepp_mesh_get_vertices(m, xy0, nv0));
+    u0 = (double *)xmalloc(2 * nv0 * sizeof(double));
+    for (v = 0; v < nv0; v++) {
+        u0[2 * v] = linear(xy0[2 * v], xy0[2 * v + 1]);
+        u0[2 * v + 1] = 5 * u0[2 * v];
+    }
+    CHECK_OK(lepp_mesh_mark(m, marks, 3));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    nv = lepp_mesh_num_vertices(m);
+    assert(nv > nv0);
+    u = (double *)xmalloc(2 * nv * sizeof(double));
+    xy = (double *)xmalloc(2 * nv * sizeof(double));
+    CHECK_OK(lepp_mesh_get_vertices(m, xy, nv));
+    CHECK_OK(lepp_mesh_interpolate(m, u0, nv0, 2, u, nv));
+    for (v = 0; v < nv; v++) {
+        assert(fabs(u[2 * v] - linear(xy[2 * v], xy[2 * v + 1])) < 1e-12);
+        assert(fabs(u[2 * v + 1] - 5 * u[2 * v]) < 1e-12);
+    }
+    assert(lepp_mesh_interpolate(m, u0, nv0 + 1, 2, u, nv) == LEPP_ERR_INVALID_ARGUMENT);
+    assert_message_has(m, "before the last refine");
+    assert(lepp_mesh_interpolate(m, u0, nv0, 0, u, nv) == LEPP_ERR_INVALID_ARGUMENT);
+    assert(lepp_mesh_interpolate(m, u0, nv0, 2, u, nv - 1) == LEPP_ERR_BUFFER_TOO_SMALL);
+    assert(lepp_mesh_interpolate(m, NULL, nv0, 2, u, nv) == LEPP_ERR_NULL_ARGUMENT);
+    assert(lepp_mesh_interpolate(m, u0, nv0, 2, NULL, nv) == LEPP_ERR_NULL_ARGUMENT);
+    free(xy0);
+    free(xy);
+    free(u0);
+    free(u);
+    lepp_mesh_free(m);
+}
+
+static void read_what_was_written(void) {
+    LeppMesh *m = grid(3, 0, 1), *r = NULL;
+    lepp_index_t t = 4;
+    char dir[] = "/tmp/lepp-read-XXXXXX", path[512];
+    const char *ext[] = {"vtk", "vtu", "msh", "node"};
+    size_t k;
+    FILE *f;
+    CHECK_OK(lepp_mesh_mark(m, &t, 1));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    assert(mkdtemp(dir) != NULL);
+    for (k = 0; k < 4; k++) {
+        Snapshot a, b;
+        snprintf(path, sizeof path, "%s/mesh.%s", dir, ext[k]);
+        CHECK_OK(lepp_mesh_write(m, path));
+        r = NULL;
+        CHECK_OK(lepp_mesh_read(path, 1, &r));
+        assert(lepp_mesh_index_base(r) == 1);
+        a = snapshot(m);
+        b = snapshot(r);
+        assert(a.nv == b.nv && a.nt == b.nt);
+        assert(memcmp(a.xy, b.xy, 2 * a.nv * sizeof(double)) == 0);
+        snapshot_free(&a);
+        snapshot_free(&b);
+        lepp_mesh_free(r);
+        remove(path);
+    }
+    snprintf(path, sizeof path, "%s/mesh.ele", dir);
+    remove(path);
+    /* Faults: each with its status, *out untouched. */
+    r = NULL;
+    snprintf(path, sizeof path, "%s/missing.vtk", dir);
+    assert(lepp_mesh_read(path, 0, &r) == LEPP_ERR_IO && r == NULL);
+    assert_message_has(NULL, "missing.vtk");
+    snprintf(path, sizeof path, "%s/mesh.stl", dir);
+    assert(lepp_mesh_read(path, 0, &r) == LEPP_ERR_INVALID_ARGUMENT && r == NULL);
+    assert_message_has(NULL, "unknown input format");
+    snprintf(path, sizeof path, "%s/bad.node", dir);
+    f = fopen(path, "w");
+    assert(f != NULL);
+    fputs("3 2 0 0\n1 0 0\n2 1 zero\n", f);
+    fclose(f);
+    assert(lepp_mesh_read(path, 0, &r) == LEPP_ERR_INVALID_ARGUMENT && r == NULL);
+    assert_message_has(NULL, "bad.node:3:");
+    remove(path);
+    assert(lepp_mesh_read(path, 2, &r) == LEPP_ERR_BAD_INDEX_BASE);
+    assert(lepp_mesh_read(NULL, 0, &r) == LEPP_ERR_NULL_ARGUMENT);
+    assert(lepp_mesh_read(path, 0, NULL) == LEPP_ERR_NULL_ARGUMENT);
+    assert(rmdir(dir) == 0);
+    lepp_mesh_free(m);
+}
+
+static void hole_points_outside_the_domain(void) {
+    const double xy[8] = {0, 0, 1, 0, 1, 1, 0, 1}, holes[4] = {3, 0.5, 0.5, 2};
+    const lepp_index_t seg[8] = {1, 2, 2, 3, 3, 4, 4, 1};
+    lepp_index_t got[2];
+    LeppMesh *m = NULL;
+    assert(lepp_mesh_from_pslg(xy, 4, seg, 4, NULL, holes, 2, NULL, 0, 1, &m) == LEPP_ERR_SEED_OUTSIDE_DOMAIN);
+    assert(m == NULL);
+    CHECK_OK(lepp_mesh_from_pslg_with_flags(xy, 4, seg, 4, NULL, holes, 2, NULL, 0, 1,
+                                            LEPP_PSLG_IGNORE_EXTERIOR_HOLES, &m));
+    assert(lepp_mesh_num_triangles(m) == 2);
+    assert(lepp_mesh_num_exterior_holes(m) == 2);
+    assert(lepp_mesh_get_exterior_holes(m, got, 1) == LEPP_ERR_BUFFER_TOO_SMALL);
+    CHECK_OK(lepp_mesh_get_exterior_holes(m, got, 2));
+    assert(got[0] == 1 && got[1] == 2);
+    lepp_mesh_free(m);
+    m = NULL;
+    assert(lepp_mesh_from_pslg_with_flags(xy, 4, seg, 4, NULL, holes, 2, NULL, 0, 1, 4, &m) ==
+           LEPP_ERR_INVALID_ARGUMENT);
+    assert_message_has(NULL, "unknown bits 0x4");
+}
+
 int main(void) {
     RUN(version_and_status_strings);
     RUN(create_zero_based);
@@ -1014,6 +1269,11 @@ int main(void) {
 #endif
     RUN(one_based_end_to_end);
     RUN(write_every_format);
+    RUN(markers_in_the_callers_corner_order);
+    RUN(markers_by_vertex_pairs);
+    RUN(interpolate_carries_a_linear_field);
+    RUN(read_what_was_written);
+    RUN(hole_points_outside_the_domain);
     printf("c: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

@@ -83,7 +83,7 @@
 /**
  * Minor version of this header.
  */
-#define LEPP_VERSION_MINOR 3
+#define LEPP_VERSION_MINOR 4
 
 /**
  * Patch version of this header.
@@ -155,6 +155,15 @@
  * it as constraints (see `lepp_mesh_from_pslg_with_flags()`).
  */
 #define LEPP_PSLG_CONVEX_HULL 1
+
+/**
+ * Triangle's way with hole points outside the domain (outside the convex
+ * hull, or in the exterior, which is removed anyway): ignore them instead
+ * of failing with `LEPP_ERR_SEED_OUTSIDE_DOMAIN`, and list them for
+ * `lepp_mesh_get_exterior_holes()` (real `.poly` files have such holes).
+ * Since 0.4.0.
+ */
+#define LEPP_PSLG_IGNORE_EXTERIOR_HOLES 2
 
 /**
  * What a call did. Values are part of the ABI and are never renumbered; new
@@ -779,6 +788,45 @@ enum LeppStatus lepp_mesh_from_triangles(const double *xy,
                                          struct LeppMesh **out);
 
 /**
+ * As `lepp_mesh_from_triangles()`, with the markers given at once:
+ * `edge_markers` (3 per triangle, or NULL) in the corner order *you* passed
+ * (value k of triangle t belongs to the edge opposite your corner k), so
+ * that a triangle given clockwise, which lepp stores with corners 1 and 2
+ * swapped, keeps each marker on its edge; `triangle_markers` (1 per
+ * triangle, or NULL). Meshes whose corners are sorted (scikit-fem's, half of
+ * them clockwise) need this, or `lepp_mesh_set_edge_markers_by_vertices()`.
+ * Marker faults as `lepp_mesh_set_edge_markers()` (`LEPP_ERR_INCONSISTENT_MARKER`,
+ * the edge numbered in your corner order). On failure `*out` is untouched.
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_from_triangles_with_markers(const double *xy,
+                                                      size_t num_vertices,
+                                                      const lepp_index_t *triangles,
+                                                      size_t num_triangles,
+                                                      const int32_t *edge_markers,
+                                                      const int32_t *triangle_markers,
+                                                      int32_t index_base,
+                                                      struct LeppMesh **out);
+
+/**
+ * How many triangles of the arrays this handle was created from were given
+ * clockwise and are stored with corners 1 and 2 swapped (0 for handles from
+ * a PSLG or a file, and for NULL). Since 0.4.0.
+ */
+size_t lepp_mesh_num_flipped_input(const struct LeppMesh *mesh);
+
+/**
+ * Copies into `triangles` (`capacity` indices, the handle's base, increasing)
+ * the input triangles that were given clockwise: lepp stores each with its
+ * corners 1 and 2 swapped, so per-edge data in your corner order must swap
+ * edges 1 and 2 there. Numbers triangles of the mesh as created (refinement
+ * keeps those indices for one child). Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_flipped_input(const struct LeppMesh *mesh,
+                                            lepp_index_t *triangles,
+                                            size_t capacity);
+
+/**
  * Releases a handle. NULL is fine; freeing a handle twice is not.
  */
 void lepp_mesh_free(struct LeppMesh *mesh);
@@ -830,13 +878,47 @@ enum LeppStatus lepp_mesh_get_neighbors(const struct LeppMesh *mesh,
 
 /**
  * Sets the edge markers (boundary ids), three per triangle in local edge
- * order (edge i is opposite corner i); 0 means none. `n` counts triangles and
+ * order (edge i is opposite corner i *as stored*: a triangle you gave
+ * clockwise is stored with corners 1 and 2 swapped, see
+ * `lepp_mesh_get_flipped_input()`; markers in your own corner order go to
+ * `lepp_mesh_from_triangles_with_markers()`); 0 means none. `n` counts triangles and
  * must equal `lepp_mesh_num_triangles()`. An interior edge's two sides must
  * agree, or one may be 0 and takes the other's value
  * (`LEPP_ERR_INCONSISTENT_MARKER` otherwise). Refinement hands the markers on
  * to the halves of a split edge; new interior edges get 0.
  */
 enum LeppStatus lepp_mesh_set_edge_markers(struct LeppMesh *mesh, const int32_t *markers, size_t n);
+
+/**
+ * Sets the marker of each listed edge: `edges` holds `2 * num_edges` vertex
+ * indices (the handle's base; either order), `markers` one value per edge.
+ * Both sides of an interior edge get it; an edge listed twice gets its last
+ * value. The way FEM codes keep boundaries (vertex, vertex, id), whatever
+ * the corner order of their triangles. A pair that is no edge of the mesh is
+ * `LEPP_ERR_INVALID_ARGUMENT` naming its position and vertices (out-of-range
+ * vertices: `LEPP_ERR_INDEX_OUT_OF_RANGE`); then nothing changes. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_set_edge_markers_by_vertices(struct LeppMesh *mesh,
+                                                       const lepp_index_t *edges,
+                                                       const int32_t *markers,
+                                                       size_t num_edges);
+
+/**
+ * Number of boundary edges (edges of one triangle only; 0 for NULL). Since 0.4.0.
+ */
+size_t lepp_mesh_num_boundary_edges(const struct LeppMesh *mesh);
+
+/**
+ * Copies the boundary edges into `edges` (`2 * capacity` vertex indices, the
+ * handle's base; each edge once, the domain on its left, in triangle index
+ * order) and their markers into `markers` (`capacity` values; NULL: not
+ * wanted). `capacity` counts edges (`lepp_mesh_num_boundary_edges()`).
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_boundary_edges(const struct LeppMesh *mesh,
+                                             lepp_index_t *edges,
+                                             int32_t *markers,
+                                             size_t capacity);
 
 /**
  * Copies the edge markers into `markers` (`3 * capacity` values, local edge
@@ -959,6 +1041,25 @@ enum LeppStatus lepp_mesh_get_vertex_parents(const struct LeppMesh *mesh,
                                              size_t capacity);
 
 /**
+ * Carries a vertex field (P1 data) over the last `lepp_mesh_refine()`:
+ * `values` holds `num_components` doubles per vertex of the mesh before it
+ * (`num_previous` vertices, which must be that count: `lepp_mesh_num_vertices()`
+ * read before refining), `out` receives `num_components` per vertex of the
+ * mesh now (`capacity` counts vertices). Old vertices keep their values, each
+ * new one gets the average of its two vertex parents, in index order: exact
+ * for fields linear on each triangle. `values` and `out` may not overlap.
+ * Faults: `LEPP_ERR_INVALID_ARGUMENT` (0 components, or `num_previous` is
+ * not the count before the last refine), `LEPP_ERR_NULL_ARGUMENT`,
+ * `LEPP_ERR_BUFFER_TOO_SMALL`. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_interpolate(const struct LeppMesh *mesh,
+                                      const double *values,
+                                      size_t num_previous,
+                                      size_t num_components,
+                                      double *out,
+                                      size_t capacity);
+
+/**
  * Creates the constrained Delaunay triangulation of a planar straight-line
  * graph (PSLG), restricted to its domain, as a new handle with index base
  * `index_base` (0 or 1).
@@ -1013,6 +1114,8 @@ enum LeppStatus lepp_mesh_from_pslg(const double *xy,
  *   constrained edges inside it, hull edges constrained boundary edges
  *   (marker 0 unless a segment lies on them); holes still remove what the
  *   segments around them enclose.
+ * * `LEPP_PSLG_IGNORE_EXTERIOR_HOLES`: hole points outside the domain are
+ *   ignored and listed (`lepp_mesh_num_exterior_holes()`), as Triangle does.
  *
  * An unknown bit is `LEPP_ERR_INVALID_ARGUMENT` (flags of a newer library
  * are refused, not ignored). Since 0.3.0.
@@ -1029,6 +1132,20 @@ enum LeppStatus lepp_mesh_from_pslg_with_flags(const double *xy,
                                                int32_t index_base,
                                                uint32_t flags,
                                                struct LeppMesh **out);
+
+/**
+ * How many hole points `LEPP_PSLG_IGNORE_EXTERIOR_HOLES` ignored when this
+ * handle was made (0 otherwise, and for NULL). Since 0.4.0.
+ */
+size_t lepp_mesh_num_exterior_holes(const struct LeppMesh *mesh);
+
+/**
+ * Copies into `holes` (`capacity` indices, the handle's base, increasing)
+ * the hole points that were ignored as outside the domain. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_exterior_holes(const struct LeppMesh *mesh,
+                                             lepp_index_t *holes,
+                                             size_t capacity);
 
 /**
  * Fills `*params` with the defaults (and `params->size`): θ = 20 degrees, no
@@ -1119,6 +1236,23 @@ enum LeppStatus lepp_mesh_quality(const struct LeppMesh *mesh, struct LeppQualit
  * written). The mesh is never changed. Since 0.3.0.
  */
 enum LeppStatus lepp_mesh_write(const struct LeppMesh *mesh, const char *path);
+
+/**
+ * Reads the mesh in the file `path` (NUL-terminated, UTF-8) into a new
+ * handle counting indices from `index_base` (0 or 1), by the extension:
+ * `.vtk` / `.vtu` (VTK legacy / XML, ASCII or binary; region and
+ * edge-marker cell arrays as markers), `.msh` (gmsh 4.1 and 2.x ASCII;
+ * physical tags as markers), `.node` or `.ele` or the stem (Triangle's pair,
+ * numbered names such as `box.1` too), `.poly` (its constrained Delaunay
+ * triangulation, as `lepp_mesh_from_pslg_with_flags()` with
+ * `LEPP_PSLG_IGNORE_EXTERIOR_HOLES`). Faults: `LEPP_ERR_NULL_ARGUMENT`,
+ * `LEPP_ERR_BAD_INDEX_BASE`, `LEPP_ERR_INVALID_ARGUMENT` (not UTF-8, an
+ * unknown extension, a malformed file: the message has file:line),
+ * `LEPP_ERR_IO` (missing or unreadable, with the system's reason), and the
+ * statuses of `lepp_mesh_from_triangles()` for a file whose mesh is invalid.
+ * On failure `*out` is untouched. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct LeppMesh **out);
 
 /**
  * Checks every invariant of the mesh (indices, counter-clockwise orientation,

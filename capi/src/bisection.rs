@@ -246,3 +246,47 @@ pub unsafe extern "C" fn lepp_mesh_get_vertex_parents(
         Ok(())
     })
 }
+
+/// Carries a vertex field (P1 data) over the last `lepp_mesh_refine()`:
+/// `values` holds `num_components` doubles per vertex of the mesh before it
+/// (`num_previous` vertices, which must be that count: `lepp_mesh_num_vertices()`
+/// read before refining), `out` receives `num_components` per vertex of the
+/// mesh now (`capacity` counts vertices). Old vertices keep their values, each
+/// new one gets the average of its two vertex parents, in index order: exact
+/// for fields linear on each triangle. `values` and `out` may not overlap.
+/// Faults: `LEPP_ERR_INVALID_ARGUMENT` (0 components, or `num_previous` is
+/// not the count before the last refine), `LEPP_ERR_NULL_ARGUMENT`,
+/// `LEPP_ERR_BUFFER_TOO_SMALL`. Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_interpolate(
+    mesh: *const LeppMesh,
+    values: *const f64,
+    num_previous: usize,
+    num_components: usize,
+    out: *mut f64,
+    capacity: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_interpolate", mesh, {
+        let h = handle(mesh)?;
+        if num_components == 0 {
+            return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "num_components = 0: expected at least 1");
+        }
+        let before = h.mesh.previous_num_vertices();
+        if num_previous != before {
+            return fail(
+                LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+                format!("num_previous = {num_previous}: the mesh had {before} vertices before the last refine"),
+            );
+        }
+        let Some(n_in) = num_previous.checked_mul(num_components) else {
+            return fail(LeppStatus::LEPP_ERR_TOO_LARGE, "num_previous * num_components overflows");
+        };
+        let v = input(values, n_in, "values")?;
+        let dst = output(out, capacity, h.mesh.num_vertices(), num_components, "out", "vertices")?;
+        let carried = h.mesh.interpolate(v, num_components).map_err(|e| mesh_error(e, h.base))?;
+        for (d, x) in dst.iter_mut().zip(carried) {
+            d.write(x);
+        }
+        Ok(())
+    })
+}

@@ -1,7 +1,9 @@
-//! Writing a mesh to a file (VTK, VTU, gmsh, Triangle, SVG).
+//! Reading a mesh from a file, and writing one (VTK, VTU, gmsh, Triangle, SVG).
 
 use super::boundary::{fail, ffi_boundary};
+use super::errors::mesh_error;
 use super::handle::{handle, LeppMesh};
+use super::numbering::check_base;
 use super::status::LeppStatus;
 use std::ffi::c_char;
 
@@ -40,5 +42,44 @@ pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_c
             Err(e @ lepp_core::formats::WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
             Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
         }
+    })
+}
+
+/// Reads the mesh in the file `path` (NUL-terminated, UTF-8) into a new
+/// handle counting indices from `index_base` (0 or 1), by the extension:
+/// `.vtk` / `.vtu` (VTK legacy / XML, ASCII or binary; region and
+/// edge-marker cell arrays as markers), `.msh` (gmsh 4.1 and 2.x ASCII;
+/// physical tags as markers), `.node` or `.ele` or the stem (Triangle's pair,
+/// numbered names such as `box.1` too), `.poly` (its constrained Delaunay
+/// triangulation, as `lepp_mesh_from_pslg_with_flags()` with
+/// `LEPP_PSLG_IGNORE_EXTERIOR_HOLES`). Faults: `LEPP_ERR_NULL_ARGUMENT`,
+/// `LEPP_ERR_BAD_INDEX_BASE`, `LEPP_ERR_INVALID_ARGUMENT` (not UTF-8, an
+/// unknown extension, a malformed file: the message has file:line),
+/// `LEPP_ERR_IO` (missing or unreadable, with the system's reason), and the
+/// statuses of `lepp_mesh_from_triangles()` for a file whose mesh is invalid.
+/// On failure `*out` is untouched. Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_read(path: *const c_char, index_base: i32, out: *mut *mut LeppMesh) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_read", std::ptr::null(), {
+        if path.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "path is NULL");
+        }
+        if out.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
+        }
+        check_base(index_base)?;
+        let Ok(path) = std::ffi::CStr::from_ptr(path).to_str() else {
+            return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "path is not valid UTF-8");
+        };
+        use lepp_core::formats::{read_file, ReadError};
+        let mesh = match read_file(std::path::Path::new(path)) {
+            Ok(f) => f.mesh,
+            // A file's mesh faults name entities in the file's own order, 0-based.
+            Err(ReadError::Mesh(e)) => return Err(mesh_error(e, 0)),
+            Err(e @ ReadError::Io { .. }) => return fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
+            Err(e) => return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+        };
+        out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+        Ok(())
     })
 }

@@ -15,11 +15,27 @@ pub struct LeppMesh {
     pub(super) base: i32,
     pub(super) error: Mutex<String>,
     pub(super) poisoned: AtomicBool,
+    /// What creation changed or ignored of the caller's input.
+    pub(super) input: InputReport,
+}
+
+/// What creating the handle did with the caller's input, for the caller to
+/// ask: triangles given clockwise (stored with corners 1 and 2 swapped) and
+/// PSLG hole points outside the domain that were ignored (0-based).
+#[derive(Clone, Default)]
+pub(super) struct InputReport {
+    pub(super) flipped: Vec<u32>,
+    pub(super) exterior_holes: Vec<u32>,
 }
 
 impl LeppMesh {
     pub(super) fn new(mesh: Mesh, base: i32) -> Box<LeppMesh> {
-        Box::new(LeppMesh { mesh, base, error: Mutex::new(String::new()), poisoned: AtomicBool::new(false) })
+        LeppMesh::reporting(mesh, base, InputReport::default())
+    }
+
+    pub(super) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<LeppMesh> {
+        let (error, poisoned) = (Mutex::new(String::new()), AtomicBool::new(false));
+        Box::new(LeppMesh { mesh, base, error, poisoned, input })
     }
 
     pub(super) fn set_error(&self, message: String) {

@@ -3,9 +3,9 @@
 
 use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, input_entities};
+use super::buffer::{input, input_entities, output};
 use super::errors::{bad_parameter, mesh_error, pslg_error};
-use super::handle::{handle_mut, LeppMesh};
+use super::handle::{handle, handle_mut, InputReport, LeppMesh};
 use super::numbering::pslg_from_flat;
 use super::status::LeppStatus;
 use super::types::*;
@@ -73,12 +73,24 @@ pub unsafe extern "C" fn lepp_mesh_from_pslg(
 /// it as constraints (see `lepp_mesh_from_pslg_with_flags()`).
 pub const LEPP_PSLG_CONVEX_HULL: u32 = 1;
 
+/// Triangle's way with hole points outside the domain (outside the convex
+/// hull, or in the exterior, which is removed anyway): ignore them instead
+/// of failing with `LEPP_ERR_SEED_OUTSIDE_DOMAIN`, and list them for
+/// `lepp_mesh_get_exterior_holes()` (real `.poly` files have such holes).
+/// Since 0.4.0.
+pub const LEPP_PSLG_IGNORE_EXTERIOR_HOLES: u32 = 2;
+
+/// Every `LEPP_PSLG_*` flag this library knows.
+const KNOWN_FLAGS: u32 = LEPP_PSLG_CONVEX_HULL | LEPP_PSLG_IGNORE_EXTERIOR_HOLES;
+
 /// `lepp_mesh_from_pslg()` with `flags`, a bitwise OR of `LEPP_PSLG_*`:
 /// * `LEPP_PSLG_CONVEX_HULL`: the domain is the convex hull of the points,
 ///   whether or not segments enclose it (Triangle's `-c`). Segments become
 ///   constrained edges inside it, hull edges constrained boundary edges
 ///   (marker 0 unless a segment lies on them); holes still remove what the
 ///   segments around them enclose.
+/// * `LEPP_PSLG_IGNORE_EXTERIOR_HOLES`: hole points outside the domain are
+///   ignored and listed (`lepp_mesh_num_exterior_holes()`), as Triangle does.
 ///
 /// An unknown bit is `LEPP_ERR_INVALID_ARGUMENT` (flags of a newer library
 /// are refused, not ignored). Since 0.3.0.
@@ -118,12 +130,13 @@ unsafe fn from_pslg(
     if out.is_null() {
         return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
     }
-    if flags & !LEPP_PSLG_CONVEX_HULL != 0 {
+    if flags & !KNOWN_FLAGS != 0 {
         return fail(
             LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
             format!(
-                "flags = {flags:#x}: unknown bits {:#x} (known: LEPP_PSLG_CONVEX_HULL = 1)",
-                flags & !LEPP_PSLG_CONVEX_HULL
+                "flags = {flags:#x}: unknown bits {:#x} (known: LEPP_PSLG_CONVEX_HULL = 1, \
+                 LEPP_PSLG_IGNORE_EXTERIOR_HOLES = 2)",
+                flags & !KNOWN_FLAGS
             ),
         );
     }
@@ -135,9 +148,41 @@ unsafe fn from_pslg(
     let regions = input_entities(regions, num_regions, 4, "regions", "regions")?;
     let mut pslg = pslg_from_flat(xy, seg, markers, holes, regions, index_base)?;
     pslg.convex_hull = flags & LEPP_PSLG_CONVEX_HULL != 0;
-    let mesh = Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, index_base))?;
-    out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+    let (mesh, exterior_holes) = if flags & LEPP_PSLG_IGNORE_EXTERIOR_HOLES != 0 {
+        let (mesh, report) = Mesh::from_pslg_with_report(&pslg).map_err(|e| pslg_error(e, index_base))?;
+        (mesh, report.exterior_holes.iter().map(|&h| h as u32).collect())
+    } else {
+        (Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, index_base))?, Vec::new())
+    };
+    let input = InputReport { exterior_holes, ..InputReport::default() };
+    out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
     Ok(())
+}
+
+/// How many hole points `LEPP_PSLG_IGNORE_EXTERIOR_HOLES` ignored when this
+/// handle was made (0 otherwise, and for NULL). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_num_exterior_holes(mesh: *const LeppMesh) -> usize {
+    ffi_boundary!(value 0, { handle(mesh).map_or(0, |h| h.input.exterior_holes.len()) })
+}
+
+/// Copies into `holes` (`capacity` indices, the handle's base, increasing)
+/// the hole points that were ignored as outside the domain. Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_get_exterior_holes(
+    mesh: *const LeppMesh,
+    holes: *mut lepp_index_t,
+    capacity: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_get_exterior_holes", mesh, {
+        let h = handle(mesh)?;
+        let list = &h.input.exterior_holes;
+        let dst = output(holes, capacity, list.len(), 1, "holes", "ignored hole points")?;
+        for (d, &i) in dst.iter_mut().zip(list) {
+            d.write(h.user(i));
+        }
+        Ok(())
+    })
 }
 
 /// Fills `*params` with the defaults (and `params->size`): θ = 20 degrees, no

@@ -1,12 +1,14 @@
 //! Creating, copying and freeing a mesh, reading its arrays, and its markers.
 
 use super::boundary::{fail, ffi_boundary};
-use super::buffer::{input_entities, output, per_triangle};
+use super::buffer::{input, input_entities, output, per_triangle};
 use super::errors::mesh_error;
-use super::handle::{handle, handle_mut, LeppMesh};
-use super::numbering::mesh_from_flat;
+use super::handle::{handle, handle_mut, InputReport, LeppMesh};
+use super::numbering::mesh_and_flipped;
 use super::status::LeppStatus;
 use super::types::lepp_index_t;
+use lepp_core::mesh::NONE;
+use lepp_core::MeshError;
 
 /// Creates a mesh from flat arrays. `xy` holds `2 * num_vertices` doubles
 /// `x0, y0, x1, y1, ...`; `triangles` holds `3 * num_triangles` vertex indices
@@ -40,8 +42,102 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles(
         }
         let xy = input_entities(xy, num_vertices, 2, "xy", "vertices")?;
         let tri = input_entities(triangles, num_triangles, 3, "triangles", "triangles")?;
-        let mesh = mesh_from_flat(xy, tri, index_base)?;
-        out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+        let (mesh, flipped) = mesh_and_flipped(xy, tri, index_base)?;
+        let input = InputReport { flipped, ..InputReport::default() };
+        out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
+        Ok(())
+    })
+}
+
+/// As `lepp_mesh_from_triangles()`, with the markers given at once:
+/// `edge_markers` (3 per triangle, or NULL) in the corner order *you* passed
+/// (value k of triangle t belongs to the edge opposite your corner k), so
+/// that a triangle given clockwise, which lepp stores with corners 1 and 2
+/// swapped, keeps each marker on its edge; `triangle_markers` (1 per
+/// triangle, or NULL). Meshes whose corners are sorted (scikit-fem's, half of
+/// them clockwise) need this, or `lepp_mesh_set_edge_markers_by_vertices()`.
+/// Marker faults as `lepp_mesh_set_edge_markers()` (`LEPP_ERR_INCONSISTENT_MARKER`,
+/// the edge numbered in your corner order). On failure `*out` is untouched.
+/// Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_from_triangles_with_markers(
+    xy: *const f64,
+    num_vertices: usize,
+    triangles: *const lepp_index_t,
+    num_triangles: usize,
+    edge_markers: *const i32,
+    triangle_markers: *const i32,
+    index_base: i32,
+    out: *mut *mut LeppMesh,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_from_triangles_with_markers", std::ptr::null(), {
+        if out.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
+        }
+        let xy = input_entities(xy, num_vertices, 2, "xy", "vertices")?;
+        let tri = input_entities(triangles, num_triangles, 3, "triangles", "triangles")?;
+        let edge = if edge_markers.is_null() { None } else { Some(input(edge_markers, 3 * num_triangles, "edge_markers")?) };
+        let region =
+            if triangle_markers.is_null() { None } else { Some(input(triangle_markers, num_triangles, "triangle_markers")?) };
+        let (mut mesh, flipped) = mesh_and_flipped(xy, tri, index_base)?;
+        let base = index_base;
+        if let Some(edge) = edge {
+            let mut m: Vec<[i32; 3]> = edge.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+            // Edge k is opposite corner k: swapping corners 1 and 2 swaps edges 1 and 2.
+            for &t in &flipped {
+                m[t as usize].swap(1, 2);
+            }
+            let was_flipped = |t: usize| flipped.binary_search(&(t as u32)).is_ok();
+            let yours = |t: usize, e: usize| if was_flipped(t) && e > 0 { 3 - e } else { e };
+            mesh.set_edge_markers(&m).map_err(|e| match e {
+                MeshError::InconsistentEdgeMarker { triangle, edge, marker, other_triangle, other_marker } => {
+                    let e = MeshError::InconsistentEdgeMarker {
+                        triangle,
+                        edge: yours(triangle, edge),
+                        marker,
+                        other_triangle,
+                        other_marker,
+                    };
+                    mesh_error(e, base)
+                }
+                e => mesh_error(e, base),
+            })?;
+        }
+        if let Some(region) = region {
+            mesh.set_triangle_markers(region).map_err(|e| mesh_error(e, base))?;
+        }
+        let input = InputReport { flipped, ..InputReport::default() };
+        out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
+        Ok(())
+    })
+}
+
+/// How many triangles of the arrays this handle was created from were given
+/// clockwise and are stored with corners 1 and 2 swapped (0 for handles from
+/// a PSLG or a file, and for NULL). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_num_flipped_input(mesh: *const LeppMesh) -> usize {
+    ffi_boundary!(value 0, { handle(mesh).map_or(0, |h| h.input.flipped.len()) })
+}
+
+/// Copies into `triangles` (`capacity` indices, the handle's base, increasing)
+/// the input triangles that were given clockwise: lepp stores each with its
+/// corners 1 and 2 swapped, so per-edge data in your corner order must swap
+/// edges 1 and 2 there. Numbers triangles of the mesh as created (refinement
+/// keeps those indices for one child). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_get_flipped_input(
+    mesh: *const LeppMesh,
+    triangles: *mut lepp_index_t,
+    capacity: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_get_flipped_input", mesh, {
+        let h = handle(mesh)?;
+        let f = &h.input.flipped;
+        let dst = output(triangles, capacity, f.len(), 1, "triangles", "flipped triangles")?;
+        for (d, &t) in dst.iter_mut().zip(f) {
+            d.write(h.user(t));
+        }
         Ok(())
     })
 }
@@ -65,7 +161,7 @@ pub unsafe extern "C" fn lepp_mesh_clone(mesh: *const LeppMesh, out: *mut *mut L
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }
-        out.write(Box::into_raw(LeppMesh::new(h.mesh.clone(), h.base)));
+        out.write(Box::into_raw(LeppMesh::reporting(h.mesh.clone(), h.base, h.input.clone())));
         Ok(())
     })
 }
@@ -146,7 +242,10 @@ pub unsafe extern "C" fn lepp_mesh_get_neighbors(
 // ---------------------------------------------------------------------------
 
 /// Sets the edge markers (boundary ids), three per triangle in local edge
-/// order (edge i is opposite corner i); 0 means none. `n` counts triangles and
+/// order (edge i is opposite corner i *as stored*: a triangle you gave
+/// clockwise is stored with corners 1 and 2 swapped, see
+/// `lepp_mesh_get_flipped_input()`; markers in your own corner order go to
+/// `lepp_mesh_from_triangles_with_markers()`); 0 means none. `n` counts triangles and
 /// must equal `lepp_mesh_num_triangles()`. An interior edge's two sides must
 /// agree, or one may be 0 and takes the other's value
 /// (`LEPP_ERR_INCONSISTENT_MARKER` otherwise). Refinement hands the markers on
@@ -158,6 +257,89 @@ pub unsafe extern "C" fn lepp_mesh_set_edge_markers(mesh: *mut LeppMesh, markers
         let m = input_entities(markers, n, 3, "markers", "triangles")?;
         let m: Vec<[i32; 3]> = m.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
         h.mesh.set_edge_markers(&m).map_err(|e| mesh_error(e, h.base))
+    })
+}
+
+/// Sets the marker of each listed edge: `edges` holds `2 * num_edges` vertex
+/// indices (the handle's base; either order), `markers` one value per edge.
+/// Both sides of an interior edge get it; an edge listed twice gets its last
+/// value. The way FEM codes keep boundaries (vertex, vertex, id), whatever
+/// the corner order of their triangles. A pair that is no edge of the mesh is
+/// `LEPP_ERR_INVALID_ARGUMENT` naming its position and vertices (out-of-range
+/// vertices: `LEPP_ERR_INDEX_OUT_OF_RANGE`); then nothing changes. Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_set_edge_markers_by_vertices(
+    mesh: *mut LeppMesh,
+    edges: *const lepp_index_t,
+    markers: *const i32,
+    num_edges: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_set_edge_markers_by_vertices", mesh, {
+        let h = handle_mut(mesh)?;
+        let e = input_entities(edges, num_edges, 2, "edges", "edges")?;
+        let m = input(markers, num_edges, "markers")?;
+        let nv = h.mesh.num_vertices() as i64;
+        let (b, mut list) = (i64::from(h.base), Vec::with_capacity(num_edges));
+        for (k, (pair, &marker)) in e.chunks_exact(2).zip(m).enumerate() {
+            let mut ends = [0u32; 2];
+            for (end, &raw) in pair.iter().enumerate() {
+                let v = i64::from(raw) - b;
+                if !(0..nv).contains(&v) {
+                    return fail(
+                        LeppStatus::LEPP_ERR_INDEX_OUT_OF_RANGE,
+                        format!("edge {}, end {}: vertex index {raw} out of range (mesh has {nv} vertices)", k as i64 + b, end as i64 + b),
+                    );
+                }
+                ends[end] = v as u32;
+            }
+            list.push((ends, marker));
+        }
+        h.mesh.set_edge_markers_by_vertices(&list).map_err(|e| mesh_error(e, h.base))
+    })
+}
+
+/// Number of boundary edges (edges of one triangle only; 0 for NULL). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_num_boundary_edges(mesh: *const LeppMesh) -> usize {
+    ffi_boundary!(value 0, {
+        handle(mesh).map_or(0, |h| {
+            let m = &h.mesh;
+            (0..m.num_triangles() as u32).map(|t| m.neighbors(t).iter().filter(|&&n| n == NONE).count()).sum()
+        })
+    })
+}
+
+/// Copies the boundary edges into `edges` (`2 * capacity` vertex indices, the
+/// handle's base; each edge once, the domain on its left, in triangle index
+/// order) and their markers into `markers` (`capacity` values; NULL: not
+/// wanted). `capacity` counts edges (`lepp_mesh_num_boundary_edges()`).
+/// Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_get_boundary_edges(
+    mesh: *const LeppMesh,
+    edges: *mut lepp_index_t,
+    markers: *mut i32,
+    capacity: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_get_boundary_edges", mesh, {
+        let h = handle(mesh)?;
+        let list = h.mesh.boundary_edges();
+        let dst = output(edges, capacity, list.len(), 2, "edges", "boundary edges")?;
+        let mk = if markers.is_null() {
+            None
+        } else {
+            Some(output(markers, capacity, list.len(), 1, "markers", "boundary edges")?)
+        };
+        for (d, (ends, _)) in dst.chunks_exact_mut(2).zip(&list) {
+            d[0].write(h.user(ends[0]));
+            d[1].write(h.user(ends[1]));
+        }
+        if let Some(mk) = mk {
+            for (d, (_, m)) in mk.iter_mut().zip(&list) {
+                d.write(*m);
+            }
+        }
+        Ok(())
     })
 }
 

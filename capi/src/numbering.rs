@@ -27,11 +27,18 @@ fn zero_based(raw: i32, base: i64) -> u32 {
 
 /// A mesh from `xy` (x, y per vertex) and `triangles` (three indices each,
 /// from `base`); errors in the caller's numbering.
-pub(super) fn mesh_from_flat(xy: &[f64], triangles: &[i32], base: i32) -> Res<Mesh> {
+#[cfg(test)]
+fn mesh_from_flat(xy: &[f64], triangles: &[i32], base: i32) -> Res<Mesh> {
+    mesh_and_flipped(xy, triangles, base).map(|(m, _)| m)
+}
+
+/// [`mesh_from_flat`], and the triangles the caller gave clockwise (stored
+/// with corners 1 and 2 swapped), 0-based and increasing.
+pub(super) fn mesh_and_flipped(xy: &[f64], triangles: &[i32], base: i32) -> Res<(Mesh, Vec<u32>)> {
     let offset = check_base(base)?;
     let vertices = xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
     let tri: Vec<[u32; 3]> = triangles.chunks_exact(3).map(|c| [0, 1, 2].map(|k| zero_based(c[k], offset))).collect();
-    Mesh::from_triangles(vertices, &tri).map_err(|e| {
+    let mesh = Mesh::from_triangles(vertices, &tri).map_err(|e| {
         let e = match e {
             MeshError::VertexIndexOutOfRange { triangle, corner, num_vertices, .. } => {
                 let index = i64::from(triangles[3 * triangle + corner]);
@@ -40,7 +47,9 @@ pub(super) fn mesh_from_flat(xy: &[f64], triangles: &[i32], base: i32) -> Res<Me
             other => other,
         };
         mesh_error(e, base)
-    })
+    })?;
+    let flipped = (0..tri.len() as u32).filter(|&t| mesh.triangle(t)[1] != tri[t as usize][1]).collect();
+    Ok((mesh, flipped))
 }
 
 /// Marks `list` (indices from `base`, which the handle has checked); a bad

@@ -5,7 +5,7 @@ use super::boundary::ffi_boundary;
 /// Major version of this header; see `lepp_version()` for the library's.
 pub const LEPP_VERSION_MAJOR: u32 = 0;
 /// Minor version of this header.
-pub const LEPP_VERSION_MINOR: u32 = 3;
+pub const LEPP_VERSION_MINOR: u32 = 4;
 /// Patch version of this header.
 pub const LEPP_VERSION_PATCH: u32 = 0;
 /// `LEPP_VERSION_MAJOR * 10000 + LEPP_VERSION_MINOR * 100 + LEPP_VERSION_PATCH`,

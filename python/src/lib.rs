@@ -518,31 +518,11 @@ impl RawMesh {
 
     #[staticmethod]
     fn read(py: Python<'_>, path: &str) -> PyResult<Self> {
-        let text = |p: &Path| {
-            std::fs::read_to_string(p).map_err(|e| PyOSError::new_err(format!("cannot read {}: {e}", p.display())))
-        };
-        let p = Path::new(path);
-        let mesh = match p.extension().and_then(|e| e.to_str()) {
-            Some("vtk") => formats::read_vtk(path, &text(p)?).map_err(err)?.mesh,
-            Some("vtu") => formats::read_vtu(path, &text(p)?).map_err(err)?.mesh,
-            Some("msh") => formats::read_msh(path, &text(p)?).map_err(err)?.mesh,
-            Some("poly") => {
-                let poly = formats::read_poly(path, &text(p)?, None).map_err(err)?;
-                py.allow_threads(|| Mesh::from_pslg(&poly.pslg)).map_err(err)?
-            }
-            Some("node" | "ele") | None => {
-                let stem = p.with_extension("");
-                let (node, ele) = (stem.with_extension("node"), stem.with_extension("ele"));
-                let nodes = formats::read_node(&node.display().to_string(), &text(&node)?).map_err(err)?;
-                formats::read_ele(&ele.display().to_string(), &text(&ele)?, &nodes).map_err(err)?
-            }
-            Some(_) => {
-                return Err(err(format!(
-                    "{path}: unknown input format; the file name must end in .vtk, .vtu, .msh, .poly, .node or .ele"
-                )))
-            }
-        };
-        Ok(RawMesh { mesh })
+        match py.allow_threads(|| formats::read_file(Path::new(path))) {
+            Ok(f) => Ok(RawMesh { mesh: f.mesh }),
+            Err(e @ formats::ReadError::Io { .. }) => Err(PyOSError::new_err(e.to_string())),
+            Err(e) => Err(err(e)),
+        }
     }
 }
 

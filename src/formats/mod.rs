@@ -16,15 +16,18 @@
 //! malformed file as a [`ReadError`] with the file and line; the
 //! line-oriented ones (Triangle, gmsh, legacy VTK) share one tokenizer.
 //! [`write_file`] writes the format a path's extension names (the CLI's
-//! `-o`, the C ABI's `lepp_mesh_write`).
+//! `-o`, the C ABI's `lepp_mesh_write`), and [`read_file`] reads a mesh by
+//! its file name (the CLI, `lepp_mesh_read`, Python's `lepp.read`).
 
 pub mod gmsh;
+mod read;
 pub mod svg;
 mod tokens;
 pub mod triangle;
 pub mod vtk;
 
 pub use gmsh::{read_msh, write_msh, MshFile};
+pub use read::{read_file, MeshFile, READ_FORMATS};
 pub use svg::{write_svg, SvgColour};
 pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile, PolyLines};
 pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, write_vtu_encoded, VtkEncoding, VtkMesh};
@@ -36,8 +39,24 @@ use std::fmt;
 /// A malformed file: which line, and what was wrong.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ReadError {
-    Syntax { file: String, line: usize, message: String },
+    Syntax {
+        file: String,
+        line: usize,
+        message: String,
+    },
     Mesh(MeshError),
+    /// A PSLG the file describes cannot be meshed: the core's fault in the
+    /// file's numbering, with file:line ([`PolyFile::explain`]).
+    Pslg(String),
+    /// The file could not be read (missing, unreadable, not UTF-8).
+    Io {
+        file: String,
+        message: String,
+    },
+    /// [`read_file`] does not know the format the name says.
+    UnknownFormat {
+        file: String,
+    },
 }
 
 impl fmt::Display for ReadError {
@@ -45,6 +64,9 @@ impl fmt::Display for ReadError {
         match self {
             ReadError::Syntax { file, line, message } => write!(f, "{file}:{line}: {message}"),
             ReadError::Mesh(e) => write!(f, "{e}"),
+            ReadError::Pslg(e) => write!(f, "{e}"),
+            ReadError::Io { file, message } => write!(f, "cannot read {file}: {message}"),
+            ReadError::UnknownFormat { file } => write!(f, "{file}: unknown input format; read are {READ_FORMATS}"),
         }
     }
 }

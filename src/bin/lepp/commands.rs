@@ -5,8 +5,8 @@
 use crate::cli::{check_flags, option, CliError};
 use crate::progress::Bar;
 use lepp::formats::{
-    read_ele, read_msh, read_node, read_poly, read_vtk, read_vtu, write_file_with, writes_format, NodeFile, PolyFile,
-    PolyLines, SvgColour, VtkEncoding, WriteError, WriteOptions, WRITE_FORMATS,
+    read_node, read_poly, write_file_with, writes_format, NodeFile, PolyFile, PolyLines, SvgColour, VtkEncoding,
+    WriteError, WriteOptions, WRITE_FORMATS,
 };
 use lepp::quality::angle_histogram;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -32,33 +32,14 @@ fn failed(e: impl std::fmt::Display) -> CliError {
 /// `.msh`, whose triangles lepp numbers from 1 in the order of their element
 /// tags; 0 for VTK, whose triangle cells are numbered from 0 in file order).
 pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
-    let p = Path::new(arg);
-    if let Some(ext @ ("vtk" | "vtu")) = p.extension().and_then(|e| e.to_str()) {
-        let text = read_text(p)?;
-        let f = if ext == "vtk" { read_vtk(arg, &text) } else { read_vtu(arg, &text) }.map_err(failed)?;
-        if f.skipped_cells > 0 {
-            eprintln!("{arg}: skipped {} vertex and line cells", f.skipped_cells);
-        }
-        return Ok((f.mesh, 0));
+    // A command on a mesh given a `.poly` name reads the mesh of that stem,
+    // as Triangle's -rp does (`read_file` would mesh the PSLG).
+    let arg = arg.strip_suffix(".poly").unwrap_or(arg);
+    let f = lepp::formats::read_file(Path::new(arg)).map_err(failed)?;
+    for note in &f.notes {
+        eprintln!("warning: {note}");
     }
-    if p.extension().and_then(|e| e.to_str()) == Some("msh") {
-        let f = read_msh(arg, &read_text(p)?).map_err(failed)?;
-        if !f.skipped.is_empty() {
-            let kinds: Vec<String> = f.skipped.iter().map(|(k, n)| format!("{n} of type {k}")).collect();
-            eprintln!("{arg}: skipped elements other than lines and triangles: {}", kinds.join(", "));
-        }
-        if f.unmatched_lines > 0 {
-            eprintln!("{arg}: {} line elements are not triangle edges (ignored)", f.unmatched_lines);
-        }
-        return Ok((f.mesh, 1));
-    }
-    // The stem as given: `Path::with_extension` would take `box.1` for the
-    // stem `box` with extension `1`.
-    let stem = [".node", ".ele", ".poly"].iter().find_map(|e| arg.strip_suffix(e)).unwrap_or(arg);
-    let (node_path, ele_path) = (PathBuf::from(format!("{stem}.node")), PathBuf::from(format!("{stem}.ele")));
-    let nodes = read_node(&node_path.display().to_string(), &read_text(&node_path)?).map_err(failed)?;
-    let mesh = read_ele(&ele_path.display().to_string(), &read_text(&ele_path)?, &nodes).map_err(failed)?;
-    Ok((mesh, nodes.first_index))
+    Ok((f.mesh, f.first_triangle))
 }
 
 /// Writes `mesh` to `out` by its extension (see [`write_file_with`]).

@@ -1,6 +1,7 @@
 //! The opaque handle and the checks every export makes before using one.
 
 use super::boundary::{fail, Res};
+use super::buffer::output;
 use super::status::LeppStatus;
 use super::types::lepp_index_t;
 use lepp_core::mesh::{Mesh, NONE};
@@ -40,6 +41,26 @@ impl LeppMesh {
 
     pub(super) fn set_error(&self, message: String) {
         *self.error.lock().unwrap_or_else(|e| e.into_inner()) = message;
+    }
+
+    /// Copies `list` (0-based) into the caller's `capacity` indices at `out`,
+    /// in the handle's base.
+    ///
+    /// # Safety
+    /// As [`output`].
+    pub(super) unsafe fn copy_indices(
+        &self,
+        list: &[u32],
+        out: *mut lepp_index_t,
+        capacity: usize,
+        arg: &str,
+        what: &str,
+    ) -> Res<()> {
+        let dst = output(out, capacity, list.len(), 1, arg, what)?;
+        for (d, &i) in dst.iter_mut().zip(list) {
+            d.write(self.user(i));
+        }
+        Ok(())
     }
 
     /// A 0-based internal index as the caller numbers it.

@@ -3,7 +3,7 @@
 
 use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, input_entities, output};
+use super::buffer::{input, input_entities};
 use super::errors::{bad_parameter, mesh_error, pslg_error};
 use super::handle::{handle, handle_mut, InputReport, LeppMesh};
 use super::numbering::pslg_from_flat;
@@ -176,12 +176,7 @@ pub unsafe extern "C" fn lepp_mesh_get_exterior_holes(
 ) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_get_exterior_holes", mesh, {
         let h = handle(mesh)?;
-        let list = &h.input.exterior_holes;
-        let dst = output(holes, capacity, list.len(), 1, "holes", "ignored hole points")?;
-        for (d, &i) in dst.iter_mut().zip(list) {
-            d.write(h.user(i));
-        }
-        Ok(())
+        h.copy_indices(&h.input.exterior_holes, holes, capacity, "holes", "ignored hole points")
     })
 }
 

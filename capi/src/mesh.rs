@@ -133,12 +133,7 @@ pub unsafe extern "C" fn lepp_mesh_get_flipped_input(
 ) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_get_flipped_input", mesh, {
         let h = handle(mesh)?;
-        let f = &h.input.flipped;
-        let dst = output(triangles, capacity, f.len(), 1, "triangles", "flipped triangles")?;
-        for (d, &t) in dst.iter_mut().zip(f) {
-            d.write(h.user(t));
-        }
-        Ok(())
+        h.copy_indices(&h.input.flipped, triangles, capacity, "triangles", "flipped triangles")
     })
 }
 

@@ -257,7 +257,7 @@ impl Mesh {
             None => pc,
         };
         self.make_room(new_triangles, 1, watch);
-        let m = self.push_vertex(p, [a, b]);
+        let m = self.push_vertex(p, [a, b], u);
         run.lepp_star += self.split_terminal(u, e, v, m, [pc, pa, pb, p], pd).first_splits;
         Ok(())
     }

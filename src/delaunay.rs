@@ -100,7 +100,7 @@ impl Mesh {
         }
         let (c, a, b) = self.corners(t, e);
         let pd = pair.map_or([0.0; 2], |(v, f)| self.vertex(self.triangle(v)[f]));
-        let m = self.push_vertex(p, [a, b]);
+        let m = self.push_vertex(p, [a, b], t);
         let split = self.split_terminal(t, e, pair, m, [self.vertex(c), self.vertex(a), self.vertex(b), p], pd);
         ins.changed.clear();
         ins.changed.extend([t, split.u2]);
@@ -146,7 +146,7 @@ impl Mesh {
     /// Splits `t(a, b, c)` at the interior point `p` into `(a, b, p)` (keeps
     /// index `t`), `(b, c, p)` and `(c, a, p)` (appended), then flips.
     fn split_in_three(&mut self, t: u32, p: [f64; 2], parents: [u32; 2], ins: &mut Inserter) -> u32 {
-        let m = self.push_vertex(p, parents);
+        let m = self.push_vertex(p, parents, t);
         let (t2, t3) = self.split_in_three_at(t, m);
         ins.changed.clear();
         ins.changed.extend([t, t2, t3]);

@@ -636,6 +636,8 @@ impl Mesh {
     /// Final statistics; bookkeeping reset (see [`Mesh::refine_quality`]).
     fn finish_quality(&mut self, r: &mut Refiner) {
         self.start_refinement();
+        // Flips cannot be undone: this mesh is the coarsest from now on.
+        self.reset_history();
         // The extreme triangles by the cosines of their smallest and largest
         // angles (law of cosines); the angles themselves only for those two.
         let (mut lo, mut hi) = ((f64::NEG_INFINITY, NONE), (f64::INFINITY, NONE));

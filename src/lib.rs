@@ -21,6 +21,7 @@
 pub mod bisection;
 pub mod budget;
 pub mod cdt;
+pub mod coarsening;
 pub mod delaunay;
 pub mod error;
 pub mod formats;
@@ -38,7 +39,8 @@ pub mod quality;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};
+pub use coarsening::CoarsenStats;
 pub use error::{MeshError, PslgError};
 pub use lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
-pub use mesh::{Mesh, NONE};
+pub use mesh::{CoarsenMaps, Mesh, NONE};
 pub use pslg::{Pslg, Region};

@@ -2,7 +2,8 @@
 //! and manifold fault is found in O(n) (an open-addressing edge table) and
 //! reported in the caller's numbering.
 
-use super::{Mesh, Tri, MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT, NONE};
+use super::history::History;
+use super::{CoarsenMaps, Mesh, Tri, MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT, NONE};
 use crate::error::MeshError;
 use crate::geometry::EDGE_CORNERS;
 use crate::predicates::orient2d;
@@ -55,6 +56,9 @@ impl Mesh {
         Ok(Mesh {
             vertex_base: vertices.len() as u32,
             triangle_base: triangles.len() as u32,
+            history: History::new(vertices.len()),
+            coarsen_marks: Vec::new(),
+            coarsened: CoarsenMaps::sized(vertices.len(), triangles.len()),
             vertices,
             tris: triangles.iter().zip(neighbors).map(|(&v, n)| Tri::new(v, n)).collect(),
             marks: Vec::new(),
@@ -79,6 +83,9 @@ impl Mesh {
         Ok(Mesh {
             vertex_base: vertices.len() as u32,
             triangle_base: triangles.len() as u32,
+            history: History::new(vertices.len()),
+            coarsen_marks: Vec::new(),
+            coarsened: CoarsenMaps::sized(vertices.len(), triangles.len()),
             vertices,
             tris: triangles.into_iter().zip(neighbors).map(|(v, n)| Tri::new(v, n)).collect(),
             marks: Vec::new(),

@@ -15,12 +15,16 @@
 //! mesh keep their indices and parents are cheap to record.
 
 mod build;
+mod history;
 mod topology;
 mod verify;
 
 use crate::geometry::EDGE_CORNERS;
 
 pub(crate) use build::check_vertices;
+pub use history::CoarsenMaps;
+use history::History;
+pub(crate) use history::{BirthStar, FLAG_COARSEN};
 pub(crate) use topology::{lepp_step, LeppStep};
 pub use verify::VerifyError;
 
@@ -117,6 +121,12 @@ pub struct Mesh {
     /// Area bound per region id (from a PSLG's region list), sorted by id;
     /// quality refinement splits triangles of that region above it.
     pub(in crate::mesh) region_area: Vec<(i32, f64)>,
+    /// What coarsening needs to undo the bisections (mesh/history.rs).
+    pub(in crate::mesh) history: History,
+    /// Pending coarsening marks, each triangle once (its FLAG_COARSEN bit).
+    pub(in crate::mesh) coarsen_marks: Vec<u32>,
+    /// The maps of the last coarsen call (identity before any).
+    pub(in crate::mesh) coarsened: CoarsenMaps,
 }
 
 impl Mesh {

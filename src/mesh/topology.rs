@@ -6,7 +6,8 @@
 //! `cdt`, `marking`) decide what to change and call these. The one Lepp walk
 //! (thesis Def. 3.6) lives here too, as a single step all walks share.
 
-use super::{Mesh, Tri, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use super::history::{ROT_MASK, ROT_SHIFT};
+use super::{CoarsenMaps, Mesh, Tri, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
 use crate::geometry::{self, EDGE_CORNERS};
 
 /// One step of the Lepp walk from a triangle `u`.
@@ -89,8 +90,17 @@ impl Mesh {
         e
     }
 
-    /// Resets the parent records: the current mesh becomes "the previous mesh".
+    /// Resets the parent records: the current mesh becomes "the previous
+    /// mesh". A refinement also drops the pending coarsening marks (their
+    /// triangles are about to change) and the maps of the last coarsen call.
     pub(crate) fn start_refinement(&mut self) {
+        self.reset_parents();
+        self.clear_coarsen_marks();
+        self.coarsened = CoarsenMaps::identity(self);
+    }
+
+    /// Every triangle and vertex is its own parent.
+    pub(crate) fn reset_parents(&mut self) {
         self.triangle_base = self.tris.len() as u32;
         self.vertex_base = self.vertices.len() as u32;
         self.new_triangle_parents.clear();
@@ -107,6 +117,7 @@ impl Mesh {
         if self.vertices.capacity() - self.vertices.len() < verts {
             self.vertices.reserve_exact(verts);
             self.new_vertex_parents.reserve_exact(verts);
+            self.history.births.reserve_exact(verts);
         }
     }
 
@@ -131,14 +142,17 @@ impl Mesh {
             let extra = more(self.vertices.len(), verts, room_v);
             self.vertices.reserve_exact(extra);
             self.new_vertex_parents.reserve_exact(extra);
+            self.history.births.reserve_exact(extra);
         }
     }
 
-    /// Appends vertex `p`, born on the edge `parents`.
+    /// Appends vertex `p`, born on the edge `parents`, a corner of triangle
+    /// `tri` once the caller has split it (its history record).
     #[inline]
-    pub(crate) fn push_vertex(&mut self, p: [f64; 2], parents: [u32; 2]) -> u32 {
+    pub(crate) fn push_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32 {
         let m = self.vertices.len() as u32;
         self.vertices.push(p);
+        self.history.push(tri);
         self.new_vertex_parents.push([parents[0].min(parents[1]), parents[0].max(parents[1])]);
         m
     }
@@ -211,12 +225,14 @@ impl Mesh {
         // The corners are at hand: fill the children's longest-edge cache
         // now rather than fetch the vertices again on a later visit.
         let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
+        // The history of the split (mesh/history.rs): the kept child holds
+        // the parent's rotation, the appended one the parent's own such bits.
         self.tris[ti] = Tri {
             v: [c, a, m],
             n: [NONE, t2, n_ca],
             mk: [m_ab, 0, m_ca],
             region: old.region,
-            flags: l1,
+            flags: l1 | (E as u8) << ROT_SHIFT,
             constrained: c_ab | c_ca << 2,
         };
         self.tris.push(Tri {
@@ -224,9 +240,11 @@ impl Mesh {
             n: [NONE, n_bc, t],
             mk: [m_ab, m_bc, 0],
             region: old.region,
-            flags: l2,
+            flags: l2 | (old.flags & ROT_MASK),
             constrained: c_ab | c_bc << 1,
         });
+        // b left t for t2.
+        self.history.set_tri(b, t2);
         self.new_triangle_parents.push(parent);
         if n_bc != NONE {
             let j = self.shared_edge(n_bc, t);
@@ -241,6 +259,7 @@ impl Mesh {
         let old = self.tris[t as usize];
         let [a, b, c] = old.v;
         let (t2, t3) = (self.tris.len() as u32, self.tris.len() as u32 + 1);
+        self.history.stale = true;
         let bit = |k: usize| ((old.constrained >> k) & 1) << 2;
         let child = |v: [u32; 3], n: [u32; 3], k: usize, flags: u8| Tri {
             v,
@@ -268,6 +287,7 @@ impl Mesh {
         let u = self.tris[t as usize].n[i];
         let j = self.shared_edge(u, t);
         let (tt, uu) = (self.tris[t as usize], self.tris[u as usize]);
+        self.history.stale = true;
         let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
         let (a, b, c, d) = (tt.v[i], tt.v[i1], tt.v[i2], uu.v[j]);
         debug_assert_eq!((uu.v[j1], uu.v[j2]), (c, b));
@@ -299,7 +319,7 @@ impl Mesh {
 
     /// Makes `n`'s link to `old` point to `new` (nothing for a boundary).
     #[inline]
-    fn relink(&mut self, n: u32, old: u32, new: u32) {
+    pub(in crate::mesh) fn relink(&mut self, n: u32, old: u32, new: u32) {
         if n != NONE {
             let k = self.shared_edge(n, old);
             self.tris[n as usize].n[k] = new;

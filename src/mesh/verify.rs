@@ -1,7 +1,7 @@
 //! The invariants of a mesh, checked: [`Mesh::verify`].
 
 use super::build::{undirected, EdgeTable};
-use super::{Mesh, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use super::{Mesh, FLAG_COARSEN, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
 use crate::geometry::EDGE_CORNERS;
 use crate::predicates::orient2d;
 
@@ -30,6 +30,16 @@ impl Mesh {
         if flagged != self.marks.len() || !listed {
             return fail(format!("mark list ({} entries) and mark flags ({flagged}) disagree", self.marks.len()));
         }
+        let flagged = self.tris.iter().filter(|r| r.flags & FLAG_COARSEN != 0).count();
+        let listed =
+            self.coarsen_marks.iter().all(|&t| (t as usize) < n && self.tris[t as usize].flags & FLAG_COARSEN != 0);
+        if flagged != self.coarsen_marks.len() || !listed {
+            return fail(format!(
+                "coarsening mark list ({} entries) and flags ({flagged}) disagree",
+                self.coarsen_marks.len()
+            ));
+        }
+        self.verify_history()?;
         if self.new_triangle_parents.len() + self.triangle_base as usize != n {
             return fail("triangle parent records do not match the triangle count".into());
         }
@@ -70,6 +80,39 @@ impl Mesh {
             if p[0] as usize >= v || p[1] as usize >= v {
                 return fail(format!("vertex {v}: parents {p:?} are not older vertices"));
             }
+        }
+        Ok(())
+    }
+
+    /// One record per refined vertex, each naming a triangle with that
+    /// vertex as a corner; birth stamps distinct and within the clock.
+    fn verify_history(&self) -> Result<(), VerifyError> {
+        let h = &self.history;
+        if h.base as usize + h.births.len() != self.vertices.len() {
+            return Err(VerifyError(format!(
+                "history: {} coarse vertices and {} records, but {} vertices",
+                h.base,
+                h.births.len(),
+                self.vertices.len()
+            )));
+        }
+        if h.stale {
+            return Ok(());
+        }
+        let mut stamps = Vec::with_capacity(h.births.len());
+        for (i, b) in h.births.iter().enumerate() {
+            let v = h.base + i as u32;
+            if !self.tris.get(b.tri as usize).is_some_and(|r| r.v.contains(&v)) {
+                return Err(VerifyError(format!("history: vertex {v} names triangle {} without it", b.tri)));
+            }
+            if b.stamp == 0 || b.stamp > h.clock {
+                return Err(VerifyError(format!("history: vertex {v} has stamp {} (clock {})", b.stamp, h.clock)));
+            }
+            stamps.push(b.stamp);
+        }
+        stamps.sort_unstable();
+        if stamps.windows(2).any(|w| w[0] == w[1]) {
+            return Err(VerifyError("history: two vertices share a birth stamp".into()));
         }
         Ok(())
     }

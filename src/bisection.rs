@@ -146,6 +146,7 @@ impl Mesh {
         stats.bisections = self.num_triangles() - self.previous_num_triangles();
         stats.new_vertices = self.num_vertices() - self.previous_num_vertices();
         stats.max_lepp_length = run.max_depth;
+        self.reset_coarsen_maps();
         if stats.processed > 0 {
             stats.avg_lepp_star = lepp_star_total as f64 / stats.processed as f64;
         }

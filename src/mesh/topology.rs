@@ -96,6 +96,12 @@ impl Mesh {
     pub(crate) fn start_refinement(&mut self) {
         self.reset_parents();
         self.clear_coarsen_marks();
+        self.reset_coarsen_maps();
+    }
+
+    /// The maps of the last coarsen call become the identity on the mesh as
+    /// it is (a refinement ends with it).
+    pub(crate) fn reset_coarsen_maps(&mut self) {
         self.coarsened = CoarsenMaps::identity(self);
     }
 

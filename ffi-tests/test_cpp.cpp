@@ -218,6 +218,42 @@ void refine_with_stats_and_parents() {
     assert_conforming(m);
 }
 
+void refine_and_coarsen_back() {
+    lepp::Mesh m = grid(4, 1);
+    const auto xy0 = m.vertices();
+    const auto tri0 = m.triangles();
+    const auto nbr0 = m.neighbors();
+    std::vector<double> u(xy0.size() / 2);
+    for (int round = 0; round < 3; round++) {
+        m.mark_by([](const double *xy, lepp::index_t) { return xy[0] + xy[1] < 1.2; });
+        m.refine_fast();
+    }
+    const std::size_t nv = m.num_vertices(), nt = m.num_triangles();
+    const auto xy = m.vertices();
+    std::vector<double> fine(nv);
+    for (std::size_t v = 0; v < nv; v++) fine[v] = 2 * xy[2 * v] - xy[2 * v + 1];
+    // Half of it first, with a lambda; then the rest.
+    m.mark_coarsen_by([](const double *p, lepp::index_t) { return p[0] < 0.5; });
+    assert(m.num_coarsen_marked() > 0);
+    lepp::CoarsenStats s = m.coarsen();
+    assert(s.size == sizeof s && s.complete == 1 && s.triangles_before == nt && s.triangles_after == m.num_triangles());
+    assert(s.vertices_removed > 0 && s.levels >= 1);
+    const auto origin = m.vertex_origins();
+    const auto coarse = m.restrict_p1(fine);
+    for (std::size_t v = 0; v < m.num_vertices(); v++) assert(coarse[v] == fine[std::size_t(origin[v] - 1)]);
+    const auto target = m.triangle_targets();
+    assert(target.size() == nt);
+    for (auto g : target) assert(g >= 1 && std::size_t(g) <= m.num_triangles());
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "P1 field", [&] { m.restrict_p1(std::vector<double>(3)); });
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "triangle index 0", [&] { m.mark_coarsen({0}); });
+    expect_error(LEPP_ERR_CALLBACK, "", [&] { m.mark_coarsen_by([](const double *, lepp::index_t) { return -1; }); });
+    assert(m.num_coarsen_marked() == 0);
+    m.mark_coarsen_all();
+    m.coarsen();
+    assert(m.vertices() == xy0 && m.triangles() == tri0 && m.neighbors() == nbr0);
+    assert_conforming(m);
+}
+
 void quality_and_clone() {
     lepp::Mesh m(SQUARE_XY, SQUARE_TRI, 0);
     lepp::Mesh c = m.clone();
@@ -391,6 +427,7 @@ int main() {
     RUN(errors_throw_with_status_and_message);
     RUN(lambda_callbacks);
     RUN(refine_with_stats_and_parents);
+    RUN(refine_and_coarsen_back);
     RUN(quality_and_clone);
     RUN(one_based_mesh);
 #if defined(LEPP_TEST_EXPORTS)

@@ -119,7 +119,7 @@ contains
 end module lepp_test_support
 
 program test_fortran
-  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_size_t, c_loc, c_funloc
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_size_t, c_loc, c_funloc, c_sizeof
   use lepp
   use lepp_test_support
   implicit none
@@ -135,6 +135,7 @@ program test_fortran
   call budgets()
   call write_files()
   call convex_hull_flag()
+  call coarsen_back()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -252,6 +253,59 @@ contains
     call lepp_mesh_free(m)
     call done('errors_through_stat')
   end subroutine errors_through_stat
+
+  !> Refine near a corner, coarsen the left half (a P1 field restricted), then
+  !> everything: the arrays are the input's again.
+  subroutine coarsen_back()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :), xy0(:, :), u(:), uc(:), got(:, :)
+    integer(c_int32_t), allocatable :: tri0(:, :), origin(:), target(:), got_tri(:, :)
+    type(lepp_coarsen_stats) :: cs
+    integer(c_int), target :: calls
+    integer :: round, v, stat
+    integer(c_size_t) :: nt
+    call grid(4, xy0, tri0)
+    call lepp_mesh_create(m, xy0, tri0)
+    do round = 1, 3
+      call lepp_mesh_mark_near(m, 0.1_c_double, 0.1_c_double, 0.3_c_double)
+      call lepp_mesh_refine(m)
+    end do
+    nt = lepp_mesh_num_triangles(m)
+    call lepp_mesh_get_vertices(m, xy)
+    allocate (u(size(xy, 2)))
+    do v = 1, size(xy, 2)
+      u(v) = linear(xy(1, v), xy(2, v))
+    end do
+    call lepp_mesh_mark_coarsen(m, [0_c_int32_t], stat)
+    call check(stat == LEPP_ERR_INDEX_OUT_OF_RANGE, 'index 0 refused in base 1')
+    calls = 0
+    call lepp_mesh_mark_coarsen_by(m, count_left_half, c_loc(calls))
+    call check(calls == int(nt), 'called once per triangle')
+    call check(lepp_mesh_num_coarsen_marked(m) > 0, 'marked by callback')
+    call lepp_mesh_coarsen(m, cs)
+    call check(cs%size == c_sizeof(cs) .and. cs%complete == 1 .and. cs%triangles_before == nt, 'coarsen stats')
+    call check(cs%triangles_after == lepp_mesh_num_triangles(m) .and. cs%vertices_removed > 0, 'removed')
+    call lepp_mesh_get_vertex_origins(m, origin)
+    call lepp_mesh_get_triangle_targets(m, target)
+    call check(size(target) == nt .and. all(target >= 1) .and. all(target <= cs%triangles_after), 'targets')
+    call lepp_mesh_restrict_p1(m, u(2:), uc, stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'wrong field length')
+    call lepp_mesh_restrict_p1(m, u, uc)
+    call check(all(uc == u(origin)), 'restriction is injection')
+    call lepp_mesh_get_vertices(m, got)
+    do v = 1, size(got, 2)
+      call check(uc(v) == linear(got(1, v), got(2, v)), 'linear field exact')
+    end do
+    call lepp_mesh_mark_coarsen_all(m)
+    call lepp_mesh_coarsen(m)
+    call lepp_mesh_get_vertices(m, got)
+    call lepp_mesh_get_triangles(m, got_tri)
+    call check(all(got == xy0) .and. all(got_tri == tri0), 'back to the input')
+    call lepp_mesh_clear_coarsen_marks(m)
+    call assert_conforming(m)
+    call lepp_mesh_free(m)
+    call done('coarsen_back')
+  end subroutine coarsen_back
 
   subroutine mark_and_refine()
     type(lepp_mesh) :: m

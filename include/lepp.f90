@@ -108,6 +108,13 @@ module lepp
     integer(c_int32_t) :: stop
   end type lepp_refine_stats
 
+  !> What one coarsening did (LeppCoarsenStats); `size` is set by the wrapper.
+  type, bind(c), public :: lepp_coarsen_stats
+    integer(c_size_t) :: size
+    integer(c_size_t) :: marked, vertices_removed, triangles_before, triangles_after, levels
+    integer(c_int32_t) :: complete, stop
+  end type lepp_coarsen_stats
+
   !> Quality of a mesh, VTK vtkMeshQuality definitions (LeppQuality).
   type, bind(c), public :: lepp_quality
     integer(c_size_t) :: size
@@ -199,6 +206,9 @@ module lepp
   public :: lepp_mesh_refine, lepp_mesh_get_triangle_parents, lepp_mesh_get_vertex_parents
   public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error, lepp_mesh_write
   public :: lepp_mesh_from_pslg, lepp_quality_params_default, lepp_mesh_refine_quality
+  public :: lepp_mesh_mark_coarsen, lepp_mesh_mark_coarsen_by, lepp_mesh_mark_coarsen_all
+  public :: lepp_mesh_clear_coarsen_marks, lepp_mesh_num_coarsen_marked, lepp_mesh_coarsen
+  public :: lepp_mesh_get_vertex_origins, lepp_mesh_get_triangle_targets, lepp_mesh_restrict_p1
 
   ! Raw C interfaces (private).
   interface
@@ -375,6 +385,68 @@ module lepp
       real(c_double), value :: x, y, r
       integer(c_int) :: s
     end function c_mark_near
+    function c_mark_coarsen(mesh, t, n) bind(c, name='lepp_mesh_mark_coarsen') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: t(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_mark_coarsen
+    function c_mark_coarsen_by(mesh, fn, user) bind(c, name='lepp_mesh_mark_coarsen_by') result(s)
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user
+      integer(c_int) :: s
+    end function c_mark_coarsen_by
+    function c_mark_coarsen_all(mesh) bind(c, name='lepp_mesh_mark_coarsen_all') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_mark_coarsen_all
+    function c_clear_coarsen_marks(mesh) bind(c, name='lepp_mesh_clear_coarsen_marks') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_clear_coarsen_marks
+    function c_num_coarsen_marked(mesh) bind(c, name='lepp_mesh_num_coarsen_marked') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_coarsen_marked
+    function c_coarsen(mesh, stats) bind(c, name='lepp_mesh_coarsen') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh, stats
+      integer(c_int) :: s
+    end function c_coarsen
+    function c_coarsen_previous_num_triangles(mesh) bind(c, name='lepp_mesh_coarsen_previous_num_triangles') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_coarsen_previous_num_triangles
+    function c_get_vertex_origins(mesh, p, capacity) bind(c, name='lepp_mesh_get_vertex_origins') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: p(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_vertex_origins
+    function c_get_triangle_targets(mesh, p, capacity) bind(c, name='lepp_mesh_get_triangle_targets') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: p(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_triangle_targets
+    function c_restrict_p1(mesh, fine, n_fine, coarse, capacity) bind(c, name='lepp_mesh_restrict_p1') result(s)
+      import :: c_ptr, c_double, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), intent(in) :: fine(*)
+      integer(c_size_t), value :: n_fine
+      real(c_double), intent(out) :: coarse(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_restrict_p1
     function c_clear_marks(mesh) bind(c, name='lepp_mesh_clear_marks') result(s)
       import :: c_ptr, c_int
       type(c_ptr), value :: mesh
@@ -826,6 +898,92 @@ contains
       call finish(c_refine(mesh%ptr, c_null_ptr), mesh%ptr, stat)
     end if
   end subroutine lepp_mesh_refine
+
+  ! -- Coarsening (see lepp_mesh_coarsen in lepp.h) --------------------------------
+
+  !> Marks the listed triangles (mesh's index base) for coarsening. Any invalid index: nothing marked.
+  subroutine lepp_mesh_mark_coarsen(mesh, triangles, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: triangles(:)
+    integer, intent(out), optional :: stat
+    call finish(c_mark_coarsen(mesh%ptr, triangles, int(size(triangles), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_coarsen
+
+  !> As lepp_mesh_mark_by, marking for coarsening.
+  subroutine lepp_mesh_mark_coarsen_by(mesh, fn, user, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    procedure(lepp_mark_fn) :: fn
+    type(c_ptr), intent(in), optional :: user
+    integer, intent(out), optional :: stat
+    type(c_ptr) :: u
+    u = c_null_ptr
+    if (present(user)) u = user
+    call finish(c_mark_coarsen_by(mesh%ptr, c_funloc(fn), u), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_coarsen_by
+
+  subroutine lepp_mesh_mark_coarsen_all(mesh, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer, intent(out), optional :: stat
+    call finish(c_mark_coarsen_all(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_mesh_mark_coarsen_all
+
+  subroutine lepp_mesh_clear_coarsen_marks(mesh, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer, intent(out), optional :: stat
+    call finish(c_clear_coarsen_marks(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_mesh_clear_coarsen_marks
+
+  integer(c_size_t) function lepp_mesh_num_coarsen_marked(mesh) result(n)
+    type(lepp_mesh), intent(in) :: mesh
+    n = c_num_coarsen_marked(mesh%ptr)
+  end function lepp_mesh_num_coarsen_marked
+
+  !> Undoes the bisections the marks allow. With `stats`, also reports what happened.
+  subroutine lepp_mesh_coarsen(mesh, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    type(lepp_coarsen_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      call finish(c_coarsen(mesh%ptr, c_loc(stats)), mesh%ptr, stat)
+    else
+      call finish(c_coarsen(mesh%ptr, c_null_ptr), mesh%ptr, stat)
+    end if
+  end subroutine lepp_mesh_coarsen
+
+  !> origin(nv): each vertex's index in the mesh before the last coarsen.
+  subroutine lepp_mesh_get_vertex_origins(mesh, origin, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: origin(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (origin(n))
+    call finish(c_get_vertex_origins(mesh%ptr, origin, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_vertex_origins
+
+  !> target(nt_before): for each triangle before the last coarsen, the triangle now containing it.
+  subroutine lepp_mesh_get_triangle_targets(mesh, target, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: target(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_coarsen_previous_num_triangles(mesh%ptr)
+    allocate (target(n))
+    call finish(c_get_triangle_targets(mesh%ptr, target, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_triangle_targets
+
+  !> coarse(nv): the P1 field `fine` of the mesh before the last coarsen, by injection.
+  subroutine lepp_mesh_restrict_p1(mesh, fine, coarse, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), intent(in) :: fine(:)
+    real(c_double), allocatable, intent(out) :: coarse(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (coarse(n))
+    call finish(c_restrict_p1(mesh%ptr, fine, int(size(fine), c_size_t), coarse, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_restrict_p1
 
   !> parent(nt): the triangle of the mesh before the last refine containing each one.
   subroutine lepp_mesh_get_triangle_parents(mesh, parent, stat)

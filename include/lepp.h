@@ -484,6 +484,51 @@ typedef struct LeppBudget {
 } LeppBudget;
 
 /**
+ * What one `lepp_mesh_coarsen()` did. Set `size = sizeof(LeppCoarsenStats)`
+ * before the call; the protocol is that of `LeppRefineStats` (lepp writes at
+ * most `size` bytes and sets `size` to what it wrote; a smaller `size` than
+ * this first layout is refused with `LEPP_ERR_INVALID_ARGUMENT` and nothing
+ * is coarsened; fields are only ever appended).
+ */
+typedef struct LeppCoarsenStats {
+  /**
+   * In: `sizeof(LeppCoarsenStats)`. Out: bytes written.
+   */
+  size_t size;
+  /**
+   * Distinct triangles marked for coarsening at the start of the call.
+   */
+  size_t marked;
+  /**
+   * Refined vertices removed (each merged its four children into two
+   * triangles, or its two into one on the boundary).
+   */
+  size_t vertices_removed;
+  /**
+   * Triangles before the call.
+   */
+  size_t triangles_before;
+  /**
+   * Triangles after the call.
+   */
+  size_t triangles_after;
+  /**
+   * Levels undone: rounds of the fixpoint that removed a vertex.
+   */
+  size_t levels;
+  /**
+   * 1 if the call ran to the end; 0 if the time limit or the progress
+   * callback of the `LeppBudget` stopped it (`stop` says which). The mesh
+   * is conforming either way.
+   */
+  int32_t complete;
+  /**
+   * `LEPP_STOP_FINISHED`, `LEPP_STOP_TIME_LIMIT` or `LEPP_STOP_CANCELLED`.
+   */
+  int32_t stop;
+} LeppCoarsenStats;
+
+/**
  * What `lepp_mesh_refine_quality()` aims for and its limits. Always start
  * from `lepp_quality_params_default()`, which sets `size` and every field,
  * then change what you need. A `size` smaller than this layout is refused
@@ -955,6 +1000,135 @@ enum LeppStatus lepp_mesh_get_triangle_parents(const struct LeppMesh *mesh,
 enum LeppStatus lepp_mesh_get_vertex_parents(const struct LeppMesh *mesh,
                                              lepp_index_t *ab,
                                              size_t capacity);
+
+/**
+ * Marks the `n` listed triangles (indices in the handle's base) for the next
+ * `lepp_mesh_coarsen()`. Marks accumulate over calls and duplicates are
+ * fine. If any index is invalid, nothing is marked
+ * (`LEPP_ERR_INDEX_OUT_OF_RANGE`, the message names the entry and the index).
+ */
+enum LeppStatus lepp_mesh_mark_coarsen(struct LeppMesh *mesh,
+                                       const lepp_index_t *triangles,
+                                       size_t n);
+
+/**
+ * Calls `callback` once per triangle, in index order, and marks for
+ * coarsening those for which it returns a positive value (as
+ * `lepp_mesh_mark_by()`; see `LeppMarkFn`). A negative return stops the
+ * call: nothing is marked and `LEPP_ERR_CALLBACK` is returned.
+ */
+enum LeppStatus lepp_mesh_mark_coarsen_by(struct LeppMesh *mesh, LeppMarkFn callback, void *user);
+
+/**
+ * Marks every triangle for coarsening: the next `lepp_mesh_coarsen()` undoes
+ * every bisection it can, back to the coarsest mesh.
+ */
+enum LeppStatus lepp_mesh_mark_coarsen_all(struct LeppMesh *mesh);
+
+/**
+ * Drops all pending coarsening marks.
+ */
+enum LeppStatus lepp_mesh_clear_coarsen_marks(struct LeppMesh *mesh);
+
+/**
+ * Number of distinct triangles currently marked for coarsening (0 if `mesh`
+ * is NULL).
+ */
+size_t lepp_mesh_num_coarsen_marked(const struct LeppMesh *mesh);
+
+/**
+ * Undoes Lepp-Bisection where the marks allow it, and consumes the marks.
+ *
+ * Every vertex `lepp_mesh_refine()` inserted is the midpoint of a terminal
+ * edge, born with four triangles around it (two on the boundary). Such a
+ * vertex is removed when its triangles are still exactly those children and
+ * all of them are marked: they are merged back into the triangle(s) they were
+ * split from, exactly as they were (corners in their order, neighbours, edge
+ * and triangle markers), and the merged triangles count as marked, so one
+ * call goes back as many levels as the marks allow. The mesh stays
+ * conforming. Vertices of the coarsest mesh (the input of the first
+ * refinement, or the mesh the last `lepp_mesh_refine_quality()` left) are
+ * never removed. A vertex is also kept when its removal would lose a marker
+ * set since its birth (the two halves of its edge carry different markers,
+ * or its children on one side different triangle markers).
+ *
+ * The result depends only on the mesh and the set of marks (the output
+ * arrays are bit-identical for any order or repetition of the marks).
+ * Triangles and vertices below the new counts keep their indices; the ones
+ * above move, in index order, into the freed indices, in index order. So
+ * refining and then coarsening everything gives back the earlier arrays
+ * exactly, and the cost is proportional to the triangles removed, not to the
+ * mesh.
+ *
+ * Afterwards `lepp_mesh_get_vertex_origins()` and
+ * `lepp_mesh_get_triangle_targets()` map the previous mesh to the new one;
+ * the parent records (`lepp_mesh_get_triangle_parents()`, ...) are reset
+ * (every triangle and vertex its own parent), and pending refinement marks
+ * are dropped. A refine call drops pending coarsening marks and resets the
+ * maps to the identity.
+ *
+ * `stats` may be NULL; otherwise set `stats->size = sizeof(LeppCoarsenStats)`.
+ */
+enum LeppStatus lepp_mesh_coarsen(struct LeppMesh *mesh, struct LeppCoarsenStats *stats);
+
+/**
+ * `lepp_mesh_coarsen()` within `budget` (NULL: no limits; see `LeppBudget`).
+ * Its time limit and progress callback (asked every `progress_interval`
+ * removals) can stop the call between two merges: it returns `LEPP_OK` with
+ * a conforming, partly coarsened mesh, `stats->complete = 0`, and
+ * `stats->stop` naming the limit. The size limits never stop a coarsening.
+ */
+enum LeppStatus lepp_mesh_coarsen_with_budget(struct LeppMesh *mesh,
+                                              const struct LeppBudget *budget,
+                                              struct LeppCoarsenStats *stats);
+
+/**
+ * Number of vertices of the mesh before the last `lepp_mesh_coarsen()` (the
+ * current number before any, or after a refinement; 0 if `mesh` is NULL).
+ */
+size_t lepp_mesh_coarsen_previous_num_vertices(const struct LeppMesh *mesh);
+
+/**
+ * Number of triangles of the mesh before the last `lepp_mesh_coarsen()` (the
+ * current number before any, or after a refinement; 0 if `mesh` is NULL).
+ */
+size_t lepp_mesh_coarsen_previous_num_triangles(const struct LeppMesh *mesh);
+
+/**
+ * Copies into `origin` (`capacity` indices, the handle's base) the index in
+ * the mesh before the last `lepp_mesh_coarsen()` of each vertex of the mesh
+ * now: a P1 field is carried to the coarser mesh by `u_new[v] =
+ * u_old[origin[v]]` (see `lepp_mesh_restrict_p1()`). `capacity` counts
+ * vertices and must be at least `lepp_mesh_num_vertices()`.
+ */
+enum LeppStatus lepp_mesh_get_vertex_origins(const struct LeppMesh *mesh,
+                                             lepp_index_t *origin,
+                                             size_t capacity);
+
+/**
+ * Copies into `target` (`capacity` indices, the handle's base), for each
+ * triangle of the mesh before the last `lepp_mesh_coarsen()`, the triangle
+ * of the mesh now that contains it (cell data: `c_new[target[t]]` gathers
+ * `c_old[t]`). `capacity` counts triangles and must be at least
+ * `lepp_mesh_coarsen_previous_num_triangles()`.
+ */
+enum LeppStatus lepp_mesh_get_triangle_targets(const struct LeppMesh *mesh,
+                                               lepp_index_t *target,
+                                               size_t capacity);
+
+/**
+ * Restricts a P1 field (one value per vertex) of the mesh before the last
+ * `lepp_mesh_coarsen()` to the mesh now, by injection: `coarse[v] =
+ * fine[origin[v]]`. `n_fine` must equal
+ * `lepp_mesh_coarsen_previous_num_vertices()` (`LEPP_ERR_INVALID_ARGUMENT`),
+ * `capacity` (doubles) at least `lepp_mesh_num_vertices()`. `fine` and
+ * `coarse` must not overlap.
+ */
+enum LeppStatus lepp_mesh_restrict_p1(const struct LeppMesh *mesh,
+                                      const double *fine,
+                                      size_t n_fine,
+                                      double *coarse,
+                                      size_t capacity);
 
 /**
  * Creates the constrained Delaunay triangulation of a planar straight-line

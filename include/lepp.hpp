@@ -52,6 +52,7 @@ namespace lepp {
 using index_t = lepp_index_t;
 using Status = LeppStatus;
 using RefineStats = LeppRefineStats;
+using CoarsenStats = LeppCoarsenStats;
 using Quality = LeppQuality;
 using QualityParams = LeppQualityParams;
 using QualityStats = LeppQualityStats;
@@ -322,6 +323,72 @@ public:
         s.size = sizeof s;
         with_progress(b, progress, [&](const Budget &with) { return lepp_mesh_refine_with_budget(mesh_, &with, &s); });
         return s;
+    }
+
+    // -- Coarsening (see lepp_mesh_coarsen)
+
+    void mark_coarsen(const index_t *triangles, std::size_t n) { check(lepp_mesh_mark_coarsen(mesh_, triangles, n)); }
+    void mark_coarsen(const std::vector<index_t> &triangles) { mark_coarsen(triangles.data(), triangles.size()); }
+    void mark_coarsen(std::initializer_list<index_t> triangles) { mark_coarsen(triangles.begin(), triangles.size()); }
+
+    /// As mark_by(), marking for coarsening.
+    template <class F>
+    void mark_coarsen_by(F &&f) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+        } ctx{&f, nullptr};
+        LeppMarkFn trampoline = [](const double *xy, lepp_index_t t, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            try {
+                return static_cast<int>((*c->f)(xy, t));
+            } catch (...) {
+                c->error = std::current_exception();
+                return -1;
+            }
+        };
+        Status s = lepp_mesh_mark_coarsen_by(mesh_, trampoline, &ctx);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(s);
+    }
+
+    void mark_coarsen_all() { check(lepp_mesh_mark_coarsen_all(mesh_)); }
+    void clear_coarsen_marks() { check(lepp_mesh_clear_coarsen_marks(mesh_)); }
+    std::size_t num_coarsen_marked() const noexcept { return lepp_mesh_num_coarsen_marked(mesh_); }
+
+    /// Undoes the bisections the marks allow (see lepp_mesh_coarsen).
+    CoarsenStats coarsen() {
+        CoarsenStats s{};
+        s.size = sizeof s;
+        check(lepp_mesh_coarsen(mesh_, &s));
+        return s;
+    }
+
+    /// coarsen() within `b`, calling `progress(const Progress &)` every
+    /// `b.progress_interval` removals: a false result stops it.
+    template <class F>
+    CoarsenStats coarsen(Budget b, F &&progress) {
+        CoarsenStats s{};
+        s.size = sizeof s;
+        with_progress(b, progress, [&](const Budget &with) { return lepp_mesh_coarsen_with_budget(mesh_, &with, &s); });
+        return s;
+    }
+
+    /// 1 per vertex: its index in the mesh before the last coarsen().
+    std::vector<index_t> vertex_origins() const {
+        return fill<index_t>(num_vertices(), [&](index_t *p) { check(lepp_mesh_get_vertex_origins(mesh_, p, num_vertices())); });
+    }
+    /// 1 per triangle of the mesh before the last coarsen(): the triangle now containing it.
+    std::vector<index_t> triangle_targets() const {
+        std::size_t n = lepp_mesh_coarsen_previous_num_triangles(mesh_);
+        return fill<index_t>(n, [&](index_t *p) { check(lepp_mesh_get_triangle_targets(mesh_, p, n)); });
+    }
+    /// A P1 field of the mesh before the last coarsen() on the mesh now.
+    std::vector<double> restrict_p1(const std::vector<double> &fine) const {
+        return fill<double>(num_vertices(), [&](double *p) {
+            check(lepp_mesh_restrict_p1(mesh_, fine.data(), fine.size(), p, num_vertices()));
+        });
     }
 
     /// Lepp-Delaunay quality refinement (see lepp_mesh_refine_quality). Bad

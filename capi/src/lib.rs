@@ -36,6 +36,7 @@ mod handle; // LeppMesh and the checks of a handle
 mod mesh; // creation, copies, reading the arrays, markers
 
 mod bisection; // marking, Lepp-Bisection, parent records
+mod coarsening; // coarsening marks, lepp_mesh_coarsen, its maps
 mod lepp_delaunay; // PSLG meshes, quality refinement
 mod quality; // lepp_mesh_quality
 
@@ -60,6 +61,6 @@ mod tests;
 #[cfg(feature = "test-exports")]
 pub use self::test_exports::*;
 pub use self::{
-    bisection::*, boundary::*, files::*, handle::*, lepp_delaunay::*, mesh::*, quality::*, status::*, types::*,
-    verify::*, version::*,
+    bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, quality::*, status::*,
+    types::*, verify::*, version::*,
 };

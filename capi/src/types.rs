@@ -316,3 +316,32 @@ pub struct LeppBudget {
     /// clock); 0 = 1024.
     pub progress_interval: usize,
 }
+
+/// What one `lepp_mesh_coarsen()` did. Set `size = sizeof(LeppCoarsenStats)`
+/// before the call; the protocol is that of `LeppRefineStats` (lepp writes at
+/// most `size` bytes and sets `size` to what it wrote; a smaller `size` than
+/// this first layout is refused with `LEPP_ERR_INVALID_ARGUMENT` and nothing
+/// is coarsened; fields are only ever appended).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppCoarsenStats {
+    /// In: `sizeof(LeppCoarsenStats)`. Out: bytes written.
+    pub size: usize,
+    /// Distinct triangles marked for coarsening at the start of the call.
+    pub marked: usize,
+    /// Refined vertices removed (each merged its four children into two
+    /// triangles, or its two into one on the boundary).
+    pub vertices_removed: usize,
+    /// Triangles before the call.
+    pub triangles_before: usize,
+    /// Triangles after the call.
+    pub triangles_after: usize,
+    /// Levels undone: rounds of the fixpoint that removed a vertex.
+    pub levels: usize,
+    /// 1 if the call ran to the end; 0 if the time limit or the progress
+    /// callback of the `LeppBudget` stopped it (`stop` says which). The mesh
+    /// is conforming either way.
+    pub complete: i32,
+    /// `LEPP_STOP_FINISHED`, `LEPP_STOP_TIME_LIMIT` or `LEPP_STOP_CANCELLED`.
+    pub stop: i32,
+}

@@ -3,7 +3,7 @@
 
 use super::boundary::{fail, Res};
 use super::status::LeppStatus;
-use super::types::{LeppBudget, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats};
+use super::types::{LeppBudget, LeppCoarsenStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats};
 
 /// A struct whose first field is `size_t size` and which only ever grows by
 /// appending fields. A caller compiled against an older header passes the
@@ -22,6 +22,7 @@ impl Versioned for LeppQualityStats {
     const OLDER_SIZES: &'static [usize] = &[std::mem::offset_of!(LeppQualityStats, stop)];
 }
 impl Versioned for LeppQuality {}
+impl Versioned for LeppCoarsenStats {}
 // Never grows: `lepp_quality_params_default()` writes it whole, and cannot know
 // the size an older caller allocated. New parameters get new arguments.
 impl Versioned for LeppQualityParams {}

@@ -305,6 +305,15 @@ fn c_api() {
     assert_passed(&out, if cfg!(feature = "test-exports") { 26 } else { 25 });
 }
 
+/// Coarsening through the C ABI (ffi-tests/test_coarsen.c).
+#[test]
+fn c_coarsen() {
+    let Some(cc) = compiler("CC", "cc", "C coarsening tests") else { return };
+    let flags = [C_FLAGS, &test_exports("test_coarsen.c")].concat();
+    let out = build_and_run(&cc, &flags, &["ffi-tests/test_coarsen.c"], &[], "test_coarsen");
+    assert_passed(&out, if cfg!(feature = "test-exports") { 5 } else { 4 });
+}
+
 #[test]
 fn c_pslg() {
     let Some(cc) = compiler("CC", "cc", "C Lepp-Delaunay tests") else { return };

@@ -341,6 +341,16 @@ fn c_example_refine_front() {
 /// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
 /// the single-threaded run), 4 threads reading one handle, 4 threads making
 /// failing const calls on one handle. -O1: the estimator is the test's own C.
+/// The moving front of examples-c/moving_front.c: refine ahead, coarsen
+/// behind, a linear field exact both ways, the mesh size bounded.
+#[test]
+fn c_example_moving_front() {
+    let Some(cc) = compiler("CC", "cc", "C example moving_front") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["examples-c/moving_front.c"], &["-O2"], "moving_front");
+    assert!(out.lines().last().unwrap_or("").ends_with(": ok"), "{out}");
+    assert_eq!(out.lines().count(), 202, "{out}");
+}
+
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };

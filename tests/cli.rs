@@ -452,3 +452,45 @@ fn progress_on_a_terminal() {
     // (The terminal turns each \n into \r\n; a progress line starts with \r.)
     assert!(!out.contains("\rround 1/2"), "--quiet: {out:?}");
 }
+
+#[test]
+fn coarsen_undoes_refinement() {
+    let d = tmp("coarsen");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "-a", "0.01", "-o", &p(&d, "in.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let input = std::fs::read_to_string(d.join("in.ele")).unwrap();
+    let o = lepp(&[
+        "coarsen",
+        &p(&d, "in.node"),
+        "--near",
+        "0.2,0.2,0.1",
+        "--rounds",
+        "4",
+        "--all",
+        "-o",
+        &p(&d, "back.node"),
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(out.contains("refined: 4 rounds") && out.contains("coarsened:") && out.contains("levels"), "{out}");
+    assert_eq!(std::fs::read_to_string(d.join("back.ele")).unwrap(), input, "coarsen --all gives back the input");
+    let o = lepp(&[
+        "coarsen",
+        &p(&d, "in.node"),
+        "--near",
+        "0.2,0.2,0.1",
+        "--rounds",
+        "3",
+        "--outside",
+        "0.2,0.2,0.05",
+        "-o",
+        &p(&d, "part.svg"),
+    ]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    for bad in
+        [&["coarsen", "x.node", "--all", "-o", "y.svg"][..], &["coarsen", "x.node", "--near", "0,0,1", "-o", "y.svg"]]
+    {
+        assert_eq!(lepp(bad).status.code(), Some(2), "{bad:?}");
+    }
+}

@@ -385,3 +385,60 @@ pub fn report(mesh: &Mesh) -> String {
     }
     o
 }
+
+/// `X,Y,R` with finite X, Y and R >= 0.
+fn circle(flag: &str, value: &str) -> Result<([f64; 2], f64), CliError> {
+    let v: Vec<f64> = value.split(',').map(|w| number(flag, w.trim())).collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [x, y, r] if x.is_finite() && y.is_finite() && *r >= 0.0 => Ok(([*x, *y], *r)),
+        _ => Err(CliError::Usage(format!("{flag} {value}: expected X,Y,R with R >= 0"))),
+    }
+}
+
+/// `lepp coarsen`: refine near a point, then coarsen away from another (the
+/// history of the refinement lives in memory, not in mesh files).
+pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
+    let with_value = ["--near", "--rounds", "--outside", "-o", "--colour"];
+    let inp = checked(args, &["--all"], &with_value)?;
+    let out = output(args)?;
+    let colour = colour(args, false)?;
+    let Some(near) = option(args, "--near")? else {
+        return Err(CliError::Usage("give --near X,Y,R (where to refine first)".into()));
+    };
+    let (p, r) = circle("--near", near)?;
+    let rounds: usize = match option(args, "--rounds")? {
+        Some(k) => number("--rounds", k)?,
+        None => 1,
+    };
+    if rounds == 0 || rounds > 64 {
+        return Err(CliError::Usage(format!("--rounds {rounds}: expected 1..64")));
+    }
+    let outside = option(args, "--outside")?.map(|o| circle("--outside", o)).transpose()?;
+    let all = args.contains(&"--all");
+    if outside.is_some() == all {
+        return Err(CliError::Usage("give one of --outside X,Y,R or --all (what to coarsen)".into()));
+    }
+    let (mut mesh, _) = read_mesh(inp)?;
+    let input = (mesh.num_vertices(), mesh.num_triangles());
+    for _ in 0..rounds {
+        mesh.mark_near(p, r);
+        mesh.refine();
+    }
+    println!("refined: {} rounds near {near}, {} -> {} triangles", rounds, input.1, mesh.num_triangles());
+    match outside {
+        Some((q, s)) => mesh.mark_coarsen_where(|_, t| t.iter().all(|c| (c[0] - q[0]).hypot(c[1] - q[1]) > s)),
+        None => mesh.mark_coarsen_all(),
+    }
+    let st = mesh.coarsen();
+    println!(
+        "coarsened: {} marked, {} vertices removed, {} levels, {} -> {} triangles, min angle {:.2} degrees",
+        st.marked,
+        st.vertices_removed,
+        st.levels,
+        st.triangles_before,
+        st.triangles_after,
+        mesh.statistics().quality.min_angle.min
+    );
+    print_written(&write_mesh(&mesh, out, colour)?);
+    Ok(())
+}

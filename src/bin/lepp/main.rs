@@ -3,6 +3,7 @@
 //! ```text
 //! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
+//! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT
 //! lepp quality FILE
 //! ```
 //!
@@ -53,6 +54,16 @@ usage:
                     input mesh, from the areas of the parents, pale yellow to
                     dark blue)
       --quiet       no progress bar
+  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--colour C]
+      Refinement undone. The history that coarsening needs lives in memory,
+      not in mesh files, so the mesh read (any format lepp refine reads) is
+      the coarsest: it is refined first (--near, --rounds, as for lepp
+      refine), then the triangles wholly outside the circle --outside (or
+      all of them, --all) are marked for coarsening and every refined vertex
+      whose triangles are all marked and are still its birth children is
+      removed, as many levels as the marks allow. Prints both steps.
+      -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      --colour C    SVG fill: angle (default) or region
   lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele), a gmsh .msh or a VTK
       .vtk/.vtu: min/max/mean of the VTK measures, R_T, R_QE, histograms of
@@ -67,6 +78,7 @@ fn main() -> ExitCode {
     cli::main("lepp", USAGE, |words| match words {
         ["mesh", rest @ ..] => commands::mesh(rest),
         ["refine", rest @ ..] => commands::refine(rest),
+        ["coarsen", rest @ ..] => commands::coarsen(rest),
         ["quality", rest @ ..] => commands::quality(rest),
         [moved @ ("demo" | "paper" | "bench"), ..] => {
             let program = if *moved == "demo" { "lepp-demo" } else { "lepp-report" };

@@ -4,6 +4,12 @@
 //! step: no panic, the mesh verifies, a refused mark changes nothing, the area
 //! is kept, the stats match the growth, the result does not depend on the
 //! order of the marks, and no angle drops below half the input's smallest.
+//! Coarsening is interleaved with it and checked against a shadow model (the
+//! coarsest mesh: the input, or what the last quality refinement left):
+//! every call verifies, keeps the area and the coarsest mesh's vertices, its
+//! maps agree with the geometry and its numbering depends only on the set of
+//! marks; coarsening everything gives the coarsest mesh back exactly; a
+//! refused coarsening mark (an index out of range) changes nothing.
 
 #![no_main]
 
@@ -26,6 +32,14 @@ enum Op {
     /// Refine the marks in reverse order on a copy: the same mesh must come out.
     RefineBothOrders,
     Quality(u8, u8),
+    MarkCoarsen(Vec<u16>),
+    MarkCoarsenNear(i8, i8, u8),
+    MarkCoarsenAll,
+    ClearCoarsen,
+    /// Coarsen, and on a copy the same marks in reverse order.
+    Coarsen,
+    /// Mark everything and coarsen: the coarsest mesh must come back.
+    CoarsenAll,
 }
 
 #[derive(Arbitrary, Debug)]
@@ -45,7 +59,15 @@ fuzz_target!(|input: Input| {
         MeshSpec::Raw { .. } => true,
     };
     let mut alpha = mesh_min_angle(&mesh);
-    for op in input.ops.iter().take(12) {
+    let shadow = |m: &lepp::Mesh| {
+        let mut c = m.clone();
+        c.clear_marks();
+        c.clear_coarsen_marks();
+        Snapshot::of(&c)
+    };
+    let mut coarsest = shadow(&mesh);
+    let mut coarsest_vertices = mesh.vertices().to_vec();
+    for op in input.ops.iter().take(16) {
         let nt = mesh.num_triangles();
         match op {
             Op::Mark(list) => {
@@ -134,6 +156,70 @@ fuzz_target!(|input: Input| {
                 check_area(area, &mesh, "refine_quality");
                 assert!(s.new_vertices() as u64 <= p.max_new_vertices);
                 alpha = alpha.min(mesh_min_angle(&mesh));
+                coarsest = shadow(&mesh);
+                coarsest_vertices = mesh.vertices().to_vec();
+            }
+            Op::MarkCoarsen(list) => {
+                let list: Vec<u32> = list.iter().take(64).map(|&t| u32::from(t)).collect();
+                let (before, marked) = (Snapshot::of(&mesh), mesh.coarsen_marked().to_vec());
+                match mesh.mark_coarsen(&list) {
+                    Ok(()) => assert!(list.iter().all(|&t| (t as usize) < nt)),
+                    Err(_) => {
+                        assert!(list.iter().any(|&t| t as usize >= nt), "valid coarsening marks refused");
+                        assert_eq!(Snapshot::of(&mesh), before, "a refused coarsening mark changed the mesh");
+                        assert_eq!(mesh.coarsen_marked(), &marked[..], "a refused coarsening mark marked");
+                    }
+                }
+            }
+            Op::MarkCoarsenNear(x, y, r) => {
+                let c = mesh.vertices().first().copied().unwrap_or([0.0, 0.0]);
+                let (q, r) = ([c[0] + f64::from(*x) / 8.0, c[1] + f64::from(*y) / 8.0], f64::from(*r) / 16.0);
+                mesh.mark_coarsen_where(|_, p| lepp::geometry::distance_to_triangle(p, q) > r);
+            }
+            Op::MarkCoarsenAll => mesh.mark_coarsen_all(),
+            Op::ClearCoarsen => {
+                mesh.clear_coarsen_marks();
+                assert_eq!(mesh.num_coarsen_marked(), 0);
+            }
+            Op::Coarsen | Op::CoarsenAll => {
+                if matches!(op, Op::CoarsenAll) {
+                    mesh.mark_coarsen_all();
+                }
+                let before = mesh.clone();
+                let area = total_area(&mesh);
+                let reversed = {
+                    let mut other = mesh.clone();
+                    let marks: Vec<u32> = other.coarsen_marked().iter().rev().copied().collect();
+                    other.clear_coarsen_marks();
+                    other.mark_coarsen(&marks).unwrap();
+                    other.coarsen();
+                    other
+                };
+                let s = mesh.coarsen();
+                check(&mesh, "coarsen");
+                check_area(area, &mesh, "coarsen");
+                assert!(s.is_complete());
+                assert_eq!(s.triangles_before, nt);
+                assert_eq!(s.triangles_after, mesh.num_triangles());
+                assert_eq!(mesh.num_vertices() + s.vertices_removed, before.num_vertices());
+                assert_eq!(mesh.num_marked() + mesh.num_coarsen_marked(), 0);
+                assert_eq!(
+                    &mesh.vertices()[..coarsest_vertices.len()],
+                    &coarsest_vertices[..],
+                    "a coarse vertex moved"
+                );
+                for v in 0..mesh.num_vertices() as u32 {
+                    assert_eq!(mesh.vertices()[v as usize], before.vertices()[mesh.vertex_origin(v) as usize]);
+                }
+                for t in 0..nt as u32 {
+                    let g = mesh.triangle_target(t);
+                    assert!((g as usize) < mesh.num_triangles());
+                    assert_eq!(before.triangle_marker(t), mesh.triangle_marker(g));
+                }
+                assert!(Snapshot::of(&reversed) == Snapshot::of(&mesh), "coarsening depends on the mark order");
+                if matches!(op, Op::CoarsenAll) {
+                    assert!(shadow(&mesh) == coarsest, "coarsening everything did not give the coarsest mesh back");
+                }
             }
         }
         check(&mesh, "an operation");

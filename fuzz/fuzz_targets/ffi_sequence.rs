@@ -1,5 +1,7 @@
 //! Sequences of C ABI calls (create from triangles or a PSLG with any flags,
-//! clone, mark in every way, refine, quality-refine with a small budget, set
+//! clone, mark in every way, refine, coarsen (marks by list with bad indices,
+//! all, clear; the stats with bad sizes; the maps and the P1 restriction with
+//! wrong capacities and lengths), quality-refine with a small budget, set
 //! markers, read every array back with right and wrong capacities, write
 //! files in every format and some unknown ones, verify, free) on up to
 //! four handles, in any order, with NULL handles and bad arguments mixed in.
@@ -52,6 +54,10 @@ enum Call {
     Quality(u8, bool),
     LastError(u8, u8),
     Write(u8, u8),
+    MarkCoarsen(u8, Vec<i16>),
+    MarkCoarsenAll(u8, bool),
+    Coarsen(u8, u8),
+    CoarsenMaps(u8, u8, i8),
 }
 
 #[derive(Arbitrary, Debug)]
@@ -70,6 +76,7 @@ struct State {
     parents: Vec<u32>,
     vertex_parents: Vec<u32>,
     num_marked: usize,
+    num_coarsen_marked: usize,
 }
 
 impl State {
@@ -84,6 +91,7 @@ impl State {
             parents: (0..nt).map(|t| m.triangle_parent(t)).collect(),
             vertex_parents: (0..m.num_vertices() as u32).flat_map(|v| m.vertex_parents(v)).collect(),
             num_marked: m.num_marked(),
+            num_coarsen_marked: m.num_coarsen_marked(),
         }
     }
 
@@ -109,6 +117,7 @@ impl State {
             parents: zero(get(lepp_mesh_get_triangle_parents, nt, 1)),
             vertex_parents: zero(get(lepp_mesh_get_vertex_parents, nv, 2)),
             num_marked: lepp_mesh_num_marked(h),
+            num_coarsen_marked: lepp_mesh_num_coarsen_marked(h),
         }
     }
 }
@@ -512,6 +521,116 @@ fuzz_target!(|input: Input| unsafe {
                 }
                 Some(s)
             }
+            Call::MarkCoarsen(k, list) => {
+                let i = which(*k);
+                let h = hp(i, &slots);
+                let list: Vec<i32> = list.iter().take(32).map(|&t| i32::from(t)).collect();
+                if let Some(i) = i {
+                    before = Some((i, State::of_handle(h)));
+                }
+                target = h;
+                let s = lepp_mesh_mark_coarsen(h, list.as_ptr(), list.len());
+                if let Some(i) = i {
+                    let sl = &mut slots[i];
+                    let nt = sl.shadow.num_triangles() as i64;
+                    let zero: Option<Vec<u32>> = list
+                        .iter()
+                        .map(|&t| {
+                            let z = i64::from(t) - i64::from(sl.base);
+                            (0..nt).contains(&z).then_some(z as u32)
+                        })
+                        .collect();
+                    assert_eq!(s == LeppStatus::LEPP_OK, zero.is_some(), "mark_coarsen of {list:?}: {s:?}");
+                    if let Some(z) = zero {
+                        sl.shadow.mark_coarsen(&z).expect("the Rust API refuses coarsening marks the C ABI took");
+                        before = None;
+                    }
+                }
+                Some(s)
+            }
+            Call::MarkCoarsenAll(k, clear) => {
+                let i = which(*k);
+                let h = hp(i, &slots);
+                if let Some(i) = i {
+                    before = Some((i, State::of_handle(h)));
+                }
+                target = h;
+                let s = if *clear { lepp_mesh_clear_coarsen_marks(h) } else { lepp_mesh_mark_coarsen_all(h) };
+                if s == LeppStatus::LEPP_OK {
+                    let m = &mut slots[i.unwrap()].shadow;
+                    if *clear {
+                        m.clear_coarsen_marks()
+                    } else {
+                        m.mark_coarsen_all()
+                    }
+                    before = None;
+                }
+                Some(s)
+            }
+            Call::Coarsen(k, mode) => {
+                let i = which(*k);
+                let h = hp(i, &slots);
+                let mut st = LeppCoarsenStats { size: std::mem::size_of::<LeppCoarsenStats>(), ..Default::default() };
+                if mode % 3 == 2 {
+                    st.size = usize::from(*mode) % std::mem::size_of::<LeppCoarsenStats>();
+                }
+                let sp = if mode % 3 == 0 { null_mut() } else { &mut st as *mut _ };
+                let size_in = st.size;
+                if let Some(i) = i {
+                    before = Some((i, State::of_handle(h)));
+                }
+                target = h;
+                let s = lepp_mesh_coarsen(h, sp);
+                if s == LeppStatus::LEPP_OK {
+                    let r = slots[i.unwrap()].shadow.coarsen();
+                    if mode % 3 == 1 {
+                        assert_eq!(st.size, std::mem::size_of::<LeppCoarsenStats>());
+                        assert_eq!(
+                            (st.marked, st.vertices_removed, st.triangles_before, st.triangles_after, st.levels),
+                            (r.marked, r.vertices_removed, r.triangles_before, r.triangles_after, r.levels)
+                        );
+                        assert_eq!(st.complete, 1);
+                    }
+                    before = None;
+                } else {
+                    assert_eq!(st.size, size_in, "a failed coarsen wrote its stats");
+                }
+                Some(s)
+            }
+            Call::CoarsenMaps(k, what, delta) => {
+                let i = which(*k);
+                let h = hp(i, &slots);
+                let nv = lepp_mesh_num_vertices(h);
+                let count = match what % 3 {
+                    1 => lepp_mesh_coarsen_previous_num_triangles(h),
+                    _ => nv,
+                };
+                let cap = (count as i64 + i64::from(*delta % 3)).max(0) as usize;
+                const SENTINEL: u64 = 0x5a5a_5a5a_5a5a_5a5a;
+                let mut buf = vec![SENTINEL; cap.max(1)];
+                let s = match what % 3 {
+                    0 => lepp_mesh_get_vertex_origins(h, buf.as_mut_ptr().cast(), cap),
+                    1 => lepp_mesh_get_triangle_targets(h, buf.as_mut_ptr().cast(), cap),
+                    _ => {
+                        let n_fine = (lepp_mesh_coarsen_previous_num_vertices(h) as i64 + i64::from(*delta % 2)).max(0);
+                        let fine = vec![1.5f64; n_fine as usize];
+                        lepp_mesh_restrict_p1(h, fine.as_ptr(), fine.len(), buf.as_mut_ptr().cast(), cap)
+                    }
+                };
+                if status(s, h, "a coarsening map") {
+                    assert!(cap >= count, "a map wrote {count} entries into room for {cap}");
+                    if let (Some(i), 0) = (i, what % 3) {
+                        let sl = &slots[i];
+                        let got = std::slice::from_raw_parts(buf.as_ptr().cast::<i32>(), 2 * cap);
+                        for v in 0..count {
+                            assert_eq!(got[v] - sl.base, sl.shadow.vertex_origin(v as u32) as i32);
+                        }
+                    }
+                } else {
+                    assert!(buf.iter().all(|&x| x == SENTINEL), "a failed map getter wrote output");
+                }
+                None
+            }
             Call::Get(k, what, delta) => {
                 let i = which(*k);
                 let h = hp(i, &slots);
@@ -570,7 +689,10 @@ fuzz_target!(|input: Input| unsafe {
                 let c_path = std::ffi::CString::new(path.to_str().expect("a UTF-8 temp dir")).unwrap();
                 let s = lepp_mesh_write(h, c_path.as_ptr());
                 if status(s, h, "write") {
-                    assert!(std::fs::metadata(&path).map(|m| m.len() > 0).unwrap_or(false), "nothing written to {path:?}");
+                    assert!(
+                        std::fs::metadata(&path).map(|m| m.len() > 0).unwrap_or(false),
+                        "nothing written to {path:?}"
+                    );
                 } else if i.is_some() {
                     assert!(matches!(ext, "stl" | ""), "write .{ext} failed: {}", message(h));
                     assert_eq!(s, LeppStatus::LEPP_ERR_INVALID_ARGUMENT);

@@ -57,13 +57,17 @@ fn c_library(name: &str) -> PathBuf {
 }
 
 /// A library older than a source of the core or the C ABI would test old
-/// code: refuse it.
+/// code: refuse it. (The programs in src/bin are not in the library: a change
+/// there does not rebuild it.)
 fn check_fresh(lib: &Path) {
     let built = std::fs::metadata(lib).and_then(|m| m.modified()).expect("library mtime");
     let mut dirs = vec![root().join("src"), root().join("capi/src")];
     while let Some(dir) = dirs.pop() {
         for entry in std::fs::read_dir(&dir).expect("read source dir").flatten() {
             let path = entry.path();
+            if path == root().join("src/bin") {
+                continue;
+            }
             if path.is_dir() {
                 dirs.push(path);
             } else if entry.metadata().and_then(|m| m.modified()).is_ok_and(|t| t > built) {

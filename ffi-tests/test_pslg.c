@@ -607,10 +607,11 @@ static void convex_hull_flag(void) {
     assert(area == 1.0 && fabs(length - 0.6) < 1e-15);
     lepp_mesh_free(m);
 
-    assert(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, NULL, NULL, 0, NULL, 0, 0, 2u, &out) ==
+    /* Flags of a newer library are refused, not ignored (0x2 is known since 0.4.0). */
+    assert(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, NULL, NULL, 0, NULL, 0, 0, 5u, &out) ==
            LEPP_ERR_INVALID_ARGUMENT);
     assert(out == sentinel);
-    assert_message_has(NULL, "lepp_mesh_from_pslg_with_flags: flags = 0x2: unknown bits 0x2");
+    assert_message_has(NULL, "lepp_mesh_from_pslg_with_flags: flags = 0x5: unknown bits 0x4");
     assert(lepp_mesh_from_pslg_with_flags(open_xy, 6, open_seg, 1, NULL, NULL, 0, NULL, 0, 0, 1u, NULL) ==
            LEPP_ERR_NULL_ARGUMENT);
 }

@@ -146,6 +146,7 @@ impl Mesh {
         stats.bisections = self.num_triangles() - self.previous_num_triangles();
         stats.new_vertices = self.num_vertices() - self.previous_num_vertices();
         stats.max_lepp_length = run.max_depth;
+        self.reset_coarsen_maps();
         if stats.processed > 0 {
             stats.avg_lepp_star = lepp_star_total as f64 / stats.processed as f64;
         }
@@ -257,7 +258,7 @@ impl Mesh {
             None => pc,
         };
         self.make_room(new_triangles, 1, watch);
-        let m = self.push_vertex(p, [a, b]);
+        let m = self.push_vertex(p, [a, b], u);
         run.lepp_star += self.split_terminal(u, e, v, m, [pc, pa, pb, p], pd).first_splits;
         Ok(())
     }

@@ -57,13 +57,17 @@ fn c_library(name: &str) -> PathBuf {
 }
 
 /// A library older than a source of the core or the C ABI would test old
-/// code: refuse it.
+/// code: refuse it. (The programs in src/bin are not in the library: a change
+/// there does not rebuild it.)
 fn check_fresh(lib: &Path) {
     let built = std::fs::metadata(lib).and_then(|m| m.modified()).expect("library mtime");
     let mut dirs = vec![root().join("src"), root().join("capi/src")];
     while let Some(dir) = dirs.pop() {
         for entry in std::fs::read_dir(&dir).expect("read source dir").flatten() {
             let path = entry.path();
+            if path == root().join("src/bin") {
+                continue;
+            }
             if path.is_dir() {
                 dirs.push(path);
             } else if entry.metadata().and_then(|m| m.modified()).is_ok_and(|t| t > built) {
@@ -305,6 +309,15 @@ fn c_api() {
     assert_passed(&out, if cfg!(feature = "test-exports") { 26 } else { 25 });
 }
 
+/// Coarsening through the C ABI (ffi-tests/test_coarsen.c).
+#[test]
+fn c_coarsen() {
+    let Some(cc) = compiler("CC", "cc", "C coarsening tests") else { return };
+    let flags = [C_FLAGS, &test_exports("test_coarsen.c")].concat();
+    let out = build_and_run(&cc, &flags, &["ffi-tests/test_coarsen.c"], &[], "test_coarsen");
+    assert_passed(&out, if cfg!(feature = "test-exports") { 5 } else { 4 });
+}
+
 #[test]
 fn c_pslg() {
     let Some(cc) = compiler("CC", "cc", "C Lepp-Delaunay tests") else { return };
@@ -332,6 +345,16 @@ fn c_example_refine_front() {
 /// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
 /// the single-threaded run), 4 threads reading one handle, 4 threads making
 /// failing const calls on one handle. -O1: the estimator is the test's own C.
+/// The moving front of examples-c/moving_front.c: refine ahead, coarsen
+/// behind, a linear field exact both ways, the mesh size bounded.
+#[test]
+fn c_example_moving_front() {
+    let Some(cc) = compiler("CC", "cc", "C example moving_front") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["examples-c/moving_front.c"], &["-O2"], "moving_front");
+    assert!(out.lines().last().unwrap_or("").ends_with(": ok"), "{out}");
+    assert_eq!(out.lines().count(), 202, "{out}");
+}
+
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };

@@ -262,6 +262,10 @@ pub fn check_read_error(e: &ReadError, text: &str) {
             assert!(*line >= 1 && *line <= text.lines().count().max(1), "error on line {line} of a shorter file: {e}");
         }
         ReadError::Mesh(m) => assert!(!m.to_string().is_empty()),
+        // Only `read_file` (not fuzzed here: it reads paths) gives these.
+        ReadError::Pslg(_) | ReadError::Io { .. } | ReadError::UnknownFormat { .. } => {
+            panic!("a text reader gave a file-level error: {e}")
+        }
     }
 }
 

@@ -4,6 +4,7 @@
 //! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
 //! lepp mesh -r IN [-q DEG] [-a AREA] ... -o OUT    (an existing mesh: Triangle's -rq)
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
+//! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT
 //! lepp quality FILE
 //! lepp --version | --help | COMMAND --help
 //! ```
@@ -71,6 +72,18 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
       --quiet       no progress bar
 ";
 
+const COARSEN: &str = "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--colour C]
+      Refinement undone. The history that coarsening needs lives in memory,
+      not in mesh files, so the mesh read (any format lepp refine reads) is
+      the coarsest: it is refined first (--near, --rounds, as for lepp
+      refine), then the triangles wholly outside the circle --outside (or
+      all of them, --all) are marked for coarsening and every refined vertex
+      whose triangles are all marked and are still its birth children is
+      removed, as many levels as the marks allow. Prints both steps.
+      -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      --colour C    SVG fill: angle (default) or region
+";
+
 const QUALITY: &str = "  lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele), a gmsh .msh or a VTK
       .vtk/.vtu: min/max/mean of the VTK measures, R_T, R_QE, histograms of
@@ -85,13 +98,19 @@ lepp --version prints the version; lepp COMMAND --help that command's help.
 exit codes: 0 success, 2 bad command line, 1 other failure";
 
 fn main() -> ExitCode {
-    let usage = format!("usage:\n{MESH}{REFINE}{QUALITY}\n{OTHER}");
+    let usage = format!("usage:\n{MESH}{REFINE}{COARSEN}{QUALITY}\n{OTHER}");
     let one = |text: &str| format!("usage:\n{text}\nexit codes: 0 success, 2 bad command line, 1 other failure");
-    let (mesh, refine, quality) = (one(MESH), one(REFINE), one(QUALITY));
-    let commands = [("mesh", mesh.as_str()), ("refine", refine.as_str()), ("quality", quality.as_str())];
+    let (mesh, refine, coarsen, quality) = (one(MESH), one(REFINE), one(COARSEN), one(QUALITY));
+    let commands = [
+        ("mesh", mesh.as_str()),
+        ("refine", refine.as_str()),
+        ("coarsen", coarsen.as_str()),
+        ("quality", quality.as_str()),
+    ];
     cli::main("lepp", &cli::Help { usage: &usage, commands: &commands }, |words| match words {
         ["mesh", rest @ ..] => commands::mesh(rest),
         ["refine", rest @ ..] => commands::refine(rest),
+        ["coarsen", rest @ ..] => commands::coarsen(rest),
         ["quality", rest @ ..] => commands::quality(rest),
         [moved @ ("demo" | "paper" | "bench"), ..] => {
             let program = if *moved == "demo" { "lepp-demo" } else { "lepp-report" };

@@ -2,7 +2,10 @@
 // message, vector getters, a lambda as mark callback (including one that
 // throws), refinement with conformity and parent checks, quality, 1-based
 // meshes, the panic boundary seen through the wrapper; Lepp-Delaunay:
-// Mesh::from_pslg, refine_quality with every strategy, errors, the budget.
+// Mesh::from_pslg, refine_quality with every strategy, errors, the budget;
+// 0.4.0: markers in the caller's corner order, markers by vertex pairs and
+// boundary edges, interpolate, write + read, exterior holes, and
+// refine_quality_by with a lambda criterion.
 // Built with -std=c++17 -Wall -Wextra -Wpedantic -Werror.
 #undef NDEBUG
 #include <cassert>
@@ -10,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -385,6 +389,290 @@ void write_files() {
     expect_error(LEPP_ERR_IO, "no-such-dir/m.vtk", [&] { m.write("/tmp/no-such-dir/m.vtk"); });
 }
 
+
+// Side of the unit square a segment lies on: 1 bottom, 2 right, 3 top,
+// 4 left, 0 none (exact: grid coordinates are dyadic).
+int square_side(const double *p, const double *q) {
+    if (p[1] == 0 && q[1] == 0) return 1;
+    if (p[0] == 1 && q[0] == 1) return 2;
+    if (p[1] == 1 && q[1] == 1) return 3;
+    if (p[0] == 0 && q[0] == 0) return 4;
+    return 0;
+}
+
+// How many edge markers of `m` differ from the side their edge lies on.
+std::size_t markers_off_sides(const lepp::Mesh &m) {
+    const int base = m.index_base();
+    const auto xy = m.vertices();
+    const auto tri = m.triangles();
+    const auto em = m.edge_markers();
+    std::size_t off = 0;
+    for (std::size_t t = 0; t < m.num_triangles(); t++)
+        for (int k = 0; k < 3; k++) {
+            const double *p = &xy[2 * std::size_t(tri[3 * t + (k + 1) % 3] - base)];
+            const double *q = &xy[2 * std::size_t(tri[3 * t + (k + 2) % 3] - base)];
+            off += em[3 * t + std::size_t(k)] != square_side(p, q);
+        }
+    return off;
+}
+
+// scikit-fem sorts each triangle's corners, so half arrive clockwise; the
+// markers computed in that corner order must land on the right edges.
+void markers_in_the_callers_corner_order() {
+    const int n = 4, base = 1;
+    std::vector<double> xy;
+    std::vector<lepp::index_t> tri;
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i <= n; i++) xy.insert(xy.end(), {double(i) / n, double(j) / n});
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            lepp::index_t a = j * (n + 1) + i + base, b = a + 1, d = a + n + 1, c = d + 1;
+            tri.insert(tri.end(), {a, c, b, a, d, c});  // sorted corners: a < b < c, a < c < d
+        }
+    const std::size_t nt = tri.size() / 3;
+    std::vector<std::int32_t> em(3 * nt);
+    std::vector<lepp::index_t> want_flipped;
+    for (std::size_t t = 0; t < nt; t++) {
+        lepp::index_t *c = &tri[3 * t];
+        if (c[0] > c[1]) std::swap(c[0], c[1]);
+        if (c[1] > c[2]) std::swap(c[1], c[2]);
+        if (c[0] > c[1]) std::swap(c[0], c[1]);
+        const double *p[3];
+        for (int i = 0; i < 3; i++) p[i] = &xy[2 * std::size_t(c[i] - base)];
+        if ((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]) < 0)
+            want_flipped.push_back(lepp::index_t(t) + base);
+        for (int i = 0; i < 3; i++) em[3 * t + std::size_t(i)] = square_side(p[(i + 1) % 3], p[(i + 2) % 3]);
+    }
+    assert(!want_flipped.empty() && want_flipped.size() < nt);
+    std::vector<std::int32_t> regions(nt, 9);
+    lepp::Mesh m = lepp::Mesh::with_markers(xy, tri, em, regions, base);
+    assert(m.index_base() == 1 && m.num_triangles() == nt);
+    assert(markers_off_sides(m) == 0);
+    assert(m.num_flipped_input() == want_flipped.size() && m.flipped_input() == want_flipped);
+    assert(m.triangle_markers() == regions);
+    m.mark_all();
+    m.refine_fast();
+    assert(markers_off_sides(m) == 0);
+    m.verify();
+    // The trap this avoids: the same markers through set_edge_markers land
+    // wrong on the flipped triangles (or are refused as inconsistent).
+    lepp::Mesh plain(xy, tri, base);
+    assert(plain.num_flipped_input() == want_flipped.size());
+    try {
+        plain.set_edge_markers(em);
+        assert(markers_off_sides(plain) > 0);
+    } catch (const lepp::Error &e) {
+        assert(e.status() == LEPP_ERR_INCONSISTENT_MARKER);
+    }
+    // Empty markers: none. From a PSLG: nothing flipped.
+    lepp::Mesh none = lepp::Mesh::with_markers(xy, tri, {}, {}, base);
+    assert(none.edge_markers() == std::vector<std::int32_t>(3 * nt, 0));
+    assert(lepp::Mesh::from_pslg(SQUARE_XY, {}).flipped_input().empty());
+    // Bad input: counts (the wrapper), a conflict (lepp, in the caller's order).
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "32 triangles but 5 edge markers",
+                 [&] { lepp::Mesh::with_markers(xy, tri, {1, 2, 3, 4, 5}, {}, base); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "32 triangles but 1 triangle markers",
+                 [&] { lepp::Mesh::with_markers(xy, tri, em, {1}, base); });
+    expect_error(LEPP_ERR_INCONSISTENT_MARKER, "marker 5 differs from marker 6",
+                 [] { lepp::Mesh::with_markers(SQUARE_XY, SQUARE_TRI, {0, 5, 0, 0, 0, 6}); });
+}
+
+void markers_by_vertex_pairs() {
+    lepp::Mesh m = grid(2, 1);
+    // Vertex (i, j) is j*3 + i + 1: bottom 1-2-3, right 3-6-9, top 7-8-9, left 1-4-7.
+    const std::vector<lepp::index_t> edges = {1, 2, 3, 2, 3, 6, 9, 6, 8, 9, 7, 8, 4, 7, 1, 4};
+    const std::vector<std::int32_t> ids = {1, 1, 2, 2, 3, 3, 4, 4};
+    m.set_edge_markers_by_vertices(edges, ids);
+    assert(markers_off_sides(m) == 0);
+    for (int round = 0; round < 2; round++) {
+        m.mark_all();
+        m.refine_fast();
+    }
+    assert(markers_off_sides(m) == 0);
+    const lepp::BoundaryEdges b = m.boundary_edges();
+    assert(m.num_boundary_edges() == 16 && b.edges.size() == 32 && b.markers.size() == 16);
+    const auto xy = m.vertices();
+    for (std::size_t k = 0; k < 16; k++) {
+        const double *p = &xy[2 * std::size_t(b.edges[2 * k] - 1)], *q = &xy[2 * std::size_t(b.edges[2 * k + 1] - 1)];
+        assert(b.markers[k] != 0 && b.markers[k] == square_side(p, q));
+        // The domain on the left: the centre (0.5, 0.5) is left of p -> q.
+        assert((q[0] - p[0]) * (0.5 - p[1]) - (q[1] - p[1]) * (0.5 - p[0]) > 0);
+    }
+    // Round trip: the boundary edges with new ids, set back by vertex pairs.
+    std::vector<std::int32_t> ids2(16);
+    for (std::size_t k = 0; k < 16; k++) ids2[k] = 10 + b.markers[k];
+    m.set_edge_markers_by_vertices(b.edges, ids2);
+    assert(m.boundary_edges().markers == ids2);
+    expect_error(LEPP_ERR_BUFFER_TOO_SMALL, "", [&] {
+        std::vector<lepp::index_t> e(30);
+        m.get_boundary_edges(e.data(), nullptr, 15);
+    });
+    // Bad pairs change nothing.
+    const auto before = m.edge_markers();
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "(1, 9)", [&] { m.set_edge_markers_by_vertices({1, 10, 1, 9}, {5, 5}); });
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "vertex index", [&] { m.set_edge_markers_by_vertices({1, 1000}, {5}); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "2 edges but 1 markers",
+                 [&] { m.set_edge_markers_by_vertices({1, 2, 2, 3}, {5}); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "not a multiple of 2", [&] { m.set_edge_markers_by_vertices({1}, {}); });
+    assert(m.edge_markers() == before);
+}
+
+double linear(double x, double y) { return 3 * x - 2 * y + 0.5; }
+
+void interpolate_carries_a_linear_field() {
+    lepp::Mesh m = grid(3, 0);
+    const auto xy0 = m.vertices();
+    const std::size_t nv0 = m.num_vertices();
+    std::vector<double> u0(2 * nv0), s0(nv0);
+    for (std::size_t v = 0; v < nv0; v++) {
+        u0[2 * v] = linear(xy0[2 * v], xy0[2 * v + 1]);
+        u0[2 * v + 1] = 5 * u0[2 * v];
+        s0[v] = u0[2 * v];
+    }
+    m.mark({0, 5, 11});
+    m.refine_fast();
+    const std::size_t nv = m.num_vertices();
+    assert(nv > nv0);
+    const auto xy = m.vertices();
+    const auto u = m.interpolate(u0, 2);
+    const auto s = m.interpolate(s0);
+    assert(u.size() == 2 * nv && s.size() == nv);
+    for (std::size_t v = 0; v < nv; v++) {
+        assert(std::fabs(u[2 * v] - linear(xy[2 * v], xy[2 * v + 1])) < 1e-12);
+        assert(std::fabs(u[2 * v + 1] - 5 * u[2 * v]) < 1e-12);
+        assert(s[v] == u[2 * v]);
+    }
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "before the last refine", [&] { m.interpolate(u0, 1); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "num_components = 0", [&] { m.interpolate(u0, 0); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "not a multiple of 3", [&] { m.interpolate(u0, 3); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "before the last refine", [&] { m.interpolate({}); });
+}
+
+void read_what_was_written() {
+    lepp::Mesh m = grid(3, 0);
+    m.mark({4});
+    m.refine_fast();
+    char dir[] = "/tmp/lepp-cpp-read-XXXXXX";
+    assert(mkdtemp(dir) != nullptr);
+    const std::string d = dir;
+    for (const char *ext : {"vtk", "vtu", "msh", "node"}) {
+        const std::string path = d + "/mesh." + ext;
+        m.write(path);
+        const lepp::Mesh r = lepp::Mesh::read(path, 1);
+        assert(r.index_base() == 1 && r.num_vertices() == m.num_vertices() && r.num_triangles() == m.num_triangles());
+        assert(r.vertices() == m.vertices());
+        auto tri = m.triangles();
+        for (auto &v : tri) v += 1;
+        assert(r.triangles() == tri);
+        r.verify();
+        std::remove(path.c_str());
+    }
+    std::remove((d + "/mesh.ele").c_str());
+    // Faults, each with its status and lepp's message.
+    expect_error(LEPP_ERR_IO, "missing.vtk", [&] { lepp::Mesh::read(d + "/missing.vtk"); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "unknown input format", [&] { lepp::Mesh::read(d + "/mesh.stl"); });
+    const std::string bad = d + "/bad.node";
+    std::FILE *f = std::fopen(bad.c_str(), "w");
+    assert(f != nullptr);
+    std::fputs("3 2 0 0\n1 0 0\n2 1 zero\n", f);
+    std::fclose(f);
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "bad.node:3:", [&] { lepp::Mesh::read(bad); });
+    std::remove(bad.c_str());
+    expect_error(LEPP_ERR_BAD_INDEX_BASE, "", [&] { lepp::Mesh::read(bad, 2); });
+    assert(rmdir(dir) == 0);
+}
+
+void hole_points_outside_the_domain() {
+    const std::vector<lepp::index_t> seg = {1, 2, 2, 3, 3, 4, 4, 1};
+    const std::vector<double> holes = {3, 0.5, 0.5, 2};
+    expect_error(LEPP_ERR_SEED_OUTSIDE_DOMAIN, "",
+                 [&] { lepp::Mesh::from_pslg(SQUARE_XY, seg, {}, holes, {}, 1); });
+    lepp::Mesh m =
+        lepp::Mesh::from_pslg_with_flags(SQUARE_XY, seg, {}, holes, {}, 1, LEPP_PSLG_IGNORE_EXTERIOR_HOLES);
+    assert(m.num_triangles() == 2 && m.num_exterior_holes() == 2);
+    assert((m.exterior_holes() == std::vector<lepp::index_t>{1, 2}));
+    expect_error(LEPP_ERR_BUFFER_TOO_SMALL, "", [&] {
+        lepp::index_t one[1];
+        m.get_exterior_holes(one, 1);
+    });
+    // Without the flag nothing is listed; an unknown bit is refused.
+    assert(lepp::Mesh::from_pslg(SQUARE_XY, seg, {}, {}, {}, 1).exterior_holes().empty());
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "unknown bits 0x4",
+                 [&] { lepp::Mesh::from_pslg_with_flags(SQUARE_XY, seg, {}, holes, {}, 1, 4); });
+}
+
+double area_of(const double *xy) {
+    return ((xy[2] - xy[0]) * (xy[5] - xy[1]) - (xy[3] - xy[1]) * (xy[4] - xy[0])) / 2;
+}
+
+// "Area above 0.002 within 0.2 of (0.25, 0.25)" as a size function.
+bool fine_near_corner(const double *xy, std::int32_t) {
+    const double cx = (xy[0] + xy[2] + xy[4]) / 3 - 0.25, cy = (xy[1] + xy[3] + xy[5]) / 3 - 0.25;
+    return cx * cx + cy * cy < 0.04 && area_of(xy) > 0.002;
+}
+
+void refine_quality_by_a_criterion() {
+    lepp::Mesh m = grid(4, 0);
+    std::vector<std::int32_t> regions(m.num_triangles(), 3);
+    m.set_triangle_markers(regions);
+    std::size_t calls = 0;
+    bool regions_seen = true;
+    const lepp::QualityStats s = m.refine_quality_by(lepp::quality_params(25), [&](const double *xy, std::int32_t r) {
+        calls++;
+        regions_seen = regions_seen && r == 3;
+        return fine_near_corner(xy, r);
+    });
+    assert(s.size == sizeof s && s.complete == 1 && s.bad_left == 0 && calls > 0 && regions_seen);
+    assert_conforming(m);
+    // The bound is reached near the point, and only there.
+    const auto xy = m.vertices();
+    const auto tri = m.triangles();
+    double max_area = 0;
+    for (std::size_t t = 0; t < m.num_triangles(); t++) {
+        double c[6];
+        for (int k = 0; k < 3; k++) {
+            c[2 * k] = xy[2 * std::size_t(tri[3 * t + std::size_t(k)])];
+            c[2 * k + 1] = xy[2 * std::size_t(tri[3 * t + std::size_t(k)]) + 1];
+        }
+        assert(!fine_near_corner(c, 3));
+        max_area = std::max(max_area, area_of(c));
+    }
+    assert(max_area > 0.01);
+    assert(m.quality().min_angle.min >= 25 - 1e-9);
+
+    // Within a budget; the budget's own progress callback is still called.
+    lepp::Mesh b = grid(4, 0);
+    lepp::Budget budget = lepp::budget();
+    budget.max_vertices = b.num_vertices() + 5;
+    int progress_calls = 0;
+    budget.progress = [](const LeppProgress *, void *user) -> int {
+        ++*static_cast<int *>(user);
+        return 0;
+    };
+    budget.user = &progress_calls;
+    budget.progress_interval = 1;
+    lepp::QualityStats q = b.refine_quality_by(lepp::quality_params(25), budget, fine_near_corner);
+    assert(q.stop == LEPP_STOP_SIZE_LIMIT && q.complete == 0 && q.new_vertices <= 5 && progress_calls > 0);
+    b.verify();
+
+    // Bad parameters: nothing touched.
+    const auto before = b.triangles();
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "min_angle_deg = 61",
+                 [&] { b.refine_quality_by(lepp::quality_params(61), fine_near_corner); });
+    assert(b.triangles() == before);
+    // A throwing criterion: its exception comes out, the mesh stays valid.
+    bool thrown = false;
+    try {
+        b.refine_quality_by(lepp::quality_params(20), [](const double *, std::int32_t) -> bool {
+            throw std::runtime_error("criterion failed");
+        });
+    } catch (const std::runtime_error &e) {
+        thrown = std::string(e.what()) == "criterion failed";
+    }
+    assert(thrown);
+    b.verify();
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -401,6 +689,12 @@ int main() {
     RUN(budgets_and_progress);
     RUN(write_files);
     RUN(convex_hull_flag);
+    RUN(markers_in_the_callers_corner_order);
+    RUN(markers_by_vertex_pairs);
+    RUN(interpolate_carries_a_linear_field);
+    RUN(read_what_was_written);
+    RUN(hole_points_outside_the_domain);
+    RUN(refine_quality_by_a_criterion);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

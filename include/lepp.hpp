@@ -21,6 +21,15 @@
 //     lepp::RefineStats s = m.refine();
 //     std::vector<double> xy = m.vertices();
 //
+// * Since 0.4.0: Mesh::read(path), Mesh::with_markers() (edge markers in your
+//   own corner order), set_edge_markers_by_vertices() and boundary_edges(),
+//   interpolate() of vertex fields over a refine, from_pslg_with_flags()
+//   with LEPP_PSLG_IGNORE_EXTERIOR_HOLES and exterior_holes(), and
+//   refine_quality_by() with a criterion of your own:
+//
+//     lepp::QualityStats s = m.refine_quality_by(lepp::quality_params(25),
+//         [](const double *xy, std::int32_t region) { return area(xy) > 0.01; });
+//
 // Thread safety is that of the C API: distinct Mesh objects may be used from
 // different threads at once; one Mesh may be read (const members) from
 // several threads at once.
@@ -104,6 +113,14 @@ inline void check(Status status, const LeppMesh *mesh) {
 
 }  // namespace detail
 
+/// The boundary edges of a mesh (Mesh::boundary_edges()): `edges` 2 vertex
+/// indices per edge (the mesh's base, the domain on the left), `markers` one
+/// per edge.
+struct BoundaryEdges {
+    std::vector<index_t> edges;
+    std::vector<std::int32_t> markers;
+};
+
 /// A triangle mesh owned by lepp. Move-only.
 class Mesh {
 public:
@@ -130,6 +147,18 @@ public:
                           const std::vector<std::int32_t> &segment_markers = {},
                           const std::vector<double> &holes = {}, const std::vector<double> &regions = {},
                           int index_base = 0, bool convex_hull = false) {
+        return from_pslg_with_flags(xy, segments, segment_markers, holes, regions, index_base,
+                                    convex_hull ? LEPP_PSLG_CONVEX_HULL : 0u);
+    }
+
+    /// from_pslg() with `flags`, a bitwise OR of LEPP_PSLG_CONVEX_HULL and
+    /// LEPP_PSLG_IGNORE_EXTERIOR_HOLES (hole points outside the domain are
+    /// ignored, as Triangle does, and listed by exterior_holes()); see
+    /// lepp_mesh_from_pslg_with_flags. An unknown bit throws lepp::Error.
+    static Mesh from_pslg_with_flags(const std::vector<double> &xy, const std::vector<index_t> &segments,
+                                     const std::vector<std::int32_t> &segment_markers,
+                                     const std::vector<double> &holes, const std::vector<double> &regions,
+                                     int index_base, std::uint32_t flags) {
         const std::size_t np = flat_size_checked(xy.size(), 2, "xy");
         const std::size_t ns = flat_size_checked(segments.size(), 2, "segments");
         if (!segment_markers.empty() && segment_markers.size() != ns)
@@ -141,9 +170,46 @@ public:
                           xy.data(), np, segments.data(), ns,
                           segment_markers.empty() ? nullptr : segment_markers.data(), holes.data(),
                           flat_size_checked(holes.size(), 2, "holes"), regions.data(),
-                          flat_size_checked(regions.size(), 4, "regions"), index_base,
-                          convex_hull ? LEPP_PSLG_CONVEX_HULL : 0u, &m),
+                          flat_size_checked(regions.size(), 4, "regions"), index_base, flags, &m),
                       nullptr);
+        return Mesh(m);
+    }
+
+    /// From flat arrays with the markers given at once (see
+    /// lepp_mesh_from_triangles_with_markers): `edge_markers` 3 per triangle
+    /// in the corner order *you* passed (value k of triangle t belongs to the
+    /// edge opposite your corner k, also for a triangle given clockwise, which
+    /// lepp stores with corners 1 and 2 swapped; see flipped_input()), or
+    /// empty (none); `triangle_markers` 1 per triangle, or empty. Since 0.4.0.
+    static Mesh with_markers(const std::vector<double> &xy, const std::vector<index_t> &triangles,
+                             const std::vector<std::int32_t> &edge_markers,
+                             const std::vector<std::int32_t> &triangle_markers = {}, int index_base = 0) {
+        const std::size_t nv = flat_size_checked(xy.size(), 2, "xy");
+        const std::size_t nt = flat_size_checked(triangles.size(), 3, "triangles");
+        if (!edge_markers.empty() && edge_markers.size() != 3 * nt)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, "lepp::Mesh::with_markers: " + std::to_string(nt) +
+                                                       " triangles but " + std::to_string(edge_markers.size()) +
+                                                       " edge markers (3 per triangle)");
+        if (!triangle_markers.empty() && triangle_markers.size() != nt)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, "lepp::Mesh::with_markers: " + std::to_string(nt) +
+                                                       " triangles but " + std::to_string(triangle_markers.size()) +
+                                                       " triangle markers");
+        LeppMesh *m = nullptr;
+        detail::check(lepp_mesh_from_triangles_with_markers(
+                          xy.data(), nv, triangles.data(), nt, edge_markers.empty() ? nullptr : edge_markers.data(),
+                          triangle_markers.empty() ? nullptr : triangle_markers.data(), index_base, &m),
+                      nullptr);
+        return Mesh(m);
+    }
+
+    /// Reads the mesh in the file `path`, the format by its extension
+    /// (.vtk, .vtu, .msh, .node / .ele or the stem, .poly meshed), indices
+    /// counted from `index_base`. Throws lepp::Error (LEPP_ERR_IO,
+    /// LEPP_ERR_INVALID_ARGUMENT with file:line, ...; see lepp_mesh_read).
+    /// Since 0.4.0.
+    static Mesh read(const std::string &path, int index_base = 0) {
+        LeppMesh *m = nullptr;
+        detail::check(lepp_mesh_read(path.c_str(), index_base, &m), nullptr);
         return Mesh(m);
     }
 
@@ -235,6 +301,66 @@ public:
         return fill<index_t>(2 * num_vertices(), [&](index_t *p) { get_vertex_parents(p, num_vertices()); });
     }
 
+    /// How many input triangles were given clockwise (stored with corners 1
+    /// and 2 swapped; 0 for meshes from a PSLG or a file). Since 0.4.0.
+    std::size_t num_flipped_input() const noexcept { return lepp_mesh_num_flipped_input(mesh_); }
+    void get_flipped_input(index_t *triangles, std::size_t capacity) const {
+        check(lepp_mesh_get_flipped_input(mesh_, triangles, capacity));
+    }
+    /// The input triangles given clockwise, increasing, in the mesh's base:
+    /// per-edge data in your corner order must swap edges 1 and 2 there.
+    std::vector<index_t> flipped_input() const {
+        return fill<index_t>(num_flipped_input(), [&](index_t *p) { get_flipped_input(p, num_flipped_input()); });
+    }
+
+    /// Number of boundary edges (edges of one triangle only). Since 0.4.0.
+    std::size_t num_boundary_edges() const noexcept { return lepp_mesh_num_boundary_edges(mesh_); }
+    /// `markers` may be NULL; capacity counts edges.
+    void get_boundary_edges(index_t *edges, std::int32_t *markers, std::size_t capacity) const {
+        check(lepp_mesh_get_boundary_edges(mesh_, edges, markers, capacity));
+    }
+    /// Each boundary edge once, the domain on its left, in triangle index
+    /// order, with its marker.
+    BoundaryEdges boundary_edges() const {
+        const std::size_t n = num_boundary_edges();
+        BoundaryEdges b{std::vector<index_t>(2 * n), std::vector<std::int32_t>(n)};
+        get_boundary_edges(b.edges.data(), b.markers.data(), n);
+        return b;
+    }
+
+    /// How many hole points LEPP_PSLG_IGNORE_EXTERIOR_HOLES ignored at
+    /// creation. Since 0.4.0.
+    std::size_t num_exterior_holes() const noexcept { return lepp_mesh_num_exterior_holes(mesh_); }
+    void get_exterior_holes(index_t *holes, std::size_t capacity) const {
+        check(lepp_mesh_get_exterior_holes(mesh_, holes, capacity));
+    }
+    /// The indices (mesh's base, increasing) of the hole points that were
+    /// ignored as outside the domain.
+    std::vector<index_t> exterior_holes() const {
+        return fill<index_t>(num_exterior_holes(), [&](index_t *p) { get_exterior_holes(p, num_exterior_holes()); });
+    }
+
+    /// Carries a vertex field over the last refine (see
+    /// lepp_mesh_interpolate): `values` holds `num_components` doubles per
+    /// vertex of the mesh before it; the result as many per vertex now
+    /// (old vertices keep theirs, a new one gets the mean of its two vertex
+    /// parents: exact for piecewise-linear fields). Throws lepp::Error
+    /// (LEPP_ERR_INVALID_ARGUMENT: `values` is not for the vertices before
+    /// the last refine, or 0 components). Since 0.4.0.
+    std::vector<double> interpolate(const std::vector<double> &values, std::size_t num_components = 1) const {
+        const std::size_t num_previous =
+            num_components == 0 ? 0 : flat_size_checked(values.size(), num_components, "values");
+        const std::size_t nv = num_vertices();
+        std::vector<double> out(num_components * nv);
+        // A valid pointer even for empty vectors: an empty field is lepp's
+        // count fault, not a NULL argument.
+        const double none = 0;
+        double sink = 0;
+        check(lepp_mesh_interpolate(mesh_, values.empty() ? &none : values.data(), num_previous, num_components,
+                                    out.empty() ? &sink : out.data(), nv));
+        return out;
+    }
+
 #ifdef LEPP_HPP_HAVE_SPAN
     /// Span overloads: the span's size is in elements (2 per vertex, 3 per triangle).
     void get_vertices(std::span<double> xy) const { get_vertices(xy.data(), xy.size() / 2); }
@@ -252,6 +378,20 @@ public:
     }
     void set_triangle_markers(const std::vector<std::int32_t> &m) {
         check(lepp_mesh_set_triangle_markers(mesh_, m.data(), m.size()));
+    }
+
+    /// Sets the marker of each listed edge: `edges` 2 vertex indices per edge
+    /// (the mesh's base, either order), `markers` one per edge, whatever the
+    /// corner order of the triangles (see
+    /// lepp_mesh_set_edge_markers_by_vertices). A pair that is no edge
+    /// throws lepp::Error naming it, and nothing changes. Since 0.4.0.
+    void set_edge_markers_by_vertices(const std::vector<index_t> &edges, const std::vector<std::int32_t> &markers) {
+        const std::size_t n = flat_size_checked(edges.size(), 2, "edges");
+        if (markers.size() != n)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, "lepp::Mesh::set_edge_markers_by_vertices: " + std::to_string(n) +
+                                                       " edges but " + std::to_string(markers.size()) + " markers");
+        if (n == 0) return;
+        check(lepp_mesh_set_edge_markers_by_vertices(mesh_, edges.data(), markers.data(), n));
     }
 
     // -- Marking and refinement
@@ -350,6 +490,56 @@ public:
         with_progress(b, progress, [&](const Budget &with) {
             return lepp_mesh_refine_quality_with_budget(mesh_, &params, &with, &s);
         });
+        return s;
+    }
+
+    /// refine_quality() where a triangle is also refined when
+    /// `refine_if(const double *xy, std::int32_t region)` is true (or
+    /// non-zero) for it, as if above its area bound (see
+    /// lepp_mesh_refine_quality_by): `xy` its corners x0, y0, x1, y1, x2, y2
+    /// counter-clockwise, `region` its triangle marker. The answer should
+    /// depend only on the arguments. If `refine_if` throws, the refinement
+    /// stops at the next progress call (the mesh is valid, partly refined)
+    /// and the exception propagates. Since 0.3.0 in C, 0.4.0 here.
+    template <class F>
+    QualityStats refine_quality_by(const QualityParams &params, F &&refine_if) {
+        return refine_quality_by(params, budget(), std::forward<F>(refine_if));
+    }
+
+    /// refine_quality_by() within `b` (its progress callback, if any, is
+    /// still called).
+    template <class F>
+    QualityStats refine_quality_by(const QualityParams &params, const Budget &b, F &&refine_if) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+            LeppProgressFn progress;
+            void *user;
+        } ctx{&refine_if, nullptr, b.progress, b.user};
+        LeppCriterionFn criterion = [](const double *xy, std::int32_t region, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            if (c->error) return 0;
+            try {
+                return static_cast<bool>((*c->f)(xy, region)) ? 1 : 0;
+            } catch (...) {
+                c->error = std::current_exception();
+                return 0;
+            }
+        };
+        Budget with = b;
+        with.size = sizeof with;
+        with.progress = [](const LeppProgress *p, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            if (c->error) return 1;
+            return c->progress != nullptr ? c->progress(p, c->user) : 0;
+        };
+        with.user = &ctx;
+        QualityStats s{};
+        s.size = sizeof s;
+        Status st = lepp_mesh_refine_quality_by(mesh_, &params, criterion, &ctx, &with, &s);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(st);
         return s;
     }
 

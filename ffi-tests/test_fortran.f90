@@ -3,14 +3,18 @@
 ! statistics, conformity checked in Fortran, triangle and vertex parents
 ! (children inside parents, exact interpolation of a linear field), markers,
 ! quality; Lepp-Delaunay: a PSLG with a hole, its faults through stat=,
-! quality refinement with parameters, the budget stop, bisection afterwards.
+! quality refinement with parameters, the budget stop, bisection afterwards;
+! 0.4.0: markers in the caller's corner order, markers by vertex pairs and
+! boundary edges, interpolate, write + read, exterior holes, and
+! lepp_mesh_refine_quality_by with a bind(c) criterion.
 ! Built with -std=f2008 -Wall -Wextra -Werror -fcheck=all.
 module lepp_test_support
   use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_ptr, c_f_pointer, c_size_t
   use lepp
   implicit none
   private
-  public :: check, grid, assert_conforming, count_left_half, linear, stop_on_third
+  public :: check, grid, assert_conforming, count_left_half, linear, stop_on_third, square_side, &
+            markers_off_sides, fine_near, tri_area
 
 contains
 
@@ -116,6 +120,60 @@ contains
     stop_on_third = merge(1_c_int, 0_c_int, calls >= 3 .and. progress%num_vertices > 0)
   end function stop_on_third
 
+  !> Side of the unit square a segment lies on: 1 bottom, 2 right, 3 top, 4 left, 0 none.
+  pure integer function square_side(p, q)
+    real(c_double), intent(in) :: p(2), q(2)
+    square_side = 0
+    if (p(2) == 0 .and. q(2) == 0) then
+      square_side = 1
+    else if (p(1) == 1 .and. q(1) == 1) then
+      square_side = 2
+    else if (p(2) == 1 .and. q(2) == 1) then
+      square_side = 3
+    else if (p(1) == 0 .and. q(1) == 0) then
+      square_side = 4
+    end if
+  end function square_side
+
+  !> How many edge markers of the (1-based) mesh differ from their edge's side.
+  integer function markers_off_sides(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), em(:, :)
+    integer :: t, k
+    call lepp_mesh_get_vertices(mesh, xy)
+    call lepp_mesh_get_triangles(mesh, tri)
+    call lepp_mesh_get_edge_markers(mesh, em)
+    markers_off_sides = 0
+    do t = 1, size(tri, 2)
+      do k = 1, 3
+        if (em(k, t) /= square_side(xy(:, tri(mod(k, 3) + 1, t)), xy(:, tri(mod(k + 1, 3) + 1, t)))) &
+          markers_off_sides = markers_off_sides + 1
+      end do
+    end do
+  end function markers_off_sides
+
+  pure real(c_double) function tri_area(xy)
+    real(c_double), intent(in) :: xy(6)
+    tri_area = ((xy(3) - xy(1))*(xy(6) - xy(2)) - (xy(4) - xy(2))*(xy(5) - xy(1)))/2
+  end function tri_area
+
+  !> Criterion: area above 0.002 with the centroid within 0.2 of the point
+  !> behind `user` (real(c_double) :: centre(2)).
+  function fine_near(xy, region, user) bind(c) result(r)
+    real(c_double), intent(in) :: xy(6)
+    integer(c_int32_t), value :: region
+    type(c_ptr), value :: user
+    integer(c_int) :: r
+    real(c_double), pointer :: centre(:)
+    real(c_double) :: cx, cy
+    call c_f_pointer(user, centre, [2])
+    cx = (xy(1) + xy(3) + xy(5))/3 - centre(1)
+    cy = (xy(2) + xy(4) + xy(6))/3 - centre(2)
+    r = 0
+    if (region >= 0 .and. cx*cx + cy*cy < 0.04_c_double .and. tri_area(xy) > 0.002_c_double) r = 1
+  end function fine_near
+
 end module lepp_test_support
 
 program test_fortran
@@ -135,6 +193,12 @@ program test_fortran
   call budgets()
   call write_files()
   call convex_hull_flag()
+  call markers_in_the_callers_corner_order()
+  call markers_by_vertex_pairs()
+  call interpolate_carries_a_linear_field()
+  call read_what_was_written()
+  call hole_points_outside_the_domain()
+  call refine_quality_by_a_criterion()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -543,5 +607,260 @@ contains
     outer_or_hole = 2
     if (p(1) == 0 .or. p(1) == 2 .or. p(2) == 0 .or. p(2) == 2) outer_or_hole = 1
   end function outer_or_hole
+
+  !> scikit-fem sorts each triangle's corners, so half arrive clockwise; the
+  !> markers computed in that corner order must land on the right edges.
+  subroutine markers_in_the_callers_corner_order()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), em(:, :), flipped(:), tm(:)
+    integer(c_int32_t) :: c(3), x
+    integer :: t, i, nflip, stat
+    character(:), allocatable :: msg
+    call grid(4, xy, tri)
+    allocate (em(3, size(tri, 2)))
+    nflip = 0
+    do t = 1, size(tri, 2)
+      c = tri(:, t)
+      if (c(1) > c(2)) then
+        x = c(1); c(1) = c(2); c(2) = x
+      end if
+      if (c(2) > c(3)) then
+        x = c(2); c(2) = c(3); c(3) = x
+      end if
+      if (c(1) > c(2)) then
+        x = c(1); c(1) = c(2); c(2) = x
+      end if
+      tri(:, t) = c
+      if ((xy(1, c(2)) - xy(1, c(1)))*(xy(2, c(3)) - xy(2, c(1))) &
+          - (xy(2, c(2)) - xy(2, c(1)))*(xy(1, c(3)) - xy(1, c(1))) < 0) nflip = nflip + 1
+      do i = 1, 3
+        em(i, t) = square_side(xy(:, c(mod(i, 3) + 1)), xy(:, c(mod(i + 1, 3) + 1)))
+      end do
+    end do
+    call check(nflip > 0 .and. nflip < size(tri, 2), 'some triangles clockwise')
+    call lepp_mesh_create(m, xy, tri, edge_markers=em, triangle_markers=[(9_c_int32_t, t = 1, size(tri, 2))])
+    call check(markers_off_sides(m) == 0, 'markers on their edges')
+    call check(lepp_mesh_num_flipped_input(m) == nflip, 'flipped count')
+    call lepp_mesh_get_flipped_input(m, flipped)
+    call check(size(flipped) == nflip .and. flipped(1) >= 1, 'flipped 1-based')
+    call check(all(flipped(2:) > flipped(:nflip - 1)), 'flipped increasing')
+    call lepp_mesh_get_triangle_markers(m, tm)
+    call check(all(tm == 9), 'triangle markers at creation')
+    call lepp_mesh_mark_all(m)
+    call lepp_mesh_refine(m)
+    call check(markers_off_sides(m) == 0, 'markers stay on their edges')
+    call assert_conforming(m)
+    call lepp_mesh_free(m)
+    ! Bad input: the wrapper's shape check, and lepp's conflict message.
+    call lepp_mesh_create(m, xy, tri, stat, edge_markers=em(:, 1:3))
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT .and. .not. lepp_mesh_is_valid(m), 'edge_markers shape')
+    xy = reshape([0, 0, 1, 0, 1, 1, 0, 1], [2, 4])
+    call lepp_mesh_create(m, xy(:, 1:4), reshape([1, 2, 3, 1, 3, 4], [3, 2]), stat, &
+                          edge_markers=reshape([0, 5, 0, 0, 0, 6], [3, 2]))
+    call check(stat == LEPP_ERR_INCONSISTENT_MARKER .and. .not. lepp_mesh_is_valid(m), 'conflicting markers')
+    msg = lepp_last_error()
+    call check(index(msg, 'marker 5 differs from marker 6') > 0, 'message: '//msg)
+    call done('markers_in_the_callers_corner_order')
+  end subroutine markers_in_the_callers_corner_order
+
+  subroutine markers_by_vertex_pairs()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), be(:, :), bm(:), bm2(:), em(:, :), em2(:, :)
+    integer :: k, round, stat
+    character(:), allocatable :: msg
+    call grid(2, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    ! Vertex (i, j) is j*3 + i + 1: bottom 1-2-3, right 3-6-9, top 7-8-9, left 1-4-7.
+    call lepp_mesh_set_edge_markers_by_vertices(m, reshape([1, 2, 3, 2, 3, 6, 9, 6, 8, 9, 7, 8, 4, 7, 1, 4], [2, 8]), &
+                                                [1, 1, 2, 2, 3, 3, 4, 4])
+    call check(markers_off_sides(m) == 0, 'markers by vertex pairs')
+    do round = 1, 2
+      call lepp_mesh_mark_all(m)
+      call lepp_mesh_refine(m)
+    end do
+    call check(markers_off_sides(m) == 0, 'after refining')
+    call lepp_mesh_get_vertices(m, xy)
+    call lepp_mesh_get_boundary_edges(m, be, bm)
+    call check(lepp_mesh_num_boundary_edges(m) == 16 .and. size(be, 2) == 16 .and. size(bm) == 16, '16 boundary edges')
+    do k = 1, 16
+      call check(bm(k) /= 0 .and. bm(k) == square_side(xy(:, be(1, k)), xy(:, be(2, k))), 'boundary marker')
+    end do
+    ! Round trip: new ids set back by the boundary edges' own vertex pairs.
+    call lepp_mesh_set_edge_markers_by_vertices(m, be, bm + 10)
+    call lepp_mesh_get_boundary_edges(m, be, bm2)
+    call check(all(bm2 == bm + 10), 'round trip')
+    ! Bad pairs change nothing; lepp names them.
+    call lepp_mesh_get_edge_markers(m, em)
+    call lepp_mesh_set_edge_markers_by_vertices(m, reshape([1, 10, 1, 9], [2, 2]), [5, 5], stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'not an edge')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, '(1, 9)') > 0, 'message: '//msg)
+    call lepp_mesh_set_edge_markers_by_vertices(m, reshape([1, 1000], [2, 1]), [5], stat)
+    call check(stat == LEPP_ERR_INDEX_OUT_OF_RANGE, 'vertex out of range')
+    call lepp_mesh_set_edge_markers_by_vertices(m, reshape([1, 2], [2, 1]), [5, 6], stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'shape check')
+    call lepp_mesh_get_edge_markers(m, em2)
+    call check(all(em == em2), 'nothing changed')
+    call lepp_mesh_free(m)
+    call done('markers_by_vertex_pairs')
+  end subroutine markers_by_vertex_pairs
+
+  subroutine interpolate_carries_a_linear_field()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :), u0(:, :), u(:, :), s(:), s0(:), bad(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :)
+    integer :: v, nv0, stat
+    character(:), allocatable :: msg
+    call grid(3, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    nv0 = size(xy, 2)
+    allocate (u0(2, nv0))
+    do v = 1, nv0
+      u0(1, v) = linear(xy(1, v), xy(2, v))
+      u0(2, v) = 5*u0(1, v)
+    end do
+    call lepp_mesh_mark(m, [1_c_int32_t, 6_c_int32_t, 12_c_int32_t])
+    call lepp_mesh_refine(m)
+    call lepp_mesh_get_vertices(m, xy)
+    call check(size(xy, 2) > nv0, 'new vertices')
+    call lepp_mesh_interpolate(m, u0, u)
+    s0 = u0(1, :)
+    call lepp_mesh_interpolate(m, s0, s)
+    call check(size(u, 1) == 2 .and. size(u, 2) == size(xy, 2) .and. size(s) == size(xy, 2), 'shapes')
+    do v = 1, size(xy, 2)
+      call check(abs(u(1, v) - linear(xy(1, v), xy(2, v))) < 1e-12_c_double, 'exact')
+      call check(abs(u(2, v) - 5*u(1, v)) < 1e-12_c_double .and. s(v) == u(1, v), 'components')
+    end do
+    allocate (bad(2, nv0 + 1))
+    bad = 0
+    call lepp_mesh_interpolate(m, bad, u, stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'wrong vertex count')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, 'before the last refine') > 0, 'message: '//msg)
+    call lepp_mesh_interpolate(m, u0(:, 1:0), u, stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'empty field')
+    call lepp_mesh_free(m)
+    call done('interpolate_carries_a_linear_field')
+  end subroutine interpolate_carries_a_linear_field
+
+  subroutine read_what_was_written()
+    type(lepp_mesh) :: m, r
+    real(c_double), allocatable :: xy(:, :), rxy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), rtri(:, :)
+    character(len=4), parameter :: ext(4) = ['vtk ', 'vtu ', 'msh ', 'node']
+    integer :: k, stat, unit
+    character(:), allocatable :: msg
+    call grid(3, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    call lepp_mesh_mark(m, [5_c_int32_t])
+    call lepp_mesh_refine(m)
+    call lepp_mesh_get_vertices(m, xy)
+    call lepp_mesh_get_triangles(m, tri)
+    do k = 1, 4
+      call lepp_mesh_write(m, '/tmp/lepp-fortran-read.'//trim(ext(k)))
+      call lepp_mesh_read(r, '/tmp/lepp-fortran-read.'//ext(k), stat)
+      call check(stat == LEPP_OK, 'read .'//trim(ext(k))//': '//lepp_last_error())
+      call check(lepp_mesh_index_base(r) == 1, 'read 1-based by default')
+      call lepp_mesh_get_vertices(r, rxy)
+      call lepp_mesh_get_triangles(r, rtri)
+      call check(all(shape(rxy) == shape(xy)) .and. all(shape(rtri) == shape(tri)), 'counts '//ext(k))
+      call check(all(rxy == xy) .and. all(rtri == tri), 'same mesh '//ext(k))
+      call lepp_mesh_free(r)
+      open (newunit=unit, file='/tmp/lepp-fortran-read.'//trim(ext(k)), status='old')
+      close (unit, status='delete')
+    end do
+    open (newunit=unit, file='/tmp/lepp-fortran-read.ele', status='old')
+    close (unit, status='delete')
+    call lepp_mesh_read(r, '/tmp/lepp-fortran-missing.vtk', stat)
+    call check(stat == LEPP_ERR_IO .and. .not. lepp_mesh_is_valid(r), 'missing file')
+    msg = lepp_last_error()
+    call check(index(msg, 'lepp-fortran-missing.vtk') > 0, 'message: '//msg)
+    call lepp_mesh_read(r, '/tmp/lepp-fortran-read.stl', stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'unknown extension')
+    msg = lepp_last_error()
+    call check(index(msg, 'unknown input format') > 0, 'message: '//msg)
+    call lepp_mesh_read(r, '/tmp/lepp-fortran-read.vtk', stat, index_base=2)
+    call check(stat == LEPP_ERR_BAD_INDEX_BASE, 'bad base')
+    call lepp_mesh_free(m)
+    call done('read_what_was_written')
+  end subroutine read_what_was_written
+
+  subroutine hole_points_outside_the_domain()
+    type(lepp_mesh) :: m
+    real(c_double) :: xy(2, 4), holes(2, 2)
+    integer(c_int32_t) :: seg(2, 4)
+    integer(c_int32_t), allocatable :: got(:)
+    integer :: stat
+    xy = reshape([0, 0, 1, 0, 1, 1, 0, 1], [2, 4])
+    seg = reshape([1, 2, 2, 3, 3, 4, 4, 1], [2, 4])
+    holes = reshape([3.0_c_double, 0.5_c_double, 0.5_c_double, 2.0_c_double], [2, 2])
+    call lepp_mesh_from_pslg(m, xy, seg, stat, holes=holes)
+    call check(stat == LEPP_ERR_SEED_OUTSIDE_DOMAIN .and. .not. lepp_mesh_is_valid(m), 'refused without the flag')
+    call lepp_mesh_from_pslg(m, xy, seg, stat, holes=holes, ignore_exterior_holes=.true.)
+    call check(stat == LEPP_OK .and. lepp_mesh_num_triangles(m) == 2, 'ignored with the flag')
+    call check(lepp_mesh_num_exterior_holes(m) == 2, 'two ignored')
+    call lepp_mesh_get_exterior_holes(m, got)
+    call check(all(got == [1, 2]), 'listed 1-based')
+    call lepp_mesh_free(m)
+    call lepp_mesh_from_pslg(m, xy, seg, stat, holes=holes(:, 2:1), ignore_exterior_holes=.true., convex_hull=.true.)
+    call check(stat == LEPP_OK .and. lepp_mesh_num_exterior_holes(m) == 0, 'both flags, no holes')
+    call lepp_mesh_free(m)
+    call done('hole_points_outside_the_domain')
+  end subroutine hole_points_outside_the_domain
+
+  subroutine refine_quality_by_a_criterion()
+    type(lepp_mesh) :: m
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :)
+    real(c_double), target :: centre(2)
+    type(lepp_quality_params) :: p
+    type(lepp_quality_stats) :: st
+    type(lepp_budget) :: b
+    type(lepp_quality) :: q
+    integer :: t, k, stat
+    integer(c_size_t) :: nt
+    real(c_double) :: c(6), max_area
+    character(:), allocatable :: msg
+    centre = [0.25_c_double, 0.25_c_double]
+    call grid(4, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    p = lepp_quality_params_default()
+    p%min_angle_deg = 25
+    call lepp_mesh_refine_quality_by(m, fine_near, p, c_loc(centre), stats=st)
+    call check(st%complete == 1 .and. st%bad_left == 0 .and. st%new_vertices > 0, 'complete')
+    call assert_conforming(m)
+    call lepp_mesh_get_vertices(m, xy)
+    call lepp_mesh_get_triangles(m, tri)
+    max_area = 0
+    do t = 1, size(tri, 2)
+      do k = 1, 3
+        c(2*k - 1:2*k) = xy(:, tri(k, t))
+      end do
+      call check(fine_near(c, 0_c_int32_t, c_loc(centre)) == 0, 'criterion met everywhere')
+      max_area = max(max_area, tri_area(c))
+    end do
+    call check(max_area > 0.01_c_double, 'only near the point')
+    call lepp_mesh_quality(m, q)
+    call check(q%min_angle%min >= 25 - 1e-9_c_double, 'angle bound kept')
+    call lepp_mesh_free(m)
+
+    ! Within a budget; bad parameters fail before the mesh is touched.
+    call grid(4, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    b%max_vertices = lepp_mesh_num_vertices(m) + 5
+    call lepp_mesh_refine_quality_by(m, fine_near, user=c_loc(centre), budget=b, stats=st)
+    call check(st%stop == LEPP_STOP_SIZE_LIMIT .and. st%complete == 0 .and. st%new_vertices <= 5, 'budget stop')
+    call lepp_mesh_verify(m)
+    nt = lepp_mesh_num_triangles(m)
+    p%min_angle_deg = 61
+    call lepp_mesh_refine_quality_by(m, fine_near, p, c_loc(centre), stat=stat)
+    call check(stat == LEPP_ERR_INVALID_ARGUMENT .and. lepp_mesh_num_triangles(m) == nt, 'bad angle')
+    msg = lepp_mesh_last_error(m)
+    call check(index(msg, 'min_angle_deg = 61') > 0, 'message: '//msg)
+    call lepp_mesh_free(m)
+    call done('refine_quality_by_a_criterion')
+  end subroutine refine_quality_by_a_criterion
 
 end program test_fortran

@@ -18,6 +18,12 @@
 !> * A lepp_mesh holds a C handle: release it with lepp_mesh_free. Copying the
 !>   derived type copies the reference, not the mesh (use lepp_mesh_clone).
 !> * Distinct meshes may be used from different threads at the same time.
+!> * Since 0.4.0: lepp_mesh_read, edge and triangle markers at creation in
+!>   your own corner order (lepp_mesh_create's edge_markers=), the flipped
+!>   input triangles, lepp_mesh_set_edge_markers_by_vertices and
+!>   lepp_mesh_get_boundary_edges, lepp_mesh_interpolate, exterior holes
+!>   (lepp_mesh_from_pslg's ignore_exterior_holes=), and
+!>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn).
 module lepp
   use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_ptr, c_funptr, &
                                          c_null_ptr, c_null_funptr, c_associated, c_loc, c_funloc, c_f_pointer, &
@@ -75,6 +81,10 @@ module lepp
   integer(c_int32_t), parameter, public :: LEPP_STOP_FINISHED = 0, LEPP_STOP_SIZE_LIMIT = 1, &
                                            LEPP_STOP_TIME_LIMIT = 2, LEPP_STOP_CANCELLED = 3, &
                                            LEPP_STOP_INDEX_LIMIT = 4, LEPP_STOP_PRECISION = 5
+
+  !> Flags of lepp_mesh_from_pslg_with_flags (the logical arguments
+  !> convex_hull= and ignore_exterior_holes= of lepp_mesh_from_pslg).
+  integer(c_int32_t), parameter, public :: LEPP_PSLG_CONVEX_HULL = 1, LEPP_PSLG_IGNORE_EXTERIOR_HOLES = 2
 
   !> Kind of lepp indices (int32_t).
   integer, parameter, public :: lepp_index_kind = c_int32_t
@@ -186,6 +196,22 @@ module lepp
     end function lepp_progress_fn
   end interface
   public :: lepp_progress_fn
+
+  !> A refinement criterion of your own (lepp_mesh_refine_quality_by): return
+  !> non-zero to have the triangle refined. xy = (x1, y1, x2, y2, x3, y3),
+  !> counter-clockwise; region its triangle marker; user as passed. The
+  !> answer should depend only on the arguments; it must not call lepp on
+  !> the mesh being refined.
+  abstract interface
+    function lepp_criterion_fn(xy, region, user) bind(c) result(r)
+      import :: c_double, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xy(6)
+      integer(c_int32_t), value :: region
+      type(c_ptr), value :: user
+      integer(c_int) :: r
+    end function lepp_criterion_fn
+  end interface
+  public :: lepp_criterion_fn
   public :: lepp_mesh_refine_with_budget, lepp_mesh_refine_quality_with_budget
 
   public :: lepp_version, lepp_status_str, lepp_last_error
@@ -199,6 +225,16 @@ module lepp
   public :: lepp_mesh_refine, lepp_mesh_get_triangle_parents, lepp_mesh_get_vertex_parents
   public :: lepp_mesh_quality, lepp_mesh_verify, lepp_mesh_last_error, lepp_mesh_write
   public :: lepp_mesh_from_pslg, lepp_quality_params_default, lepp_mesh_refine_quality
+  public :: lepp_mesh_read, lepp_mesh_num_flipped_input, lepp_mesh_get_flipped_input
+  public :: lepp_mesh_set_edge_markers_by_vertices, lepp_mesh_num_boundary_edges, lepp_mesh_get_boundary_edges
+  public :: lepp_mesh_interpolate, lepp_mesh_num_exterior_holes, lepp_mesh_get_exterior_holes
+  public :: lepp_mesh_refine_quality_by
+
+  !> lepp_mesh_interpolate(mesh, values, out, stat): values(nc, nv_before) or
+  !> values(nv_before); out allocated to (nc, nv) or (nv).
+  interface lepp_mesh_interpolate
+    module procedure interpolate_2, interpolate_1
+  end interface lepp_mesh_interpolate
 
   ! Raw C interfaces (private).
   interface
@@ -228,7 +264,7 @@ module lepp
       integer(c_int32_t), intent(in) :: seg(*)
       type(c_ptr), value :: markers, holes, regions
       integer(c_int32_t), value :: base
-      integer(c_int32_t), value :: flags ! uint32_t in C; only bit 0 is used
+      integer(c_int32_t), value :: flags ! uint32_t in C; only bits 0 and 1 are used
       type(c_ptr), intent(inout) :: out
       integer(c_int) :: s
     end function c_from_pslg
@@ -424,6 +460,88 @@ module lepp
       integer(c_size_t), value :: capacity
       integer(c_size_t) :: n
     end function c_last_error
+    function c_from_triangles_with_markers(xy, nv, tri, nt, em, tm, base, out) &
+      bind(c, name='lepp_mesh_from_triangles_with_markers') result(s)
+      import :: c_double, c_size_t, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xy(*)
+      integer(c_size_t), value :: nv, nt
+      integer(c_int32_t), intent(in) :: tri(*)
+      type(c_ptr), value :: em, tm
+      integer(c_int32_t), value :: base
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_from_triangles_with_markers
+    function c_read(path, base, out) bind(c, name='lepp_mesh_read') result(s)
+      import :: c_char, c_int32_t, c_ptr, c_int
+      character(kind=c_char), intent(in) :: path(*)
+      integer(c_int32_t), value :: base
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_read
+    function c_num_flipped_input(mesh) bind(c, name='lepp_mesh_num_flipped_input') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_flipped_input
+    function c_get_flipped_input(mesh, t, capacity) bind(c, name='lepp_mesh_get_flipped_input') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_flipped_input
+    function c_set_edge_markers_by_vertices(mesh, edges, markers, n) &
+      bind(c, name='lepp_mesh_set_edge_markers_by_vertices') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: edges(*), markers(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_set_edge_markers_by_vertices
+    function c_num_boundary_edges(mesh) bind(c, name='lepp_mesh_num_boundary_edges') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_boundary_edges
+    function c_get_boundary_edges(mesh, edges, markers, capacity) bind(c, name='lepp_mesh_get_boundary_edges') &
+      result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: edges(*)
+      type(c_ptr), value :: markers
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_boundary_edges
+    function c_interpolate(mesh, values, num_previous, num_components, out, capacity) &
+      bind(c, name='lepp_mesh_interpolate') result(s)
+      import :: c_ptr, c_double, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), intent(in) :: values(*)
+      integer(c_size_t), value :: num_previous, num_components
+      real(c_double), intent(out) :: out(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_interpolate
+    function c_num_exterior_holes(mesh) bind(c, name='lepp_mesh_num_exterior_holes') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_num_exterior_holes
+    function c_get_exterior_holes(mesh, h, capacity) bind(c, name='lepp_mesh_get_exterior_holes') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: h(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_get_exterior_holes
+    function c_refine_quality_by(mesh, params, fn, user, budget, stats) &
+      bind(c, name='lepp_mesh_refine_quality_by') result(s)
+      import :: c_ptr, c_funptr, c_int
+      type(c_ptr), value :: mesh, params
+      type(c_funptr), value :: fn
+      type(c_ptr), value :: user, budget, stats
+      integer(c_int) :: s
+    end function c_refine_quality_by
     function c_strlen(s) bind(c, name='strlen') result(n)
       import :: c_ptr, c_size_t
       type(c_ptr), value :: s
@@ -466,16 +584,21 @@ contains
   !> Creates `mesh` from coordinates xy(2, nv) and triangles(3, nt) whose
   !> vertex indices count from `index_base` (default 1). `mesh` must not hold a
   !> mesh already (free it first). On failure `mesh` is left unassociated and
-  !> lepp_last_error() tells why.
-  subroutine lepp_mesh_create(mesh, xy, triangles, stat, index_base)
+  !> lepp_last_error() tells why. Optional (since 0.4.0): edge_markers(3, nt)
+  !> in *your* corner order (edge_markers(k, t) belongs to the edge opposite
+  !> your corner k, also for a triangle given clockwise, which lepp stores with
+  !> corners 2 and 3 swapped: see lepp_mesh_get_flipped_input) and
+  !> triangle_markers(nt) (lepp_mesh_from_triangles_with_markers).
+  subroutine lepp_mesh_create(mesh, xy, triangles, stat, index_base, edge_markers, triangle_markers)
     type(lepp_mesh), intent(out) :: mesh
     real(c_double), intent(in) :: xy(:, :)
     integer(c_int32_t), intent(in) :: triangles(:, :)
     integer, intent(out), optional :: stat
     integer, intent(in), optional :: index_base
+    integer(c_int32_t), intent(in), optional, target :: edge_markers(:, :), triangle_markers(:)
     integer(c_int32_t) :: base
     integer(c_int) :: s
-    type(c_ptr) :: out
+    type(c_ptr) :: out, p_em, p_tm
     base = 1
     if (present(index_base)) base = int(index_base, c_int32_t)
     if (size(xy, 1) /= 2 .or. size(triangles, 1) /= 3) then
@@ -484,10 +607,63 @@ contains
       return
     end if
     out = c_null_ptr
-    s = c_from_triangles(xy, int(size(xy, 2), c_size_t), triangles, int(size(triangles, 2), c_size_t), base, out)
+    if (.not. present(edge_markers) .and. .not. present(triangle_markers)) then
+      s = c_from_triangles(xy, int(size(xy, 2), c_size_t), triangles, int(size(triangles, 2), c_size_t), base, out)
+    else
+      p_em = c_null_ptr
+      p_tm = c_null_ptr
+      if (present(edge_markers)) then
+        if (size(edge_markers, 1) /= 3 .or. size(edge_markers, 2) /= size(triangles, 2)) then
+          call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                      'lepp_mesh_create: edge_markers must be shaped (3, nt)')
+          return
+        end if
+        if (.not. is_contiguous(edge_markers)) then
+          call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, 'lepp_mesh_create: edge_markers not contiguous')
+          return
+        end if
+        if (size(edge_markers) > 0) p_em = c_loc(edge_markers)
+      end if
+      if (present(triangle_markers)) then
+        if (size(triangle_markers) /= size(triangles, 2)) then
+          call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                      'lepp_mesh_create: triangle_markers needs one entry per triangle')
+          return
+        end if
+        if (.not. is_contiguous(triangle_markers)) then
+          call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, 'lepp_mesh_create: triangle_markers not contiguous')
+          return
+        end if
+        if (size(triangle_markers) > 0) p_tm = c_loc(triangle_markers)
+      end if
+      s = c_from_triangles_with_markers(xy, int(size(xy, 2), c_size_t), triangles, int(size(triangles, 2), c_size_t), &
+                                        p_em, p_tm, base, out)
+    end if
     if (s == LEPP_OK) mesh%ptr = out
     call finish(s, c_null_ptr, stat)
   end subroutine lepp_mesh_create
+
+  !> Reads `mesh` from the file `path` (trailing blanks ignored), the format by
+  !> its extension: .vtk, .vtu, .msh, .node / .ele or the stem, .poly (meshed,
+  !> exterior holes ignored). Indices count from `index_base` (default 1).
+  !> On failure `mesh` is left unassociated and lepp_last_error() tells why
+  !> (LEPP_ERR_IO with the system's reason, LEPP_ERR_INVALID_ARGUMENT with
+  !> file:line, ...). Since 0.4.0.
+  subroutine lepp_mesh_read(mesh, path, stat, index_base)
+    type(lepp_mesh), intent(out) :: mesh
+    character(*), intent(in) :: path
+    integer, intent(out), optional :: stat
+    integer, intent(in), optional :: index_base
+    integer(c_int32_t) :: base
+    integer(c_int) :: s
+    type(c_ptr) :: out
+    base = 1
+    if (present(index_base)) base = int(index_base, c_int32_t)
+    out = c_null_ptr
+    s = c_read(trim(path)//c_null_char, base, out)
+    if (s == LEPP_OK) mesh%ptr = out
+    call finish(s, c_null_ptr, stat)
+  end subroutine lepp_mesh_read
 
   !> Creates `mesh` as the constrained Delaunay triangulation of a planar
   !> straight-line graph: points xy(2, np), segments(2, ns) of point indices
@@ -498,7 +674,7 @@ contains
   !> unassociated and lepp_last_error() names the offending entries
   !> (LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_SEGMENTS_CROSS, ...; see lepp.h).
   subroutine lepp_mesh_from_pslg(mesh, xy, segments, stat, segment_markers, holes, regions, index_base, &
-                                 convex_hull)
+                                 convex_hull, ignore_exterior_holes)
     type(lepp_mesh), intent(out) :: mesh
     real(c_double), intent(in) :: xy(:, :)
     integer(c_int32_t), intent(in) :: segments(:, :)
@@ -508,6 +684,10 @@ contains
     integer, intent(in), optional :: index_base
     !> .true.: mesh the convex hull of the points (LEPP_PSLG_CONVEX_HULL, Triangle's -c).
     logical, intent(in), optional :: convex_hull
+    !> .true.: hole points outside the domain are ignored, as Triangle does,
+    !> and listed by lepp_mesh_get_exterior_holes (LEPP_PSLG_IGNORE_EXTERIOR_HOLES;
+    !> since 0.4.0). Otherwise they fail with LEPP_ERR_SEED_OUTSIDE_DOMAIN.
+    logical, intent(in), optional :: ignore_exterior_holes
     integer(c_int32_t), allocatable, target :: mk(:)
     real(c_double), allocatable, target :: hl(:), rg(:)
     type(c_ptr) :: p_mk, p_hl, p_rg, out
@@ -516,7 +696,10 @@ contains
     integer(c_int) :: s
     flags = 0
     if (present(convex_hull)) then
-      if (convex_hull) flags = 1
+      if (convex_hull) flags = ior(flags, LEPP_PSLG_CONVEX_HULL)
+    end if
+    if (present(ignore_exterior_holes)) then
+      if (ignore_exterior_holes) flags = ior(flags, LEPP_PSLG_IGNORE_EXTERIOR_HOLES)
     end if
     base = 1
     if (present(index_base)) base = int(index_base, c_int32_t)
@@ -873,6 +1056,173 @@ contains
     integer, intent(out), optional :: stat
     call finish(c_write(mesh%ptr, trim(path)//c_null_char), mesh%ptr, stat)
   end subroutine lepp_mesh_write
+
+  ! -- Since 0.4.0 ----------------------------------------------------------------
+
+  !> How many input triangles were given clockwise (0 for a PSLG or a file).
+  integer(c_size_t) function lepp_mesh_num_flipped_input(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_flipped_input = c_num_flipped_input(mesh%ptr)
+  end function lepp_mesh_num_flipped_input
+
+  !> triangles(n): the input triangles given clockwise, increasing, in the
+  !> mesh's base; lepp stores each with corners 2 and 3 swapped, so per-edge
+  !> data in your corner order must swap edges 2 and 3 there.
+  subroutine lepp_mesh_get_flipped_input(mesh, triangles, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: triangles(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_flipped_input(mesh%ptr)
+    allocate (triangles(n))
+    call finish(c_get_flipped_input(mesh%ptr, triangles, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_flipped_input
+
+  !> Sets the marker of each listed edge: edges(2, ne) vertex indices (the
+  !> mesh's base, either order), markers(ne), whatever the corner order of the
+  !> triangles. A pair that is no edge fails (LEPP_ERR_INVALID_ARGUMENT, named
+  !> in the message) and nothing changes.
+  subroutine lepp_mesh_set_edge_markers_by_vertices(mesh, edges, markers, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: edges(:, :), markers(:)
+    integer, intent(out), optional :: stat
+    if (size(edges, 1) /= 2 .or. size(markers) /= size(edges, 2)) then
+      call finish(LEPP_ERR_INVALID_ARGUMENT, mesh%ptr, stat, &
+                  'lepp_mesh_set_edge_markers_by_vertices: edges must be shaped (2, ne) and markers (ne)')
+      return
+    end if
+    if (size(markers) == 0) then
+      call finish(LEPP_OK, mesh%ptr, stat)
+      return
+    end if
+    call finish(c_set_edge_markers_by_vertices(mesh%ptr, edges, markers, int(size(markers), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_set_edge_markers_by_vertices
+
+  !> Number of boundary edges (edges of one triangle only).
+  integer(c_size_t) function lepp_mesh_num_boundary_edges(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_boundary_edges = c_num_boundary_edges(mesh%ptr)
+  end function lepp_mesh_num_boundary_edges
+
+  !> edges(2, nb): each boundary edge once, the domain on its left, in
+  !> triangle order (mesh's base); markers(nb) its marker, if wanted.
+  subroutine lepp_mesh_get_boundary_edges(mesh, edges, markers, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: edges(:, :)
+    integer(c_int32_t), allocatable, target, intent(out), optional :: markers(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    type(c_ptr) :: pm
+    n = c_num_boundary_edges(mesh%ptr)
+    allocate (edges(2, n))
+    pm = c_null_ptr
+    if (present(markers)) then
+      allocate (markers(n))
+      if (n > 0) pm = c_loc(markers)
+    end if
+    call finish(c_get_boundary_edges(mesh%ptr, edges, pm, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_boundary_edges
+
+  !> Carries a vertex field over the last refine: values(nc, nv_before) ->
+  !> out(nc, nv); old vertices keep their values, a new one gets the mean of
+  !> its two vertex parents (exact for piecewise-linear fields). A field that
+  !> is not for the vertices before the last refine fails with
+  !> LEPP_ERR_INVALID_ARGUMENT.
+  subroutine interpolate_2(mesh, values, out, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), intent(in) :: values(:, :)
+    real(c_double), allocatable, intent(out) :: out(:, :)
+    integer, intent(out), optional :: stat
+    real(c_double) :: none(1), sink(1)
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (out(size(values, 1), n))
+    none = 0
+    sink = 0
+    if (size(values) == 0 .or. size(out) == 0) then
+      ! Empty arrays may have no address: let lepp judge the counts.
+      call finish(c_interpolate(mesh%ptr, none, int(size(values, 2), c_size_t), int(size(values, 1), c_size_t), &
+                                sink, n), mesh%ptr, stat)
+      return
+    end if
+    call finish(c_interpolate(mesh%ptr, values, int(size(values, 2), c_size_t), int(size(values, 1), c_size_t), out, n), &
+                mesh%ptr, stat)
+  end subroutine interpolate_2
+
+  !> One component: values(nv_before) -> out(nv).
+  subroutine interpolate_1(mesh, values, out, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    real(c_double), intent(in) :: values(:)
+    real(c_double), allocatable, intent(out) :: out(:)
+    integer, intent(out), optional :: stat
+    real(c_double) :: none(1), sink(1)
+    integer(c_size_t) :: n
+    n = c_count(mesh%ptr)
+    allocate (out(n))
+    none = 0
+    sink = 0
+    if (size(values) == 0 .or. n == 0) then
+      call finish(c_interpolate(mesh%ptr, none, int(size(values), c_size_t), 1_c_size_t, sink, n), mesh%ptr, stat)
+      return
+    end if
+    call finish(c_interpolate(mesh%ptr, values, int(size(values), c_size_t), 1_c_size_t, out, n), mesh%ptr, stat)
+  end subroutine interpolate_1
+
+  !> How many hole points ignore_exterior_holes= ignored at creation.
+  integer(c_size_t) function lepp_mesh_num_exterior_holes(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_exterior_holes = c_num_exterior_holes(mesh%ptr)
+  end function lepp_mesh_num_exterior_holes
+
+  !> holes(n): the indices (mesh's base, increasing) of the hole points that
+  !> were ignored as outside the domain.
+  subroutine lepp_mesh_get_exterior_holes(mesh, holes, stat)
+    type(lepp_mesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: holes(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_num_exterior_holes(mesh%ptr)
+    allocate (holes(n))
+    call finish(c_get_exterior_holes(mesh%ptr, holes, n), mesh%ptr, stat)
+  end subroutine lepp_mesh_get_exterior_holes
+
+  !> lepp_mesh_refine_quality where a triangle is also refined when
+  !> refine_if(xy, region, user) returns non-zero for it, as if above its area
+  !> bound (see lepp_criterion_fn and lepp.h). Without `params` the defaults
+  !> apply; `budget` as in lepp_mesh_refine_quality_with_budget. Bad
+  !> parameters fail before the mesh is touched; stopping on the budget is
+  !> not an error (stats%complete = 0).
+  subroutine lepp_mesh_refine_quality_by(mesh, refine_if, params, user, budget, stats, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    procedure(lepp_criterion_fn) :: refine_if
+    type(lepp_quality_params), intent(in), optional :: params
+    type(c_ptr), intent(in), optional :: user
+    type(lepp_budget), intent(in), optional :: budget
+    type(lepp_quality_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    type(lepp_quality_params), target :: p
+    type(lepp_budget), target :: b
+    type(c_ptr) :: u, pb, ps
+    if (present(params)) then
+      p = params
+    else
+      p = lepp_quality_params_default()
+    end if
+    u = c_null_ptr
+    if (present(user)) u = user
+    pb = c_null_ptr
+    if (present(budget)) then
+      b = budget
+      b%size = c_sizeof(b)
+      pb = c_loc(b)
+    end if
+    ps = c_null_ptr
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      ps = c_loc(stats)
+    end if
+    call finish(c_refine_quality_by(mesh%ptr, c_loc(p), c_funloc(refine_if), u, pb, ps), mesh%ptr, stat)
+  end subroutine lepp_mesh_refine_quality_by
 
   ! -- Internals -----------------------------------------------------------------
 

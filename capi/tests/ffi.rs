@@ -306,7 +306,7 @@ fn c_api() {
     let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
     let flags = [C_FLAGS, &test_exports("test_api.c")].concat();
     let out = build_and_run(&cc, &flags, &["ffi-tests/test_api.c"], &[], "test_api");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 26 } else { 25 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 31 } else { 30 });
 }
 
 /// Coarsening through the C ABI (ffi-tests/test_coarsen.c).
@@ -386,14 +386,14 @@ fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let flags = [CXX_FLAGS, &test_exports("test_cpp.cpp")].concat();
     let out = build_and_run(&cxx, &flags, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 13 } else { 12 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 20 } else { 19 });
 }
 
 #[test]
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 9);
+    assert_passed(&out, 16);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.

@@ -235,7 +235,8 @@ fuzz_target!(|input: Input| unsafe {
                     p.regions.iter().flat_map(|r| [r.point[0], r.point[1], f64::from(r.id), r.max_area]).collect();
                 let mk = if *markers { p.segment_markers.as_ptr() } else { null() };
                 let mut out = null_mut();
-                // Mostly 0 or LEPP_PSLG_CONVEX_HULL; now and then an unknown bit.
+                // Mostly 0 or LEPP_PSLG_CONVEX_HULL; now and then another bit
+                // (LEPP_PSLG_IGNORE_EXTERIOR_HOLES, or one this library does not know).
                 let flags = match flag_byte % 8 {
                     0..=3 => 0,
                     4..=6 => LEPP_PSLG_CONVEX_HULL,
@@ -259,15 +260,19 @@ fuzz_target!(|input: Input| unsafe {
                 if !*markers {
                     pr.segment_markers.clear();
                 }
-                pr.convex_hull = flags == LEPP_PSLG_CONVEX_HULL;
-                let rust = if flags & !LEPP_PSLG_CONVEX_HULL != 0 {
+                pr.convex_hull = flags & LEPP_PSLG_CONVEX_HULL != 0;
+                let known = LEPP_PSLG_CONVEX_HULL | LEPP_PSLG_IGNORE_EXTERIOR_HOLES;
+                let rust = if flags & !known != 0 {
                     assert_eq!(s, LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "unknown flag bits {flags:#x} accepted");
                     Err(lepp::PslgError::EmptyDomain) // (any error: the C call must fail)
+                } else if flags & LEPP_PSLG_IGNORE_EXTERIOR_HOLES != 0 {
+                    Mesh::from_pslg_with_report(&pr).map(|(m, r)| (m, r.exterior_holes.len()))
                 } else {
-                    Mesh::from_pslg(&pr)
+                    Mesh::from_pslg(&pr).map(|m| (m, 0))
                 };
                 if status(s, null(), "from_pslg") {
-                    let m = rust.expect("the C ABI accepted a PSLG that from_pslg refused");
+                    let (m, ignored) = rust.expect("the C ABI accepted a PSLG that from_pslg refused");
+                    assert_eq!(lepp_mesh_num_exterior_holes(out), ignored, "ignored hole points miscounted");
                     if n == MAX_HANDLES {
                         lepp_mesh_free(out);
                     } else {

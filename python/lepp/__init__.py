@@ -27,8 +27,10 @@ Conventions:
   ``False`` cancels (the mesh stays valid and conforming), and an exception
   raised in it cancels too and is re-raised by the call.
 
-Coarsening: not in this version (TODO: ``mesh.coarsen(...)`` once the Rust
-coarsening lands; it will be documented here and in ``__init__.pyi``).
+Coarsening undoes Lepp-Bisection: mark with :meth:`Mesh.mark_coarsen` (or
+``mark_coarsen_where``), call :meth:`Mesh.coarsen`, then move data with
+:attr:`Mesh.vertex_origins`, :attr:`Mesh.triangle_targets` and
+:meth:`Mesh.restrict`.
 """
 
 from __future__ import annotations
@@ -47,6 +49,7 @@ __all__ = [
     "Mesh",
     "LeppError",
     "RefineStats",
+    "CoarsenStats",
     "QualityStats",
     "Progress",
     "read",
@@ -141,6 +144,28 @@ class RefineStats:
     @property
     def complete(self) -> bool:
         """The call ran to the end (``stop == "finished"``)."""
+        return self.stop == "finished"
+
+
+@dataclasses.dataclass(frozen=True)
+class CoarsenStats:
+    """What one :meth:`Mesh.coarsen` call did (the Rust ``CoarsenStats``)."""
+
+    marked: int
+    """Distinct triangles marked for coarsening at the start of the call."""
+    vertices_removed: int
+    """Refined vertices removed (four triangles merged into two, or two into one)."""
+    triangles_before: int
+    triangles_after: int
+    levels: int
+    """Rounds that removed a vertex (refinement levels undone)."""
+    stop: str
+    """``"finished"``, or ``"time_limit"`` / ``"cancelled"``."""
+    seconds: float
+    """Time of the coarsening itself, measured in Rust."""
+
+    @property
+    def complete(self) -> bool:
         return self.stop == "finished"
 
 
@@ -441,6 +466,75 @@ class Mesh:
             _count(progress_interval, "progress_interval") or 0,
         )
         return RefineStats(**d)
+
+    # ---- coarsening
+
+    def mark_coarsen(self, indices: Any) -> None:
+        """Marks triangles for the next :meth:`coarsen` (any integer array).
+        A bad index raises :class:`LeppError`; nothing is marked then."""
+        self._m.mark_coarsen(_int_vector(indices, "indices"))
+
+    def mark_coarsen_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
+        """As :meth:`mark_where`, for coarsening. Returns how many triangles
+        the mask selects."""
+        arg = self.centroids if on == "centroids" else self.corners if on == "corners" else None
+        if arg is None:
+            raise LeppError(f'on={on!r}: expected "centroids" or "corners"')
+        mask = np.asarray(predicate(arg))
+        if mask.dtype != np.bool_ or mask.shape != (self.num_triangles,):
+            raise LeppError(
+                f"mark_coarsen_where: the predicate must return a bool mask of shape ({self.num_triangles},), "
+                f"got dtype {mask.dtype} and shape {mask.shape}"
+            )
+        self._m.mark_coarsen(np.flatnonzero(mask).astype(np.int64))
+        return int(mask.sum())
+
+    def mark_coarsen_all(self) -> None:
+        self._m.mark_coarsen_all()
+
+    def clear_coarsen_marks(self) -> None:
+        self._m.clear_coarsen_marks()
+
+    def coarsen(
+        self,
+        *,
+        max_seconds: Optional[float] = None,
+        progress: Optional[Callable[[Progress], Any]] = None,
+        progress_interval: int = 0,
+    ) -> CoarsenStats:
+        """Conforming coarsening (without the GIL): every vertex refinement
+        inserted whose triangles are all marked and are still the children
+        born with it is removed, as many levels as the marks allow. The
+        result depends only on the mesh and the set of marks; refining then
+        coarsening everything gives back the earlier arrays exactly. Input
+        vertices (and those of quality refinement) are never removed.
+        Afterwards :attr:`vertex_origins`, :attr:`triangle_targets` and
+        :meth:`restrict` refer to the mesh before this call."""
+        d = self._m.coarsen(max_seconds, _progress_adapter(progress), _count(progress_interval, "progress_interval") or 0)
+        return CoarsenStats(**d)
+
+    @property
+    def vertex_origins(self) -> np.ndarray:
+        """For each vertex, its index in the mesh before the last coarsen
+        call, int32 (n,): P1 data by injection."""
+        return self._m.vertex_origins()
+
+    @property
+    def triangle_targets(self) -> np.ndarray:
+        """For each triangle of the mesh before the last coarsen call, the
+        triangle that now contains it, int32 (m_prev,): cell data."""
+        return self._m.triangle_targets()
+
+    def restrict(self, values: Any) -> np.ndarray:
+        """P1 restriction over the last coarsen call: ``values`` per vertex of
+        the previous mesh, (n_prev,) or (n_prev, k); returns them for the
+        current vertices."""
+        v = np.asarray(values, dtype=np.float64)
+        if v.ndim == 1:
+            return self._m.restrict(v.reshape(-1, 1))[:, 0]
+        if v.ndim != 2:
+            raise LeppError(f"values: expected shape (n,) or (n, k), got {v.shape}")
+        return self._m.restrict(np.ascontiguousarray(v))
 
     def refine_quality(
         self,

@@ -66,6 +66,17 @@ class Progress:
 
 ProgressCallback = Callable[[Progress], Any]
 
+class CoarsenStats:
+    marked: int
+    vertices_removed: int
+    triangles_before: int
+    triangles_after: int
+    levels: int
+    stop: str
+    seconds: float
+    @property
+    def complete(self) -> bool: ...
+
 class Mesh:
     def __init__(
         self,
@@ -138,6 +149,24 @@ class Mesh:
         progress: Optional[ProgressCallback] = None,
         progress_interval: int = 0,
     ) -> RefineStats: ...
+    def mark_coarsen(self, indices: ArrayLike) -> None: ...
+    def mark_coarsen_where(
+        self, predicate: Callable[[FloatArray], ArrayLike], *, on: Literal["centroids", "corners"] = "centroids"
+    ) -> int: ...
+    def mark_coarsen_all(self) -> None: ...
+    def clear_coarsen_marks(self) -> None: ...
+    def coarsen(
+        self,
+        *,
+        max_seconds: Optional[float] = None,
+        progress: Optional[ProgressCallback] = None,
+        progress_interval: int = 0,
+    ) -> CoarsenStats: ...
+    @property
+    def vertex_origins(self) -> IndexArray: ...
+    @property
+    def triangle_targets(self) -> IndexArray: ...
+    def restrict(self, values: ArrayLike) -> FloatArray: ...
     def refine_quality(
         self,
         min_angle: Optional[float] = 20.0,

@@ -448,6 +448,73 @@ impl RawMesh {
         Ok(d)
     }
 
+    fn mark_coarsen(&mut self, indices: PyReadonlyArray1<i64>) -> PyResult<()> {
+        let a = indices.as_array();
+        let m = self.mesh.num_triangles();
+        let mut list = Vec::with_capacity(a.len());
+        for (position, &index) in a.iter().enumerate() {
+            if index < 0 || index as u64 >= m as u64 {
+                return Err(err(MeshError::TriangleIndexOutOfRange { position, index, num_triangles: m }));
+            }
+            list.push(index as u32);
+        }
+        self.mesh.mark_coarsen(&list).map_err(err)
+    }
+
+    fn mark_coarsen_all(&mut self) {
+        self.mesh.mark_coarsen_all();
+    }
+
+    fn clear_coarsen_marks(&mut self) {
+        self.mesh.clear_coarsen_marks();
+    }
+
+    /// Conforming coarsening of the marked triangles without the GIL (a time
+    /// limit or the progress callback can stop it between two merges).
+    #[pyo3(signature = (max_seconds, progress, progress_interval))]
+    fn coarsen<'py>(
+        &mut self,
+        py: Python<'py>,
+        max_seconds: Option<f64>,
+        progress: Option<PyObject>,
+        progress_interval: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let limits = Limits { max_seconds, max_triangles: None, max_vertices: None, progress_interval };
+        let mesh = &mut self.mesh;
+        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.coarsen_within(b))?;
+        let d = PyDict::new(py);
+        d.set_item("marked", s.marked)?;
+        d.set_item("vertices_removed", s.vertices_removed)?;
+        d.set_item("triangles_before", s.triangles_before)?;
+        d.set_item("triangles_after", s.triangles_after)?;
+        d.set_item("levels", s.levels)?;
+        d.set_item("stop", stop_name(s.stop))?;
+        d.set_item("seconds", secs)?;
+        Ok(d)
+    }
+
+    fn vertex_origins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let m = &self.mesh;
+        Array1::from_iter((0..m.num_vertices() as u32).map(|v| index(m.vertex_origin(v)))).into_pyarray(py)
+    }
+
+    fn triangle_targets<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let maps = self.mesh.coarsen_maps();
+        let n = maps.previous_num_triangles() as u32;
+        Array1::from_iter((0..n).map(|t| index(maps.triangle_target(t)))).into_pyarray(py)
+    }
+
+    /// P1 restriction over the last coarsen call, one column at a time.
+    fn restrict<'py>(&self, py: Python<'py>, values: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let v = values.as_array();
+        let k = v.ncols();
+        let columns: Vec<Vec<f64>> =
+            (0..k).map(|c| self.mesh.restrict_p1(&v.column(c).to_vec())).collect::<Result<_, _>>().map_err(err)?;
+        let n = columns.first().map_or(self.mesh.num_vertices(), Vec::len);
+        let flat = (0..n).flat_map(|i| columns.iter().map(move |col| col[i])).collect();
+        Ok(Array2::from_shape_vec((n, k), flat).expect("n * k values").into_pyarray(py))
+    }
+
     fn previous_num_vertices(&self) -> usize {
         self.mesh.previous_num_vertices()
     }

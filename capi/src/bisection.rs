@@ -35,29 +35,41 @@ pub unsafe extern "C" fn lepp_mesh_mark_by(mesh: *mut LeppMesh, callback: LeppMa
         let Some(callback) = callback else {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "callback is NULL");
         };
-        // Ask with a shared borrow, so the callback may read the same handle.
-        let chosen = {
-            let h = handle(mesh)?;
-            let mut chosen = Vec::new();
-            for t in 0..h.mesh.num_triangles() as u32 {
-                let p = h.mesh.points(t);
-                let xy = [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]];
-                let r = callback(xy.as_ptr(), h.user(t), user);
-                if r < 0 {
-                    return fail(
-                        LeppStatus::LEPP_ERR_CALLBACK,
-                        format!("the callback returned {r} for triangle {}; nothing was marked", h.user(t)),
-                    );
-                }
-                if r > 0 {
-                    chosen.push(t);
-                }
-            }
-            chosen
-        };
+        let chosen = ask_each_triangle(mesh, callback, user)?;
         let h = handle_mut(mesh)?;
         h.mesh.mark(&chosen).map_err(|e| mesh_error(e, 0))
     })
+}
+
+/// The triangles (0-based, in index order) for which the caller's
+/// `callback` returns a positive value; a negative one is
+/// `LEPP_ERR_CALLBACK`. Asks through a shared borrow, so the callback may
+/// read the same handle.
+///
+/// # Safety
+/// `mesh` is NULL or a live handle; `callback` honours `LeppMarkFn`.
+pub(super) unsafe fn ask_each_triangle(
+    mesh: *const LeppMesh,
+    callback: unsafe extern "C" fn(*const f64, lepp_index_t, *mut c_void) -> std::ffi::c_int,
+    user: *mut c_void,
+) -> Res<Vec<u32>> {
+    let h = handle(mesh)?;
+    let mut chosen = Vec::new();
+    for t in 0..h.mesh.num_triangles() as u32 {
+        let p = h.mesh.points(t);
+        let xy = [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]];
+        let r = callback(xy.as_ptr(), h.user(t), user);
+        if r < 0 {
+            return fail(
+                LeppStatus::LEPP_ERR_CALLBACK,
+                format!("the callback returned {r} for triangle {}; nothing was marked", h.user(t)),
+            );
+        }
+        if r > 0 {
+            chosen.push(t);
+        }
+    }
+    Ok(chosen)
 }
 
 /// Marks every triangle: the next refine is one round of uniform refinement.

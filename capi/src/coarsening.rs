@@ -1,15 +1,16 @@
 //! Coarsening: marking triangles for it, undoing Lepp-Bisection, the maps of
 //! the last coarsen call and the restriction of a P1 field.
 
+use super::bisection::ask_each_triangle;
 use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, output};
 use super::errors::mesh_error;
 use super::handle::{handle, handle_mut, LeppMesh};
+use super::numbering::mark_with;
 use super::status::LeppStatus;
 use super::types::{lepp_index_t, LeppBudget, LeppCoarsenStats, LeppMarkFn};
 use super::versioned::{check_versioned, write_versioned};
-use lepp_core::error::MeshError;
 use std::ffi::c_void;
 
 /// Marks the `n` listed triangles (indices in the handle's base) for the next
@@ -25,17 +26,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_coarsen(
     ffi_boundary!(status "lepp_mesh_mark_coarsen", mesh, {
         let h = handle_mut(mesh)?;
         let raw = input(triangles, n, "triangles")?;
-        let (base, count) = (i64::from(h.base), h.mesh.num_triangles());
-        let mut list = Vec::with_capacity(raw.len());
-        for (position, &x) in raw.iter().enumerate() {
-            let i = i64::from(x) - base;
-            if !(0..count as i64).contains(&i) {
-                let e = MeshError::TriangleIndexOutOfRange { position, index: i64::from(x), num_triangles: count };
-                return Err(mesh_error(e, h.base));
-            }
-            list.push(i as u32);
-        }
-        h.mesh.mark_coarsen(&list).map_err(|e| mesh_error(e, 0))
+        mark_with(raw, h.base, |zero| h.mesh.mark_coarsen(zero))
     })
 }
 
@@ -53,26 +44,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_coarsen_by(
         let Some(callback) = callback else {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "callback is NULL");
         };
-        // Ask with a shared borrow, so the callback may read the same handle.
-        let chosen = {
-            let h = handle(mesh)?;
-            let mut chosen = Vec::new();
-            for t in 0..h.mesh.num_triangles() as u32 {
-                let p = h.mesh.points(t);
-                let xy = [p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1]];
-                let r = callback(xy.as_ptr(), h.user(t), user);
-                if r < 0 {
-                    return fail(
-                        LeppStatus::LEPP_ERR_CALLBACK,
-                        format!("the callback returned {r} for triangle {}; nothing was marked", h.user(t)),
-                    );
-                }
-                if r > 0 {
-                    chosen.push(t);
-                }
-            }
-            chosen
-        };
+        let chosen = ask_each_triangle(mesh, callback, user)?;
         let h = handle_mut(mesh)?;
         h.mesh.mark_coarsen(&chosen).map_err(|e| mesh_error(e, 0))
     })

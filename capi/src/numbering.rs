@@ -55,9 +55,15 @@ pub(super) fn mesh_and_flipped(xy: &[f64], triangles: &[i32], base: i32) -> Res<
 /// Marks `list` (indices from `base`, which the handle has checked); a bad
 /// index marks nothing and is named as the caller wrote it.
 pub(super) fn mark(mesh: &mut Mesh, list: &[i32], base: i32) -> Res<()> {
+    mark_with(list, base, |zero| mesh.mark(zero))
+}
+
+/// `mark` of the 0-based `list` (refinement or coarsening marks), the bad
+/// index named as the caller wrote it.
+pub(super) fn mark_with(list: &[i32], base: i32, mark: impl FnOnce(&[u32]) -> Result<(), MeshError>) -> Res<()> {
     let offset = check_base(base)?;
     let zero: Vec<u32> = list.iter().map(|&raw| zero_based(raw, offset)).collect();
-    mesh.mark(&zero).map_err(|e| {
+    mark(&zero).map_err(|e| {
         let e = match e {
             MeshError::TriangleIndexOutOfRange { position, num_triangles, .. } => {
                 MeshError::TriangleIndexOutOfRange { position, index: i64::from(list[position]), num_triangles }

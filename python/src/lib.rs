@@ -323,15 +323,7 @@ impl RawMesh {
     }
 
     fn mark(&mut self, indices: PyReadonlyArray1<i64>) -> PyResult<()> {
-        let a = indices.as_array();
-        let m = self.mesh.num_triangles();
-        let mut list = Vec::with_capacity(a.len());
-        for (position, &index) in a.iter().enumerate() {
-            if index < 0 || index as u64 >= m as u64 {
-                return Err(err(MeshError::TriangleIndexOutOfRange { position, index, num_triangles: m }));
-            }
-            list.push(index as u32);
-        }
+        let list = self.triangle_list(&indices)?;
         self.mesh.mark(&list).map_err(err)
     }
 
@@ -449,15 +441,7 @@ impl RawMesh {
     }
 
     fn mark_coarsen(&mut self, indices: PyReadonlyArray1<i64>) -> PyResult<()> {
-        let a = indices.as_array();
-        let m = self.mesh.num_triangles();
-        let mut list = Vec::with_capacity(a.len());
-        for (position, &index) in a.iter().enumerate() {
-            if index < 0 || index as u64 >= m as u64 {
-                return Err(err(MeshError::TriangleIndexOutOfRange { position, index, num_triangles: m }));
-            }
-            list.push(index as u32);
-        }
+        let list = self.triangle_list(&indices)?;
         self.mesh.mark_coarsen(&list).map_err(err)
     }
 
@@ -590,6 +574,22 @@ impl RawMesh {
             Err(e @ formats::ReadError::Io { .. }) => Err(PyOSError::new_err(e.to_string())),
             Err(e) => Err(err(e)),
         }
+    }
+}
+
+impl RawMesh {
+    /// `indices` as triangle numbers; a negative or too large one is named
+    /// with its entry, and nothing is marked.
+    fn triangle_list(&self, indices: &PyReadonlyArray1<i64>) -> PyResult<Vec<u32>> {
+        let m = self.mesh.num_triangles();
+        let mut list = Vec::with_capacity(indices.len()?);
+        for (position, &index) in indices.as_array().iter().enumerate() {
+            if index < 0 || index as u64 >= m as u64 {
+                return Err(err(MeshError::TriangleIndexOutOfRange { position, index, num_triangles: m }));
+            }
+            list.push(index as u32);
+        }
+        Ok(list)
     }
 }
 

@@ -119,8 +119,7 @@ impl Mesh {
     /// conforming (it stops between two terminal bisections), the marks not
     /// yet refined stay pending, and `stop` says which limit it was.
     pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
-        let mut marks = self.take_marks();
-        self.sort_marks(&mut marks);
+        let marks = self.take_sorted_marks();
         let mut watch = Watch::new(budget);
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
@@ -158,6 +157,14 @@ impl Mesh {
         let before = self.statistics();
         let stats = self.refine();
         RefineReport { stats, before, after: self.statistics() }
+    }
+
+    /// The pending marks, taken (their flags stay set until each is
+    /// refined), in the canonical order of [`Mesh::sort_marks`].
+    pub(crate) fn take_sorted_marks(&mut self) -> Vec<u32> {
+        let mut marks = self.take_marks();
+        self.sort_marks(&mut marks);
+        marks
     }
 
     /// Puts the marks in an order that depends only on the mesh and the set
@@ -199,7 +206,7 @@ impl Mesh {
     /// (a copy of every array) rare. The new triangles per target fall from
     /// about 3 for sparse marks (far apart, sharing no Lepp) to 1.4 when all
     /// are marked; half as many new vertices (docs/design-measurements.md).
-    fn reserve_for(&mut self, targets: usize, watch: &Watch) {
+    pub(crate) fn reserve_for(&mut self, targets: usize, watch: &Watch) {
         let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
         let tris = (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize;
         // Never past the budget's limits: memory stays bounded by the budget.
@@ -209,7 +216,7 @@ impl Mesh {
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
-    fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut Watch) -> Result<(), Stop> {
+    pub(crate) fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut Watch) -> Result<(), Stop> {
         run.stack.clear();
         run.stack.push(t);
         while let Some(&u) = run.stack.last() {

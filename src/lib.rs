@@ -33,6 +33,7 @@ pub mod geometry;
 pub mod lepp_delaunay;
 pub mod marking;
 pub mod mesh;
+pub mod partition;
 pub mod predicates;
 pub mod pslg;
 pub mod quality;

@@ -47,19 +47,8 @@ impl Mesh {
         }
         let neighbors = link_neighbors(&triangles)?;
         super::overlap::check(&vertices, &triangles, &neighbors)?;
-        Ok(Mesh {
-            vertex_base: vertices.len() as u32,
-            triangle_base: triangles.len() as u32,
-            history: History::new(vertices.len()),
-            coarsen_marks: Vec::new(),
-            coarsened: CoarsenMaps::sized(vertices.len(), triangles.len()),
-            vertices,
-            tris: triangles.iter().zip(neighbors).map(|(&v, n)| Tri::new(v, n)).collect(),
-            marks: Vec::new(),
-            new_triangle_parents: Vec::new(),
-            new_vertex_parents: Vec::new(),
-            region_area: Vec::new(),
-        })
+        let tris = triangles.iter().zip(neighbors).map(|(&v, n)| Tri::new(v, n)).collect();
+        Ok(Mesh::with_records(vertices, tris))
     }
 
     /// A mesh from triangles that are counter-clockwise, non-degenerate and
@@ -74,19 +63,25 @@ impl Mesh {
         if triangles.len() > MAX_ENTITIES {
             return Err(MeshError::TooLarge { what: "number of triangles", count: triangles.len() });
         }
-        Ok(Mesh {
+        let tris = triangles.into_iter().zip(neighbors).map(|(v, n)| Tri::new(v, n)).collect();
+        Ok(Mesh::with_records(vertices, tris))
+    }
+
+    /// A mesh of records already linked, as the coarsest mesh of its history.
+    pub(super) fn with_records(vertices: Vec<[f64; 2]>, tris: Vec<Tri>) -> Mesh {
+        Mesh {
             vertex_base: vertices.len() as u32,
-            triangle_base: triangles.len() as u32,
+            triangle_base: tris.len() as u32,
             history: History::new(vertices.len()),
             coarsen_marks: Vec::new(),
-            coarsened: CoarsenMaps::sized(vertices.len(), triangles.len()),
+            coarsened: CoarsenMaps::sized(vertices.len(), tris.len()),
             vertices,
-            tris: triangles.into_iter().zip(neighbors).map(|(v, n)| Tri::new(v, n)).collect(),
+            tris,
             marks: Vec::new(),
             new_triangle_parents: Vec::new(),
             new_vertex_parents: Vec::new(),
             region_area: Vec::new(),
-        })
+        }
     }
 
     /// Sets the edge markers, three per triangle in local edge order. The two
@@ -198,7 +193,7 @@ pub(super) fn undirected(a: u32, b: u32) -> u64 {
 
 /// Builds neighbour links by hashing undirected edges, with the topological
 /// checks: at most two triangles per edge, on opposite sides, not duplicates.
-fn link_neighbors(triangles: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, MeshError> {
+pub(super) fn link_neighbors(triangles: &[[u32; 3]]) -> Result<Vec<[u32; 3]>, MeshError> {
     let mut neighbors = vec![[NONE; 3]; triangles.len()];
     let mut edges = EdgeTable::with_capacity(3 * triangles.len());
     for (t, tri) in triangles.iter().enumerate() {

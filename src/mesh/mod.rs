@@ -18,6 +18,7 @@ mod build;
 mod history;
 mod markers;
 mod overlap;
+mod submesh;
 mod topology;
 mod verify;
 
@@ -27,6 +28,7 @@ pub(crate) use build::check_vertices;
 pub use history::CoarsenMaps;
 use history::History;
 pub(crate) use history::{BirthStar, FLAG_COARSEN};
+pub(crate) use submesh::UnionError;
 pub(crate) use topology::{lepp_step, LeppStep};
 pub use verify::VerifyError;
 

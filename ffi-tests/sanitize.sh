@@ -68,12 +68,14 @@ run() {
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_hostile.c "$LIB" "${LIBS[@]}" -o "$OUT/hostile-asan"
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_budget.c "$LIB" "${LIBS[@]}" -o "$OUT/budget-asan"
 "$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_coarsen.c "$LIB" "${LIBS[@]}" -o "$OUT/coarsen-asan"
+"$CC" "${CFLAGS[@]}" "${SAN[@]}" ffi-tests/test_partition.c "$LIB" "${LIBS[@]}" -o "$OUT/partition-asan"
 run "test_api (asan+ubsan)" "$OUT/api-asan"
 run "test_pslg (asan+ubsan)" "$OUT/pslg-asan"
 run "test_threads (asan+ubsan)" "$OUT/threads-asan"
 run "test_hostile (asan+ubsan)" "$OUT/hostile-asan"
 run "test_budget (asan+ubsan)" "$OUT/budget-asan"
 run "test_coarsen (asan+ubsan)" "$OUT/coarsen-asan"
+run "test_partition (asan+ubsan)" "$OUT/partition-asan"
 if command -v "$CXX" > /dev/null 2>&1; then
     "$CXX" "${CXXFLAGS[@]}" "${SAN[@]}" ffi-tests/test_cpp.cpp "$LIB" "${LIBS[@]}" -o "$OUT/cpp-asan"
     run "test_cpp (asan+ubsan)" "$OUT/cpp-asan"
@@ -98,10 +100,12 @@ if command -v valgrind > /dev/null 2>&1; then
     "$CC" "${CFLAGS[@]}" ffi-tests/test_hostile.c "$LIB" "${LIBS[@]}" -o "$OUT/hostile"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_budget.c "$LIB" "${LIBS[@]}" -o "$OUT/budget"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_coarsen.c "$LIB" "${LIBS[@]}" -o "$OUT/coarsen"
+    "$CC" "${CFLAGS[@]}" ffi-tests/test_partition.c "$LIB" "${LIBS[@]}" -o "$OUT/partition"
     run "test_api (valgrind)" "${VG[@]}" "$OUT/api"
     run "test_pslg (valgrind)" "${VG[@]}" "$OUT/pslg"
     run "test_budget (valgrind)" "${VG[@]}" "$OUT/budget"
     run "test_coarsen (valgrind)" "${VG[@]}" "$OUT/coarsen"
+    run "test_partition (valgrind)" "${VG[@]}" "$OUT/partition"
     run "test_threads (valgrind)" "${VG[@]}" "$OUT/threads"
     # test_hostile forks a child per group of cases; memcheck follows a fork
     # (no exec), and a child with a report exits 1, which fails the run.

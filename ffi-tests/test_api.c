@@ -29,12 +29,12 @@ static void version_and_status_strings(void) {
     int s, t;
     assert(lepp_version() == LEPP_VERSION);
     assert(LEPP_VERSION == LEPP_VERSION_MAJOR * 10000 + LEPP_VERSION_MINOR * 100 + LEPP_VERSION_PATCH);
-    for (s = LEPP_OK; s <= LEPP_ERR_IO; s++) {
+    for (s = LEPP_OK; s <= LEPP_ERR_PARTITION; s++) {
         const char *a = lepp_status_str(s);
         assert(a != NULL && strlen(a) > 0 && strcmp(a, "unknown status") != 0);
         for (t = 0; t < s; t++) assert(strcmp(a, lepp_status_str(t)) != 0);
     }
-    assert(strcmp(lepp_status_str(LEPP_ERR_IO + 1), "unknown status") == 0);
+    assert(strcmp(lepp_status_str(LEPP_ERR_PARTITION + 1), "unknown status") == 0);
     assert(strcmp(lepp_status_str(-1), "unknown status") == 0);
     assert(strcmp(lepp_status_str(LEPP_OK), "success") == 0);
 }

@@ -68,6 +68,7 @@ static const char *status_name(int s) {
         "LEPP_ERR_SEED_OUTSIDE_DOMAIN",
         "LEPP_ERR_SEED_ON_BOUNDARY",
         "LEPP_ERR_IO",
+        "LEPP_ERR_PARTITION",
     };
     if (s < 0 || (size_t)s >= sizeof names / sizeof names[0]) return "(unknown status)";
     return names[s];

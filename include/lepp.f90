@@ -61,6 +61,7 @@ module lepp
     enumerator :: LEPP_ERR_SEED_OUTSIDE_DOMAIN = 24
     enumerator :: LEPP_ERR_SEED_ON_BOUNDARY = 25
     enumerator :: LEPP_ERR_IO = 26
+    enumerator :: LEPP_ERR_PARTITION = 27
   end enum
 
   public :: LEPP_OK, LEPP_ERR_NULL_ARGUMENT, LEPP_ERR_INVALID_ARGUMENT, LEPP_ERR_BAD_INDEX_BASE, &
@@ -71,7 +72,7 @@ module lepp
             LEPP_ERR_DUPLICATE_POINT, LEPP_ERR_ZERO_LENGTH_SEGMENT, LEPP_ERR_SEGMENTS_CROSS, &
             LEPP_ERR_SEGMENTS_OVERLAP, LEPP_ERR_SEGMENT_THROUGH_POINT, LEPP_ERR_UNBOUNDED_DOMAIN, &
             LEPP_ERR_EMPTY_DOMAIN, LEPP_ERR_SEED_OUTSIDE_DOMAIN, LEPP_ERR_SEED_ON_BOUNDARY, &
-            LEPP_ERR_IO
+            LEPP_ERR_IO, LEPP_ERR_PARTITION
 
   !> Point selection of lepp_mesh_refine_quality (lepp_quality_params%strategy).
   integer(c_int32_t), parameter, public :: LEPP_STRATEGY_IMPROVED = 0, LEPP_STRATEGY_ORIGINAL = 1, &

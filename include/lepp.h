@@ -288,6 +288,14 @@ typedef enum LeppStatus {
    * message has the path and the system's reason. Since 0.3.0.
    */
   LEPP_ERR_IO = 26,
+  /**
+   * A partition is wrong, or disagrees with a neighbour's: a shared edge
+   * that is not a boundary edge, a repeated global id, a split reported
+   * for an edge not shared with that rank, a mesh changed outside the
+   * partitioned refinement (the message names the vertex, edge, global
+   * id or rank). Since 0.4.0.
+   */
+  LEPP_ERR_PARTITION = 27,
 } LeppStatus;
 
 /**
@@ -696,6 +704,40 @@ typedef struct LeppQualityStats {
  * handle being refined, and must not unwind through lepp.
  */
 typedef int (*LeppCriterionFn)(const double *xy, int32_t region, void *user);
+
+/**
+ * What one part did in one step of a partitioned refinement
+ * (`lepp_part_end()`, `lepp_parts_refine()`). Set `size =
+ * sizeof(LeppPartStats)` before the call; the protocol is that of
+ * `LeppRefineStats`. Since 0.4.0.
+ */
+typedef struct LeppPartStats {
+  /**
+   * In: `sizeof(LeppPartStats)`. Out: bytes written.
+   */
+  size_t size;
+  /**
+   * Rounds of the step (`lepp_part_refine_round()` calls).
+   */
+  size_t rounds;
+  /**
+   * Splits of shared edges reported to neighbours.
+   */
+  size_t splits_sent;
+  /**
+   * Splits accepted from neighbours that were new work (an edge both
+   * sides split on their own counts on neither).
+   */
+  size_t splits_received;
+  /**
+   * Triangles bisected: the new triangles of the step.
+   */
+  size_t bisections;
+  /**
+   * Vertices inserted.
+   */
+  size_t new_vertices;
+} LeppPartStats;
 
 /**
  * Minimum, maximum and mean of one measure over the triangles (all NaN for a
@@ -1382,6 +1424,200 @@ enum LeppStatus lepp_mesh_refine_quality_by(struct LeppMesh *mesh,
                                             void *user,
                                             const struct LeppBudget *budget,
                                             struct LeppQualityStats *stats);
+
+/**
+ * Declares `mesh` part `rank` (>= 0) of a partitioned mesh: `global_ids`
+ * gives each of its `num_global_ids` vertices (all of them, in order) an id
+ * that is the same in every part holding that vertex and distinct within
+ * the part; the `num_shared_edges` edges `shared_edges[2k]`,
+ * `shared_edges[2k+1]` (vertex indices in the handle's base) are boundary
+ * edges of this part shared with part `shared_ranks[k]` (>= 0, not `rank`),
+ * each listed once. A vertex where parts touch without a shared edge needs
+ * no entry. Replaces an earlier partition (and abandons an open step).
+ * Faults: `LEPP_ERR_PARTITION` (a repeated id, an edge that is not a
+ * boundary edge or is listed twice, a shared rank equal to `rank`),
+ * `LEPP_ERR_INDEX_OUT_OF_RANGE`, `LEPP_ERR_INVALID_ARGUMENT` (a count or a
+ * rank); the message names the entry. On failure nothing changes.
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_set_partition(struct LeppMesh *mesh,
+                                        int32_t rank,
+                                        const uint64_t *global_ids,
+                                        size_t num_global_ids,
+                                        const lepp_index_t *shared_edges,
+                                        const int32_t *shared_ranks,
+                                        size_t num_shared_edges);
+
+/**
+ * Makes `mesh` a mesh of its own again (no partition). Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_clear_partition(struct LeppMesh *mesh);
+
+/**
+ * The rank of a partitioned mesh into `*rank`, -1 for a mesh that is not
+ * one. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_partition_rank(const struct LeppMesh *mesh, int32_t *rank);
+
+/**
+ * Copies the global id of every vertex into `ids` (`capacity` entries):
+ * the caller's ids, and for a vertex refinement made, the id derived from
+ * its edge (`lepp_global_id_of_midpoint()`). Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_global_ids(const struct LeppMesh *mesh,
+                                         uint64_t *ids,
+                                         size_t capacity);
+
+/**
+ * The number of shared edges the part has now into `*n` (refinement
+ * splits them). Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_num_shared_edges(const struct LeppMesh *mesh, size_t *n);
+
+/**
+ * Copies the shared edges into `edges` (2 vertex indices each, in the
+ * handle's base, the one with the smaller global id first) and their
+ * neighbour ranks into `ranks` (or NULL), `capacity` edges, sorted by rank,
+ * then by the global ids of their vertices: both sides of an interface list
+ * it in the same order. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_shared_edges(const struct LeppMesh *mesh,
+                                           lepp_index_t *edges,
+                                           int32_t *ranks,
+                                           size_t capacity);
+
+/**
+ * The number of distinct ranks the part shares edges with into `*n`.
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_num_neighbor_ranks(const struct LeppMesh *mesh, size_t *n);
+
+/**
+ * Copies the ranks the part shares edges with, ascending, into `ranks`
+ * (`capacity` entries). Refinement never changes them. Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_get_neighbor_ranks(const struct LeppMesh *mesh,
+                                             int32_t *ranks,
+                                             size_t capacity);
+
+/**
+ * The global id refinement gives the vertex born on the edge between the
+ * vertices with global ids `a` and `b` (either order): the top bit set and
+ * 63 bits of a fixed hash of the two, the same in every part and every
+ * version, so the two sides of an interface agree without talking. Two
+ * edges share an id with probability about 2^-63 (a part reports it as
+ * `LEPP_ERR_PARTITION`). Since 0.4.0.
+ */
+uint64_t lepp_global_id_of_midpoint(uint64_t a, uint64_t b);
+
+/**
+ * Opens a refinement step of a part: the pending marks (`lepp_mesh_mark*`)
+ * are its work, and the parents and vertex parents will be relative to the
+ * mesh as it is now. Then run rounds until no part has work left:
+ *
+ * 1. `lepp_part_refine_round()` refines the pending work and says how
+ *    many interface splits there are to report;
+ * 2. `lepp_part_get_outgoing()` gives them, by neighbour rank;
+ * 3. each neighbour's list goes to `lepp_part_accept()` on its side, in
+ *    ascending order of the sending rank, and says how much new work it
+ *    made;
+ * 4. the step is over when no part sent or received new work (over MPI:
+ *    an `MPI_Allreduce`); `lepp_part_end()` closes it.
+ *
+ * The union of the parts is then the mesh one `lepp_mesh_refine()` of all
+ * the parts' marks gives on the whole, whatever the partition. An open step
+ * is abandoned. Since 0.4.0.
+ */
+enum LeppStatus lepp_part_begin(struct LeppMesh *mesh);
+
+/**
+ * One round of the open step (see `lepp_part_begin()`): Lepp-Bisection of
+ * the marks (the first round), then of the triangles behind the edges the
+ * neighbours split, until those edges are split here too; interface edges
+ * are boundary for the part. `*num_outgoing` (or NULL) receives the number
+ * of splits to report. A round without work does nothing. If the 32-bit
+ * index limit or an edge too short to split stops a round, the part is
+ * conforming but the step cannot be completed. Since 0.4.0.
+ */
+enum LeppStatus lepp_part_refine_round(struct LeppMesh *mesh, size_t *num_outgoing);
+
+/**
+ * Copies the last round's splits of shared edges (`capacity` of them):
+ * `edges[2k]`, `edges[2k+1]` the global ids of edge k's ends (smaller
+ * first), `ranks[k]` the neighbour to send it to. Sorted by rank; each
+ * rank's splits in the order they were made, which `lepp_part_accept()`
+ * needs (a split of a half comes after the split of its edge).
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_part_get_outgoing(const struct LeppMesh *mesh,
+                                       uint64_t *edges,
+                                       int32_t *ranks,
+                                       size_t capacity);
+
+/**
+ * Accepts the `n` splits neighbour `from_rank` reported (`edges[2k]`,
+ * `edges[2k+1]` global ids, in the order it sent them): each edge still
+ * whole here becomes work for the next round; `*new_work` (or NULL)
+ * receives how many. An edge this part does not share with `from_rank` is
+ * `LEPP_ERR_PARTITION` (the message names the entry and the ids), and then
+ * nothing is accepted. Since 0.4.0.
+ */
+enum LeppStatus lepp_part_accept(struct LeppMesh *mesh,
+                                 int32_t from_rank,
+                                 const uint64_t *edges,
+                                 size_t n,
+                                 size_t *new_work);
+
+/**
+ * Closes the open step; `stats` (or NULL, `size` set) receives what the
+ * part did. `LEPP_ERR_INVALID_ARGUMENT` if work is pending (another round is
+ * needed). Since 0.4.0.
+ */
+enum LeppStatus lepp_part_end(struct LeppMesh *mesh, struct LeppPartStats *stats);
+
+/**
+ * Refines the marks of `num_parts` parts in one process, `parts[r]` being
+ * the part of rank r, in rounds until none has work left (what
+ * `lepp_mpi_refine()` does over ranks). `stats` (or NULL) receives the
+ * totals, with `rounds` the number of rounds. Each handle once; all are
+ * used by this thread alone during the call. On a fault (a rank that is
+ * not a part, an interface that disagrees) the parts are conforming but
+ * the step is not complete. Since 0.4.0.
+ */
+enum LeppStatus lepp_parts_refine(struct LeppMesh *const *parts,
+                                  size_t num_parts,
+                                  struct LeppPartStats *stats);
+
+/**
+ * Part `rank` of `whole` as a new partitioned handle in `*out`, where
+ * triangle t belongs to part `part_of[t]` (`num_triangles` entries, none
+ * negative): its triangles in `whole`'s order, the vertices they use in order
+ * of first use, each with its 0-based index in `whole` as global id, the
+ * edge and triangle markers, the index base of `whole`, and the edges it
+ * shares with the other parts. A rank no triangle belongs to gives a handle
+ * with no vertices and no triangles. For tests, examples and a first
+ * distribution (`lepp_mpi_scatter()`). On failure `*out` is untouched.
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_extract_part(const struct LeppMesh *whole,
+                                       const int32_t *part_of,
+                                       size_t num_triangles,
+                                       int32_t rank,
+                                       struct LeppMesh **out);
+
+/**
+ * The union of `num_parts` partitioned handles as a new mesh in `*out`
+ * (not partitioned): vertices with the same global id joined (sorted by
+ * id: a mesh cut by `lepp_mesh_extract_part()` gets its vertices back in
+ * their order, followed by the ones refinement made), triangles part by
+ * part in their order, with their markers; the index base of the first
+ * part. `LEPP_ERR_PARTITION` when one id has two positions or the parts do
+ * not join into one manifold mesh. On failure `*out` is untouched.
+ * Since 0.4.0.
+ */
+enum LeppStatus lepp_mesh_merge_parts(const struct LeppMesh *const *parts,
+                                      size_t num_parts,
+                                      struct LeppMesh **out);
 
 /**
  * Measures the mesh into `*out`; set `out->size = sizeof(LeppQuality)` first.

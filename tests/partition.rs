@@ -92,6 +92,11 @@ fn cut(m: &Mesh, parts: u32, how: Cut, seed: u64) -> Vec<u32> {
         .collect()
 }
 
+fn refine(parts: &mut [Part]) -> Result<partition::PartStats, PartitionError> {
+    let mut views: Vec<(&mut Mesh, &mut Interface)> = parts.iter_mut().map(|(m, i)| (m, i)).collect();
+    partition::refine_parts(&mut views)
+}
+
 /// The parts of `m` for `part_of`, ranks 0..parts (some may be empty).
 fn split(m: &Mesh, part_of: &[u32], parts: u32) -> Vec<Part> {
     (0..parts).map(|r| partition::extract(m, part_of, r).unwrap()).collect()
@@ -144,7 +149,7 @@ fn compare(m: Mesh, parts: u32, how: Cut, seed: u64, steps: usize, chosen: &dyn 
         serial.mark(&marks).unwrap();
         serial.refine();
         mark_where(&mut pieces, &|c| chosen(step, c));
-        let stats = partition::refine_parts(&mut pieces).unwrap();
+        let stats = refine(&mut pieces).unwrap();
         assert_eq!(stats.bisections, serial.num_triangles() - serial.previous_num_triangles());
         check_against(&serial, &pieces);
     }
@@ -179,7 +184,7 @@ fn one_lepp_across_every_part() {
     let mut pieces = split(&m, &part_of, 6);
     let target = centroid(&m, first);
     mark_where(&mut pieces, &|c| c == target);
-    let stats = partition::refine_parts(&mut pieces).unwrap();
+    let stats = refine(&mut pieces).unwrap();
     check_against(&serial, &pieces);
     assert!(stats.rounds >= 2, "the Lepp crosses parts: {stats:?}");
     let marked_parts = pieces.iter().filter(|(m, _)| m.num_triangles() > 0).count();
@@ -207,7 +212,7 @@ fn marks_only_along_the_interface_and_an_empty_rank() {
     serial.refine();
     let chosen: Vec<[f64; 2]> = on_interface.iter().map(|&t| centroid(&m, t)).collect();
     mark_where(&mut pieces, &|c| chosen.contains(&c));
-    partition::refine_parts(&mut pieces).unwrap();
+    refine(&mut pieces).unwrap();
     check_against(&serial, &pieces);
 }
 
@@ -228,7 +233,7 @@ fn a_part_without_marks_refines_for_its_neighbours() {
     let chosen: Vec<[f64; 2]> = marks.iter().map(|&t| centroid(&m, t)).collect();
     mark_where(&mut pieces, &|c| chosen.contains(&c));
     assert_eq!(pieces[1].0.num_marked(), 0);
-    let stats = partition::refine_parts(&mut pieces).unwrap();
+    let stats = refine(&mut pieces).unwrap();
     check_against(&serial, &pieces);
     assert!(pieces[1].0.num_triangles() > pieces[1].0.previous_num_triangles(), "{stats:?}");
     assert!(stats.splits_received > 0);
@@ -357,13 +362,10 @@ fn merging_catches_an_id_at_two_places() {
 fn the_driver_checks_ranks() {
     let mut parts = square_parts();
     parts.swap(0, 1);
-    assert_eq!(
-        partition::refine_parts(&mut parts).unwrap_err(),
-        PartitionError::RankMismatch { expected: 0, found: 1 }
-    );
+    assert_eq!(refine(&mut parts).unwrap_err(), PartitionError::RankMismatch { expected: 0, found: 1 });
     // A part whose neighbour is missing from the driver.
     let m = generate::random_delaunay(200, 1);
     let mut one = vec![partition::extract(&m, &cut(&m, 2, Cut::Random, 1), 0).unwrap()];
     one[0].0.mark_all();
-    assert!(matches!(partition::refine_parts(&mut one), Err(PartitionError::NoSuchRank { rank: 1, .. })));
+    assert!(matches!(refine(&mut one), Err(PartitionError::NoSuchRank { rank: 1, .. })));
 }

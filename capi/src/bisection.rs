@@ -5,7 +5,7 @@ use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, output};
 use super::errors::{bad_parameter, mesh_error};
-use super::handle::{handle, handle_mut, LeppMesh};
+use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use super::numbering::mark;
 use super::status::LeppStatus;
 use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
@@ -179,7 +179,7 @@ pub unsafe extern "C" fn lepp_mesh_refine_with_budget(
 /// # Safety
 /// As [`lepp_mesh_refine_with_budget`].
 unsafe fn refine(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut LeppRefineStats) -> Res<()> {
-    let h = handle_mut(mesh)?;
+    let h = handle_whole(mesh)?;
     let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppRefineStats")? };
     let budget = caller_budget(budget)?;
     // Without stats, the fast path: no O(n) statistics before and after.

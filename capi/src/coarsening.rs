@@ -6,7 +6,7 @@ use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, output};
 use super::errors::mesh_error;
-use super::handle::{handle, handle_mut, LeppMesh};
+use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use super::numbering::mark_with;
 use super::status::LeppStatus;
 use super::types::{lepp_index_t, LeppBudget, LeppCoarsenStats, LeppMarkFn};
@@ -129,7 +129,7 @@ pub unsafe extern "C" fn lepp_mesh_coarsen_with_budget(
 /// # Safety
 /// As [`lepp_mesh_coarsen_with_budget`].
 unsafe fn coarsen(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut LeppCoarsenStats) -> Res<()> {
-    let h = handle_mut(mesh)?;
+    let h = handle_whole(mesh)?;
     let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppCoarsenStats")? };
     let budget = caller_budget(budget)?;
     let s = budget.run(|b| h.mesh.coarsen_within(b));

@@ -4,6 +4,7 @@
 use super::boundary::Fail;
 use super::status::LeppStatus;
 use lepp_core::error::{MeshError, PslgError};
+use lepp_core::partition::PartitionError;
 
 fn status_of(e: &MeshError) -> LeppStatus {
     use LeppStatus::*;
@@ -125,6 +126,35 @@ pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
 
 pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
+}
+
+/// A partition fault as a status and a message whose vertices and list
+/// positions count from `base`.
+pub(super) fn partition_error(e: PartitionError, base: i32) -> Fail {
+    use LeppStatus::*;
+    use PartitionError::*;
+    let (b, bv) = (base as usize, base as u32);
+    let status = match &e {
+        VertexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        IdCount { .. } | NoStep | WorkPending { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        Stopped(lepp_core::Stop::IndexLimit) => LEPP_ERR_TOO_LARGE,
+        _ => LEPP_ERR_PARTITION,
+    };
+    let shifted = match e {
+        RepeatedId { id, vertices } => RepeatedId { id, vertices: vertices.map(|v| v + bv) },
+        VertexOutOfRange { position, vertex, num_vertices } => {
+            VertexOutOfRange { position: position + b, vertex: vertex.wrapping_add(bv), num_vertices }
+        }
+        NotBoundaryEdge { position, edge } => NotBoundaryEdge { position: position + b, edge: edge.map(|v| v + bv) },
+        EdgeListedTwice { positions, edge } => {
+            EdgeListedTwice { positions: positions.map(|p| p + b), edge: edge.map(|v| v + bv) }
+        }
+        OwnRank { position, rank } => OwnRank { position: position + b, rank },
+        NotShared { from, position, edge } => NotShared { from, position: position + b, edge },
+        IdCollision { id, vertices } => IdCollision { id, vertices: vertices.map(|v| v + bv) },
+        other => other,
+    };
+    Fail { status, message: shifted.to_string() }
 }
 
 #[cfg(test)]

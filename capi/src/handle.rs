@@ -5,6 +5,7 @@ use super::buffer::output;
 use super::status::LeppStatus;
 use super::types::lepp_index_t;
 use lepp_core::mesh::{Mesh, NONE};
+use lepp_core::partition::Interface;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
@@ -18,6 +19,9 @@ pub struct LeppMesh {
     pub(super) poisoned: AtomicBool,
     /// What creation changed or ignored of the caller's input.
     pub(super) input: InputReport,
+    /// Set when the mesh is a part of a partitioned mesh
+    /// (`lepp_mesh_set_partition()`).
+    pub(super) partition: Option<Interface>,
 }
 
 /// What creating the handle did with the caller's input, for the caller to
@@ -36,7 +40,7 @@ impl LeppMesh {
 
     pub(super) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<LeppMesh> {
         let (error, poisoned) = (Mutex::new(String::new()), AtomicBool::new(false));
-        Box::new(LeppMesh { mesh, base, error, poisoned, input })
+        Box::new(LeppMesh { mesh, base, error, poisoned, input, partition: None })
     }
 
     pub(super) fn set_error(&self, message: String) {
@@ -95,4 +99,25 @@ pub(super) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
 pub(super) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
     handle(p)?;
     Ok(&mut *p)
+}
+
+/// The handle behind `p` for a change of its topology on its own (refine,
+/// coarsen): refused for a part of a partitioned mesh, whose neighbours
+/// would not learn of the change.
+///
+/// # Safety
+/// As [`handle_mut`].
+pub(super) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+    let h = handle_mut(p)?;
+    if let Some(part) = &h.partition {
+        return fail(
+            LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+            format!(
+                "the mesh is part {} of a partitioned mesh: refine it with lepp_part_begin() and its rounds \
+                 (or lepp_mpi_refine()); lepp_mesh_clear_partition() first to change it alone",
+                part.rank()
+            ),
+        );
+    }
+    Ok(h)
 }

@@ -5,7 +5,7 @@ use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, input_entities};
 use super::errors::{bad_parameter, mesh_error, pslg_error};
-use super::handle::{handle, handle_mut, InputReport, LeppMesh};
+use super::handle::{handle, handle_whole, InputReport, LeppMesh};
 use super::numbering::pslg_from_flat;
 use super::status::LeppStatus;
 use super::types::*;
@@ -272,7 +272,7 @@ unsafe fn refine_quality(
     budget: *const LeppBudget,
     stats: *mut LeppQualityStats,
 ) -> Res<()> {
-    let h = handle_mut(mesh)?;
+    let h = handle_whole(mesh)?;
     let p = if params.is_null() {
         QualityParams::default()
     } else {

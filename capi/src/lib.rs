@@ -38,6 +38,7 @@ mod mesh; // creation, copies, reading the arrays, markers
 mod bisection; // marking, Lepp-Bisection, parent records
 mod coarsening; // coarsening marks, lepp_mesh_coarsen, its maps
 mod lepp_delaunay; // PSLG meshes, quality refinement
+mod partition; // parts of a distributed mesh, the rounds of their refinement
 mod quality; // lepp_mesh_quality
 
 mod files; // lepp_mesh_write
@@ -62,6 +63,6 @@ mod tests;
 #[cfg(feature = "test-exports")]
 pub use self::test_exports::*;
 pub use self::{
-    bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, quality::*, status::*,
-    types::*, verify::*, version::*,
+    bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, partition::*, quality::*,
+    status::*, types::*, verify::*, version::*,
 };

@@ -156,7 +156,9 @@ pub unsafe extern "C" fn lepp_mesh_clone(mesh: *const LeppMesh, out: *mut *mut L
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }
-        out.write(Box::into_raw(LeppMesh::reporting(h.mesh.clone(), h.base, h.input.clone())));
+        let mut copy = LeppMesh::reporting(h.mesh.clone(), h.base, h.input.clone());
+        copy.partition = h.partition.clone();
+        out.write(Box::into_raw(copy));
         Ok(())
     })
 }

@@ -74,12 +74,18 @@ pub enum LeppStatus {
     /// A file could not be created or written (`lepp_mesh_write()`); the
     /// message has the path and the system's reason. Since 0.3.0.
     LEPP_ERR_IO = 26,
+    /// A partition is wrong, or disagrees with a neighbour's: a shared edge
+    /// that is not a boundary edge, a repeated global id, a split reported
+    /// for an edge not shared with that rank, a mesh changed outside the
+    /// partitioned refinement (the message names the vertex, edge, global
+    /// id or rank). Since 0.4.0.
+    LEPP_ERR_PARTITION = 27,
 }
 
 impl LeppStatus {
     /// Every status with its description, in code order: entry `i` has code
     /// `i` (checked at compile time), so a code is its own index.
-    pub(super) const ALL: [(LeppStatus, &'static CStr); 27] = {
+    pub(super) const ALL: [(LeppStatus, &'static CStr); 28] = {
         use LeppStatus::*;
         [
             (LEPP_OK, c"success"),
@@ -113,6 +119,7 @@ impl LeppStatus {
             (LEPP_ERR_SEED_OUTSIDE_DOMAIN, c"a hole or region point lies outside the domain"),
             (LEPP_ERR_SEED_ON_BOUNDARY, c"a hole or region point lies on a segment or a point"),
             (LEPP_ERR_IO, c"a file could not be created or written"),
+            (LEPP_ERR_PARTITION, c"a partition is wrong or disagrees with a neighbour's"),
         ]
     };
 

@@ -345,3 +345,25 @@ pub struct LeppCoarsenStats {
     /// `LEPP_STOP_FINISHED`, `LEPP_STOP_TIME_LIMIT` or `LEPP_STOP_CANCELLED`.
     pub stop: i32,
 }
+
+/// What one part did in one step of a partitioned refinement
+/// (`lepp_part_end()`, `lepp_parts_refine()`). Set `size =
+/// sizeof(LeppPartStats)` before the call; the protocol is that of
+/// `LeppRefineStats`. Since 0.4.0.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppPartStats {
+    /// In: `sizeof(LeppPartStats)`. Out: bytes written.
+    pub size: usize,
+    /// Rounds of the step (`lepp_part_refine_round()` calls).
+    pub rounds: usize,
+    /// Splits of shared edges reported to neighbours.
+    pub splits_sent: usize,
+    /// Splits accepted from neighbours that were new work (an edge both
+    /// sides split on their own counts on neither).
+    pub splits_received: usize,
+    /// Triangles bisected: the new triangles of the step.
+    pub bisections: usize,
+    /// Vertices inserted.
+    pub new_vertices: usize,
+}

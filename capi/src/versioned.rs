@@ -3,7 +3,9 @@
 
 use super::boundary::{fail, Res};
 use super::status::LeppStatus;
-use super::types::{LeppBudget, LeppCoarsenStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats};
+use super::types::{
+    LeppBudget, LeppCoarsenStats, LeppPartStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats,
+};
 
 /// A struct whose first field is `size_t size` and which only ever grows by
 /// appending fields. A caller compiled against an older header passes the
@@ -23,6 +25,7 @@ impl Versioned for LeppQualityStats {
 }
 impl Versioned for LeppQuality {}
 impl Versioned for LeppCoarsenStats {}
+impl Versioned for LeppPartStats {}
 // Never grows: `lepp_quality_params_default()` writes it whole, and cannot know
 // the size an older caller allocated. New parameters get new arguments.
 impl Versioned for LeppQualityParams {}

@@ -318,6 +318,14 @@ fn c_coarsen() {
     assert_passed(&out, if cfg!(feature = "test-exports") { 5 } else { 4 });
 }
 
+/// Partitioned refinement through the C ABI, without MPI (ffi-tests/test_partition.c).
+#[test]
+fn c_partition() {
+    let Some(cc) = compiler("CC", "cc", "C partition tests") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_partition.c"], &[], "test_partition");
+    assert_passed(&out, 5);
+}
+
 #[test]
 fn c_pslg() {
     let Some(cc) = compiler("CC", "cc", "C Lepp-Delaunay tests") else { return };
@@ -465,7 +473,7 @@ fn fortran_status_codes_match_the_header() {
     let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
     let from_h = status_codes(&h, "");
     let from_f = status_codes(&f, "enumerator ::");
-    assert_eq!(from_h.len(), 27, "{from_h:?}");
+    assert_eq!(from_h.len(), 28, "{from_h:?}");
     assert_eq!(from_h, from_f);
 }
 

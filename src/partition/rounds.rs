@@ -8,7 +8,7 @@ use crate::mesh::Mesh;
 /// until no part has work left. The union of the parts is then the mesh a
 /// serial refinement of all their marks gives. The statistics are summed
 /// over the parts, except `rounds`, the number of rounds.
-pub fn refine_parts(parts: &mut [(Mesh, Interface)]) -> Result<PartStats, PartitionError> {
+pub fn refine_parts(parts: &mut [(&mut Mesh, &mut Interface)]) -> Result<PartStats, PartitionError> {
     for (r, (mesh, interface)) in parts.iter_mut().enumerate() {
         if interface.rank() != r as u32 {
             return Err(PartitionError::RankMismatch { expected: r as u32, found: interface.rank() });

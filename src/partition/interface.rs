@@ -53,6 +53,9 @@ pub struct Interface {
     global: Vec<u64>,
     /// Global id to local vertex, for the vertices of shared edges.
     local: HashMap<u64, u32>,
+    /// Per vertex: it is an end of a shared edge (a look-up before the
+    /// hash maps, which most vertices of a refinement skip).
+    on_interface: Vec<bool>,
     /// Shared edges by their sorted local vertices.
     shared: HashMap<[u32; 2], Shared>,
     step: Option<Step>,
@@ -123,7 +126,11 @@ impl Interface {
         }
         let shared: HashMap<[u32; 2], Shared> = edges.into_iter().map(|(k, (_, s))| (k, s)).collect();
         let local = shared.keys().flatten().map(|&v| (global_ids[v as usize], v)).collect();
-        Ok(Interface { rank, global: global_ids, local, shared, step: None })
+        let mut on_interface = vec![false; nv];
+        for &v in shared.keys().flatten() {
+            on_interface[v as usize] = true;
+        }
+        Ok(Interface { rank, global: global_ids, local, on_interface, shared, step: None })
     }
 
     /// This part's rank.
@@ -326,7 +333,9 @@ impl Interface {
             let ids = [self.global[a as usize], self.global[b as usize]];
             let id = midpoint_id(ids[0], ids[1]);
             self.global.push(id);
-            let Some(s) = self.shared.remove(&[a, b]) else { continue };
+            let on = self.on_interface[a as usize] && self.on_interface[b as usize];
+            self.on_interface.push(on);
+            let Some(s) = on.then(|| self.shared.remove(&[a, b])).flatten() else { continue };
             if let Some(other) = self.local.insert(id, m) {
                 return Err(PartitionError::IdCollision { id, vertices: [other, m] });
             }
@@ -340,8 +349,9 @@ impl Interface {
         for t in t0 as u32..mesh.num_triangles() as u32 {
             let (v, n) = (mesh.triangle(t), mesh.neighbors(t));
             for (i, c) in EDGE_CORNERS.iter().enumerate() {
-                if n[i] == NONE {
-                    if let Some(s) = self.shared.get_mut(&sorted(v[c[0]], v[c[1]])) {
+                let (a, b) = (v[c[0]], v[c[1]]);
+                if n[i] == NONE && self.on_interface[a as usize] && self.on_interface[b as usize] {
+                    if let Some(s) = self.shared.get_mut(&sorted(a, b)) {
                         s.holder = t;
                     }
                 }

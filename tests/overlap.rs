@@ -51,6 +51,19 @@ proptest! {
         prop_assert_eq!(again.triangles().collect::<Vec<_>>(), m.triangles().collect::<Vec<_>>());
     }
 
+    /// Any subset of a valid mesh's triangles is a valid mesh: pieces that
+    /// touch at vertices only, fans meeting at one vertex, holes touching
+    /// the outer boundary at a corner (a part of a partition looks so).
+    #[test]
+    fn any_subset_of_a_mesh_is_accepted(kind in 0u8..6, seed in 0u64..500, keep in 1u64..4) {
+        // Larger meshes than `shapes` gives: many pieces, many touching corners.
+        let m = if kind == 5 { generate::random_delaunay(200 + (seed % 200) as usize, seed) } else { shapes(kind, seed) };
+        let mut rng = generate::Rng::new(seed ^ 0x5eed);
+        let t: Vec<[u32; 3]> = m.triangles().filter(|_| rng.below(4) < keep as usize).collect();
+        let again = Mesh::from_triangles(m.vertices().to_vec(), &t);
+        prop_assert!(again.is_ok(), "{:?}", again.err());
+    }
+
     #[test]
     fn a_copy_over_the_mesh_is_refused_and_beside_it_accepted(
         kind in 0u8..5,

@@ -118,6 +118,11 @@ fn check_against(serial: &Mesh, parts: &[Part]) {
     for (m, i) in parts {
         m.verify().unwrap();
         i.verify(m).unwrap();
+        // A part is a valid mesh for the caller too: rebuilt from its own
+        // arrays (fragmented parts touch themselves at many vertices).
+        let triangles: Vec<[u32; 3]> = m.triangles().collect();
+        let again = Mesh::from_triangles(m.vertices().to_vec(), &triangles);
+        assert!(again.is_ok(), "part {} is refused: {:?}", i.rank(), again.err());
         let ids = i.global_ids();
         for e in i.shared_edges() {
             let g = [ids[e.vertices[0] as usize], ids[e.vertices[1] as usize]];

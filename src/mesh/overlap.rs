@@ -46,7 +46,7 @@ pub(super) fn check(vertices: &[[f64; 2]], tris: &[[u32; 3]], nbr: &[[u32; 3]]) 
     check_vertices(vertices, tris, &edges)?;
     if edges.len() > 3 {
         check_crossings(vertices, &edges)?;
-        check_nesting(vertices, tris, &edges)?;
+        check_nesting(vertices, tris, nbr, &edges)?;
     }
     Ok(())
 }
@@ -251,8 +251,8 @@ fn collinear_overlap(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> bool
 
 /// Check 2b: just inside each boundary curve the winding number of all the
 /// boundary is 1 (more: another part of the mesh lies over it).
-fn check_nesting(p: &[[f64; 2]], tris: &[[u32; 3]], edges: &[Edge]) -> Result<(), MeshError> {
-    let curves = curves(p.len(), edges);
+fn check_nesting(p: &[[f64; 2]], tris: &[[u32; 3]], nbr: &[[u32; 3]], edges: &[Edge]) -> Result<(), MeshError> {
+    let curves = curves(tris, nbr, edges);
     if curves.len() < 2 {
         return Ok(());
     }
@@ -281,15 +281,15 @@ fn check_nesting(p: &[[f64; 2]], tris: &[[u32; 3]], edges: &[Edge]) -> Result<()
     Ok(())
 }
 
-/// The boundary edges as closed curves (lists of edge numbers), following
-/// each edge by one that starts at its end.
-fn curves(num_vertices: usize, edges: &[Edge]) -> Vec<Vec<u32>> {
-    let mut first = vec![u32::MAX; num_vertices + 1];
-    let mut next_from = vec![u32::MAX; edges.len()];
-    for (k, e) in edges.iter().enumerate() {
-        next_from[k] = first[e.a as usize];
-        first[e.a as usize] = k as u32;
-    }
+/// The boundary edges as closed curves (lists of edge numbers). Each edge
+/// is followed by the boundary edge that leaves its end in the same fan of
+/// triangles (found by turning around the end, clockwise, inside the mesh):
+/// where several fans meet at a vertex (parts touching at a corner), a
+/// curve keeps to its own fan, so it bounds one side of the mesh and its
+/// turning says which (choosing any edge out of the vertex could join a
+/// hole's curve to the outer one and turn the wrong way).
+fn curves(tris: &[[u32; 3]], nbr: &[[u32; 3]], edges: &[Edge]) -> Vec<Vec<u32>> {
+    debug_assert!(edges.windows(2).all(|w| w[0].t <= w[1].t), "edges in triangle order");
     let mut used = vec![false; edges.len()];
     let mut out = Vec::new();
     for start in 0..edges.len() {
@@ -301,16 +301,36 @@ fn curves(num_vertices: usize, edges: &[Edge]) -> Vec<Vec<u32>> {
         while k != u32::MAX && !used[k as usize] {
             used[k as usize] = true;
             curve.push(k);
-            // The next unused edge out of this edge's end.
-            let mut n = first[edges[k as usize].b as usize];
-            while n != u32::MAX && used[n as usize] {
-                n = next_from[n as usize];
-            }
-            k = n;
+            k = next_in_fan(tris, nbr, edges, edges[k as usize]);
         }
         out.push(curve);
     }
     out
+}
+
+/// The boundary edge that leaves `e.b` in the fan of `e`'s triangle: turn
+/// clockwise around `e.b` across the edges at it until one is on the
+/// boundary. `u32::MAX` if the turn does not end (not a valid fan).
+fn next_in_fan(tris: &[[u32; 3]], nbr: &[[u32; 3]], edges: &[Edge], e: Edge) -> u32 {
+    let (v, mut t) = (e.b, e.t);
+    for _ in 0..tris.len() {
+        let c = tris[t as usize];
+        let Some(k) = c.iter().position(|&x| x == v) else { return u32::MAX };
+        // The corner at v runs from c[k + 1] to c[k + 2]; its clockwise
+        // side, the edge (v, c[k + 1]), is opposite corner k + 2.
+        match nbr[t as usize][(k + 2) % 3] {
+            NONE => return edge_number(edges, t, v),
+            n => t = n,
+        }
+    }
+    u32::MAX
+}
+
+/// The number of the boundary edge of triangle `t` that starts at `a`
+/// (`edges` is in triangle order, as `check` lists them).
+fn edge_number(edges: &[Edge], t: u32, a: u32) -> u32 {
+    let first = edges.partition_point(|e| e.t < t);
+    edges[first..].iter().take_while(|e| e.t == t).position(|e| e.a == a).map_or(u32::MAX, |k| (first + k) as u32)
 }
 
 /// Whether `curve` turns counter-clockwise, from the corner at its lowest

@@ -344,13 +344,17 @@ static void a_part_refuses_to_refine_alone(void) {
     assert(lepp_mesh_refine_quality(parts[0], NULL, NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert(lepp_mesh_coarsen(parts[0], NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert_unchanged(parts[0], &before);
-    /* A copy is a part too. */
+    /* A copy is a part too; dropping its partition mid-step gives back the
+     * marks the step took. */
     CHECK_OK(lepp_mesh_clone(parts[0], &copy));
+    CHECK_OK(lepp_part_begin(copy));
+    assert(lepp_mesh_num_marked(copy) == 0);
     CHECK_OK(lepp_mesh_partition_rank(copy, &rank));
     assert(rank == 0);
     CHECK_OK(lepp_mesh_clear_partition(copy));
     CHECK_OK(lepp_mesh_partition_rank(copy, &rank));
     assert(rank == -1);
+    assert(lepp_mesh_num_marked(copy) == lepp_mesh_num_triangles(copy));
     CHECK_OK(lepp_mesh_refine(copy, NULL));
     assert(lepp_mesh_get_global_ids(copy, NULL, 0) == LEPP_ERR_INVALID_ARGUMENT);
     assert_message_has(copy, "not partitioned");

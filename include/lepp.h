@@ -1433,7 +1433,8 @@ enum LeppStatus lepp_mesh_refine_quality_by(struct LeppMesh *mesh,
  * `shared_edges[2k+1]` (vertex indices in the handle's base) are boundary
  * edges of this part shared with part `shared_ranks[k]` (>= 0, not `rank`),
  * each listed once. A vertex where parts touch without a shared edge needs
- * no entry. Replaces an earlier partition (and abandons an open step).
+ * no entry. Replaces an earlier partition (an open step is dropped, its
+ * marks not yet refined pending again).
  * Faults: `LEPP_ERR_PARTITION` (a repeated id, an edge that is not a
  * boundary edge or is listed twice, a shared rank equal to `rank`),
  * `LEPP_ERR_INDEX_OUT_OF_RANGE`, `LEPP_ERR_INVALID_ARGUMENT` (a count or a
@@ -1449,7 +1450,8 @@ enum LeppStatus lepp_mesh_set_partition(struct LeppMesh *mesh,
                                         size_t num_shared_edges);
 
 /**
- * Makes `mesh` a mesh of its own again (no partition). Since 0.4.0.
+ * Makes `mesh` a mesh of its own again (no partition); the marks of an
+ * open step not yet refined are pending again. Since 0.4.0.
  */
 enum LeppStatus lepp_mesh_clear_partition(struct LeppMesh *mesh);
 
@@ -1667,8 +1669,10 @@ enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct Lepp
 /**
  * Checks every invariant of the mesh (indices, counter-clockwise orientation,
  * neighbour symmetry, at most two triangles per edge, markers equal on both
- * sides of an edge, parent records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with
- * the broken invariant in the message: that would be a bug in lepp. O(n).
+ * sides of an edge, parent records; for a part of a partitioned mesh also
+ * one distinct global id per vertex and every shared edge on the boundary).
+ * `LEPP_OK`, or `LEPP_ERR_INTERNAL` with the broken invariant in the
+ * message: that would be a bug in lepp. O(n).
  */
 enum LeppStatus lepp_mesh_verify(const struct LeppMesh *mesh);
 

@@ -276,6 +276,57 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// Garbage among a neighbour's messages (ids of the part, of no part,
+    /// halves of edges, swapped pairs) with one bad entry is refused whole:
+    /// the step is as it was, and abandoned its marks are pending again, so
+    /// the next step gives the serial mesh.
+    #[test]
+    fn hostile_messages_are_refused_whole(
+        seed in 0u64..1000,
+        junk in proptest::collection::vec((0u8..4, 0usize..64), 0..12),
+    ) {
+        let m = generate::random_delaunay(120, seed);
+        let part_of = cut(&m, 2, Cut::Strips, 0);
+        let mut pieces = split(&m, &part_of, 2);
+        let mut serial = m.clone();
+        serial.mark_all();
+        serial.refine();
+        mark_where(&mut pieces, &|_| true);
+        let (m0, i0) = &mut pieces[0];
+        let marked = m0.num_marked();
+        i0.begin(m0).unwrap();
+        let ids = i0.global_ids().to_vec();
+        let shared = i0.shared_edges();
+        let pick = |k: usize| ids[k % ids.len()];
+        let mut list: Vec<[u64; 2]> = junk
+            .iter()
+            .map(|&(kind, k)| match kind {
+                0 => [pick(k), pick(k + 1)],
+                1 if !shared.is_empty() => {
+                    let e = shared[k % shared.len()];
+                    let [a, b] = e.vertices.map(|v| ids[v as usize]);
+                    [b, a]
+                }
+                2 if !shared.is_empty() => {
+                    let e = shared[k % shared.len()];
+                    let [a, b] = e.vertices.map(|v| ids[v as usize]);
+                    [a, partition::midpoint_id(a, b)]
+                }
+                _ => [pick(k), 1 << 62],
+            })
+            .collect();
+        list.push([u64::MAX, u64::MAX - 1]);
+        prop_assert!(i0.accept(m0, 1, &list).is_err());
+        i0.abandon(m0);
+        prop_assert_eq!(m0.num_marked(), marked);
+        refine(&mut pieces).unwrap();
+        check_against(&serial, &pieces);
+    }
+}
+
 fn square_parts() -> Vec<Part> {
     let m = generate::right_isosceles_grid(4);
     let part_of = cut(&m, 2, Cut::Strips, 0);

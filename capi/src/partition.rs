@@ -20,7 +20,8 @@ use lepp_core::partition::{self, Interface, PartStats, SharedEdge};
 /// `shared_edges[2k+1]` (vertex indices in the handle's base) are boundary
 /// edges of this part shared with part `shared_ranks[k]` (>= 0, not `rank`),
 /// each listed once. A vertex where parts touch without a shared edge needs
-/// no entry. Replaces an earlier partition (and abandons an open step).
+/// no entry. Replaces an earlier partition (an open step is dropped, its
+/// marks not yet refined pending again).
 /// Faults: `LEPP_ERR_PARTITION` (a repeated id, an edge that is not a
 /// boundary edge or is listed twice, a shared rank equal to `rank`),
 /// `LEPP_ERR_INDEX_OUT_OF_RANGE`, `LEPP_ERR_INVALID_ARGUMENT` (a count or a
@@ -44,7 +45,9 @@ pub unsafe extern "C" fn lepp_mesh_set_partition(
         let ranks = input(shared_ranks, num_shared_edges, "shared_ranks")?;
         let shared = shared_list(h, edges, ranks)?;
         let part = Interface::new(&h.mesh, rank, ids.to_vec(), &shared).map_err(|e| partition_error(e, h.base))?;
-        h.partition = Some(part);
+        if let Some(mut old) = h.partition.replace(part) {
+            old.abandon(&mut h.mesh);
+        }
         Ok(())
     })
 }
@@ -80,11 +83,15 @@ fn non_negative(rank: i32, what: &str) -> Res<u32> {
     Ok(rank as u32)
 }
 
-/// Makes `mesh` a mesh of its own again (no partition). Since 0.4.0.
+/// Makes `mesh` a mesh of its own again (no partition); the marks of an
+/// open step not yet refined are pending again. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_clear_partition(mesh: *mut LeppMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_clear_partition", mesh, {
-        handle_mut(mesh)?.partition = None;
+        let h = handle_mut(mesh)?;
+        if let Some(mut old) = h.partition.take() {
+            old.abandon(&mut h.mesh);
+        }
         Ok(())
     })
 }

@@ -395,6 +395,13 @@ impl Mesh {
         self.marks = marks;
     }
 
+    /// Puts back marks taken earlier (flags still set) after the marks
+    /// made since, which could not list them again (their flag was set).
+    pub(crate) fn restore_marks_merged(&mut self, marks: Vec<u32>) {
+        debug_assert!(marks.iter().all(|&t| self.is_marked(t)));
+        self.marks.extend(marks);
+    }
+
     /// Drops the triangles where `keep` is false, renumbering the rest in
     /// order (neighbours across a dropped triangle become boundary).
     pub(crate) fn retain_triangles(&mut self, keep: &[bool]) {

@@ -170,9 +170,11 @@ impl Interface {
 
     /// Opens a refinement step: the pending marks of `mesh` are its work,
     /// and the parents and vertex parents of `mesh` will be relative to the
-    /// mesh as it is now. An unfinished step is abandoned.
+    /// mesh as it is now. An unfinished step is abandoned first
+    /// ([`Interface::abandon`]).
     pub fn begin(&mut self, mesh: &mut Mesh) -> Result<(), PartitionError> {
         self.check_mesh(mesh)?;
+        self.abandon(mesh);
         mesh.start_refinement();
         let marks = mesh.take_sorted_marks();
         let seen = (mesh.num_vertices(), mesh.num_triangles());
@@ -288,6 +290,19 @@ impl Interface {
     /// Whether the step has work for another round.
     pub fn has_work(&self) -> bool {
         self.step.as_ref().is_some_and(|s| !s.marks.is_empty() || !s.work.is_empty())
+    }
+
+    /// Drops an open step: its marks not yet refined are pending marks of
+    /// `mesh` again; the splits it made stay (the part is conforming) but
+    /// its neighbours may still expect the rest of the step. Nothing to do
+    /// without an open step.
+    pub fn abandon(&mut self, mesh: &mut Mesh) {
+        if let Some(step) = self.step.take() {
+            let left: Vec<u32> = step.marks.into_iter().filter(|&t| mesh.is_marked(t)).collect();
+            if !left.is_empty() {
+                mesh.restore_marks_merged(left);
+            }
+        }
     }
 
     /// Closes the step; fails if work is pending.

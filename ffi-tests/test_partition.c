@@ -457,6 +457,7 @@ static void bad_driver_and_merge_calls(void) {
     assert(lepp_parts_refine(same, 2, NULL) == LEPP_ERR_PARTITION);
     assert_message_has(NULL, "part 0 has rank 1");
     assert(lepp_parts_refine(NULL, 2, NULL) == LEPP_ERR_NULL_ARGUMENT);
+    assert(lepp_parts_refine_threaded(same, 2, 4, NULL) == LEPP_ERR_PARTITION);
     assert(lepp_mesh_merge_parts(NULL, 0, &out) == LEPP_ERR_INVALID_ARGUMENT && out == NULL);
     assert(lepp_mesh_extract_part(whole, part_of, 3, 0, &out) == LEPP_ERR_INVALID_ARGUMENT && out == NULL);
     part_of[4] = -3;
@@ -482,8 +483,55 @@ static void bad_driver_and_merge_calls(void) {
     lepp_mesh_free(plain);
 }
 
+static int same_arrays(const LeppMesh *a, const LeppMesh *b) {
+    Snapshot x = snapshot(a), y = snapshot(b);
+    int same = x.nv == y.nv && x.nt == y.nt && memcmp(x.xy, y.xy, 2 * x.nv * sizeof(double)) == 0 &&
+               memcmp(x.tri, y.tri, 3 * x.nt * sizeof(lepp_index_t)) == 0 &&
+               memcmp(x.nbr, y.nbr, 3 * x.nt * sizeof(lepp_index_t)) == 0 &&
+               memcmp(x.tparent, y.tparent, x.nt * sizeof(lepp_index_t)) == 0 &&
+               memcmp(x.vparent, y.vparent, 2 * x.nv * sizeof(lepp_index_t)) == 0 &&
+               memcmp(x.emark, y.emark, 3 * x.nt * sizeof(int32_t)) == 0 &&
+               memcmp(x.tmark, y.tmark, x.nt * sizeof(int32_t)) == 0;
+    snapshot_free(&x);
+    snapshot_free(&y);
+    return same;
+}
+
+/* Parts refined on 1, 2, 3 and 8 threads: every array the same, and the
+ * union the serial mesh. */
+static void threads_change_nothing(void) {
+    /* Strips of 2.4 cells: cell diagonals on the interfaces. */
+    enum { P = 5 };
+    LeppMesh *whole = grid(12, 1, 1), *joined;
+    int32_t *part_of = strips(whole, P, 0);
+    LeppMesh **runs[4];
+    size_t threads[4] = {1, 2, 3, 8};
+    int k, r, step;
+    set_markers(whole);
+    for (k = 0; k < 4; k++) runs[k] = cut(whole, part_of, P);
+    for (step = 0; step < 2; step++) {
+        mark_disc(whole, 0.5, 0.4, 0.35 / (1 + step));
+        CHECK_OK(lepp_mesh_refine(whole, NULL));
+        for (k = 0; k < 4; k++) {
+            LeppPartStats st;
+            st.size = sizeof st;
+            for (r = 0; r < P; r++) mark_disc(runs[k][r], 0.5, 0.4, 0.35 / (1 + step));
+            CHECK_OK(lepp_parts_refine_threaded(runs[k], P, threads[k], &st));
+            assert(st.rounds >= 1 && st.bisections > 0 && (step > 0 || st.splits_sent > 0));
+            for (r = 0; r < P; r++) assert(same_arrays(runs[k][r], runs[0][r]));
+        }
+    }
+    joined = merged(runs[2], P);
+    assert_same_mesh(joined, whole);
+    lepp_mesh_free(joined);
+    for (k = 0; k < 4; k++) free_parts(runs[k], P);
+    free(part_of);
+    lepp_mesh_free(whole);
+}
+
 int main(void) {
     RUN(driver_equals_serial);
+    RUN(threads_change_nothing);
     RUN(rounds_by_hand);
     RUN(a_part_refuses_to_refine_alone);
     RUN(bad_partitions_change_nothing);

@@ -1591,6 +1591,19 @@ enum LeppStatus lepp_parts_refine(struct LeppMesh *const *parts,
                                   struct LeppPartStats *stats);
 
 /**
+ * `lepp_parts_refine()` with the parts of each round refined on up to
+ * `num_threads` threads (0 counts as 1), started for the call and joined
+ * before it returns. Every part's arrays are the same for any thread count.
+ * The handles must not be used by other threads during the call. With
+ * parts that are spatial blocks of one mesh this is an exact parallel
+ * refinement: the union is the serial mesh. Since 0.4.0.
+ */
+enum LeppStatus lepp_parts_refine_threaded(struct LeppMesh *const *parts,
+                                           size_t num_parts,
+                                           size_t num_threads,
+                                           struct LeppPartStats *stats);
+
+/**
  * Part `rank` of `whole` as a new partitioned handle in `*out`, where
  * triangle t belongs to part `part_of[t]` (`num_triangles` entries, none
  * negative): its triangles in `whole`'s order, the vertices they use in order

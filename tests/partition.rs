@@ -4,6 +4,8 @@
 //! the same edge and triangle markers), every part is a valid mesh, the
 //! interfaces agree on both sides, and no vertex has two global ids.
 
+mod hash;
+
 use lepp::generate::{self, Rng};
 use lepp::partition::{self, Interface, PartitionError, SharedEdge};
 use lepp::Mesh;
@@ -324,6 +326,51 @@ proptest! {
         prop_assert_eq!(m0.num_marked(), marked);
         refine(&mut pieces).unwrap();
         check_against(&serial, &pieces);
+    }
+}
+
+/// Everything a caller reads back from the parts, hashed: arrays, parents,
+/// global ids, shared edges.
+fn hash_parts(parts: &[Part]) -> u64 {
+    let mut h = hash::Fnv::new();
+    for (m, i) in parts {
+        h.mesh(m);
+        for &g in i.global_ids() {
+            h.u(g);
+        }
+        for e in i.shared_edges() {
+            h.u(u64::from(e.vertices[0]) << 32 | u64::from(e.vertices[1]));
+            h.u(u64::from(e.rank));
+        }
+    }
+    h.0
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Threads change nothing: every part's arrays are the same for 1, 2, 3
+    /// and 8 threads, over two steps.
+    #[test]
+    fn any_thread_count_gives_the_same_arrays(
+        n in 50usize..400,
+        seed in 0u64..1000,
+        parts in 2u32..9,
+        how in prop_oneof![Just(Cut::Random), Just(Cut::Strips), Just(Cut::Sectors)],
+    ) {
+        let m = with_markers(generate::random_delaunay(n, seed), seed);
+        let part_of = cut(&m, parts, how, seed);
+        let mut hashes = Vec::new();
+        for threads in [1, 2, 3, 8] {
+            let mut pieces = split(&m, &part_of, parts);
+            for step in 0..2 {
+                mark_where(&mut pieces, &|c| (c[0] * 7.0 + c[1] * 3.0 + step as f64).sin() > 0.3);
+                let mut views: Vec<(&mut Mesh, &mut Interface)> = pieces.iter_mut().map(|(m, i)| (m, i)).collect();
+                partition::refine_parts_threaded(&mut views, threads).unwrap();
+            }
+            hashes.push(hash_parts(&pieces));
+        }
+        prop_assert!(hashes.iter().all(|&h| h == hashes[0]), "{:?}", hashes);
     }
 }
 

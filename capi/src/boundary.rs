@@ -45,7 +45,10 @@ fn silence_panics_inside_lepp() {
     INSTALL.call_once(|| {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
-            if DEPTH.with(Cell::get) > 0 {
+            // Inside a lepp call, or on a thread lepp started for one
+            // (named "lepp-..." by the core): caught at the boundary.
+            let lepp_thread = std::thread::current().name().is_some_and(|n| n.starts_with("lepp-"));
+            if DEPTH.with(Cell::get) > 0 || lepp_thread {
                 let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
                 PANIC_AT.with(|p| *p.borrow_mut() = at);
             } else {

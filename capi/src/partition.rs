@@ -12,6 +12,7 @@ use super::types::{lepp_index_t, LeppPartStats};
 use super::versioned::{check_versioned, write_versioned};
 use lepp_core::mesh::Mesh;
 use lepp_core::partition::{self, Interface, PartStats, SharedEdge};
+use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 
 /// Declares `mesh` part `rank` (>= 0) of a partitioned mesh: `global_ids`
 /// gives each of its `num_global_ids` vertices (all of them, in order) an id
@@ -371,22 +372,60 @@ pub unsafe extern "C" fn lepp_parts_refine(
     num_parts: usize,
     stats: *mut LeppPartStats,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_parts_refine", std::ptr::null(), {
-        let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppPartStats")? };
-        let handles = distinct_handles(input(parts, num_parts, "parts")?)?;
-        let mut views = Vec::with_capacity(handles.len());
-        let mut base = 0;
-        for (r, &p) in handles.iter().enumerate() {
-            let (m, i, b) = part_mut(p).map_err(|f| in_entry(f, r))?;
-            base = b;
-            views.push((m, i));
-        }
-        let s = partition::refine_parts(&mut views).map_err(|e| partition_error(e, base))?;
-        if !stats.is_null() {
-            write_versioned(stats, part_stats(&s), size);
-        }
-        Ok(())
+    ffi_boundary!(status "lepp_parts_refine", std::ptr::null(), { refine_parts(parts, num_parts, 1, stats) })
+}
+
+/// `lepp_parts_refine()` with the parts of each round refined on up to
+/// `num_threads` threads (0 counts as 1), started for the call and joined
+/// before it returns. Every part's arrays are the same for any thread count.
+/// The handles must not be used by other threads during the call. With
+/// parts that are spatial blocks of one mesh this is an exact parallel
+/// refinement: the union is the serial mesh. Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_parts_refine_threaded(
+    parts: *const *mut LeppMesh,
+    num_parts: usize,
+    num_threads: usize,
+    stats: *mut LeppPartStats,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_parts_refine_threaded", std::ptr::null(), {
+        refine_parts(parts, num_parts, num_threads, stats)
     })
+}
+
+/// # Safety
+/// As [`lepp_parts_refine_threaded`].
+unsafe fn refine_parts(
+    parts: *const *mut LeppMesh,
+    num_parts: usize,
+    threads: usize,
+    stats: *mut LeppPartStats,
+) -> Res<()> {
+    let size = if stats.is_null() { 0 } else { check_versioned(stats, "stats", "LeppPartStats")? };
+    let handles = distinct_handles(input(parts, num_parts, "parts")?)?;
+    let mut views = Vec::with_capacity(handles.len());
+    let mut base = 0;
+    for (r, &p) in handles.iter().enumerate() {
+        let (m, i, b) = part_mut(p).map_err(|f| in_entry(f, r))?;
+        base = b;
+        views.push((m, i));
+    }
+    let outcome = catch_unwind(AssertUnwindSafe(|| partition::refine_parts_threaded(&mut views, threads)));
+    drop(views);
+    let s = match outcome {
+        Ok(result) => result.map_err(|e| partition_error(e, base))?,
+        Err(panic) => {
+            // A bug in lepp, on any of the parts: none of them can be trusted.
+            for &p in &handles {
+                (*p).poisoned.store(true, std::sync::atomic::Ordering::SeqCst);
+            }
+            resume_unwind(panic)
+        }
+    };
+    if !stats.is_null() {
+        write_versioned(stats, part_stats(&s), size);
+    }
+    Ok(())
 }
 
 /// The handles, checked non-NULL and pairwise distinct (two `&mut` to one

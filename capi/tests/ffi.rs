@@ -323,7 +323,7 @@ fn c_coarsen() {
 fn c_partition() {
     let Some(cc) = compiler("CC", "cc", "C partition tests") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_partition.c"], &[], "test_partition");
-    assert_passed(&out, 5);
+    assert_passed(&out, 6);
 }
 
 #[test]

@@ -35,7 +35,7 @@ mod rounds;
 pub use error::PartitionError;
 pub use interface::{Interface, InterfaceSplit, PartStats, SharedEdge};
 pub use pieces::{extract, merge};
-pub use rounds::refine_parts;
+pub use rounds::{refine_parts, refine_parts_threaded};
 
 /// The global id of the vertex born on the edge between the vertices with
 /// global ids `a` and `b` (in either order): the top bit set, and 63 bits of

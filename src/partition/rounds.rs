@@ -1,14 +1,29 @@
 //! The rounds of a partitioned refinement over parts in one process: what
-//! the MPI layer does over ranks, with the messages passed in memory.
+//! the MPI layer does over ranks, with the messages passed in memory, the
+//! parts of a round refined on up to `threads` threads.
 
 use super::{Interface, PartStats, PartitionError};
 use crate::mesh::Mesh;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Refines the marks of every part, `parts[r]` being rank `r`, in rounds
 /// until no part has work left. The union of the parts is then the mesh a
 /// serial refinement of all their marks gives. The statistics are summed
 /// over the parts, except `rounds`, the number of rounds.
 pub fn refine_parts(parts: &mut [(&mut Mesh, &mut Interface)]) -> Result<PartStats, PartitionError> {
+    refine_parts_threaded(parts, 1)
+}
+
+/// [`refine_parts`] with the parts of each round refined on up to `threads`
+/// threads (scoped, for the call; 0 counts as 1). Every part's arrays are
+/// the same for any thread count: a round refines each part from its own
+/// state and the messages of the round before, and messages are delivered
+/// in rank order.
+pub fn refine_parts_threaded(
+    parts: &mut [(&mut Mesh, &mut Interface)],
+    threads: usize,
+) -> Result<PartStats, PartitionError> {
     for (r, (mesh, interface)) in parts.iter_mut().enumerate() {
         if interface.rank() != r as u32 {
             return Err(PartitionError::RankMismatch { expected: r as u32, found: interface.rank() });
@@ -18,26 +33,14 @@ pub fn refine_parts(parts: &mut [(&mut Mesh, &mut Interface)]) -> Result<PartSta
     let mut rounds = 0;
     while parts.iter().any(|(_, i)| i.has_work()) {
         rounds += 1;
-        // mail[to] lists (from, edges) in ascending `from`.
-        let mut mail: Vec<Vec<(u32, Vec<[u64; 2]>)>> = vec![Vec::new(); parts.len()];
-        for (from, (mesh, interface)) in parts.iter_mut().enumerate() {
-            interface.refine_round(mesh)?;
-            for split in interface.outgoing() {
-                let to = split.rank as usize;
-                let Some(inbox) = mail.get_mut(to) else {
-                    return Err(PartitionError::NoSuchRank { from: from as u32, rank: split.rank, parts: parts.len() });
-                };
-                match inbox.last_mut() {
-                    Some((f, edges)) if *f == from as u32 => edges.push(split.edge),
-                    _ => inbox.push((from as u32, vec![split.edge])),
-                }
+        each_part(parts, threads, |_, mesh, interface| interface.refine_round(mesh).map(|_| ()))?;
+        let mail = post(parts)?;
+        each_part(parts, threads, |r, mesh, interface| {
+            for (from, edges) in &mail[r] {
+                interface.accept(mesh, *from, edges)?;
             }
-        }
-        for ((mesh, interface), inbox) in parts.iter_mut().zip(mail) {
-            for (from, edges) in inbox {
-                interface.accept(mesh, from, &edges)?;
-            }
-        }
+            Ok(())
+        })?;
     }
     let mut total = PartStats { rounds, ..PartStats::default() };
     for (mesh, interface) in parts.iter_mut() {
@@ -48,4 +51,65 @@ pub fn refine_parts(parts: &mut [(&mut Mesh, &mut Interface)]) -> Result<PartSta
         total.new_vertices += s.new_vertices;
     }
     Ok(total)
+}
+
+/// The round's outgoing splits as each part's inbox: (from, edges) in
+/// ascending `from`, each list in the order made.
+fn post(parts: &[(&mut Mesh, &mut Interface)]) -> Result<Vec<Vec<(u32, Vec<[u64; 2]>)>>, PartitionError> {
+    let mut mail: Vec<Vec<(u32, Vec<[u64; 2]>)>> = vec![Vec::new(); parts.len()];
+    for (from, (_, interface)) in parts.iter().enumerate() {
+        for split in interface.outgoing() {
+            let Some(inbox) = mail.get_mut(split.rank as usize) else {
+                return Err(PartitionError::NoSuchRank { from: from as u32, rank: split.rank, parts: parts.len() });
+            };
+            match inbox.last_mut() {
+                Some((f, edges)) if *f == from as u32 => edges.push(split.edge),
+                _ => inbox.push((from as u32, vec![split.edge])),
+            }
+        }
+    }
+    Ok(mail)
+}
+
+/// Runs `work(rank, mesh, interface)` on every part, on this thread and up
+/// to `threads - 1` more, each taking the next part not yet taken; the
+/// error of the lowest rank wins, so the outcome does not depend on the
+/// thread count. If the system refuses a thread, the others do its share.
+fn each_part<F>(parts: &mut [(&mut Mesh, &mut Interface)], threads: usize, work: F) -> Result<(), PartitionError>
+where
+    F: Fn(usize, &mut Mesh, &mut Interface) -> Result<(), PartitionError> + Sync,
+{
+    let n = parts.len();
+    let threads = threads.clamp(1, n.max(1));
+    if threads == 1 {
+        return parts.iter_mut().enumerate().try_for_each(|(r, (m, i))| work(r, m, i));
+    }
+    let slots: Vec<Mutex<Option<&mut (&mut Mesh, &mut Interface)>>> =
+        parts.iter_mut().map(|p| Mutex::new(Some(p))).collect();
+    let results: Vec<Mutex<Option<Result<(), PartitionError>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let worker = || loop {
+        let r = next.fetch_add(1, Ordering::Relaxed);
+        let Some(slot) = slots.get(r) else { break };
+        let Some(part) = slot.lock().unwrap_or_else(|e| e.into_inner()).take() else { continue };
+        let outcome = work(r, &mut *part.0, &mut *part.1);
+        *results[r].lock().unwrap_or_else(|e| e.into_inner()) = Some(outcome);
+    };
+    std::thread::scope(|scope| {
+        let worker = &worker;
+        for k in 1..threads {
+            // Named, so that the C ABI's panic hook knows lepp's own threads.
+            let builder = std::thread::Builder::new().name(format!("lepp-part-{k}"));
+            if builder.spawn_scoped(scope, worker).is_err() {
+                break;
+            }
+        }
+        worker();
+    });
+    for slot in results {
+        if let Some(Err(e)) = slot.into_inner().unwrap_or_else(|e| e.into_inner()) {
+            return Err(e);
+        }
+    }
+    Ok(())
 }

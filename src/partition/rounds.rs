@@ -53,10 +53,13 @@ pub fn refine_parts_threaded(
     Ok(total)
 }
 
+/// A part's messages of a round: (sender, its splits) by ascending sender.
+type Inbox = Vec<(u32, Vec<[u64; 2]>)>;
+
 /// The round's outgoing splits as each part's inbox: (from, edges) in
 /// ascending `from`, each list in the order made.
-fn post(parts: &[(&mut Mesh, &mut Interface)]) -> Result<Vec<Vec<(u32, Vec<[u64; 2]>)>>, PartitionError> {
-    let mut mail: Vec<Vec<(u32, Vec<[u64; 2]>)>> = vec![Vec::new(); parts.len()];
+fn post(parts: &[(&mut Mesh, &mut Interface)]) -> Result<Vec<Inbox>, PartitionError> {
+    let mut mail: Vec<Inbox> = vec![Vec::new(); parts.len()];
     for (from, (_, interface)) in parts.iter().enumerate() {
         for split in interface.outgoing() {
             let Some(inbox) = mail.get_mut(split.rank as usize) else {

@@ -323,8 +323,8 @@ static void exchange_counts(const int64_t *mine, int64_t *theirs, const char *wh
     if (mine == NULL) return;
     for (int r = 0; r < size; r++)
         if (theirs[r] >= 0 && mine[r] != theirs[r]) {
-            fail(o, LEPP_ERR_PARTITION, "rank %d has %" PRId64 " %s with rank %d, but rank %d has %" PRId64
-                 " with rank %d", rank, mine[r], what, r, r, theirs[r], rank);
+            fail(o, LEPP_ERR_PARTITION, "%" PRId64 " %s with rank %d here, but rank %d has %" PRId64 " with rank %d",
+                 mine[r], what, r, r, theirs[r], rank);
             return;
         }
 }
@@ -467,14 +467,30 @@ int lepp_mpi_check_partition(MPI_Comm user_comm, const LeppMesh *part) {
 /* The first layout of LeppMpiStats (the smallest `size` accepted). */
 #define STATS_V1_SIZE (offsetof(LeppMpiStats, seconds) + sizeof(double))
 
-/* The neighbour relation is symmetric: r lists me iff I list r (one all-to-all of P flags). */
-static void check_reciprocal(const int32_t *nbr, size_t nn, MPI_Comm comm, struct outcome *o) {
+/*
+ * Each neighbour has as many edges shared with this rank as this rank has
+ * with it (one all-to-all of P counts): a neighbour that does not list this
+ * rank would never send the message a round waits for. It also catches an
+ * edge listed on one side only; lepp_mpi_check_partition compares the
+ * edges themselves.
+ */
+static void check_shared_counts(const LeppMesh *part, MPI_Comm comm, struct outcome *o) {
     int size = comm_size(comm);
     int64_t *mine = calloc((size_t)size, sizeof *mine), *theirs = calloc((size_t)size, sizeof *theirs);
     if (mine == NULL || theirs == NULL) MPI_Abort(comm, LEPP_ERR_TOO_LARGE);
-    for (size_t k = 0; k < nn; k++) mine[nbr[k]] = 1;
-    exchange_counts(o->status == LEPP_OK ? mine : NULL, theirs, "neighbour flag (1: shares edges)", comm, o);
-    free(mine), free(theirs);
+    size_t ns = 0;
+    lepp_index_t *edges = NULL;
+    int32_t *ranks = NULL;
+    if (o->status == LEPP_OK &&
+        lepp_ok(o, part, lepp_mesh_num_shared_edges(part, &ns), "lepp_mesh_num_shared_edges")) {
+        edges = alloc_or_fail(o, 2 * ns, sizeof *edges);
+        ranks = alloc_or_fail(o, ns, sizeof *ranks);
+        if (o->status == LEPP_OK &&
+            lepp_ok(o, part, lepp_mesh_get_shared_edges(part, edges, ranks, ns), "lepp_mesh_get_shared_edges"))
+            for (size_t e = 0; e < ns; e++) mine[ranks[e]]++; /* ranks checked by neighbor_ranks */
+    }
+    exchange_counts(o->status == LEPP_OK ? mine : NULL, theirs, "shared edges", comm, o);
+    free(mine), free(theirs), free(edges), free(ranks);
 }
 
 /* One round's traffic and counters of this rank. */
@@ -596,7 +612,7 @@ int lepp_mpi_refine(MPI_Comm user_comm, LeppMesh *part, LeppMpiStats *stats) {
         fail(&o, LEPP_ERR_INVALID_ARGUMENT, "stats->size is %zu; set it to sizeof(LeppMpiStats) (%zu)", stats->size,
              sizeof *stats);
     if (check_own_rank(part, comm, &o)) nbr = neighbor_ranks(part, comm, &nn, &o);
-    check_reciprocal(nbr, nn, comm, &o);
+    check_shared_counts(part, comm, &o);
     int status = agree(comm, &o, fn);
     int begun = status == LEPP_OK && lepp_ok(&o, part, lepp_part_begin(part), "lepp_part_begin");
     if (status == LEPP_OK) status = agree(comm, &o, fn);

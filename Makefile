@@ -6,6 +6,12 @@
 #   make uninstall PREFIX=/opt/lepp        removes exactly what install wrote
 #   make dist [DISTDIR=.]                  DISTDIR/lepp-VERSION.tar.gz, crates vendored
 #   make check-install                     ffi-tests/install/run.sh
+#   make mpi [MPICC=mpicc] [METIS=1]       the MPI layer beside liblepp: $(CARGO_TARGET_DIR)/install/lepp_mpi.o
+#
+# The MPI layer (include/lepp_mpi.h, mpi/lepp_mpi.c) is installed as a
+# header and a source file (share/lepp/lepp_mpi.c), never compiled into
+# liblepp: MPI implementations are not ABI-compatible, so the user's own
+# mpicc builds it (`make mpi` does that here, for the tests and examples).
 #
 # Plain make over cargo, not cargo-c: cargo-c is not installed here and would
 # itself be a crate to build; what it adds for lepp (the SONAME, the
@@ -17,12 +23,14 @@
 PREFIX ?= /usr/local
 LIBDIR ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
+DATADIR ?= $(PREFIX)/share
 DESTDIR ?=
 CARGO ?= cargo
 LD ?= ld
 OBJCOPY ?= objcopy
 AR ?= ar
 READELF ?= readelf
+MPICC ?= mpicc
 INSTALL ?= install
 CARGO_TARGET_DIR ?= $(CURDIR)/target
 export CARGO_TARGET_DIR
@@ -47,7 +55,7 @@ B := $(CARGO_TARGET_DIR)/install
 DIST := lepp-$(VERSION)
 DISTDIR ?= .
 
-.PHONY: all build install uninstall dist check-install clean-install print-version
+.PHONY: all build install uninstall dist check-install clean-install print-version mpi
 all: build
 
 print-version:
@@ -75,22 +83,25 @@ build:
 # Paths inside the .pc file relative to ${prefix} where they are under it.
 PC_LIBDIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(LIBDIR))
 PC_INCLUDEDIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(INCLUDEDIR))
+PC_DATADIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(DATADIR))
 CMAKEDIR = $(LIBDIR)/cmake/lepp
-INSTALLED = $(INCLUDEDIR)/lepp.h $(INCLUDEDIR)/lepp.hpp $(INCLUDEDIR)/lepp.f90 \
+INSTALLED = $(INCLUDEDIR)/lepp.h $(INCLUDEDIR)/lepp.hpp $(INCLUDEDIR)/lepp.f90 $(INCLUDEDIR)/lepp_mpi.h \
+  $(DATADIR)/lepp/lepp_mpi.c \
   $(LIBDIR)/liblepp.so.$(VERSION) $(LIBDIR)/liblepp.so $(LIBDIR)/liblepp.a \
   $(LIBDIR)/pkgconfig/lepp.pc $(CMAKEDIR)/leppConfig.cmake $(CMAKEDIR)/leppConfigVersion.cmake
 
 install: build
 	@case "$(PREFIX)" in /*) ;; *) echo "make install: PREFIX must be an absolute path" >&2; exit 1;; esac
-	$(INSTALL) -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(CMAKEDIR)
-	$(INSTALL) -m 644 include/lepp.h include/lepp.hpp include/lepp.f90 $(DESTDIR)$(INCLUDEDIR)/
+	$(INSTALL) -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(CMAKEDIR) $(DESTDIR)$(DATADIR)/lepp
+	$(INSTALL) -m 644 include/lepp.h include/lepp.hpp include/lepp.f90 include/lepp_mpi.h $(DESTDIR)$(INCLUDEDIR)/
+	$(INSTALL) -m 644 mpi/lepp_mpi.c $(DESTDIR)$(DATADIR)/lepp/
 	$(INSTALL) -m 755 $(B)/liblepp.so.$(VERSION) $(DESTDIR)$(LIBDIR)/
 	soname=$$(cat $(B)/soname); \
 	  ln -sfn liblepp.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$$soname && \
 	  ln -sfn $$soname $(DESTDIR)$(LIBDIR)/liblepp.so
 	$(INSTALL) -m 644 $(B)/liblepp.a $(DESTDIR)$(LIBDIR)/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@PC_LIBDIR@|$(PC_LIBDIR)|g' \
-	    -e 's|@PC_INCLUDEDIR@|$(PC_INCLUDEDIR)|g' -e 's|@VERSION@|$(VERSION)|g' \
+	    -e 's|@PC_INCLUDEDIR@|$(PC_INCLUDEDIR)|g' -e 's|@PC_DATADIR@|$(PC_DATADIR)|g' -e 's|@VERSION@|$(VERSION)|g' \
 	    -e "s|@NATIVE_LIBS@|$$(cat $(B)/native-static-libs)|g" \
 	    packaging/lepp.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/lepp.pc
 	sed -e "s|@LIBDIR_FROM_CMAKEDIR@|$$(realpath -m --relative-to=$(CMAKEDIR) $(LIBDIR))|g" \
@@ -107,7 +118,7 @@ install: build
 uninstall:
 	soname=$$(cat $(B)/soname 2>/dev/null || echo liblepp.so.$(MAJOR)); \
 	  rm -f $(addprefix $(DESTDIR),$(INSTALLED)) $(DESTDIR)$(LIBDIR)/$$soname
-	-rmdir $(DESTDIR)$(CMAKEDIR) 2>/dev/null
+	-rmdir $(DESTDIR)$(CMAKEDIR) $(DESTDIR)$(DATADIR)/lepp 2>/dev/null
 	@echo "removed lepp $(VERSION) from $(DESTDIR)$(PREFIX)"
 
 # The committed tree (git archive: no target/, no fuzz corpus or artifacts,
@@ -128,6 +139,15 @@ dist:
 
 check-install:
 	bash ffi-tests/install/run.sh
+
+# The MPI layer compiled by your MPI's compiler wrapper, next to the
+# libraries of `make build`; link it before liblepp:
+#   mpicc app.c target/install/lepp_mpi.o target/install/liblepp.a -lpthread -ldl -lm
+# METIS=1: lepp_mpi_partition by METIS (Debian libmetis-dev; link -lmetis too).
+MPI_CFLAGS = -O2 -std=c11 -Wall -Wextra -Iinclude $(if $(METIS),-DLEPP_WITH_METIS)
+mpi: build
+	$(MPICC) $(MPI_CFLAGS) -c mpi/lepp_mpi.c -o $(B)/lepp_mpi.o
+	@echo "lepp MPI layer: $(B)/lepp_mpi.o ($(if $(METIS),METIS,coordinate bisection) partitioner; built by $(MPICC))"
 
 clean-install:
 	rm -rf $(B)

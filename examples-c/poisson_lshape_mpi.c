@@ -258,7 +258,8 @@ static PetscErrorCode local_values(const struct fe_part *m, Vec x, double *u) {
 }
 
 /* Solves on the distributed mesh; u receives the solution at the part's vertices. */
-static PetscErrorCode solve(const struct fe_part *m, double *u, PetscInt *iterations, int *converged) {
+static PetscErrorCode solve(const struct fe_part *m, double *u, PetscInt *iterations, int *converged,
+                            int64_t *unknowns) {
     PetscFunctionBeginUser;
     Mat a;
     Vec x, b, flag;
@@ -276,6 +277,9 @@ static PetscErrorCode solve(const struct fe_part *m, double *u, PetscInt *iterat
     PetscCall(MatCreateVecs(a, &x, &b));
     PetscCall(VecDuplicate(x, &flag));
     PetscCall(dirichlet_rows(m, flag, &rows, &nrows));
+    int64_t fixed = nrows, all_fixed;
+    PetscCallMPI(MPI_Allreduce(&fixed, &all_fixed, 1, MPI_INT64_T, MPI_SUM, PETSC_COMM_WORLD));
+    *unknowns = m->num_rows - all_fixed; /* the free vertices, as poisson_lshape.c counts them */
     PetscCall(boundary_values(m, rows, nrows, x));
     PetscCall(VecSet(b, 0.0));
     /* Rows and columns of the Dirichlet vertices: identity, and their values moved into b. */
@@ -572,17 +576,18 @@ static int adaptive_loop(LeppMesh *part, size_t target, struct history *h) {
         double *u = xmalloc(m.nv * sizeof *u), *eta2 = xmalloc(m.nt * sizeof *eta2);
         PetscInt iterations = 0;
         int converged = 0;
-        PetscCallAbort(PETSC_COMM_WORLD, solve(&m, u, &iterations, &converged));
+        int64_t unknowns = 0;
+        PetscCallAbort(PETSC_COMM_WORLD, solve(&m, u, &iterations, &converged, &unknowns));
         double eta = sqrt(estimate(&m, u, eta2)), err = energy_error(&m, u);
         int s = h->steps++;
-        h->unknowns[s] = (double)m.num_rows, h->error[s] = err;
-        if (rank == 0) printf("%4d %9lld %11.4e %11.4e %5d", s, (long long)m.num_rows, err, eta, (int)iterations);
+        h->unknowns[s] = (double)unknowns, h->error[s] = err;
+        if (rank == 0) printf("%4d %9lld %11.4e %11.4e %5d", s, (long long)unknowns, err, eta, (int)iterations);
         print_counts(part);
         if (!converged) {
             if (rank == 0) printf("\nFAILED: CG did not converge\n");
             status = 1;
         }
-        if (status != 0 || (size_t)m.num_rows >= target || h->steps == MAX_STEPS) {
+        if (status != 0 || (size_t)unknowns >= target || h->steps == MAX_STEPS) {
             if (rank == 0) printf("\n");
             fe_free(&m), free(u), free(eta2);
             break;

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The full test suite: formatting, lints, every cargo test (Rust property
 # tests, the C/C++/Fortran tests of the C ABI, VTK and data conformance
-# checks), then the C tests under the sanitizers and Valgrind, then the
-# fuzz targets. The Python package is tested by scripts/python-test.sh.
+# checks), the installed-library projects, the MPI layer and the Python
+# package, then the C tests under the sanitizers and Valgrind, then the
+# fuzz targets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
@@ -26,6 +27,10 @@ CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/te
 # after the build). With LEPP_REQUIRE_ALL=1 (CI) also `make dist` and an
 # offline build of the tarball (about 30 s more).
 bash ffi-tests/install/run.sh
+# The MPI layer (mpi/lepp_mpi.c) on 1-4 ranks: partitioned = serial
+# refinement, interfaces, numbering, bad input, and the PETSc example
+# (about a minute; a loud SKIPPED without MPI, a failure under LEPP_REQUIRE_ALL=1).
+bash scripts/mpi-test.sh
 # The Python package: pip install ., pytest, the scikit-fem example (small).
 bash scripts/python-test.sh
 if [ -f ffi-tests/sanitize.sh ]; then

@@ -10,8 +10,9 @@
 #    only lepp_*, the two sets are equal, no test export;
 # 3. a CMake project (find_package(lepp X.Y CONFIG REQUIRED); lepp::lepp,
 #    lepp::lepp_static, C and C++; newer or other majors refused);
-# 4. a Makefile project over pkg-config (shared, --static) and a Fortran
-#    program compiling the installed lepp.f90;
+# 4. a Makefile project over pkg-config (shared, --static), a Fortran
+#    program compiling the installed lepp.f90, and the installed MPI layer
+#    (share/lepp/lepp_mpi.c) built by mpicc and run on 2 ranks;
 # 5. two Rust static libraries in one C program (liblepp.a and
 #    other-rust/, built by this toolchain and by nightly when rustup has
 #    it), with and without --whole-archive;
@@ -89,6 +90,7 @@ cat >"$WORK/files.expected" <<EOF
 ./include/lepp.f90
 ./include/lepp.h
 ./include/lepp.hpp
+./include/lepp_mpi.h
 ./lib/cmake/lepp/leppConfig.cmake
 ./lib/cmake/lepp/leppConfigVersion.cmake
 ./lib/liblepp.a
@@ -96,6 +98,7 @@ cat >"$WORK/files.expected" <<EOF
 ./lib/liblepp.so.$MAJOR
 ./lib/liblepp.so.$VERSION
 ./lib/pkgconfig/lepp.pc
+./share/lepp/lepp_mpi.c
 EOF
 check "installed files are exactly the expected list" diff "$WORK/files.expected" "$WORK/files"
 echo "installed (bytes):"
@@ -109,6 +112,8 @@ check "liblepp.so stripped of debug info" no_debug "$PREFIX/lib/liblepp.so.$VERS
 check "liblepp.a stripped of debug info" no_debug "$PREFIX/lib/liblepp.a"
 check "installed headers are the repository's" \
   cmp "$ROOT/include/lepp.h" "$PREFIX/include/lepp.h"
+check "installed MPI layer is the repository's" bash -c "
+  cmp '$ROOT/include/lepp_mpi.h' '$PREFIX/include/lepp_mpi.h' && cmp '$ROOT/mpi/lepp_mpi.c' '$PREFIX/share/lepp/lepp_mpi.c'"
 check "make install DESTDIR=... then make uninstall leaves no file" bash -c "
   make --no-print-directory install PREFIX=/opt/lepp DESTDIR='$WORK/stage' >/dev/null &&
   test -f '$WORK/stage/opt/lepp/lib/pkgconfig/lepp.pc' &&
@@ -169,6 +174,16 @@ if have pkg-config "Makefile project (pkg-config)" pkg-config; then
   if check "make project: app-static (pkg-config --static --libs lepp)" "${MK[@]}" app-static; then
     check "make project: app-static runs" "$M/app-static" make-static
     check "make project: app-static does not need liblepp.so" no_so "$M/app-static"
+  fi
+  # The MPI layer: the installed source, built by mpicc against the installed header and library.
+  if have mpicc "the installed MPI layer (pkg-config --variable=mpi_source lepp)" "libopenmpi-dev openmpi-bin"; then
+    MPI_RUN=(mpirun -np 2 --oversubscribe)
+    [ "$(id -u)" -eq 0 ] && MPI_RUN+=(--allow-run-as-root)
+    if check "mpi: mpicc app + \$(pkg-config --variable=mpi_source lepp) + liblepp.so" \
+      mpicc -std=c11 -Wall -Wextra -Werror "$HERE/mpi_refine.c" "$(pkg-config --variable=mpi_source lepp)" \
+      $(pkg-config --cflags --libs lepp) -Wl,-rpath,"$PREFIX/lib" -o "$M/app-mpi"; then
+      check "mpi: app runs on 2 ranks" timeout 60 "${MPI_RUN[@]}" "$M/app-mpi"
+    fi
   fi
   if have "$FC" "Fortran program over pkg-config" gfortran; then
     if check "fortran: the installed lepp.f90 module + liblepp.so" "${MK[@]}" app-fortran; then

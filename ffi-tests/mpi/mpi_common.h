@@ -32,7 +32,7 @@
         }                                                                                                 \
     } while (0)
 
-static void *xmalloc(size_t bytes) {
+static inline void *xmalloc(size_t bytes) {
     void *p = malloc(bytes ? bytes : 1);
     if (p == NULL) {
         printf("BUG: out of memory (%zu bytes)\n", bytes);
@@ -46,23 +46,23 @@ static void *xmalloc(size_t bytes) {
 /* ------------------------------------------------------------------------ */
 
 /* splitmix64: a tiny RNG with a fixed seed. */
-static uint64_t rng_next(uint64_t *state) {
+static inline uint64_t rng_next(uint64_t *state) {
     uint64_t z = (*state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
 }
 
-static double rng_uniform(uint64_t *state) { return (double)(rng_next(state) >> 11) * 0x1.0p-53; }
+static inline double rng_uniform(uint64_t *state) { return (double)(rng_next(state) >> 11) * 0x1.0p-53; }
 
 /* ------------------------------------------------------------------------ */
 /* Triangles by their corners, whatever their rotation                      */
 /* ------------------------------------------------------------------------ */
 
-static int point_less(const double *a, const double *b) { return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]); }
+static inline int point_less(const double *a, const double *b) { return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]); }
 
 /* The corners sorted lexicographically: a triangle's key in any part. */
-static void sorted_corners(const double *xy, double key[6]) {
+static inline void sorted_corners(const double *xy, double key[6]) {
     int order[3] = {0, 1, 2};
     for (int i = 0; i < 3; i++)
         for (int j = i + 1; j < 3; j++)
@@ -73,7 +73,7 @@ static void sorted_corners(const double *xy, double key[6]) {
     for (int i = 0; i < 3; i++) key[2 * i] = xy[2 * order[i]], key[2 * i + 1] = xy[2 * order[i] + 1];
 }
 
-static int key_cmp(const void *pa, const void *pb) {
+static inline int key_cmp(const void *pa, const void *pb) {
     const double *a = pa, *b = pb;
     for (int k = 0; k < 6; k++)
         if (a[k] != b[k]) return a[k] < b[k] ? -1 : 1;
@@ -81,7 +81,7 @@ static int key_cmp(const void *pa, const void *pb) {
 }
 
 /* FNV-1a of the key's bytes and a seed: a pseudo-random number in [0, 1) per triangle. */
-static double triangle_hash(const double *xy, uint64_t seed) {
+static inline double triangle_hash(const double *xy, uint64_t seed) {
     double key[6];
     sorted_corners(xy, key);
     unsigned char bytes[sizeof key];
@@ -107,7 +107,7 @@ struct rule {
     size_t num_keys;
 };
 
-static int near_point(const double *xy, double x, double y, double r) {
+static inline int near_point(const double *xy, double x, double y, double r) {
     for (int i = 0; i < 3; i++)
         if (hypot(xy[2 * i] - x, xy[2 * i + 1] - y) <= r) return 1;
     /* Or the point inside (closed): r = 0 then marks the triangles at the point. */
@@ -119,7 +119,7 @@ static int near_point(const double *xy, double x, double y, double r) {
     return s[0] >= 0 && s[1] >= 0 && s[2] >= 0;
 }
 
-static int rule_says(const double *xy, lepp_index_t t, void *user) {
+static inline int rule_says(const double *xy, lepp_index_t t, void *user) {
     const struct rule *r = user;
     (void)t;
     switch (r->kind) {
@@ -140,7 +140,7 @@ static int rule_says(const double *xy, lepp_index_t t, void *user) {
 /* ------------------------------------------------------------------------ */
 
 /* Boundary markers 1..4 by the direction of each boundary edge: any mesh gets some to carry. */
-static void mark_boundary_by_direction(LeppMesh *m) {
+static inline void mark_boundary_by_direction(LeppMesh *m) {
     size_t nb = lepp_mesh_num_boundary_edges(m), nv = lepp_mesh_num_vertices(m);
     lepp_index_t *e = xmalloc(2 * nb * sizeof *e);
     int32_t *mk = xmalloc(nb * sizeof *mk);
@@ -158,7 +158,7 @@ static void mark_boundary_by_direction(LeppMesh *m) {
 }
 
 /* Region markers 1..4 by the quadrant of the centroid around (cx, cy). */
-static void mark_regions_by_quadrant(LeppMesh *m, double cx, double cy) {
+static inline void mark_regions_by_quadrant(LeppMesh *m, double cx, double cy) {
     size_t nt = lepp_mesh_num_triangles(m), nv = lepp_mesh_num_vertices(m);
     lepp_index_t *tri = xmalloc(3 * nt * sizeof *tri);
     double *xy = xmalloc(2 * nv * sizeof *xy);
@@ -175,7 +175,7 @@ static void mark_regions_by_quadrant(LeppMesh *m, double cx, double cy) {
 }
 
 /* The Delaunay triangulation of the unit square's corners and n random points (the convex hull). */
-static LeppMesh *random_mesh(size_t n, uint64_t seed) {
+static inline LeppMesh *random_mesh(size_t n, uint64_t seed) {
     double *xy = xmalloc(2 * (n + 4) * sizeof *xy);
     const double corners[8] = {0, 0, 1, 0, 1, 1, 0, 1};
     memcpy(xy, corners, sizeof corners);
@@ -194,7 +194,7 @@ static LeppMesh *random_mesh(size_t n, uint64_t seed) {
  * (so diagonals are terminal edges of two triangles), vertices numbered
  * compactly, in index base `base`.
  */
-static LeppMesh *grid_mesh(int n, double x0, double y0, int cols, int rows, int (*skip)(double, double),
+static inline LeppMesh *grid_mesh(int n, double x0, double y0, int cols, int rows, int (*skip)(double, double),
                            int32_t base) {
     int nx = cols + 1, ny = rows + 1;
     lepp_index_t *id = xmalloc((size_t)nx * (size_t)ny * sizeof *id);
@@ -228,10 +228,10 @@ static LeppMesh *grid_mesh(int n, double x0, double y0, int cols, int rows, int 
     return m;
 }
 
-static int outside_lshape(double x, double y) { return x > 0 && y < 0; }
+static inline int outside_lshape(double x, double y) { return x > 0 && y < 0; }
 
 /* The L-shape (-1,1)^2 \ [0,1)x(-1,0] in squares of side 1/n. */
-static LeppMesh *lshape_grid(int n, int32_t base) { return grid_mesh(n, -1, -1, 2 * n, 2 * n, outside_lshape, base); }
+static inline LeppMesh *lshape_grid(int n, int32_t base) { return grid_mesh(n, -1, -1, 2 * n, 2 * n, outside_lshape, base); }
 
 /* ------------------------------------------------------------------------ */
 /* Canonical form: the set of triangles by exact coordinates, with markers  */
@@ -243,7 +243,7 @@ struct tri_record {
     int32_t region;
 };
 
-static int tri_record_cmp(const void *pa, const void *pb) {
+static inline int tri_record_cmp(const void *pa, const void *pb) {
     const struct tri_record *a = pa, *b = pb;
     int c = key_cmp(a->c, b->c);
     if (c != 0) return c;
@@ -253,7 +253,7 @@ static int tri_record_cmp(const void *pa, const void *pb) {
 }
 
 /* The triangles of a mesh as sorted records; *n of them. */
-static struct tri_record *canonical(const LeppMesh *m, size_t *n) {
+static inline struct tri_record *canonical(const LeppMesh *m, size_t *n) {
     size_t nt = lepp_mesh_num_triangles(m), nv = lepp_mesh_num_vertices(m);
     lepp_index_t *tri = xmalloc(3 * nt * sizeof *tri);
     int32_t *em = xmalloc(3 * nt * sizeof *em), *tm = xmalloc(nt * sizeof *tm), base = lepp_mesh_index_base(m);

@@ -313,6 +313,7 @@ static PetscErrorCode solve(const struct fe_part *m, double *u, PetscInt *iterat
 struct edge_slot {
     lepp_index_t a, b; /* vertices, a < b */
     lepp_index_t t;    /* the triangle with this boundary edge */
+    int i;             /* and the edge's place in it (opposite corner i) */
 };
 
 static int by_vertices(const void *pa, const void *pb) {
@@ -321,27 +322,27 @@ static int by_vertices(const void *pa, const void *pb) {
     return (x->b > y->b) - (x->b < y->b);
 }
 
-/* For each shared edge, the part's triangle on it. */
-static lepp_index_t *triangles_on_shared_edges(const struct fe_part *m) {
+/* For each shared edge, the part's triangle on it and the edge's place there. */
+static struct edge_slot *triangles_on_shared_edges(const struct fe_part *m) {
     struct edge_slot *slot = xmalloc(3 * m->nt * sizeof *slot);
     size_t n = 0;
     for (size_t t = 0; t < m->nt; t++)
         for (int i = 0; i < 3; i++)
             if (m->nbr[3 * t + i] < 0) {
                 lepp_index_t a = m->tri[3 * t + (i + 1) % 3], b = m->tri[3 * t + (i + 2) % 3];
-                slot[n++] = (struct edge_slot){a < b ? a : b, a < b ? b : a, (lepp_index_t)t};
+                slot[n++] = (struct edge_slot){a < b ? a : b, a < b ? b : a, (lepp_index_t)t, i};
             }
     qsort(slot, n, sizeof *slot, by_vertices);
-    lepp_index_t *on = xmalloc(m->ns * sizeof *on);
+    struct edge_slot *on = xmalloc(m->ns * sizeof *on);
     for (size_t e = 0; e < m->ns; e++) {
         lepp_index_t a = m->shared[2 * e], b = m->shared[2 * e + 1];
-        struct edge_slot key = {a < b ? a : b, a < b ? b : a, 0};
+        struct edge_slot key = {a < b ? a : b, a < b ? b : a, 0, 0};
         struct edge_slot *hit = bsearch(&key, slot, n, sizeof *slot, by_vertices);
         if (hit == NULL) {
             printf("[rank %d] shared edge %zu is no boundary edge of the part\n", rank, e);
             MPI_Abort(MPI_COMM_WORLD, 2);
         }
-        on[e] = hit->t;
+        on[e] = *hit;
     }
     free(slot);
     return on;
@@ -352,10 +353,10 @@ static lepp_index_t *triangles_on_shared_edges(const struct fe_part *m) {
  * there: both sides list the shared edges sorted by (rank, global ids), so
  * the k-th edge shared with r here is the k-th edge shared with us there.
  */
-static double *gradients_across(const struct fe_part *m, const double *grad, const lepp_index_t *on) {
+static double *gradients_across(const struct fe_part *m, const double *grad, const struct edge_slot *on) {
     double *mine = xmalloc(2 * m->ns * sizeof *mine), *theirs = xmalloc(2 * m->ns * sizeof *theirs);
     MPI_Request *req = xmalloc(2 * m->ns * sizeof *req);
-    for (size_t e = 0; e < m->ns; e++) mine[2 * e] = grad[2 * on[e]], mine[2 * e + 1] = grad[2 * on[e] + 1];
+    for (size_t e = 0; e < m->ns; e++) mine[2 * e] = grad[2 * on[e].t], mine[2 * e + 1] = grad[2 * on[e].t + 1];
     int nreq = 0;
     for (size_t first = 0, last; first < m->ns; first = last) {
         for (last = first; last < m->ns && m->srank[last] == m->srank[first];) last++;
@@ -380,7 +381,7 @@ static double jump_term(const struct fe_part *m, size_t t, int i, const double *
 static double estimate(const struct fe_part *m, const double *u, double *eta2) {
     double *grad = xmalloc(2 * m->nt * sizeof *grad), local = 0.0, total;
     for (size_t t = 0; t < m->nt; t++) grad_uh(m, u, t, &grad[2 * t]), eta2[t] = 0.0;
-    lepp_index_t *on = triangles_on_shared_edges(m);
+    struct edge_slot *on = triangles_on_shared_edges(m);
     double *across = gradients_across(m, grad, on);
     for (size_t t = 0; t < m->nt; t++)
         for (int i = 0; i < 3; i++) {
@@ -388,12 +389,8 @@ static double estimate(const struct fe_part *m, const double *u, double *eta2) {
             if (n >= 0) eta2[t] += jump_term(m, t, i, &grad[2 * t], &grad[2 * n]);
         }
     for (size_t e = 0; e < m->ns; e++) {
-        size_t t = (size_t)on[e];
-        int i = 0;
-        while (!((m->tri[3 * t + (i + 1) % 3] == m->shared[2 * e] && m->tri[3 * t + (i + 2) % 3] == m->shared[2 * e + 1]) ||
-                 (m->tri[3 * t + (i + 2) % 3] == m->shared[2 * e] && m->tri[3 * t + (i + 1) % 3] == m->shared[2 * e + 1])))
-            i++;
-        eta2[t] += jump_term(m, t, i, &grad[2 * t], &across[2 * e]);
+        size_t t = (size_t)on[e].t;
+        eta2[t] += jump_term(m, t, on[e].i, &grad[2 * t], &across[2 * e]);
     }
     for (size_t t = 0; t < m->nt; t++) local += eta2[t];
     (void)MPI_Allreduce(&local, &total, 1, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
@@ -547,7 +544,8 @@ struct history {
 
 /* Rank 0 prints every rank's triangle count. */
 static void print_counts(const LeppMesh *part) {
-    unsigned long long nt = lepp_mesh_num_triangles(part), *all = rank == 0 ? xmalloc((size_t)size * sizeof *all) : NULL;
+    unsigned long long nt = lepp_mesh_num_triangles(part);
+    unsigned long long *all = rank == 0 ? xmalloc((size_t)size * sizeof *all) : NULL;
     (void)MPI_Gather(&nt, 1, MPI_UNSIGNED_LONG_LONG, all, 1, MPI_UNSIGNED_LONG_LONG, 0, PETSC_COMM_WORLD);
     if (rank == 0) {
         printf(" [");

@@ -297,7 +297,8 @@ static int32_t *neighbor_ranks(const LeppMesh *part, MPI_Comm comm, size_t *n, s
     int size = comm_size(comm);
     for (size_t k = 0; k < *n; k++)
         if (r[k] < 0 || r[k] >= size) {
-            fail(o, LEPP_ERR_PARTITION, "neighbour rank %d is out of range (the communicator has %d ranks)", (int)r[k], size);
+            fail(o, LEPP_ERR_PARTITION, "neighbour rank %d is out of range (the communicator has %d ranks)",
+                 (int)r[k], size);
             free(r), *n = 0;
             return NULL;
         }

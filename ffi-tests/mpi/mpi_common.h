@@ -231,7 +231,9 @@ static inline LeppMesh *grid_mesh(int n, double x0, double y0, int cols, int row
 static inline int outside_lshape(double x, double y) { return x > 0 && y < 0; }
 
 /* The L-shape (-1,1)^2 \ [0,1)x(-1,0] in squares of side 1/n. */
-static inline LeppMesh *lshape_grid(int n, int32_t base) { return grid_mesh(n, -1, -1, 2 * n, 2 * n, outside_lshape, base); }
+static inline LeppMesh *lshape_grid(int n, int32_t base) {
+    return grid_mesh(n, -1, -1, 2 * n, 2 * n, outside_lshape, base);
+}
 
 /* ------------------------------------------------------------------------ */
 /* Canonical form: the set of triangles by exact coordinates, with markers  */

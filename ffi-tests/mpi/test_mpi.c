@@ -101,7 +101,8 @@ static int expect_error(int status, int expected, const char *what) {
     char last[2048];
     snprintf(last, sizeof last, "%s", mpi_message());
     if (size > 1 && rank == size - 1) MPI_Send(last, (int)sizeof last, MPI_CHAR, 0, 99, MPI_COMM_WORLD);
-    if (size > 1 && rank == 0) MPI_Recv(last, (int)sizeof last, MPI_CHAR, size - 1, 99, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (size > 1 && rank == 0)
+        MPI_Recv(last, (int)sizeof last, MPI_CHAR, size - 1, 99, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (rank == 0) {
         printf("       message on rank 0: %s\n", mpi_message());
         if (size > 1) printf("       message on rank %d: %s\n", size - 1, last);
@@ -367,6 +368,44 @@ static void check_step(const char *name, int step, const LeppMesh *part, const L
     lepp_mesh_free(merged);
 }
 
+/* A linear field: P1 transfer through the vertex parents must carry it exactly. */
+static double linear(const double *p) { return 3.0 * p[0] - 2.0 * p[1] + 0.5; }
+
+static double *linear_field(const LeppMesh *part) {
+    size_t nv = lepp_mesh_num_vertices(part);
+    double *xy = xmalloc(2 * nv * sizeof *xy), *f = xmalloc(nv * sizeof *f);
+    MUST(part, lepp_mesh_get_vertices(part, xy, nv));
+    for (size_t v = 0; v < nv; v++) f[v] = linear(&xy[2 * v]);
+    free(xy);
+    return f;
+}
+
+/*
+ * After lepp_mpi_refine, the part's vertex parents (lepp_mesh_interpolate)
+ * carry the field to the new vertices, and each triangle's parent is a
+ * triangle of the part before the step: what a solver needs from the call.
+ */
+static int parents_ok(const LeppMesh *part, const double *before, size_t nv_before, size_t nt_before) {
+    size_t nv = lepp_mesh_num_vertices(part), nt = lepp_mesh_num_triangles(part);
+    double *after = xmalloc(nv * sizeof *after), *exact = linear_field(part);
+    lepp_index_t *parent = xmalloc(nt * sizeof *parent);
+    int32_t base = lepp_mesh_index_base(part);
+    int ok = lepp_mesh_interpolate(part, before, nv_before, 1, after, nv) == LEPP_OK &&
+             lepp_mesh_get_triangle_parents(part, parent, nt) == LEPP_OK;
+    for (size_t v = 0; ok && v < nv; v++)
+        if (fabs(after[v] - exact[v]) > 1e-12 * (1.0 + fabs(exact[v]))) {
+            note("vertex %zu: P1 transfer %.17g, exact %.17g", v, after[v], exact[v]);
+            ok = 0;
+        }
+    for (size_t t = 0; ok && t < nt; t++)
+        if (parent[t] < base || parent[t] >= base + (lepp_index_t)nt_before) {
+            note("triangle %zu: parent %d (the part had %zu triangles)", t, (int)parent[t], nt_before);
+            ok = 0;
+        }
+    free(after), free(exact), free(parent);
+    return ok;
+}
+
 /* Marks the rule on the part (and, planted, one extra triangle on the last rank). */
 static void mark_part(LeppMesh *part, const struct rule *r, int plant) {
     MUST(part, lepp_mesh_mark_by(part, rule_says, (void *)r));
@@ -399,9 +438,18 @@ static size_t run_case(const char *name, LeppMesh *whole, const int32_t *part_of
         mark_part(part, &rules[k], plant && k == 0);
         double serial_seconds = refine_serial(serial, &rules[k]);
         LeppMpiStats st = {.size = sizeof st};
+        size_t nv_before = lepp_mesh_num_vertices(part), nt_before = lepp_mesh_num_triangles(part);
+        double *field = linear_field(part);
         snprintf(what, sizeof what, "  %s step %d (%s): lepp_mpi_refine", name, k, rules[k].name);
-        if (!expect_ok(lepp_mpi_refine(MPI_COMM_WORLD, part, &st), what)) break;
+        if (!expect_ok(lepp_mpi_refine(MPI_COMM_WORLD, part, &st), what)) {
+            free(field);
+            break;
+        }
         print_step(k, &rules[k], part, &st, serial_seconds);
+        check_all(parents_ok(part, field, nv_before, nt_before),
+                  "  %s step %d: parents relate each part to itself before the step (a linear field carried exactly)",
+                  name, k);
+        free(field);
         max_rounds = st.rounds > max_rounds ? st.rounds : max_rounds;
         check_step(name, k, part, serial);
     }

@@ -29,8 +29,10 @@
  *     their messages never meet yours. MPI errors follow the error handler
  *     of `comm` (MPI_ERRORS_ARE_FATAL by default).
  *   - Indices are in the handle's base, as everywhere in lepp.
- *   - Not thread-safe: call from one thread per process (MPI_THREAD_SINGLE
- *     or FUNNELED is enough). The last-error message is per thread.
+ *   - The calls keep no state between them (the last-error message is per
+ *     thread). Two threads may call them at once only on different
+ *     communicators and with MPI_THREAD_MULTIPLE; otherwise call from one
+ *     thread (MPI_THREAD_SINGLE or FUNNELED is enough).
  */
 #ifndef LEPP_MPI_H
 #define LEPP_MPI_H
@@ -95,7 +97,7 @@ int lepp_mpi_check_partition(MPI_Comm comm, const LeppMesh *part);
  * have the same global id on both sides. Afterwards each part's triangle
  * and vertex parents (lepp_mesh_get_triangle_parents / _vertex_parents)
  * relate it to the part before the call, and its shared edges are the new
- * interface. `stats` may be NULL. A rank with no marks still takes part (its
+ * interface. `stats` may be NULL; it is filled after a failure too. A rank with no marks still takes part (its
  * neighbours may give it work); a rank with an empty part too.
  */
 int lepp_mpi_refine(MPI_Comm comm, LeppMesh *part, LeppMpiStats *stats);

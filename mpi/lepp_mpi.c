@@ -151,7 +151,7 @@ static int finish(MPI_Comm *dup, int status) {
 }
 
 /* ------------------------------------------------------------------------ */
-/* A part as flat arrays (0-based indices)                                  */
+/* A part as flat arrays (indices in the handle's base)                     */
 /* ------------------------------------------------------------------------ */
 
 /* What a part handle holds, in the arrays that travel between ranks. */
@@ -626,15 +626,22 @@ int lepp_mpi_refine(MPI_Comm user_comm, LeppMesh *part, LeppMpiStats *stats) {
         rounds = run_rounds(part, nbr, nn, comm, &io, &o);
     }
     LeppPartStats ps = {.size = sizeof ps};
-    /* A step that failed half-way is still ended, so the handle is not left inside it. */
+    /* After a fault lepp_part_end may refuse (work pending): the next lepp_part_begin abandons that step. */
     if (begun) {
         int s = lepp_part_end(part, &ps);
         if (o.status == LEPP_OK) lepp_ok(&o, part, s, "lepp_part_end");
     }
     if (status == LEPP_OK) status = agree(comm, &o, fn);
     if (stats != NULL && stats->size >= STATS_V1_SIZE) {
-        LeppMpiStats s = {sizeof s,           rounds,        ps.splits_sent, ps.splits_received, io.bytes_sent,
-                          io.bytes_received, ps.bisections, ps.new_vertices, MPI_Wtime() - start};
+        LeppMpiStats s = {.size = sizeof s,
+                          .rounds = rounds,
+                          .splits_sent = ps.splits_sent,
+                          .splits_received = ps.splits_received,
+                          .bytes_sent = io.bytes_sent,
+                          .bytes_received = io.bytes_received,
+                          .bisections = ps.bisections,
+                          .new_vertices = ps.new_vertices,
+                          .seconds = MPI_Wtime() - start};
         write_stats(stats, &s);
     }
     free(nbr), free(io.in), free(io.in_count);
@@ -931,12 +938,16 @@ static void rendezvous_free(struct rendezvous *z) {
     free(z->order), free(z->rid), free(z->rxy), free(z->rsrc), free(z->sorted);
 }
 
-static const uint64_t *sort_ids; /* the comparator's view; calls are single-threaded (lepp_mpi.h) */
+/* A received record for sorting: its id and its position (position order is source-rank order). */
+struct id_at {
+    uint64_t id;
+    size_t pos;
+};
 
 static int by_id_then_position(const void *pa, const void *pb) {
-    size_t a = *(const size_t *)pa, b = *(const size_t *)pb;
-    if (sort_ids[a] != sort_ids[b]) return sort_ids[a] < sort_ids[b] ? -1 : 1;
-    return (a > b) - (a < b); /* position order is source order */
+    const struct id_at *a = pa, *b = pb;
+    if (a->id != b->id) return a->id < b->id ? -1 : 1;
+    return (a->pos > b->pos) - (a->pos < b->pos);
 }
 
 static void displacements(const int *count, int *disp, int size) {
@@ -989,10 +1000,15 @@ static void rendezvous_send(struct rendezvous *z, const struct part_arrays *a, M
 /* At the rendezvous: sorts the copies by id and checks that each id is one point, held once per rank. */
 static void rendezvous_check(struct rendezvous *z, int rank, struct outcome *o) {
     z->sorted = alloc_or_fail(o, z->nrecv, sizeof *z->sorted);
-    if (z->sorted == NULL) return;
-    for (size_t i = 0; i < z->nrecv; i++) z->sorted[i] = i;
-    sort_ids = z->rid;
-    qsort(z->sorted, z->nrecv, sizeof *z->sorted, by_id_then_position);
+    struct id_at *key = alloc_or_fail(o, z->nrecv, sizeof *key);
+    if (z->sorted == NULL || key == NULL) {
+        free(key);
+        return;
+    }
+    for (size_t i = 0; i < z->nrecv; i++) key[i].id = z->rid[i], key[i].pos = i;
+    qsort(key, z->nrecv, sizeof *key, by_id_then_position);
+    for (size_t i = 0; i < z->nrecv; i++) z->sorted[i] = key[i].pos;
+    free(key);
     for (size_t i = 1; i < z->nrecv && o->status == LEPP_OK; i++) {
         size_t a = z->sorted[i - 1], b = z->sorted[i];
         if (z->rid[a] != z->rid[b]) continue;

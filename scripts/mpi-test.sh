@@ -10,8 +10,9 @@
 # failure with LEPP_REQUIRE_ALL=1 (CI). Every run has a time limit
 # (MPI_TIMEOUT seconds, default 120): a hang is a failure, not a stuck CI.
 #
-#   bash scripts/mpi-test.sh                 # all of it (about 1-2 minutes on 2 cores)
+#   bash scripts/mpi-test.sh                 # all of it (about 20 s on 2 cores)
 #   NP="2 3" bash scripts/mpi-test.sh        # other rank counts
+#   MPICC=mpicc.mpich MPIRUN=mpirun.mpich bash scripts/mpi-test.sh   # another MPI
 set -uo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -38,19 +39,21 @@ finish() {
   exit
 }
 
-if ! command -v mpicc >/dev/null || ! command -v mpirun >/dev/null; then
-  missing "mpicc/mpirun" "the MPI tests" "libopenmpi-dev openmpi-bin"
+MPICC=${MPICC:-mpicc}
+MPIRUN_CMD=${MPIRUN:-mpirun}
+if ! command -v "$MPICC" >/dev/null || ! command -v "$MPIRUN_CMD" >/dev/null; then
+  missing "$MPICC or $MPIRUN_CMD" "the MPI tests" "libopenmpi-dev openmpi-bin"
   finish
 fi
 
 # OpenMPI refuses root unless told, and more ranks than cores unless told.
 # (-x VAR: OpenMPI passes only the variables it is told to; MPICH passes all.)
-if mpirun --version 2>/dev/null | grep -qi "open mpi"; then
-  MPIRUN=(mpirun --oversubscribe)
+if "$MPIRUN_CMD" --version 2>/dev/null | grep -qi "open mpi"; then
+  MPIRUN=("$MPIRUN_CMD" --oversubscribe)
   if [ "$(id -u)" -eq 0 ]; then MPIRUN+=(--allow-run-as-root); fi
   PASS_ENV=(-x LEPP_MPI_TEST_PLANT_WRONG_MARK)
 else
-  MPIRUN=(mpirun)
+  MPIRUN=("$MPIRUN_CMD")
   PASS_ENV=()
 fi
 
@@ -69,7 +72,7 @@ LIBS=("$LIB" -lpthread -ldl -lm)
 build() {
   local name=$1
   shift
-  if mpicc "${CFLAGS[@]}" "$@" "${LIBS[@]}" -o "$WORK/$name" 2>"$WORK/$name.log"; then
+  if "$MPICC" "${CFLAGS[@]}" "$@" "${LIBS[@]}" -o "$WORK/$name" 2>"$WORK/$name.log"; then
     pass "build $name"
     return 0
   fi
@@ -95,7 +98,7 @@ SHARED=$ROOT/../shared/data/meshes
 # 1. test_mpi with the geometric partitioner and with METIS.
 VARIANTS=(rcb)
 build test_mpi_rcb "$ROOT/ffi-tests/mpi/test_mpi.c" "$ROOT/mpi/lepp_mpi.c" || VARIANTS=()
-if [ -f /usr/include/metis.h ] || echo '#include <metis.h>' | mpicc -E - >/dev/null 2>&1; then
+if echo '#include <metis.h>' | "$MPICC" -E - >/dev/null 2>&1; then
   build test_mpi_metis -DLEPP_WITH_METIS "$ROOT/ffi-tests/mpi/test_mpi.c" "$ROOT/mpi/lepp_mpi.c" -lmetis &&
     VARIANTS+=(metis)
 else

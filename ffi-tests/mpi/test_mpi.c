@@ -722,6 +722,32 @@ static void bad_partition(const char *what, int (*change)(LeppMesh *, struct par
     lepp_mesh_free(part);
 }
 
+/*
+ * The counts agree but one edge differs, so lepp_mpi_refine's check passes
+ * and the fault shows when a split of that edge arrives where it is not
+ * shared: lepp_part_accept fails on one rank, and every rank must leave the
+ * rounds with the error. Uniform steps until a split crosses it (the first
+ * step splits only the grid's diagonals, the second its sides).
+ */
+static void bad_accept(void) {
+    LeppMesh *part = fresh_part();
+    broken_last_rank(part, swap_first_shared_for_domain_edge);
+    int s = LEPP_OK, steps = 0;
+    while (s == LEPP_OK && steps < 4) {
+        MUST(part, lepp_mesh_mark_all(part));
+        s = lepp_mpi_refine(MPI_COMM_WORLD, part, NULL);
+        steps++;
+    }
+    char what[200];
+    snprintf(what, sizeof what, "bad input, a shared edge that is not the neighbour's: lepp_mpi_refine (step %d: "
+                                "an accept fails, every rank leaves the rounds)", steps);
+    expect_error(s, LEPP_ERR_PARTITION, what);
+    int named = strstr(mpi_message(), "lepp_part_accept") != NULL, all;
+    MPI_Allreduce(&named, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    check_all(all, "  the message names lepp_part_accept");
+    lepp_mesh_free(part);
+}
+
 /* The last rank renames one of its vertices to an id of rank 0's, at other coordinates. */
 static void bad_repeated_id_across_parts(void) {
     LeppMesh *part = fresh_part();
@@ -808,6 +834,7 @@ static void bad_inputs(void) {
         bad_partition("an edge shared on one side only", drop_first_shared, 1);
         bad_partition("a shared edge that is not the neighbour's", swap_first_shared_for_domain_edge, 0);
         bad_partition("a shared edge the neighbour does not list", add_shared_with_rank_0, 1);
+        bad_accept();
         bad_repeated_id_across_parts();
     } else if (rank == 0) {
         printf("       (the cases between two parts need 2 ranks or more)\n");

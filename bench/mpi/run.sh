@@ -2,7 +2,7 @@
 # The scaling table of lepp_mpi_refine on this machine (docs/mpi.md):
 # 1, 2 and 4 ranks on a random Delaunay mesh of about 250,000 triangles;
 # rounds per refine, splits and bytes exchanged, the refine's time (the
-# slowest rank, median of 3) and root's serial lepp_mesh_refine of the same
+# slowest rank, median of REPEAT=5) and root's serial lepp_mesh_refine of the same
 # marks. With METIS when metis.h is there, else the coordinate bisection.
 #
 #   bash bench/mpi/run.sh                 # about a minute on 2 cores
@@ -31,5 +31,5 @@ echo
 echo "| ranks | marks | triangles after | rounds | splits sent | bytes sent | refine s (slowest rank) | serial refine s |"
 echo "|---|---|---|---|---|---|---|---|"
 for np in $NP; do
-  timeout 600 "${RUN[@]}" -np "$np" "$OUT/bench_mpi" "$POINTS" 3 | grep -v '^<!--'
+  timeout 600 "${RUN[@]}" -np "$np" "$OUT/bench_mpi" "$POINTS" "${REPEAT:-5}" | grep -v '^<!--'
 done

@@ -266,12 +266,14 @@ static int same_as_serial(const LeppMesh *merged, const LeppMesh *serial) {
  * point has one number; N is the number of distinct points; the owned
  * vertices are exactly N. Root collects (number, x, y) from every rank.
  */
-static int numbering_ok(const LeppMesh *part, int64_t expected_n) {
+static int numbering_ok(const char *label, const LeppMesh *part, int64_t expected_n) {
     size_t nv = lepp_mesh_num_vertices(part);
     int64_t *gi = xmalloc(nv * sizeof *gi), n = -1;
     int32_t *owned = xmalloc(nv * sizeof *owned);
     int s = lepp_mpi_number_vertices(MPI_COMM_WORLD, part, gi, owned, &n);
-    if (!expect_ok(s, "  lepp_mpi_number_vertices")) return free(gi), free(owned), 0;
+    char what[256];
+    snprintf(what, sizeof what, "%s: lepp_mpi_number_vertices", label);
+    if (!expect_ok(s, what)) return free(gi), free(owned), 0;
     double *xy = xmalloc(2 * nv * sizeof *xy), *rec = xmalloc(3 * nv * sizeof *rec);
     MUST(part, lepp_mesh_get_vertices(part, xy, nv));
     int64_t mine = 0, total = 0;
@@ -310,7 +312,7 @@ static int numbering_ok(const LeppMesh *part, int64_t expected_n) {
     }
     if (total != n) note("owned vertices sum to %" PRId64 ", N = %" PRId64, total, n), ok = 0;
     free(gi), free(owned), free(xy), free(rec), free(all), free(counts), free(disp);
-    return check_all(ok, "  numbering: N = %" PRId64 ", each number one point, each point one number", n);
+    return check_all(ok, "%s: numbering N = %" PRId64 ", each number one point, each point one number", label, n);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -358,7 +360,8 @@ static void check_step(const char *name, int step, const LeppMesh *part, const L
     expect_ok(lepp_mpi_check_partition(MPI_COMM_WORLD, part), what);
     long long serial_nv = rank == 0 ? (long long)lepp_mesh_num_vertices(serial) : 0;
     MPI_Bcast(&serial_nv, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-    numbering_ok(part, serial_nv);
+    snprintf(what, sizeof what, "  %s step %d", name, step);
+    numbering_ok(what, part, serial_nv);
     LeppMesh *merged = NULL;
     snprintf(what, sizeof what, "  %s step %d: lepp_mpi_gather", name, step);
     if (!expect_ok(lepp_mpi_gather(MPI_COMM_WORLD, 0, part, &merged), what)) return;

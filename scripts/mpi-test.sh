@@ -2,7 +2,8 @@
 # The MPI layer (mpi/lepp_mpi.c, include/lepp_mpi.h) on 1, 2, 3 and 4 ranks:
 # ffi-tests/mpi/test_mpi.c (partitioned refinement = serial refinement,
 # interfaces, numbering, bad input), built with the geometric partitioner and
-# with METIS; a run with a planted wrong mark that must fail; and the PETSc
+# with METIS, and once under ASan/UBSan; a run with a planted wrong mark that
+# must fail; and the PETSc
 # example examples-c/poisson_lshape_mpi.c on 3 ranks. Run by scripts/test.sh.
 #
 # Needs mpicc/mpirun (Debian: libopenmpi-dev openmpi-bin), METIS
@@ -52,9 +53,11 @@ if "$MPIRUN_CMD" --version 2>/dev/null | grep -qi "open mpi"; then
   MPIRUN=("$MPIRUN_CMD" --oversubscribe)
   if [ "$(id -u)" -eq 0 ]; then MPIRUN+=(--allow-run-as-root); fi
   PASS_ENV=(-x LEPP_MPI_TEST_PLANT_WRONG_MARK)
+  ASAN_ENV=(-x ASAN_OPTIONS)
 else
   MPIRUN=("$MPIRUN_CMD")
   PASS_ENV=()
+  ASAN_ENV=()
 fi
 
 # The C library the programs link (default features, as a user builds it).
@@ -118,6 +121,24 @@ for v in "${VARIANTS[@]}"; do
     fi
   done
 done
+
+# 1b. Under AddressSanitizer and UBSan on 3 ranks (leak checking off: OpenMPI
+#     itself leaks at exit; the layer's own allocations were checked by hand).
+if build test_mpi_asan -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer \
+  "$ROOT/ffi-tests/mpi/test_mpi.c" "$ROOT/mpi/lepp_mpi.c"; then
+  label=test_mpi_asan_np3
+  export ASAN_OPTIONS=detect_leaks=0
+  if run "$label" 3 "${ASAN_ENV[@]}" "$WORK/test_mpi_asan" "$SHARED"; then rc=0; else rc=$?; fi
+  unset ASAN_OPTIONS
+  if [ "$rc" = 0 ] && grep -q "^mpi (3 ranks.*: [0-9]* passed, 0 failed" "$WORK/$label.out" &&
+    ! grep -qE "ERROR: AddressSanitizer|runtime error" "$WORK/$label.out"; then
+    pass "$label"
+  else
+    grep -E -A20 "ERROR: AddressSanitizer|runtime error" "$WORK/$label.out" | head -40
+    tail -n 20 "$WORK/$label.out"
+    fail "$label"
+  fi
+fi
 
 # 2. The comparison can fail: a wrong mark on one rank must be caught.
 if [ "${#VARIANTS[@]}" -gt 0 ]; then

@@ -96,7 +96,7 @@ run() {
   return "$rc"
 }
 
-SHARED=$ROOT/../shared/data/meshes
+SHARED=${LEPP_SHARED:-$ROOT/../shared}/data/meshes
 
 # 1. test_mpi with the geometric partitioner and with METIS.
 VARIANTS=(rcb)

@@ -27,7 +27,10 @@
  *     LEPP_ERR_PARTITION: the partition is wrong or the ranks disagree.
  *   - The calls communicate on a duplicate of `comm` (MPI_Comm_dup), so
  *     their messages never meet yours. MPI errors follow the error handler
- *     of `comm` (MPI_ERRORS_ARE_FATAL by default).
+ *     of `comm` (MPI_ERRORS_ARE_FATAL by default). Running out of memory in
+ *     the middle of an exchange calls MPI_Abort (the other ranks would wait
+ *     for a message forever); before the exchanges it is an ordinary error
+ *     (LEPP_ERR_TOO_LARGE) on every rank.
  *   - Indices are in the handle's base, as everywhere in lepp.
  *   - The calls keep no state between them (the last-error message is per
  *     thread). Two threads may call them at once only on different

@@ -7,7 +7,8 @@
  *   mpicc -O2 -std=c11 -Iinclude -c mpi/lepp_mpi.c               # geometric partitioner
  *   mpicc -O2 -std=c11 -Iinclude -DLEPP_WITH_METIS -c mpi/lepp_mpi.c   # + METIS (link -lmetis)
  *
- * Standard MPI-2 calls only. Every collective function follows one pattern:
+ * Standard MPI calls only (MPI 2.2: the fixed-size integer types). Every
+ * collective function follows one pattern:
  * do the local work and the local checks, collecting a fault in a `struct
  * outcome` instead of returning early; agree on the outcome (agree():
  * one MPI_Allreduce, plus two broadcasts when something failed) before any

@@ -156,6 +156,7 @@ fi
 
 # 3. The PETSc example: the adaptive L-shape loop on 3 ranks.
 if pkg-config --exists PETSc 2>/dev/null; then
+  # shellcheck disable=SC2046 # pkg-config's flags are meant to split into words
   if build poisson_lshape_mpi "$ROOT/examples-c/poisson_lshape_mpi.c" "$ROOT/mpi/lepp_mpi.c" \
     $(pkg-config --cflags --libs PETSc); then
     label=poisson_lshape_mpi_np3

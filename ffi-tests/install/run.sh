@@ -179,6 +179,7 @@ if have pkg-config "Makefile project (pkg-config)" pkg-config; then
   if have mpicc "the installed MPI layer (pkg-config --variable=mpi_source lepp)" "libopenmpi-dev openmpi-bin"; then
     MPI_RUN=(mpirun -np 2 --oversubscribe)
     [ "$(id -u)" -eq 0 ] && MPI_RUN+=(--allow-run-as-root)
+    # shellcheck disable=SC2046 # pkg-config's flags are meant to split into words
     if check "mpi: mpicc app + \$(pkg-config --variable=mpi_source lepp) + liblepp.so" \
       mpicc -std=c11 -Wall -Wextra -Werror "$HERE/mpi_refine.c" "$(pkg-config --variable=mpi_source lepp)" \
       $(pkg-config --cflags --libs lepp) -Wl,-rpath,"$PREFIX/lib" -o "$M/app-mpi"; then

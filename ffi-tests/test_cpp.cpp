@@ -8,8 +8,10 @@
 // refine_quality_by with a lambda criterion.
 // Built with -std=c++17 -Wall -Wextra -Wpedantic -Werror.
 #undef NDEBUG
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -709,6 +711,52 @@ void refine_quality_by_a_criterion() {
     b.verify();
 }
 
+// Parts of a grid in strips, refined on 2 threads: the union is the serial
+// refinement (same triangle count, same vertices), the interface is listed
+// on both sides, and bad partitions throw with their message.
+void partitioned_refinement_on_threads() {
+    lepp::Mesh whole = grid(10, 1);
+    const std::size_t nt = whole.num_triangles();
+    std::vector<double> xy = whole.vertices();
+    std::vector<lepp::index_t> tri = whole.triangles();
+    std::vector<std::int32_t> part_of(nt);
+    for (std::size_t t = 0; t < nt; t++) {
+        double x = 0;
+        for (int k = 0; k < 3; k++) x += xy[2 * std::size_t(tri[3 * t + k] - 1)] / 3;
+        part_of[t] = std::min(2, int(x * 2.5));  // strips of 4 cells: diagonals shared
+    }
+    std::vector<lepp::Mesh> parts;
+    for (int r = 0; r < 3; r++) parts.push_back(whole.extract_part(part_of, r));
+    assert(parts[1].partition_rank() == 1 && whole.partition_rank() == -1);
+    assert(!parts[1].neighbor_ranks().empty());
+    whole.mark_all();
+    whole.refine();
+    for (lepp::Mesh &p : parts) p.mark_all();
+    LeppPartStats st = lepp::refine_parts(parts, 2);
+    assert(st.bisections > 0 && st.rounds >= 1);
+    lepp::Mesh joined = lepp::merge_parts(parts);
+    joined.verify();
+    assert(joined.num_triangles() == whole.num_triangles() && joined.num_vertices() == whole.num_vertices());
+    // Each shared edge of part 0 with part 1, by global ids, is one of part 1's.
+    auto ids0 = parts[0].global_ids(), ids1 = parts[1].global_ids();
+    auto e0 = parts[0].shared_edges(), e1 = parts[1].shared_edges();
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> a, b;
+    for (std::size_t k = 0; k < e0.ranks.size(); k++)
+        if (e0.ranks[k] == 1) a.emplace_back(ids0[e0.edges[2 * k] - 1], ids0[e0.edges[2 * k + 1] - 1]);
+    for (std::size_t k = 0; k < e1.ranks.size(); k++)
+        if (e1.ranks[k] == 0) b.emplace_back(ids1[e1.edges[2 * k] - 1], ids1[e1.edges[2 * k + 1] - 1]);
+    assert(!a.empty() && a == b);
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "part 0 of a partitioned mesh", [&] { parts[0].refine(); });
+    expect_error(LEPP_ERR_PARTITION, "same global id", [&] {
+        lepp::Mesh m = grid(1, 0);
+        m.set_partition(0, {1, 2, 2, 3}, {}, {});
+    });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "2 shared edges but 1 ranks", [&] {
+        lepp::Mesh m = grid(1, 0);
+        m.set_partition(0, {1, 2, 3, 4}, {0, 1, 1, 3}, {1});
+    });
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -732,6 +780,7 @@ int main() {
     RUN(read_what_was_written);
     RUN(hole_points_outside_the_domain);
     RUN(refine_quality_by_a_criterion);
+    RUN(partitioned_refinement_on_threads);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

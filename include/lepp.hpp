@@ -628,6 +628,61 @@ public:
     /// The message of the last failed call on this mesh.
     std::string last_error() const { return detail::last_error(mesh_); }
 
+    // -- Partitioned meshes (see lepp_mesh_set_partition). Since 0.4.0.
+
+    /// Makes this mesh part `rank` of a partitioned mesh: one global id per
+    /// vertex, and the shared edges (2 vertex indices each, the mesh's base)
+    /// with their neighbour ranks. Throws lepp::Error (LEPP_ERR_PARTITION,
+    /// LEPP_ERR_INDEX_OUT_OF_RANGE, ...) and then changes nothing.
+    void set_partition(int rank, const std::vector<std::uint64_t> &global_ids, const std::vector<index_t> &shared_edges,
+                       const std::vector<std::int32_t> &shared_ranks) {
+        const std::size_t n = flat_size_checked(shared_edges.size(), 2, "shared_edges");
+        if (n != shared_ranks.size())
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, "lepp::Mesh::set_partition: " + std::to_string(n) +
+                                                       " shared edges but " + std::to_string(shared_ranks.size()) +
+                                                       " ranks");
+        check(lepp_mesh_set_partition(mesh_, rank, global_ids.data(), global_ids.size(), shared_edges.data(),
+                                      shared_ranks.data(), n));
+    }
+    void clear_partition() { check(lepp_mesh_clear_partition(mesh_)); }
+    /// The part's rank, -1 when the mesh is not partitioned.
+    int partition_rank() const {
+        std::int32_t r = -1;
+        check(lepp_mesh_partition_rank(mesh_, &r));
+        return r;
+    }
+    std::vector<std::uint64_t> global_ids() const {
+        return fill<std::uint64_t>(num_vertices(), [&](std::uint64_t *p) {
+            check(lepp_mesh_get_global_ids(mesh_, p, num_vertices()));
+        });
+    }
+    /// The interface as it is now: `edges` 2 vertex indices per edge (the
+    /// one with the smaller global id first), `ranks` the neighbour of each,
+    /// sorted by rank and global ids (the same order on both sides).
+    struct SharedEdges {
+        std::vector<index_t> edges;
+        std::vector<std::int32_t> ranks;
+    };
+    SharedEdges shared_edges() const {
+        std::size_t n = 0;
+        check(lepp_mesh_num_shared_edges(mesh_, &n));
+        SharedEdges e{std::vector<index_t>(2 * n), std::vector<std::int32_t>(n)};
+        check(lepp_mesh_get_shared_edges(mesh_, e.edges.data(), e.ranks.data(), n));
+        return e;
+    }
+    std::vector<std::int32_t> neighbor_ranks() const {
+        std::size_t n = 0;
+        check(lepp_mesh_num_neighbor_ranks(mesh_, &n));
+        return fill<std::int32_t>(n, [&](std::int32_t *p) { check(lepp_mesh_get_neighbor_ranks(mesh_, p, n)); });
+    }
+    /// Part `rank` of this mesh for `part_of` (one rank per triangle), as a
+    /// partitioned mesh (lepp_mesh_extract_part).
+    Mesh extract_part(const std::vector<std::int32_t> &part_of, int rank) const {
+        LeppMesh *m = nullptr;
+        check(lepp_mesh_extract_part(mesh_, part_of.data(), part_of.size(), rank, &m));
+        return Mesh(m);
+    }
+
 private:
     explicit Mesh(LeppMesh *m) noexcept : mesh_(m) {}
     Mesh(std::size_t nv, const std::vector<double> &xy, const std::vector<index_t> &t, int base)
@@ -676,6 +731,31 @@ private:
 
     LeppMesh *mesh_ = nullptr;
 };
+
+/// Refines the marks of the parts (parts[r] being rank r) in rounds until
+/// none has work left, on up to `threads` threads: the union is the serial
+/// refinement, and every part's arrays are the same for any thread count
+/// (lepp_parts_refine_threaded). Throws lepp::Error. Since 0.4.0.
+inline LeppPartStats refine_parts(std::vector<Mesh> &parts, std::size_t threads = 1) {
+    std::vector<LeppMesh *> handles;
+    handles.reserve(parts.size());
+    for (Mesh &m : parts) handles.push_back(m.get());
+    LeppPartStats stats{};
+    stats.size = sizeof stats;
+    detail::check(lepp_parts_refine_threaded(handles.data(), handles.size(), threads, &stats), nullptr);
+    return stats;
+}
+
+/// The union of partitioned meshes, vertices joined by global id
+/// (lepp_mesh_merge_parts). Throws lepp::Error (LEPP_ERR_PARTITION). Since 0.4.0.
+inline Mesh merge_parts(const std::vector<Mesh> &parts) {
+    std::vector<const LeppMesh *> handles;
+    handles.reserve(parts.size());
+    for (const Mesh &m : parts) handles.push_back(m.get());
+    LeppMesh *m = nullptr;
+    detail::check(lepp_mesh_merge_parts(handles.data(), handles.size(), &m), nullptr);
+    return Mesh::adopt(m);
+}
 
 }  // namespace lepp
 

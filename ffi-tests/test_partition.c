@@ -116,8 +116,9 @@ static int32_t *strips(const LeppMesh *m, int parts, int empty) {
     return part_of;
 }
 
-/* Marks the triangles whose centroid lies in the box [x0, x1] x [y0, y1]. */
-static void mark_box(LeppMesh *m, double x0, double x1, double y0, double y1) {
+/* Marks the triangles whose centroid `inside` accepts (with its `args`);
+ * returns how many. */
+static size_t mark_centroids(LeppMesh *m, int (*inside)(double x, double y, const double *args), const double *args) {
     Snapshot s = snapshot(m);
     lepp_index_t *list = (lepp_index_t *)xmalloc(s.nt * sizeof(lepp_index_t));
     int base = lepp_mesh_index_base(m);
@@ -129,32 +130,30 @@ static void mark_box(LeppMesh *m, double x0, double x1, double y0, double y1) {
             const double *p = &s.xy[2 * (size_t)(s.tri[3 * t + (size_t)i] - base)];
             x += p[0] / 3.0, y += p[1] / 3.0;
         }
-        if (x >= x0 && x <= x1 && y >= y0 && y <= y1) list[n++] = (lepp_index_t)t + base;
-    }
-    CHECK_OK(lepp_mesh_mark(m, list, n));
-    free(list);
-    snapshot_free(&s);
-}
-
-/* Marks the triangles whose centroid lies in the disc of radius r at (cx, cy). */
-static size_t mark_disc(LeppMesh *m, double cx, double cy, double r) {
-    Snapshot s = snapshot(m);
-    lepp_index_t *list = (lepp_index_t *)xmalloc(s.nt * sizeof(lepp_index_t));
-    int base = lepp_mesh_index_base(m);
-    size_t t, n = 0;
-    for (t = 0; t < s.nt; t++) {
-        double x = 0.0, y = 0.0;
-        int i;
-        for (i = 0; i < 3; i++) {
-            const double *p = &s.xy[2 * (size_t)(s.tri[3 * t + (size_t)i] - base)];
-            x += p[0] / 3.0, y += p[1] / 3.0;
-        }
-        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r) list[n++] = (lepp_index_t)t + base;
+        if (inside(x, y, args)) list[n++] = (lepp_index_t)t + base;
     }
     CHECK_OK(lepp_mesh_mark(m, list, n));
     free(list);
     snapshot_free(&s);
     return n;
+}
+
+static int in_box(double x, double y, const double *b) { return x >= b[0] && x <= b[1] && y >= b[2] && y <= b[3]; }
+
+static int in_disc(double x, double y, const double *d) {
+    return (x - d[0]) * (x - d[0]) + (y - d[1]) * (y - d[1]) < d[2] * d[2];
+}
+
+/* Marks the triangles whose centroid lies in the box [x0, x1] x [y0, y1]. */
+static void mark_box(LeppMesh *m, double x0, double x1, double y0, double y1) {
+    const double box[4] = {x0, x1, y0, y1};
+    mark_centroids(m, in_box, box);
+}
+
+/* Marks the triangles whose centroid lies in the disc of radius r at (cx, cy). */
+static size_t mark_disc(LeppMesh *m, double cx, double cy, double r) {
+    const double disc[3] = {cx, cy, r};
+    return mark_centroids(m, in_disc, disc);
 }
 
 static LeppMesh **cut(const LeppMesh *whole, const int32_t *part_of, int parts) {

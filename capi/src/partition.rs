@@ -103,12 +103,20 @@ pub unsafe extern "C" fn lepp_mesh_clear_partition(mesh: *mut LeppMesh) -> LeppS
 pub unsafe extern "C" fn lepp_mesh_partition_rank(mesh: *const LeppMesh, rank: *mut i32) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_partition_rank", mesh, {
         let h = handle(mesh)?;
-        if rank.is_null() {
-            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "rank is NULL");
-        }
-        rank.write(h.partition.as_ref().map_or(-1, |p| p.rank() as i32));
-        Ok(())
+        write_to(rank, h.partition.as_ref().map_or(-1, |p| p.rank() as i32), "rank")
     })
+}
+
+/// Writes `value` to the caller's `*p` (`LEPP_ERR_NULL_ARGUMENT` for NULL).
+///
+/// # Safety
+/// A non-NULL `p` points to a writable, aligned `T`.
+unsafe fn write_to<T>(p: *mut T, value: T, arg: &str) -> Res<()> {
+    if p.is_null() {
+        return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, format!("{arg} is NULL"));
+    }
+    p.write(value);
+    Ok(())
 }
 
 /// The part behind a handle, or `LEPP_ERR_INVALID_ARGUMENT`.
@@ -141,12 +149,7 @@ pub unsafe extern "C" fn lepp_mesh_get_global_ids(mesh: *const LeppMesh, ids: *m
 pub unsafe extern "C" fn lepp_mesh_num_shared_edges(mesh: *const LeppMesh, n: *mut usize) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_num_shared_edges", mesh, {
         let h = handle(mesh)?;
-        let count = part_of(h)?.shared_edges().len();
-        if n.is_null() {
-            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "n is NULL");
-        }
-        n.write(count);
-        Ok(())
+        write_to(n, part_of(h)?.shared_edges().len(), "n")
     })
 }
 
@@ -166,7 +169,10 @@ pub unsafe extern "C" fn lepp_mesh_get_shared_edges(
         let h = handle(mesh)?;
         let shared = part_of(h)?.shared_edges();
         let dst = output(edges, capacity, shared.len(), 2, "edges", "shared edges")?;
-        let rank_dst = if ranks.is_null() { None } else { Some(output(ranks, capacity, shared.len(), 1, "ranks", "shared edges")?) };
+        let rank_dst = match ranks.is_null() {
+            true => None,
+            false => Some(output(ranks, capacity, shared.len(), 1, "ranks", "shared edges")?),
+        };
         for (d, e) in dst.chunks_exact_mut(2).zip(&shared) {
             d[0].write(h.user(e.vertices[0]));
             d[1].write(h.user(e.vertices[1]));
@@ -186,12 +192,7 @@ pub unsafe extern "C" fn lepp_mesh_get_shared_edges(
 pub unsafe extern "C" fn lepp_mesh_num_neighbor_ranks(mesh: *const LeppMesh, n: *mut usize) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_num_neighbor_ranks", mesh, {
         let h = handle(mesh)?;
-        let count = part_of(h)?.neighbor_ranks().len();
-        if n.is_null() {
-            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "n is NULL");
-        }
-        n.write(count);
-        Ok(())
+        write_to(n, part_of(h)?.neighbor_ranks().len(), "n")
     })
 }
 

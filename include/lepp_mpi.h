@@ -100,8 +100,9 @@ int lepp_mpi_check_partition(MPI_Comm comm, const LeppMesh *part);
  * have the same global id on both sides. Afterwards each part's triangle
  * and vertex parents (lepp_mesh_get_triangle_parents / _vertex_parents)
  * relate it to the part before the call, and its shared edges are the new
- * interface. `stats` may be NULL; it is filled after a failure too. A rank with no marks still takes part (its
- * neighbours may give it work); a rank with an empty part too.
+ * interface. `stats` may be NULL; it is filled after a failure too. A rank
+ * with no marks still takes part (its neighbours may give it work); a rank
+ * with an empty part too.
  */
 int lepp_mpi_refine(MPI_Comm comm, LeppMesh *part, LeppMpiStats *stats);
 

@@ -408,23 +408,7 @@ public:
     /// LEPP_ERR_CALLBACK.
     template <class F>
     void mark_by(F &&f) {
-        using Fn = std::remove_reference_t<F>;
-        struct Context {
-            Fn *f;
-            std::exception_ptr error;
-        } ctx{&f, nullptr};
-        LeppMarkFn trampoline = [](const double *xy, lepp_index_t t, void *user) -> int {
-            auto *c = static_cast<Context *>(user);
-            try {
-                return static_cast<int>((*c->f)(xy, t));
-            } catch (...) {
-                c->error = std::current_exception();
-                return -1;
-            }
-        };
-        Status s = lepp_mesh_mark_by(mesh_, trampoline, &ctx);
-        if (ctx.error) std::rethrow_exception(ctx.error);
-        check(s);
+        ask_each_triangle(f, lepp_mesh_mark_by);
     }
 
     void mark_all() { check(lepp_mesh_mark_all(mesh_)); }
@@ -474,23 +458,7 @@ public:
     /// As mark_by(), marking for coarsening.
     template <class F>
     void mark_coarsen_by(F &&f) {
-        using Fn = std::remove_reference_t<F>;
-        struct Context {
-            Fn *f;
-            std::exception_ptr error;
-        } ctx{&f, nullptr};
-        LeppMarkFn trampoline = [](const double *xy, lepp_index_t t, void *user) -> int {
-            auto *c = static_cast<Context *>(user);
-            try {
-                return static_cast<int>((*c->f)(xy, t));
-            } catch (...) {
-                c->error = std::current_exception();
-                return -1;
-            }
-        };
-        Status s = lepp_mesh_mark_coarsen_by(mesh_, trampoline, &ctx);
-        if (ctx.error) std::rethrow_exception(ctx.error);
-        check(s);
+        ask_each_triangle(f, lepp_mesh_mark_coarsen_by);
     }
 
     void mark_coarsen_all() { check(lepp_mesh_mark_coarsen_all(mesh_)); }
@@ -704,6 +672,30 @@ private:
     }
 
     void check(Status s) const { detail::check(s, mesh_); }
+
+    /// Runs `mark(mesh_, trampoline, &context)` (lepp_mesh_mark_by or
+    /// lepp_mesh_mark_coarsen_by) with `f` behind the trampoline: an
+    /// exception from `f` stops the call (nothing is marked) and is rethrown.
+    template <class F>
+    void ask_each_triangle(F &f, Status (*mark)(LeppMesh *, LeppMarkFn, void *)) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+        } ctx{&f, nullptr};
+        LeppMarkFn trampoline = [](const double *xy, lepp_index_t t, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            try {
+                return static_cast<int>((*c->f)(xy, t));
+            } catch (...) {
+                c->error = std::current_exception();
+                return -1;
+            }
+        };
+        Status s = mark(mesh_, trampoline, &ctx);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(s);
+    }
 
     /// Runs `call` with `b`'s callback set to a trampoline into `progress`;
     /// an exception from `progress` cancels the call and is rethrown.

@@ -220,10 +220,11 @@ impl Interface {
         Ok(step.outgoing.len())
     }
 
-    /// A work item's edge here: `Some(Some(edge))` to split, `Some(None)`
-    /// split already, `None` when it is not an edge shared with `from` (its
-    /// ends were promised as midpoints of earlier items that did not make
-    /// them, or the edge is another rank's).
+    /// A reported edge here: `Some(Some(edge))` to split, `Some(None)` split
+    /// already, `None` when it is not an edge shared with `from`: an end is
+    /// not an interface vertex here (yet: `accept` allows the midpoint of an
+    /// earlier item; in a round it must exist by then), or the edge is
+    /// another rank's or no edge.
     fn resolve(&self, from: u32, ids: [u64; 2]) -> Option<Option<[u32; 2]>> {
         let (a, b) = (*self.local.get(&ids[0])?, *self.local.get(&ids[1])?);
         match self.shared.get(&sorted(a, b)) {
@@ -252,21 +253,17 @@ impl Interface {
         let mut found = Vec::with_capacity(edges.len());
         for (position, &[x, y]) in edges.iter().enumerate() {
             let ids = [x.min(y), x.max(y)];
-            let new_work = match (self.local.get(&ids[0]), self.local.get(&ids[1])) {
-                (Some(&a), Some(&b)) => match self.shared.get(&sorted(a, b)) {
-                    Some(s) if s.rank == from => true,
-                    // Split here already (both sides split it on their own).
-                    None if self.local.contains_key(&midpoint_id(ids[0], ids[1])) => false,
-                    _ => return Err(PartitionError::NotShared { from, position, edge: ids }),
-                },
+            let known = |id: &u64| self.local.contains_key(id);
+            let new_work = match self.resolve(from, ids) {
+                // Whole here, or split already (both sides split it on their own).
+                Some(edge) => edge.is_some(),
                 // An end not made yet: the midpoint of an edge still to split.
-                _ if ids
-                    .iter()
-                    .all(|id| self.local.contains_key(id) || coming.contains(id) || step.coming.contains(id)) =>
+                None if !ids.iter().all(known)
+                    && ids.iter().all(|id| known(id) || coming.contains(id) || step.coming.contains(id)) =>
                 {
                     true
                 }
-                _ => return Err(PartitionError::NotShared { from, position, edge: ids }),
+                None => return Err(PartitionError::NotShared { from, position, edge: ids }),
             };
             if new_work {
                 coming.insert(midpoint_id(ids[0], ids[1]));

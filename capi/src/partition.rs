@@ -149,7 +149,7 @@ pub unsafe extern "C" fn lepp_mesh_get_global_ids(mesh: *const LeppMesh, ids: *m
 pub unsafe extern "C" fn lepp_mesh_num_shared_edges(mesh: *const LeppMesh, n: *mut usize) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_num_shared_edges", mesh, {
         let h = handle(mesh)?;
-        write_to(n, part_of(h)?.shared_edges().len(), "n")
+        write_to(n, part_of(h)?.num_shared_edges(), "n")
     })
 }
 

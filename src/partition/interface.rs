@@ -160,6 +160,11 @@ impl Interface {
         edges.into_iter().map(|e| e.2).collect()
     }
 
+    /// The number of shared edges (without listing them).
+    pub fn num_shared_edges(&self) -> usize {
+        self.shared.len()
+    }
+
     /// The ranks this part shares edges with, ascending.
     pub fn neighbor_ranks(&self) -> Vec<u32> {
         let mut ranks: Vec<u32> = self.shared.values().map(|s| s.rank).collect();

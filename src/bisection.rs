@@ -19,7 +19,8 @@
 
 use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::geometry;
-use crate::mesh::{lepp_step, LeppStep, Mesh};
+use crate::geometry::EDGE_CORNERS;
+use crate::mesh::{lepp_step, lepp_step_within, split_terminal, LeppStep, Mesh, Records};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -217,57 +218,7 @@ impl Mesh {
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
     pub(crate) fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut Watch) -> Result<(), Stop> {
-        run.stack.clear();
-        run.stack.push(t);
-        while let Some(&u) = run.stack.last() {
-            run.max_depth = run.max_depth.max(run.stack.len());
-            match lepp_step(&mut *self, u) {
-                LeppStep::Terminal { e, pair } => {
-                    self.bisect_terminal(u, e, pair, run, watch)?;
-                    run.stack.pop();
-                }
-                LeppStep::Next(v) => run.stack.push(v),
-            }
-        }
-        Ok(())
-    }
-
-    /// Bisects `u` across its local edge `e` and, for an interior terminal
-    /// edge, `v` across its local edge `f` (the same edge), by one midpoint.
-    /// Refuses (mesh untouched) when the budget or the index limit says no or
-    /// the midpoint cannot split the edge in floating point.
-    fn bisect_terminal(
-        &mut self,
-        u: u32,
-        e: usize,
-        v: Option<(u32, usize)>,
-        run: &mut Run,
-        watch: &mut Watch,
-    ) -> Result<(), Stop> {
-        let new_triangles = if v.is_some() { 2 } else { 1 };
-        watch.room(self, new_triangles, 1)?;
-        watch.tick(|| run.progress(self))?;
-        // Corners are loaded once here and handed to the splits.
-        let (c, a, b) = self.corners(u, e);
-        let [pc, pa, pb] = [c, a, b].map(|i| self.vertex(i));
-        let p = midpoint(pa, pb);
-        if !clean_split(pc, pa, pb, p) {
-            return Err(Stop::Precision);
-        }
-        let pd = match v {
-            Some((v, f)) => {
-                let pd = self.vertex(self.triangle(v)[f]);
-                if !clean_split(pd, pb, pa, p) {
-                    return Err(Stop::Precision);
-                }
-                pd
-            }
-            None => pc,
-        };
-        self.make_room(new_triangles, 1, watch);
-        let m = self.push_vertex(p, [a, b], u);
-        run.lepp_star += self.split_terminal(u, e, v, m, [pc, pa, pb, p], pd).first_splits;
-        Ok(())
+        refine_target(self, t, run, watch)
     }
 
     /// Both children of splitting `t`'s edge `e` at `p` are counter-clockwise
@@ -276,6 +227,117 @@ impl Mesh {
         let (c, a, b) = self.corners(t, e);
         clean_split(self.vertex(c), self.vertex(a), self.vertex(b), p)
     }
+}
+
+/// What Algorithm 3.3 asks of where it runs, besides the records: whether
+/// the walk may go on to a triangle, and the budget's say before each split.
+/// The whole mesh always may; a block refined on a thread (mesh/blocks.rs)
+/// may not reach past its own triangles.
+pub(crate) trait Steward<R: Records> {
+    /// Why a walk ends early.
+    type Halt;
+    /// The walk may visit `t` next.
+    fn reach(&self, t: u32) -> Result<(), Self::Halt>;
+    /// The split of `u`'s edge `e` (and of the pair's) may be made: the
+    /// triangles it changes are the storage's, the budget has room, and the
+    /// arrays have room for the new triangles and the vertex.
+    fn before_split(
+        &mut self,
+        r: &mut R,
+        u: u32,
+        e: usize,
+        pair: Option<(u32, usize)>,
+        run: &Run,
+    ) -> Result<(), Self::Halt>;
+    /// The halt of an edge too short to split.
+    fn precision(&self) -> Self::Halt;
+}
+
+impl Steward<Mesh> for Watch<'_, '_> {
+    type Halt = Stop;
+    #[inline]
+    fn reach(&self, _: u32) -> Result<(), Stop> {
+        Ok(())
+    }
+    #[inline]
+    fn before_split(
+        &mut self,
+        m: &mut Mesh,
+        _: u32,
+        _: usize,
+        pair: Option<(u32, usize)>,
+        run: &Run,
+    ) -> Result<(), Stop> {
+        let new_triangles = if pair.is_some() { 2 } else { 1 };
+        self.room(m, new_triangles, 1)?;
+        self.tick(|| run.progress(m))?;
+        m.make_room(new_triangles, 1, self);
+        Ok(())
+    }
+    fn precision(&self) -> Stop {
+        Stop::Precision
+    }
+}
+
+/// Algorithm 3.3 for one target: follows Lepp(t) on a stack and bisects
+/// each terminal pair on top until `t` itself is bisected.
+#[inline]
+pub(crate) fn refine_target<R: Records, S: Steward<R>>(
+    r: &mut R,
+    t: u32,
+    run: &mut Run,
+    s: &mut S,
+) -> Result<(), S::Halt> {
+    run.stack.clear();
+    run.stack.push(t);
+    while let Some(&u) = run.stack.last() {
+        run.max_depth = run.max_depth.max(run.stack.len());
+        match lepp_step_within(&mut *r, u, |v| s.reach(v))? {
+            LeppStep::Terminal { e, pair } => {
+                bisect_terminal(r, u, e, pair, run, s)?;
+                run.stack.pop();
+            }
+            LeppStep::Next(v) => run.stack.push(v),
+        }
+    }
+    Ok(())
+}
+
+/// Bisects `u` across its local edge `e` and, for an interior terminal
+/// edge, `v` across its local edge `f` (the same edge), by one midpoint.
+/// Refuses (records untouched) when the steward says no or the midpoint
+/// cannot split the edge in floating point.
+#[inline]
+fn bisect_terminal<R: Records, S: Steward<R>>(
+    r: &mut R,
+    u: u32,
+    e: usize,
+    pair: Option<(u32, usize)>,
+    run: &mut Run,
+    s: &mut S,
+) -> Result<(), S::Halt> {
+    s.before_split(r, u, e, pair, run)?;
+    // Corners are loaded once here and handed to the splits.
+    let corners = r.corners_of(u);
+    let (c, a, b) = (corners[e], corners[EDGE_CORNERS[e][0]], corners[EDGE_CORNERS[e][1]]);
+    let [pc, pa, pb] = [c, a, b].map(|i| r.point(i));
+    let p = midpoint(pa, pb);
+    if !clean_split(pc, pa, pb, p) {
+        return Err(s.precision());
+    }
+    let pd = match pair {
+        Some((v, f)) => {
+            let pd = r.point(r.corners_of(v)[f]);
+            if !clean_split(pd, pb, pa, p) {
+                return Err(s.precision());
+            }
+            pd
+        }
+        None => pc,
+    };
+    let m = r.append_vertex(p, [a, b], u);
+    run.lepp_star += split_terminal(r, u, e, pair, m, [pc, pa, pb, p], pd).first_splits;
+    Ok(())
 }
 
 /// Both children of splitting `t(c, a, b)` at the rounded midpoint `p` of
@@ -323,7 +385,6 @@ impl Run {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::EDGE_CORNERS;
 
     fn two_triangles() -> Mesh {
         let v = vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]];

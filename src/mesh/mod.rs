@@ -29,7 +29,7 @@ pub use history::CoarsenMaps;
 use history::History;
 pub(crate) use history::{BirthStar, FLAG_COARSEN};
 pub(crate) use submesh::UnionError;
-pub(crate) use topology::{lepp_step, LeppStep};
+pub(crate) use topology::{lepp_step, lepp_step_within, split_terminal, LeppStep, Records};
 pub use verify::VerifyError;
 
 /// "No neighbour" (a boundary edge) and "no index" in general.

@@ -21,16 +21,17 @@ pub(crate) enum LeppStep {
 }
 
 /// Where a Lepp walk takes longest edges from: the cache (`&mut Mesh`, the
-/// refinements) or the geometry alone (`&Mesh`, queries).
+/// refinements, or a block of it, mesh/blocks.rs) or the geometry alone
+/// (`&Mesh`, queries).
 pub(crate) trait LongestEdges {
-    fn mesh(&self) -> &Mesh;
+    fn neighbor(&self, t: u32, i: usize) -> u32;
     fn longest(&mut self, t: u32) -> usize;
 }
 
 impl LongestEdges for &Mesh {
     #[inline]
-    fn mesh(&self) -> &Mesh {
-        self
+    fn neighbor(&self, t: u32, i: usize) -> u32 {
+        self.tris[t as usize].n[i]
     }
     #[inline]
     fn longest(&mut self, t: u32) -> usize {
@@ -38,32 +39,111 @@ impl LongestEdges for &Mesh {
     }
 }
 
-impl LongestEdges for &mut Mesh {
+impl<R: Records> LongestEdges for &mut R {
     #[inline]
-    fn mesh(&self) -> &Mesh {
-        self
+    fn neighbor(&self, t: u32, i: usize) -> u32 {
+        self.tri(t).n[i]
     }
     #[inline]
     fn longest(&mut self, t: u32) -> usize {
-        self.longest_edge_cached(t)
+        longest_edge_cached(&mut **self, t)
+    }
+}
+
+/// Triangle storage the splits below read and write: the whole mesh, or one
+/// block of it that a thread refines alone (mesh/blocks.rs). Indices are the
+/// storage's own; a block's new entities have provisional ones until it is
+/// joined back.
+pub(crate) trait Records {
+    fn tri(&self, t: u32) -> &Tri;
+    fn tri_mut(&mut self, t: u32) -> &mut Tri;
+    /// The index the next [`Records::append`] returns.
+    fn next_triangle(&self) -> u32;
+    /// Appends a triangle, a child of the previous mesh's `parent`.
+    fn append(&mut self, tri: Tri, parent: u32);
+    fn point(&self, v: u32) -> [f64; 2];
+    /// Appends vertex `p`, born on the edge `parents`, a corner of `tri`.
+    fn append_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32;
+    /// Vertex `v` (if it has a history record) left its triangle for `t`.
+    fn birth_moved(&mut self, v: u32, t: u32);
+    /// The triangle of the previous mesh that contains `t`.
+    fn parent(&self, t: u32) -> u32;
+    /// Triangle and vertex counts of the previous mesh.
+    fn bases(&self) -> (u32, u32);
+    /// Corners of `t`, counter-clockwise.
+    #[inline]
+    fn corners_of(&self, t: u32) -> [u32; 3] {
+        self.tri(t).v
+    }
+}
+
+impl Records for Mesh {
+    #[inline]
+    fn tri(&self, t: u32) -> &Tri {
+        &self.tris[t as usize]
+    }
+    #[inline]
+    fn tri_mut(&mut self, t: u32) -> &mut Tri {
+        &mut self.tris[t as usize]
+    }
+    #[inline]
+    fn next_triangle(&self) -> u32 {
+        self.tris.len() as u32
+    }
+    #[inline]
+    fn append(&mut self, tri: Tri, parent: u32) {
+        self.tris.push(tri);
+        self.new_triangle_parents.push(parent);
+    }
+    #[inline]
+    fn point(&self, v: u32) -> [f64; 2] {
+        self.vertices[v as usize]
+    }
+    #[inline]
+    fn append_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32 {
+        self.push_vertex(p, parents, tri)
+    }
+    #[inline]
+    fn birth_moved(&mut self, v: u32, t: u32) {
+        self.history.set_tri(v, t);
+    }
+    #[inline]
+    fn parent(&self, t: u32) -> u32 {
+        self.triangle_parent(t)
+    }
+    #[inline]
+    fn bases(&self) -> (u32, u32) {
+        (self.triangle_base, self.vertex_base)
     }
 }
 
 /// The step of the Lepp walk from `u` (Def. 3.6): terminal when the longest
 /// edge is on the boundary or is the neighbour's longest edge too.
 #[inline]
-pub(crate) fn lepp_step(mut m: impl LongestEdges, u: u32) -> LeppStep {
+pub(crate) fn lepp_step(m: impl LongestEdges, u: u32) -> LeppStep {
+    match lepp_step_within(m, u, |_| Ok::<(), std::convert::Infallible>(())) {
+        Ok(step) => step,
+        Err(never) => match never {},
+    }
+}
+
+/// [`lepp_step`] that first asks `reach` whether the neighbour across the
+/// longest edge may be looked at (a block refined on a thread may look only
+/// at its own triangles).
+#[inline]
+pub(crate) fn lepp_step_within<H>(
+    mut m: impl LongestEdges,
+    u: u32,
+    mut reach: impl FnMut(u32) -> Result<(), H>,
+) -> Result<LeppStep, H> {
     let e = m.longest(u);
-    let v = m.mesh().tris[u as usize].n[e];
+    let v = m.neighbor(u, e);
     if v == NONE {
-        return LeppStep::Terminal { e, pair: None };
+        return Ok(LeppStep::Terminal { e, pair: None });
     }
+    reach(v)?;
     let f = m.longest(v);
-    if m.mesh().tris[v as usize].n[f] == u {
-        LeppStep::Terminal { e, pair: Some((v, f)) }
-    } else {
-        LeppStep::Next(v)
-    }
+    Ok(if m.neighbor(v, f) == u { LeppStep::Terminal { e, pair: Some((v, f)) } } else { LeppStep::Next(v) })
 }
 
 /// What a split of a terminal edge made: the appended halves of `u` and of
@@ -76,20 +156,138 @@ pub(crate) struct Split {
     pub(crate) first_splits: usize,
 }
 
-impl Mesh {
-    /// [`Mesh::longest_edge`] through the per-triangle cache.
-    #[inline]
-    pub(crate) fn longest_edge_cached(&mut self, t: u32) -> usize {
-        let f = self.tris[t as usize].flags;
-        let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
-        if cached != 0 {
-            return (cached - 1) as usize;
-        }
-        let e = self.longest_edge(t);
-        self.tris[t as usize].flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
-        e
+/// [`Mesh::longest_edge`] through the per-triangle cache.
+#[inline]
+pub(crate) fn longest_edge_cached<R: Records + ?Sized>(r: &mut R, t: u32) -> usize {
+    let f = r.tri(t).flags;
+    let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
+    if cached != 0 {
+        return (cached - 1) as usize;
     }
+    let v = r.tri(t).v;
+    let e = geometry::longest_edge(&v.map(|i| r.point(i)));
+    r.tri_mut(t).flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
+    e
+}
 
+/// Local index in `t` of the edge shared with neighbour `n`.
+#[inline]
+fn shared_edge<R: Records + ?Sized>(r: &R, t: u32, n: u32) -> usize {
+    let nb = &r.tri(t).n;
+    if nb[0] == n {
+        0
+    } else if nb[1] == n {
+        1
+    } else {
+        debug_assert_eq!(nb[2], n, "triangle {t} is not adjacent to {n}");
+        2
+    }
+}
+
+/// Splits the terminal edge `e` of `u` at the new vertex `m`, on both
+/// sides when `pair = (v, f)` shares it, and links the four (two)
+/// children. `pts`: the coordinates of `u`'s corners `(c, a, b)` named
+/// from `e = ab`, and of `m`; `pd`: the pair's far corner.
+#[inline]
+pub(crate) fn split_terminal<R: Records + ?Sized>(
+    r: &mut R,
+    u: u32,
+    e: usize,
+    pair: Option<(u32, usize)>,
+    m: u32,
+    [pc, pa, pb, pm]: [[f64; 2]; 4],
+    pd: [f64; 2],
+) -> Split {
+    let (u1, (u2, first_u)) = (u, split_at(r, u, e, m, [pc, pa, pb, pm]));
+    match pair {
+        None => {
+            r.tri_mut(u1).n[0] = NONE;
+            r.tri_mut(u2).n[0] = NONE;
+            Split { u2, v2: None, first_splits: first_u }
+        }
+        Some((v, f)) => {
+            // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
+            let (v1, (v2, first_v)) = (v, split_at(r, v, f, m, [pd, pb, pa, pm]));
+            r.tri_mut(u1).n[0] = v2;
+            r.tri_mut(v2).n[0] = u1;
+            r.tri_mut(u2).n[0] = v1;
+            r.tri_mut(v1).n[0] = u2;
+            Split { u2, v2: Some(v2), first_splits: first_u + first_v }
+        }
+    }
+}
+
+/// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
+/// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended; local
+/// edge 0 of both children is the half of `ab`, which the caller links.
+/// Returns the new index and 1 if `t` was split for the first time.
+#[inline]
+fn split_at<R: Records + ?Sized>(r: &mut R, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
+    // One copy per edge, so that the corner indices are constants.
+    match e {
+        0 => split_edge::<R, 0>(r, t, m, pts),
+        1 => split_edge::<R, 1>(r, t, m, pts),
+        _ => split_edge::<R, 2>(r, t, m, pts),
+    }
+}
+
+/// [`split_at`] for edge `E`.
+#[inline]
+fn split_edge<R: Records + ?Sized, const E: usize>(
+    r: &mut R,
+    t: u32,
+    m: u32,
+    [pc, pa, pb, pm]: [[f64; 2]; 4],
+) -> (u32, usize) {
+    let [ic, ia, ib] = [E, EDGE_CORNERS[E][0], EDGE_CORNERS[E][1]];
+    let old = *r.tri(t);
+    let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
+    let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
+    let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
+    // Halves of a constrained edge stay constrained; the new edge cm is not.
+    let bit = |i: usize| (old.constrained >> i) & 1;
+    let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
+    let t2 = r.next_triangle();
+    // An input triangle of this call is bisected for the first time when
+    // all its corners are old: every split leaves a new vertex in the
+    // record that keeps the index, so no flag (and no reset) is needed.
+    let (triangle_base, vertex_base) = r.bases();
+    let first = t < triangle_base && [c, a, b].iter().all(|&x| x < vertex_base);
+    let parent = r.parent(t);
+    // The corners are at hand: fill the children's longest-edge cache
+    // now rather than fetch the vertices again on a later visit.
+    let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
+    // The history of the split (mesh/history.rs): the kept child holds
+    // the parent's rotation, the appended one the parent's own such bits.
+    *r.tri_mut(t) = Tri {
+        v: [c, a, m],
+        n: [NONE, t2, n_ca],
+        mk: [m_ab, 0, m_ca],
+        region: old.region,
+        flags: l1 | (E as u8) << ROT_SHIFT,
+        constrained: c_ab | c_ca << 2,
+    };
+    r.append(
+        Tri {
+            v: [c, m, b],
+            n: [NONE, n_bc, t],
+            mk: [m_ab, m_bc, 0],
+            region: old.region,
+            flags: l2 | (old.flags & ROT_MASK),
+            constrained: c_ab | c_bc << 1,
+        },
+        parent,
+    );
+    // b left t for t2.
+    r.birth_moved(b, t2);
+    if n_bc != NONE {
+        let j = shared_edge(r, n_bc, t);
+        r.tri_mut(n_bc).n[j] = t2;
+    }
+    (t2, usize::from(first))
+}
+
+impl Mesh {
     /// Resets the parent records: the current mesh becomes "the previous
     /// mesh". A refinement also drops the pending coarsening marks (their
     /// triangles are about to change) and the maps of the last coarsen call.
@@ -163,10 +361,7 @@ impl Mesh {
         m
     }
 
-    /// Splits the terminal edge `e` of `u` at the new vertex `m`, on both
-    /// sides when `pair = (v, f)` shares it, and links the four (two)
-    /// children. `pts`: the coordinates of `u`'s corners `(c, a, b)` named
-    /// from `e = ab`, and of `m`; `pd`: the pair's far corner.
+    /// [`split_terminal`] on the whole mesh.
     #[inline]
     pub(crate) fn split_terminal(
         &mut self,
@@ -174,89 +369,10 @@ impl Mesh {
         e: usize,
         pair: Option<(u32, usize)>,
         m: u32,
-        [pc, pa, pb, pm]: [[f64; 2]; 4],
+        pts: [[f64; 2]; 4],
         pd: [f64; 2],
     ) -> Split {
-        let (u1, (u2, first_u)) = (u, self.split_at(u, e, m, [pc, pa, pb, pm]));
-        match pair {
-            None => {
-                self.tris[u1 as usize].n[0] = NONE;
-                self.tris[u2 as usize].n[0] = NONE;
-                Split { u2, v2: None, first_splits: first_u }
-            }
-            Some((v, f)) => {
-                // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
-                let (v1, (v2, first_v)) = (v, self.split_at(v, f, m, [pd, pb, pa, pm]));
-                self.tris[u1 as usize].n[0] = v2;
-                self.tris[v2 as usize].n[0] = u1;
-                self.tris[u2 as usize].n[0] = v1;
-                self.tris[v1 as usize].n[0] = u2;
-                Split { u2, v2: Some(v2), first_splits: first_u + first_v }
-            }
-        }
-    }
-
-    /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
-    /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended; local
-    /// edge 0 of both children is the half of `ab`, which the caller links.
-    /// Returns the new index and 1 if `t` was split for the first time.
-    #[inline]
-    fn split_at(&mut self, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
-        // One copy per edge, so that the corner indices are constants.
-        match e {
-            0 => self.split_edge::<0>(t, m, pts),
-            1 => self.split_edge::<1>(t, m, pts),
-            _ => self.split_edge::<2>(t, m, pts),
-        }
-    }
-
-    /// [`Mesh::split_at`] for edge `E`.
-    #[inline]
-    fn split_edge<const E: usize>(&mut self, t: u32, m: u32, [pc, pa, pb, pm]: [[f64; 2]; 4]) -> (u32, usize) {
-        let ti = t as usize;
-        let [ic, ia, ib] = [E, EDGE_CORNERS[E][0], EDGE_CORNERS[E][1]];
-        let old = self.tris[ti];
-        let (c, a, b) = (old.v[ic], old.v[ia], old.v[ib]);
-        let (n_bc, n_ca) = (old.n[ia], old.n[ib]);
-        let (m_ab, m_bc, m_ca) = (old.mk[ic], old.mk[ia], old.mk[ib]);
-        // Halves of a constrained edge stay constrained; the new edge cm is not.
-        let bit = |i: usize| (old.constrained >> i) & 1;
-        let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
-        let t2 = self.tris.len() as u32;
-        // An input triangle of this call is bisected for the first time when
-        // all its corners are old: every split leaves a new vertex in the
-        // record that keeps the index, so no flag (and no reset) is needed.
-        let first = t < self.triangle_base && [c, a, b].iter().all(|&x| x < self.vertex_base);
-        let parent = self.triangle_parent(t);
-        // The corners are at hand: fill the children's longest-edge cache
-        // now rather than fetch the vertices again on a later visit.
-        let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
-        // The history of the split (mesh/history.rs): the kept child holds
-        // the parent's rotation, the appended one the parent's own such bits.
-        self.tris[ti] = Tri {
-            v: [c, a, m],
-            n: [NONE, t2, n_ca],
-            mk: [m_ab, 0, m_ca],
-            region: old.region,
-            flags: l1 | (E as u8) << ROT_SHIFT,
-            constrained: c_ab | c_ca << 2,
-        };
-        self.tris.push(Tri {
-            v: [c, m, b],
-            n: [NONE, n_bc, t],
-            mk: [m_ab, m_bc, 0],
-            region: old.region,
-            flags: l2 | (old.flags & ROT_MASK),
-            constrained: c_ab | c_bc << 1,
-        });
-        // b left t for t2.
-        self.history.set_tri(b, t2);
-        self.new_triangle_parents.push(parent);
-        if n_bc != NONE {
-            let j = self.shared_edge(n_bc, t);
-            self.tris[n_bc as usize].n[j] = t2;
-        }
-        (t2, usize::from(first))
+        split_terminal(self, u, e, pair, m, pts, pd)
     }
 
     /// Splits `t(a, b, c)` at its interior vertex `m` into `(a, b, m)` (keeps

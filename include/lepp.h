@@ -97,6 +97,11 @@
 #define LEPP_VERSION (((LEPP_VERSION_MAJOR * 10000) + (LEPP_VERSION_MINOR * 100)) + LEPP_VERSION_PATCH)
 
 /**
+ * Most threads `lepp_mesh_set_num_threads()` accepts.
+ */
+#define LEPP_MAX_THREADS 256
+
+/**
  * `LeppQualityParams::strategy`: Algorithm 5.1 of the thesis (the default).
  * A constrained midsize edge of a terminal triangle is split when that
  * triangle is bad or the terminal midpoint lies close to its midpoint; works
@@ -1078,6 +1083,26 @@ enum LeppStatus lepp_mesh_clear_marks(struct LeppMesh *mesh);
  * Number of distinct triangles currently marked (0 if `mesh` is NULL).
  */
 size_t lepp_mesh_num_marked(const struct LeppMesh *mesh);
+
+/**
+ * Lets Lepp-Bisection (`lepp_mesh_refine*`) on this handle use up to `n`
+ * threads (1 .. `LEPP_MAX_THREADS`; 1, the default, runs on the calling
+ * thread only, so a host that runs its own threads is never
+ * oversubscribed). The output arrays are bit-identical for every `n`: a
+ * large call is split into blocks of the plane fixed by the mesh and the
+ * marks, never by the thread count. The threads are started by each large
+ * call and end with it; none is left running between calls. Several host
+ * threads may each refine their own handle with threads at once.
+ * `LEPP_ERR_INVALID_ARGUMENT` for `n` out of range (the setting stays).
+ * `lepp_mesh_clone()` copies the setting.
+ */
+enum LeppStatus lepp_mesh_set_num_threads(struct LeppMesh *mesh, int32_t n);
+
+/**
+ * The thread count set by `lepp_mesh_set_num_threads()` (1 by default; 0
+ * if `mesh` is NULL).
+ */
+int32_t lepp_mesh_num_threads(const struct LeppMesh *mesh);
 
 /**
  * Refines every marked triangle by Lepp-Bisection and consumes the marks. The

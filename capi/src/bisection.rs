@@ -8,7 +8,7 @@ use super::errors::{bad_parameter, mesh_error};
 use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use super::numbering::mark;
 use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
+use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats, LEPP_MAX_THREADS};
 use super::versioned::{check_versioned, write_versioned};
 use lepp_core::bisection::MeshStatistics;
 use std::ffi::c_void;
@@ -143,6 +143,38 @@ pub unsafe extern "C" fn lepp_mesh_clear_marks(mesh: *mut LeppMesh) -> LeppStatu
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
     ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_marked()) })
+}
+
+/// Lets Lepp-Bisection (`lepp_mesh_refine*`) on this handle use up to `n`
+/// threads (1 .. `LEPP_MAX_THREADS`; 1, the default, runs on the calling
+/// thread only, so a host that runs its own threads is never
+/// oversubscribed). The output arrays are bit-identical for every `n`: a
+/// large call is split into blocks of the plane fixed by the mesh and the
+/// marks, never by the thread count. The threads are started by each large
+/// call and end with it; none is left running between calls. Several host
+/// threads may each refine their own handle with threads at once.
+/// `LEPP_ERR_INVALID_ARGUMENT` for `n` out of range (the setting stays).
+/// `lepp_mesh_clone()` copies the setting.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_set_num_threads(mesh: *mut LeppMesh, n: i32) -> LeppStatus {
+    ffi_boundary!(status "lepp_mesh_set_num_threads", mesh, {
+        let h = handle_mut(mesh)?;
+        if n < 1 || n as usize > LEPP_MAX_THREADS as usize {
+            return fail(
+                LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+                format!("the thread count must be 1 to {LEPP_MAX_THREADS}, not {n}"),
+            );
+        }
+        h.mesh.set_num_threads(n as usize);
+        Ok(())
+    })
+}
+
+/// The thread count set by `lepp_mesh_set_num_threads()` (1 by default; 0
+/// if `mesh` is NULL).
+#[no_mangle]
+pub unsafe extern "C" fn lepp_mesh_num_threads(mesh: *const LeppMesh) -> i32 {
+    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_threads() as i32) })
 }
 
 /// Refines every marked triangle by Lepp-Bisection and consumes the marks. The

@@ -130,6 +130,9 @@ pub struct LeppQuality {
     pub regions: [usize; 7],
 }
 
+/// Most threads `lepp_mesh_set_num_threads()` accepts.
+pub const LEPP_MAX_THREADS: i32 = 256;
+
 /// `LeppQualityParams::strategy`: Algorithm 5.1 of the thesis (the default).
 /// A constrained midsize edge of a terminal triangle is split when that
 /// triangle is bad or the terminal midpoint lies close to its midpoint; works

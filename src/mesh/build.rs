@@ -81,6 +81,7 @@ impl Mesh {
             new_triangle_parents: Vec::new(),
             new_vertex_parents: Vec::new(),
             region_area: Vec::new(),
+            threads: 1,
         }
     }
 

@@ -39,6 +39,8 @@ pub const MAX_ENTITIES: usize = i32::MAX as usize;
 /// Largest supported coordinate magnitude; beyond it squared lengths and the
 /// predicates' intermediate products could overflow.
 pub const MAX_COORDINATE: f64 = 1e150;
+/// Most threads a refine call uses ([`Mesh::set_num_threads`]).
+pub const MAX_THREADS: usize = 256;
 /// Smallest span (largest of the x and y ranges) of an input's points.
 pub const MIN_EXTENT: f64 = 1e-140;
 
@@ -131,6 +133,8 @@ pub struct Mesh {
     pub(in crate::mesh) coarsen_marks: Vec<u32>,
     /// The maps of the last coarsen call (identity before any).
     pub(in crate::mesh) coarsened: CoarsenMaps,
+    /// Threads a refine call may use ([`Mesh::set_num_threads`]).
+    pub(in crate::mesh) threads: usize,
 }
 
 impl Mesh {
@@ -178,6 +182,22 @@ impl Mesh {
     #[inline]
     pub fn triangle_marker(&self, t: u32) -> i32 {
         self.tris[t as usize].region
+    }
+
+    /// Lets Lepp-Bisection ([`Mesh::refine`], [`Mesh::refine_within`]) use
+    /// up to `n` threads (1, the default, runs on the caller's thread only;
+    /// 0 counts as 1, more than [`MAX_THREADS`] as that). The output arrays
+    /// are the same for every `n`: large calls are split into blocks of the
+    /// plane fixed by the mesh and the marks, never by the thread count.
+    /// The threads live for one call; a copy ([`Clone`]) keeps the setting.
+    pub fn set_num_threads(&mut self, n: usize) {
+        self.threads = n.clamp(1, MAX_THREADS);
+    }
+
+    /// The thread count set by [`Mesh::set_num_threads`] (1 by default).
+    #[inline]
+    pub fn num_threads(&self) -> usize {
+        self.threads
     }
 
     /// The area bound of region `id` for quality refinement, if any.

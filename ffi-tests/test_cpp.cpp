@@ -5,7 +5,8 @@
 // Mesh::from_pslg, refine_quality with every strategy, errors, the budget;
 // 0.4.0: markers in the caller's corner order, markers by vertex pairs and
 // boundary edges, interpolate, write + read, exterior holes, and
-// refine_quality_by with a lambda criterion.
+// refine_quality_by with a lambda criterion; set_num_threads (the same
+// arrays on 2 threads as on 1).
 // Built with -std=c++17 -Wall -Wextra -Wpedantic -Werror.
 #undef NDEBUG
 #include <algorithm>
@@ -757,6 +758,71 @@ void partitioned_refinement_on_threads() {
     });
 }
 
+// Every array a refine writes, for comparing two meshes bit for bit.
+struct AllArrays {
+    std::vector<double> xy;
+    std::vector<lepp::index_t> tri, nbr, tparent, vparent;
+    std::vector<std::int32_t> emark, tmark;
+    bool operator==(const AllArrays &o) const {
+        // Coordinates compared as bytes: bit-identical, not just ==.
+        return xy.size() == o.xy.size() && std::memcmp(xy.data(), o.xy.data(), xy.size() * sizeof(double)) == 0 &&
+               tri == o.tri && nbr == o.nbr && tparent == o.tparent && vparent == o.vparent && emark == o.emark &&
+               tmark == o.tmark;
+    }
+};
+
+AllArrays all_arrays(const lepp::Mesh &m) {
+    return {m.vertices(),       m.triangles(),    m.neighbors(),       m.triangle_parents(),
+            m.vertex_parents(), m.edge_markers(), m.triangle_markers()};
+}
+
+// Mesh::set_num_threads / num_threads: 1 by default, a rejected count throws
+// and leaves the setting, clone() copies it; refine-all of a 31,250-triangle
+// grid and then half of the 62,500 (both calls above the 16,384 marks from
+// which the threaded path runs) give the same arrays on 2 threads as on 1.
+void threads_on_one_mesh() {
+    lepp::Mesh one = grid(125, 1);
+    assert(one.num_triangles() == 31250);
+    assert(one.num_threads() == 1);
+    lepp::Mesh two = one.clone();
+    two.set_num_threads(2);
+    assert(two.num_threads() == 2 && one.num_threads() == 1);
+    for (int bad : {0, -1, LEPP_MAX_THREADS + 1}) {
+        expect_error(LEPP_ERR_INVALID_ARGUMENT, "the thread count must be 1 to 256, not " + std::to_string(bad),
+                     [&] { two.set_num_threads(bad); });
+        assert(two.num_threads() == 2);
+    }
+    two.set_num_threads(LEPP_MAX_THREADS);
+    assert(two.num_threads() == LEPP_MAX_THREADS);
+    two.set_num_threads(2);
+    assert(two.clone().num_threads() == 2);
+    {
+        lepp::Mesh moved = one.clone();
+        lepp::Mesh taken = std::move(moved);
+        assert(taken.num_threads() == 1 && moved.num_threads() == 0);  // NOLINT(bugprone-use-after-move)
+        expect_error(LEPP_ERR_NULL_ARGUMENT, "lepp_mesh_set_num_threads: mesh is NULL",
+                     [&] { moved.set_num_threads(2); });
+    }
+
+    one.mark_all();
+    two.mark_all();
+    lepp::RefineStats s1 = one.refine(), s2 = two.refine();
+    assert(s1.targets == 31250 && s2.targets == 31250);
+    assert(s1.bisections == s2.bisections && s1.new_vertices == s2.new_vertices);
+    assert(all_arrays(one) == all_arrays(two));
+    assert_conforming(two);
+
+    auto left_half = [](const double *xy, lepp::index_t) { return xy[0] + xy[2] + xy[4] < 1.5; };
+    one.mark_by(left_half);
+    two.mark_by(left_half);
+    assert(two.num_marked() >= 20000 && one.num_marked() == two.num_marked());
+    one.refine_fast();
+    two.refine_fast();
+    assert(all_arrays(one) == all_arrays(two));
+    assert_conforming(two);
+    assert(two.num_threads() == 2);
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -781,6 +847,7 @@ int main() {
     RUN(hole_points_outside_the_domain);
     RUN(refine_quality_by_a_criterion);
     RUN(partitioned_refinement_on_threads);
+    RUN(threads_on_one_mesh);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

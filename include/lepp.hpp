@@ -30,6 +30,9 @@
 //     lepp::QualityStats s = m.refine_quality_by(lepp::quality_params(25),
 //         [](const double *xy, std::int32_t region) { return area(xy) > 0.01; });
 //
+//   Also since 0.4.0: Mesh::set_num_threads(n), Lepp-Bisection of one mesh
+//   on up to n threads, with the same arrays for every n.
+//
 // Thread safety is that of the C API: distinct Mesh objects may be used from
 // different threads at once; one Mesh may be read (const members) from
 // several threads at once.
@@ -416,6 +419,16 @@ public:
     void mark_min_angle_below(double degrees) { check(lepp_mesh_mark_min_angle_below(mesh_, degrees)); }
     void mark_near(double x, double y, double radius) { check(lepp_mesh_mark_near(mesh_, x, y, radius)); }
     void clear_marks() { check(lepp_mesh_clear_marks(mesh_)); }
+
+    /// Lets Lepp-Bisection (refine(), refine_fast()) on this mesh use up to
+    /// `n` threads, 1 .. LEPP_MAX_THREADS (1, the default, runs on the
+    /// calling thread only); the arrays are the same for every `n`
+    /// (lepp_mesh_set_num_threads). Throws lepp::Error
+    /// (LEPP_ERR_INVALID_ARGUMENT) for `n` out of range, and the setting
+    /// stays. clone() copies it. Since 0.4.0.
+    void set_num_threads(int n) { check(lepp_mesh_set_num_threads(mesh_, n)); }
+    /// The count set by set_num_threads() (1 by default; 0 after a move).
+    int num_threads() const noexcept { return lepp_mesh_num_threads(mesh_); }
 
     /// Refines the marked triangles and returns what happened, with the mesh
     /// statistics before and after (O(n) extra; see refine_fast()).

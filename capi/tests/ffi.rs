@@ -394,7 +394,7 @@ fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let flags = [CXX_FLAGS, &test_exports("test_cpp.cpp")].concat();
     let out = build_and_run(&cxx, &flags, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 21 } else { 20 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 22 } else { 21 });
 }
 
 #[test]

@@ -806,7 +806,9 @@ void threads_on_one_mesh() {
 
     one.mark_all();
     two.mark_all();
-    lepp::RefineStats s1 = one.refine(), s2 = two.refine();
+    lepp::RefineStats s1 = one.refine();
+    assert(!(all_arrays(one) == all_arrays(two)));  // the comparison tells meshes apart
+    lepp::RefineStats s2 = two.refine();
     assert(s1.targets == 31250 && s2.targets == 31250);
     assert(s1.bisections == s2.bisections && s1.new_vertices == s2.new_vertices);
     assert(all_arrays(one) == all_arrays(two));

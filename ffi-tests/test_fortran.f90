@@ -6,15 +6,16 @@
 ! quality refinement with parameters, the budget stop, bisection afterwards;
 ! 0.4.0: markers in the caller's corner order, markers by vertex pairs and
 ! boundary edges, interpolate, write + read, exterior holes, and
-! lepp_mesh_refine_quality_by with a bind(c) criterion.
+! lepp_mesh_refine_quality_by with a bind(c) criterion; lepp_mesh_set_num_threads
+! (the same arrays on 2 threads as on 1).
 ! Built with -std=f2008 -Wall -Wextra -Werror -fcheck=all.
 module lepp_test_support
-  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_ptr, c_f_pointer, c_size_t
+  use, intrinsic :: iso_c_binding, only: c_double, c_int, c_int32_t, c_int64_t, c_ptr, c_f_pointer, c_size_t
   use lepp
   implicit none
   private
   public :: check, grid, assert_conforming, count_left_half, linear, stop_on_third, square_side, &
-            markers_off_sides, fine_near, tri_area
+            markers_off_sides, fine_near, tri_area, same_arrays
 
 contains
 
@@ -174,6 +175,40 @@ contains
     if (region >= 0 .and. cx*cx + cy*cy < 0.04_c_double .and. tri_area(xy) > 0.002_c_double) r = 1
   end function fine_near
 
+  !> Every array of two meshes is the same, coordinates bit for bit:
+  !> vertices, triangles, neighbours, edge and triangle markers, triangle
+  !> and vertex parents.
+  logical function same_arrays(a, b)
+    type(lepp_mesh), intent(in) :: a, b
+    real(c_double), allocatable :: xa(:, :), xb(:, :)
+    integer(c_int32_t), allocatable :: ia(:, :), ib(:, :), ja(:), jb(:)
+    same_arrays = .false.
+    call lepp_mesh_get_vertices(a, xa)
+    call lepp_mesh_get_vertices(b, xb)
+    if (size(xa, 2) /= size(xb, 2)) return
+    if (any(transfer(xa, [0_c_int64_t]) /= transfer(xb, [0_c_int64_t]))) return
+    call lepp_mesh_get_triangles(a, ia)
+    call lepp_mesh_get_triangles(b, ib)
+    if (size(ia, 2) /= size(ib, 2)) return
+    if (any(ia /= ib)) return
+    call lepp_mesh_get_neighbors(a, ia)
+    call lepp_mesh_get_neighbors(b, ib)
+    if (any(ia /= ib)) return
+    call lepp_mesh_get_edge_markers(a, ia)
+    call lepp_mesh_get_edge_markers(b, ib)
+    if (any(ia /= ib)) return
+    call lepp_mesh_get_vertex_parents(a, ia)
+    call lepp_mesh_get_vertex_parents(b, ib)
+    if (any(ia /= ib)) return
+    call lepp_mesh_get_triangle_markers(a, ja)
+    call lepp_mesh_get_triangle_markers(b, jb)
+    if (any(ja /= jb)) return
+    call lepp_mesh_get_triangle_parents(a, ja)
+    call lepp_mesh_get_triangle_parents(b, jb)
+    if (any(ja /= jb)) return
+    same_arrays = .true.
+  end function same_arrays
+
 end module lepp_test_support
 
 program test_fortran
@@ -200,6 +235,7 @@ program test_fortran
   call read_what_was_written()
   call hole_points_outside_the_domain()
   call refine_quality_by_a_criterion()
+  call threads_on_one_mesh()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -916,5 +952,69 @@ contains
     call lepp_mesh_free(m)
     call done('refine_quality_by_a_criterion')
   end subroutine refine_quality_by_a_criterion
+
+  !> lepp_mesh_set_num_threads / lepp_mesh_num_threads: 1 by default, bad
+  !> counts refused through stat= with the setting kept, a clone keeps it;
+  !> refine-all of a 31,250-triangle grid and a half-marked next call (both
+  !> above the 16,384 marks from which the threaded path runs) give the
+  !> same arrays on 2 threads as on 1.
+  subroutine threads_on_one_mesh()
+    type(lepp_mesh) :: one, two, copy, none
+    real(c_double), allocatable :: xy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :)
+    integer(c_int), target :: calls
+    integer :: stat, k, bad(3)
+    character(len=12) :: num
+    character(:), allocatable :: msg
+    call grid(125, xy, tri)
+    call lepp_mesh_create(one, xy, tri)
+    call check(lepp_mesh_num_triangles(one) == 31250, '31,250 triangles')
+    call check(lepp_mesh_num_threads(one) == 1, 'one thread by default')
+    call lepp_mesh_clone(one, two)
+    call lepp_mesh_set_num_threads(two, 2)
+    call check(lepp_mesh_num_threads(two) == 2 .and. lepp_mesh_num_threads(one) == 1, 'set on its own mesh')
+    bad = [0, -1, LEPP_MAX_THREADS + 1]
+    do k = 1, size(bad)
+      call lepp_mesh_set_num_threads(two, bad(k), stat)
+      call check(stat == LEPP_ERR_INVALID_ARGUMENT, 'bad thread count refused')
+      write (num, '(i0)') bad(k)
+      msg = lepp_mesh_last_error(two)
+      call check(index(msg, 'the thread count must be 1 to 256, not '//trim(num)) > 0, 'message: '//msg)
+      call check(lepp_mesh_num_threads(two) == 2, 'setting kept')
+    end do
+    call lepp_mesh_set_num_threads(two, LEPP_MAX_THREADS, stat)
+    call check(stat == LEPP_OK .and. lepp_mesh_num_threads(two) == LEPP_MAX_THREADS, 'LEPP_MAX_THREADS accepted')
+    call lepp_mesh_set_num_threads(two, 2)
+    call lepp_mesh_clone(two, copy)
+    call check(lepp_mesh_num_threads(copy) == 2, 'the clone keeps the setting')
+    call lepp_mesh_free(copy)
+    call check(lepp_mesh_num_threads(none) == 0, 'no mesh: 0 threads')
+    call lepp_mesh_set_num_threads(none, 2, stat)
+    call check(stat == LEPP_ERR_NULL_ARGUMENT, 'no mesh refused')
+    msg = lepp_last_error()
+    call check(index(msg, 'lepp_mesh_set_num_threads: mesh is NULL') > 0, 'message: '//msg)
+
+    call lepp_mesh_mark_all(one)
+    call lepp_mesh_mark_all(two)
+    call lepp_mesh_refine(one)
+    call check(.not. same_arrays(one, two), 'same_arrays tells meshes apart')
+    call lepp_mesh_refine(two)
+    call check(lepp_mesh_num_triangles(two) == 62500, 'refined')
+    call check(same_arrays(one, two), 'refine-all: the same arrays on 2 threads as on 1')
+    calls = 0
+    call lepp_mesh_mark_by(one, count_left_half, c_loc(calls))
+    calls = 0
+    call lepp_mesh_mark_by(two, count_left_half, c_loc(calls))
+    call check(lepp_mesh_num_marked(two) >= 20000, 'at least 20,000 marks')
+    call check(lepp_mesh_num_marked(one) == lepp_mesh_num_marked(two), 'the same marks')
+    call lepp_mesh_refine(one)
+    call lepp_mesh_refine(two)
+    call check(same_arrays(one, two), 'half marked: the same arrays on 2 threads as on 1')
+    call assert_conforming(two)
+    call check(lepp_mesh_num_threads(two) == 2, 'setting kept over refinement')
+    call lepp_mesh_free(one)
+    call lepp_mesh_free(two)
+    call done('threads_on_one_mesh')
+  end subroutine threads_on_one_mesh
 
 end program test_fortran

@@ -23,7 +23,9 @@
 !>   input triangles, lepp_mesh_set_edge_markers_by_vertices and
 !>   lepp_mesh_get_boundary_edges, lepp_mesh_interpolate, exterior holes
 !>   (lepp_mesh_from_pslg's ignore_exterior_holes=), and
-!>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn).
+!>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn),
+!>   and lepp_mesh_set_num_threads / lepp_mesh_num_threads (Lepp-Bisection of
+!>   one mesh on up to n threads, with the same arrays for every n).
 module lepp
   use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_ptr, c_funptr, &
                                          c_null_ptr, c_null_funptr, c_associated, c_loc, c_funloc, c_f_pointer, &
@@ -86,6 +88,9 @@ module lepp
   !> Flags of lepp_mesh_from_pslg_with_flags (the logical arguments
   !> convex_hull= and ignore_exterior_holes= of lepp_mesh_from_pslg).
   integer(c_int32_t), parameter, public :: LEPP_PSLG_CONVEX_HULL = 1, LEPP_PSLG_IGNORE_EXTERIOR_HOLES = 2
+
+  !> Most threads lepp_mesh_set_num_threads accepts (LEPP_MAX_THREADS in lepp.h).
+  integer, parameter, public :: LEPP_MAX_THREADS = 256
 
   !> Kind of lepp indices (int32_t).
   integer, parameter, public :: lepp_index_kind = c_int32_t
@@ -240,6 +245,7 @@ module lepp
   public :: lepp_mesh_set_edge_markers_by_vertices, lepp_mesh_num_boundary_edges, lepp_mesh_get_boundary_edges
   public :: lepp_mesh_interpolate, lepp_mesh_num_exterior_holes, lepp_mesh_get_exterior_holes
   public :: lepp_mesh_refine_quality_by
+  public :: lepp_mesh_set_num_threads, lepp_mesh_num_threads
 
   !> lepp_mesh_interpolate(mesh, values, out, stat): values(nc, nv_before) or
   !> values(nv_before); out allocated to (nc, nv) or (nv).
@@ -489,6 +495,17 @@ module lepp
       type(c_ptr), value :: mesh
       integer(c_int) :: s
     end function c_clear_marks
+    function c_set_num_threads(mesh, n) bind(c, name='lepp_mesh_set_num_threads') result(s)
+      import :: c_ptr, c_int32_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), value :: n
+      integer(c_int) :: s
+    end function c_set_num_threads
+    function c_num_threads(mesh) bind(c, name='lepp_mesh_num_threads') result(n)
+      import :: c_ptr, c_int32_t
+      type(c_ptr), value :: mesh
+      integer(c_int32_t) :: n
+    end function c_num_threads
     function c_refine(mesh, stats) bind(c, name='lepp_mesh_refine') result(s)
       import :: c_ptr, c_int
       type(c_ptr), value :: mesh
@@ -1068,6 +1085,25 @@ contains
     integer, intent(out), optional :: stat
     call finish(c_clear_marks(mesh%ptr), mesh%ptr, stat)
   end subroutine lepp_mesh_clear_marks
+
+  !> Lets Lepp-Bisection (lepp_mesh_refine, lepp_mesh_refine_with_budget) on
+  !> this mesh use up to `n` threads, 1 .. LEPP_MAX_THREADS (1, the default,
+  !> runs on the calling thread only); the arrays are the same for every `n`.
+  !> `n` out of range: LEPP_ERR_INVALID_ARGUMENT, and the setting stays.
+  !> lepp_mesh_clone copies it. Since 0.4.0.
+  subroutine lepp_mesh_set_num_threads(mesh, n, stat)
+    type(lepp_mesh), intent(inout) :: mesh
+    integer, intent(in) :: n
+    integer, intent(out), optional :: stat
+    call finish(c_set_num_threads(mesh%ptr, int(n, c_int32_t)), mesh%ptr, stat)
+  end subroutine lepp_mesh_set_num_threads
+
+  !> The count set by lepp_mesh_set_num_threads (1 by default; 0 for an
+  !> unassociated mesh). Since 0.4.0.
+  integer function lepp_mesh_num_threads(mesh)
+    type(lepp_mesh), intent(in) :: mesh
+    lepp_mesh_num_threads = int(c_num_threads(mesh%ptr))
+  end function lepp_mesh_num_threads
 
   !> Refines the marked triangles. With `stats`, also reports what happened
   !> and the mesh statistics before and after.

@@ -401,7 +401,7 @@ fn cpp_wrapper() {
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 16);
+    assert_passed(&out, 17);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.
@@ -475,6 +475,20 @@ fn fortran_status_codes_match_the_header() {
     let from_f = status_codes(&f, "enumerator ::");
     assert_eq!(from_h.len(), 28, "{from_h:?}");
     assert_eq!(from_h, from_f);
+}
+
+/// lepp.f90's LEPP_MAX_THREADS is lepp.h's.
+#[test]
+fn fortran_max_threads_matches_the_header() {
+    let h = std::fs::read_to_string(root().join("include/lepp.h")).unwrap();
+    let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
+    let from_h = h.lines().find_map(|l| l.strip_prefix("#define LEPP_MAX_THREADS ")).map(str::trim);
+    let from_f = f
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("integer, parameter, public :: LEPP_MAX_THREADS = "))
+        .map(str::trim);
+    assert!(from_h.is_some(), "no #define LEPP_MAX_THREADS in lepp.h");
+    assert_eq!(from_h, from_f, "LEPP_MAX_THREADS in lepp.h and lepp.f90");
 }
 
 /// The cdylib carries a SONAME (set in build.rs), so packagers can version it.

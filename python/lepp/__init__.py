@@ -36,6 +36,7 @@ Coarsening undoes Lepp-Bisection: mark with :meth:`Mesh.mark_coarsen` (or
 from __future__ import annotations
 
 import dataclasses
+import operator
 from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 
 import numpy as np
@@ -45,9 +46,13 @@ from ._lepp import LeppError
 
 __version__ = _lepp.__version__
 
+MAX_THREADS: int = _lepp.MAX_THREADS
+"""Most threads :meth:`Mesh.set_num_threads` accepts (``LEPP_MAX_THREADS`` of the C ABI)."""
+
 __all__ = [
     "Mesh",
     "LeppError",
+    "MAX_THREADS",
     "RefineStats",
     "CoarsenStats",
     "QualityStats",
@@ -440,6 +445,27 @@ class Mesh:
     def marked(self) -> np.ndarray:
         """The pending marks, int32, in the order first marked."""
         return self._m.marked()
+
+    def set_num_threads(self, n: int) -> None:
+        """Lets Lepp-Bisection (:meth:`refine`) on this mesh use up to ``n``
+        threads, 1 to :data:`MAX_THREADS` (1, the default, runs on the
+        calling thread only). The arrays are the same for every ``n``. Any
+        other integer raises :class:`LeppError` and the setting stays; a
+        non-integer raises ``TypeError``. :meth:`copy` keeps the setting.
+        ``mesh.num_threads = n`` does the same."""
+        if isinstance(n, (bool, np.bool_)):
+            raise TypeError(f"the thread count must be an integer, not {type(n).__name__}")
+        self._m.set_num_threads(operator.index(n))
+
+    @property
+    def num_threads(self) -> int:
+        """The threads :meth:`refine` may use (1 by default); settable, as
+        :meth:`set_num_threads`."""
+        return self._m.num_threads()
+
+    @num_threads.setter
+    def num_threads(self, n: int) -> None:
+        self.set_num_threads(n)
 
     def refine(
         self,

@@ -8,6 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+MAX_THREADS: int
 
 ArrayLike = npt.ArrayLike
 FloatArray = npt.NDArray[np.float64]
@@ -140,6 +141,11 @@ class Mesh:
     def clear_marks(self) -> None: ...
     @property
     def marked(self) -> IndexArray: ...
+    def set_num_threads(self, n: int) -> None: ...
+    @property
+    def num_threads(self) -> int: ...
+    @num_threads.setter
+    def num_threads(self, n: int) -> None: ...
     def refine(
         self,
         *,

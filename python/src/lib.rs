@@ -11,6 +11,7 @@
 
 use lepp::budget::Progress;
 use lepp::formats::{self, SvgColour, WriteError};
+use lepp::mesh::MAX_THREADS;
 use lepp::quality::triangle_quality;
 use lepp::{Budget, Mesh, MeshError, Pslg, QualityParams, Region, Stop, Strategy, NONE};
 use numpy::ndarray::{Array1, Array2, ArrayView2};
@@ -352,6 +353,23 @@ impl RawMesh {
         Array1::from_iter(self.mesh.marked().iter().map(|&t| index(t))).into_pyarray(py)
     }
 
+    /// The threads Lepp-Bisection may use, 1 to `MAX_THREADS`; anything
+    /// else (any Python int) is refused with the C ABI's message and the
+    /// setting stays (the core would clamp it).
+    fn set_num_threads(&mut self, n: &Bound<'_, PyAny>) -> PyResult<()> {
+        match n.extract::<i64>() {
+            Ok(k) if (1..=MAX_THREADS as i64).contains(&k) => {
+                self.mesh.set_num_threads(k as usize);
+                Ok(())
+            }
+            _ => Err(err(format!("the thread count must be 1 to {MAX_THREADS}, not {}", n.str()?))),
+        }
+    }
+
+    fn num_threads(&self) -> usize {
+        self.mesh.num_threads()
+    }
+
     /// Lepp-Bisection of the marked triangles without the GIL. Returns the
     /// statistics as a dict, with `seconds`: the refine's own time in Rust.
     #[pyo3(signature = (max_seconds, max_triangles, max_vertices, progress, progress_interval))]
@@ -597,6 +615,7 @@ impl RawMesh {
 fn _lepp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LeppError", m.py().get_type::<LeppError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_THREADS", MAX_THREADS)?;
     m.add_class::<RawMesh>()?;
     Ok(())
 }

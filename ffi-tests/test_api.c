@@ -2,9 +2,10 @@
  * The C API of lepp, exercised from C: creation in both index bases, every
  * kind of bad input with its status and message, failed calls that change
  * nothing, buffer sizes, NULL arguments, marking, refinement with a
- * conformity check written in C, parents, markers, quality, the callback, and
- * the panic boundary, writing files. Built with -std=c11 -Wall -Wextra
- * -Wpedantic -Werror; asserts always fire (NDEBUG is undefined in common.h).
+ * conformity check written in C, parents, markers, quality, the callback, the
+ * panic boundary, writing files, and the thread count. Built with -std=c11
+ * -Wall -Wextra -Wpedantic -Werror; asserts always fire (NDEBUG is undefined
+ * in common.h).
  */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp, rmdir */
 #include <unistd.h>
@@ -1240,6 +1241,69 @@ static void hole_points_outside_the_domain(void) {
     assert_message_has(NULL, "unknown bits 0x4");
 }
 
+/* lepp_mesh_set_num_threads / lepp_mesh_num_threads: 1 by default, 1 ..
+ * LEPP_MAX_THREADS accepted; 0, -1, 257 and the int32_t extremes refused with
+ * LEPP_ERR_INVALID_ARGUMENT and the count in the message, the setting and the
+ * mesh as they were; a NULL handle is LEPP_ERR_NULL_ARGUMENT (before the
+ * count is looked at) with the thread's message, and has 0 threads; a clone
+ * copies the setting. */
+static void thread_count_setting(void) {
+    const int32_t bad[] = {0, -1, LEPP_MAX_THREADS + 1, INT32_MIN, INT32_MAX};
+    LeppMesh *m = grid(4, 1, 1), *c = NULL;
+    const lepp_index_t list[2] = {3, 17};
+    char want[128];
+    Snapshot before, after;
+    size_t k;
+
+    assert(LEPP_MAX_THREADS == 256);
+    assert(lepp_mesh_num_threads(m) == 1);
+    CHECK_OK(lepp_mesh_set_num_threads(m, LEPP_MAX_THREADS));
+    assert(lepp_mesh_num_threads(m) == LEPP_MAX_THREADS);
+    CHECK_OK(lepp_mesh_set_num_threads(m, 1));
+    assert(lepp_mesh_num_threads(m) == 1);
+    CHECK_OK(lepp_mesh_set_num_threads(m, 3));
+    assert(lepp_mesh_num_threads(m) == 3);
+    assert(lepp_mesh_last_error(m, NULL, 0) == 0);
+
+    CHECK_OK(lepp_mesh_mark(m, list, 2));
+    before = snapshot(m);
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        assert(lepp_mesh_set_num_threads(m, bad[k]) == LEPP_ERR_INVALID_ARGUMENT);
+        snprintf(want, sizeof want, "lepp_mesh_set_num_threads: the thread count must be 1 to 256, not %ld",
+                 (long)bad[k]);
+        if (strcmp(last_error(m), want) != 0) fprintf(stderr, "message \"%s\", wanted \"%s\"\n", last_error(m), want);
+        assert(strcmp(last_error(m), want) == 0);
+        assert(lepp_mesh_num_threads(m) == 3);
+        assert_unchanged(m, &before);
+    }
+
+    assert(lepp_mesh_set_num_threads(NULL, 2) == LEPP_ERR_NULL_ARGUMENT);
+    assert(strcmp(last_error(NULL), "lepp_mesh_set_num_threads: mesh is NULL") == 0);
+    assert(lepp_mesh_set_num_threads(NULL, 0) == LEPP_ERR_NULL_ARGUMENT);
+    assert(strcmp(last_error(NULL), "lepp_mesh_set_num_threads: mesh is NULL") == 0);
+    assert(lepp_mesh_num_threads(NULL) == 0);
+
+    /* The clone has the setting, and its own. */
+    CHECK_OK(lepp_mesh_clone(m, &c));
+    assert(lepp_mesh_num_threads(c) == 3);
+    CHECK_OK(lepp_mesh_set_num_threads(c, 1));
+    assert(lepp_mesh_num_threads(c) == 1 && lepp_mesh_num_threads(m) == 3);
+    /* A small call (below the threaded path's threshold) on 3 threads and on
+     * 1: the same mesh, and refining keeps the setting. */
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    CHECK_OK(lepp_mesh_refine(c, NULL));
+    snapshot_free(&before);
+    before = snapshot(c);
+    after = snapshot(m);
+    assert_same(&before, &after);
+    assert(lepp_mesh_num_threads(m) == 3);
+    assert_conforming_unit_square(m);
+    snapshot_free(&before);
+    snapshot_free(&after);
+    lepp_mesh_free(c);
+    lepp_mesh_free(m);
+}
+
 int main(void) {
     RUN(version_and_status_strings);
     RUN(create_zero_based);
@@ -1274,6 +1338,7 @@ int main(void) {
     RUN(interpolate_carries_a_linear_field);
     RUN(read_what_was_written);
     RUN(hole_points_outside_the_domain);
+    RUN(thread_count_setting);
     printf("c: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

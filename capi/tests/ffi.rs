@@ -306,7 +306,7 @@ fn c_api() {
     let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
     let flags = [C_FLAGS, &test_exports("test_api.c")].concat();
     let out = build_and_run(&cc, &flags, &["ffi-tests/test_api.c"], &[], "test_api");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 31 } else { 30 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 32 } else { 31 });
 }
 
 /// Coarsening through the C ABI (ffi-tests/test_coarsen.c).

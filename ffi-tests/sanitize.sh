@@ -5,7 +5,9 @@
 # Helgrind (with the explained suppressions of ffi-tests/helgrind.supp).
 # Links the static library, so what is checked is the very archive users
 # link, plus the test exports (the `test-exports` feature, lepp_debug_panic,
-# for the panic-boundary tests). Exits non-zero on any report.
+# for the panic-boundary tests). Exits non-zero on any report. A race planted
+# in the thread test (-DLEPP_PLANT_RACE) must be reported by ThreadSanitizer
+# and by Helgrind: a detector that stays silent fails the script too.
 #
 #   ffi-tests/sanitize.sh            # debug build of liblepp.a
 #   PROFILE=release ffi-tests/sanitize.sh
@@ -47,6 +49,32 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=87
 export TSAN_OPTIONS=halt_on_error=1:exitcode=88
 
 failures=0
+
+# Runs "$@", which must FAIL with a report matching $2 that names
+# planted_writer (test_threads.c built with -DLEPP_PLANT_RACE): the proof
+# that the race detector is running and watching.
+expect_race() {
+    local name=$1 pattern=$2 status
+    shift 2
+    local start=$SECONDS
+    echo "== $name"
+    if "$@" > "$OUT/$name.log" 2>&1; then
+        echo "FAILED ($name): exit 0, the planted race was not reported:"
+        cat "$OUT/$name.log"
+        failures=$((failures + 1))
+        return
+    else
+        status=$?
+    fi
+    if grep -q "$pattern" "$OUT/$name.log" && grep -q planted_writer "$OUT/$name.log"; then
+        echo "reported, as it must be: $(grep -c "$pattern" "$OUT/$name.log") \"$pattern\" in planted_writer, exit $status ($((SECONDS - start)) s)"
+    else
+        echo "FAILED ($name, exit $status): no \"$pattern\" report in planted_writer:"
+        cat "$OUT/$name.log"
+        failures=$((failures + 1))
+    fi
+}
+
 run() {
     local name=$1
     shift
@@ -82,20 +110,41 @@ if command -v "$CXX" > /dev/null 2>&1; then
 fi
 
 # ThreadSanitizer on the thread test (the C side is instrumented; lepp's
-# Rust code is not, so this checks the documented sharing rules from C).
+# Rust code is not, so this checks the documented sharing rules from C, and
+# sees lepp's own threads only through the pthread calls it intercepts). Then
+# the planted race, which it must report.
 if "$CC" "${CFLAGS[@]}" -fsanitize=thread -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" \
     -o "$OUT/threads-tsan" 2> "$OUT/tsan-build.log"; then
+    "$CC" "${CFLAGS[@]}" -DLEPP_PLANT_RACE -fsanitize=thread -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" \
+        -o "$OUT/plant-tsan"
     run "test_threads (tsan)" "$OUT/threads-tsan"
+    expect_race "planted race (tsan)" "WARNING: ThreadSanitizer: data race" "$OUT/plant-tsan"
 else
-    echo "== test_threads (tsan): SKIPPED, the compiler cannot build with -fsanitize=thread"
+    echo "== test_threads (tsan): SKIPPED, the compiler cannot build with -fsanitize=thread:"
+    cat "$OUT/tsan-build.log"
+    if [ "${LEPP_REQUIRE_ALL:-0}" = 1 ]; then
+        echo "sanitize.sh: LEPP_REQUIRE_ALL=1 and ThreadSanitizer is missing" >&2
+        exit 1
+    fi
 fi
 
 # Valgrind memcheck on uninstrumented builds.
 if command -v valgrind > /dev/null 2>&1; then
+    # The thread test under Valgrind links the release archive (optimised,
+    # with line tables; the same sources and features): its calls of 20,000+
+    # marks are about ten times slower in the debug build, which Valgrind
+    # slows about fifty times more (memcheck near 3 minutes, Helgrind near 2).
+    if [ "$PROFILE" = release ]; then
+        REL_LIB=$LIB
+    else
+        cargo build --lib --release --features lepp-capi/test-exports
+        REL_LIB="$TARGET_DIR/release/liblepp.a"
+    fi
     VG=(valgrind --quiet --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,indirect
         --show-leak-kinds=definite,indirect --track-origins=yes)
     "$CC" "${CFLAGS[@]}" ffi-tests/test_api.c "$LIB" "${LIBS[@]}" -o "$OUT/api"
-    "$CC" "${CFLAGS[@]}" -pthread ffi-tests/test_threads.c "$LIB" "${LIBS[@]}" -o "$OUT/threads"
+    "$CC" "${CFLAGS[@]}" -pthread ffi-tests/test_threads.c "$REL_LIB" "${LIBS[@]}" -o "$OUT/threads"
+    "$CC" "${CFLAGS[@]}" -DLEPP_PLANT_RACE -pthread ffi-tests/test_threads.c "$REL_LIB" "${LIBS[@]}" -o "$OUT/plant"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_pslg.c "$LIB" "${LIBS[@]}" -o "$OUT/pslg"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_hostile.c "$LIB" "${LIBS[@]}" -o "$OUT/hostile"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_budget.c "$LIB" "${LIBS[@]}" -o "$OUT/budget"
@@ -115,6 +164,7 @@ if command -v valgrind > /dev/null 2>&1; then
     # what it suppresses and why.
     HG=(valgrind --quiet --tool=helgrind --error-exitcode=1 --suppressions=ffi-tests/helgrind.supp)
     run "test_threads (helgrind)" "${HG[@]}" "$OUT/threads"
+    expect_race "planted race (helgrind)" "Possible data race" "${HG[@]}" "$OUT/plant"
 else
     echo "**********************************************************************"
     echo "SKIPPED: valgrind not found (Debian: apt-get install -y valgrind)"

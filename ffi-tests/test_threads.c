@@ -18,9 +18,19 @@
  *    status, message and untouched handle are checked. Every thread's
  *    result is hashed (FNV-1a over the bytes of every array, indices made
  *    0-based) and must equal the single-threaded run's hash, bit for bit.
- * 2. READERS threads reading one shared handle at once (const functions
- *    only, failing ones included: they record a message on the handle),
- *    against a snapshot taken before.
+ * 2. WORKERS threads at once, each refining a handle of its own with 2 lepp
+ *    threads (lepp_mesh_set_num_threads) in calls of more than 20,000 marks,
+ *    which take lepp's threaded path (from 16,384 marks on): every array
+ *    after each call must hash as with 1 lepp thread (big_loop below).
+ * 3. READERS threads reading one shared handle at once (successful const
+ *    calls), against a snapshot taken before; then READERS threads making
+ *    failing const calls on it (they record a message on the handle; not
+ *    under TSan, see main).
+ *
+ * Built with -DLEPP_PLANT_RACE, the program instead has two threads write one
+ * C variable without synchronisation (plant_race below): sanitize.sh requires
+ * ThreadSanitizer and Helgrind to report that race, which shows that they are
+ * running and watching this program.
  *
  * Messages are read into stack buffers here: common.h's last_error() uses a
  * static buffer and is not for threads.
@@ -392,6 +402,71 @@ static void *worker(void *arg) {
     return NULL;
 }
 
+/* ---- Lepp's own threads, in every host thread at once ---------------------- */
+
+/*
+ * Each run clones a shared jittered BIG_N x BIG_N grid (21,632 triangles,
+ * base 0 or 1), sets `lepp_threads` lepp threads on its handle and refines
+ * twice: everything (21,632 marks: a call that takes lepp's threaded path,
+ * which starts at 16,384 marks), then, on a clone of the result (which keeps
+ * the setting), the worst BIG_PERCENT % of the 43,264 triangles by the
+ * estimator (21,632 marks again, graded along the front, so Lepps run across
+ * whatever blocks lepp cuts the plane into). Every array after each call and
+ * the counts of each call are hashed. Kept lean for Helgrind: no statistics
+ * (they measure the whole mesh twice per call), and conformity is checked in
+ * the serial run only (the others must hash alike).
+ */
+#define BIG_N 104
+#define BIG_PERCENT 50
+
+typedef struct {
+    const LeppMesh *grid; /* shared, only cloned */
+    int id, lepp_threads, conformity;
+    uint64_t hash;
+    size_t marks[2], nt;
+    int ok;
+} Big;
+
+static void big_refine(LeppMesh *m, Big *run, int step, uint64_t *h) {
+    size_t nv = lepp_mesh_num_vertices(m), nt = lepp_mesh_num_triangles(m), counts[3];
+    run->marks[step] = lepp_mesh_num_marked(m);
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    if (lepp_mesh_num_marked(m) != 0 || lepp_mesh_num_threads(m) != run->lepp_threads) run->ok = 0;
+    counts[0] = run->marks[step];
+    counts[1] = lepp_mesh_num_triangles(m) - nt;
+    counts[2] = lepp_mesh_num_vertices(m) - nv;
+    fnv(h, counts, sizeof counts);
+    fnv_mesh(h, m);
+}
+
+static void big_loop(Big *run) {
+    LeppMesh *m = NULL, *c = NULL;
+    uint64_t h = FNV_OFFSET;
+    run->ok = 1;
+    CHECK_OK(lepp_mesh_clone(run->grid, &m));
+    if (lepp_mesh_num_threads(m) != 1) run->ok = 0;
+    CHECK_OK(lepp_mesh_set_num_threads(m, run->lepp_threads));
+
+    CHECK_OK(lepp_mesh_mark_all(m));
+    big_refine(m, run, 0, &h);
+
+    CHECK_OK(lepp_mesh_clone(m, &c));
+    lepp_mesh_free(m);
+    if (lepp_mesh_num_threads(c) != run->lepp_threads) run->ok = 0;
+    mark_worst(c, BIG_PERCENT);
+    big_refine(c, run, 1, &h);
+
+    if (run->conformity) assert_conforming_unit_square(c);
+    run->hash = h;
+    run->nt = lepp_mesh_num_triangles(c);
+    lepp_mesh_free(c);
+}
+
+static void *big_worker(void *arg) {
+    big_loop((Big *)arg);
+    return NULL;
+}
+
 /* ---- Readers of one handle ---------------------------------------------- */
 
 typedef struct {
@@ -478,7 +553,40 @@ static void run_readers(const LeppMesh *shared, const Snapshot *expected, void *
     assert_unchanged(shared, expected);
 }
 
-int main(void) {
+#ifdef LEPP_PLANT_RACE
+/*
+ * A race on purpose: both threads increment `planted` with no lock, no
+ * atomic, no join in between. Both detectors must report it (in
+ * planted_writer), or sanitize.sh fails. The handle each thread clones is
+ * only there so that the race happens among lepp calls.
+ */
+static volatile long planted = 0;
+
+static void *planted_writer(void *arg) {
+    LeppMesh *copy = NULL;
+    int k;
+    CHECK_OK(lepp_mesh_clone((const LeppMesh *)arg, &copy));
+    for (k = 0; k < 1000; k++) planted = planted + 1;
+    lepp_mesh_free(copy);
+    return NULL;
+}
+
+static int plant_race(void) {
+    pthread_t a, b;
+    LeppMesh *m = grid(4, 0, 1);
+    assert(pthread_create(&a, NULL, planted_writer, m) == 0);
+    assert(pthread_create(&b, NULL, planted_writer, m) == 0);
+    assert(pthread_join(a, NULL) == 0);
+    assert(pthread_join(b, NULL) == 0);
+    lepp_mesh_free(m);
+    /* Exit 0 of its own: a detector that saw nothing lets it pass, and
+     * sanitize.sh then fails. */
+    printf("c threads: planted race run (planted = %ld); a race detector must have reported it\n", planted);
+    return 0;
+}
+#endif
+
+static int run_tests(void) {
     pthread_t threads[WORKERS];
     Run runs[WORKERS], reference;
     LeppMesh *shared = grid(12, 0, 1);
@@ -509,6 +617,41 @@ int main(void) {
            WORKERS, ROUNDS, reference.nt, (unsigned long long)reference.hash);
     tests_passed++;
 
+    {
+        pthread_t big_threads[WORKERS];
+        Big big[WORKERS], serial;
+        LeppMesh *grids[2];
+        grids[0] = grid(BIG_N, 0, 1);
+        grids[1] = grid(BIG_N, 1, 1);
+        memset(&serial, 0, sizeof serial);
+        serial.grid = grids[0];
+        serial.lepp_threads = 1;
+        serial.conformity = 1;
+        big_loop(&serial);
+        assert(serial.ok && serial.marks[0] >= 20000 && serial.marks[1] >= 20000);
+        for (i = 0; i < WORKERS; i++) {
+            memset(&big[i], 0, sizeof big[i]);
+            big[i].grid = grids[i % 2];
+            big[i].id = i + 1;
+            big[i].lepp_threads = 2;
+            assert(pthread_create(&big_threads[i], NULL, big_worker, &big[i]) == 0);
+        }
+        for (i = 0; i < WORKERS; i++) assert(pthread_join(big_threads[i], NULL) == 0);
+        for (i = 0; i < WORKERS; i++) {
+            if (!big[i].ok || big[i].hash != serial.hash)
+                fprintf(stderr, "thread %d (base %d, %d lepp threads): ok %d, hash %016llx, serial %016llx\n",
+                        big[i].id, i % 2, big[i].lepp_threads, big[i].ok, (unsigned long long)big[i].hash,
+                        (unsigned long long)serial.hash);
+            assert(big[i].ok && big[i].hash == serial.hash && big[i].nt == serial.nt);
+        }
+        lepp_mesh_free(grids[0]);
+        lepp_mesh_free(grids[1]);
+        printf("ok %d threads, each refining its own handle on 2 lepp threads (bases 0 and 1; calls of %zu and %zu "
+               "marks; %zu triangles, hash %016llx equal to 1 lepp thread's)\n",
+               WORKERS, serial.marks[0], serial.marks[1], serial.nt, (unsigned long long)serial.hash);
+        tests_passed++;
+    }
+
     CHECK_OK(lepp_mesh_mark_all(shared));
     CHECK_OK(lepp_mesh_refine(shared, NULL));
     expected = snapshot(shared);
@@ -533,4 +676,13 @@ int main(void) {
 
     printf("c threads: %d passed, 0 failed\n", tests_passed);
     return 0;
+}
+
+int main(void) {
+#ifdef LEPP_PLANT_RACE
+    (void)run_tests; /* the planted race only */
+    return plant_race();
+#else
+    return run_tests();
+#endif
 }

@@ -350,9 +350,6 @@ fn c_example_refine_front() {
     assert!(out.lines().count() > 10, "{out}");
 }
 
-/// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
-/// the single-threaded run), 4 threads reading one handle, 4 threads making
-/// failing const calls on one handle. -O1: the estimator is the test's own C.
 /// The moving front of examples-c/moving_front.c: refine ahead, coarsen
 /// behind, a linear field exact both ways, the mesh size bounded.
 #[test]
@@ -363,11 +360,16 @@ fn c_example_moving_front() {
     assert_eq!(out.lines().count(), 202, "{out}");
 }
 
+/// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
+/// the single-threaded run); 8 threads, each refining a handle of its own on
+/// 2 lepp threads in calls of 21,632 marks (bit-equal to 1 lepp thread); 4
+/// threads reading one handle, 4 threads making failing const calls on one
+/// handle. -O1: the estimator is the test's own C.
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread", "-O1"], "test_threads");
-    assert_passed(&out, 3);
+    assert_passed(&out, 4);
 }
 
 /// Hostile input through the C ABI (ffi-tests/test_hostile.c): one `CASE`

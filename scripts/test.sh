@@ -21,6 +21,14 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo build --release --features lepp-capi/test-exports
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
+# The refinement tests again on 2 threads (src/generate.rs's meshes read
+# these variables): the golden hashes at the default block threshold (the
+# arrays of 1 thread), the rest in blocks from the first mark, so that small
+# meshes cross many block borders (about 20 s).
+LEPP_TEST_THREADS=2 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release -p lepp --test golden
+LEPP_TEST_THREADS=2 LEPP_TEST_BLOCK_MIN_MARKS=1 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release -p lepp \
+  --test bisection --test budget --test coarsening --test determinism --test lepp_delaunay --test partition \
+  --test hostile_input --test scale
 # What `make install` gives a user, from the outside: a CMake, a pkg-config
 # and a Fortran project over a temporary prefix, two Rust static libraries in
 # one program, a plugin .so (default features, in target/release; about 10 s

@@ -17,6 +17,10 @@
 //!        a---m---b     (c, a, m)a---m---b (c, m, b)
 //! ```
 
+mod blocks;
+
+pub(crate) use blocks::BLOCK_MIN_MARKS;
+
 use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::geometry;
 use crate::geometry::EDGE_CORNERS;
@@ -119,11 +123,48 @@ impl Mesh {
     /// [`Mesh::refine`] within a budget. When a limit stops it, the mesh is
     /// conforming (it stops between two terminal bisections), the marks not
     /// yet refined stay pending, and `stop` says which limit it was.
+    ///
+    /// From 16384 marks on, the call runs in blocks of
+    /// the plane, on the threads [`Mesh::set_num_threads`] allows: the same
+    /// mesh, numbered block by block, and the same arrays for every thread
+    /// count. With threads, the progress callback is called on the calling
+    /// thread, every `progress_interval` of its own insertions (the counts
+    /// it is told are the mesh's at the start plus the insertions of that
+    /// thread's blocks); the time limit is checked on every thread.
     pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
         let marks = self.take_sorted_marks();
         let mut watch = Watch::new(budget);
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
+        // Blocks when the call is large and its budget is not expected to
+        // bind: a tight size limit is spent best (and stops exactly) serially.
+        let (room, _) = watch.headroom(self);
+        let stats = if marks.len() >= self.block_min_marks && room >= self.estimated_growth(marks.len()) {
+            self.refine_in_blocks(&marks, &mut watch)
+        } else {
+            self.refine_serially(&marks, &mut watch)
+        };
+        self.reset_coarsen_maps();
+        stats
+    }
+
+    /// [`Mesh::refine`] as one serial loop over the targets, however many:
+    /// the reference the blocks of a large call are checked against (the
+    /// same mesh, numbered in another order).
+    #[cfg(any(test, feature = "fixtures"))]
+    pub fn refine_serial_reference(&mut self) -> RefineStats {
+        let marks = self.take_sorted_marks();
+        let mut budget = Budget::default();
+        let mut watch = Watch::new(&mut budget);
+        self.start_refinement();
+        self.reserve_for(marks.len(), &watch);
+        let stats = self.refine_serially(&marks, &mut watch);
+        self.reset_coarsen_maps();
+        stats
+    }
+
+    /// Algorithm 3.3 for each of `marks` in turn, on the caller's thread.
+    fn refine_serially(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
         let mut run = Run { targets: marks.len(), ..Run::default() };
         let mut stats = RefineStats { targets: marks.len(), ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
@@ -133,7 +174,7 @@ impl Mesh {
             }
             run.processed += 1;
             run.lepp_star = 0;
-            if let Err(stop) = self.refine_target(t, &mut run, &mut watch) {
+            if let Err(stop) = self.refine_target(t, &mut run, watch) {
                 stats.stop = stop;
                 let left = marks[k..].iter().copied().filter(|&u| self.is_marked(u)).collect();
                 self.restore_marks(left);
@@ -146,7 +187,6 @@ impl Mesh {
         stats.bisections = self.num_triangles() - self.previous_num_triangles();
         stats.new_vertices = self.num_vertices() - self.previous_num_vertices();
         stats.max_lepp_length = run.max_depth;
-        self.reset_coarsen_maps();
         if stats.processed > 0 {
             stats.avg_lepp_star = lepp_star_total as f64 / stats.processed as f64;
         }
@@ -208,12 +248,18 @@ impl Mesh {
     /// about 3 for sparse marks (far apart, sharing no Lepp) to 1.4 when all
     /// are marked; half as many new vertices (docs/design-measurements.md).
     pub(crate) fn reserve_for(&mut self, targets: usize, watch: &Watch) {
-        let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
-        let tris = (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize;
+        let tris = self.estimated_growth(targets);
         // Never past the budget's limits: memory stays bounded by the budget.
         let (room_t, room_v) = watch.headroom(self);
         let (tris, verts) = (tris.min(room_t), tris.div_ceil(2).min(room_v));
         self.reserve_exact(tris, verts);
+    }
+
+    /// About how many triangles refining `targets` marks makes (see
+    /// [`Mesh::reserve_for`]).
+    fn estimated_growth(&self, targets: usize) -> usize {
+        let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
+        (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.

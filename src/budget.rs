@@ -136,6 +136,16 @@ impl<'b, 'a> Watch<'b, 'a> {
         (t.min(v.saturating_mul(2)), v.min(t))
     }
 
+    /// When the time limit passes, if there is one.
+    pub(crate) fn deadline(&self) -> Option<Instant> {
+        self.budget.time_limit.and_then(|limit| self.start.checked_add(limit))
+    }
+
+    /// Insertions between two readings of the clock.
+    pub(crate) fn interval(&self) -> usize {
+        interval(self.budget)
+    }
+
     /// One insertion: every `progress_interval` of them, reads the clock and
     /// asks the callback.
     #[inline]

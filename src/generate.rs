@@ -55,6 +55,21 @@ impl Rng {
     }
 }
 
+/// The mesh with the thread count and block threshold the environment asks
+/// for (`LEPP_TEST_THREADS`, `LEPP_TEST_BLOCK_MIN_MARKS`): scripts/test.sh
+/// runs the refinement tests a second time on threads, in blocks from the
+/// first mark, through the meshes made here.
+fn as_tests_ask(mut m: Mesh) -> Mesh {
+    let var = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<usize>().ok());
+    if let Some(n) = var("LEPP_TEST_THREADS") {
+        m.set_num_threads(n);
+    }
+    if let Some(n) = var("LEPP_TEST_BLOCK_MIN_MARKS") {
+        m.set_block_min_marks(n);
+    }
+    m
+}
+
 /// The Delaunay triangulation of `points` (spade), as a lepp mesh. Duplicate
 /// points are merged by spade; the mesh keeps spade's vertex order.
 pub fn delaunay(points: &[[f64; 2]]) -> Mesh {
@@ -63,7 +78,7 @@ pub fn delaunay(points: &[[f64; 2]]) -> Mesh {
         DelaunayTriangulation::bulk_load(pts).expect("generated points are finite and in range");
     let vertices: Vec<[f64; 2]> = dt.vertices().map(|v| [v.position().x, v.position().y]).collect();
     let triangles: Vec<[u32; 3]> = dt.inner_faces().map(|f| f.vertices().map(|v| v.fix().index() as u32)).collect();
-    Mesh::from_triangles(vertices, &triangles).expect("a Delaunay triangulation is a valid mesh")
+    as_tests_ask(Mesh::from_triangles(vertices, &triangles).expect("a Delaunay triangulation is a valid mesh"))
 }
 
 /// Delaunay mesh of `n` uniform random points in the unit square plus its
@@ -120,7 +135,7 @@ pub fn right_isosceles_grid(n: usize) -> Mesh {
             }
         }
     }
-    Mesh::from_triangles(v, &t).expect("grid is valid")
+    as_tests_ask(Mesh::from_triangles(v, &t).expect("grid is valid"))
 }
 
 /// Equilateral triangles on a triangular lattice with `n` rows (all three
@@ -141,7 +156,7 @@ pub fn equilateral_lattice(n: usize) -> Mesh {
             t.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
         }
     }
-    Mesh::from_triangles(v, &t).expect("lattice is valid")
+    as_tests_ask(Mesh::from_triangles(v, &t).expect("lattice is valid"))
 }
 
 /// A mesh covered by a single Lepp (thesis Fig. 4.34–4.35): a fan of
@@ -159,7 +174,7 @@ pub fn single_lepp_fan(degrees: f64, count: usize, growth: f64) -> Mesh {
         r *= growth;
     }
     let t: Vec<[u32; 3]> = (0..count as u32).map(|k| [0, k + 1, k + 2]).collect();
-    Mesh::from_triangles(v, &t).expect("fan is valid")
+    as_tests_ask(Mesh::from_triangles(v, &t).expect("fan is valid"))
 }
 
 /// A strip of needle triangles (smallest angles near zero): points on two
@@ -176,7 +191,7 @@ pub fn sliver_strip(n: usize, height: f64) -> Mesh {
         t.push([a, b, c]);
         t.push([b, d, c]);
     }
-    Mesh::from_triangles(v, &t).expect("strip is valid")
+    as_tests_ask(Mesh::from_triangles(v, &t).expect("strip is valid"))
 }
 
 /// Appends a closed polygon (counter-clockwise or not) to `p` as points and

@@ -82,6 +82,7 @@ impl Mesh {
             new_vertex_parents: Vec::new(),
             region_area: Vec::new(),
             threads: 1,
+            block_min_marks: crate::bisection::BLOCK_MIN_MARKS,
         }
     }
 

@@ -106,6 +106,17 @@ impl History {
         self.births.push(Birth { stamp: self.clock, tri });
     }
 
+    /// Room on the clock for `n` births in a row (renumbering it first if
+    /// it would run out): returns the clock before them and moves it past.
+    pub(in crate::mesh) fn clock_for(&mut self, n: usize) -> u32 {
+        if ((u32::MAX - self.clock) as usize) < n {
+            self.renumber_clock();
+        }
+        let before = self.clock;
+        self.clock += n as u32;
+        before
+    }
+
     #[cold]
     fn renumber_clock(&mut self) {
         let mut order: Vec<u32> = (0..self.births.len() as u32).collect();

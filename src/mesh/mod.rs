@@ -14,6 +14,7 @@
 //! index for one child and appends the other, so the triangles of the previous
 //! mesh keep their indices and parents are cheap to record.
 
+mod blocks;
 mod build;
 mod history;
 mod markers;
@@ -24,6 +25,7 @@ mod verify;
 
 use crate::geometry::EDGE_CORNERS;
 
+pub(crate) use blocks::{Block, BlockOutput, Plan};
 pub(crate) use build::check_vertices;
 pub use history::CoarsenMaps;
 use history::History;
@@ -135,6 +137,9 @@ pub struct Mesh {
     pub(in crate::mesh) coarsened: CoarsenMaps,
     /// Threads a refine call may use ([`Mesh::set_num_threads`]).
     pub(in crate::mesh) threads: usize,
+    /// Marks from which a refine call runs in blocks (a constant but for
+    /// tests, which run small meshes in blocks too).
+    pub(crate) block_min_marks: usize,
 }
 
 impl Mesh {
@@ -198,6 +203,14 @@ impl Mesh {
     #[inline]
     pub fn num_threads(&self) -> usize {
         self.threads
+    }
+
+    /// Lets refine calls of this mesh run in blocks from `n` marks on
+    /// instead of the library's constant: for tests, which check the blocks
+    /// on small meshes too (a call's arrays depend on it).
+    #[cfg(any(test, feature = "fixtures"))]
+    pub fn set_block_min_marks(&mut self, n: usize) {
+        self.block_min_marks = n.max(1);
     }
 
     /// The area bound of region `id` for quality refinement, if any.

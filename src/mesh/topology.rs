@@ -66,6 +66,10 @@ pub(crate) trait Records {
     fn append_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32;
     /// Vertex `v` (if it has a history record) left its triangle for `t`.
     fn birth_moved(&mut self, v: u32, t: u32);
+    /// A split wrote new indices into `t`'s record (a block keeps a list of
+    /// them to rewrite at its join).
+    #[inline]
+    fn relinked(&mut self, _t: u32) {}
     /// The triangle of the previous mesh that contains `t`.
     fn parent(&self, t: u32) -> u32;
     /// Triangle and vertex counts of the previous mesh.
@@ -280,9 +284,11 @@ fn split_edge<R: Records + ?Sized, const E: usize>(
     );
     // b left t for t2.
     r.birth_moved(b, t2);
+    r.relinked(t);
     if n_bc != NONE {
         let j = shared_edge(r, n_bc, t);
         r.tri_mut(n_bc).n[j] = t2;
+        r.relinked(n_bc);
     }
     (t2, usize::from(first))
 }

@@ -5,7 +5,7 @@
 //! ```text
 //! lepp-report paper bisection [--quick]    Tables 4.4, 4.5, §4.8.1, Fig. 4.36
 //! lepp-report paper delaunay               §5.7.4, Figs. 5.40, 5.41
-//! lepp-report bench bisection [--input DIR] [--json FILE] [--skip-d]
+//! lepp-report bench bisection [--input DIR] [--json FILE] [--skip-d] [--threads N[,M...]] [--reps R]
 //! lepp-report bench delaunay --input DIR [--json FILE] [--only NAME] [--strategy S] [--out FILE]
 //! ```
 
@@ -30,13 +30,18 @@ usage:
       Ruppert's grading test against the thesis's hand-made count (and Triangle
       and CGAL when bench/meshing/run.sh has built them), and θ = 30-34° on
       key and guitar inputs per point selection (Figs. 5.40, 5.41).
-  lepp-report bench bisection [--input DIR] [--json FILE] [--skip-d]
+  lepp-report bench bisection [--input DIR] [--json FILE] [--skip-d] [--threads N[,M...]] [--reps R]
       Time the refine call on the peer benchmark's workloads (a)-(d).
       --input DIR  read mesh_250k.bin, mesh_10k.bin, mesh_2k.bin, marks_b.bin
                    (written by bench/refinement/run.sh); default: build the same
                    kind of meshes (jittered grids) in code
-      --json FILE  also write one JSON object per workload to FILE
+      --json FILE  also write one JSON object per workload and thread count to FILE
       --skip-d     skip workload (d)
+      --threads N  set_num_threads(N) on every mesh before its refine calls
+                   (default 1); a list such as 1,2 times each workload at every
+                   count, the counts taking turns run by run
+      --reps R     fresh runs per workload and thread count, median reported
+                   (default 3; (d) runs once)
   lepp-report bench delaunay --input DIR [--json FILE] [--only NAME] [--strategy S] [--out FILE]
       Lepp-Delaunay on the peer meshing benchmark's workloads (bench/meshing/run.sh).
       --input DIR   the harness's inputs/ (Triangle .poly files)

@@ -193,7 +193,7 @@ impl Row {
         };
         format!(
             "{{\"peer\": \"lepp\", \"workload\": \"{}\", \"threads\": {}, \"tri_in\": {}, \"tri_out\": {}, \"verts_out\": {}, \
-             \"marked\": {}, \"time_s\": {:.6}, \"ns_per_new_tri\": {:.1}, \"min_angle\": {:.4}, \"mean_min_angle\": {:.4}, \
+             \"marked\": {}, \"time_s\": {:.9}, \"ns_per_new_tri\": {:.1}, \"min_angle\": {:.4}, \"mean_min_angle\": {:.4}, \
              \"reps\": {}, \"output_hash\": \"{:016x}\", \"output_stable\": {}{peak}}}",
             self.workload,
             self.threads,

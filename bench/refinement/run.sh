@@ -18,7 +18,11 @@
 #   SKIP_INSTALL=1         don't install; use the venvs already in target/peer-bench/refinement/venvs
 #   SKIP_PEERS=1           reuse the peers' existing out/*.json (no peer run)
 #   SKIP_LEPP=1            don't build/run lepp; compare against an existing target/peer-bench/lepp.json
-#   STRICT=1               exit 1 if the 10x-vs-MFEM target FAILs (default: report only)
+#   LEPP_THREADS="1 2"     thread counts lepp is timed at, in one process, taking turns run by run
+#                          (default "1 2"; "1" alone: the speed-up target is not judged)
+#   LEPP_REPS=R            fresh runs per lepp workload and thread count, median reported (default 3)
+#   STRICT=1               exit 1 unless the targets PASS: 2 threads >= 1.7x 1 thread on a and b,
+#                          >= 10x MFEM per new triangle at 2 threads on a and b (default: report only)
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -35,6 +39,7 @@ WORK="$PB/refinement"
 INPUTS="$PB/inputs"
 LEPP_JSON="$PB/lepp.json"
 PEERS="${PEERS:-mfem skfem}"
+LEPP_THREADS="${LEPP_THREADS:-1 2}"
 QUICK="${QUICK:-0}"
 SMOKE="${SMOKE:-0}"
 if [ "$QUICK" = 1 ]; then SEL=abc; else SEL=abcd; fi
@@ -133,7 +138,9 @@ if [ "${SKIP_LEPP:-0}" = 1 ]; then
   log "lepp: skipped (SKIP_LEPP=1), using existing $LEPP_JSON"
 else
   rm -f "$LEPP_JSON"
-  LEPP_ARGS=(bench bisection --input "$INPUTS" --json "$LEPP_JSON")
+  # all thread counts in one process: their runs alternate, so noise hits them alike
+  LEPP_ARGS=(bench bisection --input "$INPUTS" --json "$LEPP_JSON" --threads "$(echo $LEPP_THREADS | tr ' ' ',')")
+  [ -n "${LEPP_REPS:-}" ] && LEPP_ARGS+=(--reps "$LEPP_REPS")
   [ "$QUICK" = 1 ] && LEPP_ARGS+=(--skip-d)
   log "cargo build --release --features fixtures --bin lepp-report"
   if cargo build --release --features fixtures --bin lepp-report; then

@@ -17,7 +17,7 @@ is used.
 lepp.json: one JSON object per line with keys workload ("a_global", "b_random10",
 "c_point", "d_random_rounds"), tri_in, tri_out, verts_out, time_s,
 ns_per_new_tri, min_angle, mean_min_angle and optionally threads (1 when absent),
-output_hash, output_stable, peak_bytes, peak_bytes_per_tri
+time_s_all, output_hash, output_stable, peak_bytes, peak_bytes_per_tri
 (a JSON list of such objects or {"rows": [...]} is accepted too). Rows of
 several files are merged; a (workload, threads) pair seen twice keeps the last.
 
@@ -291,6 +291,14 @@ def main():
             if extra:
                 line += f"; against {thr(t0)}: " + ", ".join(extra)
             w(line)
+        spread = []
+        for lw in TARGET_WORKLOADS:
+            parts = [f"{thr(t)} {min(r['time_s_all']) * 1e3:.3g}–{max(r['time_s_all']) * 1e3:.3g} ms"
+                     for t, r in sorted(lrows[lw].items()) if r.get("time_s_all")]
+            if parts:
+                spread.append(f"{lw} " + ", ".join(parts))
+        if spread:
+            w("- lepp's fresh runs, fastest–slowest (the median is reported): " + "; ".join(spread))
         if any(r.get("peak_bytes_per_tri") is not None for by_t in lrows.values() for r in by_t.values()):
             w("\nBudget: 64 B per output triangle + 24 B per output vertex (plus a per-thread constant "
               "with threads).\n")
@@ -320,7 +328,8 @@ def main():
                 continue
             cells = ["**lepp**", "Lepp-bisection" + (f", {thr(t)}" if multi else ""), "—",
                      fint(lr["tri_in"]), fint(lr["tri_out"]), fint(lr.get("verts_out")),
-                     fnum(lr.get("time_s"), ".4g"), fnum(lepp_ns(lr), ".0f"),
+                     fnum(lr.get("time_s"), ".4g") + (f" ({len(lr['time_s_all'])})" if lr.get("time_s_all") else ""),
+                     fnum(lepp_ns(lr), ".0f"),
                      fnum(lr.get("mean_min_angle"), ".2f"), fnum(lr.get("min_angle"), ".2f")]
             if has_pb:
                 cells.append(fnum(lr.get("peak_bytes_per_tri"), ".0f"))

@@ -160,6 +160,8 @@ struct Row {
     verts_out: usize,
     marked: usize,
     time_s: f64,
+    /// Every repetition's time, in the order run.
+    times: Vec<f64>,
     min_angle: f64,
     mean_min_angle: f64,
     reps: usize,
@@ -194,7 +196,7 @@ impl Row {
         format!(
             "{{\"peer\": \"lepp\", \"workload\": \"{}\", \"threads\": {}, \"tri_in\": {}, \"tri_out\": {}, \"verts_out\": {}, \
              \"marked\": {}, \"time_s\": {:.9}, \"ns_per_new_tri\": {:.1}, \"min_angle\": {:.4}, \"mean_min_angle\": {:.4}, \
-             \"reps\": {}, \"output_hash\": \"{:016x}\", \"output_stable\": {}{peak}}}",
+             \"reps\": {}, \"time_s_all\": [{}], \"output_hash\": \"{:016x}\", \"output_stable\": {}{peak}}}",
             self.workload,
             self.threads,
             self.tri_in,
@@ -206,6 +208,7 @@ impl Row {
             self.min_angle,
             self.mean_min_angle,
             self.reps,
+            self.times.iter().map(|t| format!("{t:.9}")).collect::<Vec<_>>().join(", "),
             self.hash,
             self.stable
         )
@@ -285,6 +288,7 @@ fn interleaved(
                     verts_out: m.num_vertices(),
                     marked,
                     time_s: 0.0,
+                    times: Vec::new(),
                     min_angle: q.min_angle.min,
                     mean_min_angle: q.min_angle.mean,
                     reps,
@@ -300,7 +304,8 @@ fn interleaved(
     let mut out = Vec::new();
     for ((row, times), hashes) in rows.into_iter().zip(times).zip(hashes) {
         let mut row = row.expect("the last repetition ran at every thread count");
-        row.time_s = median(times);
+        row.time_s = median(times.clone());
+        row.times = times;
         row.hash = hashes[0];
         row.stable = hashes.iter().all(|&h| h == hashes[0]);
         out.push(row);

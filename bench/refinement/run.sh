@@ -20,8 +20,9 @@
 #   SKIP_LEPP=1            don't build/run lepp; compare against an existing target/peer-bench/lepp.json
 #   LEPP_THREADS="1 2"     thread counts lepp is timed at, in one process, taking turns run by run
 #                          (default "1 2"; "1" alone: the speed-up target is not judged)
-#   LEPP_REPS=R            fresh runs per lepp workload and thread count, median reported (default 7:
-#                          ~1 s in all; at 3 the median of a 1.0x speed-up came out 0.73x-1.31x on a busy VM)
+#   LEPP_REPS=R            fresh runs per lepp workload and thread count, median reported (default 11,
+#                          lepp's whole run ~5 s; on a busy VM the median of a 1.0x speed-up came out
+#                          0.73x-1.31x at 3 runs, 0.86x-1.05x at 7, 0.90x-1.02x at 21)
 #   STRICT=1               exit 1 unless the targets PASS: 2 threads >= 1.7x 1 thread on a and b,
 #                          >= 10x MFEM per new triangle at 2 threads on a and b (default: report only)
 set -euo pipefail
@@ -141,7 +142,7 @@ else
   rm -f "$LEPP_JSON"
   # all thread counts in one process: their runs alternate, so noise hits them alike
   LEPP_ARGS=(bench bisection --input "$INPUTS" --json "$LEPP_JSON" --threads "$(echo $LEPP_THREADS | tr ' ' ',')")
-  LEPP_ARGS+=(--reps "${LEPP_REPS:-7}")
+  LEPP_ARGS+=(--reps "${LEPP_REPS:-11}")
   [ "$QUICK" = 1 ] && LEPP_ARGS+=(--skip-d)
   log "cargo build --release --features fixtures --bin lepp-report"
   if cargo build --release --features fixtures --bin lepp-report; then

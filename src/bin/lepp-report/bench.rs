@@ -38,7 +38,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     rows.extend(workload_once("b_random10", &inputs.m250k, &inputs.marks_b, &threads, reps));
     rows.extend(workload_point(&inputs.m2k, &threads, reps));
     if !skip_d {
-        rows.extend(workload_rounds(&inputs.m10k, &threads));
+        rows.extend(workload_rounds(&inputs.m10k, &threads, reps));
     }
     for r in rows.iter_mut().filter(|r| r.workload == "a_global" || r.workload == "b_random10") {
         r.peak = measure_peak(&r.workload[..1], input, r.threads);
@@ -352,9 +352,11 @@ fn workload_point(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
     })
 }
 
-/// (d): 10 rounds of marking 10 % random triangles of the current mesh; once.
-fn workload_rounds(input: &Mesh, threads: &[usize]) -> Vec<Row> {
-    interleaved("d_random_rounds", input, threads, 1, |m| {
+/// (d): 10 rounds of marking 10 % random triangles of the current mesh;
+/// time = sum of the 10 calls; median of `reps` (one run per thread count
+/// would give the first count the cold pages: 45 ms against 23 at 1, 2).
+fn workload_rounds(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
+    interleaved("d_random_rounds", input, threads, reps, |m| {
         let mut total = 0.0;
         let mut marked = 0;
         for r in 0..10u64 {
@@ -425,7 +427,7 @@ fn thread_words(threads: &[usize]) -> String {
 fn print_table(rows: &[Row], threads: &[usize], source: &str, reps: usize) {
     let turns = if threads.len() > 1 { ", taking turns" } else { "" };
     println!("# lepp bench bisection — refine call only, {}{turns}\n", thread_words(threads));
-    println!("Input: {source}. Time: median of {reps} fresh runs ((d): one run).\n");
+    println!("Input: {source}. Time: median of {reps} fresh runs.\n");
     println!("| workload | threads | tri in | marked | tri out | verts out | time s (reps) | ns / new tri | min α ° | mean min α ° | peak B/tri (÷ budget) | output hash |");
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     for r in rows {

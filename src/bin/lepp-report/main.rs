@@ -41,7 +41,7 @@ usage:
                    (default 1); a list such as 1,2 times each workload at every
                    count, the counts taking turns run by run
       --reps R     fresh runs per workload and thread count, median reported
-                   (default 3; (d) runs once)
+                   (default 3)
   lepp-report bench delaunay --input DIR [--json FILE] [--only NAME] [--strategy S] [--out FILE]
       Lepp-Delaunay on the peer meshing benchmark's workloads (bench/meshing/run.sh).
       --input DIR   the harness's inputs/ (Triangle .poly files)

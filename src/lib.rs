@@ -37,6 +37,7 @@ pub mod partition;
 pub mod predicates;
 pub mod pslg;
 pub mod quality;
+mod threads;
 pub mod transfer;
 
 pub use bisection::RefineStats;

@@ -10,28 +10,32 @@
 //!    call's canonical order, splitting only its own triangles. A Lepp that
 //!    would look at or change another block's triangle stops there (every
 //!    split before it is kept) and its target is left for phase 3.
-//! 2. **Join.** The blocks' new triangles and vertices are numbered block by
-//!    block (mesh/blocks.rs).
-//! 3. **Finish.** The targets still marked are refined on the whole mesh in
-//!    the canonical order, by the serial loop, under the caller's budget.
+//! 2. **Numbering.** Each block's new triangles and vertices come after
+//!    those of the blocks before it.
+//! 3. **Finish.** The targets the blocks left are refined on the whole mesh
+//!    in the canonical order, by the serial loop, under the caller's budget.
 //!
-//! The blocks depend on the mesh and the marks only, and a block's work on
-//! its own records only, so the output arrays are the same for every thread
-//! count, one thread included. Threads take whole blocks, assigned before
-//! they start (largest first, to the least loaded thread) and returned at
-//! their join: no lock, and nothing shared but a flag that stops them all.
+//! On one thread the blocks are refined in turn on the mesh itself, so each
+//! block's new entities get their final numbers as they are made. On more,
+//! each block borrows its records and keeps what it makes under provisional
+//! numbers until the join (mesh/blocks.rs). A block never looks at another's
+//! triangles, so it makes the same splits in the same order either way: the
+//! output arrays are the same for every thread count. Threads take whole
+//! blocks, assigned before they start (largest first, to the least loaded
+//! thread) and returned at their join (src/threads.rs): nothing is shared
+//! but a flag that stops them all.
 
 use super::{refine_target, RefineStats, Run, Steward};
 use crate::budget::{Progress, Stop, Watch};
-use crate::mesh::{Block, BlockOutput, Mesh, Plan};
+use crate::geometry::EDGE_CORNERS;
+use crate::mesh::{Block, BlockOutput, Mesh, Plan, Records, LOCAL, NONE};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
 /// From this many marks on, a refine call runs in blocks; below it, the
-/// serial loop alone (the blocks' set-up and join cost more than threads
-/// save). A constant, not the thread count, decides: one thread gives the
-/// same arrays as eight.
+/// serial loop alone (the blocks' set-up costs more than threads save). A
+/// constant, not the thread count, decides: one thread gives the same
+/// arrays as eight.
 pub(crate) const BLOCK_MIN_MARKS: usize = 16384;
 /// Cells per side of the grid of blocks: 16 blocks keep 2 to 8 threads
 /// busy while the triangles along block borders, whose Lepps are left to
@@ -39,7 +43,7 @@ pub(crate) const BLOCK_MIN_MARKS: usize = 16384;
 const GRID: usize = 4;
 
 /// Why a block's walk stopped short.
-enum Pause {
+pub(crate) enum Pause {
     /// It reached another block's triangle: the target is left to the finish.
     Defer,
     /// Another thread stopped the call (time limit or cancel).
@@ -48,12 +52,49 @@ enum Pause {
     Stop(Stop),
 }
 
+/// Where a block's splits go: the mesh itself (one thread, blocks in turn)
+/// or a block's own arrays (mesh/blocks.rs).
+pub(crate) trait BlockRecords: Records {
+    /// Triangles and vertices there now.
+    fn counts(&self) -> (usize, usize);
+    /// Room for one more split (the mesh grows by doubling within the
+    /// budget; a block's arrays grow by themselves).
+    #[inline]
+    fn make_room_for(&mut self, _triangles: usize, _watch: Option<&Watch>) {}
+}
+
+impl BlockRecords for Mesh {
+    #[inline]
+    fn counts(&self) -> (usize, usize) {
+        (self.num_triangles(), self.num_vertices())
+    }
+    #[inline]
+    fn make_room_for(&mut self, triangles: usize, watch: Option<&Watch>) {
+        if let Some(watch) = watch {
+            self.make_room(triangles, 1, watch);
+        }
+    }
+}
+
+impl BlockRecords for Block<'_> {
+    #[inline]
+    fn counts(&self) -> (usize, usize) {
+        Block::counts(self)
+    }
+}
+
 /// What a block may do: split its own triangles, within its share of the
 /// budget, until a thread stops the call.
 struct BlockSteward<'s, 'w, 'b, 'a> {
     plan: &'s Plan,
     id: usize,
-    /// The block's share of the budget's headroom (triangles, vertices).
+    /// Triangles below `old` are the mesh's at the call's start (the plan
+    /// says whose); those from `first_new` on are this block's own.
+    old: u32,
+    first_new: u32,
+    /// The storage's counts when the block started, and the block's share
+    /// of the budget's headroom (triangles, vertices).
+    start: (usize, usize),
     room: (usize, usize),
     halt: &'s AtomicBool,
     deadline: Option<Instant>,
@@ -63,59 +104,36 @@ struct BlockSteward<'s, 'w, 'b, 'a> {
     /// callback is called there.
     watch: Option<&'w mut Watch<'b, 'a>>,
     /// The mesh's counts when the call started, for the progress reports.
-    start: (usize, usize),
-}
-
-impl Steward<Block<'_>> for BlockSteward<'_, '_, '_, '_> {
-    type Halt = Pause;
-
-    #[inline]
-    fn reach(&self, t: u32) -> Result<(), Pause> {
-        if self.plan.owns(self.id, t) {
-            Ok(())
-        } else {
-            Err(Pause::Defer)
-        }
-    }
-
-    #[inline]
-    fn before_split(
-        &mut self,
-        b: &mut Block,
-        u: u32,
-        e: usize,
-        pair: Option<(u32, usize)>,
-        run: &Run,
-    ) -> Result<(), Pause> {
-        if !b.may_split(u, e) || pair.is_some_and(|(v, f)| !b.may_split(v, f)) {
-            return Err(Pause::Defer);
-        }
-        let (t, v) = b.counts();
-        if t + 2 > self.room.0 || v + 1 > self.room.1 {
-            return Err(Pause::Defer);
-        }
-        self.tick(b, run)
-    }
-
-    fn precision(&self) -> Pause {
-        // The finish meets the same edge and stops the call there.
-        Pause::Defer
-    }
+    call_start: (usize, usize),
 }
 
 impl BlockSteward<'_, '_, '_, '_> {
+    /// Whether triangle `t` is this block's.
+    #[inline]
+    fn mine(&self, t: u32) -> bool {
+        t >= self.first_new || (t < self.old && self.plan.owner(t) == self.id)
+    }
+
+    /// The split of `t`'s edge `e` changes only this block's triangles: `t`
+    /// and the neighbour across the edge that moves to the appended child
+    /// (topology.rs, `split_edge`).
+    #[inline]
+    fn may_split<R: Records>(&self, r: &R, t: u32, e: usize) -> bool {
+        let n = r.neighbor_of(t, EDGE_CORNERS[e][0]);
+        n == NONE || self.mine(n)
+    }
+
     /// Every `interval` splits: the flag, the clock, and on the caller's
     /// thread the progress callback.
     #[inline]
-    fn tick(&mut self, b: &Block, run: &Run) -> Result<(), Pause> {
+    fn tick(&mut self, made: (usize, usize), run: &Run) -> Result<(), Pause> {
         if let Some(watch) = self.watch.as_deref_mut() {
-            let (t, v) = b.counts();
-            let (t0, v0) = self.start;
+            let (t0, v0) = self.call_start;
             let progress = || Progress {
                 targets: run.targets,
                 processed: run.processed,
-                vertices: v0 + v,
-                triangles: t0 + t,
+                vertices: v0 + made.1,
+                triangles: t0 + made.0,
                 ..Progress::default()
             };
             return watch.tick(progress).map_err(|stop| {
@@ -139,6 +157,46 @@ impl BlockSteward<'_, '_, '_, '_> {
     }
 }
 
+impl<R: BlockRecords> Steward<R> for BlockSteward<'_, '_, '_, '_> {
+    type Halt = Pause;
+
+    #[inline]
+    fn reach(&self, t: u32) -> Result<(), Pause> {
+        if self.mine(t) {
+            Ok(())
+        } else {
+            Err(Pause::Defer)
+        }
+    }
+
+    #[inline]
+    fn before_split(
+        &mut self,
+        r: &mut R,
+        u: u32,
+        e: usize,
+        pair: Option<(u32, usize)>,
+        run: &Run,
+    ) -> Result<(), Pause> {
+        if !self.may_split(r, u, e) || pair.is_some_and(|(v, f)| !self.may_split(r, v, f)) {
+            return Err(Pause::Defer);
+        }
+        let (t, v) = r.counts();
+        let made = (t - self.start.0, v - self.start.1);
+        if made.0 + 2 > self.room.0 || made.1 + 1 > self.room.1 {
+            return Err(Pause::Defer);
+        }
+        self.tick(made, run)?;
+        r.make_room_for(2, self.watch.as_deref());
+        Ok(())
+    }
+
+    fn precision(&self) -> Pause {
+        // The finish meets the same edge and stops the call there.
+        Pause::Defer
+    }
+}
+
 /// What refining one block gave, besides its records.
 #[derive(Default)]
 struct Tally {
@@ -150,13 +208,60 @@ struct Tally {
     /// Why a thread stopped the call, if one did here.
     stop: Option<Stop>,
     halted: bool,
+    /// Targets left to the finish (positions in the call's marks).
+    deferred: Vec<u32>,
 }
 
-/// A block with its targets and its share of the budget.
-struct Work<'m> {
-    block: Block<'m>,
-    targets: Vec<u32>,
-    room: (usize, usize),
+impl Tally {
+    fn stopped(&self) -> bool {
+        self.halted || self.stop.is_some()
+    }
+}
+
+/// What every block's steward shares.
+struct Shared<'p> {
+    plan: &'p Plan,
+    /// Set by the thread whose watch stopped the call; the others stop at
+    /// their next look.
+    halt: AtomicBool,
+    deadline: Option<Instant>,
+    interval: usize,
+    /// The mesh's counts when the call started, and its targets.
+    start: (usize, usize),
+    marks: &'p [u32],
+    /// Each block's targets (positions in `marks`) and share of the budget.
+    targets: Vec<Vec<u32>>,
+    rooms: Vec<(usize, usize)>,
+}
+
+impl<'p> Shared<'p> {
+    /// The steward of block `id`, whose new triangles start at `first_new`
+    /// in a storage that held `start` triangles and vertices.
+    fn steward<'s, 'w, 'b, 'a>(
+        &'s self,
+        id: usize,
+        first_new: u32,
+        start: (usize, usize),
+        watch: Option<&'w mut Watch<'b, 'a>>,
+    ) -> BlockSteward<'s, 'w, 'b, 'a>
+    where
+        'p: 's,
+    {
+        BlockSteward {
+            plan: self.plan,
+            id,
+            old: self.start.0 as u32,
+            first_new,
+            start,
+            room: self.rooms[id],
+            halt: &self.halt,
+            deadline: self.deadline,
+            interval: self.interval,
+            countdown: self.interval,
+            watch,
+            call_start: self.start,
+        }
+    }
 }
 
 impl Mesh {
@@ -166,53 +271,53 @@ impl Mesh {
     pub(super) fn refine_in_blocks(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
         let (t0, v0) = (self.num_triangles(), self.num_vertices());
         let plan = self.plan_blocks(marks);
+        // Each block's targets, as positions in `marks` (the canonical order).
         let mut targets: Vec<Vec<u32>> = vec![Vec::new(); plan.num_blocks()];
-        for &t in marks {
-            targets[plan.owner(t)].push(t);
+        for (k, &t) in marks.iter().enumerate() {
+            targets[plan.owner(t)].push(k as u32);
         }
         let (room_t, room_v) = watch.headroom(self);
         let share = |room: usize, k: usize| (room as u128 * k as u128 / marks.len() as u128) as usize;
-        let density = marks.len() as f64 / t0.max(1) as f64;
-        let estimate = |k: usize| (k as f64 * (1.45 + 1.6 * (1.0 - density))) as usize;
-        let threads = self.num_threads();
+        let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
+        let busy = targets.iter().filter(|k| !k.is_empty()).count();
+        let threads = self.num_threads().min(busy);
         let shared = Shared {
             plan: &plan,
             halt: AtomicBool::new(false),
             deadline: watch.deadline(),
             interval: watch.interval(),
             start: (t0, v0),
-            targets: marks.len(),
+            marks,
+            targets,
+            rooms,
         };
-        let work: Vec<Work> = self
-            .blocks(&plan, |b| estimate(targets[b].len()).min(share(room_t, targets[b].len())))
-            .into_iter()
-            .zip(targets)
-            .map(|(block, targets)| {
-                let room = (share(room_t, targets.len()), share(room_v, targets.len()));
-                Work { block, targets, room }
-            })
-            .collect();
-        let mut outs = run_threads(assign(work, threads), watch, &shared);
-        outs.sort_unstable_by_key(|r| r.0);
+        let tallies = if threads > 1 {
+            self.refine_blocks_on_threads(&shared, threads, watch)
+        } else {
+            self.refine_blocks_in_turn(&shared, watch)
+        };
         let mut stats = RefineStats { targets: marks.len(), ..RefineStats::default() };
         let mut first_splits = 0;
         let mut stop = None;
-        for (_, _, tally) in &outs {
+        let mut halted = false;
+        let mut deferred = Vec::new();
+        for mut tally in tallies {
             stats.processed += tally.processed;
             first_splits += tally.first_splits;
             stats.max_lepp_length = stats.max_lepp_length.max(tally.max_depth);
             stop = stop.or(tally.stop);
+            halted |= tally.stopped();
+            deferred.append(&mut tally.deferred);
         }
-        let halted = stop.is_some() || outs.iter().any(|r| r.2.halted);
-        drop(plan);
-        self.join_blocks(outs.into_iter().map(|r| r.1).collect());
-        let mut run = Run { targets: marks.len(), processed: stats.processed, ..Run::default() };
         if halted {
             stats.stop = stop.unwrap_or(Stop::Cancelled);
             let left = marks.iter().copied().filter(|&t| self.is_marked(t)).collect();
             self.restore_marks(left);
         } else {
-            stats.stop = self.finish(marks, &mut run, &mut first_splits, watch);
+            deferred.sort_unstable();
+            let left: Vec<u32> = deferred.iter().map(|&k| marks[k as usize]).collect();
+            let mut run = Run { targets: marks.len(), processed: stats.processed, ..Run::default() };
+            stats.stop = self.finish(&left, &mut run, &mut first_splits, watch);
             stats.processed = run.processed;
             stats.max_lepp_length = stats.max_lepp_length.max(run.max_depth);
         }
@@ -235,10 +340,49 @@ impl Mesh {
         Plan::new(self, GRID * GRID, |p| cell(p, 1) * GRID + cell(p, 0))
     }
 
-    /// Phase 3: the targets still marked, in the canonical order, on the
-    /// whole mesh. Returns why it ended.
-    fn finish(&mut self, marks: &[u32], run: &mut Run, first_splits: &mut usize, watch: &mut Watch) -> Stop {
-        for (k, &t) in marks.iter().enumerate() {
+    /// Phase 1 on one thread: the blocks in turn, on the mesh itself.
+    fn refine_blocks_in_turn(&mut self, shared: &Shared, watch: &mut Watch) -> Vec<Tally> {
+        let mut run = Run { targets: shared.marks.len(), ..Run::default() };
+        let mut tallies: Vec<Tally> = Vec::with_capacity(shared.targets.len());
+        for (id, targets) in shared.targets.iter().enumerate() {
+            if tallies.last().is_some_and(Tally::stopped) {
+                break;
+            }
+            let start = self.counts();
+            let mut s = shared.steward(id, start.0 as u32, start, Some(&mut *watch));
+            tallies.push(refine_block(self, targets, shared.marks, &mut s, &mut run));
+        }
+        tallies
+    }
+
+    /// Phase 1 on `threads` threads: each block on its own records, then
+    /// the join.
+    fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut Watch) -> Vec<Tally> {
+        let density = shared.marks.len() as f64 / self.num_triangles().max(1) as f64;
+        let estimate = |b: usize| {
+            let k = shared.targets[b].len();
+            ((k as f64 * (1.45 + 1.6 * (1.0 - density))) as usize).min(shared.rooms[b].0)
+        };
+        let blocks = self.blocks(shared.plan, estimate);
+        let mut done = crate::threads::on_threads(
+            assign(blocks, &shared.targets, threads),
+            "lepp-block",
+            |list| refine_list(list, None, shared),
+            |list| refine_list(list, Some(watch), shared),
+        )
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>();
+        done.sort_unstable_by_key(|d| d.0);
+        let (outs, tallies): (Vec<BlockOutput>, Vec<Tally>) = done.into_iter().map(|(_, o, t)| (o, t)).unzip();
+        self.join_blocks(outs, shared.plan, threads);
+        tallies
+    }
+
+    /// Phase 3: the targets the blocks left (`left`, in the canonical
+    /// order), on the whole mesh. Returns why it ended.
+    fn finish(&mut self, left: &[u32], run: &mut Run, first_splits: &mut usize, watch: &mut Watch) -> Stop {
+        for (k, &t) in left.iter().enumerate() {
             if !self.is_marked(t) {
                 continue;
             }
@@ -246,8 +390,8 @@ impl Mesh {
             let done = refine_target(self, t, run, watch);
             *first_splits += run.lepp_star;
             if let Err(stop) = done {
-                let left = marks[k..].iter().copied().filter(|&u| self.is_marked(u)).collect();
-                self.restore_marks(left);
+                let pending = left[k..].iter().copied().filter(|&u| self.is_marked(u)).collect();
+                self.restore_marks(pending);
                 return stop;
             }
             run.processed += 1;
@@ -256,114 +400,59 @@ impl Mesh {
     }
 }
 
-/// What every block's steward shares.
-struct Shared<'p> {
-    plan: &'p Plan,
-    /// Set by the thread whose watch stopped the call; the others stop at
-    /// their next look.
-    halt: AtomicBool,
-    deadline: Option<Instant>,
-    interval: usize,
-    /// The mesh's counts and the targets when the call started.
-    start: (usize, usize),
-    targets: usize,
-}
-
-impl<'p> Shared<'p> {
-    fn steward<'s, 'w, 'b, 'a>(&'s self, w: &Work, watch: Option<&'w mut Watch<'b, 'a>>) -> BlockSteward<'s, 'w, 'b, 'a>
-    where
-        'p: 's,
-    {
-        BlockSteward {
-            plan: self.plan,
-            id: w.block.id(),
-            room: w.room,
-            halt: &self.halt,
-            deadline: self.deadline,
-            interval: self.interval,
-            countdown: self.interval,
-            watch,
-            start: self.start,
-        }
-    }
-}
-
 /// Gives each block to a thread, the largest first to the least loaded:
-/// lists of work per thread (thread 0 is the caller's).
-fn assign(mut work: Vec<Work>, threads: usize) -> Vec<Vec<Work>> {
-    let busy = work.iter().filter(|w| !w.targets.is_empty()).count();
-    let threads = threads.clamp(1, busy.max(1));
-    work.sort_by_key(|w| (std::cmp::Reverse(w.targets.len()), w.block.id()));
-    let mut lists: Vec<Vec<Work>> = (0..threads).map(|_| Vec::new()).collect();
+/// lists of blocks per thread (thread 0 is the caller's).
+fn assign<'m>(blocks: Vec<Block<'m>>, targets: &[Vec<u32>], threads: usize) -> Vec<Vec<Block<'m>>> {
+    let mut blocks = blocks;
+    blocks.sort_by_key(|b| (std::cmp::Reverse(targets[b.id()].len()), b.id()));
+    let mut lists: Vec<Vec<Block>> = (0..threads).map(|_| Vec::new()).collect();
     let mut load = vec![0usize; threads];
-    for w in work {
+    for b in blocks {
         let k = (0..threads).min_by_key(|&k| (load[k], k)).unwrap_or(0);
-        load[k] += w.targets.len();
-        lists[k].push(w);
+        load[k] += targets[b.id()].len();
+        lists[k].push(b);
     }
     lists
 }
 
-/// Refines the lists: list 0 on the caller's thread with its watch, the
-/// others on scoped threads. A list whose thread cannot start is refined on
-/// the caller's: the same blocks, so the same arrays.
-fn run_threads(lists: Vec<Vec<Work>>, watch: &mut Watch, shared: &Shared) -> Vec<(usize, BlockOutput, Tally)> {
-    let slots: Vec<Mutex<Vec<Work>>> = lists.into_iter().map(Mutex::new).collect();
-    let take = |k: usize| std::mem::take(&mut *slots[k].lock().unwrap_or_else(|e| e.into_inner()));
-    std::thread::scope(|scope| {
-        let mut handles = Vec::new();
-        let mut left = Vec::new();
-        for k in 1..slots.len() {
-            let builder = std::thread::Builder::new().name(format!("lepp-block-{k}"));
-            match builder.spawn_scoped(scope, move || refine_list(take(k), None, shared)) {
-                Ok(h) => handles.push(h),
-                Err(_) => left.push(k),
-            }
-        }
-        let mut out = refine_list(take(0), Some(watch), shared);
-        for k in left {
-            out.extend(refine_list(take(k), None, shared));
-        }
-        for h in handles {
-            match h.join() {
-                Ok(r) => out.extend(r),
-                Err(panic) => std::panic::resume_unwind(panic),
-            }
-        }
-        out
-    })
-}
-
-/// Refines each block of a list in turn.
-fn refine_list(list: Vec<Work>, mut watch: Option<&mut Watch>, shared: &Shared) -> Vec<(usize, BlockOutput, Tally)> {
-    let mut run = Run { targets: shared.targets, ..Run::default() };
+/// Refines each block of a list in turn; once the call is stopped, the
+/// blocks left make nothing.
+fn refine_list(list: Vec<Block>, mut watch: Option<&mut Watch>, shared: &Shared) -> Vec<(usize, BlockOutput, Tally)> {
+    let mut run = Run { targets: shared.marks.len(), ..Run::default() };
     let mut stopped = false;
     list.into_iter()
-        .map(|mut w| {
-            // Once the call is stopped, the blocks left make nothing.
+        .map(|mut block| {
+            let id = block.id();
             let tally = if stopped || shared.halt.load(Ordering::Relaxed) {
                 Tally { halted: true, ..Tally::default() }
             } else {
-                let mut s = shared.steward(&w, watch.as_deref_mut());
-                refine_block(&mut w.block, &w.targets, &mut s, &mut run)
+                let mut s = shared.steward(id, LOCAL, (0, 0), watch.as_deref_mut());
+                refine_block(&mut block, &shared.targets[id], shared.marks, &mut s, &mut run)
             };
-            stopped |= tally.halted || tally.stop.is_some();
-            (w.block.id(), w.block.into_output(), tally)
+            stopped |= tally.stopped();
+            (id, block.into_output(), tally)
         })
         .collect()
 }
 
 /// Phase 1 for one block: its targets in order, each to its end or until
 /// its Lepp leaves the block.
-fn refine_block(block: &mut Block, targets: &[u32], s: &mut BlockSteward, run: &mut Run) -> Tally {
+fn refine_block<R: BlockRecords>(
+    r: &mut R,
+    targets: &[u32],
+    marks: &[u32],
+    s: &mut BlockSteward,
+    run: &mut Run,
+) -> Tally {
     let mut tally = Tally::default();
     run.max_depth = 0;
-    for &t in targets {
-        if !block.is_marked(t) {
+    for &k in targets {
+        let t = marks[k as usize];
+        if !r.marked(t) {
             continue; // split indirectly already
         }
         run.lepp_star = 0;
-        let done = refine_target(block, t, run, s);
+        let done = refine_target(r, t, run, s);
         // Splits made before a Lepp stopped are kept, and counted.
         tally.first_splits += run.lepp_star;
         match done {
@@ -371,7 +460,7 @@ fn refine_block(block: &mut Block, targets: &[u32], s: &mut BlockSteward, run: &
                 tally.processed += 1;
                 run.processed += 1;
             }
-            Err(Pause::Defer) => {}
+            Err(Pause::Defer) => tally.deferred.push(k),
             Err(Pause::Halt) => {
                 tally.halted = true;
                 break;

@@ -18,7 +18,7 @@ use super::history::Birth;
 use super::{Mesh, Records, Tri, NONE};
 
 /// The bit that marks an index as a block's own, provisional one.
-const LOCAL: u32 = 1 << 31;
+pub(crate) const LOCAL: u32 = 1 << 31;
 
 /// Which block owns each triangle.
 pub(crate) struct Plan {
@@ -134,8 +134,9 @@ impl Mesh {
     /// block order, and rewrites every provisional index. Birth clocks
     /// follow the same order: within a block they keep the order of its
     /// splits, and no two blocks ever split around the same vertex, so
-    /// every "younger than" that coarsening asks is kept.
-    pub(crate) fn join_blocks(&mut self, outs: Vec<BlockOutput>) {
+    /// every "younger than" that coarsening asks is kept. `threads` may
+    /// share the rewriting of the mesh's own records.
+    pub(crate) fn join_blocks(&mut self, outs: Vec<BlockOutput>, plan: &Plan, threads: usize) {
         let (t0, v0) = (self.tris.len() as u32, self.vertices.len() as u32);
         let mut at = (t0, v0);
         let starts: Vec<(u32, u32)> = outs
@@ -149,25 +150,31 @@ impl Mesh {
             .collect();
         let (tris, verts) = ((at.0 - t0) as usize, (at.1 - v0) as usize);
         self.reserve_exact(tris, verts);
+        // The mesh's records that hold provisional indices: looked up one by
+        // one when few, else all of them in a pass (in index order, which
+        // the memory prefetches, and on the threads).
+        let relinked: usize = outs.iter().map(|o| o.relinked.len()).sum();
+        if relinked * 8 < self.tris.len() {
+            for (o, &start) in outs.iter().zip(&starts) {
+                for &t in &o.relinked {
+                    rewrite(&mut self.tris[t as usize], start);
+                }
+            }
+        } else {
+            rewrite_all(&mut self.tris, &plan.owner, &starts, threads);
+        }
         let clock = self.history.clock_for(verts);
         for (o, &(ts, vs)) in outs.into_iter().zip(&starts) {
-            let tri = |x: u32| if x != NONE && x & LOCAL != 0 { ts + (x ^ LOCAL) } else { x };
-            let vert = |x: u32| if x & LOCAL != 0 { vs + (x ^ LOCAL) } else { x };
-            let fix = |r: &mut Tri| {
-                r.v = r.v.map(vert);
-                r.n = r.n.map(tri);
-            };
-            for &t in &o.relinked {
-                fix(&mut self.tris[t as usize]);
-            }
             self.tris.extend(o.tris.into_iter().map(|mut r| {
-                fix(&mut r);
+                rewrite(&mut r, (ts, vs));
                 r
             }));
             self.new_triangle_parents.extend(o.parents);
             self.vertices.extend(o.points);
+            let vert = |x: u32| if x & LOCAL != 0 { vs + (x ^ LOCAL) } else { x };
             self.new_vertex_parents.extend(o.vertex_parents.into_iter().map(|p| p.map(vert)));
             let first = clock + (vs - v0);
+            let tri = |x: u32| if x & LOCAL != 0 { ts + (x ^ LOCAL) } else { x };
             self.history.births.extend(
                 o.vertex_tris.iter().enumerate().map(|(i, &t)| Birth { stamp: first + i as u32 + 1, tri: tri(t) }),
             );
@@ -176,6 +183,30 @@ impl Mesh {
             }
         }
     }
+}
+
+/// Rewrites the provisional indices of a record of the block whose new
+/// triangles and vertices start at `(ts, vs)`.
+#[inline]
+fn rewrite(r: &mut Tri, (ts, vs): (u32, u32)) {
+    r.v = r.v.map(|x| if x & LOCAL != 0 { vs + (x ^ LOCAL) } else { x });
+    r.n = r.n.map(|x| if x != NONE && x & LOCAL != 0 { ts + (x ^ LOCAL) } else { x });
+}
+
+/// [`rewrite`] of every record holding a provisional index, each with its
+/// owner's starts, in `threads` contiguous ranges at once.
+fn rewrite_all(tris: &mut [Tri], owner: &[u8], starts: &[(u32, u32)], threads: usize) {
+    let holds = |r: &Tri| r.v.iter().chain(&r.n).any(|&x| x != NONE && x & LOCAL != 0);
+    let pass = |(tris, owner): (&mut [Tri], &[u8])| {
+        for (r, &b) in tris.iter_mut().zip(owner) {
+            if holds(r) {
+                rewrite(r, starts[b as usize]);
+            }
+        }
+    };
+    let len = tris.len().div_ceil(threads.max(1)).max(1);
+    let ranges: Vec<(&mut [Tri], &[u8])> = tris.chunks_mut(len).zip(owner.chunks(len)).collect();
+    crate::threads::on_threads(ranges, "lepp-join", pass, pass);
 }
 
 impl Block<'_> {
@@ -194,21 +225,6 @@ impl Block<'_> {
     #[inline]
     pub(crate) fn counts(&self) -> (usize, usize) {
         self.out.counts()
-    }
-
-    /// Whether `t`, one of this block's triangles, is marked.
-    #[inline]
-    pub(crate) fn is_marked(&self, t: u32) -> bool {
-        self.tri(t).flags & super::FLAG_MARKED != 0
-    }
-
-    /// Whether the split of `t`'s edge `e` changes only this block's
-    /// triangles: `t` and the neighbour across the edge that moves to the
-    /// appended child (see [`super::topology`]'s `split_edge`).
-    #[inline]
-    pub(crate) fn may_split(&self, t: u32, e: usize) -> bool {
-        let n = self.tri(t).n[crate::geometry::EDGE_CORNERS[e][0]];
-        n == NONE || self.plan.owns(self.id, n)
     }
 }
 

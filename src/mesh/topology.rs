@@ -44,7 +44,7 @@ impl<R: Records> LongestEdges for &mut R {
     fn neighbor(&self, t: u32, i: usize) -> u32 {
         self.tri(t).n[i]
     }
-    #[inline]
+    #[inline(always)]
     fn longest(&mut self, t: u32) -> usize {
         longest_edge_cached(&mut **self, t)
     }
@@ -78,6 +78,16 @@ pub(crate) trait Records {
     #[inline]
     fn corners_of(&self, t: u32) -> [u32; 3] {
         self.tri(t).v
+    }
+    /// Neighbour of `t` across its edge `i`, or NONE.
+    #[inline]
+    fn neighbor_of(&self, t: u32, i: usize) -> u32 {
+        self.tri(t).n[i]
+    }
+    /// Whether `t` is marked for refinement.
+    #[inline]
+    fn marked(&self, t: u32) -> bool {
+        self.tri(t).flags & super::FLAG_MARKED != 0
     }
 }
 
@@ -168,8 +178,8 @@ pub(crate) fn longest_edge_cached<R: Records + ?Sized>(r: &mut R, t: u32) -> usi
     if cached != 0 {
         return (cached - 1) as usize;
     }
-    let v = r.tri(t).v;
-    let e = geometry::longest_edge(&v.map(|i| r.point(i)));
+    let [a, b, c] = r.tri(t).v;
+    let e = geometry::longest_edge(&[r.point(a), r.point(b), r.point(c)]);
     r.tri_mut(t).flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
     e
 }

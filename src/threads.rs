@@ -1,0 +1,71 @@
+//! Work on scoped threads: the one way lepp runs anything on a thread.
+//!
+//! Each job is handed to its thread when the thread starts and its result
+//! comes back when the thread is joined (`pthread_create` and
+//! `pthread_join`, which Helgrind and ThreadSanitizer understand): no lock
+//! and no channel in between. The threads are named `lepp-…` (the C ABI's
+//! panic hook stays silent on them, as a panic comes back to the caller at
+//! the join) and live for one call.
+
+use std::sync::Mutex;
+
+/// Runs `first` on job 0 on the calling thread and `worker` on each other
+/// job on a thread of its own (on the calling thread, after `first`, when a
+/// thread cannot start): the results in job order. A panic on a thread is
+/// raised again on the caller.
+pub(crate) fn on_threads<T: Send, R: Send>(
+    jobs: Vec<T>,
+    name: &str,
+    worker: impl Fn(T) -> R + Sync,
+    first: impl FnOnce(T) -> R,
+) -> Vec<R> {
+    // A job stays in its slot until its thread takes it, so that a thread
+    // that cannot start leaves it behind for the caller.
+    let slots: Vec<Mutex<Option<T>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
+    let take = |k: usize| slots[k].lock().unwrap_or_else(|e| e.into_inner()).take();
+    let worker = &worker;
+    std::thread::scope(|scope| {
+        let mut spawned = Vec::new();
+        for k in 1..slots.len() {
+            let builder = std::thread::Builder::new().name(format!("{name}-{k}"));
+            spawned.push(builder.spawn_scoped(scope, move || take(k).map(worker)).ok());
+        }
+        let mut results = Vec::with_capacity(slots.len());
+        results.extend(take(0).map(first));
+        let mut late = Vec::new();
+        for (k, handle) in (1..slots.len()).zip(spawned) {
+            match handle.map(|h| h.join()) {
+                Some(Ok(r)) => late.push(r),
+                Some(Err(panic)) => std::panic::resume_unwind(panic),
+                None => late.push(take(k).map(worker)),
+            }
+        }
+        results.extend(late.into_iter().flatten());
+        results
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn results_come_back_in_job_order() {
+        let out = on_threads((0..9).collect(), "lepp-test", |k: i32| k * 10, |k| k - 1);
+        assert_eq!(out, vec![-1, 10, 20, 30, 40, 50, 60, 70, 80]);
+    }
+
+    #[test]
+    #[should_panic(expected = "job 3")]
+    fn a_panic_on_a_thread_reaches_the_caller() {
+        on_threads(
+            (0..5).collect(),
+            "lepp-test",
+            |k: i32| {
+                assert!(k != 3, "job {k}");
+                k
+            },
+            |k| k,
+        );
+    }
+}

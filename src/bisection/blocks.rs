@@ -270,7 +270,7 @@ impl Mesh {
     /// refinement and reserved the arrays.
     pub(super) fn refine_in_blocks(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
         let (t0, v0) = (self.num_triangles(), self.num_vertices());
-        let plan = self.plan_blocks(marks);
+        let mut plan = self.plan_blocks(marks);
         // Each block's targets, as positions in `marks` (the canonical order).
         let mut targets: Vec<Vec<u32>> = vec![Vec::new(); plan.num_blocks()];
         for (k, &t) in marks.iter().enumerate() {
@@ -281,6 +281,9 @@ impl Mesh {
         let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
         let busy = targets.iter().filter(|k| !k.is_empty()).count();
         let threads = self.num_threads().min(busy);
+        if threads > 1 {
+            plan.number_slots();
+        }
         let shared = Shared {
             plan: &plan,
             halt: AtomicBool::new(false),

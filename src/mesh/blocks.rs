@@ -24,7 +24,7 @@ pub(crate) const LOCAL: u32 = 1 << 31;
 pub(crate) struct Plan {
     /// Owner block of triangle `t`.
     owner: Vec<u8>,
-    /// Position of triangle `t` among its owner's.
+    /// Position of triangle `t` among its owner's ([`Plan::number_slots`]).
     slot: Vec<u32>,
     blocks: usize,
 }
@@ -36,9 +36,16 @@ impl Plan {
         debug_assert!(blocks <= 256);
         // One look per vertex, in order, rather than one per triangle.
         let at: Vec<u8> = mesh.vertices.iter().map(|&p| block_of(p) as u8).collect();
-        let owner: Vec<u8> = mesh.tris.iter().map(|r| at[r.v[0] as usize]).collect();
-        let mut count = vec![0u32; blocks];
-        let slot = owner
+        let owner = mesh.tris.iter().map(|r| at[r.v[0] as usize]).collect();
+        Plan { owner, slot: Vec::new(), blocks }
+    }
+
+    /// Numbers each triangle among its owner's (what blocks on threads
+    /// look their records up by; one thread needs no such table).
+    pub(crate) fn number_slots(&mut self) {
+        let mut count = vec![0u32; self.blocks];
+        self.slot = self
+            .owner
             .iter()
             .map(|&b| {
                 let k = &mut count[b as usize];
@@ -46,7 +53,6 @@ impl Plan {
                 *k - 1
             })
             .collect();
-        Plan { owner, slot, blocks }
     }
 
     /// The block that owns triangle `t` of the mesh the plan was made for.

@@ -306,7 +306,7 @@ fn c_api() {
     let Some(cc) = compiler("CC", "cc", "C API tests") else { return };
     let flags = [C_FLAGS, &test_exports("test_api.c")].concat();
     let out = build_and_run(&cc, &flags, &["ffi-tests/test_api.c"], &[], "test_api");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 31 } else { 30 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 32 } else { 31 });
 }
 
 /// Coarsening through the C ABI (ffi-tests/test_coarsen.c).
@@ -350,9 +350,6 @@ fn c_example_refine_front() {
     assert!(out.lines().count() > 10, "{out}");
 }
 
-/// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
-/// the single-threaded run), 4 threads reading one handle, 4 threads making
-/// failing const calls on one handle. -O1: the estimator is the test's own C.
 /// The moving front of examples-c/moving_front.c: refine ahead, coarsen
 /// behind, a linear field exact both ways, the mesh size bounded.
 #[test]
@@ -363,11 +360,16 @@ fn c_example_moving_front() {
     assert_eq!(out.lines().count(), 202, "{out}");
 }
 
+/// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
+/// the single-threaded run); 8 threads, each refining a handle of its own on
+/// 2 lepp threads in calls of 21,632 marks (bit-equal to 1 lepp thread); 4
+/// threads reading one handle, 4 threads making failing const calls on one
+/// handle. -O1: the estimator is the test's own C.
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_threads.c"], &["-pthread", "-O1"], "test_threads");
-    assert_passed(&out, 3);
+    assert_passed(&out, 4);
 }
 
 /// Hostile input through the C ABI (ffi-tests/test_hostile.c): one `CASE`
@@ -394,14 +396,14 @@ fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let flags = [CXX_FLAGS, &test_exports("test_cpp.cpp")].concat();
     let out = build_and_run(&cxx, &flags, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 21 } else { 20 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 22 } else { 21 });
 }
 
 #[test]
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 16);
+    assert_passed(&out, 17);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.
@@ -475,6 +477,20 @@ fn fortran_status_codes_match_the_header() {
     let from_f = status_codes(&f, "enumerator ::");
     assert_eq!(from_h.len(), 28, "{from_h:?}");
     assert_eq!(from_h, from_f);
+}
+
+/// lepp.f90's LEPP_MAX_THREADS is lepp.h's.
+#[test]
+fn fortran_max_threads_matches_the_header() {
+    let h = std::fs::read_to_string(root().join("include/lepp.h")).unwrap();
+    let f = std::fs::read_to_string(root().join("include/lepp.f90")).unwrap();
+    let from_h = h.lines().find_map(|l| l.strip_prefix("#define LEPP_MAX_THREADS ")).map(str::trim);
+    let from_f = f
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("integer, parameter, public :: LEPP_MAX_THREADS = "))
+        .map(str::trim);
+    assert!(from_h.is_some(), "no #define LEPP_MAX_THREADS in lepp.h");
+    assert_eq!(from_h, from_f, "LEPP_MAX_THREADS in lepp.h and lepp.f90");
 }
 
 /// The cdylib carries a SONAME (set in build.rs), so packagers can version it.

@@ -280,10 +280,8 @@ impl Mesh {
         let share = |room: usize, k: usize| (room as u128 * k as u128 / marks.len() as u128) as usize;
         let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
         let busy = targets.iter().filter(|k| !k.is_empty()).count();
-        let threads = self.num_threads().min(busy);
-        if threads > 1 {
-            plan.number_slots();
-        }
+        let threads =
+            if self.num_threads().min(busy) > 1 && plan.number_slots() { self.num_threads().min(busy) } else { 1 };
         let shared = Shared {
             plan: &plan,
             halt: AtomicBool::new(false),

@@ -19,12 +19,16 @@ use super::{Mesh, Records, Tri, NONE};
 
 /// The bit that marks an index as a block's own, provisional one.
 pub(crate) const LOCAL: u32 = 1 << 31;
+const SLOT_BITS: u32 = 24;
+const SLOT_MASK: u32 = (1 << SLOT_BITS) - 1;
 
 /// Which block owns each triangle.
 pub(crate) struct Plan {
     /// Owner block of triangle `t`.
     owner: Vec<u8>,
-    /// Position of triangle `t` among its owner's ([`Plan::number_slots`]).
+    /// Owner (top 8 bits) and position among its owner's triangles (low 24)
+    /// of triangle `t`, for blocks on threads ([`Plan::number_slots`]): one
+    /// look answers both whose a triangle is and where its record is.
     slot: Vec<u32>,
     blocks: usize,
 }
@@ -41,24 +45,43 @@ impl Plan {
     }
 
     /// Numbers each triangle among its owner's (what blocks on threads
-    /// look their records up by; one thread needs no such table).
-    pub(crate) fn number_slots(&mut self) {
+    /// look their records up by; one thread needs no such table). False,
+    /// and no table, when a block has 2^24 triangles or more.
+    pub(crate) fn number_slots(&mut self) -> bool {
         let mut count = vec![0u32; self.blocks];
+        for &b in &self.owner {
+            count[b as usize] += 1;
+        }
+        if count.iter().any(|&k| k > SLOT_MASK) {
+            return false;
+        }
+        count.fill(0);
         self.slot = self
             .owner
             .iter()
             .map(|&b| {
                 let k = &mut count[b as usize];
                 *k += 1;
-                *k - 1
+                u32::from(b) << SLOT_BITS | (*k - 1)
             })
             .collect();
+        self.owner = Vec::new();
+        true
     }
 
     /// The block that owns triangle `t` of the mesh the plan was made for.
     #[inline]
     pub(crate) fn owner(&self, t: u32) -> usize {
-        self.owner[t as usize] as usize
+        match self.slot.get(t as usize) {
+            Some(&s) => (s >> SLOT_BITS) as usize,
+            None => self.owner[t as usize] as usize,
+        }
+    }
+
+    /// Position of triangle `t` among its owner's.
+    #[inline]
+    fn slot(&self, t: u32) -> usize {
+        (self.slot[t as usize] & SLOT_MASK) as usize
     }
 
     /// Whether block `b` may look at and change triangle `t`: its own new
@@ -130,8 +153,9 @@ impl Mesh {
                 Block { id, plan, records: Vec::new(), vertices: &self.vertices, bases, history_base, out }
             })
             .collect();
-        for (r, &b) in self.tris.iter_mut().zip(&plan.owner) {
-            blocks[b as usize].records.push(r);
+        debug_assert_eq!(plan.slot.len(), self.tris.len(), "Plan::number_slots first");
+        for (r, &s) in self.tris.iter_mut().zip(&plan.slot) {
+            blocks[(s >> SLOT_BITS) as usize].records.push(r);
         }
         blocks
     }
@@ -167,7 +191,7 @@ impl Mesh {
                 }
             }
         } else {
-            rewrite_all(&mut self.tris, &plan.owner, &starts, threads);
+            rewrite_all(&mut self.tris, &plan.slot, &starts, threads);
         }
         let clock = self.history.clock_for(verts);
         for (o, &(ts, vs)) in outs.into_iter().zip(&starts) {
@@ -200,18 +224,19 @@ fn rewrite(r: &mut Tri, (ts, vs): (u32, u32)) {
 }
 
 /// [`rewrite`] of every record holding a provisional index, each with its
-/// owner's starts, in `threads` contiguous ranges at once.
-fn rewrite_all(tris: &mut [Tri], owner: &[u8], starts: &[(u32, u32)], threads: usize) {
+/// owner's starts (`slot`: the plan's table), in `threads` contiguous
+/// ranges at once.
+fn rewrite_all(tris: &mut [Tri], slot: &[u32], starts: &[(u32, u32)], threads: usize) {
     let holds = |r: &Tri| r.v.iter().chain(&r.n).any(|&x| x != NONE && x & LOCAL != 0);
-    let pass = |(tris, owner): (&mut [Tri], &[u8])| {
-        for (r, &b) in tris.iter_mut().zip(owner) {
+    let pass = |(tris, slot): (&mut [Tri], &[u32])| {
+        for (r, &s) in tris.iter_mut().zip(slot) {
             if holds(r) {
-                rewrite(r, starts[b as usize]);
+                rewrite(r, starts[(s >> SLOT_BITS) as usize]);
             }
         }
     };
     let len = tris.len().div_ceil(threads.max(1)).max(1);
-    let ranges: Vec<(&mut [Tri], &[u8])> = tris.chunks_mut(len).zip(owner.chunks(len)).collect();
+    let ranges: Vec<(&mut [Tri], &[u32])> = tris.chunks_mut(len).zip(slot.chunks(len)).collect();
     crate::threads::on_threads(ranges, "lepp-join", pass, pass);
 }
 
@@ -241,7 +266,7 @@ impl Records for Block<'_> {
             &self.out.tris[(t ^ LOCAL) as usize]
         } else {
             debug_assert!(self.plan.owns(self.id, t), "block {} reads triangle {t}", self.id);
-            &*self.records[self.plan.slot[t as usize] as usize]
+            &*self.records[self.plan.slot(t)]
         }
     }
     #[inline]
@@ -250,7 +275,7 @@ impl Records for Block<'_> {
             &mut self.out.tris[(t ^ LOCAL) as usize]
         } else {
             debug_assert!(self.plan.owns(self.id, t), "block {} writes triangle {t}", self.id);
-            &mut *self.records[self.plan.slot[t as usize] as usize]
+            &mut *self.records[self.plan.slot(t)]
         }
     }
     #[inline]

@@ -28,7 +28,7 @@
 use super::{refine_target, RefineStats, Run, Steward};
 use crate::budget::{Progress, Stop, Watch};
 use crate::geometry::EDGE_CORNERS;
-use crate::mesh::{Block, BlockOutput, Mesh, Plan, Records, LOCAL, NONE};
+use crate::mesh::{Block, BlockOutput, Members, Mesh, Plan, Records, NONE};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -88,8 +88,11 @@ impl BlockRecords for Block<'_> {
 struct BlockSteward<'s, 'w, 'b, 'a> {
     plan: &'s Plan,
     id: usize,
-    /// Triangles below `old` are the mesh's at the call's start (the plan
-    /// says whose); those from `first_new` on are this block's own.
+    /// In a block's own numbering (mesh/blocks.rs), every index without
+    /// the foreign bit is the block's. On the mesh itself, triangles below
+    /// `old` are the mesh's at the call's start (the plan says whose) and
+    /// those from `first_new` on this block's new ones.
+    own_numbering: bool,
     old: u32,
     first_new: u32,
     /// The storage's counts when the block started, and the block's share
@@ -111,7 +114,11 @@ impl BlockSteward<'_, '_, '_, '_> {
     /// Whether triangle `t` is this block's.
     #[inline]
     fn mine(&self, t: u32) -> bool {
-        t >= self.first_new || (t < self.old && self.plan.owner(t) == self.id)
+        if self.own_numbering {
+            Block::owns(t)
+        } else {
+            t >= self.first_new || (t < self.old && self.plan.owner(t) == self.id)
+        }
     }
 
     /// The split of `t`'s edge `e` changes only this block's triangles: `t`
@@ -235,13 +242,12 @@ struct Shared<'p> {
 }
 
 impl<'p> Shared<'p> {
-    /// The steward of block `id`, whose new triangles start at `first_new`
-    /// in a storage that held `start` triangles and vertices.
+    /// The steward of block `id`: on the mesh itself, whose counts were
+    /// `start` when the block began (`None`: in the block's own numbering).
     fn steward<'s, 'w, 'b, 'a>(
         &'s self,
         id: usize,
-        first_new: u32,
-        start: (usize, usize),
+        start: Option<(usize, usize)>,
         watch: Option<&'w mut Watch<'b, 'a>>,
     ) -> BlockSteward<'s, 'w, 'b, 'a>
     where
@@ -250,9 +256,10 @@ impl<'p> Shared<'p> {
         BlockSteward {
             plan: self.plan,
             id,
+            own_numbering: start.is_none(),
             old: self.start.0 as u32,
-            first_new,
-            start,
+            first_new: start.map_or(0, |s| s.0 as u32),
+            start: start.unwrap_or((0, 0)),
             room: self.rooms[id],
             halt: &self.halt,
             deadline: self.deadline,
@@ -270,7 +277,7 @@ impl Mesh {
     /// refinement and reserved the arrays.
     pub(super) fn refine_in_blocks(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
         let (t0, v0) = (self.num_triangles(), self.num_vertices());
-        let mut plan = self.plan_blocks(marks);
+        let plan = self.plan_blocks(marks);
         // Each block's targets, as positions in `marks` (the canonical order).
         let mut targets: Vec<Vec<u32>> = vec![Vec::new(); plan.num_blocks()];
         for (k, &t) in marks.iter().enumerate() {
@@ -280,8 +287,7 @@ impl Mesh {
         let share = |room: usize, k: usize| (room as u128 * k as u128 / marks.len() as u128) as usize;
         let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
         let busy = targets.iter().filter(|k| !k.is_empty()).count();
-        let threads =
-            if self.num_threads().min(busy) > 1 && plan.number_slots() { self.num_threads().min(busy) } else { 1 };
+        let threads = self.num_threads().min(busy);
         let shared = Shared {
             plan: &plan,
             halt: AtomicBool::new(false),
@@ -349,34 +355,38 @@ impl Mesh {
             if tallies.last().is_some_and(Tally::stopped) {
                 break;
             }
-            let start = self.counts();
-            let mut s = shared.steward(id, start.0 as u32, start, Some(&mut *watch));
-            tallies.push(refine_block(self, targets, shared.marks, &mut s, &mut run));
+            let mut s = shared.steward(id, Some(self.counts()), Some(&mut *watch));
+            let mut tally = refine_block(self, targets, |k| shared.marks[k as usize], &mut s, &mut run);
+            tally.deferred.iter_mut().for_each(|i| *i = targets[*i as usize]);
+            tallies.push(tally);
         }
         tallies
     }
 
-    /// Phase 1 on `threads` threads: each block on its own records, then
-    /// the join.
+    /// Phase 1 on `threads` threads: each block on a copy of its records,
+    /// then the join.
     fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut Watch) -> Vec<Tally> {
+        let members = shared.plan.members();
         let density = shared.marks.len() as f64 / self.num_triangles().max(1) as f64;
         let estimate = |b: usize| {
             let k = shared.targets[b].len();
             ((k as f64 * (1.45 + 1.6 * (1.0 - density))) as usize).min(shared.rooms[b].0)
         };
-        let blocks = self.blocks(shared.plan, estimate);
+        let mesh: &Mesh = self;
+        let job =
+            |list: Vec<usize>, watch: Option<&mut Watch>| refine_list(mesh, &members, &estimate, list, watch, shared);
         let mut done = crate::threads::on_threads(
-            assign(blocks, &shared.targets, threads),
+            assign(&shared.targets, threads),
             "lepp-block",
-            |list| refine_list(list, None, shared),
-            |list| refine_list(list, Some(watch), shared),
+            |list| job(list, None),
+            |list| job(list, Some(watch)),
         )
         .into_iter()
         .flatten()
         .collect::<Vec<_>>();
         done.sort_unstable_by_key(|d| d.0);
         let (outs, tallies): (Vec<BlockOutput>, Vec<Tally>) = done.into_iter().map(|(_, o, t)| (o, t)).unzip();
-        self.join_blocks(outs, shared.plan, threads);
+        self.join_blocks(outs);
         tallies
     }
 
@@ -403,52 +413,63 @@ impl Mesh {
 
 /// Gives each block to a thread, the largest first to the least loaded:
 /// lists of blocks per thread (thread 0 is the caller's).
-fn assign<'m>(blocks: Vec<Block<'m>>, targets: &[Vec<u32>], threads: usize) -> Vec<Vec<Block<'m>>> {
-    let mut blocks = blocks;
-    blocks.sort_by_key(|b| (std::cmp::Reverse(targets[b.id()].len()), b.id()));
-    let mut lists: Vec<Vec<Block>> = (0..threads).map(|_| Vec::new()).collect();
+fn assign(targets: &[Vec<u32>], threads: usize) -> Vec<Vec<usize>> {
+    let mut blocks: Vec<usize> = (0..targets.len()).filter(|&b| !targets[b].is_empty()).collect();
+    blocks.sort_by_key(|&b| (std::cmp::Reverse(targets[b].len()), b));
+    let mut lists: Vec<Vec<usize>> = vec![Vec::new(); threads];
     let mut load = vec![0usize; threads];
     for b in blocks {
         let k = (0..threads).min_by_key(|&k| (load[k], k)).unwrap_or(0);
-        load[k] += targets[b.id()].len();
+        load[k] += targets[b].len();
         lists[k].push(b);
     }
     lists
 }
 
-/// Refines each block of a list in turn; once the call is stopped, the
-/// blocks left make nothing.
-fn refine_list(list: Vec<Block>, mut watch: Option<&mut Watch>, shared: &Shared) -> Vec<(usize, BlockOutput, Tally)> {
+/// Copies and refines each block of a list in turn; once the call is
+/// stopped, the blocks left make nothing.
+fn refine_list(
+    mesh: &Mesh,
+    members: &Members,
+    estimate: &impl Fn(usize) -> usize,
+    list: Vec<usize>,
+    mut watch: Option<&mut Watch>,
+    shared: &Shared,
+) -> Vec<(usize, BlockOutput, Tally)> {
     let mut run = Run { targets: shared.marks.len(), ..Run::default() };
     let mut stopped = false;
     list.into_iter()
-        .map(|mut block| {
-            let id = block.id();
-            let tally = if stopped || shared.halt.load(Ordering::Relaxed) {
-                Tally { halted: true, ..Tally::default() }
-            } else {
-                let mut s = shared.steward(id, LOCAL, (0, 0), watch.as_deref_mut());
-                refine_block(&mut block, &shared.targets[id], shared.marks, &mut s, &mut run)
-            };
+        .map(|id| {
+            if stopped || shared.halt.load(Ordering::Relaxed) {
+                return (id, BlockOutput::default(), Tally { halted: true, ..Tally::default() });
+            }
+            let mut block = Block::gather(mesh, shared.plan, members, id, estimate(id));
+            let mut s = shared.steward(id, None, watch.as_deref_mut());
+            let targets: Vec<u32> =
+                shared.targets[id].iter().map(|&k| members.local(shared.marks[k as usize])).collect();
+            let mut tally = refine_block(&mut block, &targets, |t| t, &mut s, &mut run);
+            // Deferred targets go back to their places in the call's marks.
+            tally.deferred.iter_mut().for_each(|i| *i = shared.targets[id][*i as usize]);
             stopped |= tally.stopped();
             (id, block.into_output(), tally)
         })
         .collect()
 }
 
-/// Phase 1 for one block: its targets in order, each to its end or until
-/// its Lepp leaves the block.
+/// Phase 1 for one block: its targets in order (`target` gives the
+/// triangle of each), each to its end or until its Lepp leaves the block.
+/// The deferred targets are listed by their place in `targets`.
 fn refine_block<R: BlockRecords>(
     r: &mut R,
     targets: &[u32],
-    marks: &[u32],
+    target: impl Fn(u32) -> u32,
     s: &mut BlockSteward,
     run: &mut Run,
 ) -> Tally {
     let mut tally = Tally::default();
     run.max_depth = 0;
-    for &k in targets {
-        let t = marks[k as usize];
+    for (i, &k) in targets.iter().enumerate() {
+        let t = target(k);
         if !r.marked(t) {
             continue; // split indirectly already
         }
@@ -461,7 +482,7 @@ fn refine_block<R: BlockRecords>(
                 tally.processed += 1;
                 run.processed += 1;
             }
-            Err(Pause::Defer) => tally.deferred.push(k),
+            Err(Pause::Defer) => tally.deferred.push(i as u32),
             Err(Pause::Halt) => {
                 tally.halted = true;
                 break;

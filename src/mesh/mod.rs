@@ -25,7 +25,7 @@ mod verify;
 
 use crate::geometry::EDGE_CORNERS;
 
-pub(crate) use blocks::{Block, BlockOutput, Plan, LOCAL};
+pub(crate) use blocks::{Block, BlockOutput, Members, Plan};
 pub(crate) use build::check_vertices;
 pub use history::CoarsenMaps;
 use history::History;

@@ -72,8 +72,9 @@ pub(crate) trait Records {
     fn relinked(&mut self, _t: u32) {}
     /// The triangle of the previous mesh that contains `t`.
     fn parent(&self, t: u32) -> u32;
-    /// Triangle and vertex counts of the previous mesh.
-    fn bases(&self) -> (u32, u32);
+    /// Whether `t`, with these corners, is a triangle of the previous mesh
+    /// split for the first time now (the thesis's Lepp* count).
+    fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool;
     /// Corners of `t`, counter-clockwise.
     #[inline]
     fn corners_of(&self, t: u32) -> [u32; 3] {
@@ -126,8 +127,10 @@ impl Records for Mesh {
         self.triangle_parent(t)
     }
     #[inline]
-    fn bases(&self) -> (u32, u32) {
-        (self.triangle_base, self.vertex_base)
+    fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool {
+        // Every split leaves a new vertex in the record that keeps the
+        // index, so no flag (and no reset) is needed.
+        t < self.triangle_base && corners.iter().all(|&x| x < self.vertex_base)
     }
 }
 
@@ -263,10 +266,8 @@ fn split_edge<R: Records + ?Sized, const E: usize>(
     let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
     let t2 = r.next_triangle();
     // An input triangle of this call is bisected for the first time when
-    // all its corners are old: every split leaves a new vertex in the
-    // record that keeps the index, so no flag (and no reset) is needed.
-    let (triangle_base, vertex_base) = r.bases();
-    let first = t < triangle_base && [c, a, b].iter().all(|&x| x < vertex_base);
+    // all its corners are old.
+    let first = r.in_previous_mesh(t, [c, a, b]);
     let parent = r.parent(t);
     // The corners are at hand: fill the children's longest-edge cache
     // now rather than fetch the vertices again on a later visit.

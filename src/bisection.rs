@@ -19,7 +19,7 @@
 
 mod blocks;
 
-pub(crate) use blocks::BLOCK_MIN_MARKS;
+pub(crate) use blocks::{BLOCK_MIN_MARKS, THREADS_MIN_DENSITY};
 
 use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::geometry;

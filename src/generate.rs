@@ -66,6 +66,7 @@ fn as_tests_ask(mut m: Mesh) -> Mesh {
     }
     if let Some(n) = var("LEPP_TEST_BLOCK_MIN_MARKS") {
         m.set_block_min_marks(n);
+        m.set_threads_min_density(0.0);
     }
     m
 }

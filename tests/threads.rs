@@ -45,6 +45,7 @@ fn refined(input: &Mesh, marks: &[u32], threads: usize, block_min: usize) -> (Me
     let mut m = input.clone();
     m.set_num_threads(threads);
     m.set_block_min_marks(block_min);
+    m.set_threads_min_density(0.0);
     m.mark(marks).unwrap();
     let s = m.refine();
     (m, s)
@@ -88,6 +89,7 @@ proptest! {
         let mut m = input.clone();
         m.set_num_threads(2);
         m.set_block_min_marks(1);
+        m.set_threads_min_density(0.0);
         let mut rng = Rng::new(seed ^ 77);
         for _ in 0..rounds {
             let marks = random_marks(&mut rng, m.num_triangles(), percent);
@@ -160,6 +162,7 @@ fn size_limits_in_blocks_are_exact_and_resumable() {
         let mut m = base.clone();
         m.set_num_threads(threads);
         m.set_block_min_marks(1);
+        m.set_threads_min_density(0.0);
         m.mark(&marks).unwrap();
         // Sparse marks make about 3.25 triangles each: room for 3.1, above
         // the estimate that lets the blocks run, and the finish meets the
@@ -187,6 +190,7 @@ fn cancel_and_time_limits_on_threads_resume_to_the_one_call_mesh() {
     whole.refine();
     let mut m = base.clone();
     m.set_num_threads(2);
+    m.set_threads_min_density(0.0);
     m.mark(&(0..n as u32).collect::<Vec<_>>()).unwrap();
     let mut asked = 0;
     let mut cancel = |p: &Progress| {

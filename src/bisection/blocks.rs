@@ -37,6 +37,11 @@ use std::time::Instant;
 /// constant, not the thread count, decides: one thread gives the same
 /// arrays as eight.
 pub(crate) const BLOCK_MIN_MARKS: usize = 16384;
+/// Marks per triangle of the mesh from which the blocks of a call run on
+/// threads (below it, in turn on one): the copies of the blocks' records
+/// cost about as much as refining 10 % of the triangles
+/// (examples/thread_cost.rs).
+pub(crate) const THREADS_MIN_DENSITY: f64 = 0.5;
 /// Cells per side of the grid of blocks: 16 blocks keep 2 to 8 threads
 /// busy while the triangles along block borders, whose Lepps are left to
 /// the finish, stay few.
@@ -287,7 +292,11 @@ impl Mesh {
         let share = |room: usize, k: usize| (room as u128 * k as u128 / marks.len() as u128) as usize;
         let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
         let busy = targets.iter().filter(|k| !k.is_empty()).count();
-        let threads = self.num_threads().min(busy);
+        // Copying the blocks' records costs time in proportion to the mesh:
+        // threads only when the marks are dense enough to repay it. Either
+        // way the arrays are the same.
+        let dense = marks.len() as f64 >= self.threads_min_density * t0 as f64;
+        let threads = if dense { self.num_threads().min(busy) } else { 1 };
         let shared = Shared {
             plan: &plan,
             halt: AtomicBool::new(false),

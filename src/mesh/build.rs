@@ -83,6 +83,7 @@ impl Mesh {
             region_area: Vec::new(),
             threads: 1,
             block_min_marks: crate::bisection::BLOCK_MIN_MARKS,
+            threads_min_density: crate::bisection::THREADS_MIN_DENSITY,
         }
     }
 

@@ -137,9 +137,11 @@ pub struct Mesh {
     pub(in crate::mesh) coarsened: CoarsenMaps,
     /// Threads a refine call may use ([`Mesh::set_num_threads`]).
     pub(in crate::mesh) threads: usize,
-    /// Marks from which a refine call runs in blocks (a constant but for
-    /// tests, which run small meshes in blocks too).
+    /// Marks from which a refine call runs in blocks, and marks per
+    /// triangle from which the blocks run on threads (constants but for
+    /// tests, which run small meshes in blocks and on threads too).
     pub(crate) block_min_marks: usize,
+    pub(crate) threads_min_density: f64,
 }
 
 impl Mesh {
@@ -211,6 +213,14 @@ impl Mesh {
     #[cfg(any(test, feature = "fixtures"))]
     pub fn set_block_min_marks(&mut self, n: usize) {
         self.block_min_marks = n.max(1);
+    }
+
+    /// Lets the blocks of a refine call run on threads from `density`
+    /// marks per triangle on instead of the library's constant (0: always
+    /// when there are threads): for tests.
+    #[cfg(any(test, feature = "fixtures"))]
+    pub fn set_threads_min_density(&mut self, density: f64) {
+        self.threads_min_density = density;
     }
 
     /// The area bound of region `id` for quality refinement, if any.

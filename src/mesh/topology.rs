@@ -44,7 +44,7 @@ impl<R: Records> LongestEdges for &mut R {
     fn neighbor(&self, t: u32, i: usize) -> u32 {
         self.tri(t).n[i]
     }
-    #[inline]
+    #[inline(always)]
     fn longest(&mut self, t: u32) -> usize {
         longest_edge_cached(&mut **self, t)
     }
@@ -66,14 +66,29 @@ pub(crate) trait Records {
     fn append_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32;
     /// Vertex `v` (if it has a history record) left its triangle for `t`.
     fn birth_moved(&mut self, v: u32, t: u32);
+    /// A split wrote new indices into `t`'s record (a block keeps a list of
+    /// them to rewrite at its join).
+    #[inline]
+    fn relinked(&mut self, _t: u32) {}
     /// The triangle of the previous mesh that contains `t`.
     fn parent(&self, t: u32) -> u32;
-    /// Triangle and vertex counts of the previous mesh.
-    fn bases(&self) -> (u32, u32);
+    /// Whether `t`, with these corners, is a triangle of the previous mesh
+    /// split for the first time now (the thesis's Lepp* count).
+    fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool;
     /// Corners of `t`, counter-clockwise.
     #[inline]
     fn corners_of(&self, t: u32) -> [u32; 3] {
         self.tri(t).v
+    }
+    /// Neighbour of `t` across its edge `i`, or NONE.
+    #[inline]
+    fn neighbor_of(&self, t: u32, i: usize) -> u32 {
+        self.tri(t).n[i]
+    }
+    /// Whether `t` is marked for refinement.
+    #[inline]
+    fn marked(&self, t: u32) -> bool {
+        self.tri(t).flags & super::FLAG_MARKED != 0
     }
 }
 
@@ -112,8 +127,10 @@ impl Records for Mesh {
         self.triangle_parent(t)
     }
     #[inline]
-    fn bases(&self) -> (u32, u32) {
-        (self.triangle_base, self.vertex_base)
+    fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool {
+        // Every split leaves a new vertex in the record that keeps the
+        // index, so no flag (and no reset) is needed.
+        t < self.triangle_base && corners.iter().all(|&x| x < self.vertex_base)
     }
 }
 
@@ -164,8 +181,8 @@ pub(crate) fn longest_edge_cached<R: Records + ?Sized>(r: &mut R, t: u32) -> usi
     if cached != 0 {
         return (cached - 1) as usize;
     }
-    let v = r.tri(t).v;
-    let e = geometry::longest_edge(&v.map(|i| r.point(i)));
+    let [a, b, c] = r.tri(t).v;
+    let e = geometry::longest_edge(&[r.point(a), r.point(b), r.point(c)]);
     r.tri_mut(t).flags = f | (((e + 1) as u8) << LONGEST_SHIFT);
     e
 }
@@ -249,10 +266,8 @@ fn split_edge<R: Records + ?Sized, const E: usize>(
     let (c_ab, c_bc, c_ca) = (bit(ic), bit(ia), bit(ib));
     let t2 = r.next_triangle();
     // An input triangle of this call is bisected for the first time when
-    // all its corners are old: every split leaves a new vertex in the
-    // record that keeps the index, so no flag (and no reset) is needed.
-    let (triangle_base, vertex_base) = r.bases();
-    let first = t < triangle_base && [c, a, b].iter().all(|&x| x < vertex_base);
+    // all its corners are old.
+    let first = r.in_previous_mesh(t, [c, a, b]);
     let parent = r.parent(t);
     // The corners are at hand: fill the children's longest-edge cache
     // now rather than fetch the vertices again on a later visit.
@@ -280,9 +295,11 @@ fn split_edge<R: Records + ?Sized, const E: usize>(
     );
     // b left t for t2.
     r.birth_moved(b, t2);
+    r.relinked(t);
     if n_bc != NONE {
         let j = shared_edge(r, n_bc, t);
         r.tri_mut(n_bc).n[j] = t2;
+        r.relinked(n_bc);
     }
     (t2, usize::from(first))
 }

@@ -778,8 +778,9 @@ AllArrays all_arrays(const lepp::Mesh &m) {
 
 // Mesh::set_num_threads / num_threads: 1 by default, a rejected count throws
 // and leaves the setting, clone() copies it; refine-all of a 31,250-triangle
-// grid and then half of the 62,500 (both calls above the 16,384 marks from
-// which the threaded path runs) give the same arrays on 2 threads as on 1.
+// grid and then three quarters of the 62,500 give the same arrays on 2
+// threads as on 1. Both calls take the threaded path: it needs 16,384 marks
+// or more, on at least half the mesh's triangles.
 void threads_on_one_mesh() {
     lepp::Mesh one = grid(125, 1);
     assert(one.num_triangles() == 31250);
@@ -814,10 +815,11 @@ void threads_on_one_mesh() {
     assert(all_arrays(one) == all_arrays(two));
     assert_conforming(two);
 
-    auto left_half = [](const double *xy, lepp::index_t) { return xy[0] + xy[2] + xy[4] < 1.5; };
-    one.mark_by(left_half);
-    two.mark_by(left_half);
-    assert(two.num_marked() >= 20000 && one.num_marked() == two.num_marked());
+    auto three_quarters = [](const double *xy, lepp::index_t) { return xy[0] + xy[2] + xy[4] < 2.25; };
+    one.mark_by(three_quarters);
+    two.mark_by(three_quarters);
+    assert(two.num_marked() >= 20000 && 10 * two.num_marked() >= 6 * two.num_triangles());
+    assert(one.num_marked() == two.num_marked());
     one.refine_fast();
     two.refine_fast();
     assert(all_arrays(one) == all_arrays(two));

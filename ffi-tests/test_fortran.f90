@@ -15,7 +15,7 @@ module lepp_test_support
   implicit none
   private
   public :: check, grid, assert_conforming, count_left_half, linear, stop_on_third, square_side, &
-            markers_off_sides, fine_near, tri_area, same_arrays
+            markers_off_sides, fine_near, tri_area, same_arrays, centroid_x_below
 
 contains
 
@@ -104,6 +104,18 @@ contains
     r = 0
     if ((xy(1) + xy(3) + xy(5))/3 < 0.5_c_double) r = 1
   end function count_left_half
+
+  !> Callback: marks triangles whose centroid has x below the real behind `user`.
+  function centroid_x_below(xy, triangle, user) bind(c) result(r)
+    real(c_double), intent(in) :: xy(6)
+    integer(c_int32_t), value :: triangle
+    type(c_ptr), value :: user
+    integer(c_int) :: r
+    real(c_double), pointer :: x_max
+    call c_f_pointer(user, x_max)
+    call check(triangle >= 1, 'callback 1-based')
+    r = merge(1_c_int, 0_c_int, (xy(1) + xy(3) + xy(5))/3 < x_max)
+  end function centroid_x_below
 
   pure real(c_double) function linear(x, y)
     real(c_double), intent(in) :: x, y
@@ -955,17 +967,19 @@ contains
 
   !> lepp_mesh_set_num_threads / lepp_mesh_num_threads: 1 by default, bad
   !> counts refused through stat= with the setting kept, a clone keeps it;
-  !> refine-all of a 31,250-triangle grid and a half-marked next call (both
-  !> above the 16,384 marks from which the threaded path runs) give the
-  !> same arrays on 2 threads as on 1.
+  !> refine-all of a 31,250-triangle grid and a next call on three quarters
+  !> of it give the same arrays on 2 threads as on 1. Both calls take the
+  !> threaded path: it needs 16,384 marks or more, on at least half the
+  !> mesh's triangles.
   subroutine threads_on_one_mesh()
     type(lepp_mesh) :: one, two, copy, none
     real(c_double), allocatable :: xy(:, :)
     integer(c_int32_t), allocatable :: tri(:, :)
-    integer(c_int), target :: calls
+    real(c_double), target :: x_max
     integer :: stat, k, bad(3)
     character(len=12) :: num
     character(:), allocatable :: msg
+    x_max = 0.75_c_double
     call grid(125, xy, tri)
     call lepp_mesh_create(one, xy, tri)
     call check(lepp_mesh_num_triangles(one) == 31250, '31,250 triangles')
@@ -1001,15 +1015,14 @@ contains
     call lepp_mesh_refine(two)
     call check(lepp_mesh_num_triangles(two) == 62500, 'refined')
     call check(same_arrays(one, two), 'refine-all: the same arrays on 2 threads as on 1')
-    calls = 0
-    call lepp_mesh_mark_by(one, count_left_half, c_loc(calls))
-    calls = 0
-    call lepp_mesh_mark_by(two, count_left_half, c_loc(calls))
+    call lepp_mesh_mark_by(one, centroid_x_below, c_loc(x_max))
+    call lepp_mesh_mark_by(two, centroid_x_below, c_loc(x_max))
     call check(lepp_mesh_num_marked(two) >= 20000, 'at least 20,000 marks')
+    call check(10*lepp_mesh_num_marked(two) >= 6*lepp_mesh_num_triangles(two), 'marks on 60 % of the mesh or more')
     call check(lepp_mesh_num_marked(one) == lepp_mesh_num_marked(two), 'the same marks')
     call lepp_mesh_refine(one)
     call lepp_mesh_refine(two)
-    call check(same_arrays(one, two), 'half marked: the same arrays on 2 threads as on 1')
+    call check(same_arrays(one, two), 'three quarters marked: the same arrays on 2 threads as on 1')
     call assert_conforming(two)
     call check(lepp_mesh_num_threads(two) == 2, 'setting kept over refinement')
     call lepp_mesh_free(one)

@@ -19,9 +19,9 @@
  *    result is hashed (FNV-1a over the bytes of every array, indices made
  *    0-based) and must equal the single-threaded run's hash, bit for bit.
  * 2. WORKERS threads at once, each refining a handle of its own with 2 lepp
- *    threads (lepp_mesh_set_num_threads) in calls of more than 20,000 marks,
- *    which take lepp's threaded path (from 16,384 marks on): every array
- *    after each call must hash as with 1 lepp thread (big_loop below).
+ *    threads (lepp_mesh_set_num_threads) in calls of more than 20,000 marks
+ *    on more than half the triangles, which take lepp's threaded path: every
+ *    array after each call must hash as with 1 lepp thread (big_loop).
  * 3. READERS threads reading one shared handle at once (successful const
  *    calls), against a snapshot taken before; then READERS threads making
  *    failing const calls on it (they record a message on the handle; not
@@ -407,17 +407,18 @@ static void *worker(void *arg) {
 /*
  * Each run clones a shared jittered BIG_N x BIG_N grid (21,632 triangles,
  * base 0 or 1), sets `lepp_threads` lepp threads on its handle and refines
- * twice: everything (21,632 marks: a call that takes lepp's threaded path,
- * which starts at 16,384 marks), then, on a clone of the result (which keeps
- * the setting), the worst BIG_PERCENT % of the 43,264 triangles by the
- * estimator (21,632 marks again, graded along the front, so Lepps run across
- * whatever blocks lepp cuts the plane into). Every array after each call and
- * the counts of each call are hashed. Kept lean for Helgrind: no statistics
- * (they measure the whole mesh twice per call), and conformity is checked in
- * the serial run only (the others must hash alike).
+ * twice: everything (21,632 marks), then, on a clone of the result (which
+ * keeps the setting), the worst BIG_PERCENT % of the 43,264 triangles by the
+ * estimator (32,448 marks, graded towards the front, so Lepps run across
+ * whatever blocks lepp cuts the plane into). Both calls take lepp's threaded
+ * path, which needs 16,384 marks or more on at least half the mesh's
+ * triangles (checked with a margin: 20,000 and 60 %). Every array after each
+ * call and the counts of each call are hashed. Kept lean for Helgrind: no
+ * statistics (they measure the whole mesh twice per call), and conformity is
+ * checked in the serial run only (the others must hash alike).
  */
 #define BIG_N 104
-#define BIG_PERCENT 50
+#define BIG_PERCENT 75
 
 typedef struct {
     const LeppMesh *grid; /* shared, only cloned */
@@ -430,6 +431,7 @@ typedef struct {
 static void big_refine(LeppMesh *m, Big *run, int step, uint64_t *h) {
     size_t nv = lepp_mesh_num_vertices(m), nt = lepp_mesh_num_triangles(m), counts[3];
     run->marks[step] = lepp_mesh_num_marked(m);
+    if (run->marks[step] < 20000 || 10 * run->marks[step] < 6 * nt) run->ok = 0;
     CHECK_OK(lepp_mesh_refine(m, NULL));
     if (lepp_mesh_num_marked(m) != 0 || lepp_mesh_num_threads(m) != run->lepp_threads) run->ok = 0;
     counts[0] = run->marks[step];

@@ -362,9 +362,9 @@ fn c_example_moving_front() {
 
 /// 8 threads, each a full adaptive loop on handles of its own (bit-equal to
 /// the single-threaded run); 8 threads, each refining a handle of its own on
-/// 2 lepp threads in calls of 21,632 marks (bit-equal to 1 lepp thread); 4
-/// threads reading one handle, 4 threads making failing const calls on one
-/// handle. -O1: the estimator is the test's own C.
+/// 2 lepp threads in calls of 21,632 and 32,448 marks (bit-equal to 1 lepp
+/// thread); 4 threads reading one handle, 4 threads making failing const
+/// calls on one handle. -O1: the estimator is the test's own C.
 #[test]
 fn c_threads() {
     let Some(cc) = compiler("CC", "cc", "C thread test") else { return };

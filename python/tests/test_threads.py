@@ -1,7 +1,8 @@
 """Lepp-Bisection of one mesh on threads (issue 16): the setting
 (``Mesh.set_num_threads`` / ``Mesh.num_threads``) and the promise that every
 array is the same for any thread count. The threaded path runs for refine
-calls of at least 16,384 marks, so the meshes here are large enough."""
+calls of 16,384 marks or more on at least half the mesh's triangles, so the
+calls here are that large and that dense."""
 
 import copy
 
@@ -95,10 +96,10 @@ def test_two_threads_give_the_same_arrays():
     assert s1.targets == s2.targets == 31250
     assert (s1.bisections, s1.new_vertices) == (s2.bisections, s2.new_vertices)
     assert_same_arrays(one, two)
-    # A second call on half of the 62,500 triangles, still above the threshold.
-    k1 = one.mark_where(lambda c: c[:, 0] < 0.5)
-    k2 = two.mark_where(lambda c: c[:, 0] < 0.5)
-    assert k1 == k2 >= 20000
+    # A second call on three quarters of the 62,500 triangles.
+    k1 = one.mark_where(lambda c: c[:, 0] < 0.75)
+    k2 = two.mark_where(lambda c: c[:, 0] < 0.75)
+    assert k1 == k2 >= 20000 and k2 >= 0.6 * two.num_triangles
     one.refine()
     two.refine()
     assert_same_arrays(one, two)

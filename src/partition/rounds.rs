@@ -4,8 +4,6 @@
 
 use super::{Interface, PartStats, PartitionError};
 use crate::mesh::Mesh;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 /// Refines the marks of every part, `parts[r]` being rank `r`, in rounds
 /// until no part has work left. The union of the parts is then the mesh a
@@ -75,9 +73,9 @@ fn post(parts: &[(&mut Mesh, &mut Interface)]) -> Result<Vec<Inbox>, PartitionEr
 }
 
 /// Runs `work(rank, mesh, interface)` on every part, on this thread and up
-/// to `threads - 1` more, each taking the next part not yet taken; the
-/// error of the lowest rank wins, so the outcome does not depend on the
-/// thread count. If the system refuses a thread, the others do its share.
+/// to `threads - 1` more (part r on thread r % threads); the error of the
+/// lowest rank wins, so the outcome does not depend on the thread count. If
+/// the system refuses a thread, this one does its share.
 fn each_part<F>(parts: &mut [(&mut Mesh, &mut Interface)], threads: usize, work: F) -> Result<(), PartitionError>
 where
     F: Fn(usize, &mut Mesh, &mut Interface) -> Result<(), PartitionError> + Sync,
@@ -87,32 +85,21 @@ where
     if threads == 1 {
         return parts.iter_mut().enumerate().try_for_each(|(r, (m, i))| work(r, m, i));
     }
-    let slots: Vec<Mutex<Option<&mut (&mut Mesh, &mut Interface)>>> =
-        parts.iter_mut().map(|p| Mutex::new(Some(p))).collect();
-    let results: Vec<Mutex<Option<Result<(), PartitionError>>>> = (0..n).map(|_| Mutex::new(None)).collect();
-    let next = AtomicUsize::new(0);
-    let worker = || loop {
-        let r = next.fetch_add(1, Ordering::Relaxed);
-        let Some(slot) = slots.get(r) else { break };
-        let Some(part) = slot.lock().unwrap_or_else(|e| e.into_inner()).take() else { continue };
-        let outcome = work(r, &mut *part.0, &mut *part.1);
-        *results[r].lock().unwrap_or_else(|e| e.into_inner()) = Some(outcome);
+    // Part r goes to thread r % threads (handed over at the thread's start,
+    // the outcomes back at its join: threads::on_threads).
+    let mut lists: Vec<Vec<(usize, &mut (&mut Mesh, &mut Interface))>> = (0..threads).map(|_| Vec::new()).collect();
+    for (r, part) in parts.iter_mut().enumerate() {
+        lists[r % threads].push((r, part));
+    }
+    let run = |list: Vec<(usize, &mut (&mut Mesh, &mut Interface))>| {
+        list.into_iter().map(|(r, part)| (r, work(r, &mut *part.0, &mut *part.1))).collect::<Vec<_>>()
     };
-    std::thread::scope(|scope| {
-        let worker = &worker;
-        for k in 1..threads {
-            // Named, so that the C ABI's panic hook knows lepp's own threads.
-            let builder = std::thread::Builder::new().name(format!("lepp-part-{k}"));
-            if builder.spawn_scoped(scope, worker).is_err() {
-                break;
-            }
-        }
-        worker();
-    });
-    for slot in results {
-        if let Some(Err(e)) = slot.into_inner().unwrap_or_else(|e| e.into_inner()) {
-            return Err(e);
-        }
+    let mut outcomes: Vec<(usize, Result<(), PartitionError>)> =
+        crate::threads::on_threads(lists, "lepp-part", run, run).into_iter().flatten().collect();
+    // The lowest rank's error wins, whatever the thread count.
+    outcomes.sort_unstable_by_key(|o| o.0);
+    for (_, outcome) in outcomes {
+        outcome?;
     }
     Ok(())
 }

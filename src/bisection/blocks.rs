@@ -17,8 +17,8 @@
 //!
 //! On one thread the blocks are refined in turn on the mesh itself, so each
 //! block's new entities get their final numbers as they are made. On more,
-//! each block borrows its records and keeps what it makes under provisional
-//! numbers until the join (mesh/blocks.rs). A block never looks at another's
+//! each block refines a copy of its records in a numbering of its own until
+//! the join (mesh/blocks.rs). A block never looks at another's
 //! triangles, so it makes the same splits in the same order either way: the
 //! output arrays are the same for every thread count. Threads take whole
 //! blocks, assigned before they start (largest first, to the least loaded
@@ -58,7 +58,7 @@ pub(crate) enum Pause {
 }
 
 /// Where a block's splits go: the mesh itself (one thread, blocks in turn)
-/// or a block's own arrays (mesh/blocks.rs).
+/// or a block's copy of its records (mesh/blocks.rs).
 pub(crate) trait BlockRecords: Records {
     /// Triangles and vertices there now.
     fn counts(&self) -> (usize, usize);

@@ -52,7 +52,7 @@ impl<R: Records> LongestEdges for &mut R {
 
 /// Triangle storage the splits below read and write: the whole mesh, or one
 /// block of it that a thread refines alone (mesh/blocks.rs). Indices are the
-/// storage's own; a block's new entities have provisional ones until it is
+/// storage's own; a block's entities have numbers of its own until it is
 /// joined back.
 pub(crate) trait Records {
     fn tri(&self, t: u32) -> &Tri;
@@ -66,8 +66,8 @@ pub(crate) trait Records {
     fn append_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32;
     /// Vertex `v` (if it has a history record) left its triangle for `t`.
     fn birth_moved(&mut self, v: u32, t: u32);
-    /// A split wrote new indices into `t`'s record (a block keeps a list of
-    /// them to rewrite at its join).
+    /// A split wrote `t`'s record (a block writes back only such records
+    /// at its join).
     #[inline]
     fn relinked(&mut self, _t: u32) {}
     /// The triangle of the previous mesh that contains `t`.

@@ -2,8 +2,10 @@
 //!
 //! Each job is handed to its thread when the thread starts and its result
 //! comes back when the thread is joined (`pthread_create` and
-//! `pthread_join`, which Helgrind and ThreadSanitizer understand): no lock
-//! and no channel in between. The threads are named `lepp-…` (the C ABI's
+//! `pthread_join`, which Helgrind and ThreadSanitizer understand); no
+//! channel, and no lock two threads contend for (each job waits in a slot
+//! of its own that only its thread, or the caller when the thread could not
+//! start, takes it from). The threads are named `lepp-…` (the C ABI's
 //! panic hook stays silent on them, as a panic comes back to the caller at
 //! the join) and live for one call.
 

@@ -258,8 +258,15 @@ impl Mesh {
     /// About how many triangles refining `targets` marks makes (see
     /// [`Mesh::reserve_for`]).
     fn estimated_growth(&self, targets: usize) -> usize {
+        (targets as f64 * self.growth_per_mark(targets)) as usize
+    }
+
+    /// New triangles per target when a call refines `targets` marks: about
+    /// 3 for sparse marks (far apart, sharing no Lepp), 1.45 when all are
+    /// marked (docs/design-measurements.md).
+    fn growth_per_mark(&self, targets: usize) -> f64 {
         let density = (targets as f64 / self.num_triangles().max(1) as f64).min(1.0);
-        (targets as f64 * (1.45 + 1.6 * (1.0 - density))) as usize
+        1.45 + 1.6 * (1.0 - density)
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.

@@ -376,11 +376,8 @@ impl Mesh {
     /// then the join.
     fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut Watch) -> Vec<Tally> {
         let members = shared.plan.members();
-        let density = shared.marks.len() as f64 / self.num_triangles().max(1) as f64;
-        let estimate = |b: usize| {
-            let k = shared.targets[b].len();
-            ((k as f64 * (1.45 + 1.6 * (1.0 - density))) as usize).min(shared.rooms[b].0)
-        };
+        let per_mark = self.growth_per_mark(shared.marks.len());
+        let estimate = |b: usize| ((shared.targets[b].len() as f64 * per_mark) as usize).min(shared.rooms[b].0);
         let mesh: &Mesh = self;
         let job =
             |list: Vec<usize>, watch: Option<&mut Watch>| refine_list(mesh, &members, &estimate, list, watch, shared);

@@ -2,6 +2,9 @@
 //! conformity, orientation, the angle bound, order independence, parents,
 //! markers, area.
 
+mod families;
+
+use families::family as mesh_of;
 use lepp::generate::{self, Rng};
 use lepp::geometry::{min_angle, signed_area, EDGE_CORNERS};
 use lepp::predicates::orient2d;
@@ -14,18 +17,6 @@ fn smallest_angle(m: &Mesh) -> f64 {
 
 fn total_area(m: &Mesh) -> f64 {
     (0..m.num_triangles() as u32).map(|t| signed_area(&m.points(t))).sum()
-}
-
-/// One of the mesh families, chosen by `kind`.
-fn mesh_of(kind: u8, size: usize, seed: u64) -> Mesh {
-    match kind % 6 {
-        0 => generate::random_delaunay(size, seed),
-        1 => generate::jittered_grid(3 + size / 20, seed),
-        2 => generate::right_isosceles_grid(1 + size / 30),
-        3 => generate::equilateral_lattice(1 + size / 30),
-        4 => generate::single_lepp_fan(5.0 + (seed % 30) as f64, 9, 1.02 + (seed % 7) as f64 * 0.01),
-        _ => generate::sliver_strip(2 + size / 10, 10f64.powi(-((seed % 9) as i32) - 1)),
-    }
 }
 
 /// Refines `targets` and checks everything that must hold afterwards.

@@ -263,3 +263,64 @@ fn quality_flips_keep_the_mesh_valid_at_underflowing_scales() {
         }
     }
 }
+
+/// read_node_ele (fuzz, CI): a `.node` header whose attribute count is
+/// `usize::MAX` overflowed `3 + attrs`, the word of the boundary marker (a
+/// panic with overflow checks; without them the marker was read from the y
+/// word). The marker is now missing from the line, a syntax error.
+#[test]
+fn a_node_file_with_a_huge_attribute_count_is_refused() {
+    let text = format!("3 2 {} 1\n1 0 0 7\n2 1 0 7\n3 0 1 7\n", usize::MAX);
+    match lepp::formats::read_node("in.node", &text) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => {
+            assert_eq!((line, message.as_str()), (2, "missing boundary marker"));
+        }
+        Err(e) => panic!("expected a syntax error, got {e}"),
+        Ok(n) => panic!("read with markers {:?}", n.markers),
+    }
+}
+
+/// Same cause: a first vertex numbered `i64::MAX` overflowed `first + k` on
+/// the second vertex; it is refused on its own line, as is any first number
+/// but 0 or 1. An `.ele` file whose nodes-per-triangle is `usize::MAX`
+/// overflowed `1 + per` (the region attribute's word).
+#[test]
+fn huge_numbers_in_triangle_files_are_refused_where_they_stand() {
+    let text = format!("# mesh\n2 2 0 0\n{} 0 0\n0 1 0\n", i64::MAX);
+    match lepp::formats::read_node("in.node", &text) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => {
+            assert_eq!(line, 3, "{message}");
+            assert!(message.contains(&format!("numbered {}, not 0 or 1", i64::MAX)), "{message}");
+        }
+        Err(e) => panic!("expected a syntax error, got {e}"),
+        Ok(_) => panic!("a .node file numbered from i64::MAX was read"),
+    }
+    let nodes = lepp::formats::read_node("in.node", "3 2 0 0\n1 0 0\n2 1 0\n3 0 1\n").unwrap();
+    let ele = format!("1 {} 1\n1 1 2 3 4\n", usize::MAX);
+    match lepp::formats::read_ele("in.ele", &ele, &nodes) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => {
+            assert_eq!((line, message.as_str()), (2, "missing region attribute"));
+        }
+        Err(e) => panic!("expected a syntax error, got {e}"),
+        Ok(_) => panic!("an .ele file with usize::MAX nodes per triangle was read"),
+    }
+}
+
+/// Same cause in gmsh 2 `.msh`: an element's tag count of `usize::MAX`
+/// overflowed `3 + ntags`; it is refused as more tags than the line holds.
+#[test]
+fn a_msh_element_with_a_huge_tag_count_is_refused() {
+    let text = format!(
+        "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n\
+         $Elements\n1\n1 2 {} 1 2 3\n$EndElements\n",
+        usize::MAX
+    );
+    match lepp::formats::read_msh("in.msh", &text) {
+        Err(lepp::formats::ReadError::Syntax { line, message, .. }) => {
+            assert_eq!(line, 12, "{message}");
+            assert!(message.contains("tags promised, the line has 3"), "{message}");
+        }
+        Err(e) => panic!("expected a syntax error, got {e}"),
+        Ok(_) => panic!("a .msh element with usize::MAX tags was read"),
+    }
+}

@@ -279,7 +279,7 @@ fn read_elements2(t: &mut Tokens, out: &mut Vec<Element>) -> Result<(), ReadErro
     for k in 0..n {
         let (le, e) = data(t, "Elements", &format!("element {} ({n} promised on line {l})", k + 1))?;
         let ntags: usize = t.field(le, &e, 2, "number of tags")?;
-        if e.len() < 3 + ntags {
+        if ntags > e.len() - 3 {
             return Err(t.error(le, format!("{ntags} tags promised, the line has {}", e.len() - 3)));
         }
         let physical = if ntags > 0 { t.field(le, &e, 3, "physical tag")? } else { 0 };

@@ -45,17 +45,20 @@ fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadEr
             t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} vertices, file ends after {k}")))?;
         let id: i64 = t.field(l, &w, 0, "vertex number")?;
         if k == 0 {
+            if !(0..=1).contains(&id) {
+                return Err(t.error(l, format!("first vertex is numbered {id}, not 0 or 1")));
+            }
             out.first_index = id;
         }
         if id != out.first_index + k as i64 {
             return Err(t.error(l, format!("vertex number {id}, expected {}", out.first_index + k as i64)));
         }
         out.vertices.push([t.field(l, &w, 1, "x")?, t.field(l, &w, 2, "y")?]);
-        out.markers.push(if has_marker { t.field(l, &w, 3 + attrs, "boundary marker")? } else { 0 });
+        // The header's attribute count is the file's word, so it may be huge:
+        // a marker past the end of the line is then missing, not an overflow.
+        let marker_at = attrs.saturating_add(3);
+        out.markers.push(if has_marker { t.field(l, &w, marker_at, "boundary marker")? } else { 0 });
         out.lines.push(l);
-    }
-    if !(0..=1).contains(&out.first_index) {
-        return Err(t.error(l0 + 1, format!("first vertex is numbered {}, not 0 or 1", out.first_index)));
     }
     Ok(out)
 }
@@ -81,7 +84,11 @@ pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadEr
             let v: i64 = t.field(l, &w, c, "vertex index")?;
             tri.push(i32::try_from(v).map_err(|_| t.error(l, format!("vertex index {v} too large")))?);
         }
-        region.push(if attrs > 0 { t.field::<f64>(l, &w, 1 + per, "region attribute")? as i32 } else { 0 });
+        region.push(if attrs > 0 {
+            t.field::<f64>(l, &w, per.saturating_add(1), "region attribute")? as i32
+        } else {
+            0
+        });
     }
     let mut mesh = Mesh::from_numbered(nodes.vertices.clone(), &tri, nodes.first_index).map_err(ReadError::Mesh)?;
     mesh.set_triangle_markers(&region).map_err(ReadError::Mesh)?;

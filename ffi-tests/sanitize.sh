@@ -150,6 +150,7 @@ if command -v valgrind > /dev/null 2>&1; then
     "$CC" "${CFLAGS[@]}" ffi-tests/test_budget.c "$LIB" "${LIBS[@]}" -o "$OUT/budget"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_coarsen.c "$LIB" "${LIBS[@]}" -o "$OUT/coarsen"
     "$CC" "${CFLAGS[@]}" ffi-tests/test_partition.c "$LIB" "${LIBS[@]}" -o "$OUT/partition"
+    "$CC" "${CFLAGS[@]}" ffi-tests/test_partition.c "$REL_LIB" "${LIBS[@]}" -o "$OUT/partition-release"
     run "test_api (valgrind)" "${VG[@]}" "$OUT/api"
     run "test_pslg (valgrind)" "${VG[@]}" "$OUT/pslg"
     run "test_budget (valgrind)" "${VG[@]}" "$OUT/budget"
@@ -164,6 +165,8 @@ if command -v valgrind > /dev/null 2>&1; then
     # what it suppresses and why.
     HG=(valgrind --quiet --tool=helgrind --error-exitcode=1 --suppressions=ffi-tests/helgrind.supp)
     run "test_threads (helgrind)" "${HG[@]}" "$OUT/threads"
+    # lepp_parts_refine_threaded runs the parts on lepp's own threads.
+    run "test_partition (helgrind)" "${HG[@]}" "$OUT/partition-release"
     expect_race "planted race (helgrind)" "Possible data race" "${HG[@]}" "$OUT/plant"
 else
     echo "**********************************************************************"

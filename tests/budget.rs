@@ -121,9 +121,16 @@ fn cancel_from_the_progress_callback_is_exact() {
     assert_eq!(s.stop, Stop::Cancelled);
     m.verify().unwrap();
     // Asked before insertions 100, 200 and 300; the third answer stops it.
+    // On threads (scripts/test.sh runs this file on 2 too) the callback
+    // counts the calling thread's insertions, and the other threads stop at
+    // their next look at the flag, after as many as they made meanwhile.
     assert_eq!(seen.len(), 3);
-    assert_eq!(m.num_vertices() - n0, 299);
     assert_eq!(seen[0].vertices, n0 + 99);
+    if m.num_threads() == 1 {
+        assert_eq!(m.num_vertices() - n0, 299);
+    } else {
+        assert!(m.num_vertices() - n0 >= 299, "{} vertices made", m.num_vertices() - n0);
+    }
     assert!(seen.windows(2).all(|w| w[0].processed <= w[1].processed && w[0].elapsed <= w[1].elapsed));
     assert!(seen.iter().all(|p| p.targets == s.targets));
 }

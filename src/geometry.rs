@@ -145,15 +145,21 @@ fn edges_by_length_tied(p: &[[f64; 2]; 3]) -> [usize; 3] {
 pub fn snake_sort(items: &mut Vec<u32>, at: impl Fn(u32) -> [f64; 2], (lo, hi): ([f64; 2], [f64; 2])) {
     let (cells, cell) = snake_cells(items.len(), (lo, hi));
     let keys: Vec<u32> = items.iter().map(|&i| cell(at(i))).collect();
-    let mut start = vec![0u32; cells * cells + 1];
-    for &k in &keys {
+    sort_by_cells(items, &keys, cells * cells);
+}
+
+/// Reorders `items` by `keys` (the cell of each, below `cells`), keeping
+/// the order within a cell: the counting sort of [`snake_sort`].
+pub(crate) fn sort_by_cells(items: &mut Vec<u32>, keys: &[u32], cells: usize) {
+    let mut start = vec![0u32; cells + 1];
+    for &k in keys {
         start[k as usize + 1] += 1;
     }
     for c in 1..start.len() {
         start[c] += start[c - 1];
     }
     let mut sorted = vec![0u32; items.len()];
-    for (&i, &k) in items.iter().zip(&keys) {
+    for (&i, &k) in items.iter().zip(keys) {
         sorted[start[k as usize] as usize] = i;
         start[k as usize] += 1;
     }

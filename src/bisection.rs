@@ -409,14 +409,20 @@ fn bisect_terminal<R: Records, S: Steward<R>>(
 /// coordinate magnitude), which moves a child's orientation by at most about
 /// `3 eps M^2`; so a parent whose naive orientation clears `256 eps M^2` (far
 /// above its rounding error) has valid children, and only flatter ones need
-/// the exact test.
+/// the exact test. Near 0 rounding is absolute, not relative (subnormal
+/// products and midpoints are off by up to 2^-1075): the second term of the
+/// bound covers that, `(M + 1) 2^-1070`.
 #[inline]
 fn clean_split(c: [f64; 2], a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
     let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
     // The sum of magnitudes bounds `M` from above: a stricter test, and cheaper.
     let m = a[0].abs() + a[1].abs() + b[0].abs() + b[1].abs() + c[0].abs() + c[1].abs();
-    naive > 256.0 * f64::EPSILON * m * m || (orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0)
+    naive > 256.0 * f64::EPSILON * m * m + (m + 1.0) * SUBNORMAL_SLACK
+        || (orient2d(c, a, p) > 0.0 && orient2d(c, p, b) > 0.0)
 }
+
+/// 2^-1070: 32 times the largest absolute rounding error near 0.
+const SUBNORMAL_SLACK: f64 = 16.0 * 5e-324;
 
 /// From this many marks on, targets are processed cell by cell rather than
 /// in index order (below it the bucketing costs more than it saves).

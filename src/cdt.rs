@@ -16,7 +16,7 @@
 //! of diagonals from one call to the next. The canonical form depends only
 //! on the points, the segments and the input numbering.
 
-use crate::error::PslgError;
+use crate::error::{MeshError, PslgError};
 use crate::geometry::{bounding_box, snake_cells, EDGE_CORNERS};
 use crate::mesh::{Mesh, NONE};
 use crate::predicates::{incircle, orient2d};
@@ -104,7 +104,7 @@ impl Mesh {
         mesh.flag_segments(pslg);
         // Flips keep every triangle within its component (they cross no
         // constrained edge), so the seeds' flood fills below are unchanged.
-        mesh.flip_cocircular();
+        mesh.flip_cocircular().map_err(PslgError::Mesh)?;
         let hull_domain = pslg.convex_hull || pslg.segments.is_empty();
         let mut removed = vec![KEPT; mesh.num_triangles()];
         if !hull_domain {
@@ -209,7 +209,9 @@ impl Mesh {
     /// Lawson's flips reach it from any of the unperturbed ones (a cocircular
     /// quadrilateral is strictly convex, and every flip keeps all edges
     /// Delaunay for the unperturbed points). Costs one incircle test per edge.
-    fn flip_cocircular(&mut self) {
+    fn flip_cocircular(&mut self) -> Result<(), MeshError> {
+        let bound = self.lawson_bound();
+        let mut flips = 0;
         let mut stack = Vec::new();
         for t in 0..self.num_triangles() as u32 {
             for i in 0..3u8 {
@@ -218,10 +220,12 @@ impl Mesh {
                 let n = self.neighbor(t, i as usize);
                 if n != NONE && n > t {
                     stack.push((t, i));
-                    self.flip_from(&mut stack, Mesh::must_flip_canonically);
+                    flips +=
+                        self.flip_from(&mut stack, Mesh::must_flip_canonically, bound - flips, "the canonical flips")?;
                 }
             }
         }
+        Ok(())
     }
 
     /// Whether edge `i` of `t` is interior, unconstrained, and not locally

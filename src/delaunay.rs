@@ -17,6 +17,7 @@
 //!        d                d
 //! ```
 
+use crate::error::MeshError;
 use crate::mesh::{Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::{incircle, orient2d};
 
@@ -71,11 +72,25 @@ impl Mesh {
     /// Lawson flips around the new vertex `m`, starting from the triangles
     /// on `ins.stack`: an edge opposite `m` that fails the incircle test is
     /// flipped, which makes two new triangles incident to `m` whose far edges
-    /// are tested in turn.
+    /// are tested in turn. It cannot spin, whatever the predicates say: each
+    /// flip joins `m` to one more vertex and no flip here removes an edge at
+    /// `m` (only edges opposite it are tested), so there are fewer flips
+    /// than vertices (`a_lying_predicate_reaches_the_flip_bound` checks it).
     fn legalize(&mut self, m: u32, ins: &mut Inserter) {
+        self.legalize_by(m, ins, |a, b, c, d| incircle(a, b, c, d) > 0.0);
+    }
+
+    /// [`Mesh::legalize`] with the incircle test `illegal`.
+    #[inline]
+    fn legalize_by(
+        &mut self,
+        m: u32,
+        ins: &mut Inserter,
+        illegal: impl Fn([f64; 2], [f64; 2], [f64; 2], [f64; 2]) -> bool,
+    ) {
         while let Some(x) = ins.stack.pop() {
             let Some(k) = self.triangle(x).iter().position(|&v| v == m) else { continue };
-            if self.must_flip(x, k) {
+            if self.flippable_by(x, k, &illegal) {
                 let y = self.flip(x, k);
                 ins.flips += 1;
                 ins.stack.extend([x, y]);
@@ -159,7 +174,7 @@ impl Mesh {
     /// Flips until every unconstrained edge is locally Delaunay (Lawson's
     /// algorithm; terminates with the exact test). Returns the flip count.
     /// A Delaunay mesh costs one incircle test per edge.
-    pub(crate) fn make_delaunay(&mut self) -> usize {
+    pub(crate) fn make_delaunay(&mut self) -> Result<usize, MeshError> {
         let mut stack: Vec<(u32, u8)> = Vec::new();
         for t in 0..self.num_triangles() as u32 {
             for i in 0..3u8 {
@@ -169,33 +184,56 @@ impl Mesh {
                 }
             }
         }
-        self.flip_from(&mut stack, Mesh::must_flip)
+        let bound = self.lawson_bound();
+        self.flip_from(&mut stack, Mesh::must_flip, bound, "Lawson's flips to a Delaunay mesh")
+    }
+
+    /// The most flips Lawson's algorithm can make on this mesh with exact
+    /// predicates, n(n-1)/2 for n vertices: lifted to the paraboloid, each
+    /// flip lowers the surface, so an edge flipped away never comes back,
+    /// and there are at most that many vertex pairs (the same holds for the
+    /// perturbed lifting of the canonical form).
+    pub(crate) fn lawson_bound(&self) -> usize {
+        let n = self.num_vertices();
+        n.saturating_mul(n.saturating_sub(1)) / 2
     }
 
     /// Lawson's loop: pops edges from `stack`, flips each one `illegal`
     /// calls so and pushes its four outer edges (the new diagonal is edge 1
-    /// of both triangles and legal). Returns the flip count.
+    /// of both triangles and legal). Returns the flip count, or an internal
+    /// error (the mesh valid, but not Delaunay) after `bound` flips: only
+    /// inconsistent predicates get there, and then they could cycle forever.
     #[inline]
     pub(crate) fn flip_from(
         &mut self,
         stack: &mut Vec<(u32, u8)>,
         illegal: impl Fn(&Mesh, u32, usize) -> bool,
-    ) -> usize {
+        bound: usize,
+        what: &str,
+    ) -> Result<usize, MeshError> {
         let mut flips = 0;
         while let Some((t, i)) = stack.pop() {
             if illegal(self, t, i as usize) {
+                if flips == bound {
+                    return Err(flip_bound(what, bound));
+                }
                 let u = self.flip(t, i as usize);
                 flips += 1;
                 stack.extend([(t, 0), (t, 2), (u, 0), (u, 2)]);
             }
         }
-        flips
+        Ok(flips)
     }
 
     /// Whether every unconstrained interior edge is locally Delaunay (exact).
     pub fn is_constrained_delaunay(&self) -> bool {
         (0..self.num_triangles() as u32).all(|t| (0..3).all(|i| !self.must_flip(t, i)))
     }
+}
+
+/// The error of a flip loop that passed its bound.
+fn flip_bound(what: &str, bound: usize) -> MeshError {
+    MeshError::Internal { what: format!("{what} passed their bound of {bound} flips (the predicates disagree)") }
 }
 
 #[cfg(test)]
@@ -213,7 +251,7 @@ mod tests {
         let mut m = quad();
         m.set_edge_markers(&[[0, 0, 5], [7, 0, 0]]).unwrap();
         m.set_constrained(0, 2, true);
-        let flips = m.make_delaunay();
+        let flips = m.make_delaunay().unwrap();
         m.verify().unwrap();
         assert!(m.is_constrained_delaunay());
         assert!(flips <= 1);
@@ -249,5 +287,26 @@ mod tests {
         }
         m.verify().unwrap();
         assert!(m.is_constrained_delaunay());
+    }
+
+    /// A lying incircle (every convex edge illegal) would flip forever: the
+    /// loop stops at its bound with an internal error, the mesh still valid.
+    #[test]
+    fn a_lying_predicate_reaches_the_flip_bound() {
+        let mut m = crate::generate::random_delaunay(60, 2);
+        let bound = m.lawson_bound();
+        let mut stack: Vec<(u32, u8)> = (0..m.num_triangles() as u32).map(|t| (t, 0)).collect();
+        let liar = |m: &Mesh, t: u32, i: usize| m.flippable_by(t, i, |_, _, _, _| true);
+        let e = m.flip_from(&mut stack, liar, bound, "test flips").unwrap_err();
+        assert!(matches!(&e, MeshError::Internal { what } if what.contains(&format!("bound of {bound} flips"))), "{e}");
+        m.verify().unwrap();
+        // The flips around one vertex end without a bound, even when every
+        // edge opposite it is called illegal: fewer flips than vertices.
+        let v = m.triangle(0)[0];
+        let ring: Vec<u32> = (0..m.num_triangles() as u32).filter(|&t| m.triangle(t).contains(&v)).collect();
+        let mut ins = Inserter { stack: ring, ..Inserter::default() };
+        m.legalize_by(v, &mut ins, |_, _, _, _| true);
+        assert!(ins.flips > 0 && ins.flips < m.num_vertices(), "{}", ins.flips);
+        m.verify().unwrap();
     }
 }

@@ -45,6 +45,9 @@ pub enum MeshError {
     TooLarge { what: &'static str, count: usize },
     /// A parameter is out of its domain.
     BadParameter { name: &'static str, value: f64, expected: &'static str },
+    /// A bound that correct code cannot reach was reached (a bug in lepp):
+    /// `what` says which. The mesh is valid but may have changed.
+    Internal { what: String },
 }
 
 impl fmt::Display for MeshError {
@@ -66,6 +69,7 @@ impl fmt::Display for MeshError {
                  largest coordinate magnitude {largest:e}: round it to 0",
                 axis_name(*axis)
             ),
+            Internal { what } => write!(f, "internal error (a bug in lepp, please report it): {what}"),
             ExtentTooSmall { extent } => write!(
                 f,
                 "the points span only {extent:e} (the larger of the x and y ranges), below {:e}: squared lengths \

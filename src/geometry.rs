@@ -213,15 +213,74 @@ pub(crate) fn cos_angle(a2: f64, b2: f64, c2: f64) -> f64 {
     (b2 + c2 - a2) / (2.0 * (b2.sqrt() * c2.sqrt()))
 }
 
+/// The edge vectors of `p` by local edge (`p[2] - p[1]`, `p[0] - p[2]`,
+/// `p[1] - p[0]`).
+#[inline]
+fn edge_vectors(p: &[[f64; 2]; 3]) -> [[f64; 2]; 3] {
+    [0, 1, 2].map(|i| {
+        let (a, b) = (p[(i + 1) % 3], p[(i + 2) % 3]);
+        [b[0] - a[0], b[1] - a[1]]
+    })
+}
+
+/// Whether a vector has a component of at least [`SHAPE_MIN`].
+#[inline]
+fn is_sizable(v: [f64; 2]) -> bool {
+    v[0].abs() >= SHAPE_MIN || v[1].abs() >= SHAPE_MIN
+}
+
+/// `vectors` all scaled by one power of two to a largest component in
+/// [0.5, 1): exact (scaling up), and no angle or ratio changes.
+#[cold]
+fn scaled_up<const N: usize>(vectors: [[f64; 2]; N]) -> [[f64; 2]; N] {
+    let m = vectors.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+    if m == 0.0 {
+        return vectors;
+    }
+    // m = f * 2^k, f in [0.5, 1): scale by 2^-k in two exact steps.
+    let k = m.log2().floor() as i32 + 1;
+    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    vectors.map(|v| v.map(|c| c * s1 * s2))
+}
+
+/// A vector with a component from 2^-500 on needs no scaling: its products
+/// with another such stay normal numbers (and coordinates up to 1e150
+/// cannot overflow one).
+const SHAPE_MIN: f64 = 3.054936363499605e-151;
+/// 2^-900: squares above it are normal numbers with 120 bits to spare.
+pub(crate) const SQUARES_MIN: f64 = 1.1830521861667747e-271;
+
+/// Squared edge lengths by local edge of a triangle similar to `p`: `p`
+/// itself, bit for bit, unless it is so small that its squares lose digits
+/// to underflow; then `p` scaled by a power of two to size about 1. For the
+/// law of cosines, where only their ratios matter.
+#[inline]
+pub fn shape_lengths2(p: &[[f64; 2]; 3]) -> [f64; 3] {
+    let l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
+    // The two longest edges are within a factor of 2 (triangle inequality):
+    // when the longest square is this far above the subnormals, both are
+    // exact to rounding, and the shortest matters only against them.
+    if l[0].max(l[1]).max(l[2]) >= SQUARES_MIN {
+        return l;
+    }
+    scaled_up(edge_vectors(p)).map(|v| v[0] * v[0] + v[1] * v[1])
+}
+
 /// Interior angle at each corner, in radians, from the law of cosines via
-/// `atan2` (accurate also for needle-like triangles).
+/// `atan2` (accurate also for needle-like triangles). An edge vector so
+/// short that its products would lose digits to underflow is scaled up by a
+/// power of two first (an angle does not change when one of its two
+/// vectors is scaled); ordinary triangles are measured bit for bit as given.
 #[inline]
 pub fn angles(p: &[[f64; 2]; 3]) -> [f64; 3] {
+    let e = edge_vectors(p).map(|v| if is_sizable(v) { v } else { scaled_up([v])[0] });
     let mut out = [0.0; 3];
     for (i, a) in out.iter_mut().enumerate() {
-        let o = p[i];
-        let u = [p[(i + 1) % 3][0] - o[0], p[(i + 1) % 3][1] - o[1]];
-        let v = [p[(i + 2) % 3][0] - o[0], p[(i + 2) % 3][1] - o[1]];
+        // From corner i to the next and to the one after: p[i+1] - p[i] is
+        // edge i+2, p[i+2] - p[i] is minus edge i+1 (negation is exact).
+        let u = e[(i + 2) % 3];
+        let w = e[(i + 1) % 3];
+        let v = [-w[0], -w[1]];
         let cross = u[0] * v[1] - u[1] * v[0];
         let dot = u[0] * v[0] + u[1] * v[1];
         *a = cross.abs().atan2(dot);
@@ -305,6 +364,30 @@ mod tests {
             let children = [longest_edge_tied(&[c, a, m]), longest_edge_tied(&[c, m, b])];
             assert_eq!(children_longest_edges(c, a, b, m), children, "{p:?}");
         }
+    }
+
+    #[test]
+    fn shape_constants_are_powers_of_two() {
+        assert_eq!((SHAPE_MIN, SQUARES_MIN), (2f64.powi(-500), 2f64.powi(-900)));
+    }
+
+    /// A triangle of size 1e-170 (squares underflow to 0) has the angles of
+    /// the same triangle at size 1.
+    #[test]
+    fn tiny_triangles_keep_their_shape() {
+        let p = [[0.0, 0.0], [3.0, 0.1], [0.4, 2.0]];
+        let s = 2f64.powi(-565);
+        let q = p.map(|v| v.map(|c| c * s));
+        assert_eq!(angles(&q), angles(&p));
+        // A needle whose short edge is 2e-300 beside a long edge of 1: the
+        // angle of 1e-300 between them is measured, not lost to underflow
+        // (the angle opposite, 2e-600, is below what a double holds).
+        let needle = [[1e-300, 1e-300], [1.0, 0.0], [3e-300, 1e-300]];
+        let a = angles(&needle);
+        assert!((a[0] - 1e-300).abs() < 1e-312 && a[1] == 0.0, "{a:?}");
+        assert!((a[2] - std::f64::consts::PI).abs() < 1e-15, "{a:?}");
+        let (lp, lq) = (shape_lengths2(&p), shape_lengths2(&q));
+        assert_eq!(lq.map(|l| l / lq[0]), lp.map(|l| l / lp[0]));
     }
 
     #[test]

@@ -34,7 +34,9 @@
 use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::delaunay::Inserter;
 use crate::error::MeshError;
-use crate::geometry::{cos_angle, dist2, edges_by_length, min_angle, signed_area, EDGE_CORNERS};
+use crate::geometry::{
+    angles, cos_angle, dist2, edges_by_length, min_angle, shape_lengths2, signed_area, EDGE_CORNERS, SQUARES_MIN,
+};
 use crate::mesh::{lepp_step, LeppStep, Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::midpoint;
 use std::collections::{BinaryHeap, HashMap};
@@ -289,8 +291,20 @@ impl<'u> Criteria<'u> {
         } else {
             (z, x, y)
         };
+        if b2 < SQUARES_MIN {
+            return self.angle_bad_tiny(p);
+        }
         // cos_angle(a2, b2, c2) > cos θ, without the division.
         b2 + c2 - a2 > 2.0 * self.cos_theta * (b2.sqrt() * c2.sqrt())
+    }
+
+    /// [`Criteria::angle_bad`] of a triangle so small that its squared
+    /// lengths lose digits to underflow: on a similar one of size about 1.
+    #[cold]
+    fn angle_bad_tiny(&self, p: &[[f64; 2]; 3]) -> bool {
+        let mut l = shape_lengths2(p);
+        l.sort_unstable_by(f64::total_cmp);
+        l[1] + l[2] - l[0] > 2.0 * self.cos_theta * (l[1].sqrt() * l[2].sqrt())
     }
 
     /// Too large: above the area bound, or refused by the caller's criterion.
@@ -383,7 +397,9 @@ impl Mesh {
     /// vertex budget of `params`; a limit stops the run between two
     /// insertions. Stopping on a limit is not an error: the mesh is valid,
     /// `stop` says which limit it was, and the stats say whether bad
-    /// triangles are left (`is_complete()`).
+    /// triangles are left (`is_complete()`). [`MeshError::Internal`] (a
+    /// bound on the initial flips that only a bug in lepp can reach) leaves
+    /// the mesh valid but possibly changed.
     ///
     /// `criterion`, when given, also marks a triangle for refinement when it
     /// says so (a size function, a quality measure of one's own). Such
@@ -412,7 +428,7 @@ impl Mesh {
         params.check()?;
         self.clear_marks();
         let newly = self.constrain_features();
-        let flips = self.make_delaunay();
+        let flips = self.make_delaunay()?;
         let mut r = Refiner::new(self, params, Watch::new(budget), criterion);
         r.stats.newly_constrained_edges = newly;
         r.stats.flips = flips;
@@ -657,20 +673,14 @@ impl Mesh {
         self.start_refinement();
         // Flips cannot be undone: this mesh is the coarsest from now on.
         self.reset_history();
-        // The extreme triangles by the cosines of their smallest and largest
-        // angles (law of cosines); the angles themselves only for those two.
-        let (mut lo, mut hi) = ((f64::NEG_INFINITY, NONE), (f64::INFINITY, NONE));
+        // The extreme angles: by the cosines of the smallest and largest
+        // angles (law of cosines) where those tell angles apart, by the
+        // angles themselves (atan2) for needles and flat triangles, whose
+        // cosines round to +-1 (an angle below 0.8° is below any other).
+        let mut extremes = Extremes::default();
         for t in 0..self.num_triangles() as u32 {
             let p = self.points(t);
-            let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
-            l.sort_unstable_by(f64::total_cmp);
-            let (cos_min, cos_max) = (cos_angle(l[0], l[1], l[2]), cos_angle(l[2], l[0], l[1]));
-            if cos_min > lo.0 {
-                lo = (cos_min, t);
-            }
-            if cos_max < hi.0 {
-                hi = (cos_max, t);
-            }
+            extremes.add(t, &p);
             if self.is_bad(t, &r.crit) {
                 r.stats.bad_left += 1;
                 let angle_only = r.crit.angle_bad(&p) && !r.crit.area_bad(&p, self.triangle_marker(t));
@@ -679,12 +689,75 @@ impl Mesh {
                 }
             }
         }
-        let extreme = |t: u32, pick: fn(f64, f64) -> f64| {
-            let a = crate::geometry::angles(&self.points(t));
-            pick(pick(a[0], a[1]), a[2]).to_degrees()
+        let [min, max] = extremes.angles(self);
+        r.stats.min_angle_deg = min.to_degrees();
+        r.stats.max_angle_deg = max.to_degrees();
+    }
+}
+
+/// The smallest and the largest angle of a mesh, the trigonometry only where
+/// it is needed (see `finish_quality`).
+struct Extremes {
+    /// The largest cosine of a smallest angle and its triangle; the
+    /// smallest cosine of a largest angle and its triangle.
+    lo: (f64, u32),
+    hi: (f64, u32),
+    /// The smallest angle of the needles, the largest of the flat triangles
+    /// (radians; measured, not by cosines).
+    needle: f64,
+    flat: f64,
+}
+
+/// cos 0.81°: smallest angles with a larger cosine (and largest ones with a
+/// cosine below its negative) are measured by atan2.
+const NEEDLE_COS: f64 = 0.9999;
+
+impl Default for Extremes {
+    fn default() -> Self {
+        Extremes { lo: (f64::NEG_INFINITY, NONE), hi: (f64::INFINITY, NONE), needle: f64::INFINITY, flat: 0.0 }
+    }
+}
+
+impl Extremes {
+    #[inline]
+    fn add(&mut self, t: u32, p: &[[f64; 2]; 3]) {
+        let mut l = shape_lengths2(p);
+        l.sort_unstable_by(f64::total_cmp);
+        let (cos_min, cos_max) = (cos_angle(l[0], l[1], l[2]), cos_angle(l[2], l[0], l[1]));
+        if cos_min >= NEEDLE_COS {
+            self.needle = self.needle.min(min_angle(p));
+        } else if cos_min > self.lo.0 {
+            self.lo = (cos_min, t);
+        }
+        if cos_max <= -NEEDLE_COS {
+            let a = angles(p);
+            self.flat = self.flat.max(a[0].max(a[1]).max(a[2]));
+        } else if cos_max < self.hi.0 {
+            self.hi = (cos_max, t);
+        }
+    }
+
+    /// The smallest and the largest angle (radians; 0 for an empty mesh).
+    fn angles(&self, mesh: &Mesh) -> [f64; 2] {
+        let measured = |t: u32, pick: fn(f64, f64) -> f64| {
+            let a = angles(&mesh.points(t));
+            pick(pick(a[0], a[1]), a[2])
         };
-        r.stats.min_angle_deg = if lo.1 == NONE { 0.0 } else { extreme(lo.1, f64::min) };
-        r.stats.max_angle_deg = if hi.1 == NONE { 0.0 } else { extreme(hi.1, f64::max) };
+        let min = if self.needle < f64::INFINITY {
+            self.needle
+        } else if self.lo.1 != NONE {
+            measured(self.lo.1, f64::min)
+        } else {
+            0.0
+        };
+        let max = if self.flat > 0.0 {
+            self.flat
+        } else if self.hi.1 != NONE {
+            measured(self.hi.1, f64::max)
+        } else {
+            0.0
+        };
+        [min, max]
     }
 }
 
@@ -749,7 +822,7 @@ impl<'b, 'a> Refiner<'b, 'a> {
         }
         if self.worst_first {
             let p = mesh.points(t);
-            let mut l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
+            let mut l = shape_lengths2(&p);
             l.sort_unstable_by(f64::total_cmp);
             // cos of the smallest angle, shifted to [1, 3] so that the bits order like the values.
             let key = 2.0 + (l[1] + l[2] - l[0]) / (2.0 * (l[1].sqrt() * l[2].sqrt()));

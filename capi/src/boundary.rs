@@ -78,11 +78,18 @@ unsafe fn record(handle: *const LeppMesh, message: String) {
     }
 }
 
-/// Turns a failure into its status, recording the message.
+/// Turns a failure into its status, recording the message. An internal
+/// error (a bound only a bug can reach) poisons the handle, as a panic does:
+/// the mesh is valid but the call may have changed it halfway.
 ///
 /// # Safety
 /// `handle` is NULL or a live handle.
 unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
+    if f.status == LeppStatus::LEPP_ERR_INTERNAL {
+        if let Some(h) = handle.as_ref() {
+            h.poisoned.store(true, Ordering::SeqCst);
+        }
+    }
     record(handle, format!("{name}: {}", f.message));
     f.status
 }

@@ -24,6 +24,7 @@ fn status_of(e: &MeshError) -> LeppStatus {
         InconsistentEdgeMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
         TooLarge { .. } => LEPP_ERR_TOO_LARGE,
         WrongLength { .. } | BadParameter { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        Internal { .. } => LEPP_ERR_INTERNAL,
     }
 }
 
@@ -63,7 +64,11 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
             other_triangle: other_triangle + b,
             other_marker,
         },
-        other @ (WrongLength { .. } | TooLarge { .. } | BadParameter { .. } | ExtentTooSmall { .. }) => other,
+        other @ (WrongLength { .. }
+        | TooLarge { .. }
+        | BadParameter { .. }
+        | ExtentTooSmall { .. }
+        | Internal { .. }) => other,
     }
 }
 

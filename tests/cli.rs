@@ -6,7 +6,7 @@ mod common;
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn lepp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lepp")).args(args).output().expect("run lepp")
@@ -747,4 +747,74 @@ fn report_bench_bisection_at_two_thread_counts() {
         assert_eq!(probed(one), probed(two), "{w}: the memory probe at one thread count only");
         assert!(!probed(one) || k < 2, "{w}: probed");
     }
+}
+
+/// Runs `exe` with stdout a pipe whose reader is gone before the program
+/// writes (as `exe ... | head -c0` leaves it); `close_stderr` does the same to
+/// stderr. Returns the exit code and what reached stderr.
+fn with_closed_output(exe: &str, args: &[&str], close_stderr: bool) -> (Option<i32>, String) {
+    let mut child = Command::new(exe).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
+    drop(child.stdout.take());
+    if close_stderr {
+        drop(child.stderr.take());
+    }
+    let o = child.wait_with_output().expect("wait");
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+/// `lepp ... | head -0`: a closed stdout ends every command of the three
+/// programs quietly (exit 0, nothing on stderr, no panic); the commands
+/// whose product is a file still write it. A closed stderr does not make
+/// a warning or an error message panic either.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let d = tmp("closed-stdout");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "-a", "0.01", "-o", &p(&d, "in.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let (lepp_exe, demo, report) =
+        (env!("CARGO_BIN_EXE_lepp"), env!("CARGO_BIN_EXE_lepp-demo"), env!("CARGO_BIN_EXE_lepp-report"));
+    let (sq, input) = (p(&d, "sq.poly"), p(&d, "in.node"));
+    let demo_dir = p(&d, "demo");
+    let runs: Vec<(&str, Vec<&str>, Option<&str>)> = vec![
+        (lepp_exe, vec!["--version"], None),
+        (lepp_exe, vec!["--help"], None),
+        (lepp_exe, vec!["mesh", "--help"], None),
+        (lepp_exe, vec!["help", "quality"], None),
+        (lepp_exe, vec!["quality", &input], None),
+        (lepp_exe, vec!["mesh", &sq, "-q", "25", "-o", "OUT/m.vtu"], Some("m.vtu")),
+        (lepp_exe, vec!["refine", &input, "--area", "0.002", "--rounds", "2", "-o", "OUT/r.vtu"], Some("r.vtu")),
+        (lepp_exe, vec!["coarsen", &input, "--near", "0.2,0.2,0.1", "--all", "-o", "OUT/c.vtk"], Some("c.vtk")),
+        (demo, vec!["--version"], None),
+        (demo, vec!["--help"], None),
+        (demo, vec!["--out", &demo_dir], Some("demo/angles.svg")),
+        (report, vec!["--version"], None),
+        (report, vec!["--help"], None),
+        (report, vec!["paper", "bisection", "--quick"], None),
+    ];
+    for (exe, args, product) in &runs {
+        let args: Vec<String> = args.iter().map(|a| a.replace("OUT", d.to_str().unwrap())).collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, err) = with_closed_output(exe, &args, false);
+        assert!(!err.contains("panicked") && code != Some(101), "{exe} {args:?}: exit {code:?}, stderr {err:?}");
+        assert_eq!((code, err.as_str()), (Some(0), ""), "{exe} {args:?}");
+        if let Some(f) = product {
+            assert!(d.join(f).exists(), "{exe} {args:?} did not write {f}");
+        }
+    }
+    // Warnings and errors on a closed stderr: the same exit codes, no panic.
+    let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");
+    std::fs::write(d.join("h.poly"), outside).unwrap();
+    let h = p(&d, "h.poly");
+    let out = p(&d, "h.vtk");
+    for (args, want) in [
+        (vec!["mesh", h.as_str(), "-o", out.as_str()], 0),
+        (vec!["quality", "no-such-file.node"], 1),
+        (vec!["mesh", "-q"], 2),
+        (vec!["--bogus"], 2),
+    ] {
+        let (code, _) = with_closed_output(lepp_exe, &args, true);
+        assert_eq!(code, Some(want), "lepp {args:?} with stdout and stderr closed");
+    }
+    assert!(d.join("h.vtk").exists());
 }

@@ -4,6 +4,7 @@
 //! adaptive loop itself.
 
 use crate::cli::CliError;
+use crate::noteln;
 use lepp::{Mesh, Pslg, NONE};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -369,10 +370,17 @@ pub fn run_loop(
     mut snapshot: impl FnMut(&Mesh, usize) -> Result<(), CliError>,
 ) -> Result<Vec<Step>, CliError> {
     let failed = |e: lepp::MeshError| CliError::Failed(e.to_string());
-    println!(
+    noteln!(
         "{:>4} {:>9} {:>11} {:>11} {:>6} {:>7} {:>5} {:>8}",
-        "step", "unknowns", "energy err", "estimator", "eff.", "min ang", "CG", "time [s]"
-    );
+        "step",
+        "unknowns",
+        "energy err",
+        "estimator",
+        "eff.",
+        "min ang",
+        "CG",
+        "time [s]"
+    )?;
     let start = Instant::now();
     let mut u = vec![0.0; mesh.num_vertices()];
     let mut hist: Vec<Step> = Vec::new();
@@ -404,7 +412,7 @@ pub fn run_loop(
             }
         }
         let s = Step { unknowns: fe.n, error, estimator, min_angle, cg, seconds: t0.elapsed().as_secs_f64() };
-        println!(
+        noteln!(
             "{:>4} {:>9} {:>11.4e} {:>11.4e} {:>6.3} {:>7.2} {:>5} {:>8.3}",
             hist.len(),
             s.unknowns,
@@ -414,17 +422,17 @@ pub fn run_loop(
             s.min_angle,
             s.cg,
             s.seconds
-        );
+        )?;
         hist.push(s);
         if done {
             break;
         }
     }
     mesh.verify().map_err(|e| CliError::Failed(format!("final mesh: {}", e.0)))?;
-    println!(
+    noteln!(
         "{} meshes in {:.2} s; time per step includes the true error (a check, not a phase)",
         hist.len(),
         start.elapsed().as_secs_f64()
-    );
+    )?;
     Ok(hist)
 }

@@ -61,22 +61,22 @@ fn run(args: &[&str]) -> Result<(), CliError> {
     };
     std::fs::create_dir_all(&dir).map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
     let failed = |e: lepp::MeshError| CliError::Failed(e.to_string());
-    println!("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3) on the boundary; P1 elements");
+    noteln!("-Laplace(u) = 0 on the L-shape, u = r^(2/3) sin(2 theta/3) on the boundary; P1 elements")?;
     let mut mesh = Mesh::from_pslg(&lshape()).map_err(|e| CliError::Failed(e.to_string()))?;
     let (theta, area) = (28.0, 0.02);
     let params = QualityParams { min_angle_deg: Some(theta), max_area: Some(area), ..QualityParams::default() };
     let q = mesh.refine_quality(&params, None, None).map_err(failed)?;
-    println!(
+    noteln!(
         "initial mesh: Lepp-Delaunay (Mesh::from_pslg + refine_quality) at {:.0} degrees, max area {}: {} triangles, {} vertices, angles {:.1}..{:.1} degrees",
         theta, area, mesh.num_triangles(), mesh.num_vertices(), q.min_angle_deg, q.max_angle_deg
-    );
+    )?;
     let initial = mesh.clone();
     let initial_svg = dir.join("initial-mesh.svg");
     write_file(&initial_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 600.0, f))?;
 
-    println!(
+    noteln!(
         "\nadaptive loop: solve (CG + symmetric Gauss-Seidel), jump estimator, Doerfler theta = 0.5, Lepp-Bisection"
-    );
+    )?;
     // The first mesh past 2000 unknowns: the grading is visible at that size.
     let middle_svg = dir.join("middle-mesh.svg");
     let mut middle_written = false;
@@ -87,15 +87,15 @@ fn run(args: &[&str]) -> Result<(), CliError> {
         }
         Ok(())
     })?;
-    println!("\nuniform refinement for comparison (mark_all + refine), to about half the unknowns");
+    noteln!("\nuniform refinement for comparison (mark_all + refine), to about half the unknowns")?;
     let uni = run_loop(&mut initial.clone(), target / 2, true, |_, _| Ok(()))?;
     let k = (hist.len() / 2).max(3).min(hist.len());
     let rate = fitted_rate(&hist, k);
     let ku = (uni.len() / 2).max(3).min(uni.len());
     let uni_rate = fitted_rate(&uni, ku);
-    println!();
-    println!("fitted rate: {rate:.3} (least squares of log error vs log N over the last {k} steps; optimal -0.5)");
-    println!("uniform refinement rate: {uni_rate:.3} (last {ku} steps; the singularity limits it to about -1/3)");
+    noteln!()?;
+    noteln!("fitted rate: {rate:.3} (least squares of log error vs log N over the last {k} steps; optimal -0.5)")?;
+    noteln!("uniform refinement rate: {uni_rate:.3} (last {ku} steps; the singularity limits it to about -1/3)")?;
 
     let final_svg = dir.join("final-mesh.svg");
     write_file(&final_svg, |f| write_svg(&mesh, SvgColour::MinAngle, 800.0, f))?;
@@ -107,13 +107,13 @@ fn run(args: &[&str]) -> Result<(), CliError> {
         &[("initial, Lepp-Delaunay 28 degrees", &initial), ("final adaptive", &mesh)],
     );
     write_file(&angles, |f| std::io::Write::write_all(f, hist_svg.as_bytes()))?;
-    println!("pictures (meshes coloured by smallest angle: red 0, yellow 30, green 60 degrees):");
+    noteln!("pictures (meshes coloured by smallest angle: red 0, yellow 30, green 60 degrees):")?;
     let mut pictures = vec![&initial_svg, &final_svg, &plot, &angles];
     if middle_written {
         pictures.insert(1, &middle_svg);
     }
     for p in pictures {
-        println!("  {}", p.display());
+        noteln!("  {}", p.display())?;
     }
     // PNG copies where a renderer is installed (librsvg's rsvg-convert).
     let mut pngs = Vec::new();
@@ -132,7 +132,7 @@ fn run(args: &[&str]) -> Result<(), CliError> {
         }
     }
     if !pngs.is_empty() {
-        println!("  PNG copies (rsvg-convert): {}", pngs.join(" "));
+        noteln!("  PNG copies (rsvg-convert): {}", pngs.join(" "))?;
     }
     if rate.is_nan() || rate > -0.4 {
         return Err(CliError::Failed(format!("the fitted rate {rate:.3} is worse than -0.4")));

@@ -9,6 +9,7 @@
 //! depend on it.
 
 use crate::cli::{check_flags, option, CliError};
+use crate::noteln;
 use lepp::generate::{self, Rng};
 use lepp::geometry::distance_to_triangle;
 use lepp::mesh::MAX_THREADS;
@@ -43,8 +44,8 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     for r in rows.iter_mut().filter(|r| r.workload == "a_global" || r.workload == "b_random10") {
         r.peak = measure_peak(&r.workload[..1], input, r.threads);
     }
-    print_table(&rows, &threads, &inputs.source, reps);
-    single_marks_on_a_large_mesh(&threads);
+    print_table(&rows, &threads, &inputs.source, reps)?;
+    single_marks_on_a_large_mesh(&threads)?;
     if let Some(path) = json {
         let text: String = rows.iter().map(|r| r.json() + "\n").collect();
         std::fs::write(path, text).map_err(|e| CliError::Failed(format!("{path}: {e}")))?;
@@ -408,7 +409,7 @@ fn probe_memory(workload: &str, input: Option<&str>, threads: usize) -> Result<(
     let peak = proc_status_kib("VmHWM").ok_or_else(|| CliError::Failed("no VmHWM".into()))?;
     let bytes = (peak.saturating_sub(base) * 1024) as f64;
     let budget = 64.0 * m.num_triangles() as f64 + 24.0 * m.num_vertices() as f64;
-    println!("{bytes:.0} {:.2} {:.4}", bytes / m.num_triangles() as f64, bytes / budget);
+    noteln!("{bytes:.0} {:.2} {:.4}", bytes / m.num_triangles() as f64, bytes / budget)?;
     Ok(())
 }
 
@@ -424,16 +425,16 @@ fn thread_words(threads: &[usize]) -> String {
     format!("{} thread{s}", list.join(", "))
 }
 
-fn print_table(rows: &[Row], threads: &[usize], source: &str, reps: usize) {
+fn print_table(rows: &[Row], threads: &[usize], source: &str, reps: usize) -> Result<(), CliError> {
     let turns = if threads.len() > 1 { ", taking turns" } else { "" };
-    println!("# lepp bench bisection — refine call only, {}{turns}\n", thread_words(threads));
-    println!("Input: {source}. Time: median of {reps} fresh runs.\n");
-    println!("| workload | threads | tri in | marked | tri out | verts out | time s (reps) | ns / new tri | min α ° | mean min α ° | peak B/tri (÷ budget) | output hash |");
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    noteln!("# lepp bench bisection — refine call only, {}{turns}\n", thread_words(threads))?;
+    noteln!("Input: {source}. Time: median of {reps} fresh runs.\n")?;
+    noteln!("| workload | threads | tri in | marked | tri out | verts out | time s (reps) | ns / new tri | min α ° | mean min α ° | peak B/tri (÷ budget) | output hash |")?;
+    noteln!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")?;
     for r in rows {
         let peak = r.peak.as_ref().map_or("-".to_string(), |p| format!("{:.1} ({:.2})", p.per_tri, p.of_budget));
         let unstable = if r.stable { "" } else { " (differs between runs!)" };
-        println!(
+        noteln!(
             "| {} | {} | {} | {} | {} | {} | {:.4} ({}) | {:.1} | {:.2} | {:.2} | {peak} | {:016x}{unstable} |",
             r.workload,
             r.threads,
@@ -447,37 +448,38 @@ fn print_table(rows: &[Row], threads: &[usize], source: &str, reps: usize) {
             r.min_angle,
             r.mean_min_angle,
             r.hash
-        );
+        )?;
     }
-    println!("\nBudget = 64 bytes per triangle + 24 per vertex of the output; peak = resident memory during the call.");
+    noteln!("\nBudget = 64 bytes per triangle + 24 per vertex of the output; peak = resident memory during the call.")?;
     // Against the fewest threads (1 in the benchmark's runs).
     let fewest = threads.iter().copied().min().unwrap_or(1);
     for r in rows.iter().filter(|r| r.threads != fewest) {
         let Some(base) = rows.iter().find(|b| b.workload == r.workload && b.threads == fewest) else { continue };
         if r.hash != base.hash {
-            println!(
+            noteln!(
                 "WARNING: {} at {}: output differs from {}",
                 r.workload,
                 thread_words(&[r.threads]),
                 thread_words(&[base.threads])
-            );
+            )?;
         }
         if let (Some(p), Some(q)) = (&r.peak, &base.peak) {
-            println!(
+            noteln!(
                 "{} at {}: peak {:+.0} KiB against {} (what the extra threads hold)",
                 r.workload,
                 thread_words(&[r.threads]),
                 (p.bytes - q.bytes) / 1024.0,
                 thread_words(&[base.threads])
-            );
+            )?;
         }
     }
+    Ok(())
 }
 
 /// (e): the cost of a refine call must follow the marks, not the mesh: one
 /// marked triangle per call on a ~1M-triangle mesh, 2000 calls per thread
 /// count in a row, the thread counts taking turns call by call on the one mesh.
-fn single_marks_on_a_large_mesh(threads: &[usize]) {
+fn single_marks_on_a_large_mesh(threads: &[usize]) -> Result<(), CliError> {
     let mut m = generate::jittered_grid(708, 1);
     let n0 = m.num_triangles();
     let mut rng = Rng::new(77);
@@ -495,12 +497,13 @@ fn single_marks_on_a_large_mesh(threads: &[usize]) {
     for (times, &n) in times.into_iter().zip(threads) {
         let total: f64 = times.iter().sum();
         let worst = times.iter().copied().fold(0.0, f64::max);
-        println!(
+        noteln!(
             "\n(e) one marked triangle per call on a {n0}-triangle mesh, 2000 calls at {}: median {:.2} µs, mean {:.2} µs, max {:.1} µs per call",
             thread_words(&[n]),
             median(times) * 1e6,
             total / 2000.0 * 1e6,
             worst * 1e6
-        );
+        )?;
     }
+    Ok(())
 }

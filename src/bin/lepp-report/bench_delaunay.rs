@@ -9,6 +9,7 @@
 //! checker `check_mesh.py`.
 
 use crate::cli::{check_flags, option, CliError};
+use crate::noteln;
 use lepp::formats::read_poly;
 use lepp::{Mesh, QualityParams, Strategy};
 use std::io::Write;
@@ -81,7 +82,7 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
                 s.bad_left,
                 s.centroids
             );
-            println!("{line}");
+            noteln!("{line}")?;
             if let Some(f) = json.as_mut() {
                 writeln!(f, "{line}").map_err(|e| CliError::Failed(e.to_string()))?;
             }

@@ -2,6 +2,7 @@
 //! to the published numbers.
 
 use crate::cli::{check_flags, CliError};
+use crate::outln;
 use lepp::generate::{self, Rng};
 use lepp::Mesh;
 
@@ -31,16 +32,16 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     let quick = args.contains(&"--quick");
     let meshes_per_size = if quick { 1 } else { 10 };
     let global_limit = if quick { 250_000 } else { 1_000_000 };
-    println!("# Lepp-Bisection: thesis §4.8 reproduced (lepp {})\n", env!("CARGO_PKG_VERSION"));
-    println!(
+    outln!("# Lepp-Bisection: thesis §4.8 reproduced (lepp {})\n", env!("CARGO_PKG_VERSION"))?;
+    outln!(
         "Meshes: Delaunay triangulations (spade) of n uniform random points in the unit square plus its corners, \
          {meshes_per_size} per size, seeds 1..={meshes_per_size}. Avg Lepp* of a mesh = mean over {LEPP_SAMPLE} \
          random triangles of the input triangles bisected when that triangle alone is refined (Def. 4.11).\n"
-    );
+    )?;
     let sizes = [1000, 5000, 10000];
     let (mut finals, mut finals_stepwise) = (Vec::new(), Vec::new());
-    println!("## Table 4.4 — initial meshes (lepp | thesis)\n");
-    print_header();
+    outln!("## Table 4.4 — initial meshes (lepp | thesis)\n")?;
+    print_header()?;
     for (k, &n) in sizes.iter().enumerate() {
         let mut rows = Vec::new();
         let mut refined = Vec::new();
@@ -51,42 +52,43 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
             stepwise.push(stepwise_refinement(m.clone(), seed));
             refined.push(random_refinement(m, seed));
         }
-        print_row(TABLE_4_4[k], &Row::mean(&rows));
+        print_row(TABLE_4_4[k], &Row::mean(&rows))?;
         finals.push(refined);
         finals_stepwise.push(stepwise);
     }
-    println!(
+    outln!(
         "\n## Table 4.5 — after as many random draws from the initial triangles as the mesh has (refined ones skipped) (lepp | thesis)\n"
-    );
-    let initial_draws = table_4_5(&finals);
-    println!(
+    )?;
+    let initial_draws = table_4_5(&finals)?;
+    outln!(
         "\n## Table 4.5, second reading — one random triangle of the current triangulation per step, as many steps as the initial mesh has triangles (lepp | thesis)\n"
-    );
-    let current_draws = table_4_5(&finals_stepwise);
-    println!("\n{}", closer_reading(&initial_draws, &current_draws));
-    global_refinement(global_limit);
-    single_lepp();
-    Ok(())
+    )?;
+    let current_draws = table_4_5(&finals_stepwise)?;
+    outln!("\n{}", closer_reading(&initial_draws, &current_draws))?;
+    global_refinement(global_limit)?;
+    single_lepp()
 }
 
 /// Prints Table 4.5 for one reading of §4.8.2 (the final meshes of each
 /// size, with their seeds and the Avg Lepp* of their runs) and returns the
 /// mean rows.
-fn table_4_5(finals: &[Vec<(Mesh, u64, f64)>]) -> Vec<Row> {
-    print_header();
+fn table_4_5(finals: &[Vec<(Mesh, u64, f64)>]) -> Result<Vec<Row>, CliError> {
+    print_header()?;
     let mut means = Vec::new();
     for (k, refined) in finals.iter().enumerate() {
         let rows: Vec<Row> = refined.iter().map(|(m, seed, _)| Row::of(m, *seed)).collect();
         means.push(Row::mean(&rows));
-        print_row(TABLE_4_5[k], &means[k]);
+        print_row(TABLE_4_5[k], &means[k])?;
     }
     let in_run: Vec<f64> = finals.iter().map(|r| r.iter().map(|x| x.2).sum::<f64>() / r.len() as f64).collect();
-    println!(
+    outln!(
         "\nAvg Lepp* measured during those runs (each processed draw, on the mesh of that moment): \
          D1k {:.2}, D5k {:.2}, D10k {:.2}.",
-        in_run[0], in_run[1], in_run[2]
-    );
-    means
+        in_run[0],
+        in_run[1],
+        in_run[2]
+    )?;
+    Ok(means)
 }
 
 /// Which reading of §4.8.2 is nearer the published Table 4.5, column by
@@ -152,17 +154,17 @@ impl Row {
     }
 }
 
-fn print_header() {
-    println!("| mesh | triangles | avg α (°) | Avg Lepp* | terminal % | quasi-equilateral % |");
-    println!("|---|---:|---:|---:|---:|---:|");
+fn print_header() -> Result<(), CliError> {
+    outln!("| mesh | triangles | avg α (°) | Avg Lepp* | terminal % | quasi-equilateral % |")?;
+    outln!("|---|---:|---:|---:|---:|---:|")
 }
 
-fn print_row(paper: Published, r: &Row) {
+fn print_row(paper: Published, r: &Row) -> Result<(), CliError> {
     let (name, size, alpha, lepp, term, qe) = paper;
-    println!(
+    outln!(
         "| {name} | {:.0} \\| {size:.0} | {:.2} \\| {alpha:.2} | {:.2} \\| {lepp:.2} | {:.2} \\| {term:.2} | {:.2} \\| {qe:.2} |",
         r.size, r.mean_alpha, r.lepp_star, r.terminal, r.quasi_eq
-    );
+    )
 }
 
 /// Mean |Lepp*(t)| over a sample of triangles, each refined alone on a copy.
@@ -212,17 +214,17 @@ fn stepwise_refinement(mut m: Mesh, seed: u64) -> (Mesh, u64, f64) {
 }
 
 /// §4.8.1: refine every triangle, repeat until the mesh passes `limit`.
-fn global_refinement(limit: usize) {
-    println!("\n## §4.8.1 — iterated global refinement of D1k (seed 1) up to {limit} triangles\n");
-    println!("Thesis: R_T and R_QE rise monotonically, Avg Lepp* falls to about 2, the mean smallest angle");
-    println!("tends to about 40°, growth per round converges to about 2.4.\n");
-    println!(
+fn global_refinement(limit: usize) -> Result<(), CliError> {
+    outln!("\n## §4.8.1 — iterated global refinement of D1k (seed 1) up to {limit} triangles\n")?;
+    outln!("Thesis: R_T and R_QE rise monotonically, Avg Lepp* falls to about 2, the mean smallest angle")?;
+    outln!("tends to about 40°, growth per round converges to about 2.4.\n")?;
+    outln!(
         "| round | triangles | growth | R_T % | R_QE % | mean α (°) | min α (°) | Avg Lepp* | max Lepp | refine s |"
-    );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    )?;
+    outln!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")?;
     let mut m = generate::random_delaunay(1000, 1);
     let s = m.statistics();
-    print_global(0, &m, f64::NAN, &s, f64::NAN, 0, 0.0);
+    print_global(0, &m, f64::NAN, &s, f64::NAN, 0, 0.0)?;
     let mut round = 0;
     while m.num_triangles() < limit {
         round += 1;
@@ -232,8 +234,9 @@ fn global_refinement(limit: usize) {
         let r = m.refine();
         let dt = t0.elapsed().as_secs_f64();
         let s = m.statistics();
-        print_global(round, &m, m.num_triangles() as f64 / before, &s, r.avg_lepp_star, r.max_lepp_length, dt);
+        print_global(round, &m, m.num_triangles() as f64 / before, &s, r.avg_lepp_star, r.max_lepp_length, dt)?;
     }
+    Ok(())
 }
 
 fn print_global(
@@ -244,23 +247,23 @@ fn print_global(
     lepp: f64,
     max_lepp: usize,
     secs: f64,
-) {
-    println!(
+) -> Result<(), CliError> {
+    outln!(
         "| {round} | {} | {growth:.3} | {:.2} | {:.2} | {:.2} | {:.2} | {lepp:.2} | {max_lepp} | {secs:.3} |",
         m.num_triangles(),
         100.0 * s.terminal_ratio,
         100.0 * s.quasi_equilateral_ratio,
         s.quality.min_angle.mean,
         s.quality.min_angle.min,
-    );
+    )
 }
 
 /// §4.8.4 / Fig. 4.36: the single-Lepp meshes under global refinement.
-fn single_lepp() {
-    println!("\n## §4.8.4 — single-Lepp meshes (Fig. 4.35) under global refinement\n");
-    println!("Thesis: after a few rounds they behave like any other mesh (R_T up, Avg Lepp* down to about 2).\n");
-    println!("| mesh | round | triangles | R_T % | Avg Lepp* | mean α (°) | min α (°) |");
-    println!("|---|---:|---:|---:|---:|---:|---:|");
+fn single_lepp() -> Result<(), CliError> {
+    outln!("\n## §4.8.4 — single-Lepp meshes (Fig. 4.35) under global refinement\n")?;
+    outln!("Thesis: after a few rounds they behave like any other mesh (R_T up, Avg Lepp* down to about 2).\n")?;
+    outln!("| mesh | round | triangles | R_T % | Avg Lepp* | mean α (°) | min α (°) |")?;
+    outln!("|---|---:|---:|---:|---:|---:|---:|")?;
     for (name, deg, count) in [("Lepp-Deg43", 43.0, 8), ("Lepp-Deg18", 18.0, 12), ("Lepp-Deg5", 5.0, 9)] {
         let mut m = generate::single_lepp_fan(deg, count, 1.05);
         for round in 0..=8 {
@@ -271,13 +274,14 @@ fn single_lepp() {
                 m.refine().avg_lepp_star
             };
             let s = m.statistics();
-            println!(
+            outln!(
                 "| {name} | {round} | {} | {:.2} | {lepp:.2} | {:.2} | {:.2} |",
                 m.num_triangles(),
                 100.0 * s.terminal_ratio,
                 s.quality.min_angle.mean,
                 s.quality.min_angle.min
-            );
+            )?;
         }
     }
+    Ok(())
 }

@@ -2,6 +2,7 @@
 //! runs above 30° on key- and guitar-like inputs (Figs. 5.40, 5.41).
 
 use crate::cli::{check_flags, CliError};
+use crate::outln;
 use lepp::formats::read_poly;
 use lepp::generate;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -13,7 +14,7 @@ const SIDES: [f64; 7] = [10.0, 22.0, 50.0, 100.0, 148.0, 500.0, 1000.0];
 
 pub fn run(args: &[&str]) -> Result<(), CliError> {
     check_flags(args, &[], &[])?;
-    println!("# Lepp-Delaunay: thesis §5.7.4 and Figs. 5.40/5.41 (lepp {})\n", env!("CARGO_PKG_VERSION"));
+    outln!("# Lepp-Delaunay: thesis §5.7.4 and Figs. 5.40/5.41 (lepp {})\n", env!("CARGO_PKG_VERSION"))?;
     grading_test()?;
     above_30()
 }
@@ -49,24 +50,24 @@ fn refine(pslg: &Pslg, theta: f64, strategy: Strategy) -> Result<(Mesh, lepp::Qu
 }
 
 fn grading_test() -> Result<(), CliError> {
-    println!("## Ruppert's grading test, θ = 20° (unit square centred in a square of side d)\n");
-    println!(
+    outln!("## Ruppert's grading test, θ = 20° (unit square centred in a square of side d)\n")?;
+    outln!(
         "Points of the whole mesh (the 8 input points included) per point selection; ratio to the hand-made \
          mesh of the thesis's construction (see `optimal_points`). Thesis: about 3.0x at d = 22, 3.3x at d = 148, \
          3.4x on average; Ruppert's circumcentre algorithm 4x.\n"
-    );
+    )?;
     let peers = Peers::find();
     match &peers {
         Some(p) => {
-            println!("Triangle and CGAL: the peer harness's builds in {} (same input, same run).\n", p.dir.display())
+            outln!("Triangle and CGAL: the peer harness's builds in {} (same input, same run).\n", p.dir.display())
         }
-        None => println!("*** SKIPPED Triangle and CGAL columns: run bench/meshing/run.sh to build them ***\n"),
-    }
-    println!(
+        None => outln!("*** SKIPPED Triangle and CGAL columns: run bench/meshing/run.sh to build them ***\n"),
+    }?;
+    outln!(
         "| d | hand-made | 5.1 points | ratio | 3.5 points | ratio | centroid points | ratio | min angle 5.1 | \
          Triangle | ratio | CGAL | ratio |"
-    );
-    println!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    )?;
+    outln!("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")?;
     let mut sums = [0.0; 3];
     for d in SIDES {
         let opt = optimal_points(d);
@@ -90,14 +91,14 @@ fn grading_test() -> Result<(), CliError> {
                 None => row += " | |",
             }
         }
-        println!("{row}");
+        outln!("{row}")?;
     }
     let n = SIDES.len() as f64;
-    println!("| mean ratio | | | {:.2}x | | {:.2}x | | {:.2}x | | | | | |\n", sums[0] / n, sums[1] / n, sums[2] / n);
-    println!(
+    outln!("| mean ratio | | | {:.2}x | | {:.2}x | | {:.2}x | | | | | |\n", sums[0] / n, sums[1] / n, sums[2] / n)?;
+    outln!(
         "Triangle = Triangle 1.6 (`pq20`, off-centres on), CGAL = refine_Delaunay_mesh_2 with b = sin²20°; \
          vertices counted as the harness's checker does (distinct vertices of in-domain triangles).\n"
-    );
+    )?;
     Ok(())
 }
 
@@ -173,7 +174,7 @@ fn msh_used_vertices(b: &[u8]) -> Option<usize> {
 }
 
 fn above_30() -> Result<(), CliError> {
-    println!("## θ = 30°-34° on key- and guitar-like inputs (Figs. 5.40, 5.41)\n");
+    outln!("## θ = 30°-34° on key- and guitar-like inputs (Figs. 5.40, 5.41)\n")?;
     let mut inputs: Vec<(String, Pslg)> =
         vec![("key (generated)".into(), generate::pslg_key()), ("guitar (generated)".into(), generate::pslg_guitar())];
     let shared = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/pslg/guitar.poly");
@@ -183,15 +184,15 @@ fn above_30() -> Result<(), CliError> {
             p.convex_hull = true; // its fourth hole clears the hull around the body
             inputs.push(("guitar.poly (shared data)".into(), p));
         }
-        Err(_) => println!("*** SKIPPED guitar.poly: {} not found ***\n", shared.display()),
+        Err(_) => outln!("*** SKIPPED guitar.poly: {} not found ***\n", shared.display())?,
     }
-    println!("| input | θ | selection | vertices | min angle | max angle | left below θ | complete | time |");
-    println!("|---|---:|---|---:|---:|---:|---:|---|---:|");
+    outln!("| input | θ | selection | vertices | min angle | max angle | left below θ | complete | time |")?;
+    outln!("|---|---:|---|---:|---:|---:|---:|---|---:|")?;
     for (name, pslg) in &inputs {
         for theta in [30.0, 32.0, 33.0, 34.0] {
             for (strategy, label) in STRATEGIES {
                 let (m, s, secs) = refine(pslg, theta, strategy)?;
-                println!(
+                outln!(
                     "| {name} | {theta} | {label} | {} | {:.2}° | {:.2}° | {} | {} | {:.1} ms |",
                     m.num_vertices(),
                     s.min_angle_deg,
@@ -199,14 +200,14 @@ fn above_30() -> Result<(), CliError> {
                     s.bad_left,
                     s.is_complete(),
                     secs * 1e3
-                );
+                )?;
             }
         }
     }
-    println!(
+    outln!(
         "\nEvery run terminates (input-corner rule, edge-length floor at 1/8 of the input's feature scale, vertex \
          budget); `left below θ` counts the triangles still below θ when it stopped."
-    );
+    )?;
     Ok(())
 }
 

@@ -4,6 +4,7 @@
 
 use crate::cli::{check_flags, option, CliError};
 use crate::progress::Bar;
+use crate::{errln, noteln};
 use lepp::formats::{
     read_node, read_poly, write_file_with, writes_format, NodeFile, PolyFile, PolyLines, SvgColour, VtkEncoding,
     WriteError, WriteOptions, WRITE_FORMATS,
@@ -37,7 +38,7 @@ pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     let arg = arg.strip_suffix(".poly").unwrap_or(arg);
     let f = lepp::formats::read_file(Path::new(arg)).map_err(failed)?;
     for note in &f.notes {
-        eprintln!("warning: {note}");
+        errln!("warning: {note}");
     }
     Ok((f.mesh, f.first_triangle))
 }
@@ -128,9 +129,9 @@ fn checked<'a>(args: &[&'a str], known: &[&str], with_value: &[&str]) -> Result<
     Ok(inp)
 }
 
-fn print_written(files: &[PathBuf]) {
+fn print_written(files: &[PathBuf]) -> Result<(), CliError> {
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-    println!("wrote {}", names.join(" and "));
+    noteln!("wrote {}", names.join(" and "))
 }
 
 /// `lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT`,
@@ -184,15 +185,15 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     };
     bar.finish();
     let stats = stats.map_err(|e| CliError::Failed(format!("{name}: {e}")))?;
-    println!(
+    noteln!(
         "{name}: {} vertices, {} triangles, angles {:.2}..{:.2} degrees, complete: {}",
         mesh.num_vertices(),
         mesh.num_triangles(),
         stats.min_angle_deg,
         stats.max_angle_deg,
         if stats.is_complete() { "yes" } else { "no" }
-    );
-    print_written(&write_mesh(&mesh, out, &options)?);
+    )?;
+    print_written(&write_mesh(&mesh, out, &options)?)?;
     Ok(())
 }
 
@@ -237,7 +238,7 @@ fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
     poly.pslg.convex_hull |= convex_hull;
     let (mesh, report) = Mesh::from_pslg_with_report(&poly.pslg).map_err(|e| CliError::Failed(poly.explain(&e)))?;
     for &h in &report.exterior_holes {
-        eprintln!("warning: {} lies outside the domain: ignored, as Triangle does", poly.hole(h));
+        errln!("warning: {} lies outside the domain: ignored, as Triangle does", poly.hole(h));
     }
     Ok(mesh)
 }
@@ -331,7 +332,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         if track {
             level = next_levels(&mesh, &level, &areas);
         }
-        println!(
+        noteln!(
             "round {round}: {} targets, {} new triangles ({} total), Avg Lepp* {:.3}, min angle {:.2} -> {:.2} degrees{}",
             r.stats.targets,
             r.stats.bisections,
@@ -340,7 +341,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             r.before.quality.min_angle.min,
             r.after.quality.min_angle.min,
             if r.stats.is_complete() { "" } else { " (stopped early)" }
-        );
+        )?;
     }
     if track {
         // The picture carries the levels as triangle markers.
@@ -348,10 +349,10 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         let markers: Vec<i32> = level.iter().map(|&l| l.min(i32::MAX as u32) as i32).collect();
         picture.set_triangle_markers(&markers).map_err(failed)?;
         let max = markers.iter().copied().max().unwrap_or(0);
-        println!("refinement levels 0..{max}");
-        print_written(&write_mesh(&picture, out, &WriteOptions { colour: SvgColour::Level { max }, vtk_encoding })?);
+        noteln!("refinement levels 0..{max}")?;
+        print_written(&write_mesh(&picture, out, &WriteOptions { colour: SvgColour::Level { max }, vtk_encoding })?)?;
     } else {
-        print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding })?);
+        print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding })?)?;
     }
     Ok(())
 }
@@ -379,8 +380,7 @@ fn next_levels(mesh: &Mesh, level: &[u32], areas: &[f64]) -> Vec<u32> {
 pub fn quality(args: &[&str]) -> Result<(), CliError> {
     let inp = checked(args, &[], &[])?;
     let (mesh, _) = read_mesh(inp)?;
-    print!("{}", report(&mesh));
-    Ok(())
+    crate::cli::out(format_args!("{}", report(&mesh)))
 }
 
 /// The quality report: VTK measures, R_T, R_QE and the smallest-angle histogram.
@@ -468,13 +468,13 @@ pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
         mesh.mark_near(p, r);
         mesh.refine();
     }
-    println!("refined: {} rounds near {near}, {} -> {} triangles", rounds, input.1, mesh.num_triangles());
+    noteln!("refined: {} rounds near {near}, {} -> {} triangles", rounds, input.1, mesh.num_triangles())?;
     match outside {
         Some((q, s)) => mesh.mark_coarsen_where(|_, t| t.iter().all(|c| (c[0] - q[0]).hypot(c[1] - q[1]) > s)),
         None => mesh.mark_coarsen_all(),
     }
     let st = mesh.coarsen();
-    println!(
+    noteln!(
         "coarsened: {} marked, {} vertices removed, {} levels, {} -> {} triangles, min angle {:.2} degrees",
         st.marked,
         st.vertices_removed,
@@ -482,7 +482,7 @@ pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
         st.triangles_before,
         st.triangles_after,
         mesh.statistics().quality.min_angle.min
-    );
-    print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding: vtk_encoding(args, out)? })?);
+    )?;
+    print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding: vtk_encoding(args, out)? })?)?;
     Ok(())
 }

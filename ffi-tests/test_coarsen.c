@@ -277,6 +277,35 @@ static void bad_input_changes_nothing(void) {
     lepp_mesh_free(m);
 }
 
+/* Stops once `*user` vertices are removed (asked before each merge). */
+static int stop_at(const LeppProgress *p, void *user) { return p->processed >= *(const size_t *)user; }
+
+/* levels counts the rounds that removed a vertex: 0 for a call its budget
+ * stopped before the first merge. */
+static void a_stopped_call_counts_only_levels_undone(void) {
+    LeppMesh *m = grid(4, 0, 1);
+    LeppCoarsenStats cs;
+    LeppBudget budget;
+    size_t at = 0;
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    memset(&budget, 0, sizeof budget);
+    budget.size = sizeof budget;
+    budget.progress = stop_at;
+    budget.user = &at;
+    budget.progress_interval = 1;
+    memset(&cs, 0, sizeof cs);
+    cs.size = sizeof cs;
+    CHECK_OK(lepp_mesh_mark_coarsen_all(m));
+    CHECK_OK(lepp_mesh_coarsen_with_budget(m, &budget, &cs));
+    assert(cs.complete == 0 && cs.stop == LEPP_STOP_CANCELLED);
+    assert(cs.vertices_removed == 0 && cs.levels == 0);
+    assert_conforming_unit_square(m);
+    lepp_mesh_free(m);
+}
+
 #if defined(LEPP_TEST_EXPORTS)
 /* A poisoned handle refuses coarsening like everything else. (The panic
  * prints a message to stderr; that is expected.) */
@@ -298,6 +327,7 @@ int main(void) {
     RUN(alternate_with_a_p1_field);
     RUN(marks_accumulate_and_clear);
     RUN(bad_input_changes_nothing);
+    RUN(a_stopped_call_counts_only_levels_undone);
 #if defined(LEPP_TEST_EXPORTS)
     RUN(poisoned_handle);
 #endif

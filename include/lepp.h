@@ -535,7 +535,8 @@ typedef struct LeppCoarsenStats {
    */
   size_t triangles_after;
   /**
-   * Levels undone: rounds of the fixpoint that removed a vertex.
+   * Levels undone: rounds of the fixpoint that removed a vertex (0 when
+   * none was removed, also when the budget stopped the call first).
    */
   size_t levels;
   /**

@@ -55,7 +55,8 @@ pub struct CoarsenStats {
     /// Triangles before and after the call.
     pub triangles_before: usize,
     pub triangles_after: usize,
-    /// Levels undone: rounds of the fixpoint that removed a vertex.
+    /// Levels undone: rounds of the fixpoint that removed a vertex (0 when
+    /// nothing was removed, also when the budget stopped the call first).
     pub levels: usize,
     /// Why the call ended: [`Stop::Finished`], or the time limit or the
     /// progress callback of the budget (the mesh is conforming either way;
@@ -163,7 +164,9 @@ impl Mesh {
             if stars.is_empty() {
                 break;
             }
-            stats.levels += 1;
+            // A level is a round that removed a vertex: counted at its first
+            // merge, so a call stopped before it does not count the round.
+            let removed_before = dead_verts.len();
             for s in &stars {
                 let progress = || Progress {
                     targets: marks.len(),
@@ -177,6 +180,9 @@ impl Mesh {
                     break 'rounds;
                 }
                 let merge = self.merge_star(s);
+                if dead_verts.len() == removed_before {
+                    stats.levels += 1;
+                }
                 dead_verts.push(s.m);
                 for (kept, gone) in merge.restored.iter().zip(&merge.removed) {
                     if let (Some(k), Some(g)) = (*kept, *gone) {

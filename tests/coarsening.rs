@@ -355,6 +355,51 @@ fn a_cancelled_call_leaves_a_valid_mesh() {
     assert_eq!(hash::of(&m), hash::of(&input));
 }
 
+/// `levels` counts the rounds that removed a vertex: a call stopped before
+/// its first merge undid none, and one stopped at the first merge of its
+/// second round undid one.
+#[test]
+fn levels_count_only_rounds_that_removed_a_vertex() {
+    let cancelled_at = |m: &Mesh, stop_at: usize| {
+        let mut c = m.clone();
+        c.mark_coarsen_all();
+        let mut cancel = |p: &lepp::Progress| p.processed < stop_at;
+        let mut budget = Budget { progress: Some(&mut cancel), progress_interval: 1, ..Budget::default() };
+        let s = c.coarsen_within(&mut budget);
+        c.verify().unwrap();
+        s
+    };
+    let mut m = generate::jittered_grid(6, 1);
+    for _ in 0..2 {
+        m.mark_all();
+        m.refine();
+    }
+    let s = cancelled_at(&m, 0);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 0, 0), "{s:?}");
+    // A time limit already passed stops before the first merge too.
+    let mut c = m.clone();
+    c.mark_coarsen_all();
+    let mut budget = Budget { time_limit: Some(std::time::Duration::ZERO), progress_interval: 1, ..Budget::default() };
+    let s = c.coarsen_within(&mut budget);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::TimeLimit, 0, 0), "{s:?}");
+    // The unit square split on its diagonal (vertex 4), then each of the
+    // four halves on its side (vertices 5 to 8, on the boundary, not
+    // adjacent): round 1 removes 5 to 8, round 2 vertex 4.
+    let v = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let mut m = Mesh::from_triangles(v, &[[0, 1, 2], [0, 2, 3]]).unwrap();
+    m.mark(&[0]).unwrap();
+    m.refine();
+    m.mark_all();
+    m.refine();
+    assert_eq!(m.num_vertices(), 9);
+    let s = cancelled_at(&m, 4);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 4, 1), "{s:?}");
+    let s = cancelled_at(&m, 3);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 3, 1), "{s:?}");
+    let s = cancelled_at(&m, 5);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Finished, 5, 2), "{s:?}");
+}
+
 #[test]
 fn a_linear_field_survives_refine_and_coarsen() {
     let f = |p: [f64; 2]| 2.0 * p[0] + 0.25 * p[1] - 1.0;

@@ -339,7 +339,8 @@ pub struct LeppCoarsenStats {
     pub triangles_before: usize,
     /// Triangles after the call.
     pub triangles_after: usize,
-    /// Levels undone: rounds of the fixpoint that removed a vertex.
+    /// Levels undone: rounds of the fixpoint that removed a vertex (0 when
+    /// none was removed, also when the budget stopped the call first).
     pub levels: usize,
     /// 1 if the call ran to the end; 0 if the time limit or the progress
     /// callback of the `LeppBudget` stopped it (`stop` says which). The mesh

@@ -306,6 +306,49 @@ static void a_stopped_call_counts_only_levels_undone(void) {
     lepp_mesh_free(m);
 }
 
+/* A call its budget stops keeps the marks it did not use pending, as a
+ * stopped refine does: the next call goes on, and the calls together remove
+ * every refined vertex, as one call does. */
+static void a_stopped_call_keeps_its_marks_pending(void) {
+    LeppMesh *m = grid(4, 1, 1);
+    Snapshot before = snapshot(m), after;
+    LeppCoarsenStats cs;
+    LeppBudget budget;
+    size_t at = 3, removed = 0, calls = 0, refined;
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    CHECK_OK(lepp_mesh_mark_all(m));
+    CHECK_OK(lepp_mesh_refine(m, NULL));
+    refined = lepp_mesh_num_vertices(m);
+    memset(&budget, 0, sizeof budget);
+    budget.size = sizeof budget;
+    budget.progress = stop_at;
+    budget.user = &at;
+    budget.progress_interval = 1;
+    CHECK_OK(lepp_mesh_mark_coarsen_all(m));
+    for (;;) {
+        size_t marked = lepp_mesh_num_coarsen_marked(m);
+        memset(&cs, 0, sizeof cs);
+        cs.size = sizeof cs;
+        CHECK_OK(lepp_mesh_coarsen_with_budget(m, &budget, &cs));
+        assert(cs.marked == marked);
+        assert_conforming_unit_square(m);
+        removed += cs.vertices_removed;
+        calls++;
+        if (cs.complete) break;
+        assert(cs.stop == LEPP_STOP_CANCELLED && cs.vertices_removed == 3);
+        assert(lepp_mesh_num_coarsen_marked(m) > 0);
+    }
+    assert(calls > 2 && lepp_mesh_num_coarsen_marked(m) == 0);
+    assert(removed == refined - before.nv);
+    after = snapshot(m);
+    assert(after.nv == before.nv && after.nt == before.nt);
+    assert(memcmp(after.xy, before.xy, 2 * before.nv * sizeof(double)) == 0);
+    snapshot_free(&before);
+    snapshot_free(&after);
+    lepp_mesh_free(m);
+}
+
 #if defined(LEPP_TEST_EXPORTS)
 /* A poisoned handle refuses coarsening like everything else. (The panic
  * prints a message to stderr; that is expected.) */
@@ -328,6 +371,7 @@ int main(void) {
     RUN(marks_accumulate_and_clear);
     RUN(bad_input_changes_nothing);
     RUN(a_stopped_call_counts_only_levels_undone);
+    RUN(a_stopped_call_keeps_its_marks_pending);
 #if defined(LEPP_TEST_EXPORTS)
     RUN(poisoned_handle);
 #endif

@@ -468,7 +468,8 @@ typedef int (*LeppProgressFn)(const struct LeppProgress *progress, void *user);
  * will for fields added later): write `LeppBudget b = {sizeof b};` (C), or
  * zero it and set `size`, then set what you need. A limit stops the call between two
  * insertions, so the mesh is always valid and conforming (for Lepp-Bisection
- * the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
+ * the marks not yet refined stay pending, for coarsening the marks not yet
+ * used), and `stats->stop` says which limit it was. The arrays
  * never grow past what the size limits allow, so they bound memory too.
  * A `size` smaller than this layout is refused with
  * `LEPP_ERR_INVALID_ARGUMENT`; new fields will only ever be appended.
@@ -542,7 +543,7 @@ typedef struct LeppCoarsenStats {
   /**
    * 1 if the call ran to the end; 0 if the time limit or the progress
    * callback of the `LeppBudget` stopped it (`stop` says which). The mesh
-   * is conforming either way.
+   * is conforming either way, and the marks not used stay pending.
    */
   int32_t complete;
   /**
@@ -1208,7 +1209,9 @@ enum LeppStatus lepp_mesh_clear_coarsen_marks(struct LeppMesh *mesh);
 size_t lepp_mesh_num_coarsen_marked(const struct LeppMesh *mesh);
 
 /**
- * Undoes Lepp-Bisection where the marks allow it, and consumes the marks.
+ * Undoes Lepp-Bisection where the marks allow it, and consumes the marks
+ * (a call its budget stops keeps those not used pending; see
+ * `lepp_mesh_coarsen_with_budget()`).
  *
  * Every vertex `lepp_mesh_refine()` inserted is the midpoint of a terminal
  * edge, born with four triangles around it (two on the boundary). Such a
@@ -1247,7 +1250,12 @@ enum LeppStatus lepp_mesh_coarsen(struct LeppMesh *mesh, struct LeppCoarsenStats
  * Its time limit and progress callback (asked every `progress_interval`
  * removals) can stop the call between two merges: it returns `LEPP_OK` with
  * a conforming, partly coarsened mesh, `stats->complete = 0`, and
- * `stats->stop` naming the limit. The size limits never stop a coarsening.
+ * `stats->stop` naming the limit. As after a stopped refine, the marks not
+ * used stay pending (the marked triangles still there, merged ones
+ * included, in the new numbering; `lepp_mesh_num_coarsen_marked()` counts
+ * them), so the next `lepp_mesh_coarsen*()` call goes on, and the calls
+ * together remove what one call removes. The size limits never stop a
+ * coarsening.
  */
 enum LeppStatus lepp_mesh_coarsen_with_budget(struct LeppMesh *mesh,
                                               const struct LeppBudget *budget,

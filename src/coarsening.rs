@@ -33,8 +33,11 @@
 //!   reset (every triangle and vertex its own parent, as after construction:
 //!   the coarsened mesh is "the previous mesh" of the next refine), the
 //!   pending refinement marks dropped (their triangles may be gone) and the
-//!   coarsening marks consumed. A refine call drops pending coarsening marks
-//!   and resets the maps to the identity.
+//!   coarsening marks consumed. A call its budget stops keeps the coarsening
+//!   marks it did not use pending, as a stopped refine keeps its marks: the
+//!   marked triangles still there (merged ones included), renumbered with
+//!   the mesh, so the next call goes on where it stopped. A refine call
+//!   drops pending coarsening marks and resets the maps to the identity.
 //! - A vertex is kept when merging would lose something set since its birth:
 //!   the two halves of its edge carry different markers or constrained bits,
 //!   a new edge carries a marker, or two children on one side have different
@@ -60,7 +63,7 @@ pub struct CoarsenStats {
     pub levels: usize,
     /// Why the call ended: [`Stop::Finished`], or the time limit or the
     /// progress callback of the budget (the mesh is conforming either way;
-    /// what was not removed stays).
+    /// what was not removed stays, and so do the marks not used).
     pub stop: Stop,
 }
 
@@ -133,7 +136,11 @@ impl Mesh {
     /// [`Mesh::coarsen`] within a budget: the time limit and the progress
     /// callback (asked every `progress_interval` removals) can stop it
     /// between two merges; the size limits are met by any coarsening. A
-    /// stopped call leaves a conforming mesh, renumbered as a finished one.
+    /// stopped call leaves a conforming mesh, renumbered as a finished one,
+    /// and, as a stopped [`Mesh::refine_within`] does, keeps the marks it did
+    /// not use pending ([`Mesh::coarsen_marked`]: the marked triangles still
+    /// there, merged ones included, in their new numbering), so the next
+    /// call goes on and the calls together remove what one call removes.
     pub fn coarsen_within(&mut self, budget: &mut Budget) -> CoarsenStats {
         let mut watch = Watch::new(budget);
         if self.history_is_stale() {
@@ -199,11 +206,23 @@ impl Mesh {
                 }
             }
         }
+        // A finished call consumes its marks. A stopped one keeps those it
+        // did not use pending, as a stopped refine keeps its marks: the
+        // surviving marked triangles (merged ones included: they count as
+        // marked), still flagged, renumbered below by the compaction.
+        let mut pending = Vec::new();
         for &t in &marks {
-            self.set_coarsen_flag(t, false);
+            if stats.is_complete() {
+                self.set_coarsen_flag(t, false);
+            } else if self.is_coarsen_flagged(t) {
+                pending.push(t);
+            }
         }
         stats.vertices_removed = dead_verts.len();
         self.compact(&mut dead_tris, &mut dead_verts, &merged_into);
+        let maps = self.coarsen_maps();
+        let pending = pending.into_iter().map(|t| maps.triangle_target(t)).collect();
+        self.restore_coarsen_marks(pending);
         stats.triangles_after = self.num_triangles();
         stats
     }

@@ -400,6 +400,64 @@ fn levels_count_only_rounds_that_removed_a_vertex() {
     assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Finished, 5, 2), "{s:?}");
 }
 
+/// A coarsen call its budget stops keeps the marks it did not use pending,
+/// as a stopped refine keeps its marks: the next call goes on from there,
+/// and the calls together remove what one call removes.
+#[test]
+fn a_stopped_call_keeps_its_remaining_marks() {
+    let mut m = generate::jittered_grid(10, 2);
+    for _ in 0..3 {
+        m.mark_all();
+        m.refine();
+    }
+    let left = |_: u32, p: &[[f64; 2]; 3]| p.iter().all(|q| q[0] < 0.6);
+    let mut one = m.clone();
+    one.mark_coarsen_where(left);
+    let whole = one.coarsen();
+    assert!(whole.vertices_removed > 30 && whole.levels >= 2, "{whole:?}");
+    m.mark_coarsen_where(left);
+    let (mut removed, mut calls) = (0, 0);
+    loop {
+        let marked = m.num_coarsen_marked();
+        let mut stop = |_: &lepp::Progress| false;
+        let mut budget = Budget { progress: Some(&mut stop), progress_interval: 7, ..Budget::default() };
+        let s = m.coarsen_within(&mut budget);
+        m.verify().unwrap();
+        assert_eq!(s.marked, marked);
+        removed += s.vertices_removed;
+        calls += 1;
+        if s.is_complete() {
+            assert_eq!(m.num_coarsen_marked(), 0, "a finished call consumes the marks");
+            break;
+        }
+        assert_eq!((s.stop, s.vertices_removed), (Stop::Cancelled, 6));
+        assert!(m.num_coarsen_marked() > 0, "call {calls}: the marks not used stay pending");
+    }
+    assert!(calls > 3, "{calls} calls");
+    assert_eq!(removed, whole.vertices_removed);
+    // The mesh of one call (numbered as the steps left it).
+    let key = |m: &Mesh, t: u32| {
+        let mut k = m.points(t).map(|q| [q[0].to_bits(), q[1].to_bits()]);
+        k.sort_unstable();
+        k
+    };
+    let keys = |m: &Mesh| (0..m.num_triangles() as u32).map(|t| key(m, t)).collect::<BTreeSet<Key>>();
+    assert_eq!((m.num_vertices(), m.num_triangles()), (one.num_vertices(), one.num_triangles()));
+    assert_eq!(keys(&m), keys(&one));
+    // Clearing drops what a stopped call left.
+    let mut c = generate::jittered_grid(6, 1);
+    c.mark_all();
+    c.refine();
+    c.mark_coarsen_all();
+    let mut stop = |_: &lepp::Progress| false;
+    let mut budget = Budget { progress: Some(&mut stop), progress_interval: 2, ..Budget::default() };
+    assert_eq!(c.coarsen_within(&mut budget).vertices_removed, 1);
+    assert!(c.num_coarsen_marked() > 0);
+    c.clear_coarsen_marks();
+    assert_eq!((c.num_coarsen_marked(), c.coarsen().vertices_removed), (0, 0));
+    c.verify().unwrap();
+}
+
 #[test]
 fn a_linear_field_survives_refine_and_coarsen() {
     let f = |p: [f64; 2]| 2.0 * p[0] + 0.25 * p[1] - 1.0;

@@ -76,7 +76,9 @@ pub unsafe extern "C" fn lepp_mesh_num_coarsen_marked(mesh: *const LeppMesh) -> 
     ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_coarsen_marked()) })
 }
 
-/// Undoes Lepp-Bisection where the marks allow it, and consumes the marks.
+/// Undoes Lepp-Bisection where the marks allow it, and consumes the marks
+/// (a call its budget stops keeps those not used pending; see
+/// `lepp_mesh_coarsen_with_budget()`).
 ///
 /// Every vertex `lepp_mesh_refine()` inserted is the midpoint of a terminal
 /// edge, born with four triangles around it (two on the boundary). Such a
@@ -116,7 +118,12 @@ pub unsafe extern "C" fn lepp_mesh_coarsen(mesh: *mut LeppMesh, stats: *mut Lepp
 /// Its time limit and progress callback (asked every `progress_interval`
 /// removals) can stop the call between two merges: it returns `LEPP_OK` with
 /// a conforming, partly coarsened mesh, `stats->complete = 0`, and
-/// `stats->stop` naming the limit. The size limits never stop a coarsening.
+/// `stats->stop` naming the limit. As after a stopped refine, the marks not
+/// used stay pending (the marked triangles still there, merged ones
+/// included, in the new numbering; `lepp_mesh_num_coarsen_marked()` counts
+/// them), so the next `lepp_mesh_coarsen*()` call goes on, and the calls
+/// together remove what one call removes. The size limits never stop a
+/// coarsening.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_coarsen_with_budget(
     mesh: *mut LeppMesh,

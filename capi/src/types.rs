@@ -296,7 +296,8 @@ pub type LeppProgressFn = Option<unsafe extern "C" fn(progress: *const LeppProgr
 /// will for fields added later): write `LeppBudget b = {sizeof b};` (C), or
 /// zero it and set `size`, then set what you need. A limit stops the call between two
 /// insertions, so the mesh is always valid and conforming (for Lepp-Bisection
-/// the marks not yet refined stay pending), and `stats->stop` says which limit it was. The arrays
+/// the marks not yet refined stay pending, for coarsening the marks not yet
+/// used), and `stats->stop` says which limit it was. The arrays
 /// never grow past what the size limits allow, so they bound memory too.
 /// A `size` smaller than this layout is refused with
 /// `LEPP_ERR_INVALID_ARGUMENT`; new fields will only ever be appended.
@@ -344,7 +345,7 @@ pub struct LeppCoarsenStats {
     pub levels: usize,
     /// 1 if the call ran to the end; 0 if the time limit or the progress
     /// callback of the `LeppBudget` stopped it (`stop` says which). The mesh
-    /// is conforming either way.
+    /// is conforming either way, and the marks not used stay pending.
     pub complete: i32,
     /// `LEPP_STOP_FINISHED`, `LEPP_STOP_TIME_LIMIT` or `LEPP_STOP_CANCELLED`.
     pub stop: i32,

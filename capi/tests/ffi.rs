@@ -315,7 +315,7 @@ fn c_coarsen() {
     let Some(cc) = compiler("CC", "cc", "C coarsening tests") else { return };
     let flags = [C_FLAGS, &test_exports("test_coarsen.c")].concat();
     let out = build_and_run(&cc, &flags, &["ffi-tests/test_coarsen.c"], &[], "test_coarsen");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 6 } else { 5 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 7 } else { 6 });
 }
 
 /// Partitioned refinement through the C ABI, without MPI (ffi-tests/test_partition.c).

@@ -533,7 +533,10 @@ class Mesh:
         born with it is removed, as many levels as the marks allow. The
         result depends only on the mesh and the set of marks; refining then
         coarsening everything gives back the earlier arrays exactly. Input
-        vertices (and those of quality refinement) are never removed.
+        vertices (and those of quality refinement) are never removed. A limit
+        (``max_seconds``, or ``progress`` returning ``False``) stops between
+        two merges: the mesh is conforming and the marks not used stay
+        pending, so the next call goes on; ``stats.stop`` says why.
         Afterwards :attr:`vertex_origins`, :attr:`triangle_targets` and
         :meth:`restrict` refer to the mesh before this call."""
         d = self._m.coarsen(max_seconds, _progress_adapter(progress), _count(progress_interval, "progress_interval") or 0)

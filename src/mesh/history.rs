@@ -450,6 +450,13 @@ impl Mesh {
         std::mem::take(&mut self.coarsen_marks)
     }
 
+    /// Puts back the coarsening marks a stopped call did not use (flags
+    /// still set), as [`Mesh::restore_marks`] does for refinement.
+    pub(crate) fn restore_coarsen_marks(&mut self, marks: Vec<u32>) {
+        debug_assert!(marks.iter().all(|&t| self.is_coarsen_flagged(t)));
+        self.coarsen_marks = marks;
+    }
+
     /// The maps of the last coarsen call.
     #[inline]
     pub fn coarsen_maps(&self) -> &CoarsenMaps {

@@ -459,6 +459,7 @@ static void bad_driver_and_merge_calls(void) {
     assert(lepp_parts_refine_threaded(same, 2, 4, NULL) == LEPP_ERR_PARTITION);
     assert(lepp_mesh_merge_parts(NULL, 0, &out) == LEPP_ERR_INVALID_ARGUMENT && out == NULL);
     assert(lepp_mesh_extract_part(whole, part_of, 3, 0, &out) == LEPP_ERR_INVALID_ARGUMENT && out == NULL);
+    assert_message_has(whole, "part_of has 3 entries (num_triangles) for 32 triangles (one part per triangle)");
     part_of[4] = -3;
     assert(lepp_mesh_extract_part(whole, part_of, lepp_mesh_num_triangles(whole), 0, &out) ==
            LEPP_ERR_INVALID_ARGUMENT);

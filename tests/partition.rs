@@ -380,6 +380,19 @@ fn square_parts() -> Vec<Part> {
     split(&m, &part_of, 2)
 }
 
+/// A `part_of` of the wrong length is named as what it is: one part per
+/// triangle (it was reported as global ids for vertices).
+#[test]
+fn a_wrong_length_part_of_is_named() {
+    let m = generate::right_isosceles_grid(4);
+    assert_eq!(m.num_triangles(), 32);
+    for n in [31, 33, 25] {
+        let err = partition::extract(&m, &vec![0; n], 0).unwrap_err();
+        assert!(!matches!(err, PartitionError::IdCount { .. }), "{err:?}");
+        assert_eq!(err.to_string(), format!("part_of has {n} entries for 32 triangles (one part per triangle)"));
+    }
+}
+
 #[test]
 fn bad_interfaces_are_named() {
     let (m, i) = partition::extract(&generate::right_isosceles_grid(4), &[0; 32], 0).unwrap();

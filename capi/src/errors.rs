@@ -136,7 +136,7 @@ pub(super) fn partition_error(e: PartitionError, base: i32) -> Fail {
     let (b, bv) = (base as usize, base as u32);
     let status = match &e {
         VertexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
-        IdCount { .. } | NoStep | WorkPending { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        IdCount { .. } | PartCount { .. } | NoStep | WorkPending { .. } => LEPP_ERR_INVALID_ARGUMENT,
         Stopped(lepp_core::Stop::IndexLimit) => LEPP_ERR_TOO_LARGE,
         _ => LEPP_ERR_PARTITION,
     };

@@ -472,7 +472,9 @@ pub unsafe extern "C" fn lepp_mesh_extract_part(
             let have = h.mesh.num_triangles();
             return fail(
                 LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
-                format!("num_triangles = {num_triangles}, but the mesh has {have} triangles (one part per triangle)"),
+                format!(
+                    "part_of has {num_triangles} entries (num_triangles) for {have} triangles (one part per triangle)"
+                ),
             );
         }
         let owners = input(part_of, num_triangles, "part_of")?;

@@ -11,6 +11,9 @@ use std::fmt;
 pub enum PartitionError {
     /// The global id list does not have one entry per vertex.
     IdCount { ids: usize, vertices: usize },
+    /// The `part_of` list of [`extract`](super::extract) does not have one
+    /// entry per triangle.
+    PartCount { entries: usize, triangles: usize },
     /// Two vertices were given the same global id.
     RepeatedId { id: u64, vertices: [u32; 2] },
     /// Shared edge `position` names a vertex that does not exist.
@@ -54,6 +57,9 @@ impl fmt::Display for PartitionError {
         use PartitionError::*;
         match self {
             IdCount { ids, vertices } => write!(f, "{ids} global ids given for {vertices} vertices (one per vertex)"),
+            PartCount { entries, triangles } => {
+                write!(f, "part_of has {entries} entries for {triangles} triangles (one part per triangle)")
+            }
             RepeatedId { id, vertices } => {
                 write!(f, "vertices {} and {} have the same global id {id}", vertices[0], vertices[1])
             }

@@ -12,7 +12,7 @@ use crate::mesh::{Mesh, UnionError, NONE};
 /// rank no triangle belongs to gives an empty part.
 pub fn extract(mesh: &Mesh, part_of: &[u32], rank: u32) -> Result<(Mesh, Interface), PartitionError> {
     if part_of.len() != mesh.num_triangles() {
-        return Err(PartitionError::IdCount { ids: part_of.len(), vertices: mesh.num_triangles() });
+        return Err(PartitionError::PartCount { entries: part_of.len(), triangles: mesh.num_triangles() });
     }
     let keep: Vec<u32> = (0..mesh.num_triangles() as u32).filter(|&t| part_of[t as usize] == rank).collect();
     let (part, origin) = mesh.submesh(&keep);

@@ -818,3 +818,47 @@ fn a_closed_stdout_ends_quietly() {
     }
     assert!(d.join("h.vtk").exists());
 }
+
+/// `lepp quality X.poly`: the quality of the PSLG's constrained Delaunay
+/// triangulation, meshed as `lepp mesh` meshes a `.poly` (a hole outside the
+/// domain ignored with a warning; an empty vertex section takes X.node),
+/// unless a mesh of that stem (X.ele) is there: then that mesh, as `lepp
+/// refine X.poly` reads it (Triangle's `-rp`).
+#[test]
+fn quality_of_a_poly_file_is_that_of_its_triangulation() {
+    let d = tmp("quality-poly");
+    let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");
+    std::fs::write(d.join("sq.poly"), &outside).unwrap();
+    let sq = p(&d, "sq.poly");
+    let o = lepp(&["quality", &sq]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    // The square less its square hole: 8 vertices, 8 triangles, area 0.96.
+    assert!(out.starts_with("8 vertices, 8 triangles, total area 0.960000\n"), "{out}");
+    assert!(out.contains("R_QE") && out.contains("smallest angle histogram"), "{out}");
+    let l = 1 + outside.lines().position(|l| l == "2 7 7").unwrap();
+    assert_eq!(err, format!("warning: {sq}:{l}: hole 2 lies outside the domain: ignored, as Triangle does\n"));
+    // An empty vertex section takes the sibling .node (no .ele there).
+    std::fs::write(d.join("a.node"), "4 2 0 0\n0 0 0\n1 2 0\n2 2 1\n3 0 1\n").unwrap();
+    std::fs::write(d.join("a.poly"), "0 2 0 0\n4 1\n0 0 1 1\n1 1 2 1\n2 2 3 1\n3 3 0 1\n0\n").unwrap();
+    let o = lepp(&["quality", &p(&d, "a.poly")]);
+    assert!(
+        o.status.success() && text(&o).0.starts_with("4 vertices, 2 triangles, total area 2.000000\n"),
+        "{:?}",
+        text(&o)
+    );
+    // With a mesh of the same stem next to it, that mesh.
+    let o = lepp(&["mesh", &sq, "-q", "30", "-a", "0.01", "-o", &p(&d, "sq.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let nt: usize =
+        std::fs::read_to_string(d.join("sq.ele")).unwrap().split_whitespace().next().unwrap().parse().unwrap();
+    let o = lepp(&["quality", &sq]);
+    assert!(o.status.success() && text(&o).0.contains(&format!(" {nt} triangles,")), "{:?}", text(&o));
+    // Errors of the .poly name it, at file:line.
+    std::fs::write(d.join("bad.poly"), SQUARE_POLY.replace("3 1 1 1", "3 1 one 1")).unwrap();
+    let o = lepp(&["quality", &p(&d, "bad.poly")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).1.contains("bad.poly:5:"), "{:?}", text(&o));
+    let help = text(&lepp(&["quality", "--help"])).0;
+    assert!(help.contains(".poly") && help.contains("constrained Delaunay"), "{help}");
+}

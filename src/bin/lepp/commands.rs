@@ -376,10 +376,16 @@ fn next_levels(mesh: &Mesh, level: &[u32], areas: &[f64]) -> Vec<u32> {
         .collect()
 }
 
-/// `lepp quality FILE`.
+/// `lepp quality FILE`: a mesh file, or a `.poly` meshed as `lepp mesh`
+/// meshes it before refining (its constrained Delaunay triangulation),
+/// unless a mesh of its stem (`.ele`) is next to it: then that mesh, as
+/// `lepp refine` reads it (Triangle's `-rp`).
 pub fn quality(args: &[&str]) -> Result<(), CliError> {
     let inp = checked(args, &[], &[])?;
-    let (mesh, _) = read_mesh(inp)?;
+    let mesh = match inp.strip_suffix(".poly") {
+        Some(stem) if !Path::new(&format!("{stem}.ele")).exists() => pslg_mesh(inp, false)?,
+        _ => read_mesh(inp)?.0,
+    };
     crate::cli::out(format_args!("{}", report(&mesh)))
 }
 

@@ -5,7 +5,7 @@
 //! lepp mesh -r IN [-q DEG] [-a AREA] ... -o OUT    (an existing mesh: Triangle's -rq)
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
 //! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT
-//! lepp quality FILE
+//! lepp quality FILE                                (a mesh, or a .poly: its CDT)
 //! lepp --version | --help | COMMAND --help
 //! ```
 //!
@@ -85,9 +85,14 @@ const COARSEN: &str = "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,
 ";
 
 const QUALITY: &str = "  lepp quality FILE
-      Quality report of a Triangle mesh (.node/.ele), a gmsh .msh or a VTK
-      .vtk/.vtu: min/max/mean of the VTK measures, R_T, R_QE, histograms of
-      smallest angles (5 degree bins) and largest angles (10 degree bins).
+      Quality report of a Triangle mesh (.node/.ele: the stem or either file),
+      a gmsh .msh or a VTK .vtk/.vtu; of a Triangle .poly file, that of its
+      constrained Delaunay triangulation, meshed as lepp mesh meshes it
+      before refining (hole points outside the domain ignored with a
+      warning), or, next to a mesh of its stem (X.poly with X.ele, as
+      triangle -p writes them), that mesh, as for lepp refine. Prints
+      min/max/mean of the VTK measures, R_T, R_QE, histograms of smallest
+      angles (5 degree bins) and largest angles (10 degree bins).
 ";
 
 const OTHER: &str = "\

@@ -6,7 +6,7 @@ mod common;
 
 use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn lepp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lepp")).args(args).output().expect("run lepp")
@@ -747,4 +747,118 @@ fn report_bench_bisection_at_two_thread_counts() {
         assert_eq!(probed(one), probed(two), "{w}: the memory probe at one thread count only");
         assert!(!probed(one) || k < 2, "{w}: probed");
     }
+}
+
+/// Runs `exe` with stdout a pipe whose reader is gone before the program
+/// writes (as `exe ... | head -c0` leaves it); `close_stderr` does the same to
+/// stderr. Returns the exit code and what reached stderr.
+fn with_closed_output(exe: &str, args: &[&str], close_stderr: bool) -> (Option<i32>, String) {
+    let mut child = Command::new(exe).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
+    drop(child.stdout.take());
+    if close_stderr {
+        drop(child.stderr.take());
+    }
+    let o = child.wait_with_output().expect("wait");
+    (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+}
+
+/// `lepp ... | head -0`: a closed stdout ends every command of the three
+/// programs quietly (exit 0, nothing on stderr, no panic); the commands
+/// whose product is a file still write it. A closed stderr does not make
+/// a warning or an error message panic either.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let d = tmp("closed-stdout");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "-a", "0.01", "-o", &p(&d, "in.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let (lepp_exe, demo, report) =
+        (env!("CARGO_BIN_EXE_lepp"), env!("CARGO_BIN_EXE_lepp-demo"), env!("CARGO_BIN_EXE_lepp-report"));
+    let (sq, input) = (p(&d, "sq.poly"), p(&d, "in.node"));
+    let demo_dir = p(&d, "demo");
+    let runs: Vec<(&str, Vec<&str>, Option<&str>)> = vec![
+        (lepp_exe, vec!["--version"], None),
+        (lepp_exe, vec!["--help"], None),
+        (lepp_exe, vec!["mesh", "--help"], None),
+        (lepp_exe, vec!["help", "quality"], None),
+        (lepp_exe, vec!["quality", &input], None),
+        (lepp_exe, vec!["mesh", &sq, "-q", "25", "-o", "OUT/m.vtu"], Some("m.vtu")),
+        (lepp_exe, vec!["refine", &input, "--area", "0.002", "--rounds", "2", "-o", "OUT/r.vtu"], Some("r.vtu")),
+        (lepp_exe, vec!["coarsen", &input, "--near", "0.2,0.2,0.1", "--all", "-o", "OUT/c.vtk"], Some("c.vtk")),
+        (demo, vec!["--version"], None),
+        (demo, vec!["--help"], None),
+        (demo, vec!["--out", &demo_dir], Some("demo/angles.svg")),
+        (report, vec!["--version"], None),
+        (report, vec!["--help"], None),
+        (report, vec!["paper", "bisection", "--quick"], None),
+    ];
+    for (exe, args, product) in &runs {
+        let args: Vec<String> = args.iter().map(|a| a.replace("OUT", d.to_str().unwrap())).collect();
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (code, err) = with_closed_output(exe, &args, false);
+        assert!(!err.contains("panicked") && code != Some(101), "{exe} {args:?}: exit {code:?}, stderr {err:?}");
+        assert_eq!((code, err.as_str()), (Some(0), ""), "{exe} {args:?}");
+        if let Some(f) = product {
+            assert!(d.join(f).exists(), "{exe} {args:?} did not write {f}");
+        }
+    }
+    // Warnings and errors on a closed stderr: the same exit codes, no panic.
+    let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");
+    std::fs::write(d.join("h.poly"), outside).unwrap();
+    let h = p(&d, "h.poly");
+    let out = p(&d, "h.vtk");
+    for (args, want) in [
+        (vec!["mesh", h.as_str(), "-o", out.as_str()], 0),
+        (vec!["quality", "no-such-file.node"], 1),
+        (vec!["mesh", "-q"], 2),
+        (vec!["--bogus"], 2),
+    ] {
+        let (code, _) = with_closed_output(lepp_exe, &args, true);
+        assert_eq!(code, Some(want), "lepp {args:?} with stdout and stderr closed");
+    }
+    assert!(d.join("h.vtk").exists());
+}
+
+/// `lepp quality X.poly`: the quality of the PSLG's constrained Delaunay
+/// triangulation, meshed as `lepp mesh` meshes a `.poly` (a hole outside the
+/// domain ignored with a warning; an empty vertex section takes X.node),
+/// unless a mesh of that stem (X.ele) is there: then that mesh, as `lepp
+/// refine X.poly` reads it (Triangle's `-rp`).
+#[test]
+fn quality_of_a_poly_file_is_that_of_its_triangulation() {
+    let d = tmp("quality-poly");
+    let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");
+    std::fs::write(d.join("sq.poly"), &outside).unwrap();
+    let sq = p(&d, "sq.poly");
+    let o = lepp(&["quality", &sq]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    // The square less its square hole: 8 vertices, 8 triangles, area 0.96.
+    assert!(out.starts_with("8 vertices, 8 triangles, total area 0.960000\n"), "{out}");
+    assert!(out.contains("R_QE") && out.contains("smallest angle histogram"), "{out}");
+    let l = 1 + outside.lines().position(|l| l == "2 7 7").unwrap();
+    assert_eq!(err, format!("warning: {sq}:{l}: hole 2 lies outside the domain: ignored, as Triangle does\n"));
+    // An empty vertex section takes the sibling .node (no .ele there).
+    std::fs::write(d.join("a.node"), "4 2 0 0\n0 0 0\n1 2 0\n2 2 1\n3 0 1\n").unwrap();
+    std::fs::write(d.join("a.poly"), "0 2 0 0\n4 1\n0 0 1 1\n1 1 2 1\n2 2 3 1\n3 3 0 1\n0\n").unwrap();
+    let o = lepp(&["quality", &p(&d, "a.poly")]);
+    assert!(
+        o.status.success() && text(&o).0.starts_with("4 vertices, 2 triangles, total area 2.000000\n"),
+        "{:?}",
+        text(&o)
+    );
+    // With a mesh of the same stem next to it, that mesh.
+    let o = lepp(&["mesh", &sq, "-q", "30", "-a", "0.01", "-o", &p(&d, "sq.node")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let nt: usize =
+        std::fs::read_to_string(d.join("sq.ele")).unwrap().split_whitespace().next().unwrap().parse().unwrap();
+    let o = lepp(&["quality", &sq]);
+    assert!(o.status.success() && text(&o).0.contains(&format!(" {nt} triangles,")), "{:?}", text(&o));
+    // Errors of the .poly name it, at file:line.
+    std::fs::write(d.join("bad.poly"), SQUARE_POLY.replace("3 1 1 1", "3 1 one 1")).unwrap();
+    let o = lepp(&["quality", &p(&d, "bad.poly")]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(text(&o).1.contains("bad.poly:5:"), "{:?}", text(&o));
+    let help = text(&lepp(&["quality", "--help"])).0;
+    assert!(help.contains(".poly") && help.contains("constrained Delaunay"), "{help}");
 }

@@ -355,6 +355,109 @@ fn a_cancelled_call_leaves_a_valid_mesh() {
     assert_eq!(hash::of(&m), hash::of(&input));
 }
 
+/// `levels` counts the rounds that removed a vertex: a call stopped before
+/// its first merge undid none, and one stopped at the first merge of its
+/// second round undid one.
+#[test]
+fn levels_count_only_rounds_that_removed_a_vertex() {
+    let cancelled_at = |m: &Mesh, stop_at: usize| {
+        let mut c = m.clone();
+        c.mark_coarsen_all();
+        let mut cancel = |p: &lepp::Progress| p.processed < stop_at;
+        let mut budget = Budget { progress: Some(&mut cancel), progress_interval: 1, ..Budget::default() };
+        let s = c.coarsen_within(&mut budget);
+        c.verify().unwrap();
+        s
+    };
+    let mut m = generate::jittered_grid(6, 1);
+    for _ in 0..2 {
+        m.mark_all();
+        m.refine();
+    }
+    let s = cancelled_at(&m, 0);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 0, 0), "{s:?}");
+    // A time limit already passed stops before the first merge too.
+    let mut c = m.clone();
+    c.mark_coarsen_all();
+    let mut budget = Budget { time_limit: Some(std::time::Duration::ZERO), progress_interval: 1, ..Budget::default() };
+    let s = c.coarsen_within(&mut budget);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::TimeLimit, 0, 0), "{s:?}");
+    // The unit square split on its diagonal (vertex 4), then each of the
+    // four halves on its side (vertices 5 to 8, on the boundary, not
+    // adjacent): round 1 removes 5 to 8, round 2 vertex 4.
+    let v = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let mut m = Mesh::from_triangles(v, &[[0, 1, 2], [0, 2, 3]]).unwrap();
+    m.mark(&[0]).unwrap();
+    m.refine();
+    m.mark_all();
+    m.refine();
+    assert_eq!(m.num_vertices(), 9);
+    let s = cancelled_at(&m, 4);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 4, 1), "{s:?}");
+    let s = cancelled_at(&m, 3);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Cancelled, 3, 1), "{s:?}");
+    let s = cancelled_at(&m, 5);
+    assert_eq!((s.stop, s.vertices_removed, s.levels), (Stop::Finished, 5, 2), "{s:?}");
+}
+
+/// A coarsen call its budget stops keeps the marks it did not use pending,
+/// as a stopped refine keeps its marks: the next call goes on from there,
+/// and the calls together remove what one call removes.
+#[test]
+fn a_stopped_call_keeps_its_remaining_marks() {
+    let mut m = generate::jittered_grid(10, 2);
+    for _ in 0..3 {
+        m.mark_all();
+        m.refine();
+    }
+    let left = |_: u32, p: &[[f64; 2]; 3]| p.iter().all(|q| q[0] < 0.6);
+    let mut one = m.clone();
+    one.mark_coarsen_where(left);
+    let whole = one.coarsen();
+    assert!(whole.vertices_removed > 30 && whole.levels >= 2, "{whole:?}");
+    m.mark_coarsen_where(left);
+    let (mut removed, mut calls) = (0, 0);
+    loop {
+        let marked = m.num_coarsen_marked();
+        let mut stop = |_: &lepp::Progress| false;
+        let mut budget = Budget { progress: Some(&mut stop), progress_interval: 7, ..Budget::default() };
+        let s = m.coarsen_within(&mut budget);
+        m.verify().unwrap();
+        assert_eq!(s.marked, marked);
+        removed += s.vertices_removed;
+        calls += 1;
+        if s.is_complete() {
+            assert_eq!(m.num_coarsen_marked(), 0, "a finished call consumes the marks");
+            break;
+        }
+        assert_eq!((s.stop, s.vertices_removed), (Stop::Cancelled, 6));
+        assert!(m.num_coarsen_marked() > 0, "call {calls}: the marks not used stay pending");
+    }
+    assert!(calls > 3, "{calls} calls");
+    assert_eq!(removed, whole.vertices_removed);
+    // The mesh of one call (numbered as the steps left it).
+    let key = |m: &Mesh, t: u32| {
+        let mut k = m.points(t).map(|q| [q[0].to_bits(), q[1].to_bits()]);
+        k.sort_unstable();
+        k
+    };
+    let keys = |m: &Mesh| (0..m.num_triangles() as u32).map(|t| key(m, t)).collect::<BTreeSet<Key>>();
+    assert_eq!((m.num_vertices(), m.num_triangles()), (one.num_vertices(), one.num_triangles()));
+    assert_eq!(keys(&m), keys(&one));
+    // Clearing drops what a stopped call left.
+    let mut c = generate::jittered_grid(6, 1);
+    c.mark_all();
+    c.refine();
+    c.mark_coarsen_all();
+    let mut stop = |_: &lepp::Progress| false;
+    let mut budget = Budget { progress: Some(&mut stop), progress_interval: 2, ..Budget::default() };
+    assert_eq!(c.coarsen_within(&mut budget).vertices_removed, 1);
+    assert!(c.num_coarsen_marked() > 0);
+    c.clear_coarsen_marks();
+    assert_eq!((c.num_coarsen_marked(), c.coarsen().vertices_removed), (0, 0));
+    c.verify().unwrap();
+}
+
 #[test]
 fn a_linear_field_survives_refine_and_coarsen() {
     let f = |p: [f64; 2]| 2.0 * p[0] + 0.25 * p[1] - 1.0;

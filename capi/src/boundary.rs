@@ -14,12 +14,15 @@ use std::sync::Once;
 pub(super) struct Fail {
     pub(super) status: LeppStatus,
     pub(super) message: String,
+    /// A bound only a bug can reach was reached mid-call: poison the handle,
+    /// as after a caught panic (the mesh is valid but may have changed).
+    pub(super) poison: bool,
 }
 
 pub(super) type Res<T> = Result<T, Fail>;
 
 pub(super) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
-    Err(Fail { status, message: message.into() })
+    Err(Fail { status, message: message.into(), poison: false })
 }
 
 thread_local! {
@@ -78,14 +81,13 @@ unsafe fn record(handle: *const LeppMesh, message: String) {
     }
 }
 
-/// Turns a failure into its status, recording the message. An internal
-/// error (a bound only a bug can reach) poisons the handle, as a panic does:
-/// the mesh is valid but the call may have changed it halfway.
+/// Turns a failure into its status, recording the message (and poisoning
+/// the handle when the failure says so).
 ///
 /// # Safety
 /// `handle` is NULL or a live handle.
 unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
-    if f.status == LeppStatus::LEPP_ERR_INTERNAL {
+    if f.poison {
         if let Some(h) = handle.as_ref() {
             h.poisoned.store(true, Ordering::SeqCst);
         }

@@ -74,7 +74,8 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
 
 pub(super) fn mesh_error(e: MeshError, base: i32) -> Fail {
     let message = in_base(&e, base).to_string();
-    Fail { status: status_of(&e), message }
+    let poison = matches!(e, MeshError::Internal { .. });
+    Fail { status: status_of(&e), message, poison }
 }
 
 fn pslg_status(e: &PslgError) -> LeppStatus {
@@ -126,7 +127,8 @@ fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
 
 pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
     let message = pslg_in_base(&e, base).to_string();
-    Fail { status: pslg_status(&e), message }
+    let poison = matches!(e, PslgError::Mesh(MeshError::Internal { .. }));
+    Fail { status: pslg_status(&e), message, poison }
 }
 
 pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
@@ -159,7 +161,7 @@ pub(super) fn partition_error(e: PartitionError, base: i32) -> Fail {
         IdCollision { id, vertices } => IdCollision { id, vertices: vertices.map(|v| v + bv) },
         other => other,
     };
-    Fail { status, message: shifted.to_string() }
+    Fail { status, message: shifted.to_string(), poison: false }
 }
 
 #[cfg(test)]

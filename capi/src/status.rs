@@ -45,9 +45,11 @@ pub enum LeppStatus {
     LEPP_ERR_TOO_LARGE = 14,
     /// The mark callback returned a negative value; nothing was marked.
     LEPP_ERR_CALLBACK = 15,
-    /// A bug in lepp: a panic was caught at the boundary, or `lepp_mesh_verify()`
-    /// found a broken invariant. After a caught panic the handle is poisoned:
-    /// every further call on it returns `LEPP_ERR_INTERNAL`, except
+    /// A bug in lepp: a panic was caught at the boundary, a loop passed a
+    /// bound that exact predicates cannot reach (Lawson's flips; the mesh is
+    /// valid but may have changed), or `lepp_mesh_verify()` found a broken
+    /// invariant. After a caught panic or a passed bound the handle is
+    /// poisoned: every further call on it returns `LEPP_ERR_INTERNAL`, except
     /// `lepp_mesh_free()`, `lepp_mesh_last_error()` and the count functions.
     LEPP_ERR_INTERNAL = 16,
     /// Two PSLG points have the same coordinates (the message names both).

@@ -14,7 +14,7 @@ use super::status::LeppStatus;
 pub unsafe extern "C" fn lepp_mesh_verify(mesh: *const LeppMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_verify", mesh, {
         let h = handle(mesh)?;
-        let internal = |message: String| Fail { status: LeppStatus::LEPP_ERR_INTERNAL, message };
+        let internal = |message: String| Fail { status: LeppStatus::LEPP_ERR_INTERNAL, message, poison: false };
         h.mesh.verify().map_err(|e| internal(e.to_string()))?;
         match &h.partition {
             Some(part) => part.verify(&h.mesh).map_err(|e| internal(format!("the partition: {e}"))),

@@ -699,22 +699,26 @@ impl Mesh {
 /// it is needed (see `finish_quality`).
 struct Extremes {
     /// The largest cosine of a smallest angle and its triangle; the
-    /// smallest cosine of a largest angle and its triangle.
+    /// smallest cosine of a largest angle and its triangle (among the
+    /// triangles the cosines measure well).
     lo: (f64, u32),
     hi: (f64, u32),
-    /// The smallest angle of the needles, the largest of the flat triangles
-    /// (radians; measured, not by cosines).
-    needle: f64,
-    flat: f64,
+    /// The smallest and largest angles of the triangles measured by atan2
+    /// (radians).
+    measured: [f64; 2],
 }
 
 /// cos 0.81°: smallest angles with a larger cosine (and largest ones with a
 /// cosine below its negative) are measured by atan2.
 const NEEDLE_COS: f64 = 0.9999;
+/// 2^-40: a triangle whose shortest edge squared is below this times its
+/// longest squared is measured by atan2 too: the law of cosines subtracts
+/// squares and loses the digits its largest angle depends on.
+const NEEDLE_RATIO2: f64 = 9.094947017729282e-13;
 
 impl Default for Extremes {
     fn default() -> Self {
-        Extremes { lo: (f64::NEG_INFINITY, NONE), hi: (f64::INFINITY, NONE), needle: f64::INFINITY, flat: 0.0 }
+        Extremes { lo: (f64::NEG_INFINITY, NONE), hi: (f64::INFINITY, NONE), measured: [f64::INFINITY, 0.0] }
     }
 }
 
@@ -724,40 +728,35 @@ impl Extremes {
         let mut l = shape_lengths2(p);
         l.sort_unstable_by(f64::total_cmp);
         let (cos_min, cos_max) = (cos_angle(l[0], l[1], l[2]), cos_angle(l[2], l[0], l[1]));
-        if cos_min >= NEEDLE_COS {
-            self.needle = self.needle.min(min_angle(p));
-        } else if cos_min > self.lo.0 {
+        // Negated comparisons: a NaN cosine is measured too.
+        if !(cos_min < NEEDLE_COS && cos_max > -NEEDLE_COS && l[0] >= NEEDLE_RATIO2 * l[2]) {
+            let a = angles(p);
+            self.measured[0] = self.measured[0].min(a[0].min(a[1]).min(a[2]));
+            self.measured[1] = self.measured[1].max(a[0].max(a[1]).max(a[2]));
+            return;
+        }
+        if cos_min > self.lo.0 {
             self.lo = (cos_min, t);
         }
-        if cos_max <= -NEEDLE_COS {
-            let a = angles(p);
-            self.flat = self.flat.max(a[0].max(a[1]).max(a[2]));
-        } else if cos_max < self.hi.0 {
+        if cos_max < self.hi.0 {
             self.hi = (cos_max, t);
         }
     }
 
     /// The smallest and the largest angle (radians; 0 for an empty mesh).
     fn angles(&self, mesh: &Mesh) -> [f64; 2] {
-        let measured = |t: u32, pick: fn(f64, f64) -> f64| {
-            let a = angles(&mesh.points(t));
-            pick(pick(a[0], a[1]), a[2])
-        };
-        let min = if self.needle < f64::INFINITY {
-            self.needle
-        } else if self.lo.1 != NONE {
-            measured(self.lo.1, f64::min)
-        } else {
-            0.0
-        };
-        let max = if self.flat > 0.0 {
-            self.flat
-        } else if self.hi.1 != NONE {
-            measured(self.hi.1, f64::max)
-        } else {
-            0.0
-        };
-        [min, max]
+        let of = |t: u32| angles(&mesh.points(t));
+        let mut min = self.measured[0];
+        let mut max = self.measured[1];
+        if self.lo.1 != NONE {
+            let a = of(self.lo.1);
+            min = min.min(a[0].min(a[1]).min(a[2]));
+        }
+        if self.hi.1 != NONE {
+            let a = of(self.hi.1);
+            max = max.max(a[0].max(a[1]).max(a[2]));
+        }
+        [if min == f64::INFINITY { 0.0 } else { min }, max]
     }
 }
 

@@ -188,7 +188,9 @@ fn pair_fault(pslg: &Pslg, i: usize, j: usize) -> Option<PslgError> {
     let [pa, pb, pc, pd] = [a, b, c, d].map(|v| p[v as usize]);
     let (o1, o2) = (orient2d(pa, pb, pc), orient2d(pa, pb, pd));
     let (o3, o4) = (orient2d(pc, pd, pa), orient2d(pc, pd, pb));
-    if o1 * o2 < 0.0 && o3 * o4 < 0.0 {
+    // Signs, not products: a product of two tiny orientations underflows to 0.
+    let opposite = |x: f64, y: f64| (x < 0.0 && y > 0.0) || (x > 0.0 && y < 0.0);
+    if opposite(o1, o2) && opposite(o3, o4) {
         return Some(PslgError::CrossingSegments { segments: pair });
     }
     if o1 == 0.0 && o2 == 0.0 {
@@ -342,6 +344,23 @@ impl Grid {
 
 #[cfg(test)]
 mod tests {
+    /// Segments that cross where one orientation is 2e-190 and another
+    /// 7e-135: their product underflows to 0, their signs still differ (the
+    /// exact-oracle tests found it; spade then refused the input).
+    #[test]
+    fn crossing_with_tiny_orientations_is_found() {
+        let points = vec![
+            [2.074801057287537e-95, 2.074801057287537e-95],
+            [3.3138810290459747e-40, 0e0],
+            [1.6569405145229874e-40, 1.0374005286437686e-95],
+            [3.700477224243967e-95, 4.125837798934265e-95],
+            [3.3138810290459747e-40, 3.3138810290459747e-40],
+            [-3.3138810290459747e-40, 3.3138810290459747e-40],
+        ];
+        let pslg = super::Pslg { points, segments: vec![[0, 1], [2, 3]], ..super::Pslg::default() };
+        assert_eq!(pslg.validate(), Err(crate::error::PslgError::CrossingSegments { segments: [0, 1] }));
+    }
+
     use super::*;
 
     fn square() -> Pslg {

@@ -125,7 +125,41 @@ impl Mesh {
         ins.stack.clear();
         ins.stack.extend_from_slice(&ins.changed);
         self.legalize(m, ins);
+        if orient2d(self.vertex(a), self.vertex(b), p) != 0.0 {
+            self.legalize_star(m, ins);
+        }
         Some(m)
+    }
+
+    /// Lawson's flips from the edges at `m`, a point inserted on an edge it
+    /// is not exactly on. With `m` exactly on the edge they are Delaunay, so
+    /// [`Mesh::legalize`] never tests them; a rounded midpoint an ulp off
+    /// the edge can leave one a hair from it, which the exact incircle test
+    /// sees (found by the exact-oracle tests). Flipped triangles join
+    /// `ins.changed`. At most n(n-1)/2 flips, like every Lawson loop.
+    fn legalize_star(&mut self, m: u32, ins: &mut Inserter) {
+        let mut stack: Vec<(u32, u8)> = Vec::new();
+        for &x in &ins.changed {
+            let v = self.triangle(x);
+            for j in 0..3 {
+                // Local edge j joins the corners other than j.
+                let (p, q) = (v[(j + 1) % 3], v[(j + 2) % 3]);
+                if p == m || q == m {
+                    stack.push((x, j as u8));
+                }
+            }
+        }
+        let bound = self.lawson_bound();
+        let mut flips = 0;
+        while let Some((t, i)) = stack.pop() {
+            if flips < bound && self.must_flip(t, i as usize) {
+                let u = self.flip(t, i as usize);
+                flips += 1;
+                ins.flips += 1;
+                stack.extend([(t, 0), (t, 2), (u, 0), (u, 2)]);
+                ins.changed.extend([t, u]);
+            }
+        }
     }
 
     /// Inserts `p`, a point inside the union of `t` and its neighbour across

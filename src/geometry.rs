@@ -56,10 +56,28 @@ pub fn edge_keys(p: &[[f64; 2]; 3]) -> [EdgeKey; 3] {
     [EdgeKey::new(p[1], p[2]), EdgeKey::new(p[2], p[0]), EdgeKey::new(p[0], p[1])]
 }
 
+/// [`edge_keys`] for ordering the edges of one triangle: when the squares
+/// of a triangle this small lose digits to underflow, they are taken from
+/// the triangle scaled by a power of two to size about 1 (its own scale,
+/// the same for its three edges), so the order is the one the same
+/// triangle has at any larger scale: exact in the exponent, and scale
+/// invariant.
+#[inline]
+fn order_keys(p: &[[f64; 2]; 3]) -> [EdgeKey; 3] {
+    let mut k = edge_keys(p);
+    if k.iter().all(|k| k.len2 < SQUARES_MIN) {
+        let l = shape_lengths2(p);
+        for (k, l) in k.iter_mut().zip(l) {
+            k.len2 = l;
+        }
+    }
+    k
+}
+
 /// Local index of the longest edge under the total order.
 #[inline]
 pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
-    strict_longest([dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])]).unwrap_or_else(|| longest_edge_tied(p))
+    fast_longest([dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])]).unwrap_or_else(|| longest_edge_tied(p))
 }
 
 /// [`longest_edge`] of the two children `[c, a, m]` and `[c, m, b]` of
@@ -68,9 +86,16 @@ pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
 pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]) -> [usize; 2] {
     let median = dist2(m, c);
     [
-        strict_longest([dist2(a, m), median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
-        strict_longest([dist2(m, b), dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
+        fast_longest([dist2(a, m), median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
+        fast_longest([dist2(m, b), dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
     ]
+}
+
+/// A strictly longest of the squared lengths `l` when it is far enough
+/// above the subnormals that the squares are exact to rounding.
+#[inline]
+fn fast_longest(l: [f64; 3]) -> Option<usize> {
+    strict_longest(l).filter(|&i| l[i] >= SQUARES_MIN)
 }
 
 /// Squared distance. `a - b` rounds to exactly `-(b - a)`, so it does not
@@ -95,10 +120,11 @@ fn strict_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
     }
 }
 
-/// [`longest_edge`] when two or three edges tie in length.
+/// [`longest_edge`] when two or three edges tie in length, or the triangle
+/// is tiny.
 #[cold]
 fn longest_edge_tied(p: &[[f64; 2]; 3]) -> usize {
-    let k = edge_keys(p);
+    let k = order_keys(p);
     let mut best = 0;
     for i in 1..3 {
         if k[i].compare(&k[best]) == Ordering::Greater {
@@ -113,7 +139,8 @@ fn longest_edge_tied(p: &[[f64; 2]; 3]) -> usize {
 pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
     // Fast path: three distinct squared lengths need no tie-break.
     let l = [dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])];
-    if l[0] != l[1] && l[1] != l[2] && l[0] != l[2] {
+    let sizable = l[0] >= SQUARES_MIN || l[1] >= SQUARES_MIN || l[2] >= SQUARES_MIN;
+    if sizable && l[0] != l[1] && l[1] != l[2] && l[0] != l[2] {
         let (hi, lo) = if l[0] > l[1] { (0, 1) } else { (1, 0) };
         return if l[2] > l[hi] {
             [2, hi, lo]
@@ -126,10 +153,11 @@ pub fn edges_by_length(p: &[[f64; 2]; 3]) -> [usize; 3] {
     edges_by_length_tied(p)
 }
 
-/// [`edges_by_length`] when two or three edges tie in length.
+/// [`edges_by_length`] when two or three edges tie in length, or the
+/// triangle is tiny.
 #[cold]
 fn edges_by_length_tied(p: &[[f64; 2]; 3]) -> [usize; 3] {
-    let k = edge_keys(p);
+    let k = order_keys(p);
     let mut order = [0, 1, 2];
     order.sort_by(|&a, &b| k[b].compare(&k[a]));
     order
@@ -234,12 +262,7 @@ fn is_sizable(v: [f64; 2]) -> bool {
 #[cold]
 fn scaled_up<const N: usize>(vectors: [[f64; 2]; N]) -> [[f64; 2]; N] {
     let m = vectors.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
-    if m == 0.0 {
-        return vectors;
-    }
-    // m = f * 2^k, f in [0.5, 1): scale by 2^-k in two exact steps.
-    let k = m.log2().floor() as i32 + 1;
-    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    let ([s1, s2], _) = scale_of(m);
     vectors.map(|v| v.map(|c| c * s1 * s2))
 }
 
@@ -249,6 +272,56 @@ fn scaled_up<const N: usize>(vectors: [[f64; 2]; N]) -> [[f64; 2]; N] {
 const SHAPE_MIN: f64 = 3.054936363499605e-151;
 /// 2^-900: squares above it are normal numbers with 120 bits to spare.
 pub(crate) const SQUARES_MIN: f64 = 1.1830521861667747e-271;
+
+/// 2^400: squares below it leave room for a product of two of them.
+pub(crate) const SQUARES_MAX: f64 = 2.582249878086908e120;
+
+/// The length of `b - a`: `sqrt` of its square where that is exact to
+/// rounding (bit for bit as always), else measured on the vector scaled by a
+/// power of two, so that it is the same at every scale.
+#[inline]
+pub fn length(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let d2 = dist2(a, b);
+    if (SQUARES_MIN..=SQUARES_MAX).contains(&d2) {
+        return d2.sqrt();
+    }
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let ([s1, s2], k) = scale_of(d[0].abs().max(d[1].abs()));
+    let ds = d.map(|c| c * s1 * s2);
+    (ds[0] * ds[0] + ds[1] * ds[1]).sqrt() * pow2(k)
+}
+
+/// Whether `|d| < bound` (`bound >= 0`), decided on squares: bit for bit
+/// `d·d < bound²` where both squares are exact to rounding, else on `d` and
+/// `bound` scaled by one power of two, so that it is the same at every scale.
+#[inline]
+pub fn shorter_than(d: [f64; 2], bound: f64) -> bool {
+    let (d2, b2) = (d[0] * d[0] + d[1] * d[1], bound * bound);
+    if (d2 >= SQUARES_MIN || b2 >= SQUARES_MIN) && d2 <= SQUARES_MAX && b2 <= SQUARES_MAX {
+        return d2 < b2;
+    }
+    let ([s1, s2], _) = scale_of(d[0].abs().max(d[1].abs()).max(bound));
+    let (ds, bs) = (d.map(|c| c * s1 * s2), bound * s1 * s2);
+    ds[0] * ds[0] + ds[1] * ds[1] < bs * bs
+}
+
+/// For `m > 0`: two factors whose product is `2^-k` (one double may not
+/// hold it) with `m · 2^-k` in [0.5, 1), and `k`; `([1, 1], 0)` for 0.
+#[inline]
+fn scale_of(m: f64) -> ([f64; 2], i32) {
+    if m == 0.0 || !m.is_finite() {
+        return ([1.0, 1.0], 0);
+    }
+    let k = m.log2().floor() as i32 + 1;
+    ([2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2))], k)
+}
+
+/// 2^k for any k whose halves are exponents of doubles (exact when the
+/// result is normal).
+#[inline]
+fn pow2(k: i32) -> f64 {
+    2f64.powi(k / 2) * 2f64.powi(k - k / 2)
+}
 
 /// Squared edge lengths by local edge of a triangle similar to `p`: `p`
 /// itself, bit for bit, unless it is so small that its squares lose digits
@@ -286,6 +359,14 @@ pub fn angles(p: &[[f64; 2]; 3]) -> [f64; 3] {
         *a = cross.abs().atan2(dot);
     }
     out
+}
+
+/// [`angles`] from the exact cross and dot products of the corners (each
+/// rounded once): right to a few ulps also for needles, whose smallest
+/// angle `angles` gets from rounded differences (a few per cent off at
+/// 1e-15 radians). About a microsecond: for reporting, not for loops.
+pub fn exact_angles(p: &[[f64; 2]; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| crate::predicates::exact::angle(p[i], p[(i + 1) % 3], p[(i + 2) % 3]))
 }
 
 /// Smallest interior angle in radians.
@@ -388,6 +469,30 @@ mod tests {
         assert!((a[2] - std::f64::consts::PI).abs() < 1e-15, "{a:?}");
         let (lp, lq) = (shape_lengths2(&p), shape_lengths2(&q));
         assert_eq!(lq.map(|l| l / lq[0]), lp.map(|l| l / lp[0]));
+    }
+
+    /// The longest edge of a triangle whose squares underflow is the one of
+    /// the same triangle at size 1, at every scale down to the subnormals.
+    #[test]
+    fn the_edge_order_is_scale_invariant() {
+        let mut rng = crate::generate::Rng::new(11);
+        for _ in 0..2000 {
+            let p = [0, 1, 2].map(|_| [rng.uniform() - 0.5, rng.uniform() - 0.5]);
+            let (e, o) = (longest_edge(&p), edges_by_length(&p));
+            for k in [-400, -520, -560, -600, -700, -900, -1000] {
+                let q = p.map(|v| v.map(|c| c * 2f64.powi(k / 2) * 2f64.powi(k - k / 2)));
+                if q.iter().flatten().any(|c| c.abs() < 1e-300) {
+                    continue; // scaling no longer exact
+                }
+                assert_eq!(longest_edge(&q), e, "{p:?} at 2^{k}");
+                assert_eq!(edges_by_length(&q), o, "{p:?} at 2^{k}");
+                let [c, a, b] = q;
+                let m = crate::predicates::midpoint(a, b);
+                let [c0, a0, b0] = p;
+                let m0 = crate::predicates::midpoint(a0, b0);
+                assert_eq!(children_longest_edges(c, a, b, m), children_longest_edges(c0, a0, b0, m0));
+            }
+        }
     }
 
     #[test]

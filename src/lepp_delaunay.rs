@@ -35,7 +35,8 @@ use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::delaunay::Inserter;
 use crate::error::MeshError;
 use crate::geometry::{
-    angles, cos_angle, dist2, edges_by_length, min_angle, shape_lengths2, signed_area, EDGE_CORNERS, SQUARES_MIN,
+    angles, cos_angle, dist2, edges_by_length, exact_angles, length, min_angle, shape_lengths2, shorter_than,
+    signed_area, EDGE_CORNERS, SQUARES_MAX, SQUARES_MIN,
 };
 use crate::mesh::{lepp_step, LeppStep, Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::midpoint;
@@ -361,7 +362,7 @@ struct Refiner<'b, 'a> {
     budget: u64,
     inserted: u64,
     /// Angle-only targets never split an edge with a squared length below this: (2 * floor)².
-    split_floor2: f64,
+    split_floor: f64,
     corners: Corners,
     stopped: bool,
 }
@@ -548,8 +549,8 @@ impl Mesh {
             // By the law of cosines on the squared lengths: obtuse, and the
             // smallest angle above 22.24° (no trigonometry on this hot path).
             let [l, mid, short] = edges_by_length(&p);
-            let len2 = |e: usize| dist2(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
-            let (a2, b2, c2) = (len2(short), len2(mid), len2(l));
+            let len2 = shape_lengths2(&p);
+            let (a2, b2, c2) = (len2[short], len2[mid], len2[l]);
             let obtuse = c2 > a2 + b2;
             let cos_min = cos_angle(a2, b2, c2);
             let risky = obtuse
@@ -586,8 +587,8 @@ impl Mesh {
                 }
                 Strategy::Improved | Strategy::Centroid => {
                     let (mc, ml) = (edge_midpoint(&p, c), edge_midpoint(&p, l));
-                    let len_c = dist(p[EDGE_CORNERS[c][0]], p[EDGE_CORNERS[c][1]]);
-                    let near = dist(mc, ml) < len_c / (2.0 * 3f64.sqrt());
+                    let len_c = length(p[EDGE_CORNERS[c][0]], p[EDGE_CORNERS[c][1]]);
+                    let near = length(mc, ml) < len_c / (2.0 * 3f64.sqrt());
                     let bad = crit.angle_bad(&p) || crit.area_bad(&p, self.triangle_marker(tk));
                     return if bad || near { split_c } else { self.non_constrained_choice(ti, ei, params) };
                 }
@@ -620,7 +621,7 @@ impl Mesh {
             Choice::Mid { t, e, rule } => {
                 let p = self.points(t);
                 let (a, b) = (p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]]);
-                if angle_only && dist2(a, b) < r.split_floor2 {
+                if angle_only && shorter_than([b[0] - a[0], b[1] - a[1]], r.split_floor) {
                     r.stats.set_aside_at_floor += 1;
                     return false;
                 }
@@ -642,7 +643,8 @@ impl Mesh {
                 let u = self.neighbor(t, e);
                 let (p, q) = (self.points(t), self.points(u));
                 let c = pair_centroid(&p, &q);
-                if angle_only && p.iter().chain(&q).any(|&x| 4.0 * dist2(x, c) < r.split_floor2) {
+                let half = 0.5 * r.split_floor;
+                if angle_only && p.iter().chain(&q).any(|&x| shorter_than([c[0] - x[0], c[1] - x[1]], half)) {
                     r.stats.set_aside_at_floor += 1;
                     return false;
                 }
@@ -730,7 +732,7 @@ impl Extremes {
         let (cos_min, cos_max) = (cos_angle(l[0], l[1], l[2]), cos_angle(l[2], l[0], l[1]));
         // Negated comparisons: a NaN cosine is measured too.
         if !(cos_min < NEEDLE_COS && cos_max > -NEEDLE_COS && l[0] >= NEEDLE_RATIO2 * l[2]) {
-            let a = angles(p);
+            let a = exact_angles(p);
             self.measured[0] = self.measured[0].min(a[0].min(a[1]).min(a[2]));
             self.measured[1] = self.measured[1].max(a[0].max(a[1]).max(a[2]));
             return;
@@ -790,7 +792,7 @@ impl<'b, 'a> Refiner<'b, 'a> {
                 && params.strategy != Strategy::Centroid
                 && params.theta_deg() <= 30.0,
             inserted: 0,
-            split_floor2: 4.0 * floor * floor,
+            split_floor: 2.0 * floor,
             corners,
             stopped: false,
         }
@@ -937,21 +939,74 @@ impl Corners {
 /// feature size: the shortest edge at the start (two input points) or the
 /// shortest distance from a vertex to a constrained edge of its triangle (a
 /// point near a segment), or the side of the smallest area bound.
+///
+/// Squares are compared where they are exact to rounding; a triangle so
+/// small (or large) that they are not is measured scaled by a power of two
+/// (the result is then the same at every scale).
 fn feature_scale(mesh: &Mesh, crit: &Criteria) -> f64 {
-    let mut h2 = f64::INFINITY;
+    let (mut h2, mut h_scaled) = (f64::INFINITY, f64::INFINITY);
     for t in 0..mesh.num_triangles() as u32 {
         let p = mesh.points(t);
-        let area2 = 2.0 * signed_area(&p);
-        for (i, c) in EDGE_CORNERS.iter().enumerate() {
-            let len2 = dist2(p[c[0]], p[c[1]]);
-            h2 = h2.min(len2);
-            if mesh.is_constrained(t, i) {
-                h2 = h2.min(area2 * area2 / len2);
-            }
+        let constrained = [0, 1, 2].map(|i| mesh.is_constrained(t, i));
+        match triangle_feature2(&p, constrained) {
+            Some(f2) => h2 = h2.min(f2),
+            None => h_scaled = h_scaled.min(scaled_feature(&p, constrained)),
         }
     }
     let smallest_bound = crit.regions.iter().map(|r| r.1).fold(crit.max_area, f64::min);
-    h2.sqrt().min(smallest_bound.sqrt())
+    h2.sqrt().min(h_scaled).min(smallest_bound.sqrt())
+}
+
+/// The squared feature size of one triangle (its shortest edge, or a
+/// vertex's distance to a constrained edge), or `None` when its squares
+/// are not exact to rounding.
+#[inline]
+fn triangle_feature2(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> Option<f64> {
+    let area2 = 2.0 * signed_area(p);
+    let mut h2 = f64::INFINITY;
+    for (i, c) in EDGE_CORNERS.iter().enumerate() {
+        let len2 = dist2(p[c[0]], p[c[1]]);
+        if !(SQUARES_MIN..=SQUARES_MAX).contains(&len2) {
+            return None;
+        }
+        h2 = h2.min(len2);
+        if constrained[i] {
+            let d2 = area2 * area2 / len2;
+            if d2.is_nan() || d2 < SQUARES_MIN {
+                return None;
+            }
+            h2 = h2.min(d2);
+        }
+    }
+    Some(h2)
+}
+
+/// [`triangle_feature2`]'s size (not squared) for a triangle whose squares
+/// underflow or overflow: the same formulas on the triangle scaled by a
+/// power of two to size about 1, scaled back.
+#[cold]
+fn scaled_feature(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> f64 {
+    // The very differences the ordinary formulas take, scaled exactly.
+    let diff = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
+    let (u, v) = (diff(p[0], p[1]), diff(p[0], p[2]));
+    let edges = EDGE_CORNERS.map(|c| diff(p[c[0]], p[c[1]]));
+    let m = edges.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+    let k = if m > 0.0 { m.log2().floor() as i32 + 1 } else { 0 };
+    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    let scale = |d: [f64; 2]| d.map(|c| c * s1 * s2);
+    let (u, v) = (scale(u), scale(v));
+    // 2 * signed_area, with its operations.
+    let area2 = 2.0 * (0.5 * (u[0] * v[1] - v[0] * u[1]));
+    let mut h2 = f64::INFINITY;
+    for (i, e) in edges.into_iter().enumerate() {
+        let e = scale(e);
+        let len2 = e[0] * e[0] + e[1] * e[1];
+        h2 = h2.min(len2);
+        if constrained[i] {
+            h2 = h2.min(area2 * area2 / len2);
+        }
+    }
+    h2.sqrt() * 2f64.powi(k / 2) * 2f64.powi(k - k / 2)
 }
 
 /// The angle at corner `k` of `t` swept counter-clockwise from the
@@ -973,11 +1028,6 @@ fn sector_angle(mesh: &Mesh, t: u32, k: usize) -> f64 {
     total
 }
 
-#[inline]
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    dist2(a, b).sqrt()
-}
-
 fn edge_midpoint(p: &[[f64; 2]; 3], e: usize) -> [f64; 2] {
     midpoint(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]])
 }
@@ -989,9 +1039,29 @@ fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
     min_angle(&[c, a, m]).min(min_angle(&[c, m, b]))
 }
 
+/// The signed areas of `p` and `q`, with the operations of `signed_area`,
+/// on their differences scaled by one power of two to size about 1.
+#[cold]
+fn scaled_areas(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
+    let diffs = |t: &[[f64; 2]; 3]| [1, 2].map(|i| [t[i][0] - t[0][0], t[i][1] - t[0][1]]);
+    let (dp, dq) = (diffs(p), diffs(q));
+    let m = dp.iter().chain(&dq).flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+    let k = if m > 0.0 { m.log2().floor() as i32 + 1 } else { 0 };
+    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    [dp, dq].map(|[u, v]| {
+        let (u, v) = (u.map(|c| c * s1 * s2), v.map(|c| c * s1 * s2));
+        0.5 * (u[0] * v[1] - v[0] * u[1])
+    })
+}
+
 /// Area centroid of the union of two triangles.
 fn pair_centroid(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
-    let (ap, aq) = (signed_area(p), signed_area(q));
+    let (mut ap, mut aq) = (signed_area(p), signed_area(q));
+    if (ap + aq).is_nan() || ap + aq < SQUARES_MIN {
+        // Areas that lose digits to underflow: only their ratio matters,
+        // so take them from both triangles scaled by one power of two.
+        [ap, aq] = scaled_areas(p, q);
+    }
     let c = |t: &[[f64; 2]; 3], k: usize| (t[0][k] + t[1][k] + t[2][k]) / 3.0;
     // Weights first: area times coordinate overflows above about 1e100.
     let (wp, wq) = (ap / (ap + aq), aq / (ap + aq));

@@ -92,6 +92,20 @@ impl Wide {
         Wide { limbs: r }
     }
 
+    /// `(f, e)` with the value about `f · 2^e` (`f` rounded from its top 128
+    /// bits, so within an ulp); `(0, 0)` for 0.
+    fn approx(&self) -> (f64, i32) {
+        let mut mag = self.clone();
+        let negative = self.signum() < 0.0;
+        if negative {
+            mag.negate();
+        }
+        let Some(top) = mag.limbs.iter().rposition(|&l| l != 0) else { return (0.0, 0) };
+        let hi = u128::from(mag.limbs[top]) << 64 | if top > 0 { u128::from(mag.limbs[top - 1]) } else { 0 };
+        let f = hi as f64;
+        (if negative { -f } else { f }, 64 * (top as i32 - 1))
+    }
+
     /// -1, 0 or 1.
     fn signum(&self) -> f64 {
         if self.limbs.last().is_some_and(|&top| top >> 63 == 1) {
@@ -135,15 +149,30 @@ fn integers<const N: usize>(p: [[f64; 2]; N], degree: u32) -> [[Wide; 2]; N] {
 }
 
 /// The sign (-1, 0 or 1) of `orient2d(a, b, c)`, exactly.
-pub(super) fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+pub(crate) fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let [a, b, c] = integers([a, b, c], 2);
     let (acx, acy) = (a[0].sub(&c[0]), a[1].sub(&c[1]));
     let (bcx, bcy) = (b[0].sub(&c[0]), b[1].sub(&c[1]));
     acx.mul(&bcy).sub(&acy.mul(&bcx)).signum()
 }
 
+/// The angle at `o` between `u - o` and `v - o`, in radians: `atan2` of the
+/// exact cross and dot products, each rounded once (to within an ulp), so
+/// accurate for needles whose angles rounded differences cannot resolve.
+pub fn angle(o: [f64; 2], u: [f64; 2], v: [f64; 2]) -> f64 {
+    let [o, u, v] = integers([o, u, v], 2);
+    let (ux, uy, vx, vy) = (u[0].sub(&o[0]), u[1].sub(&o[1]), v[0].sub(&o[0]), v[1].sub(&o[1]));
+    let (cross, dot) = (ux.mul(&vy).sub(&uy.mul(&vx)).approx(), ux.mul(&vx).add(&uy.mul(&vy)).approx());
+    // Both on the exponent of the larger: atan2 needs only their ratio.
+    let e = cross.1.max(dot.1);
+    let at = |(f, k): (f64, i32)| {
+        f * 2f64.powi((k - e).max(-1100) / 2) * 2f64.powi((k - e).max(-1100) - (k - e).max(-1100) / 2)
+    };
+    at(cross).abs().atan2(at(dot))
+}
+
 /// The sign (-1, 0 or 1) of `incircle(a, b, c, d)`, exactly.
-pub(super) fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+pub(crate) fn incircle(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
     let [a, b, c, d] = integers([a, b, c, d], 4);
     let diff = |p: &[Wide; 2]| [p[0].sub(&d[0]), p[1].sub(&d[1])];
     let (ad, bd, cd) = (diff(&a), diff(&b), diff(&c));
@@ -173,6 +202,22 @@ mod tests {
         }
         assert_eq!(decompose(0.0).0, 0);
         assert_eq!(decompose(-0.0).0, 0);
+    }
+
+    /// Angles of needles that rounded differences get a few per cent wrong.
+    #[test]
+    fn angles_of_needles_are_exact() {
+        // Corners at 0, at (1, 0) and at (1, h): the angle at 0 is atan(h).
+        for h in [1e-5, 1e-14, 3e-17, 1e-100, 1e-300] {
+            let a = angle([0.0, 0.0], [1.0, 0.0], [1.0, h]);
+            assert!((a - h.atan()).abs() <= 4.0 * f64::EPSILON * a, "{h:e}: {a:e}");
+            // Shifted far from 0, where the differences are rounded.
+            let s = 0.1;
+            let a = angle([s, s], [1.0 + s, s], [1.0 + s, s + h]);
+            let exact = ((s + h) - s).atan(); // h as the double s + h holds it
+            assert!((a - exact).abs() <= 4.0 * f64::EPSILON * a, "{h:e} shifted: {a:e} vs {exact:e}");
+        }
+        assert!((angle([0.0, 0.0], [1.0, 0.0], [-1.0, 1e-20]) - (std::f64::consts::PI - 1e-20)).abs() < 1e-15);
     }
 
     use proptest::prelude::*;

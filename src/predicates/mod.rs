@@ -11,7 +11,7 @@
 //!    absolute error of products that underflow (so it holds for any finite
 //!    input, not only where every product is a normal number);
 //! 2. Shewchuk's adaptive exact arithmetic (`robust`), when no product of
-//!    its exact stages can underflow or overflow ([`LOWEST_PRODUCT`]): on
+//!    its exact stages can underflow or overflow (`LOWEST_PRODUCT`): on
 //!    the points as they are for ordinary coordinates, else on the points
 //!    scaled by one power of two to a largest coordinate near 1, when the
 //!    coordinates' bits span few enough powers of two;
@@ -19,7 +19,7 @@
 //!    (`exact`): a few microseconds, for inputs whose magnitudes differ by
 //!    more than about 10^69 (incircle) or 10^138 (orient2d).
 
-mod exact;
+pub(crate) mod exact;
 
 use robust::Coord;
 

@@ -126,25 +126,33 @@ impl Mesh {
         ins.stack.extend_from_slice(&ins.changed);
         self.legalize(m, ins);
         if orient2d(self.vertex(a), self.vertex(b), p) != 0.0 {
-            self.legalize_star(m, ins);
+            let d = pair.map_or(NONE, |(v, f)| self.triangle(v)[f]);
+            self.legalize_star(m, [a, b, c, d], ins);
         }
         Some(m)
     }
 
-    /// Lawson's flips from the edges at `m`, a point inserted on an edge it
-    /// is not exactly on. With `m` exactly on the edge they are Delaunay, so
-    /// [`Mesh::legalize`] never tests them; a rounded midpoint an ulp off
-    /// the edge can leave one a hair from it, which the exact incircle test
-    /// sees (found by the exact-oracle tests). Flipped triangles join
-    /// `ins.changed`. At most n(n-1)/2 flips, like every Lawson loop.
-    fn legalize_star(&mut self, m: u32, ins: &mut Inserter) {
-        let mut stack: Vec<(u32, u8)> = Vec::new();
+    /// Lawson's flips from the four edges of the split at `m`, a point
+    /// inserted on an edge `ab` it is not exactly on (`m a`, `m b`, `m c`,
+    /// `m d`; `d` is NONE on the boundary). With `m` exactly on `ab` they
+    /// are Delaunay, so [`Mesh::legalize`] never tests them; a rounded
+    /// midpoint an ulp off the edge can leave one a hair from it, which the
+    /// exact incircle test sees (found by the exact-oracle tests). The
+    /// edges the flips make at `m` are Delaunay by construction. Flipped
+    /// triangles join `ins.changed`. At most n(n-1)/2 flips, like every
+    /// Lawson loop.
+    fn legalize_star(&mut self, m: u32, split: [u32; 4], ins: &mut Inserter) {
+        let mut stack: Vec<(u32, u8)> = Vec::with_capacity(8);
+        let mut found = split.map(|x| x == NONE);
         for &x in &ins.changed {
             let v = self.triangle(x);
-            for j in 0..3 {
-                // Local edge j joins the corners other than j.
-                let (p, q) = (v[(j + 1) % 3], v[(j + 2) % 3]);
-                if p == m || q == m {
+            let Some(k) = v.iter().position(|&w| w == m) else { continue };
+            // The edges at m are local edges k + 1 and k + 2 (to corners
+            // k + 2 and k + 1): each split edge once, from either side.
+            for j in [(k + 1) % 3, (k + 2) % 3] {
+                let other = v[3 - k - j];
+                if let Some(s) = split.iter().position(|&w| w == other).filter(|&s| !found[s]) {
+                    found[s] = true;
                     stack.push((x, j as u8));
                 }
             }

@@ -75,14 +75,14 @@ fn order_keys(p: &[[f64; 2]; 3]) -> [EdgeKey; 3] {
 }
 
 /// Local index of the longest edge under the total order.
-#[inline]
+#[inline(always)]
 pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
     fast_longest([dist2(p[1], p[2]), dist2(p[2], p[0]), dist2(p[0], p[1])]).unwrap_or_else(|| longest_edge_tied(p))
 }
 
 /// [`longest_edge`] of the two children `[c, a, m]` and `[c, m, b]` of
 /// bisecting `(c, a, b)` at `m`, with the shared median measured once.
-#[inline]
+#[inline(always)]
 pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]) -> [usize; 2] {
     let median = dist2(m, c);
     [
@@ -91,11 +91,20 @@ pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]
     ]
 }
 
-/// A strictly longest of the squared lengths `l` when it is far enough
-/// above the subnormals that the squares are exact to rounding.
-#[inline]
-fn fast_longest(l: [f64; 3]) -> Option<usize> {
-    strict_longest(l).filter(|&i| l[i] >= SQUARES_MIN)
+/// The fast path: a strictly longest of the squared lengths needs no
+/// tie-break, when it is far enough above the subnormals that the squares
+/// are exact to rounding; `None` when two or three tie, or for tiny ones.
+#[inline(always)]
+fn fast_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
+    if l0 > l1 && l0 > l2 {
+        (l0 >= SQUARES_MIN).then_some(0)
+    } else if l1 > l0 && l1 > l2 {
+        (l1 >= SQUARES_MIN).then_some(1)
+    } else if l2 > l0 && l2 > l1 {
+        (l2 >= SQUARES_MIN).then_some(2)
+    } else {
+        None
+    }
 }
 
 /// Squared distance. `a - b` rounds to exactly `-(b - a)`, so it does not
@@ -105,24 +114,10 @@ pub(crate) fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1])
 }
 
-/// The fast path: a strictly longest of the squared lengths `l` needs no
-/// tie-break; `None` when two or three tie.
-#[inline]
-fn strict_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
-    if l0 > l1 && l0 > l2 {
-        Some(0)
-    } else if l1 > l0 && l1 > l2 {
-        Some(1)
-    } else if l2 > l0 && l2 > l1 {
-        Some(2)
-    } else {
-        None
-    }
-}
-
 /// [`longest_edge`] when two or three edges tie in length, or the triangle
 /// is tiny.
 #[cold]
+#[inline(never)]
 fn longest_edge_tied(p: &[[f64; 2]; 3]) -> usize {
     let k = order_keys(p);
     let mut best = 0;
@@ -308,7 +303,7 @@ pub fn shorter_than(d: [f64; 2], bound: f64) -> bool {
 /// For `m > 0`: two factors whose product is `2^-k` (one double may not
 /// hold it) with `m · 2^-k` in [0.5, 1), and `k`; `([1, 1], 0)` for 0.
 #[inline]
-fn scale_of(m: f64) -> ([f64; 2], i32) {
+pub(crate) fn scale_of(m: f64) -> ([f64; 2], i32) {
     if m == 0.0 || !m.is_finite() {
         return ([1.0, 1.0], 0);
     }
@@ -319,7 +314,7 @@ fn scale_of(m: f64) -> ([f64; 2], i32) {
 /// 2^k for any k whose halves are exponents of doubles (exact when the
 /// result is normal).
 #[inline]
-fn pow2(k: i32) -> f64 {
+pub(crate) fn pow2(k: i32) -> f64 {
     2f64.powi(k / 2) * 2f64.powi(k - k / 2)
 }
 

@@ -35,8 +35,8 @@ use crate::budget::{Budget, Progress, Stop, Watch};
 use crate::delaunay::Inserter;
 use crate::error::MeshError;
 use crate::geometry::{
-    angles, cos_angle, dist2, edges_by_length, exact_angles, length, min_angle, shape_lengths2, shorter_than,
-    signed_area, EDGE_CORNERS, SQUARES_MAX, SQUARES_MIN,
+    angles, cos_angle, dist2, edges_by_length, exact_angles, length, min_angle, pow2, scale_of, shape_lengths2,
+    shorter_than, signed_area, EDGE_CORNERS, SQUARES_MAX, SQUARES_MIN,
 };
 use crate::mesh::{lepp_step, LeppStep, Mesh, MAX_ENTITIES, NONE};
 use crate::predicates::midpoint;
@@ -990,9 +990,7 @@ fn scaled_feature(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> f64 {
     let diff = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
     let (u, v) = (diff(p[0], p[1]), diff(p[0], p[2]));
     let edges = EDGE_CORNERS.map(|c| diff(p[c[0]], p[c[1]]));
-    let m = edges.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
-    let k = if m > 0.0 { m.log2().floor() as i32 + 1 } else { 0 };
-    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    let ([s1, s2], k) = scale_of(edges.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs())));
     let scale = |d: [f64; 2]| d.map(|c| c * s1 * s2);
     let (u, v) = (scale(u), scale(v));
     // 2 * signed_area, with its operations.
@@ -1006,7 +1004,7 @@ fn scaled_feature(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> f64 {
             h2 = h2.min(area2 * area2 / len2);
         }
     }
-    h2.sqrt() * 2f64.powi(k / 2) * 2f64.powi(k - k / 2)
+    h2.sqrt() * pow2(k)
 }
 
 /// The angle at corner `k` of `t` swept counter-clockwise from the
@@ -1045,9 +1043,7 @@ fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
 fn scaled_areas(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
     let diffs = |t: &[[f64; 2]; 3]| [1, 2].map(|i| [t[i][0] - t[0][0], t[i][1] - t[0][1]]);
     let (dp, dq) = (diffs(p), diffs(q));
-    let m = dp.iter().chain(&dq).flatten().fold(0.0f64, |m, c| m.max(c.abs()));
-    let k = if m > 0.0 { m.log2().floor() as i32 + 1 } else { 0 };
-    let (s1, s2) = (2f64.powi(-k / 2), 2f64.powi(-k - (-k / 2)));
+    let ([s1, s2], _) = scale_of(dp.iter().chain(&dq).flatten().fold(0.0f64, |m, c| m.max(c.abs())));
     [dp, dq].map(|[u, v]| {
         let (u, v) = (u.map(|c| c * s1 * s2), v.map(|c| c * s1 * s2));
         0.5 * (u[0] * v[1] - v[0] * u[1])

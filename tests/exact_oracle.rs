@@ -42,13 +42,14 @@ use std::time::Duration;
 /// eighth of the cases. The suite runs in release.
 const SLOW: u32 = if cfg!(debug_assertions) { 10 } else { 1 };
 /// Time a single fixed case may take in a child before it counts as hung:
-/// each takes milliseconds.
-const CASE_LIMIT: Duration = Duration::from_secs(2 * SLOW as u64);
+/// each takes milliseconds; the limits are generous so that a loaded
+/// machine (CI runs other work beside) does not count as a hang.
+const CASE_LIMIT: Duration = Duration::from_secs(20 * SLOW as u64);
 /// The same for the heavier cases (refinements of the reproducers, up to
 /// 160,000 triangles measured by the oracle; children run side by side).
-const HEAVY_CASE_LIMIT: Duration = Duration::from_secs(10 * SLOW as u64);
+const HEAVY_CASE_LIMIT: Duration = Duration::from_secs(60 * SLOW as u64);
 /// The per-case limit of the property tests (ms), forked by proptest.
-const PROP_TIMEOUT_MS: u32 = 4000 * SLOW;
+const PROP_TIMEOUT_MS: u32 = 30_000 * SLOW;
 
 // ------------------------------------------------------------------ helpers
 

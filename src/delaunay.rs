@@ -125,11 +125,35 @@ impl Mesh {
         ins.stack.clear();
         ins.stack.extend_from_slice(&ins.changed);
         self.legalize(m, ins);
-        if orient2d(self.vertex(a), self.vertex(b), p) != 0.0 {
+        if !self.split_is_exact([self.vertex(c), self.vertex(a), self.vertex(b), pd], pair.is_some(), p) {
             let d = pair.map_or(NONE, |(v, f)| self.triangle(v)[f]);
             self.legalize_star(m, [a, b, c, d], ins);
         }
         Some(m)
+    }
+
+    /// Whether splitting edge `ab` of `(c, a, b)` and of its neighbour
+    /// `(d, b, a)` (when `pair`) at `p` and legalizing the edges opposite
+    /// `p` is exact Delaunay insertion. It is when `p` lies on `ab`. A
+    /// rounded midpoint an ulp off it lies inside one of the two triangles,
+    /// say `(d, b, a)`: exact insertion splits that one in three and then
+    /// flips `ab` if `p` is inside the circle of `(c, a, b)`, which gives
+    /// the very same four triangles. So the split is exact when `p` is
+    /// strictly inside the circle of the triangle across `ab` from it (on a
+    /// boundary edge, `p` outside `(c, a, b)` must be inside its circle; `p`
+    /// inside it leaves a quadrilateral at `p` that is not convex, so
+    /// nothing can flip). Otherwise (a nearly flat triangle)
+    /// [`Mesh::legalize_star`] repairs it.
+    #[inline]
+    fn split_is_exact(&self, [pc, pa, pb, pd]: [[f64; 2]; 4], pair: bool, p: [f64; 2]) -> bool {
+        let side = orient2d(pa, pb, p);
+        if side == 0.0 {
+            true
+        } else if side < 0.0 {
+            incircle(pc, pa, pb, p) > 0.0
+        } else {
+            !pair || incircle(pd, pb, pa, p) > 0.0
+        }
     }
 
     /// Lawson's flips from the four edges of the split at `m`, a point

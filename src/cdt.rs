@@ -149,6 +149,12 @@ impl Mesh {
         }
         mesh.retain_triangles(&removed.iter().map(|&r| r == KEPT).collect::<Vec<bool>>());
         mesh.order_canonically();
+        // The canonical flips mark the refinement history stale (a flip
+        // cannot be undone), but no vertex has been inserted yet: this mesh
+        // is the coarsest. Left stale, the first coarsen call would reset
+        // the history to the refined mesh and undo nothing (cocircular
+        // points, a 3 x 3 grid, found by fuzzing bisection_marks).
+        mesh.reset_history();
         Ok((mesh, report))
     }
 

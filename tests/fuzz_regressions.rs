@@ -324,3 +324,44 @@ fn a_msh_element_with_a_huge_tag_count_is_refused() {
         Ok(_) => panic!("a .msh element with usize::MAX tags was read"),
     }
 }
+
+/// bisection_marks: "coarsening everything did not give the coarsest mesh
+/// back". The canonical flips of `Mesh::from_pslg` (cocircular points) left
+/// the refinement history marked stale although nothing had been refined
+/// yet, so the first coarsen call reset the history to the refined mesh and
+/// removed nothing. The fuzz input (a rectangle of points at 2^116 moved by
+/// (4.9e10, 4.1e10), which rounds away, plus a far point) and a plain 3 x 3
+/// grid of points.
+#[test]
+fn coarsening_everything_undoes_refinement_of_a_mesh_built_with_canonical_flips() {
+    let s = 2f64.powi(116);
+    let fuzz: Vec<[f64; 2]> = [[-1.0, -1.0], [-33.0, 120.0], [0.0, -1.0], [-1.0, 0.0], [0.0, 5.357491897273244e-308]]
+        .iter()
+        .map(|p| [p[0] * s + 49e9, p[1] * s + 41e9])
+        .collect();
+    let grid: Vec<[f64; 2]> = (0..9).map(|i| [f64::from(i % 3), f64::from(i / 3)]).collect();
+    for (what, points) in [("fuzz input", fuzz), ("3 x 3 grid", grid)] {
+        let mut m = Mesh::from_pslg(&Pslg::from_points(points)).unwrap();
+        let before = m.clone();
+        if what == "fuzz input" {
+            // Its MarkNear(51, -127, 129): near vertex 0.
+            let c = m.vertices()[0];
+            m.mark_near([c[0] + 51.0 / 8.0, c[1] - 127.0 / 8.0], 129.0 / 16.0);
+        } else {
+            m.mark_all();
+        }
+        let r = m.refine();
+        assert!(r.is_complete() && r.new_vertices > 0, "{what}: {r:?}");
+        m.mark_coarsen_all();
+        let st = m.coarsen();
+        m.verify().unwrap();
+        assert_eq!(st.vertices_removed, r.new_vertices, "{what}: {st:?}");
+        assert_eq!(m.vertices(), before.vertices(), "{what}");
+        assert_eq!(m.num_triangles(), before.num_triangles(), "{what}");
+        for t in 0..m.num_triangles() as u32 {
+            assert_eq!(m.triangle(t), before.triangle(t), "{what}: triangle {t}");
+            assert_eq!(m.neighbors(t), before.neighbors(t), "{what}: triangle {t}");
+            assert_eq!(m.edge_markers(t), before.edge_markers(t), "{what}: triangle {t}");
+        }
+    }
+}

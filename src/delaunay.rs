@@ -158,10 +158,10 @@ impl Mesh {
 
     /// Lawson's flips from the four edges of the split at `m`, a point
     /// inserted on an edge `ab` it is not exactly on (`m a`, `m b`, `m c`,
-    /// `m d`; `d` is NONE on the boundary). With `m` exactly on `ab` they
-    /// are Delaunay, so [`Mesh::legalize`] never tests them; a rounded
-    /// midpoint an ulp off the edge can leave one a hair from it, which the
-    /// exact incircle test sees (found by the exact-oracle tests). The
+    /// `m d`; `d` is NONE on the boundary), when [`Mesh::split_is_exact`]
+    /// says the split is not what exact insertion makes: then one of them
+    /// can fail the exact incircle test ([`Mesh::legalize`] never tests
+    /// edges at `m`; found by the exact-oracle tests). The
     /// edges the flips make at `m` are Delaunay by construction. Flipped
     /// triangles join `ins.changed`. At most n(n-1)/2 flips, like every
     /// Lawson loop.

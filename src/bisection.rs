@@ -19,9 +19,7 @@
 
 mod blocks;
 
-pub(crate) use blocks::{BLOCK_MIN_MARKS, THREADS_MIN_DENSITY};
-
-use crate::budget::{Budget, Progress, Stop, Watch};
+use crate::budget::{Budget, BudgetTracker, Progress, Stop};
 use crate::geometry;
 use crate::geometry::EDGE_CORNERS;
 use crate::mesh::{lepp_step, lepp_step_within, split_terminal, LeppStep, Mesh, Records};
@@ -133,12 +131,12 @@ impl Mesh {
     /// thread's blocks); the time limit is checked on every thread.
     pub fn refine_within(&mut self, budget: &mut Budget) -> RefineStats {
         let marks = self.take_sorted_marks();
-        let mut watch = Watch::new(budget);
+        let mut watch = BudgetTracker::new(budget);
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
         // Blocks when the call is large and its budget is not expected to
         // bind: a tight size limit is spent best (and stops exactly) serially.
-        let (room, _) = watch.headroom(self);
+        let (room, _) = watch.headroom(self.counts());
         let stats = if marks.len() >= self.block_min_marks && room >= self.estimated_growth(marks.len()) {
             self.refine_in_blocks(&marks, &mut watch)
         } else {
@@ -155,7 +153,7 @@ impl Mesh {
     pub fn refine_serial_reference(&mut self) -> RefineStats {
         let marks = self.take_sorted_marks();
         let mut budget = Budget::default();
-        let mut watch = Watch::new(&mut budget);
+        let mut watch = BudgetTracker::new(&mut budget);
         self.start_refinement();
         self.reserve_for(marks.len(), &watch);
         let stats = self.refine_serially(&marks, &mut watch);
@@ -164,7 +162,7 @@ impl Mesh {
     }
 
     /// Algorithm 3.3 for each of `marks` in turn, on the caller's thread.
-    fn refine_serially(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
+    fn refine_serially(&mut self, marks: &[u32], watch: &mut BudgetTracker) -> RefineStats {
         let mut run = Run { targets: marks.len(), ..Run::default() };
         let mut stats = RefineStats { targets: marks.len(), ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
@@ -257,10 +255,10 @@ impl Mesh {
     /// (a copy of every array) rare. The new triangles per target fall from
     /// about 3 for sparse marks (far apart, sharing no Lepp) to 1.4 when all
     /// are marked; half as many new vertices (docs/design-measurements.md).
-    pub(crate) fn reserve_for(&mut self, targets: usize, watch: &Watch) {
+    pub(crate) fn reserve_for(&mut self, targets: usize, watch: &BudgetTracker) {
         let tris = self.estimated_growth(targets);
         // Never past the budget's limits: memory stays bounded by the budget.
-        let (room_t, room_v) = watch.headroom(self);
+        let (room_t, room_v) = watch.headroom(self.counts());
         let (tris, verts) = (tris.min(room_t), tris.div_ceil(2).min(room_v));
         self.reserve_exact(tris, verts);
     }
@@ -280,7 +278,7 @@ impl Mesh {
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
-    pub(crate) fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut Watch) -> Result<(), Stop> {
+    pub(crate) fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut BudgetTracker) -> Result<(), Stop> {
         refine_target(self, t, run, watch)
     }
 
@@ -316,7 +314,7 @@ pub(crate) trait Steward<R: Records> {
     fn precision(&self) -> Self::Halt;
 }
 
-impl Steward<Mesh> for Watch<'_, '_> {
+impl Steward<Mesh> for BudgetTracker<'_, '_> {
     type Halt = Stop;
     #[inline]
     fn reach(&self, _: u32) -> Result<(), Stop> {
@@ -332,7 +330,7 @@ impl Steward<Mesh> for Watch<'_, '_> {
         run: &Run,
     ) -> Result<(), Stop> {
         let new_triangles = if pair.is_some() { 2 } else { 1 };
-        self.room(m, new_triangles, 1)?;
+        self.room(m.counts(), new_triangles, 1)?;
         self.tick(|| run.progress(m))?;
         m.make_room(new_triangles, 1, self);
         Ok(())

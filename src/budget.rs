@@ -7,7 +7,7 @@
 //! arrays never grow past what the size limit needs, so memory is bounded by
 //! the budget too.
 
-use crate::mesh::{Mesh, MAX_ENTITIES};
+use crate::limits::MAX_ENTITIES;
 use std::time::{Duration, Instant};
 
 /// How often (in insertions) the clock is read and the callback asked, by default.
@@ -87,7 +87,7 @@ pub enum Stop {
 
 /// A budget being spent: the limits as counts, the clock, the countdown to
 /// the next progress call.
-pub(crate) struct Watch<'b, 'a> {
+pub(crate) struct BudgetTracker<'b, 'a> {
     budget: &'b mut Budget<'a>,
     start: Instant,
     countdown: usize,
@@ -96,10 +96,10 @@ pub(crate) struct Watch<'b, 'a> {
     pub(crate) max_vertices: usize,
 }
 
-impl<'b, 'a> Watch<'b, 'a> {
+impl<'b, 'a> BudgetTracker<'b, 'a> {
     pub(crate) fn new(budget: &'b mut Budget<'a>) -> Self {
         let cap = |limit: Option<usize>| limit.map_or(MAX_ENTITIES, |n| n.min(MAX_ENTITIES));
-        Watch {
+        BudgetTracker {
             max_triangles: cap(budget.max_triangles),
             max_vertices: cap(budget.max_vertices),
             countdown: interval(budget),
@@ -108,11 +108,12 @@ impl<'b, 'a> Watch<'b, 'a> {
         }
     }
 
-    /// Whether `triangles` more triangles and `vertices` more vertices fit,
-    /// and if not, which limit says no.
+    /// Whether `triangles` more triangles and `vertices` more vertices fit
+    /// beside the mesh's `(triangles, vertices)` counts, and if not, which
+    /// limit says no.
     #[inline]
-    pub(crate) fn room(&self, mesh: &Mesh, triangles: usize, vertices: usize) -> Result<(), Stop> {
-        self.fits(mesh.num_triangles() + triangles, mesh.num_vertices() + vertices)
+    pub(crate) fn room(&self, (t, v): (usize, usize), triangles: usize, vertices: usize) -> Result<(), Stop> {
+        self.fits(t + triangles, v + vertices)
     }
 
     /// Whether a mesh of `t` triangles and `v` vertices is within the limits.
@@ -127,12 +128,13 @@ impl<'b, 'a> Watch<'b, 'a> {
         Err(Stop::SizeLimit)
     }
 
-    /// How many more triangles and vertices the limits allow at most. Each
+    /// How many more triangles and vertices the limits allow at most beside
+    /// the mesh's `(triangles, vertices)` counts. Each
     /// insertion adds one vertex and one or two triangles, so each limit
     /// bounds the other count too.
-    pub(crate) fn headroom(&self, mesh: &Mesh) -> (usize, usize) {
-        let t = self.max_triangles.saturating_sub(mesh.num_triangles());
-        let v = self.max_vertices.saturating_sub(mesh.num_vertices());
+    pub(crate) fn headroom(&self, (t, v): (usize, usize)) -> (usize, usize) {
+        let t = self.max_triangles.saturating_sub(t);
+        let v = self.max_vertices.saturating_sub(v);
         (t.min(v.saturating_mul(2)), v.min(t))
     }
 
@@ -181,18 +183,6 @@ fn interval(budget: &Budget) -> usize {
     }
 }
 
-impl Mesh {
-    /// Room in the arrays for `triangles` more triangles and `vertices` more
-    /// vertices: grows by doubling, but never past the watch's limits, so
-    /// that a budget bounds the memory as well as the counts.
-    #[inline]
-    pub(crate) fn make_room(&mut self, triangles: usize, vertices: usize, watch: &Watch) {
-        if !self.has_room(triangles, vertices) {
-            self.grow(triangles, vertices, watch.headroom(self));
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,26 +193,26 @@ mod tests {
     fn the_index_limit_caps_every_budget() {
         let mut huge =
             Budget { max_triangles: Some(usize::MAX), max_vertices: Some(u32::MAX as usize), ..Budget::default() };
-        let w = Watch::new(&mut huge);
+        let w = BudgetTracker::new(&mut huge);
         assert_eq!((w.max_triangles, w.max_vertices), (MAX_ENTITIES, MAX_ENTITIES));
         assert_eq!(w.fits(MAX_ENTITIES, 10), Ok(()));
         assert_eq!(w.fits(MAX_ENTITIES + 1, 10), Err(Stop::IndexLimit));
         assert_eq!(w.fits(10, MAX_ENTITIES + 1), Err(Stop::IndexLimit));
         let mut none = Budget::default();
-        let w = Watch::new(&mut none);
+        let w = BudgetTracker::new(&mut none);
         assert_eq!(w.fits(MAX_ENTITIES + 1, 0), Err(Stop::IndexLimit));
         let mut small = Budget { max_triangles: Some(100), ..Budget::default() };
-        let w = Watch::new(&mut small);
+        let w = BudgetTracker::new(&mut small);
         assert_eq!(w.fits(100, 1 << 30), Ok(()));
         assert_eq!(w.fits(101, 0), Err(Stop::SizeLimit));
     }
 
     #[test]
     fn headroom_bounds_each_count_by_the_other() {
-        let m = crate::generate::right_isosceles_grid(2); // 9 vertices, 8 triangles
+        let m = (8, 9); // 8 triangles, 9 vertices
         let mut b = Budget { max_vertices: Some(12), ..Budget::default() };
-        assert_eq!(Watch::new(&mut b).headroom(&m), (6, 3));
+        assert_eq!(BudgetTracker::new(&mut b).headroom(m), (6, 3));
         let mut b = Budget { max_triangles: Some(10), ..Budget::default() };
-        assert_eq!(Watch::new(&mut b).headroom(&m), (2, 2));
+        assert_eq!(BudgetTracker::new(&mut b).headroom(m), (2, 2));
     }
 }

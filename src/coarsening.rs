@@ -43,7 +43,7 @@
 //!   a new edge carries a marker, or two children on one side have different
 //!   regions. Markers and regions survive any refine/coarsen sequence.
 
-use crate::budget::{Budget, Progress, Stop, Watch};
+use crate::budget::{Budget, BudgetTracker, Progress, Stop};
 use crate::error::MeshError;
 use crate::mesh::{BirthStar, Mesh};
 
@@ -142,7 +142,7 @@ impl Mesh {
     /// there, merged ones included, in their new numbering), so the next
     /// call goes on and the calls together remove what one call removes.
     pub fn coarsen_within(&mut self, budget: &mut Budget) -> CoarsenStats {
-        let mut watch = Watch::new(budget);
+        let mut watch = BudgetTracker::new(budget);
         if self.history_is_stale() {
             self.reset_history();
         }

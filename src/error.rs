@@ -9,12 +9,12 @@ use std::fmt;
 pub enum MeshError {
     /// A vertex coordinate is NaN or infinite.
     NonFiniteCoordinate { vertex: usize, axis: usize, value: f64 },
-    /// A vertex coordinate lies beyond [`crate::mesh::MAX_COORDINATE`] in magnitude.
+    /// A vertex coordinate lies beyond [`crate::limits::MAX_COORDINATE`] in magnitude.
     CoordinateOutOfRange { vertex: usize, axis: usize, value: f64 },
     /// A nonzero coordinate so much smaller than the largest one (a ratio
     /// beyond 2^342) that no scaling brings both into the CDT's range.
     CoordinateTooSmall { vertex: usize, axis: usize, value: f64, largest: f64 },
-    /// The points span less than [`crate::mesh::MIN_EXTENT`]: lengths that
+    /// The points span less than [`crate::limits::MIN_EXTENT`]: lengths that
     /// small cannot be measured in double precision.
     ExtentTooSmall { extent: f64 },
     /// A triangle corner names a vertex that does not exist.
@@ -61,7 +61,7 @@ impl fmt::Display for MeshError {
                 f,
                 "vertex {vertex}: coordinate {} = {value:e} exceeds the supported magnitude {:e}",
                 axis_name(*axis),
-                crate::mesh::MAX_COORDINATE
+                crate::limits::MAX_COORDINATE
             ),
             CoordinateTooSmall { vertex, axis, value, largest } => write!(
                 f,
@@ -74,7 +74,7 @@ impl fmt::Display for MeshError {
                 f,
                 "the points span only {extent:e} (the larger of the x and y ranges), below {:e}: squared lengths \
                  would underflow; scale the coordinates",
-                crate::mesh::MIN_EXTENT
+                crate::limits::MIN_EXTENT
             ),
             VertexIndexOutOfRange { triangle, corner, index, num_vertices } => write!(
                 f,
@@ -159,7 +159,7 @@ pub enum PslgError {
     SegmentThroughPoint { segment: usize, point: usize },
     /// A coordinate of a hole or region point is NaN or infinite.
     NonFiniteSeed { what: &'static str, index: usize, axis: usize, value: f64 },
-    /// A coordinate of a hole or region point exceeds [`crate::mesh::MAX_COORDINATE`].
+    /// A coordinate of a hole or region point exceeds [`crate::limits::MAX_COORDINATE`].
     SeedOutOfRange { what: &'static str, index: usize, axis: usize, value: f64 },
     /// A region's area bound is NaN.
     BadRegionArea { region: usize },
@@ -206,7 +206,7 @@ impl fmt::Display for PslgError {
                 f,
                 "{what} point {index}: coordinate {} = {value:e} exceeds the supported magnitude {:e}",
                 axis_name(*axis),
-                crate::mesh::MAX_COORDINATE
+                crate::limits::MAX_COORDINATE
             ),
             BadRegionArea { region } => write!(f, "region {region}: the area bound is NaN"),
             DegenerateInput { num_points } => {

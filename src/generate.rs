@@ -6,7 +6,7 @@
 //! key- and guitar-like outlines, small-angle wedges).
 
 use crate::mesh::Mesh;
-use crate::pslg::{Pslg, Region};
+use crate::meshing::pslg::{Pslg, Region};
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 /// SplitMix64: a tiny, well-mixed, reproducible generator (no crate needed).

@@ -5,10 +5,11 @@
 //!   conforming, angles never drop below half the input's smallest, and the
 //!   result does not depend on the order of the marks (the output arrays are
 //!   bit-identical for any order).
-//! * **Lepp-Delaunay** ([`lepp_delaunay`]): quality meshes of planar
-//!   straight-line graphs ([`pslg`]): the constrained Delaunay triangulation
-//!   ([`cdt`]) refined by constrained Delaunay insertion ([`delaunay`]) of
-//!   Lepp terminal-edge midpoints or centroids until no angle is below θ.
+//! * **Lepp-Delaunay** ([`meshing::lepp_delaunay`]): quality meshes of planar
+//!   straight-line graphs ([`meshing::pslg`]): the constrained Delaunay
+//!   triangulation ([`meshing::cdt`]) refined by constrained Delaunay
+//!   insertion ([`meshing::insertion`]) of Lepp terminal-edge midpoints or
+//!   centroids until no angle is below θ.
 //! * Quality measures with the definitions of VTK's `vtkMeshQuality` ([`quality`]).
 //!
 //! The core is safe Rust over a compact triangle/neighbour array structure
@@ -20,9 +21,7 @@
 
 pub mod bisection;
 pub mod budget;
-pub mod cdt;
 pub mod coarsening;
-pub mod delaunay;
 pub mod error;
 pub mod formats;
 /// Meshes and PSLGs made in code and a seeded RNG, for tests and reports:
@@ -30,21 +29,21 @@ pub mod formats;
 #[cfg(any(test, feature = "fixtures"))]
 pub mod generate;
 pub mod geometry;
-pub mod lepp_delaunay;
+pub mod limits;
 pub mod marking;
 pub mod mesh;
+pub mod meshing;
 pub mod partition;
 pub mod predicates;
-pub mod pslg;
 pub mod quality;
 mod threads;
 pub mod transfer;
 
 pub use bisection::RefineStats;
 pub use budget::{Budget, Progress, Stop};
-pub use cdt::PslgReport;
 pub use coarsening::CoarsenStats;
 pub use error::{MeshError, PslgError};
-pub use lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
 pub use mesh::{CoarsenMaps, Mesh, NONE};
-pub use pslg::{Pslg, Region};
+pub use meshing::cdt::PslgReport;
+pub use meshing::lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
+pub use meshing::pslg::{Pslg, Region};

@@ -17,7 +17,7 @@
 //! * verdict clamps every value to ±1e30; we do not.
 //!
 //! The radius ratio's products are regrouped so that nothing overflows for
-//! coordinates up to [`crate::mesh::MAX_COORDINATE`].
+//! coordinates up to [`crate::limits::MAX_COORDINATE`].
 //!
 //! Sources: verdict's `V_TriMetric.cpp` and `VerdictVector.cpp`
 //! (sandialabs/verdict, Kitware/VTK `ThirdParty/verdict`) and VTK's

@@ -10,8 +10,8 @@ use super::numbering::pslg_from_flat;
 use super::status::LeppStatus;
 use super::types::*;
 use super::versioned::{check_versioned, read_versioned, write_versioned};
-use lepp_core::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use lepp_core::mesh::Mesh;
+use lepp_core::meshing::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use std::ffi::c_void;
 
 /// Creates the constrained Delaunay triangulation of a planar straight-line
@@ -286,7 +286,7 @@ unsafe fn refine_quality(
         Some(f) => unsafe { f(t.as_ptr().cast::<f64>(), region, user) != 0 },
         None => false,
     };
-    let criterion: Option<lepp_core::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
+    let criterion: Option<lepp_core::meshing::lepp_delaunay::Criterion> = refine_if.map(|_| &ask as _);
     // Fails only on bad parameters, before touching the mesh.
     let s = budget.run(|b| h.mesh.refine_quality(&p, Some(b), criterion)).map_err(|e| mesh_error(e, h.base))?;
     if !stats.is_null() {

@@ -26,22 +26,12 @@
 //! but a flag that stops them all.
 
 use super::{refine_target, RefineStats, Run, Steward};
-use crate::budget::{Progress, Stop, Watch};
+use crate::budget::{BudgetTracker, Progress, Stop};
 use crate::geometry::EDGE_CORNERS;
 use crate::mesh::{Block, BlockOutput, Members, Mesh, Plan, Records, NONE};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// From this many marks on, a refine call runs in blocks; below it, the
-/// serial loop alone (the blocks' set-up costs more than threads save). A
-/// constant, not the thread count, decides: one thread gives the same
-/// arrays as eight.
-pub(crate) const BLOCK_MIN_MARKS: usize = 16384;
-/// Marks per triangle of the mesh from which the blocks of a call run on
-/// threads (below it, in turn on one): the copies of the blocks' records
-/// cost about as much as refining 10 % of the triangles
-/// (examples/thread_cost.rs).
-pub(crate) const THREADS_MIN_DENSITY: f64 = 0.5;
 /// Cells per side of the grid of blocks: 16 blocks keep 2 to 8 threads
 /// busy while the triangles along block borders, whose Lepps are left to
 /// the finish, stay few.
@@ -65,7 +55,7 @@ pub(crate) trait BlockRecords: Records {
     /// Room for one more split (the mesh grows by doubling within the
     /// budget; a block's arrays grow by themselves).
     #[inline]
-    fn make_room_for(&mut self, _triangles: usize, _watch: Option<&Watch>) {}
+    fn make_room_for(&mut self, _triangles: usize, _watch: Option<&BudgetTracker>) {}
 }
 
 impl BlockRecords for Mesh {
@@ -74,7 +64,7 @@ impl BlockRecords for Mesh {
         (self.num_triangles(), self.num_vertices())
     }
     #[inline]
-    fn make_room_for(&mut self, triangles: usize, watch: Option<&Watch>) {
+    fn make_room_for(&mut self, triangles: usize, watch: Option<&BudgetTracker>) {
         if let Some(watch) = watch {
             self.make_room(triangles, 1, watch);
         }
@@ -110,7 +100,7 @@ struct BlockSteward<'s, 'w, 'b, 'a> {
     countdown: usize,
     /// The caller's watch, on the caller's thread only: the progress
     /// callback is called there.
-    watch: Option<&'w mut Watch<'b, 'a>>,
+    watch: Option<&'w mut BudgetTracker<'b, 'a>>,
     /// The mesh's counts when the call started, for the progress reports.
     call_start: (usize, usize),
 }
@@ -253,7 +243,7 @@ impl<'p> Shared<'p> {
         &'s self,
         id: usize,
         start: Option<(usize, usize)>,
-        watch: Option<&'w mut Watch<'b, 'a>>,
+        watch: Option<&'w mut BudgetTracker<'b, 'a>>,
     ) -> BlockSteward<'s, 'w, 'b, 'a>
     where
         'p: 's,
@@ -278,9 +268,9 @@ impl<'p> Shared<'p> {
 
 impl Mesh {
     /// [`Mesh::refine_within`] of `marks` (sorted, at least
-    /// [`BLOCK_MIN_MARKS`]) in blocks; the caller has started the
+    /// [`crate::limits::BLOCK_MIN_MARKS`]) in blocks; the caller has started the
     /// refinement and reserved the arrays.
-    pub(super) fn refine_in_blocks(&mut self, marks: &[u32], watch: &mut Watch) -> RefineStats {
+    pub(super) fn refine_in_blocks(&mut self, marks: &[u32], watch: &mut BudgetTracker) -> RefineStats {
         let (t0, v0) = (self.num_triangles(), self.num_vertices());
         let plan = self.plan_blocks(marks);
         // Each block's targets, as positions in `marks` (the canonical order).
@@ -288,7 +278,7 @@ impl Mesh {
         for (k, &t) in marks.iter().enumerate() {
             targets[plan.owner(t)].push(k as u32);
         }
-        let (room_t, room_v) = watch.headroom(self);
+        let (room_t, room_v) = watch.headroom(self.counts());
         let share = |room: usize, k: usize| (room as u128 * k as u128 / marks.len() as u128) as usize;
         let rooms = targets.iter().map(|k| (share(room_t, k.len()), share(room_v, k.len()))).collect();
         let busy = targets.iter().filter(|k| !k.is_empty()).count();
@@ -357,7 +347,7 @@ impl Mesh {
     }
 
     /// Phase 1 on one thread: the blocks in turn, on the mesh itself.
-    fn refine_blocks_in_turn(&mut self, shared: &Shared, watch: &mut Watch) -> Vec<Tally> {
+    fn refine_blocks_in_turn(&mut self, shared: &Shared, watch: &mut BudgetTracker) -> Vec<Tally> {
         let mut run = Run { targets: shared.marks.len(), ..Run::default() };
         let mut tallies: Vec<Tally> = Vec::with_capacity(shared.targets.len());
         for (id, targets) in shared.targets.iter().enumerate() {
@@ -374,13 +364,14 @@ impl Mesh {
 
     /// Phase 1 on `threads` threads: each block on a copy of its records,
     /// then the join.
-    fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut Watch) -> Vec<Tally> {
+    fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut BudgetTracker) -> Vec<Tally> {
         let members = shared.plan.members();
         let per_mark = self.growth_per_mark(shared.marks.len());
         let estimate = |b: usize| ((shared.targets[b].len() as f64 * per_mark) as usize).min(shared.rooms[b].0);
         let mesh: &Mesh = self;
-        let job =
-            |list: Vec<usize>, watch: Option<&mut Watch>| refine_list(mesh, &members, &estimate, list, watch, shared);
+        let job = |list: Vec<usize>, watch: Option<&mut BudgetTracker>| {
+            refine_list(mesh, &members, &estimate, list, watch, shared)
+        };
         let mut done = crate::threads::on_threads(
             assign(&shared.targets, threads),
             "lepp-block",
@@ -398,7 +389,7 @@ impl Mesh {
 
     /// Phase 3: the targets the blocks left (`left`, in the canonical
     /// order), on the whole mesh. Returns why it ended.
-    fn finish(&mut self, left: &[u32], run: &mut Run, first_splits: &mut usize, watch: &mut Watch) -> Stop {
+    fn finish(&mut self, left: &[u32], run: &mut Run, first_splits: &mut usize, watch: &mut BudgetTracker) -> Stop {
         for (k, &t) in left.iter().enumerate() {
             if !self.is_marked(t) {
                 continue;
@@ -439,7 +430,7 @@ fn refine_list(
     members: &Members,
     estimate: &impl Fn(usize) -> usize,
     list: Vec<usize>,
-    mut watch: Option<&mut Watch>,
+    mut watch: Option<&mut BudgetTracker>,
     shared: &Shared,
 ) -> Vec<(usize, BlockOutput, Tally)> {
     let mut run = Run { targets: shared.marks.len(), ..Run::default() };

@@ -7,7 +7,7 @@ use super::tokens::Tokens;
 use super::ReadError;
 use crate::error::{MeshError, PslgError};
 use crate::mesh::Mesh;
-use crate::pslg::{Pslg, Region};
+use crate::meshing::pslg::{Pslg, Region};
 
 /// Vertices of a `.node` file and the number of its first vertex (0 or 1).
 pub struct NodeFile {

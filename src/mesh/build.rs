@@ -82,8 +82,8 @@ impl Mesh {
             new_vertex_parents: Vec::new(),
             region_area: Vec::new(),
             threads: 1,
-            block_min_marks: crate::bisection::BLOCK_MIN_MARKS,
-            threads_min_density: crate::bisection::THREADS_MIN_DENSITY,
+            block_min_marks: crate::limits::BLOCK_MIN_MARKS,
+            threads_min_density: crate::limits::THREADS_MIN_DENSITY,
         }
     }
 

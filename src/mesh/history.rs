@@ -41,13 +41,8 @@
 //! the mesh the last Lepp-Delaunay call left) have no history: they are
 //! never removed.
 
-use super::{Mesh, Tri, LONGEST_SHIFT, NONE};
-
-/// Per-triangle flag, only during a coarsen call: marked for coarsening.
-pub(crate) const FLAG_COARSEN: u8 = 2;
-/// Bits 4-5 of `flags`: a rotation (see the module documentation).
-pub(in crate::mesh) const ROT_SHIFT: u8 = 4;
-pub(in crate::mesh) const ROT_MASK: u8 = 3 << ROT_SHIFT;
+use super::flags::{FLAG_COARSEN, LONGEST_SHIFT, ROT_MASK, ROT_SHIFT};
+use super::{Mesh, Tri, NONE};
 
 /// One refined vertex's record.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -16,6 +16,7 @@
 
 mod blocks;
 mod build;
+mod flags;
 mod history;
 mod markers;
 mod overlap;
@@ -27,32 +28,15 @@ use crate::geometry::EDGE_CORNERS;
 
 pub(crate) use blocks::{Block, BlockOutput, Members, Plan};
 pub(crate) use build::check_vertices;
+pub(crate) use flags::{FLAG_COARSEN, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT};
+pub(crate) use history::BirthStar;
 pub use history::CoarsenMaps;
 use history::History;
-pub(crate) use history::{BirthStar, FLAG_COARSEN};
 pub(crate) use submesh::UnionError;
 pub(crate) use topology::{lepp_step, lepp_step_within, split_terminal, LeppStep, Records};
 pub use verify::VerifyError;
 
-/// "No neighbour" (a boundary edge) and "no index" in general.
-pub const NONE: u32 = u32::MAX;
-/// Largest number of vertices or triangles: indices must fit a C `int32_t`.
-pub const MAX_ENTITIES: usize = i32::MAX as usize;
-/// Largest supported coordinate magnitude; beyond it squared lengths and the
-/// predicates' intermediate products could overflow.
-pub const MAX_COORDINATE: f64 = 1e150;
-/// Most threads a refine call uses ([`Mesh::set_num_threads`]).
-pub const MAX_THREADS: usize = 256;
-/// Smallest span (largest of the x and y ranges) of an input's points.
-pub const MIN_EXTENT: f64 = 1e-140;
-
-/// Per-triangle flag: the triangle is marked for refinement.
-pub(crate) const FLAG_MARKED: u8 = 1;
-/// Per-triangle cache of the longest edge: bits 2-3 hold its local index + 1
-/// (0 = not computed yet). Refinement asks for it several times per triangle.
-pub(crate) const LONGEST_SHIFT: u8 = 2;
-pub(crate) const LONGEST_MASK: u8 = 3 << LONGEST_SHIFT;
-
+pub use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MAX_THREADS, MIN_EXTENT, NONE};
 /// One triangle's record. Everything refinement reads or writes about a
 /// triangle sits in one 44-byte record, so a visit costs one cache line or
 /// two, not five (separate arrays made large-mesh refinement memory-bound).
@@ -66,7 +50,7 @@ pub(crate) struct Tri {
     pub(in crate::mesh) mk: [i32; 3],
     /// Region id.
     pub(in crate::mesh) region: i32,
-    /// FLAG_* bits and the cached longest edge.
+    /// FLAG_* bits, the cached longest edge and rotation bits (`flags.rs`).
     pub(in crate::mesh) flags: u8,
     /// Bit i set: the edge opposite corner i is constrained (part of an
     /// input segment or boundary that Delaunay flips must keep). Fits in the

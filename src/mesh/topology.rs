@@ -6,8 +6,9 @@
 //! `cdt`, `marking`) decide what to change and call these. The one Lepp walk
 //! (thesis Def. 3.6) lives here too, as a single step all walks share.
 
-use super::history::{ROT_MASK, ROT_SHIFT};
-use super::{CoarsenMaps, Mesh, Tri, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
+use super::flags::{FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, ROT_MASK, ROT_SHIFT};
+use super::{CoarsenMaps, Mesh, Tri, NONE};
+use crate::budget::BudgetTracker;
 use crate::geometry::{self, EDGE_CORNERS};
 
 /// One step of the Lepp walk from a triangle `u`.
@@ -339,6 +340,23 @@ impl Mesh {
             self.vertices.reserve_exact(verts);
             self.new_vertex_parents.reserve_exact(verts);
             self.history.births.reserve_exact(verts);
+        }
+    }
+
+    /// The mesh's `(triangles, vertices)` counts, what a budget is measured
+    /// against.
+    #[inline]
+    pub(crate) fn counts(&self) -> (usize, usize) {
+        (self.tris.len(), self.vertices.len())
+    }
+
+    /// Room in the arrays for `triangles` more triangles and `vertices` more
+    /// vertices: grows by doubling, but never past the budget's limits, so
+    /// that a budget bounds the memory as well as the counts.
+    #[inline]
+    pub(crate) fn make_room(&mut self, triangles: usize, vertices: usize, budget: &BudgetTracker) {
+        if !self.has_room(triangles, vertices) {
+            self.grow(triangles, vertices, budget.headroom(self.counts()));
         }
     }
 

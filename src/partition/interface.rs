@@ -5,7 +5,7 @@
 
 use super::{midpoint_id, PartitionError};
 use crate::bisection::Run;
-use crate::budget::{Budget, Watch};
+use crate::budget::{Budget, BudgetTracker};
 use crate::geometry::EDGE_CORNERS;
 use crate::mesh::{Mesh, NONE};
 use std::collections::{HashMap, HashSet};
@@ -201,7 +201,7 @@ impl Interface {
         let marks = std::mem::take(&mut step.marks);
         let work = std::mem::take(&mut step.work);
         let mut budget = Budget::default();
-        let mut watch = Watch::new(&mut budget);
+        let mut watch = BudgetTracker::new(&mut budget);
         let mut run = Run::default();
         mesh.reserve_for(marks.len() + work.len(), &watch);
         for &t in &marks {

@@ -19,8 +19,8 @@
 use crate::error::{MeshError, PslgError};
 use crate::geometry::{bounding_box, snake_cells, EDGE_CORNERS};
 use crate::mesh::{Mesh, NONE};
+use crate::meshing::pslg::Pslg;
 use crate::predicates::{incircle, orient2d};
-use crate::pslg::Pslg;
 use spade::handles::FixedVertexHandle;
 use spade::{ConstrainedDelaunayTriangulation, Point2, PositionInTriangulation, Triangulation};
 use std::collections::HashMap;

@@ -22,7 +22,7 @@ mod blocks;
 use crate::budget::{Budget, BudgetTracker, Progress, Stop};
 use crate::geometry;
 use crate::geometry::EDGE_CORNERS;
-use crate::mesh::{lepp_step, lepp_step_within, split_terminal, LeppStep, Mesh, Records};
+use crate::mesh::{lepp_step, lepp_step_within, split_terminal, LeppStep, Mesh, TriangleStore};
 use crate::predicates::{midpoint, orient2d};
 use crate::quality::{mesh_quality, MeshQuality};
 
@@ -137,7 +137,7 @@ impl Mesh {
         // Blocks when the call is large and its budget is not expected to
         // bind: a tight size limit is spent best (and stops exactly) serially.
         let (room, _) = watch.headroom(self.counts());
-        let stats = if marks.len() >= self.block_min_marks && room >= self.estimated_growth(marks.len()) {
+        let stats = if marks.len() >= self.threading.block_min_marks && room >= self.estimated_growth(marks.len()) {
             self.refine_in_blocks(&marks, &mut watch)
         } else {
             self.refine_serially(&marks, &mut watch)
@@ -163,7 +163,7 @@ impl Mesh {
 
     /// Algorithm 3.3 for each of `marks` in turn, on the caller's thread.
     fn refine_serially(&mut self, marks: &[u32], watch: &mut BudgetTracker) -> RefineStats {
-        let mut run = Run { targets: marks.len(), ..Run::default() };
+        let mut run = RefineScratch { targets: marks.len(), ..RefineScratch::default() };
         let mut stats = RefineStats { targets: marks.len(), ..RefineStats::default() };
         let mut lepp_star_total = 0usize;
         for (k, &t) in marks.iter().enumerate() {
@@ -278,7 +278,12 @@ impl Mesh {
     }
 
     /// Algorithm 3.3 for one target; `Err` says why it had to stop early.
-    pub(crate) fn refine_target(&mut self, t: u32, run: &mut Run, watch: &mut BudgetTracker) -> Result<(), Stop> {
+    pub(crate) fn refine_target(
+        &mut self,
+        t: u32,
+        run: &mut RefineScratch,
+        watch: &mut BudgetTracker,
+    ) -> Result<(), Stop> {
         refine_target(self, t, run, watch)
     }
 
@@ -292,13 +297,13 @@ impl Mesh {
 
 /// What Algorithm 3.3 asks of where it runs, besides the records: whether
 /// the walk may go on to a triangle, and the budget's say before each split.
-/// The whole mesh always may; a block refined on a thread (mesh/blocks.rs)
+/// The whole mesh always may; a block refined on a thread (mesh/block_copy.rs)
 /// may not reach past its own triangles.
-pub(crate) trait Steward<R: Records> {
+pub(crate) trait WalkGuard<R: TriangleStore> {
     /// Why a walk ends early.
-    type Halt;
+    type Interrupt;
     /// The walk may visit `t` next.
-    fn reach(&self, t: u32) -> Result<(), Self::Halt>;
+    fn reach(&self, t: u32) -> Result<(), Self::Interrupt>;
     /// The split of `u`'s edge `e` (and of the pair's) may be made: the
     /// triangles it changes are the storage's, the budget has room, and the
     /// arrays have room for the new triangles and the vertex.
@@ -308,14 +313,14 @@ pub(crate) trait Steward<R: Records> {
         u: u32,
         e: usize,
         pair: Option<(u32, usize)>,
-        run: &Run,
-    ) -> Result<(), Self::Halt>;
+        run: &RefineScratch,
+    ) -> Result<(), Self::Interrupt>;
     /// The halt of an edge too short to split.
-    fn precision(&self) -> Self::Halt;
+    fn precision(&self) -> Self::Interrupt;
 }
 
-impl Steward<Mesh> for BudgetTracker<'_, '_> {
-    type Halt = Stop;
+impl WalkGuard<Mesh> for BudgetTracker<'_, '_> {
+    type Interrupt = Stop;
     #[inline]
     fn reach(&self, _: u32) -> Result<(), Stop> {
         Ok(())
@@ -327,7 +332,7 @@ impl Steward<Mesh> for BudgetTracker<'_, '_> {
         _: u32,
         _: usize,
         pair: Option<(u32, usize)>,
-        run: &Run,
+        run: &RefineScratch,
     ) -> Result<(), Stop> {
         let new_triangles = if pair.is_some() { 2 } else { 1 };
         self.room(m.counts(), new_triangles, 1)?;
@@ -343,12 +348,12 @@ impl Steward<Mesh> for BudgetTracker<'_, '_> {
 /// Algorithm 3.3 for one target: follows Lepp(t) on a stack and bisects
 /// each terminal pair on top until `t` itself is bisected.
 #[inline]
-pub(crate) fn refine_target<R: Records, S: Steward<R>>(
+pub(crate) fn refine_target<R: TriangleStore, S: WalkGuard<R>>(
     r: &mut R,
     t: u32,
-    run: &mut Run,
+    run: &mut RefineScratch,
     s: &mut S,
-) -> Result<(), S::Halt> {
+) -> Result<(), S::Interrupt> {
     run.stack.clear();
     run.stack.push(t);
     while let Some(&u) = run.stack.last() {
@@ -366,17 +371,17 @@ pub(crate) fn refine_target<R: Records, S: Steward<R>>(
 
 /// Bisects `u` across its local edge `e` and, for an interior terminal
 /// edge, `v` across its local edge `f` (the same edge), by one midpoint.
-/// Refuses (records untouched) when the steward says no or the midpoint
+/// Refuses (records untouched) when the guard says no or the midpoint
 /// cannot split the edge in floating point.
 #[inline]
-fn bisect_terminal<R: Records, S: Steward<R>>(
+fn bisect_terminal<R: TriangleStore, S: WalkGuard<R>>(
     r: &mut R,
     u: u32,
     e: usize,
     pair: Option<(u32, usize)>,
-    run: &mut Run,
+    run: &mut RefineScratch,
     s: &mut S,
-) -> Result<(), S::Halt> {
+) -> Result<(), S::Interrupt> {
     s.before_split(r, u, e, pair, run)?;
     // Corners are loaded once here and handed to the splits.
     let corners = r.corners_of(u);
@@ -428,7 +433,7 @@ const SPATIAL_ORDER_MIN: usize = 4096;
 
 /// Scratch state of one refine call.
 #[derive(Default)]
-pub(crate) struct Run {
+pub(crate) struct RefineScratch {
     stack: Vec<u32>,
     /// Targets of the call, and how many have been started.
     targets: usize,
@@ -437,7 +442,7 @@ pub(crate) struct Run {
     max_depth: usize,
 }
 
-impl Run {
+impl RefineScratch {
     fn progress(&self, mesh: &Mesh) -> Progress {
         Progress {
             targets: self.targets,

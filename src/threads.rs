@@ -9,7 +9,27 @@
 //! panic hook stays silent on them, as a panic comes back to the caller at
 //! the join) and live for one call.
 
+use crate::limits::{BLOCK_MIN_MARKS, THREADS_MIN_DENSITY};
 use std::sync::Mutex;
+
+/// How a mesh's refine calls may use threads: a setting of the mesh that a
+/// copy keeps, read by Lepp-Bisection (bisection/blocks.rs).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Threading {
+    /// Threads a refine call may use ([`crate::Mesh::set_num_threads`]).
+    pub(crate) threads: usize,
+    /// Marks from which a refine call runs in blocks, and marks per
+    /// triangle from which the blocks run on threads (constants but for
+    /// tests, which run small meshes in blocks and on threads too).
+    pub(crate) block_min_marks: usize,
+    pub(crate) threads_min_density: f64,
+}
+
+impl Default for Threading {
+    fn default() -> Self {
+        Threading { threads: 1, block_min_marks: BLOCK_MIN_MARKS, threads_min_density: THREADS_MIN_DENSITY }
+    }
+}
 
 /// Runs `first` on job 0 on the calling thread and `worker` on each other
 /// job on a thread of its own (on the calling thread, after `first`, when a

@@ -5,7 +5,7 @@
 //! makes this exact. The call runs in three phases:
 //!
 //! 1. **Blocks.** A grid of [`GRID`] x [`GRID`] cells laid on the marks cuts
-//!    the mesh into blocks (mesh/blocks.rs: each triangle belongs to the
+//!    the mesh into blocks (mesh/block_copy.rs: each triangle belongs to the
 //!    cell of its first corner). Each block refines its own targets in the
 //!    call's canonical order, splitting only its own triangles. A Lepp that
 //!    would look at or change another block's triangle stops there (every
@@ -18,17 +18,17 @@
 //! On one thread the blocks are refined in turn on the mesh itself, so each
 //! block's new entities get their final numbers as they are made. On more,
 //! each block refines a copy of its records in a numbering of its own until
-//! the join (mesh/blocks.rs). A block never looks at another's
+//! the join (mesh/block_copy.rs). A block never looks at another's
 //! triangles, so it makes the same splits in the same order either way: the
 //! output arrays are the same for every thread count. Threads take whole
 //! blocks, assigned before they start (largest first, to the least loaded
 //! thread) and returned at their join (src/threads.rs): nothing is shared
 //! but a flag that stops them all.
 
-use super::{refine_target, RefineStats, Run, Steward};
+use super::{refine_target, RefineScratch, RefineStats, WalkGuard};
 use crate::budget::{BudgetTracker, Progress, Stop};
 use crate::geometry::EDGE_CORNERS;
-use crate::mesh::{Block, BlockOutput, Members, Mesh, Plan, Records, NONE};
+use crate::mesh::{Block, BlockOutput, Members, Mesh, Plan, TriangleStore, NONE};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -38,18 +38,18 @@ use std::time::Instant;
 const GRID: usize = 4;
 
 /// Why a block's walk stopped short.
-pub(crate) enum Pause {
+pub(crate) enum BlockInterrupt {
     /// It reached another block's triangle: the target is left to the finish.
     Defer,
     /// Another thread stopped the call (time limit or cancel).
-    Halt,
-    /// This thread's watch stopped the call.
+    OtherThread,
+    /// This thread's budget stopped the call.
     Stop(Stop),
 }
 
 /// Where a block's splits go: the mesh itself (one thread, blocks in turn)
-/// or a block's copy of its records (mesh/blocks.rs).
-pub(crate) trait BlockRecords: Records {
+/// or a block's copy of its records (mesh/block_copy.rs).
+pub(crate) trait BlockStore: TriangleStore {
     /// Triangles and vertices there now.
     fn counts(&self) -> (usize, usize);
     /// Room for one more split (the mesh grows by doubling within the
@@ -58,7 +58,7 @@ pub(crate) trait BlockRecords: Records {
     fn make_room_for(&mut self, _triangles: usize, _watch: Option<&BudgetTracker>) {}
 }
 
-impl BlockRecords for Mesh {
+impl BlockStore for Mesh {
     #[inline]
     fn counts(&self) -> (usize, usize) {
         (self.num_triangles(), self.num_vertices())
@@ -71,7 +71,7 @@ impl BlockRecords for Mesh {
     }
 }
 
-impl BlockRecords for Block<'_> {
+impl BlockStore for Block<'_> {
     #[inline]
     fn counts(&self) -> (usize, usize) {
         Block::counts(self)
@@ -80,10 +80,10 @@ impl BlockRecords for Block<'_> {
 
 /// What a block may do: split its own triangles, within its share of the
 /// budget, until a thread stops the call.
-struct BlockSteward<'s, 'w, 'b, 'a> {
+struct BlockGuard<'s, 'w, 'b, 'a> {
     plan: &'s Plan,
     id: usize,
-    /// In a block's own numbering (mesh/blocks.rs), every index without
+    /// In a block's own numbering (mesh/block_copy.rs), every index without
     /// the foreign bit is the block's. On the mesh itself, triangles below
     /// `old` are the mesh's at the call's start (the plan says whose) and
     /// those from `first_new` on this block's new ones.
@@ -105,7 +105,7 @@ struct BlockSteward<'s, 'w, 'b, 'a> {
     call_start: (usize, usize),
 }
 
-impl BlockSteward<'_, '_, '_, '_> {
+impl BlockGuard<'_, '_, '_, '_> {
     /// Whether triangle `t` is this block's.
     #[inline]
     fn mine(&self, t: u32) -> bool {
@@ -120,7 +120,7 @@ impl BlockSteward<'_, '_, '_, '_> {
     /// and the neighbour across the edge that moves to the appended child
     /// (topology.rs, `split_edge`).
     #[inline]
-    fn may_split<R: Records>(&self, r: &R, t: u32, e: usize) -> bool {
+    fn may_split<R: TriangleStore>(&self, r: &R, t: u32, e: usize) -> bool {
         let n = r.neighbor_of(t, EDGE_CORNERS[e][0]);
         n == NONE || self.mine(n)
     }
@@ -128,7 +128,7 @@ impl BlockSteward<'_, '_, '_, '_> {
     /// Every `interval` splits: the flag, the clock, and on the caller's
     /// thread the progress callback.
     #[inline]
-    fn tick(&mut self, made: (usize, usize), run: &Run) -> Result<(), Pause> {
+    fn tick(&mut self, made: (usize, usize), run: &RefineScratch) -> Result<(), BlockInterrupt> {
         if let Some(watch) = self.watch.as_deref_mut() {
             let (t0, v0) = self.call_start;
             let progress = || Progress {
@@ -140,7 +140,7 @@ impl BlockSteward<'_, '_, '_, '_> {
             };
             return watch.tick(progress).map_err(|stop| {
                 self.halt.store(true, Ordering::Relaxed);
-                Pause::Stop(stop)
+                BlockInterrupt::Stop(stop)
             });
         }
         self.countdown -= 1;
@@ -149,25 +149,25 @@ impl BlockSteward<'_, '_, '_, '_> {
         }
         self.countdown = self.interval;
         if self.halt.load(Ordering::Relaxed) {
-            return Err(Pause::Halt);
+            return Err(BlockInterrupt::OtherThread);
         }
         if self.deadline.is_some_and(|d| Instant::now() >= d) {
             self.halt.store(true, Ordering::Relaxed);
-            return Err(Pause::Stop(Stop::TimeLimit));
+            return Err(BlockInterrupt::Stop(Stop::TimeLimit));
         }
         Ok(())
     }
 }
 
-impl<R: BlockRecords> Steward<R> for BlockSteward<'_, '_, '_, '_> {
-    type Halt = Pause;
+impl<R: BlockStore> WalkGuard<R> for BlockGuard<'_, '_, '_, '_> {
+    type Interrupt = BlockInterrupt;
 
     #[inline]
-    fn reach(&self, t: u32) -> Result<(), Pause> {
+    fn reach(&self, t: u32) -> Result<(), BlockInterrupt> {
         if self.mine(t) {
             Ok(())
         } else {
-            Err(Pause::Defer)
+            Err(BlockInterrupt::Defer)
         }
     }
 
@@ -178,30 +178,30 @@ impl<R: BlockRecords> Steward<R> for BlockSteward<'_, '_, '_, '_> {
         u: u32,
         e: usize,
         pair: Option<(u32, usize)>,
-        run: &Run,
-    ) -> Result<(), Pause> {
+        run: &RefineScratch,
+    ) -> Result<(), BlockInterrupt> {
         if !self.may_split(r, u, e) || pair.is_some_and(|(v, f)| !self.may_split(r, v, f)) {
-            return Err(Pause::Defer);
+            return Err(BlockInterrupt::Defer);
         }
         let (t, v) = r.counts();
         let made = (t - self.start.0, v - self.start.1);
         if made.0 + 2 > self.room.0 || made.1 + 1 > self.room.1 {
-            return Err(Pause::Defer);
+            return Err(BlockInterrupt::Defer);
         }
         self.tick(made, run)?;
         r.make_room_for(2, self.watch.as_deref());
         Ok(())
     }
 
-    fn precision(&self) -> Pause {
+    fn precision(&self) -> BlockInterrupt {
         // The finish meets the same edge and stops the call there.
-        Pause::Defer
+        BlockInterrupt::Defer
     }
 }
 
 /// What refining one block gave, besides its records.
 #[derive(Default)]
-struct Tally {
+struct BlockReport {
     /// Targets refined to the end in the block.
     processed: usize,
     /// First splits of the previous mesh's triangles (Lepp* counts).
@@ -214,13 +214,13 @@ struct Tally {
     deferred: Vec<u32>,
 }
 
-impl Tally {
+impl BlockReport {
     fn stopped(&self) -> bool {
         self.halted || self.stop.is_some()
     }
 }
 
-/// What every block's steward shares.
+/// What every block's guard shares.
 struct Shared<'p> {
     plan: &'p Plan,
     /// Set by the thread whose watch stopped the call; the others stop at
@@ -237,18 +237,18 @@ struct Shared<'p> {
 }
 
 impl<'p> Shared<'p> {
-    /// The steward of block `id`: on the mesh itself, whose counts were
+    /// The guard of block `id`: on the mesh itself, whose counts were
     /// `start` when the block began (`None`: in the block's own numbering).
-    fn steward<'s, 'w, 'b, 'a>(
+    fn guard<'s, 'w, 'b, 'a>(
         &'s self,
         id: usize,
         start: Option<(usize, usize)>,
         watch: Option<&'w mut BudgetTracker<'b, 'a>>,
-    ) -> BlockSteward<'s, 'w, 'b, 'a>
+    ) -> BlockGuard<'s, 'w, 'b, 'a>
     where
         'p: 's,
     {
-        BlockSteward {
+        BlockGuard {
             plan: self.plan,
             id,
             own_numbering: start.is_none(),
@@ -285,7 +285,7 @@ impl Mesh {
         // Copying the blocks' records costs time in proportion to the mesh:
         // threads only when the marks are dense enough to repay it. Either
         // way the arrays are the same.
-        let dense = marks.len() as f64 >= self.threads_min_density * t0 as f64;
+        let dense = marks.len() as f64 >= self.threading.threads_min_density * t0 as f64;
         let threads = if dense { self.num_threads().min(busy) } else { 1 };
         let shared = Shared {
             plan: &plan,
@@ -322,7 +322,8 @@ impl Mesh {
         } else {
             deferred.sort_unstable();
             let left: Vec<u32> = deferred.iter().map(|&k| marks[k as usize]).collect();
-            let mut run = Run { targets: marks.len(), processed: stats.processed, ..Run::default() };
+            let mut run =
+                RefineScratch { targets: marks.len(), processed: stats.processed, ..RefineScratch::default() };
             stats.stop = self.finish(&left, &mut run, &mut first_splits, watch);
             stats.processed = run.processed;
             stats.max_lepp_length = stats.max_lepp_length.max(run.max_depth);
@@ -347,14 +348,14 @@ impl Mesh {
     }
 
     /// Phase 1 on one thread: the blocks in turn, on the mesh itself.
-    fn refine_blocks_in_turn(&mut self, shared: &Shared, watch: &mut BudgetTracker) -> Vec<Tally> {
-        let mut run = Run { targets: shared.marks.len(), ..Run::default() };
-        let mut tallies: Vec<Tally> = Vec::with_capacity(shared.targets.len());
+    fn refine_blocks_in_turn(&mut self, shared: &Shared, watch: &mut BudgetTracker) -> Vec<BlockReport> {
+        let mut run = RefineScratch { targets: shared.marks.len(), ..RefineScratch::default() };
+        let mut tallies: Vec<BlockReport> = Vec::with_capacity(shared.targets.len());
         for (id, targets) in shared.targets.iter().enumerate() {
-            if tallies.last().is_some_and(Tally::stopped) {
+            if tallies.last().is_some_and(BlockReport::stopped) {
                 break;
             }
-            let mut s = shared.steward(id, Some(self.counts()), Some(&mut *watch));
+            let mut s = shared.guard(id, Some(self.counts()), Some(&mut *watch));
             let mut tally = refine_block(self, targets, |k| shared.marks[k as usize], &mut s, &mut run);
             tally.deferred.iter_mut().for_each(|i| *i = targets[*i as usize]);
             tallies.push(tally);
@@ -364,7 +365,12 @@ impl Mesh {
 
     /// Phase 1 on `threads` threads: each block on a copy of its records,
     /// then the join.
-    fn refine_blocks_on_threads(&mut self, shared: &Shared, threads: usize, watch: &mut BudgetTracker) -> Vec<Tally> {
+    fn refine_blocks_on_threads(
+        &mut self,
+        shared: &Shared,
+        threads: usize,
+        watch: &mut BudgetTracker,
+    ) -> Vec<BlockReport> {
         let members = shared.plan.members();
         let per_mark = self.growth_per_mark(shared.marks.len());
         let estimate = |b: usize| ((shared.targets[b].len() as f64 * per_mark) as usize).min(shared.rooms[b].0);
@@ -382,14 +388,20 @@ impl Mesh {
         .flatten()
         .collect::<Vec<_>>();
         done.sort_unstable_by_key(|d| d.0);
-        let (outs, tallies): (Vec<BlockOutput>, Vec<Tally>) = done.into_iter().map(|(_, o, t)| (o, t)).unzip();
+        let (outs, tallies): (Vec<BlockOutput>, Vec<BlockReport>) = done.into_iter().map(|(_, o, t)| (o, t)).unzip();
         self.join_blocks(outs);
         tallies
     }
 
     /// Phase 3: the targets the blocks left (`left`, in the canonical
     /// order), on the whole mesh. Returns why it ended.
-    fn finish(&mut self, left: &[u32], run: &mut Run, first_splits: &mut usize, watch: &mut BudgetTracker) -> Stop {
+    fn finish(
+        &mut self,
+        left: &[u32],
+        run: &mut RefineScratch,
+        first_splits: &mut usize,
+        watch: &mut BudgetTracker,
+    ) -> Stop {
         for (k, &t) in left.iter().enumerate() {
             if !self.is_marked(t) {
                 continue;
@@ -432,16 +444,16 @@ fn refine_list(
     list: Vec<usize>,
     mut watch: Option<&mut BudgetTracker>,
     shared: &Shared,
-) -> Vec<(usize, BlockOutput, Tally)> {
-    let mut run = Run { targets: shared.marks.len(), ..Run::default() };
+) -> Vec<(usize, BlockOutput, BlockReport)> {
+    let mut run = RefineScratch { targets: shared.marks.len(), ..RefineScratch::default() };
     let mut stopped = false;
     list.into_iter()
         .map(|id| {
             if stopped || shared.halt.load(Ordering::Relaxed) {
-                return (id, BlockOutput::default(), Tally { halted: true, ..Tally::default() });
+                return (id, BlockOutput::default(), BlockReport { halted: true, ..BlockReport::default() });
             }
             let mut block = Block::gather(mesh, shared.plan, members, id, estimate(id));
-            let mut s = shared.steward(id, None, watch.as_deref_mut());
+            let mut s = shared.guard(id, None, watch.as_deref_mut());
             let targets: Vec<u32> =
                 shared.targets[id].iter().map(|&k| members.local(shared.marks[k as usize])).collect();
             let mut tally = refine_block(&mut block, &targets, |t| t, &mut s, &mut run);
@@ -456,14 +468,14 @@ fn refine_list(
 /// Phase 1 for one block: its targets in order (`target` gives the
 /// triangle of each), each to its end or until its Lepp leaves the block.
 /// The deferred targets are listed by their place in `targets`.
-fn refine_block<R: BlockRecords>(
+fn refine_block<R: BlockStore>(
     r: &mut R,
     targets: &[u32],
     target: impl Fn(u32) -> u32,
-    s: &mut BlockSteward,
-    run: &mut Run,
-) -> Tally {
-    let mut tally = Tally::default();
+    s: &mut BlockGuard,
+    run: &mut RefineScratch,
+) -> BlockReport {
+    let mut tally = BlockReport::default();
     run.max_depth = 0;
     for (i, &k) in targets.iter().enumerate() {
         let t = target(k);
@@ -479,12 +491,12 @@ fn refine_block<R: BlockRecords>(
                 tally.processed += 1;
                 run.processed += 1;
             }
-            Err(Pause::Defer) => tally.deferred.push(i as u32),
-            Err(Pause::Halt) => {
+            Err(BlockInterrupt::Defer) => tally.deferred.push(i as u32),
+            Err(BlockInterrupt::OtherThread) => {
                 tally.halted = true;
                 break;
             }
-            Err(Pause::Stop(stop)) => {
+            Err(BlockInterrupt::Stop(stop)) => {
                 tally.stop = Some(stop);
                 break;
             }

@@ -2,11 +2,14 @@
 //! and manifold fault is found in O(n) (an open-addressing edge table) and
 //! reported in the caller's numbering.
 
-use super::history::History;
-use super::{CoarsenMaps, Mesh, Tri, MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT, NONE};
+use super::history::Coarsening;
+use super::parents::Parents;
+use super::{Mesh, Tri};
 use crate::error::MeshError;
 use crate::geometry::EDGE_CORNERS;
+use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT, NONE};
 use crate::predicates::orient2d;
+use crate::threads::Threading;
 
 impl Mesh {
     /// Builds a mesh from vertices and triangles (0-based indices).
@@ -70,20 +73,13 @@ impl Mesh {
     /// A mesh of records already linked, as the coarsest mesh of its history.
     pub(super) fn with_records(vertices: Vec<[f64; 2]>, tris: Vec<Tri>) -> Mesh {
         Mesh {
-            vertex_base: vertices.len() as u32,
-            triangle_base: tris.len() as u32,
-            history: History::new(vertices.len()),
-            coarsen_marks: Vec::new(),
-            coarsened: CoarsenMaps::sized(vertices.len(), tris.len()),
+            parents: Parents::none(tris.len(), vertices.len()),
+            coarsening: Coarsening::new(vertices.len(), tris.len()),
             vertices,
             tris,
             marks: Vec::new(),
-            new_triangle_parents: Vec::new(),
-            new_vertex_parents: Vec::new(),
             region_area: Vec::new(),
-            threads: 1,
-            block_min_marks: crate::limits::BLOCK_MIN_MARKS,
-            threads_min_density: crate::limits::THREADS_MIN_DENSITY,
+            threading: Threading::default(),
         }
     }
 

@@ -53,6 +53,24 @@ pub(crate) struct Birth {
     pub(in crate::mesh) tri: u32,
 }
 
+/// What coarsening works with, a part of the mesh's state: the history,
+/// the pending coarsening marks (each triangle once, with its
+/// `FLAG_COARSEN` bit) and the maps of the last coarsen call (identity
+/// before any).
+#[derive(Clone, Debug)]
+pub(crate) struct Coarsening {
+    pub(in crate::mesh) history: History,
+    pub(in crate::mesh) marks: Vec<u32>,
+    pub(in crate::mesh) maps: CoarsenMaps,
+}
+
+impl Coarsening {
+    /// A mesh of `vertices` and `triangles` as the coarsest of its history.
+    pub(in crate::mesh) fn new(vertices: usize, triangles: usize) -> Coarsening {
+        Coarsening { history: History::new(vertices), marks: Vec::new(), maps: CoarsenMaps::sized(vertices, triangles) }
+    }
+}
+
 /// The history of the refined vertices: vertex `base + i` has `births[i]`.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct History {
@@ -154,24 +172,24 @@ impl Mesh {
     /// first `coarse_vertices()` ones.
     #[inline]
     pub(crate) fn coarse_vertices(&self) -> u32 {
-        self.history.base
+        self.coarsening.history.base
     }
 
     /// Forgets the history: the current mesh becomes the coarsest (after
     /// Lepp-Delaunay, whose flips the history cannot undo).
     pub(crate) fn reset_history(&mut self) {
-        self.history = History::new(self.vertices.len());
+        self.coarsening.history = History::new(self.vertices.len());
     }
 
     /// Whether the history no longer describes the mesh (see [`History::stale`]).
     #[inline]
     pub(crate) fn history_is_stale(&self) -> bool {
-        self.history.stale
+        self.coarsening.history.stale
     }
 
     /// Heap bytes of the refinement history.
     pub fn history_bytes(&self) -> usize {
-        self.history.bytes()
+        self.coarsening.history.bytes()
     }
 
     /// Whether `t` is marked for coarsening (during a coarsen call).
@@ -210,7 +228,7 @@ impl Mesh {
     /// constrained bit, the new edge carries a marker or a constraint, or
     /// two children on one side have different regions.
     pub(crate) fn birth_star(&self, m: u32, t: u32) -> Option<BirthStar> {
-        if m < self.history.base || m as usize >= self.vertices.len() {
+        if m < self.coarsening.history.base || m as usize >= self.vertices.len() {
             return None;
         }
         // Counter-clockwise around m from t, at most 5 triangles.
@@ -264,7 +282,7 @@ impl Mesh {
                 sides[0] = Some((t, before));
             }
         }
-        let born = self.history.stamp(m);
+        let born = self.coarsening.history.stamp(m);
         let mut ends = [NONE; 2];
         for (k, side) in sides.iter().enumerate() {
             let Some((kept, app)) = *side else { continue };
@@ -273,7 +291,7 @@ impl Mesh {
             if p.v[2] != m || q.v[1] != m || p.v[0] != q.v[0] {
                 return None;
             }
-            if [p.v[0], p.v[1], q.v[2]].iter().any(|&x| self.history.stamp(x) >= born) {
+            if [p.v[0], p.v[1], q.v[2]].iter().any(|&x| self.coarsening.history.stamp(x) >= born) {
                 return None;
             }
             if p.region != q.region || p.mk[0] != q.mk[0] || (p.constrained ^ q.constrained) & 1 != 0 {
@@ -324,7 +342,7 @@ impl Mesh {
             self.tris[app as usize] =
                 Tri { v: [NONE; 3], n: [NONE; 3], mk: [0; 3], region: 0, flags: 0, constrained: 0 };
             for x in [c, a, b] {
-                self.history.set_tri(x, kept);
+                self.coarsening.history.set_tri(x, kept);
             }
             restored[k] = Some(kept);
             removed[k] = Some(app);
@@ -414,48 +432,48 @@ impl Mesh {
         let f = &mut self.tris[t as usize].flags;
         if *f & FLAG_COARSEN == 0 {
             *f |= FLAG_COARSEN;
-            self.coarsen_marks.push(t);
+            self.coarsening.marks.push(t);
         }
     }
 
     /// Drops all pending coarsening marks.
     pub fn clear_coarsen_marks(&mut self) {
-        for &t in &self.coarsen_marks {
+        for &t in &self.coarsening.marks {
             if let Some(r) = self.tris.get_mut(t as usize) {
                 r.flags &= !FLAG_COARSEN;
             }
         }
-        self.coarsen_marks.clear();
+        self.coarsening.marks.clear();
     }
 
     /// Number of distinct triangles marked for coarsening.
     #[inline]
     pub fn num_coarsen_marked(&self) -> usize {
-        self.coarsen_marks.len()
+        self.coarsening.marks.len()
     }
 
     /// The triangles marked for coarsening, in the order first marked.
     #[inline]
     pub fn coarsen_marked(&self) -> &[u32] {
-        &self.coarsen_marks
+        &self.coarsening.marks
     }
 
     /// Takes the coarsening marks; their flags stay set for the call.
     pub(crate) fn take_coarsen_marks(&mut self) -> Vec<u32> {
-        std::mem::take(&mut self.coarsen_marks)
+        std::mem::take(&mut self.coarsening.marks)
     }
 
     /// Puts back the coarsening marks a stopped call did not use (flags
     /// still set), as [`Mesh::restore_marks`] does for refinement.
     pub(crate) fn restore_coarsen_marks(&mut self, marks: Vec<u32>) {
         debug_assert!(marks.iter().all(|&t| self.is_coarsen_flagged(t)));
-        self.coarsen_marks = marks;
+        self.coarsening.marks = marks;
     }
 
     /// The maps of the last coarsen call.
     #[inline]
     pub fn coarsen_maps(&self) -> &CoarsenMaps {
-        &self.coarsened
+        &self.coarsening.maps
     }
 
     /// Fills the holes [`Mesh::merge_star`] left: `dead_tris` and
@@ -485,10 +503,10 @@ impl Mesh {
             self.move_vertex(k, h, &mut star);
         }
         self.vertices.truncate(keep_v as usize);
-        self.history.births.truncate((keep_v - self.history.base) as usize);
-        let len = self.history.births.len();
-        if self.history.births.capacity() > 2 * len + 64 {
-            self.history.births.shrink_to(len + len / 4);
+        self.coarsening.history.births.truncate((keep_v - self.coarsening.history.base) as usize);
+        let len = self.coarsening.history.births.len();
+        if self.coarsening.history.births.capacity() > 2 * len + 64 {
+            self.coarsening.history.births.shrink_to(len + len / 4);
         }
         // Where each triangle of the previous mesh went: a merged one into
         // its kept sibling (which may have been merged in turn, later).
@@ -510,7 +528,7 @@ impl Mesh {
         maps.vertex_moves = vert_moves.iter().map(|&(k, h)| (h, k)).collect();
         maps.vertex_moves.sort_unstable();
         self.reset_parents();
-        self.coarsened = maps;
+        self.coarsening.maps = maps;
     }
 
     /// Moves triangle `k` to the hole `h`, relinking its neighbours.
@@ -521,7 +539,9 @@ impl Mesh {
             self.relink(x, k, h);
         }
         for x in r.v {
-            if let Some(b) = self.history.births.get_mut(x.wrapping_sub(self.history.base) as usize) {
+            if let Some(b) =
+                self.coarsening.history.births.get_mut(x.wrapping_sub(self.coarsening.history.base) as usize)
+            {
                 if b.tri == k {
                     b.tri = h;
                 }
@@ -531,10 +551,10 @@ impl Mesh {
 
     /// Moves vertex `k` to the hole `h`, renaming it in its star.
     fn move_vertex(&mut self, k: u32, h: u32, star: &mut Vec<u32>) {
-        let (base, i) = (self.history.base, k as usize);
+        let (base, i) = (self.coarsening.history.base, k as usize);
         self.vertices[h as usize] = self.vertices[i];
-        let birth = self.history.births[i - base as usize];
-        self.history.births[(h - base) as usize] = birth;
+        let birth = self.coarsening.history.births[i - base as usize];
+        self.coarsening.history.births[(h - base) as usize] = birth;
         self.star_of(k, birth.tri, star);
         for &t in star.iter() {
             let c = self.corner_of(t, k);

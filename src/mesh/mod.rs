@@ -14,26 +14,29 @@
 //! index for one child and appends the other, so the triangles of the previous
 //! mesh keep their indices and parents are cheap to record.
 
-mod blocks;
+mod block_copy;
 mod build;
 mod flags;
 mod history;
 mod markers;
 mod overlap;
+mod parents;
 mod submesh;
 mod topology;
 mod verify;
 
 use crate::geometry::EDGE_CORNERS;
+use crate::threads::Threading;
 
-pub(crate) use blocks::{Block, BlockOutput, Members, Plan};
+pub(crate) use block_copy::{Block, BlockOutput, Members, Plan};
 pub(crate) use build::check_vertices;
 pub(crate) use flags::{FLAG_COARSEN, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT};
 pub(crate) use history::BirthStar;
 pub use history::CoarsenMaps;
-use history::History;
+use history::Coarsening;
+use parents::Parents;
 pub(crate) use submesh::UnionError;
-pub(crate) use topology::{lepp_step, lepp_step_within, split_terminal, LeppStep, Records};
+pub(crate) use topology::{lepp_step, lepp_step_within, split_terminal, LeppStep, TriangleStore};
 pub use verify::VerifyError;
 
 pub use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MAX_THREADS, MIN_EXTENT, NONE};
@@ -101,31 +104,19 @@ impl Tri {
 pub struct Mesh {
     pub(in crate::mesh) vertices: Vec<[f64; 2]>,
     pub(in crate::mesh) tris: Vec<Tri>,
-    /// Pending marks, each triangle once (its MARKED flag says it is listed).
+    /// Pending refinement marks, each triangle once (its MARKED flag says
+    /// it is listed).
     pub(in crate::mesh) marks: Vec<u32>,
-    /// Triangle and vertex counts before the last refine call.
-    pub(in crate::mesh) triangle_base: u32,
-    pub(in crate::mesh) vertex_base: u32,
-    /// Parent (a triangle index of the previous mesh) of triangle `triangle_base + i`.
-    pub(in crate::mesh) new_triangle_parents: Vec<u32>,
-    /// Edge endpoints on which vertex `vertex_base + i` was born.
-    pub(in crate::mesh) new_vertex_parents: Vec<[u32; 2]>,
+    /// The parent records of the last refine call (`parents.rs`).
+    pub(in crate::mesh) parents: Parents,
     /// Area bound per region id (from a PSLG's region list), sorted by id;
     /// quality refinement splits triangles of that region above it.
     pub(in crate::mesh) region_area: Vec<(i32, f64)>,
-    /// What coarsening needs to undo the bisections (mesh/history.rs).
-    pub(in crate::mesh) history: History,
-    /// Pending coarsening marks, each triangle once (its FLAG_COARSEN bit).
-    pub(in crate::mesh) coarsen_marks: Vec<u32>,
-    /// The maps of the last coarsen call (identity before any).
-    pub(in crate::mesh) coarsened: CoarsenMaps,
-    /// Threads a refine call may use ([`Mesh::set_num_threads`]).
-    pub(in crate::mesh) threads: usize,
-    /// Marks from which a refine call runs in blocks, and marks per
-    /// triangle from which the blocks run on threads (constants but for
-    /// tests, which run small meshes in blocks and on threads too).
-    pub(crate) block_min_marks: usize,
-    pub(crate) threads_min_density: f64,
+    /// The history coarsening undoes, its pending marks and the last coarsen
+    /// call's maps (`history.rs`).
+    pub(in crate::mesh) coarsening: Coarsening,
+    /// How refine calls may use threads (`crate::threads`).
+    pub(crate) threading: Threading,
 }
 
 impl Mesh {
@@ -182,13 +173,13 @@ impl Mesh {
     /// plane fixed by the mesh and the marks, never by the thread count.
     /// The threads live for one call; a copy ([`Clone`]) keeps the setting.
     pub fn set_num_threads(&mut self, n: usize) {
-        self.threads = n.clamp(1, MAX_THREADS);
+        self.threading.threads = n.clamp(1, MAX_THREADS);
     }
 
     /// The thread count set by [`Mesh::set_num_threads`] (1 by default).
     #[inline]
     pub fn num_threads(&self) -> usize {
-        self.threads
+        self.threading.threads
     }
 
     /// Lets refine calls of this mesh run in blocks from `n` marks on
@@ -196,7 +187,7 @@ impl Mesh {
     /// on small meshes too (a call's arrays depend on it).
     #[cfg(any(test, feature = "fixtures"))]
     pub fn set_block_min_marks(&mut self, n: usize) {
-        self.block_min_marks = n.max(1);
+        self.threading.block_min_marks = n.max(1);
     }
 
     /// Lets the blocks of a refine call run on threads from `density`
@@ -204,7 +195,7 @@ impl Mesh {
     /// when there are threads): for tests.
     #[cfg(any(test, feature = "fixtures"))]
     pub fn set_threads_min_density(&mut self, density: f64) {
-        self.threads_min_density = density;
+        self.threading.threads_min_density = density;
     }
 
     /// The area bound of region `id` for quality refinement, if any.
@@ -251,42 +242,6 @@ impl Mesh {
             debug_assert_eq!(nb[2], n, "triangle {t} is not adjacent to {n}");
             2
         }
-    }
-
-    /// The triangle of the mesh before the last refine call that contains
-    /// triangle `t` (`t` itself before any refinement).
-    #[inline]
-    pub fn triangle_parent(&self, t: u32) -> u32 {
-        if t < self.triangle_base {
-            t
-        } else {
-            self.new_triangle_parents[(t - self.triangle_base) as usize]
-        }
-    }
-
-    /// The endpoints of the edge on which vertex `v` was born in the last
-    /// refine call; `[v, v]` for a vertex that existed before it. Both
-    /// endpoints have smaller indices than `v`, so `u[v] = (u[a] + u[b]) / 2`
-    /// in index order interpolates a P1 field exactly.
-    #[inline]
-    pub fn vertex_parents(&self, v: u32) -> [u32; 2] {
-        if v < self.vertex_base {
-            [v, v]
-        } else {
-            self.new_vertex_parents[(v - self.vertex_base) as usize]
-        }
-    }
-
-    /// Number of triangles in the mesh before the last refine call.
-    #[inline]
-    pub fn previous_num_triangles(&self) -> usize {
-        self.triangle_base as usize
-    }
-
-    /// Number of vertices in the mesh before the last refine call.
-    #[inline]
-    pub fn previous_num_vertices(&self) -> usize {
-        self.vertex_base as usize
     }
 
     /// Vertex `v`'s coordinates.

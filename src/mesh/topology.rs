@@ -22,7 +22,7 @@ pub(crate) enum LeppStep {
 }
 
 /// Where a Lepp walk takes longest edges from: the cache (`&mut Mesh`, the
-/// refinements, or a block of it, mesh/blocks.rs) or the geometry alone
+/// refinements, or a block of it, mesh/block_copy.rs) or the geometry alone
 /// (`&Mesh`, queries).
 pub(crate) trait LongestEdges {
     fn neighbor(&self, t: u32, i: usize) -> u32;
@@ -40,7 +40,7 @@ impl LongestEdges for &Mesh {
     }
 }
 
-impl<R: Records> LongestEdges for &mut R {
+impl<R: TriangleStore> LongestEdges for &mut R {
     #[inline]
     fn neighbor(&self, t: u32, i: usize) -> u32 {
         self.tri(t).n[i]
@@ -52,13 +52,13 @@ impl<R: Records> LongestEdges for &mut R {
 }
 
 /// Triangle storage the splits below read and write: the whole mesh, or one
-/// block of it that a thread refines alone (mesh/blocks.rs). Indices are the
+/// block of it that a thread refines alone (mesh/block_copy.rs). Indices are the
 /// storage's own; a block's entities have numbers of its own until it is
 /// joined back.
-pub(crate) trait Records {
+pub(crate) trait TriangleStore {
     fn tri(&self, t: u32) -> &Tri;
     fn tri_mut(&mut self, t: u32) -> &mut Tri;
-    /// The index the next [`Records::append`] returns.
+    /// The index the next [`TriangleStore::append`] returns.
     fn next_triangle(&self) -> u32;
     /// Appends a triangle, a child of the previous mesh's `parent`.
     fn append(&mut self, tri: Tri, parent: u32);
@@ -93,7 +93,7 @@ pub(crate) trait Records {
     }
 }
 
-impl Records for Mesh {
+impl TriangleStore for Mesh {
     #[inline]
     fn tri(&self, t: u32) -> &Tri {
         &self.tris[t as usize]
@@ -109,7 +109,7 @@ impl Records for Mesh {
     #[inline]
     fn append(&mut self, tri: Tri, parent: u32) {
         self.tris.push(tri);
-        self.new_triangle_parents.push(parent);
+        self.parents.triangles.push(parent);
     }
     #[inline]
     fn point(&self, v: u32) -> [f64; 2] {
@@ -121,7 +121,7 @@ impl Records for Mesh {
     }
     #[inline]
     fn birth_moved(&mut self, v: u32, t: u32) {
-        self.history.set_tri(v, t);
+        self.coarsening.history.set_tri(v, t);
     }
     #[inline]
     fn parent(&self, t: u32) -> u32 {
@@ -131,7 +131,7 @@ impl Records for Mesh {
     fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool {
         // Every split leaves a new vertex in the record that keeps the
         // index, so no flag (and no reset) is needed.
-        t < self.triangle_base && corners.iter().all(|&x| x < self.vertex_base)
+        t < self.parents.triangle_base && corners.iter().all(|&x| x < self.parents.vertex_base)
     }
 }
 
@@ -176,7 +176,7 @@ pub(crate) struct Split {
 
 /// [`Mesh::longest_edge`] through the per-triangle cache.
 #[inline]
-pub(crate) fn longest_edge_cached<R: Records + ?Sized>(r: &mut R, t: u32) -> usize {
+pub(crate) fn longest_edge_cached<R: TriangleStore + ?Sized>(r: &mut R, t: u32) -> usize {
     let f = r.tri(t).flags;
     let cached = (f & LONGEST_MASK) >> LONGEST_SHIFT;
     if cached != 0 {
@@ -190,7 +190,7 @@ pub(crate) fn longest_edge_cached<R: Records + ?Sized>(r: &mut R, t: u32) -> usi
 
 /// Local index in `t` of the edge shared with neighbour `n`.
 #[inline]
-fn shared_edge<R: Records + ?Sized>(r: &R, t: u32, n: u32) -> usize {
+fn shared_edge<R: TriangleStore + ?Sized>(r: &R, t: u32, n: u32) -> usize {
     let nb = &r.tri(t).n;
     if nb[0] == n {
         0
@@ -207,7 +207,7 @@ fn shared_edge<R: Records + ?Sized>(r: &R, t: u32, n: u32) -> usize {
 /// children. `pts`: the coordinates of `u`'s corners `(c, a, b)` named
 /// from `e = ab`, and of `m`; `pd`: the pair's far corner.
 #[inline]
-pub(crate) fn split_terminal<R: Records + ?Sized>(
+pub(crate) fn split_terminal<R: TriangleStore + ?Sized>(
     r: &mut R,
     u: u32,
     e: usize,
@@ -240,7 +240,7 @@ pub(crate) fn split_terminal<R: Records + ?Sized>(
 /// edge 0 of both children is the half of `ab`, which the caller links.
 /// Returns the new index and 1 if `t` was split for the first time.
 #[inline]
-fn split_at<R: Records + ?Sized>(r: &mut R, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
+fn split_at<R: TriangleStore + ?Sized>(r: &mut R, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
     // One copy per edge, so that the corner indices are constants.
     match e {
         0 => split_edge::<R, 0>(r, t, m, pts),
@@ -251,7 +251,7 @@ fn split_at<R: Records + ?Sized>(r: &mut R, t: u32, e: usize, m: u32, pts: [[f64
 
 /// [`split_at`] for edge `E`.
 #[inline]
-fn split_edge<R: Records + ?Sized, const E: usize>(
+fn split_edge<R: TriangleStore + ?Sized, const E: usize>(
     r: &mut R,
     t: u32,
     m: u32,
@@ -318,15 +318,15 @@ impl Mesh {
     /// The maps of the last coarsen call become the identity on the mesh as
     /// it is (a refinement ends with it).
     pub(crate) fn reset_coarsen_maps(&mut self) {
-        self.coarsened = CoarsenMaps::identity(self);
+        self.coarsening.maps = CoarsenMaps::identity(self);
     }
 
     /// Every triangle and vertex is its own parent.
     pub(crate) fn reset_parents(&mut self) {
-        self.triangle_base = self.tris.len() as u32;
-        self.vertex_base = self.vertices.len() as u32;
-        self.new_triangle_parents.clear();
-        self.new_vertex_parents.clear();
+        self.parents.triangle_base = self.tris.len() as u32;
+        self.parents.vertex_base = self.vertices.len() as u32;
+        self.parents.triangles.clear();
+        self.parents.vertices.clear();
     }
 
     /// Room for `tris` more triangles and `verts` more vertices (exactly,
@@ -334,12 +334,12 @@ impl Mesh {
     pub(crate) fn reserve_exact(&mut self, tris: usize, verts: usize) {
         if self.tris.capacity() - self.tris.len() < tris {
             self.tris.reserve_exact(tris);
-            self.new_triangle_parents.reserve_exact(tris);
+            self.parents.triangles.reserve_exact(tris);
         }
         if self.vertices.capacity() - self.vertices.len() < verts {
             self.vertices.reserve_exact(verts);
-            self.new_vertex_parents.reserve_exact(verts);
-            self.history.births.reserve_exact(verts);
+            self.parents.vertices.reserve_exact(verts);
+            self.coarsening.history.births.reserve_exact(verts);
         }
     }
 
@@ -375,13 +375,13 @@ impl Mesh {
         if self.tris.len() + tris > self.tris.capacity() {
             let extra = more(self.tris.len(), tris, room_t);
             self.tris.reserve_exact(extra);
-            self.new_triangle_parents.reserve_exact(extra);
+            self.parents.triangles.reserve_exact(extra);
         }
         if self.vertices.len() + verts > self.vertices.capacity() {
             let extra = more(self.vertices.len(), verts, room_v);
             self.vertices.reserve_exact(extra);
-            self.new_vertex_parents.reserve_exact(extra);
-            self.history.births.reserve_exact(extra);
+            self.parents.vertices.reserve_exact(extra);
+            self.coarsening.history.births.reserve_exact(extra);
         }
     }
 
@@ -391,8 +391,8 @@ impl Mesh {
     pub(crate) fn push_vertex(&mut self, p: [f64; 2], parents: [u32; 2], tri: u32) -> u32 {
         let m = self.vertices.len() as u32;
         self.vertices.push(p);
-        self.history.push(tri);
-        self.new_vertex_parents.push([parents[0].min(parents[1]), parents[0].max(parents[1])]);
+        self.coarsening.history.push(tri);
+        self.parents.vertices.push([parents[0].min(parents[1]), parents[0].max(parents[1])]);
         m
     }
 
@@ -416,7 +416,7 @@ impl Mesh {
         let old = self.tris[t as usize];
         let [a, b, c] = old.v;
         let (t2, t3) = (self.tris.len() as u32, self.tris.len() as u32 + 1);
-        self.history.stale = true;
+        self.coarsening.history.stale = true;
         let bit = |k: usize| ((old.constrained >> k) & 1) << 2;
         let child = |v: [u32; 3], n: [u32; 3], k: usize, flags: u8| Tri {
             v,
@@ -430,7 +430,7 @@ impl Mesh {
         self.tris.push(child([b, c, m], [t3, t, old.n[0]], 0, 0));
         self.tris.push(child([c, a, m], [t, t2, old.n[1]], 1, 0));
         let parent = self.triangle_parent(t);
-        self.new_triangle_parents.extend([parent, parent]);
+        self.parents.triangles.extend([parent, parent]);
         self.relink(old.n[0], t, t2);
         self.relink(old.n[1], t, t3);
         (t2, t3)
@@ -444,7 +444,7 @@ impl Mesh {
         let u = self.tris[t as usize].n[i];
         let j = self.shared_edge(u, t);
         let (tt, uu) = (self.tris[t as usize], self.tris[u as usize]);
-        self.history.stale = true;
+        self.coarsening.history.stale = true;
         let (i1, i2, j1, j2) = ((i + 1) % 3, (i + 2) % 3, (j + 1) % 3, (j + 2) % 3);
         let (a, b, c, d) = (tt.v[i], tt.v[i1], tt.v[i2], uu.v[j]);
         debug_assert_eq!((uu.v[j1], uu.v[j2]), (c, b));
@@ -574,7 +574,7 @@ impl Mesh {
                 tri
             })
             .collect();
-        self.triangle_base = self.tris.len() as u32;
+        self.parents.triangle_base = self.tris.len() as u32;
     }
 
     /// Renumbers the triangles: new triangle `k` is old triangle `order[k]`
@@ -582,7 +582,7 @@ impl Mesh {
     /// (edges, markers and constrained bits follow their corners). For a
     /// mesh without parent records (fresh from a constructor).
     pub(crate) fn permute_triangles(&mut self, order: &[u32], rotation: &[u8]) {
-        debug_assert!(self.new_triangle_parents.is_empty());
+        debug_assert!(self.parents.triangles.is_empty());
         let mut new_index = vec![NONE; order.len()];
         for (k, &t) in order.iter().enumerate() {
             new_index[t as usize] = k as u32;

@@ -32,18 +32,18 @@ impl Mesh {
         }
         let flagged = self.tris.iter().filter(|r| r.flags & FLAG_COARSEN != 0).count();
         let listed =
-            self.coarsen_marks.iter().all(|&t| (t as usize) < n && self.tris[t as usize].flags & FLAG_COARSEN != 0);
-        if flagged != self.coarsen_marks.len() || !listed {
+            self.coarsening.marks.iter().all(|&t| (t as usize) < n && self.tris[t as usize].flags & FLAG_COARSEN != 0);
+        if flagged != self.coarsening.marks.len() || !listed {
             return fail(format!(
                 "coarsening mark list ({} entries) and flags ({flagged}) disagree",
-                self.coarsen_marks.len()
+                self.coarsening.marks.len()
             ));
         }
         self.verify_history()?;
-        if self.new_triangle_parents.len() + self.triangle_base as usize != n {
+        if self.parents.triangles.len() + self.parents.triangle_base as usize != n {
             return fail("triangle parent records do not match the triangle count".into());
         }
-        if self.new_vertex_parents.len() + self.vertex_base as usize != self.vertices.len() {
+        if self.parents.vertices.len() + self.parents.vertex_base as usize != self.vertices.len() {
             return fail("vertex parent records do not match the vertex count".into());
         }
         for (t, tri) in self.triangles().enumerate() {
@@ -75,8 +75,8 @@ impl Mesh {
                 }
             }
         }
-        for (v, p) in self.new_vertex_parents.iter().enumerate() {
-            let v = v + self.vertex_base as usize;
+        for (v, p) in self.parents.vertices.iter().enumerate() {
+            let v = v + self.parents.vertex_base as usize;
             if p[0] as usize >= v || p[1] as usize >= v {
                 return fail(format!("vertex {v}: parents {p:?} are not older vertices"));
             }
@@ -87,7 +87,7 @@ impl Mesh {
     /// One record per refined vertex, each naming a triangle with that
     /// vertex as a corner; birth stamps distinct and within the clock.
     fn verify_history(&self) -> Result<(), VerifyError> {
-        let h = &self.history;
+        let h = &self.coarsening.history;
         if h.base as usize + h.births.len() != self.vertices.len() {
             return Err(VerifyError(format!(
                 "history: {} coarse vertices and {} records, but {} vertices",

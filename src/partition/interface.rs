@@ -4,7 +4,7 @@
 //! neighbours' splits as new work).
 
 use super::{midpoint_id, PartitionError};
-use crate::bisection::Run;
+use crate::bisection::RefineScratch;
 use crate::budget::{Budget, BudgetTracker};
 use crate::geometry::EDGE_CORNERS;
 use crate::mesh::{Mesh, NONE};
@@ -202,7 +202,7 @@ impl Interface {
         let work = std::mem::take(&mut step.work);
         let mut budget = Budget::default();
         let mut watch = BudgetTracker::new(&mut budget);
-        let mut run = Run::default();
+        let mut run = RefineScratch::default();
         mesh.reserve_for(marks.len() + work.len(), &watch);
         for &t in &marks {
             if mesh.is_marked(t) {

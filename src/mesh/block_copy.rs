@@ -16,7 +16,7 @@
 //! refined which block, so the arrays are the same for every thread count.
 
 use super::history::Birth;
-use super::{Mesh, Records, Tri, NONE};
+use super::{Mesh, Tri, TriangleStore, NONE};
 
 /// The bit that marks a vertex index as a block's own new vertex.
 pub(crate) const LOCAL: u32 = 1 << 31;
@@ -149,7 +149,14 @@ impl Block<'_> {
             vertex_tris: Vec::with_capacity(reserve / 2),
             ..BlockOutput::default()
         };
-        Block { id, vertices: &mesh.vertices, history_base: mesh.history.base, tris, globals: mine.to_vec(), out }
+        Block {
+            id,
+            vertices: &mesh.vertices,
+            history_base: mesh.coarsening.history.base,
+            tris,
+            globals: mine.to_vec(),
+            out,
+        }
     }
 
     /// Whether `t`, an index in the block's numbering, is the block's own.
@@ -182,7 +189,7 @@ impl Mesh {
         let new = |o: &BlockOutput| (o.tris.len() - o.globals.len(), o.points.len());
         let (tris, verts) = outs.iter().map(new).fold((0, 0), |a, c| (a.0 + c.0, a.1 + c.1));
         self.reserve_exact(tris, verts);
-        let clock = self.history.clock_for(verts);
+        let clock = self.coarsening.history.clock_for(verts);
         let mut at = (t0, v0);
         for o in outs {
             let numbering = Numbering { globals: &o.globals, first_new: at.0, first_vertex: at.1 };
@@ -195,18 +202,18 @@ impl Mesh {
                 (0..o.globals.len()).for_each(write_back);
             }
             self.tris.extend(o.tris[o.globals.len()..].iter().map(|&r| numbering.record(r)));
-            self.new_triangle_parents.extend(o.parents);
+            self.parents.triangles.extend(o.parents);
             self.vertices.extend(o.points);
-            self.new_vertex_parents.extend(o.vertex_parents.into_iter().map(|p| p.map(|v| numbering.vertex(v))));
+            self.parents.vertices.extend(o.vertex_parents.into_iter().map(|p| p.map(|v| numbering.vertex(v))));
             let first = clock + (at.1 - v0);
-            self.history.births.extend(
+            self.coarsening.history.births.extend(
                 o.vertex_tris
                     .iter()
                     .enumerate()
                     .map(|(i, &t)| Birth { stamp: first + i as u32 + 1, tri: numbering.triangle(t) }),
             );
             for (v, t) in o.moved {
-                self.history.set_tri(v, numbering.triangle(t));
+                self.coarsening.history.set_tri(v, numbering.triangle(t));
             }
             at = (at.0 + made_t as u32, at.1 + made_v as u32);
         }
@@ -249,7 +256,7 @@ impl Numbering<'_> {
     }
 }
 
-impl Records for Block<'_> {
+impl TriangleStore for Block<'_> {
     #[inline]
     fn tri(&self, t: u32) -> &Tri {
         debug_assert!(Block::owns(t), "block {} reads triangle {}", self.id, t ^ FOREIGN);

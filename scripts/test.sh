@@ -48,7 +48,7 @@ fi
 # script installs cargo-fuzz if needed and fails on any crash, hang or OOM).
 bash scripts/fuzz.sh
 # The report command must keep working (quick mode: seconds).
-CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo run --release --quiet --features fixtures --bin lepp-report -- paper bisection --quick \
+CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo run --release --quiet --bin lepp-report -- paper bisection --quick \
   > target/paper-quick.md
 grep -q "Table 4.4" target/paper-quick.md
 echo "scripts/test.sh: all checks passed"

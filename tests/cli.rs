@@ -1,35 +1,16 @@
 //! The `lepp` command end to end: runs the built binary on files it writes to
-//! a temporary directory and checks outputs and exit codes. Also the other
-//! two programs, `lepp-demo` and `lepp-report`.
+//! a temporary directory and checks outputs and exit codes. The other
+//! programs (`lepp-demo`, `lepp-report`) have their tests in tools/tests/.
 
 mod common;
+mod programs;
 
+use programs::{ends_quietly, text, tmp, with_closed_output};
 use std::io::Write;
-use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 
 fn lepp(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_lepp")).args(args).output().expect("run lepp")
-}
-
-fn lepp_demo(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lepp-demo")).args(args).output().expect("run lepp-demo")
-}
-
-fn lepp_report(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_lepp-report")).args(args).output().expect("run lepp-report")
-}
-
-fn text(o: &Output) -> (String, String) {
-    (String::from_utf8_lossy(&o.stdout).into_owned(), String::from_utf8_lossy(&o.stderr).into_owned())
-}
-
-/// A fresh directory under the target directory (removed first if left over).
-fn tmp(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cli-{name}"));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// The unit square with a square hole, markers 1 (outside) and 2 (hole),
@@ -248,53 +229,6 @@ fn bad_flags_exit_2() {
         }
     }
     assert!(text(&lepp(&["demo"])).1.contains("lepp-demo"), "the moved command names its program");
-}
-
-/// The other two programs: their own usage, the same exit codes.
-#[test]
-fn demo_and_report_usage() {
-    let o = lepp_demo(&["--bogus"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(text(&o).1.contains("usage:\n  lepp-demo [--out DIR]"), "{:?}", text(&o));
-    let o = lepp_demo(&["--help"]);
-    assert!(o.status.success() && text(&o).0.contains("--unknowns N") && !text(&o).0.contains("lepp mesh"));
-    for args in [vec![], vec!["paper"], vec!["bench", "bisection", "--bogus"], vec!["mesh"]] {
-        let o = lepp_report(&args);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
-        assert!(text(&o).1.contains("usage:\n  lepp-report paper bisection"), "{args:?}");
-    }
-    let o = lepp_report(&["--help"]);
-    assert!(o.status.success() && text(&o).0.contains("lepp-report bench delaunay --input DIR"));
-}
-
-#[test]
-fn demo_writes_pictures_and_converges() {
-    let d = tmp("demo");
-    let o = lepp_demo(&["--out", d.to_str().unwrap()]);
-    let (out, err) = text(&o);
-    assert!(o.status.success(), "{out}\n{err}");
-    let rate: f64 = out
-        .lines()
-        .find_map(|l| l.strip_prefix("fitted rate: "))
-        .and_then(|l| l.split_whitespace().next())
-        .unwrap_or_else(|| panic!("no rate line in\n{out}"))
-        .parse()
-        .unwrap();
-    assert!(rate <= -0.4, "{rate}");
-    let uniform: f64 = out
-        .lines()
-        .find_map(|l| l.strip_prefix("uniform refinement rate: "))
-        .and_then(|l| l.split_whitespace().next())
-        .unwrap_or_else(|| panic!("no uniform rate line in\n{out}"))
-        .parse()
-        .unwrap();
-    assert!((-0.42..=-0.2).contains(&uniform), "uniform rate {uniform}: the singularity should show");
-    assert!(out.contains("energy err") && out.contains("estimator"), "{out}");
-    for f in ["initial-mesh.svg", "middle-mesh.svg", "final-mesh.svg", "convergence.svg", "angles.svg"] {
-        let svg = std::fs::read_to_string(d.join(f)).unwrap();
-        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
-        assert!(out.contains(&d.join(f).display().to_string()), "{f} not named in\n{out}");
-    }
 }
 
 #[test]
@@ -696,74 +630,8 @@ fn coarsen_undoes_refinement() {
     }
 }
 
-/// `lepp-report bench bisection --threads 1,2`: a row per workload and
-/// thread count in the JSON, each with its count, the same output hash at
-/// both counts, and the memory probe run at both (or, without /proc, at
-/// neither). Bad thread counts are command-line errors. No timing is checked.
-#[test]
-fn report_bench_bisection_at_two_thread_counts() {
-    for bad in ["0", "1,1", "257", "two", "1,"] {
-        let o = lepp_report(&["bench", "bisection", "--threads", bad]);
-        assert_eq!(o.status.code(), Some(2), "--threads {bad}: {:?}", text(&o));
-    }
-    let o = lepp_report(&["bench", "bisection", "--probe-memory", "a", "--threads", "1,2"]);
-    assert_eq!(o.status.code(), Some(2), "{:?}", text(&o));
-
-    let d = tmp("bench-threads");
-    let json = d.join("lepp.json");
-    let o = lepp_report(&[
-        "bench",
-        "bisection",
-        "--threads",
-        "1,2",
-        "--reps",
-        "1",
-        "--skip-d",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    let (out, err) = text(&o);
-    assert!(o.status.success(), "{out}\n{err}");
-    assert!(out.contains("refine call only, 1, 2 threads, taking turns"), "{out}");
-    assert!(out.contains("2000 calls at 1 thread:") && out.contains("2000 calls at 2 threads:"), "{out}");
-    assert!(!out.contains("WARNING"), "{out}");
-    let rows: Vec<String> = std::fs::read_to_string(&json).unwrap().lines().map(String::from).collect();
-    let field = |row: &str, key: &str| -> Option<String> {
-        let at = row.find(&format!("\"{key}\": "))? + key.len() + 4;
-        Some(row[at..].split([',', '}']).next()?.trim_matches('"').to_string())
-    };
-    assert_eq!(rows.len(), 6, "{rows:?}");
-    for (k, w) in ["a_global", "b_random10", "c_point"].into_iter().enumerate() {
-        let (one, two) = (&rows[2 * k], &rows[2 * k + 1]);
-        for (row, n) in [(one, "1"), (two, "2")] {
-            assert_eq!(field(row, "workload").as_deref(), Some(w), "{row}");
-            assert_eq!(field(row, "threads").as_deref(), Some(n), "{row}");
-            assert_eq!(field(row, "output_stable").as_deref(), Some("true"), "{row}");
-        }
-        for key in ["tri_out", "verts_out", "output_hash"] {
-            assert_eq!(field(one, key), field(two, key), "{w} {key}");
-        }
-        let probed = |row: &str| field(row, "peak_bytes_per_tri").is_some();
-        assert_eq!(probed(one), probed(two), "{w}: the memory probe at one thread count only");
-        assert!(!probed(one) || k < 2, "{w}: probed");
-    }
-}
-
-/// Runs `exe` with stdout a pipe whose reader is gone before the program
-/// writes (as `exe ... | head -c0` leaves it); `close_stderr` does the same to
-/// stderr. Returns the exit code and what reached stderr.
-fn with_closed_output(exe: &str, args: &[&str], close_stderr: bool) -> (Option<i32>, String) {
-    let mut child = Command::new(exe).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
-    drop(child.stdout.take());
-    if close_stderr {
-        drop(child.stderr.take());
-    }
-    let o = child.wait_with_output().expect("wait");
-    (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
-}
-
-/// `lepp ... | head -0`: a closed stdout ends every command of the three
-/// programs quietly (exit 0, nothing on stderr, no panic); the commands
+/// `lepp ... | head -0`: a closed stdout ends every command of `lepp`
+/// quietly (exit 0, nothing on stderr, no panic); the commands
 /// whose product is a file still write it. A closed stderr does not make
 /// a warning or an error message panic either.
 #[test]
@@ -772,10 +640,8 @@ fn a_closed_stdout_ends_quietly() {
     std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
     let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "25", "-a", "0.01", "-o", &p(&d, "in.node")]);
     assert!(o.status.success(), "{:?}", text(&o));
-    let (lepp_exe, demo, report) =
-        (env!("CARGO_BIN_EXE_lepp"), env!("CARGO_BIN_EXE_lepp-demo"), env!("CARGO_BIN_EXE_lepp-report"));
+    let lepp_exe = env!("CARGO_BIN_EXE_lepp");
     let (sq, input) = (p(&d, "sq.poly"), p(&d, "in.node"));
-    let demo_dir = p(&d, "demo");
     let runs: Vec<(&str, Vec<&str>, Option<&str>)> = vec![
         (lepp_exe, vec!["--version"], None),
         (lepp_exe, vec!["--help"], None),
@@ -785,22 +651,9 @@ fn a_closed_stdout_ends_quietly() {
         (lepp_exe, vec!["mesh", &sq, "-q", "25", "-o", "OUT/m.vtu"], Some("m.vtu")),
         (lepp_exe, vec!["refine", &input, "--area", "0.002", "--rounds", "2", "-o", "OUT/r.vtu"], Some("r.vtu")),
         (lepp_exe, vec!["coarsen", &input, "--near", "0.2,0.2,0.1", "--all", "-o", "OUT/c.vtk"], Some("c.vtk")),
-        (demo, vec!["--version"], None),
-        (demo, vec!["--help"], None),
-        (demo, vec!["--out", &demo_dir], Some("demo/angles.svg")),
-        (report, vec!["--version"], None),
-        (report, vec!["--help"], None),
-        (report, vec!["paper", "bisection", "--quick"], None),
     ];
     for (exe, args, product) in &runs {
-        let args: Vec<String> = args.iter().map(|a| a.replace("OUT", d.to_str().unwrap())).collect();
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let (code, err) = with_closed_output(exe, &args, false);
-        assert!(!err.contains("panicked") && code != Some(101), "{exe} {args:?}: exit {code:?}, stderr {err:?}");
-        assert_eq!((code, err.as_str()), (Some(0), ""), "{exe} {args:?}");
-        if let Some(f) = product {
-            assert!(d.join(f).exists(), "{exe} {args:?} did not write {f}");
-        }
+        ends_quietly(exe, args, &d, *product);
     }
     // Warnings and errors on a closed stderr: the same exit codes, no panic.
     let outside = SQUARE_POLY.replace("1\n1 0.5 0.5\n", "2\n1 0.5 0.5\n2 7 7\n");

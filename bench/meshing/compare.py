@@ -17,7 +17,7 @@ import subprocess
 import sys
 import time
 
-# Same list as WORKLOADS in src/bin/lepp-report/bench_delaunay.rs (checked against lepp's JSON).
+# Same list as WORKLOADS in tools/src/bin/lepp-report/bench_delaunay.rs (checked against lepp's JSON).
 WORKLOADS = [
     ("uniform~1M", "unit_square", 30.0, 1.5e-6),
     ("rand100k", "rand100k", 30.0, 0.0),

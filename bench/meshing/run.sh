@@ -16,7 +16,7 @@
 #   LEPP_SHARED=DIR        shared dir (default ../shared)
 #   LEPP_REQUIRE_SHARED=1  a missing harness is an error (exit 1) instead of SKIPPED (exit 0)
 #   RUNS=3                 processes per configuration (medians)
-#   ONLY=NAME              one workload (see WORKLOADS in src/bin/lepp-report/bench_delaunay.rs)
+#   ONLY=NAME              one workload (see WORKLOADS in tools/src/bin/lepp-report/bench_delaunay.rs)
 #   SKIP_INSTALL=1         reuse the venv and peer builds already in target/peer-bench/meshing
 #   REUSE_PEERS=1          run only lepp; the peers' rows come from the last full run
 #                          (target/peer-bench/meshing/peers.json, saved by every full run)

@@ -10,7 +10,8 @@
 //! ```
 //!
 //! The adaptive finite-element demo is the program `lepp-demo`; the reports
-//! that reproduce the thesis's figures and the benchmarks are `lepp-report`.
+//! that reproduce the thesis's figures and the benchmarks are `lepp-report`
+//! (both in the workspace's tools/ package).
 
 #[path = "../common/cli.rs"]
 mod cli;
@@ -97,7 +98,7 @@ const QUALITY: &str = "  lepp quality FILE
 
 const OTHER: &str = "\
 The adaptive finite-element demo is lepp-demo (cargo run --release --bin lepp-demo);
-the thesis reports and the benchmarks are lepp-report (--features fixtures).
+the thesis reports and the benchmarks are lepp-report (cargo run --release --bin lepp-report).
 lepp --version prints the version; lepp COMMAND --help that command's help.
 
 exit codes: 0 success, 2 bad command line, 1 other failure";

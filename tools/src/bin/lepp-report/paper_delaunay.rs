@@ -102,6 +102,11 @@ fn grading_test() -> Result<(), CliError> {
     Ok(())
 }
 
+/// The repository's root (this program's package is tools/).
+fn repository() -> &'static std::path::Path {
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
 /// The peer harness's Triangle and CGAL drivers, built by bench/meshing/run.sh
 /// (`LEPP_PEER_MESHING` or target/peer-bench/meshing).
 struct Peers {
@@ -112,7 +117,7 @@ impl Peers {
     fn find() -> Option<Peers> {
         let dir = std::env::var_os("LEPP_PEER_MESHING")
             .map(std::path::PathBuf::from)
-            .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/peer-bench/meshing"));
+            .unwrap_or_else(|| repository().join("target/peer-bench/meshing"));
         let built = ["triangle/tri_c_bench", "cgal/cgal_bench"].iter().all(|b| dir.join(b).is_file());
         built.then_some(Peers { dir })
     }
@@ -177,7 +182,7 @@ fn above_30() -> Result<(), CliError> {
     outln!("## θ = 30°-34° on key- and guitar-like inputs (Figs. 5.40, 5.41)\n")?;
     let mut inputs: Vec<(String, Pslg)> =
         vec![("key (generated)".into(), generate::pslg_key()), ("guitar (generated)".into(), generate::pslg_guitar())];
-    let shared = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/pslg/guitar.poly");
+    let shared = repository().join("../shared/data/pslg/guitar.poly");
     match std::fs::read_to_string(&shared) {
         Ok(text) => {
             let mut p = read_poly("guitar.poly", &text, None).map_err(|e| CliError::Failed(e.to_string()))?.pslg;

@@ -11,7 +11,7 @@
 
 mod bench;
 mod bench_delaunay;
-#[path = "../common/cli.rs"]
+#[path = "../../../../src/bin/common/cli.rs"]
 mod cli;
 mod paper;
 mod paper_delaunay;

@@ -10,7 +10,7 @@
 //! next initial guess.
 
 mod chart;
-#[path = "../common/cli.rs"]
+#[path = "../../../../src/bin/common/cli.rs"]
 mod cli;
 mod fem;
 

@@ -8,9 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 # Lints without and with the test exports of the C ABI (`lepp_debug_panic`,
-# only in builds with lepp-capi's `test-exports` feature).
-cargo clippy --release --all-targets -- -D warnings
-cargo clippy --release --all-targets --features lepp-capi/test-exports -- -D warnings
+# only in builds with lepp-capi's `test-exports` feature), of every member
+# but the Python extension (pip builds it): the default members and bench/.
+cargo clippy --release --workspace --exclude lepp-python --all-targets -- -D warnings
+cargo clippy --release --workspace --exclude lepp-python --all-targets --features lepp-capi/test-exports -- -D warnings
 # The Rust API documentation builds without a warning (fixtures included).
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 # With the test exports, so the panic-boundary tests of the C ABI run. In a
@@ -21,6 +22,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet --features fixtures
 TEST_TARGET_DIR="${CARGO_TARGET_DIR:-target}/test-exports"
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo build --release --features lepp-capi/test-exports
 CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release --features lepp-capi/test-exports
+# The benchmark code (bench/, not a default member): lepp-bench's usage and
+# `lepp-bench bisection` on meshes built in code (about 10 s).
+CARGO_TARGET_DIR="$TEST_TARGET_DIR" cargo test --release -p lepp-bench
 # The refinement tests again on 2 threads (src/generate.rs's meshes read
 # these variables): the golden hashes at the default block threshold (the
 # arrays of 1 thread), the rest in blocks from the first mark, so that small

@@ -228,7 +228,9 @@ fn bad_flags_exit_2() {
             assert!(out.starts_with(&format!("usage:\n  lepp {cmd} ")), "{out}");
         }
     }
-    assert!(text(&lepp(&["demo"])).1.contains("lepp-demo"), "the moved command names its program");
+    for (moved, program) in [("demo", "lepp-demo"), ("paper", "lepp-report"), ("bench", "lepp-bench")] {
+        assert!(text(&lepp(&[moved])).1.contains(program), "the moved command {moved} names its program");
+    }
 }
 
 #[test]

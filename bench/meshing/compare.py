@@ -3,7 +3,7 @@
 with the harness's check_mesh.py, prints the comparison with ratios and PASS/FAIL.
 
 Called by bench/meshing/run.sh (which installs and builds everything) as
-  compare.py --harness target/peer-bench/meshing --lepp target/release/lepp-report [--runs 3] [--only NAME]
+  compare.py --harness target/peer-bench/meshing --lepp target/release/lepp-bench [--runs 3] [--only NAME]
              [--reuse-peers compare.json]   (peers' records from an earlier run: only lepp runs)
 Exit status 3 when a target FAILs, 0 when all PASS.
 """
@@ -17,7 +17,7 @@ import subprocess
 import sys
 import time
 
-# Same list as WORKLOADS in tools/src/bin/lepp-report/bench_delaunay.rs (checked against lepp's JSON).
+# Same list as WORKLOADS in bench/src/bin/lepp-bench/delaunay.rs (checked against lepp's JSON).
 WORKLOADS = [
     ("uniform~1M", "unit_square", 30.0, 1.5e-6),
     ("rand100k", "rand100k", 30.0, 0.0),
@@ -142,7 +142,7 @@ def main():
         lepp = {}
         for s in STRATEGIES:
             out = os.path.join(H, "out", f"{name}_lepp-{s}.msh")
-            argv = [a.lepp, "bench", "delaunay", "--input", os.path.join(H, "inputs"), "--only", name,
+            argv = [a.lepp, "delaunay", "--input", os.path.join(H, "inputs"), "--only", name,
                     "--strategy", s, "--out", out]
             rec = measure(argv, out, base, a.runs, a.timeout, check)
             if rec["status"] == "ok":

@@ -7,7 +7,7 @@
 # repo root) to target/peer-bench/meshing/, installs and builds what it needs the way
 # its own run.sh does (apt libcgal-dev if missing, a venv with requirements.txt,
 # triangle/build.sh for the C builds of Triangle 1.6, g++ for cgal_bench.cpp, cargo for
-# spade-bench), generates its inputs, builds `lepp`, then compare.py runs the peers and
+# spade-bench), generates its inputs, builds `lepp-bench`, then compare.py runs the peers and
 # lepp's three strategies on the same inputs in the same run, checks every output with
 # the harness's check_mesh.py and prints the table with ratios and PASS/FAIL
 # (target/peer-bench/meshing/compare.md, compare.json).
@@ -16,7 +16,7 @@
 #   LEPP_SHARED=DIR        shared dir (default ../shared)
 #   LEPP_REQUIRE_SHARED=1  a missing harness is an error (exit 1) instead of SKIPPED (exit 0)
 #   RUNS=3                 processes per configuration (medians)
-#   ONLY=NAME              one workload (see WORKLOADS in tools/src/bin/lepp-report/bench_delaunay.rs)
+#   ONLY=NAME              one workload (see WORKLOADS in bench/src/bin/lepp-bench/delaunay.rs)
 #   SKIP_INSTALL=1         reuse the venv and peer builds already in target/peer-bench/meshing
 #   REUSE_PEERS=1          run only lepp; the peers' rows come from the last full run
 #                          (target/peer-bench/meshing/peers.json, saved by every full run)
@@ -64,8 +64,8 @@ echo "== inputs"
 
 echo "== build lepp"
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$ROOT/target}"
-(cd "$ROOT" && cargo build --release -q --features fixtures --bin lepp-report)
-LEPP="$CARGO_TARGET_DIR/release/lepp-report"
+(cd "$ROOT" && cargo build --release -q -p lepp-bench --bin lepp-bench)
+LEPP="$CARGO_TARGET_DIR/release/lepp-bench"
 
 echo "== run and compare"
 STATUS=0

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Compare `lepp-report bench bisection` (JSON lines) with the peer harness' out/<peer>.json.
+"""Compare `lepp-bench bisection` (JSON lines) with the peer harness' out/<peer>.json.
 
     python compare.py --peers-dir target/peer-bench/refinement/out --peers mfem skfem \
         --lepp target/peer-bench/lepp.json [MORE.json ...] [--time-dir DIR] [--lepp-time FILE] \

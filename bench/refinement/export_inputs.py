@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Export the peer harness' input meshes and the workload-(b) marks to the binary
-format read by `lepp-report bench bisection --input DIR`.
+format read by `lepp-bench bisection --input DIR`.
 
 Run with the peer harness' scikit-fem venv python (needs numpy only), after the
 harness' gen_meshes.py has written data/mesh_{250k,10k,2k}.npz:

@@ -7,7 +7,7 @@
 # ${LEPP_SHARED:-../shared}/peers/refinement (relative to the repo root), copies it
 # to target/peer-bench/refinement/, installs the peer venvs there, generates the
 # input meshes, exports them for lepp (target/peer-bench/inputs/), runs the peers and
-# `lepp-report bench bisection`, and prints the comparison (target/peer-bench/compare.md).
+# `lepp-bench bisection` (bench/src/bin/lepp-bench/), and prints the comparison (target/peer-bench/compare.md).
 #
 # Environment:
 #   LEPP_SHARED=DIR        shared dir (default ../shared); harness is DIR/peers/refinement
@@ -141,21 +141,21 @@ if [ "${SKIP_LEPP:-0}" = 1 ]; then
 else
   rm -f "$LEPP_JSON"
   # all thread counts in one process: their runs alternate, so noise hits them alike
-  LEPP_ARGS=(bench bisection --input "$INPUTS" --json "$LEPP_JSON" --threads "$(echo $LEPP_THREADS | tr ' ' ',')")
+  LEPP_ARGS=(bisection --input "$INPUTS" --json "$LEPP_JSON" --threads "$(echo $LEPP_THREADS | tr ' ' ',')")
   LEPP_ARGS+=(--reps "${LEPP_REPS:-11}")
   [ "$QUICK" = 1 ] && LEPP_ARGS+=(--skip-d)
-  log "cargo build --release --features fixtures --bin lepp-report"
-  if cargo build --release --features fixtures --bin lepp-report; then
-    log "cargo run --release --features fixtures --bin lepp-report -- ${LEPP_ARGS[*]}"
+  log "cargo build --release -p lepp-bench --bin lepp-bench"
+  if cargo build --release -p lepp-bench --bin lepp-bench; then
+    log "cargo run --release -p lepp-bench --bin lepp-bench -- ${LEPP_ARGS[*]}"
     t0=$(date +%s)
     # built above, so the time -v peak RSS is lepp's (cargo's own few tens of MB aside)
-    timev "$PB/time_lepp.txt" cargo run --release --quiet --features fixtures --bin lepp-report -- "${LEPP_ARGS[@]}" || LEPP_RC=$?
+    timev "$PB/time_lepp.txt" cargo run --release --quiet -p lepp-bench --bin lepp-bench -- "${LEPP_ARGS[@]}" || LEPP_RC=$?
     log "lepp: rc=$LEPP_RC $(( $(date +%s) - t0 )) s, peak RSS $(rss "$PB/time_lepp.txt")"
   else
     LEPP_RC=$?
   fi
   if [ "$LEPP_RC" != 0 ]; then
-    echo "ERROR: lepp-report bench bisection failed (rc=$LEPP_RC); comparing peers only" >&2
+    echo "ERROR: lepp-bench bisection failed (rc=$LEPP_RC); comparing peers only" >&2
     rm -f "$LEPP_JSON"
   fi
 fi

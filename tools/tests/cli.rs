@@ -1,5 +1,6 @@
 //! `lepp-demo` and `lepp-report` end to end: their usage and exit codes, the
-//! demo's pictures and convergence rates, a closed stdout.
+//! demo's pictures and convergence rates, a closed stdout. (`lepp-bench`:
+//! bench/tests/cli.rs.)
 
 #[path = "../../tests/programs/mod.rs"]
 mod programs;
@@ -28,8 +29,10 @@ fn demo_and_report_usage() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {:?}", text(&o));
         assert!(text(&o).1.contains("usage:\n  lepp-report paper bisection"), "{args:?}");
     }
+    let o = lepp_report(&["bench", "bisection"]);
+    assert!(text(&o).1.contains("\"bench\" is now the program lepp-bench"), "{:?}", text(&o));
     let o = lepp_report(&["--help"]);
-    assert!(o.status.success() && text(&o).0.contains("lepp-report bench delaunay --input DIR"));
+    assert!(o.status.success() && text(&o).0.contains("lepp-report paper delaunay"), "{:?}", text(&o));
 }
 
 #[test]
@@ -56,59 +59,6 @@ fn demo_writes_pictures_and_converges() {
         let svg = std::fs::read_to_string(d.join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
         assert!(out.contains(&d.join(f).display().to_string()), "{f} not named in\n{out}");
-    }
-}
-
-/// `lepp-report bench bisection --threads 1,2`: a row per workload and
-/// thread count in the JSON, each with its count, the same output hash at
-/// both counts, and the memory probe run at both (or, without /proc, at
-/// neither). Bad thread counts are command-line errors. No timing is checked.
-#[test]
-fn report_bench_bisection_at_two_thread_counts() {
-    for bad in ["0", "1,1", "257", "two", "1,"] {
-        let o = lepp_report(&["bench", "bisection", "--threads", bad]);
-        assert_eq!(o.status.code(), Some(2), "--threads {bad}: {:?}", text(&o));
-    }
-    let o = lepp_report(&["bench", "bisection", "--probe-memory", "a", "--threads", "1,2"]);
-    assert_eq!(o.status.code(), Some(2), "{:?}", text(&o));
-
-    let d = tmp("bench-threads");
-    let json = d.join("lepp.json");
-    let o = lepp_report(&[
-        "bench",
-        "bisection",
-        "--threads",
-        "1,2",
-        "--reps",
-        "1",
-        "--skip-d",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    let (out, err) = text(&o);
-    assert!(o.status.success(), "{out}\n{err}");
-    assert!(out.contains("refine call only, 1, 2 threads, taking turns"), "{out}");
-    assert!(out.contains("2000 calls at 1 thread:") && out.contains("2000 calls at 2 threads:"), "{out}");
-    assert!(!out.contains("WARNING"), "{out}");
-    let rows: Vec<String> = std::fs::read_to_string(&json).unwrap().lines().map(String::from).collect();
-    let field = |row: &str, key: &str| -> Option<String> {
-        let at = row.find(&format!("\"{key}\": "))? + key.len() + 4;
-        Some(row[at..].split([',', '}']).next()?.trim_matches('"').to_string())
-    };
-    assert_eq!(rows.len(), 6, "{rows:?}");
-    for (k, w) in ["a_global", "b_random10", "c_point"].into_iter().enumerate() {
-        let (one, two) = (&rows[2 * k], &rows[2 * k + 1]);
-        for (row, n) in [(one, "1"), (two, "2")] {
-            assert_eq!(field(row, "workload").as_deref(), Some(w), "{row}");
-            assert_eq!(field(row, "threads").as_deref(), Some(n), "{row}");
-            assert_eq!(field(row, "output_stable").as_deref(), Some("true"), "{row}");
-        }
-        for key in ["tri_out", "verts_out", "output_hash"] {
-            assert_eq!(field(one, key), field(two, key), "{w} {key}");
-        }
-        let probed = |row: &str| field(row, "peak_bytes_per_tri").is_some();
-        assert_eq!(probed(one), probed(two), "{w}: the memory probe at one thread count only");
-        assert!(!probed(one) || k < 2, "{w}: probed");
     }
 }
 

@@ -1,9 +1,10 @@
-//! What the programs `lepp`, `lepp-demo` and `lepp-report` share: the kinds
-//! of failure, the flag helpers, `--help` and `--version`, the exit protocol
-//! (0 success, 2 bad command line, 1 other failure) and the writes to stdout
-//! and stderr, which never panic. Each program includes this file:
-//! `#[path = "../common/cli.rs"] mod cli;` in src/bin/lepp/, `#[path =
-//! "../../../../src/bin/common/cli.rs"] mod cli;` in tools/src/bin/*/.
+//! What the programs `lepp`, `lepp-demo`, `lepp-report` and `lepp-bench`
+//! share: the kinds of failure, the flag helpers, `--help` and `--version`,
+//! the exit protocol (0 success, 2 bad command line, 1 other failure) and the
+//! writes to stdout and stderr, which never panic. Each program includes this
+//! file: `#[path = "../common/cli.rs"] mod cli;` in src/bin/lepp/, `#[path =
+//! "../../../../src/bin/common/cli.rs"] mod cli;` in tools/src/bin/*/ and
+//! bench/src/bin/lepp-bench/.
 //!
 //! Output goes through [`outln!`](crate::outln!) (stdout is what the
 //! command makes: a closed pipe, as `| head` leaves it, ends the command

@@ -9,9 +9,9 @@
 //! lepp --version | --help | COMMAND --help
 //! ```
 //!
-//! The adaptive finite-element demo is the program `lepp-demo`; the reports
-//! that reproduce the thesis's figures and the benchmarks are `lepp-report`
-//! (both in the workspace's tools/ package).
+//! The adaptive finite-element demo is the program `lepp-demo` and the
+//! reports that reproduce the thesis's figures are `lepp-report` (both in the
+//! workspace's tools/ package); the benchmark drivers are `lepp-bench` (bench/).
 
 #[path = "../common/cli.rs"]
 mod cli;
@@ -98,7 +98,8 @@ const QUALITY: &str = "  lepp quality FILE
 
 const OTHER: &str = "\
 The adaptive finite-element demo is lepp-demo (cargo run --release --bin lepp-demo);
-the thesis reports and the benchmarks are lepp-report (cargo run --release --bin lepp-report).
+the thesis reports are lepp-report (cargo run --release --bin lepp-report), the
+benchmark drivers lepp-bench (cargo run --release -p lepp-bench).
 lepp --version prints the version; lepp COMMAND --help that command's help.
 
 exit codes: 0 success, 2 bad command line, 1 other failure";
@@ -119,7 +120,11 @@ fn main() -> ExitCode {
         ["coarsen", rest @ ..] => commands::coarsen(rest),
         ["quality", rest @ ..] => commands::quality(rest),
         [moved @ ("demo" | "paper" | "bench"), ..] => {
-            let program = if *moved == "demo" { "lepp-demo" } else { "lepp-report" };
+            let program = match *moved {
+                "demo" => "lepp-demo",
+                "paper" => "lepp-report",
+                _ => "lepp-bench",
+            };
             Err(CliError::Usage(format!("{moved:?} is now the program {program}")))
         }
         [] => Err(CliError::Usage("no command given".into())),

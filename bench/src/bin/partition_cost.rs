@@ -3,8 +3,8 @@
 //! and the time of the parts refined one after the other (so the sum of
 //! what P ranks would do in parallel) and on 2 threads, for refine-all and
 //! 10 % random marks on a jittered grid cut into vertical strips. Each
-//! result is checked against the serial mesh. `cargo run --release --features fixtures
-//! --example partition_cost -- [grid n] [repeats]` (n = 354: 250k triangles).
+//! result is checked against the serial mesh. `cargo run --release -p lepp-bench
+//! --bin partition_cost -- [grid n] [repeats]` (n = 354: 250k triangles).
 use lepp::generate::{self, Rng};
 use lepp::partition::{self, Interface};
 use lepp::Mesh;

@@ -1,5 +1,5 @@
 //! Profiling aid: refine every triangle of a jittered-grid mesh many times
-//! (`perf record target/release/examples/profile_refine [reps] [grid n]`).
+//! (`perf record target/release/profile_refine [reps] [grid n]`).
 fn main() {
     let arg = |i: usize, d: usize| std::env::args().nth(i).and_then(|s| s.parse().ok()).unwrap_or(d);
     let (reps, n) = (arg(1, 20), arg(2, 355));

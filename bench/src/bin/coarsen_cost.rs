@@ -1,7 +1,7 @@
 //! Measures what coarsening costs: the history's bytes per triangle, and the
 //! time of coarsening one refined patch of a large mesh (which should not
-//! depend on the mesh size). `cargo run --release --features fixtures
-//! --example coarsen_cost -- [grid n]` (n = 708 gives about 1M triangles).
+//! depend on the mesh size). `cargo run --release -p lepp-bench
+//! --bin coarsen_cost -- [grid n]` (n = 708 gives about 1M triangles).
 use std::time::Instant;
 
 fn main() {

@@ -1,5 +1,5 @@
 //! Lepp-Bisection of a large call at 1 and 2 threads against the serial loop
-//! (`cargo run --release --features fixtures --example thread_cost [grid n] [reps]`):
+//! (`cargo run --release -p lepp-bench --bin thread_cost -- [grid n] [reps]`):
 //! best-of-reps wall time of the refine call, refine-all and 10 % random marks.
 use lepp::generate::{self, Rng};
 use std::time::Instant;

@@ -1,5 +1,5 @@
 //! Profiling aid: refine-all (or 10 % with `sparse`) of a 250k jittered grid
-//! ten times (`perf record target/release/examples/profile_threads serial|blocks THREADS [sparse]`).
+//! ten times (`perf record target/release/profile_threads serial|blocks THREADS [sparse]`).
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let serial = args.get(1).is_some_and(|a| a == "serial");

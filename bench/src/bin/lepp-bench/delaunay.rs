@@ -1,4 +1,4 @@
-//! `lepp-report bench delaunay`: Lepp-Delaunay on the workloads of the peer meshing
+//! `lepp-bench delaunay`: Lepp-Delaunay on the workloads of the peer meshing
 //! benchmark (`../shared/peers/meshing`, driven by `bench/meshing/run.sh`).
 //!
 //! Inputs are the harness's Triangle `.poly` files (`inputs/NAME.poly`).

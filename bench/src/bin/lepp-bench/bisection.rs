@@ -1,4 +1,4 @@
-//! `lepp-report bench bisection`: the refine call on the peer benchmark's workloads
+//! `lepp-bench bisection`: the refine call on the peer benchmark's workloads
 //! (a) all of 250k, (b) 10 % random of 250k, (c) 20 rounds around a point on
 //! 2k, (d) 10 rounds of 10 % random from 10k. Only mark + refine is timed.
 //!
@@ -373,12 +373,12 @@ fn workload_rounds(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
     })
 }
 
-/// Runs `lepp-report bench bisection --probe-memory W --threads T` in a child
+/// Runs `lepp-bench bisection --probe-memory W --threads T` in a child
 /// process, so the peak is that of one refine call alone.
 fn measure_peak(workload: &str, input: Option<&str>, threads: usize) -> Option<Peak> {
     let exe = std::env::current_exe().ok()?;
     let mut cmd = std::process::Command::new(exe);
-    cmd.args(["bench", "bisection", "--probe-memory", workload, "--threads", &threads.to_string()]);
+    cmd.args(["bisection", "--probe-memory", workload, "--threads", &threads.to_string()]);
     if let Some(d) = input {
         cmd.args(["--input", d]);
     }

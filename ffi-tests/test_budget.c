@@ -148,7 +148,7 @@ static void bad_budgets_change_nothing(void) {
     b = no_limits();
     b.max_seconds = -1;
     assert(lepp_mesh_refine_with_budget(m, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
-    assert_message_has(m, "budget->max_seconds = -1");
+    assert_message_has(m, "max_seconds = -1");
     b.max_seconds = NAN;
     assert(lepp_mesh_refine_with_budget(m, &b, NULL) == LEPP_ERR_INVALID_ARGUMENT);
     assert_message_has(m, "max_seconds = NaN");

@@ -7,6 +7,7 @@
 //! arrays never grow past what the size limit needs, so memory is bounded by
 //! the budget too.
 
+use crate::error::{check_parameter, MeshError};
 use crate::limits::MAX_ENTITIES;
 use std::time::{Duration, Instant};
 
@@ -83,6 +84,18 @@ pub enum Stop {
     IndexLimit,
     /// An edge was too short to split in floating point.
     Precision,
+}
+
+impl Budget<'_> {
+    /// The time limit of a budget given in `seconds`, as the bindings take
+    /// it: at least 0, and infinity for none. NaN and negative numbers are
+    /// [`MeshError::BadParameter`] (the one check of the C ABI's
+    /// `max_seconds` and Python's).
+    pub fn time_limit_of(seconds: f64) -> Result<Option<Duration>, MeshError> {
+        let bad = seconds.is_nan() || seconds < 0.0;
+        check_parameter(bad, "max_seconds", seconds, "a number of seconds >= 0 (infinity: no limit)")?;
+        Ok(Duration::try_from_secs_f64(seconds).ok())
+    }
 }
 
 /// A budget being spent: the limits as counts, the clock, the countdown to

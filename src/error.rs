@@ -45,6 +45,8 @@ pub enum MeshError {
     TooLarge { what: &'static str, count: usize },
     /// A parameter is out of its domain.
     BadParameter { name: &'static str, value: f64, expected: &'static str },
+    /// A thread count outside 1 to [`crate::limits::MAX_THREADS`].
+    ThreadCount { value: i64 },
     /// A bound that correct code cannot reach was reached (a bug in lepp):
     /// `what` says which. The mesh is valid but may have changed.
     Internal { what: String },
@@ -69,6 +71,9 @@ impl fmt::Display for MeshError {
                  largest coordinate magnitude {largest:e}: round it to 0",
                 axis_name(*axis)
             ),
+            ThreadCount { value } => {
+                write!(f, "the thread count must be 1 to {}, not {value}", crate::limits::MAX_THREADS)
+            }
             Internal { what } => write!(f, "internal error (a bug in lepp, please report it): {what}"),
             ExtentTooSmall { extent } => write!(
                 f,
@@ -236,6 +241,21 @@ impl From<MeshError> for PslgError {
 
 /// A number as people write it: plain in the usual range, with an exponent
 /// far from 1 (`{}` alone prints 1e-300 with 300 digits).
+/// Refuses parameter `name` when `bad`: the core checks every parameter
+/// itself (the one door), so the C ABI and the Python package accept and
+/// refuse the same values with the same message.
+pub(crate) fn check_parameter(
+    bad: bool,
+    name: &'static str,
+    value: f64,
+    expected: &'static str,
+) -> Result<(), MeshError> {
+    if bad {
+        return Err(MeshError::BadParameter { name, value, expected });
+    }
+    Ok(())
+}
+
 fn short(v: f64) -> String {
     if v == 0.0 || !v.is_finite() || (1e-5..1e16).contains(&v.abs()) {
         format!("{v}")

@@ -62,7 +62,7 @@ impl Rng {
 fn as_tests_ask(mut m: Mesh) -> Mesh {
     let var = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<usize>().ok());
     if let Some(n) = var("LEPP_TEST_THREADS") {
-        m.set_num_threads(n);
+        m.set_num_threads(n as i64).unwrap();
     }
     if let Some(n) = var("LEPP_TEST_BLOCK_MIN_MARKS") {
         m.set_block_min_marks(n);

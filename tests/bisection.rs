@@ -150,7 +150,7 @@ fn order_independence_on_meshes_full_of_ties() {
             m.refine();
             m.verify().unwrap();
             // A second round marked by geometry, so the set is the same whatever the numbering.
-            m.mark_near([0.4, 0.3], 0.2);
+            m.mark_near([0.4, 0.3], 0.2).unwrap();
             m.refine();
             let form = m.canonical_form();
             match &want {
@@ -210,7 +210,7 @@ fn boundary_markers_survive_every_split() {
     m.set_edge_markers(&markers).unwrap();
     m.set_triangle_markers(&vec![7; m.num_triangles()]).unwrap();
     for round in 0..5 {
-        m.mark_near([0.0, 0.0], 0.05 + 0.1 * round as f64);
+        m.mark_near([0.0, 0.0], 0.05 + 0.1 * round as f64).unwrap();
         m.refine();
         m.verify().unwrap();
     }
@@ -313,7 +313,7 @@ proptest! {
         for (m, t) in [(&mut a, targets.clone()), (&mut other, targets.iter().map(|&t| where_now[t as usize]).collect())] {
             m.mark(&t).unwrap();
             m.refine();
-            m.mark_near([0.5, 0.5], 0.3);
+            m.mark_near([0.5, 0.5], 0.3).unwrap();
             m.refine();
         }
         prop_assert_eq!(a.canonical_form(), other.canonical_form());

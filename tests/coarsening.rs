@@ -257,7 +257,7 @@ fn a_region_refined_k_times_goes_back_k_levels_in_one_call() {
     let input = generate::right_isosceles_grid(4);
     let mut m = input.clone();
     for _ in 0..6 {
-        m.mark_near([0.3, 0.3], 0.1);
+        m.mark_near([0.3, 0.3], 0.1).unwrap();
         m.refine();
     }
     let fine = m.num_triangles();

@@ -53,7 +53,7 @@ fn real_meshes_refine_conformingly_and_order_independently() {
         }
         let p = a.vertices()[0];
         for _ in 0..5 {
-            a.mark_near(p, 0.0);
+            a.mark_near(p, 0.0).unwrap();
             a.refine();
             a.verify().unwrap();
         }

@@ -346,7 +346,7 @@ fn coarsening_everything_undoes_refinement_of_a_mesh_built_with_canonical_flips(
         if what == "fuzz input" {
             // Its MarkNear(51, -127, 129): near vertex 0.
             let c = m.vertices()[0];
-            m.mark_near([c[0] + 51.0 / 8.0, c[1] - 127.0 / 8.0], 129.0 / 16.0);
+            m.mark_near([c[0] + 51.0 / 8.0, c[1] - 127.0 / 8.0], 129.0 / 16.0).unwrap();
         } else {
             m.mark_all();
         }

@@ -136,7 +136,7 @@ fn shared_gmsh22_meshes_read_verify_and_refine() {
         let angle = lepp::quality::mesh_quality(&mesh).min_angle.min;
         mesh.mark_all();
         mesh.refine();
-        mesh.mark_near(mesh.vertices()[0], 0.1);
+        mesh.mark_near(mesh.vertices()[0], 0.1).unwrap();
         mesh.refine();
         mesh.verify().unwrap_or_else(|e| panic!("{name} refined: {e}"));
         assert!(mesh.num_triangles() >= 2 * before, "{name}");

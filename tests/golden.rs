@@ -86,7 +86,7 @@ fn refine_near_point(input: &Mesh) -> String {
     let mut h = Fnv::new();
     let mut r = 0.2;
     for _ in 0..20 {
-        m.mark_near([0.3, 0.7], r);
+        m.mark_near([0.3, 0.7], r).unwrap();
         h.refine_stats(&m.refine());
         h.mesh(&m);
         r *= 0.7;

@@ -486,7 +486,7 @@ fn refined_mesh_takes_lepp_bisection() {
     assert_eq!(m.previous_num_triangles(), m.num_triangles(), "parents were reset");
     assert_eq!(m.vertex_parents(m.num_vertices() as u32 - 1), [m.num_vertices() as u32 - 1; 2]);
     let before = m.num_triangles();
-    m.mark_near([2.0, -0.4], 0.3);
+    m.mark_near([2.0, -0.4], 0.3).unwrap();
     let s = m.refine();
     assert!(s.is_complete() && m.num_triangles() > before);
     m.verify().unwrap();

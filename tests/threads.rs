@@ -17,7 +17,7 @@ use std::time::Duration;
 /// `block_min` marks on: the mesh and the call's statistics.
 fn refined(input: &Mesh, marks: &[u32], threads: usize, block_min: usize) -> (Mesh, lepp::RefineStats) {
     let mut m = input.clone();
-    m.set_num_threads(threads);
+    m.set_num_threads(threads as i64).unwrap();
     m.set_block_min_marks(block_min);
     m.set_threads_min_density(0.0);
     m.mark(marks).unwrap();
@@ -61,7 +61,7 @@ proptest! {
                                              rounds in 1usize..4, percent in 5usize..80) {
         let input = mesh_of(kind, size, seed);
         let mut m = input.clone();
-        m.set_num_threads(2);
+        m.set_num_threads(2).unwrap();
         m.set_block_min_marks(1);
         m.set_threads_min_density(0.0);
         let mut rng = Rng::new(seed ^ 77);
@@ -134,7 +134,7 @@ fn size_limits_in_blocks_are_exact_and_resumable() {
     let mut runs = Vec::new();
     for threads in [1, 2, 3] {
         let mut m = base.clone();
-        m.set_num_threads(threads);
+        m.set_num_threads(threads as i64).unwrap();
         m.set_block_min_marks(1);
         m.set_threads_min_density(0.0);
         m.mark(&marks).unwrap();
@@ -163,7 +163,7 @@ fn cancel_and_time_limits_on_threads_resume_to_the_one_call_mesh() {
     whole.mark_all();
     whole.refine();
     let mut m = base.clone();
-    m.set_num_threads(2);
+    m.set_num_threads(2).unwrap();
     m.set_threads_min_density(0.0);
     m.mark(&(0..n as u32).collect::<Vec<_>>()).unwrap();
     let mut asked = 0;

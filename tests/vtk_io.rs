@@ -48,7 +48,7 @@ fn marked_mesh() -> Mesh {
         None,
     )
     .unwrap();
-    m.mark_near([0.3, 0.7], 0.1);
+    m.mark_near([0.3, 0.7], 0.1).unwrap();
     m.refine();
     assert!((0..m.num_triangles() as u32).any(|t| m.triangle_marker(t) == 4));
     assert!((0..m.num_triangles() as u32).any(|t| m.edge_markers(t).iter().any(|&k| k > 1)));

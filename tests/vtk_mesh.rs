@@ -57,7 +57,7 @@ fn meshes() -> Vec<(String, Mesh)> {
         refine("guitar", generate::pslg_guitar(), 25.0, 0.005, Strategy::Improved),
     ];
     let (name, mut m) = refine("slit_bisected", generate::pslg_slit(0.05), 30.0, 0.0, Strategy::Improved);
-    m.mark_near([0.5, 0.5], 0.1);
+    m.mark_near([0.5, 0.5], 0.1).unwrap();
     m.refine();
     out.push((name, m));
     out

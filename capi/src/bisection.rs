@@ -4,11 +4,11 @@
 use super::boundary::{fail, ffi_boundary, Res};
 use super::budget::{caller_budget, stop_code};
 use super::buffer::{input, output};
-use super::errors::{bad_parameter, mesh_error};
+use super::errors::mesh_error;
 use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use super::numbering::mark;
 use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats, LEPP_MAX_THREADS};
+use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
 use super::versioned::{check_versioned, write_versioned};
 use lepp_core::bisection::MeshStatistics;
 use std::ffi::c_void;
@@ -87,11 +87,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_all(mesh: *mut LeppMesh) -> LeppStatus {
 pub unsafe extern "C" fn lepp_mesh_mark_area_above(mesh: *mut LeppMesh, max_area: f64) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_mark_area_above", mesh, {
         let h = handle_mut(mesh)?;
-        if max_area.is_nan() {
-            return Err(bad_parameter("max_area", max_area, "a number"));
-        }
-        h.mesh.mark_area_above(max_area);
-        Ok(())
+        h.mesh.mark_area_above(max_area).map_err(|e| mesh_error(e, h.base))
     })
 }
 
@@ -101,11 +97,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_area_above(mesh: *mut LeppMesh, max_area
 pub unsafe extern "C" fn lepp_mesh_mark_min_angle_below(mesh: *mut LeppMesh, degrees: f64) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_mark_min_angle_below", mesh, {
         let h = handle_mut(mesh)?;
-        if degrees.is_nan() {
-            return Err(bad_parameter("degrees", degrees, "a number"));
-        }
-        h.mesh.mark_min_angle_below(degrees);
-        Ok(())
+        h.mesh.mark_min_angle_below(degrees).map_err(|e| mesh_error(e, h.base))
     })
 }
 
@@ -116,17 +108,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_min_angle_below(mesh: *mut LeppMesh, deg
 pub unsafe extern "C" fn lepp_mesh_mark_near(mesh: *mut LeppMesh, x: f64, y: f64, radius: f64) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_mark_near", mesh, {
         let h = handle_mut(mesh)?;
-        if !x.is_finite() {
-            return Err(bad_parameter("x", x, "a finite number"));
-        }
-        if !y.is_finite() {
-            return Err(bad_parameter("y", y, "a finite number"));
-        }
-        if radius.is_nan() || radius < 0.0 {
-            return Err(bad_parameter("radius", radius, "a number >= 0"));
-        }
-        h.mesh.mark_near([x, y], radius);
-        Ok(())
+        h.mesh.mark_near([x, y], radius).map_err(|e| mesh_error(e, h.base))
     })
 }
 
@@ -159,14 +141,7 @@ pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
 pub unsafe extern "C" fn lepp_mesh_set_num_threads(mesh: *mut LeppMesh, n: i32) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_set_num_threads", mesh, {
         let h = handle_mut(mesh)?;
-        if n < 1 || n as usize > LEPP_MAX_THREADS as usize {
-            return fail(
-                LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
-                format!("the thread count must be 1 to {LEPP_MAX_THREADS}, not {n}"),
-            );
-        }
-        h.mesh.set_num_threads(n as usize);
-        Ok(())
+        h.mesh.set_num_threads(i64::from(n)).map_err(|e| mesh_error(e, h.base))
     })
 }
 

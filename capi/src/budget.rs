@@ -1,8 +1,9 @@
 //! A caller's `LeppBudget` as the core's `Budget`, and the `LEPP_STOP_*` code
 //! of how a refinement ended; shared by Lepp-Bisection and Lepp-Delaunay.
 
-use super::boundary::{fail, Res};
-use super::status::LeppStatus;
+use super::boundary::Res;
+use super::errors::mesh_error;
+
 use super::types::*;
 use super::versioned::{check_versioned, read_versioned};
 use lepp_core::budget::{Budget, Progress, Stop};
@@ -47,14 +48,9 @@ pub(super) unsafe fn caller_budget(budget: *const LeppBudget) -> Res<CallerBudge
     }
     let size = check_versioned(budget, "budget", "LeppBudget")?;
     let limits = read_versioned(budget, LeppBudget::default(), size);
+    // The C sentinel: 0 is no limit.
     let s = limits.max_seconds;
-    if s.is_nan() || s < 0.0 {
-        return fail(
-            LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
-            format!("budget->max_seconds = {s}: expected 0 (no limit) or a positive number of seconds"),
-        );
-    }
-    let time_limit = (s > 0.0).then(|| std::time::Duration::try_from_secs_f64(s).unwrap_or(std::time::Duration::MAX));
+    let time_limit = if s == 0.0 { None } else { Budget::time_limit_of(s).map_err(|e| mesh_error(e, 0))? };
     Ok(CallerBudget { limits, time_limit })
 }
 

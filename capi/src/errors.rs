@@ -23,7 +23,7 @@ fn status_of(e: &MeshError) -> LeppStatus {
         DuplicateTriangle { .. } => LEPP_ERR_DUPLICATE,
         InconsistentEdgeMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
         TooLarge { .. } => LEPP_ERR_TOO_LARGE,
-        WrongLength { .. } | BadParameter { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        WrongLength { .. } | BadParameter { .. } | ThreadCount { .. } => LEPP_ERR_INVALID_ARGUMENT,
         Internal { .. } => LEPP_ERR_INTERNAL,
     }
 }
@@ -67,6 +67,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
         other @ (WrongLength { .. }
         | TooLarge { .. }
         | BadParameter { .. }
+        | ThreadCount { .. }
         | ExtentTooSmall { .. }
         | Internal { .. }) => other,
     }

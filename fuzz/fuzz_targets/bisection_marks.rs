@@ -97,10 +97,17 @@ fuzz_target!(|input: Input| {
             Op::MarkAll => mesh.mark_all(),
             Op::MarkNear(x, y, r) => {
                 let c = mesh.vertices().first().copied().unwrap_or([0.0, 0.0]);
-                mesh.mark_near([c[0] + f64::from(*x) / 8.0, c[1] + f64::from(*y) / 8.0], f64::from(*r) / 16.0)
+                let r = f64::from(*r) / 16.0;
+                let taken = mesh.mark_near([c[0] + f64::from(*x) / 8.0, c[1] + f64::from(*y) / 8.0], r);
+                assert_eq!(taken.is_ok(), r >= 0.0, "mark_near(r = {r}): {taken:?}");
             }
-            Op::MarkAreaAbove(a) => mesh.mark_area_above(*a),
-            Op::MarkMinAngleBelow(d) => mesh.mark_min_angle_below(f64::from(*d) / 2.0),
+            Op::MarkAreaAbove(a) => {
+                let marked = mesh.num_marked();
+                let taken = mesh.mark_area_above(*a);
+                assert_eq!(taken.is_ok(), !a.is_nan(), "mark_area_above({a}): {taken:?}");
+                assert!(taken.is_ok() || mesh.num_marked() == marked, "a refused mark changed the marks");
+            }
+            Op::MarkMinAngleBelow(d) => mesh.mark_min_angle_below(f64::from(*d) / 2.0).expect("a finite angle"),
             Op::Clear => {
                 mesh.clear_marks();
                 assert_eq!(mesh.num_marked(), 0);

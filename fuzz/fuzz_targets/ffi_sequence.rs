@@ -379,8 +379,8 @@ fuzz_target!(|input: Input| unsafe {
                     match call {
                         Call::MarkAll(_) => m.mark_all(),
                         Call::Clear(_) => m.clear_marks(),
-                        Call::MarkAreaAbove(_, a) => m.mark_area_above(*a),
-                        Call::MarkMinAngleBelow(_, d) => m.mark_min_angle_below(*d),
+                        Call::MarkAreaAbove(_, a) => m.mark_area_above(*a).expect("lepp accepted it"),
+                        Call::MarkMinAngleBelow(_, d) => m.mark_min_angle_below(*d).expect("lepp accepted it"),
                         _ => unreachable!(),
                     }
                     before = None;
@@ -397,7 +397,7 @@ fuzz_target!(|input: Input| unsafe {
                 let s = lepp_mesh_mark_near(h, *x, *y, *r);
                 if s == LeppStatus::LEPP_OK {
                     assert!(x.is_finite() && y.is_finite() && *r >= 0.0, "mark_near({x}, {y}, {r}) accepted");
-                    slots[i.unwrap()].shadow.mark_near([*x, *y], *r);
+                    slots[i.unwrap()].shadow.mark_near([*x, *y], *r).expect("lepp accepted it");
                     before = None;
                 }
                 Some(s)

@@ -112,15 +112,12 @@ struct Limits {
 }
 
 impl Limits {
-    fn check(&self) -> PyResult<()> {
-        if let Some(s) = self.max_seconds.filter(|s| !(s.is_finite() && *s >= 0.0)) {
-            return Err(err(MeshError::BadParameter {
-                name: "max_seconds",
-                value: s,
-                expected: "a finite number >= 0 (None: no limit)",
-            }));
-        }
-        Ok(())
+    /// The time limit (None: no limit), checked by the core.
+    fn time_limit(&self) -> PyResult<Option<Duration>> {
+        Ok(match self.max_seconds {
+            Some(s) => Budget::time_limit_of(s).map_err(err)?,
+            None => None,
+        })
     }
 }
 
@@ -134,7 +131,7 @@ fn run_budgeted<R: Send>(
     progress: Option<PyObject>,
     f: impl FnOnce(&mut Budget) -> R + Send,
 ) -> PyResult<(R, f64)> {
-    limits.check()?;
+    let time_limit = limits.time_limit()?;
     let (r, error, secs) = py.allow_threads(move || {
         let mut error: Option<PyErr> = None;
         let mut call = |p: &Progress| -> bool {
@@ -162,7 +159,7 @@ fn run_budgeted<R: Send>(
         let mut budget = Budget {
             max_vertices: limits.max_vertices,
             max_triangles: limits.max_triangles,
-            time_limit: limits.max_seconds.map(Duration::from_secs_f64),
+            time_limit,
             progress: if has_progress { Some(&mut call) } else { None },
             progress_interval: limits.progress_interval,
         };
@@ -353,17 +350,12 @@ impl RawMesh {
         Array1::from_iter(self.mesh.marked().iter().map(|&t| index(t))).into_pyarray(py)
     }
 
-    /// The threads Lepp-Bisection may use, 1 to `MAX_THREADS`; anything
-    /// else (any Python int) is refused with the C ABI's message and the
-    /// setting stays (the core would clamp it).
+    /// The threads Lepp-Bisection may use, 1 to `MAX_THREADS`; the core
+    /// refuses anything else (an int beyond 64 bits as the nearest 64-bit one)
+    /// and the setting stays.
     fn set_num_threads(&mut self, n: &Bound<'_, PyAny>) -> PyResult<()> {
-        match n.extract::<i64>() {
-            Ok(k) if (1..=MAX_THREADS as i64).contains(&k) => {
-                self.mesh.set_num_threads(k as usize);
-                Ok(())
-            }
-            _ => Err(err(format!("the thread count must be 1 to {MAX_THREADS}, not {}", n.str()?))),
-        }
+        let k = n.extract::<i64>().unwrap_or(if n.lt(0)? { i64::MIN } else { i64::MAX });
+        self.mesh.set_num_threads(k).map_err(err)
     }
 
     fn num_threads(&self) -> usize {

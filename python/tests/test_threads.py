@@ -65,7 +65,9 @@ def test_bad_count_keeps_the_setting(n):
     m = grid(2)
     m.set_num_threads(2)
     before = arrays(m)
-    with pytest.raises(lepp.LeppError, match=f"^the thread count must be 1 to 256, not {n}$") as e:
+    # An int beyond 64 bits reaches the core as the nearest 64-bit one.
+    shown = max(min(n, 2**63 - 1), -(2**63))
+    with pytest.raises(lepp.LeppError, match=f"^the thread count must be 1 to 256, not {shown}$") as e:
         m.set_num_threads(n)
     assert isinstance(e.value, ValueError)
     with pytest.raises(lepp.LeppError, match="the thread count must be 1 to 256"):

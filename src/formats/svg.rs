@@ -96,7 +96,7 @@ mod tests {
     #[test]
     fn svg_has_one_path_per_triangle() {
         let mut m = crate::generate::right_isosceles_grid(4);
-        m.mark_near([0.3, 0.3], 0.1);
+        m.mark_near([0.3, 0.3], 0.1).unwrap();
         m.refine();
         let mut out = Vec::new();
         write_svg(&m, SvgColour::MinAngle, 400.0, &mut out).unwrap();

@@ -419,7 +419,7 @@ mod tests {
             None,
         )
         .unwrap();
-        m.mark_near([0.3, 0.7], 0.1);
+        m.mark_near([0.3, 0.7], 0.1).unwrap();
         m.refine();
         let (mut node, mut ele) = (Vec::new(), Vec::new());
         write_node_ele(&m, &mut node, &mut ele).unwrap();

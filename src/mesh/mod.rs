@@ -25,6 +25,7 @@ mod submesh;
 mod topology;
 mod verify;
 
+use crate::error::MeshError;
 use crate::geometry::EDGE_CORNERS;
 use crate::threads::Threading;
 
@@ -167,13 +168,18 @@ impl Mesh {
     }
 
     /// Lets Lepp-Bisection ([`Mesh::refine`], [`Mesh::refine_within`]) use
-    /// up to `n` threads (1, the default, runs on the caller's thread only;
-    /// 0 counts as 1, more than [`MAX_THREADS`] as that). The output arrays
-    /// are the same for every `n`: large calls are split into blocks of the
-    /// plane fixed by the mesh and the marks, never by the thread count.
-    /// The threads live for one call; a copy ([`Clone`]) keeps the setting.
-    pub fn set_num_threads(&mut self, n: usize) {
-        self.threading.threads = n.clamp(1, MAX_THREADS);
+    /// up to `n` threads, 1 (the default, the caller's thread only) to
+    /// [`MAX_THREADS`]; any other `n` is [`MeshError::ThreadCount`] and the
+    /// setting stays. The output arrays are the same for every `n`: large
+    /// calls are split into blocks of the plane fixed by the mesh and the
+    /// marks, never by the thread count. The threads live for one call; a
+    /// copy ([`Clone`]) keeps the setting.
+    pub fn set_num_threads(&mut self, n: i64) -> Result<(), MeshError> {
+        if !(1..=MAX_THREADS as i64).contains(&n) {
+            return Err(MeshError::ThreadCount { value: n });
+        }
+        self.threading.threads = n as usize;
+        Ok(())
     }
 
     /// The thread count set by [`Mesh::set_num_threads`] (1 by default).

@@ -19,7 +19,7 @@ fn main() {
         m.history_bytes()
     );
     for k in 0..8 {
-        m.mark_near([0.2 + 0.07 * k as f64, 0.5], 0.05);
+        m.mark_near([0.2 + 0.07 * k as f64, 0.5], 0.05).unwrap();
         m.refine();
     }
     println!(
@@ -34,11 +34,11 @@ fn main() {
     // One marked patch on a large mesh.
     let mut big = lepp::generate::right_isosceles_grid(n);
     for r in [0.02, 0.015, 0.01, 0.005] {
-        big.mark_near([0.5, 0.5], r);
+        big.mark_near([0.5, 0.5], r).unwrap();
         big.refine();
     }
     // Later refinement elsewhere, so that the newest entities survive.
-    big.mark_near([0.1, 0.1], 0.01);
+    big.mark_near([0.1, 0.1], 0.01).unwrap();
     big.refine();
     let (nt, nv) = (big.num_triangles(), big.num_vertices());
     for (pass, w) in [0.03, 0.03, 0.006, 0.006].into_iter().enumerate() {

@@ -11,7 +11,7 @@ fn main() {
     let mut total = 0.0;
     for _ in 0..10 {
         let mut m = base.clone();
-        m.set_num_threads(threads);
+        m.set_num_threads(threads as i64).unwrap();
         m.mark(&marks).unwrap();
         let t0 = std::time::Instant::now();
         if serial {

@@ -20,7 +20,7 @@ fn main() {
         let run = |threads: usize, serial: bool| {
             best(reps, || {
                 let mut m = base.clone();
-                m.set_num_threads(threads);
+                m.set_num_threads(threads as i64).unwrap();
                 m.mark(marks).unwrap();
                 let t0 = Instant::now();
                 if serial {

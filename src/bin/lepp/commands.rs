@@ -314,9 +314,9 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
                 }
                 mesh.mark(&ids).map_err(|e| CliError::Failed(format!("{file}: {e}")))?;
             }
-            How::Area(a) => mesh.mark_area_above(*a),
-            How::Angle(d) => mesh.mark_min_angle_below(*d),
-            How::Near(p, r) => mesh.mark_near(*p, *r),
+            How::Area(a) => mesh.mark_area_above(*a).map_err(|e| CliError::Usage(e.to_string()))?,
+            How::Angle(d) => mesh.mark_min_angle_below(*d).map_err(|e| CliError::Usage(e.to_string()))?,
+            How::Near(p, r) => mesh.mark_near(*p, *r).map_err(|e| CliError::Usage(e.to_string()))?,
         }
         let areas: Vec<f64> =
             if track { (0..mesh.num_triangles() as u32).map(|t| area(&mesh, t)).collect() } else { Vec::new() };
@@ -471,7 +471,7 @@ pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
     let (mut mesh, _) = read_mesh(inp)?;
     let input = (mesh.num_vertices(), mesh.num_triangles());
     for _ in 0..rounds {
-        mesh.mark_near(p, r);
+        mesh.mark_near(p, r).map_err(|e| CliError::Usage(e.to_string()))?;
         mesh.refine();
     }
     noteln!("refined: {} rounds near {near}, {} -> {} triangles", rounds, input.1, mesh.num_triangles())?;

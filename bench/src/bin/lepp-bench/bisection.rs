@@ -275,7 +275,7 @@ fn interleaved(
         }
         for k in order {
             let mut m = input.clone();
-            m.set_num_threads(threads[k]);
+            m.set_num_threads(threads[k] as i64).unwrap();
             let (time_s, marked) = once(&mut m);
             times[k].push(time_s);
             hashes[k].push(output_hash(&m));
@@ -401,7 +401,7 @@ fn probe_memory(workload: &str, input: Option<&str>, threads: usize) -> Result<(
         "b" => marks_b,
         _ => return Err(CliError::Usage(format!("--probe-memory takes a or b, not {workload}"))),
     };
-    m.set_num_threads(threads);
+    m.set_num_threads(threads as i64).unwrap();
     // Writing 5 to clear_refs resets VmHWM to the current RSS (Linux >= 4.0).
     std::fs::write("/proc/self/clear_refs", "5").map_err(|e| CliError::Failed(format!("clear_refs: {e}")))?;
     m.mark(&targets).expect("in range");
@@ -486,7 +486,7 @@ fn single_marks_on_a_large_mesh(threads: &[usize]) -> Result<(), CliError> {
     let mut times = vec![Vec::new(); threads.len()];
     for _ in 0..2000 {
         for (k, &n) in threads.iter().enumerate() {
-            m.set_num_threads(n);
+            m.set_num_threads(n as i64).unwrap();
             let t = rng.below(m.num_triangles()) as u32;
             let t0 = Instant::now();
             m.mark(&[t]).expect("in range");

@@ -14,8 +14,9 @@
 //! This is the only crate with `unsafe`; every `unsafe` block dereferences a
 //! pointer the caller handed us under the contract stated in its doc comment.
 //!
-//! The modules refer to each other as `super::…`, never `crate::…`: the fuzz
-//! target `ffi_sequence` compiles this file as a module of its own crate.
+//! The fuzz target `ffi_sequence` calls the exports as Rust functions:
+//! fuzz/capi/Cargo.toml builds this crate (this file its root) as an rlib
+//! named `lepp_capi`.
 
 #![allow(unsafe_code)]
 // C names: `lepp_index_t`, `LEPP_OK`.

@@ -14,16 +14,10 @@
 
 #![no_main]
 
-// The C ABI crate builds only liblepp.so and liblepp.a (no rlib), so its
-// source is compiled into this target, where it reaches the core under the
-// name it uses, `lepp_core`.
-extern crate lepp as lepp_core;
-#[allow(dead_code, unused_imports)]
-#[path = "../../capi/src/lib.rs"]
-mod capi;
-
-use capi::*;
+// The C ABI as an ordinary dependency: capi/src built as an rlib by
+// fuzz/capi/Cargo.toml (capi/ itself builds only liblepp.so and liblepp.a).
 use lepp::{Mesh, QualityParams, Strategy, NONE};
+use lepp_capi::*;
 use lepp_fuzz::{Coord, MeshSpec, PslgSpec, MAX_POINTS, MAX_QUALITY_BUDGET, MAX_REFINED_TRIANGLES, MAX_TRIANGLES};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;

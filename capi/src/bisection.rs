@@ -1,15 +1,15 @@
 //! Marking triangles, Lepp-Bisection of the marks, and the parent records of
 //! the last refinement.
 
-use super::boundary::{fail, ffi_boundary, Res};
-use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, output};
-use super::errors::{bad_parameter, mesh_error};
-use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
-use super::numbering::mark;
-use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats, LEPP_MAX_THREADS};
-use super::versioned::{check_versioned, write_versioned};
+use crate::boundary::{fail, ffi_boundary, Res};
+use crate::budget::{caller_budget, stop_code};
+use crate::buffer::{input, output};
+use crate::errors::{bad_parameter, mesh_error};
+use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
+use crate::numbering::mark;
+use crate::status::LeppStatus;
+use crate::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats, LEPP_MAX_THREADS};
+use crate::versioned::{check_versioned, write_versioned};
 use lepp_core::bisection::MeshStatistics;
 use std::ffi::c_void;
 
@@ -48,7 +48,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_by(mesh: *mut LeppMesh, callback: LeppMa
 ///
 /// # Safety
 /// `mesh` is NULL or a live handle; `callback` honours `LeppMarkFn`.
-pub(super) unsafe fn ask_each_triangle(
+pub(crate) unsafe fn ask_each_triangle(
     mesh: *const LeppMesh,
     callback: unsafe extern "C" fn(*const f64, lepp_index_t, *mut c_void) -> std::ffi::c_int,
     user: *mut c_void,

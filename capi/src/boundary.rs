@@ -1,8 +1,8 @@
 //! The panic boundary every export runs in, the message of the last failure
 //! (on the handle, or on the thread without one), and poisoning.
 
-use super::handle::LeppMesh;
-use super::status::LeppStatus;
+use crate::handle::LeppMesh;
+use crate::status::LeppStatus;
 use std::cell::{Cell, RefCell};
 use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -11,17 +11,17 @@ use std::sync::Once;
 
 /// A failed call: its status and what to tell the caller.
 #[derive(Debug)]
-pub(super) struct Fail {
-    pub(super) status: LeppStatus,
-    pub(super) message: String,
+pub(crate) struct Fail {
+    pub(crate) status: LeppStatus,
+    pub(crate) message: String,
     /// A bound only a bug can reach was reached mid-call: poison the handle,
     /// as after a caught panic (the mesh is valid but may have changed).
-    pub(super) poison: bool,
+    pub(crate) poison: bool,
 }
 
-pub(super) type Res<T> = Result<T, Fail>;
+pub(crate) type Res<T> = Result<T, Fail>;
 
-pub(super) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
+pub(crate) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
     Err(Fail { status, message: message.into(), poison: false })
 }
 
@@ -123,7 +123,7 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
 ///
 /// # Safety
 /// `handle` is NULL or a live handle.
-pub(super) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: impl FnOnce() -> Res<()>) -> LeppStatus {
+pub(crate) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: impl FnOnce() -> Res<()>) -> LeppStatus {
     match inside_lepp(body) {
         Ok(Ok(())) => LeppStatus::LEPP_OK,
         Ok(Err(f)) => failed(name, handle, f),
@@ -133,7 +133,7 @@ pub(super) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: imp
 
 /// Runs `body`, the body of an exported function returning a plain value; a
 /// panic returns `default`.
-pub(super) fn guard_value<T>(default: T, body: impl FnOnce() -> T) -> T {
+pub(crate) fn guard_value<T>(default: T, body: impl FnOnce() -> T) -> T {
     inside_lepp(body).unwrap_or(default)
 }
 
@@ -145,19 +145,16 @@ pub(super) fn guard_value<T>(default: T, body: impl FnOnce() -> T) -> T {
 /// * `ffi_boundary!(value default, { body })`: for functions that return a
 ///   plain value; see [`guard_value`].
 ///
-/// The body is a closure's: `return` leaves the body. The expansion names
-/// `super::boundary`, as its users are the export modules, siblings of this
-/// one (`$crate` would break in the fuzz target, which includes the crate as
-/// a module).
+/// The body is a closure's: `return` leaves the body.
 macro_rules! ffi_boundary {
     (status $name:literal, $handle:expr, $body:block) => {
-        super::boundary::guard_status($name, $handle, || $body)
+        $crate::boundary::guard_status($name, $handle, || $body)
     };
     (value $default:expr, $body:block) => {
-        super::boundary::guard_value($default, || $body)
+        $crate::boundary::guard_value($default, || $body)
     };
 }
-pub(super) use ffi_boundary;
+pub(crate) use ffi_boundary;
 
 /// The message of the last failed call on `mesh` (with `mesh` NULL: of the last
 /// failed call on this thread that had no handle to keep it, such as

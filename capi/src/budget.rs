@@ -1,14 +1,14 @@
 //! A caller's `LeppBudget` as the core's `Budget`, and the `LEPP_STOP_*` code
 //! of how a refinement ended; shared by Lepp-Bisection and Lepp-Delaunay.
 
-use super::boundary::{fail, Res};
-use super::status::LeppStatus;
-use super::types::*;
-use super::versioned::{check_versioned, read_versioned};
+use crate::boundary::{fail, Res};
+use crate::status::LeppStatus;
+use crate::types::*;
+use crate::versioned::{check_versioned, read_versioned};
 use lepp_core::budget::{Budget, Progress, Stop};
 
 /// The `LEPP_STOP_*` code of why a run ended.
-pub(super) fn stop_code(stop: Stop) -> i32 {
+pub(crate) fn stop_code(stop: Stop) -> i32 {
     match stop {
         Stop::Finished => LEPP_STOP_FINISHED,
         Stop::SizeLimit => LEPP_STOP_SIZE_LIMIT,
@@ -34,14 +34,14 @@ impl Default for LeppBudget {
 }
 
 /// A caller's budget, checked, ready to become the core's [`Budget`].
-pub(super) struct CallerBudget {
+pub(crate) struct CallerBudget {
     limits: LeppBudget,
     time_limit: Option<std::time::Duration>,
 }
 
 /// # Safety
 /// `budget` is NULL or points to a `LeppBudget` of at least its `size` bytes.
-pub(super) unsafe fn caller_budget(budget: *const LeppBudget) -> Res<CallerBudget> {
+pub(crate) unsafe fn caller_budget(budget: *const LeppBudget) -> Res<CallerBudget> {
     if budget.is_null() {
         return Ok(CallerBudget { limits: LeppBudget::default(), time_limit: None });
     }
@@ -60,7 +60,7 @@ pub(super) unsafe fn caller_budget(budget: *const LeppBudget) -> Res<CallerBudge
 
 impl CallerBudget {
     /// Runs `f` with the core budget, the C callback behind its progress closure.
-    pub(super) fn run<R>(&self, f: impl FnOnce(&mut Budget) -> R) -> R {
+    pub(crate) fn run<R>(&self, f: impl FnOnce(&mut Budget) -> R) -> R {
         let l = &self.limits;
         let limit = |n: usize| (n > 0).then_some(n);
         let mut ask = |p: &Progress| -> bool {

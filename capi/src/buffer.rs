@@ -1,8 +1,8 @@
 //! The caller's arrays: checked slices over input pointers, and output
 //! buffers written only once the whole call is known to succeed.
 
-use super::boundary::{fail, Res};
-use super::status::LeppStatus;
+use crate::boundary::{fail, Res};
+use crate::status::LeppStatus;
 use lepp_core::mesh::MAX_ENTITIES;
 use std::mem::MaybeUninit;
 
@@ -10,7 +10,7 @@ use std::mem::MaybeUninit;
 ///
 /// # Safety
 /// A non-NULL `p` points to `len` readable elements.
-pub(super) unsafe fn input<'a, T>(p: *const T, len: usize, arg: &str) -> Res<&'a [T]> {
+pub(crate) unsafe fn input<'a, T>(p: *const T, len: usize, arg: &str) -> Res<&'a [T]> {
     if len == 0 {
         return Ok(&[]);
     }
@@ -31,7 +31,7 @@ pub(super) unsafe fn input<'a, T>(p: *const T, len: usize, arg: &str) -> Res<&'a
 ///
 /// # Safety
 /// As [`input`], for `count * per` elements.
-pub(super) unsafe fn input_entities<'a, T>(
+pub(crate) unsafe fn input_entities<'a, T>(
     p: *const T,
     count: usize,
     per: usize,
@@ -52,7 +52,7 @@ pub(super) unsafe fn input_entities<'a, T>(
 ///
 /// # Safety
 /// A non-NULL `p` points to `capacity * per` writable elements.
-pub(super) unsafe fn output<'a, T>(
+pub(crate) unsafe fn output<'a, T>(
     p: *mut T,
     capacity: usize,
     count: usize,
@@ -82,7 +82,7 @@ pub(super) unsafe fn output<'a, T>(
 }
 
 /// Fills `dst` with `K` values per triangle, triangle by triangle.
-pub(super) fn per_triangle<T, const K: usize>(dst: &mut [MaybeUninit<T>], mut values: impl FnMut(u32) -> [T; K]) {
+pub(crate) fn per_triangle<T, const K: usize>(dst: &mut [MaybeUninit<T>], mut values: impl FnMut(u32) -> [T; K]) {
     for (t, d) in dst.chunks_exact_mut(K).enumerate() {
         for (d, v) in d.iter_mut().zip(values(t as u32)) {
             d.write(v);

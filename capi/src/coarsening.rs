@@ -1,16 +1,16 @@
 //! Coarsening: marking triangles for it, undoing Lepp-Bisection, the maps of
 //! the last coarsen call and the restriction of a P1 field.
 
-use super::bisection::ask_each_triangle;
-use super::boundary::{fail, ffi_boundary, Res};
-use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, output};
-use super::errors::mesh_error;
-use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
-use super::numbering::mark_with;
-use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppBudget, LeppCoarsenStats, LeppMarkFn};
-use super::versioned::{check_versioned, write_versioned};
+use crate::bisection::ask_each_triangle;
+use crate::boundary::{fail, ffi_boundary, Res};
+use crate::budget::{caller_budget, stop_code};
+use crate::buffer::{input, output};
+use crate::errors::mesh_error;
+use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
+use crate::numbering::mark_with;
+use crate::status::LeppStatus;
+use crate::types::{lepp_index_t, LeppBudget, LeppCoarsenStats, LeppMarkFn};
+use crate::versioned::{check_versioned, write_versioned};
 use std::ffi::c_void;
 
 /// Marks the `n` listed triangles (indices in the handle's base) for the next

@@ -1,8 +1,8 @@
 //! Errors of the core as the caller sees them: a status code, and a message
 //! whose positions count from the handle's index base.
 
-use super::boundary::Fail;
-use super::status::LeppStatus;
+use crate::boundary::Fail;
+use crate::status::LeppStatus;
 use lepp_core::error::{MeshError, PslgError};
 use lepp_core::partition::PartitionError;
 
@@ -72,7 +72,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
     }
 }
 
-pub(super) fn mesh_error(e: MeshError, base: i32) -> Fail {
+pub(crate) fn mesh_error(e: MeshError, base: i32) -> Fail {
     let message = in_base(&e, base).to_string();
     let poison = matches!(e, MeshError::Internal { .. });
     Fail { status: status_of(&e), message, poison }
@@ -125,19 +125,19 @@ fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
     }
 }
 
-pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
+pub(crate) fn pslg_error(e: PslgError, base: i32) -> Fail {
     let message = pslg_in_base(&e, base).to_string();
     let poison = matches!(e, PslgError::Mesh(MeshError::Internal { .. }));
     Fail { status: pslg_status(&e), message, poison }
 }
 
-pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
+pub(crate) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
 }
 
 /// A partition fault as a status and a message whose vertices and list
 /// positions count from `base`.
-pub(super) fn partition_error(e: PartitionError, base: i32) -> Fail {
+pub(crate) fn partition_error(e: PartitionError, base: i32) -> Fail {
     use LeppStatus::*;
     use PartitionError::*;
     let (b, bv) = (base as usize, base as u32);

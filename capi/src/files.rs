@@ -1,10 +1,10 @@
 //! Reading a mesh from a file, and writing one (VTK, VTU, gmsh, Triangle, SVG).
 
-use super::boundary::{fail, ffi_boundary};
-use super::errors::mesh_error;
-use super::handle::{handle, LeppMesh};
-use super::numbering::check_base;
-use super::status::LeppStatus;
+use crate::boundary::{fail, ffi_boundary};
+use crate::errors::mesh_error;
+use crate::handle::{handle, LeppMesh};
+use crate::numbering::check_base;
+use crate::status::LeppStatus;
 use std::ffi::c_char;
 
 /// Writes the mesh to the file `path` (NUL-terminated, UTF-8), in the format

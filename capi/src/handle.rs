@@ -1,9 +1,9 @@
 //! The opaque handle and the checks every export makes before using one.
 
-use super::boundary::{fail, Res};
-use super::buffer::output;
-use super::status::LeppStatus;
-use super::types::lepp_index_t;
+use crate::boundary::{fail, Res};
+use crate::buffer::output;
+use crate::status::LeppStatus;
+use crate::types::lepp_index_t;
 use lepp_core::mesh::{Mesh, NONE};
 use lepp_core::partition::Interface;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,37 +13,37 @@ use std::sync::Mutex;
 /// and last error message. Create it with `lepp_mesh_from_triangles()` or
 /// `lepp_mesh_clone()`, release it with `lepp_mesh_free()`.
 pub struct LeppMesh {
-    pub(super) mesh: Mesh,
-    pub(super) base: i32,
-    pub(super) error: Mutex<String>,
-    pub(super) poisoned: AtomicBool,
+    pub(crate) mesh: Mesh,
+    pub(crate) base: i32,
+    pub(crate) error: Mutex<String>,
+    pub(crate) poisoned: AtomicBool,
     /// What creation changed or ignored of the caller's input.
-    pub(super) input: InputReport,
+    pub(crate) input: InputReport,
     /// Set when the mesh is a part of a partitioned mesh
     /// (`lepp_mesh_set_partition()`).
-    pub(super) partition: Option<Interface>,
+    pub(crate) partition: Option<Interface>,
 }
 
 /// What creating the handle did with the caller's input, for the caller to
 /// ask: triangles given clockwise (stored with corners 1 and 2 swapped) and
 /// PSLG hole points outside the domain that were ignored (0-based).
 #[derive(Clone, Default)]
-pub(super) struct InputReport {
-    pub(super) flipped: Vec<u32>,
-    pub(super) exterior_holes: Vec<u32>,
+pub(crate) struct InputReport {
+    pub(crate) flipped: Vec<u32>,
+    pub(crate) exterior_holes: Vec<u32>,
 }
 
 impl LeppMesh {
-    pub(super) fn new(mesh: Mesh, base: i32) -> Box<LeppMesh> {
+    pub(crate) fn new(mesh: Mesh, base: i32) -> Box<LeppMesh> {
         LeppMesh::reporting(mesh, base, InputReport::default())
     }
 
-    pub(super) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<LeppMesh> {
+    pub(crate) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<LeppMesh> {
         let (error, poisoned) = (Mutex::new(String::new()), AtomicBool::new(false));
         Box::new(LeppMesh { mesh, base, error, poisoned, input, partition: None })
     }
 
-    pub(super) fn set_error(&self, message: String) {
+    pub(crate) fn set_error(&self, message: String) {
         *self.error.lock().unwrap_or_else(|e| e.into_inner()) = message;
     }
 
@@ -52,7 +52,7 @@ impl LeppMesh {
     ///
     /// # Safety
     /// As [`output`].
-    pub(super) unsafe fn copy_indices(
+    pub(crate) unsafe fn copy_indices(
         &self,
         list: &[u32],
         out: *mut lepp_index_t,
@@ -69,7 +69,7 @@ impl LeppMesh {
 
     /// A 0-based internal index as the caller numbers it.
     #[inline]
-    pub(super) fn user(&self, i: u32) -> lepp_index_t {
+    pub(crate) fn user(&self, i: u32) -> lepp_index_t {
         if i == NONE {
             -1
         } else {
@@ -82,7 +82,7 @@ impl LeppMesh {
 ///
 /// # Safety
 /// `p` is NULL or a live handle not being modified by another thread.
-pub(super) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
+pub(crate) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
     let Some(h) = p.as_ref() else {
         return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "mesh is NULL");
     };
@@ -96,7 +96,7 @@ pub(super) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
 ///
 /// # Safety
 /// `p` is NULL or a live handle used by no other thread.
-pub(super) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+pub(crate) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
     handle(p)?;
     Ok(&mut *p)
 }
@@ -107,7 +107,7 @@ pub(super) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
 ///
 /// # Safety
 /// As [`handle_mut`].
-pub(super) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+pub(crate) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
     let h = handle_mut(p)?;
     if let Some(part) = &h.partition {
         return fail(

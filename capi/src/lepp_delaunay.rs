@@ -1,15 +1,15 @@
 //! Lepp-Delaunay: constrained Delaunay meshes of planar straight-line graphs,
 //! and quality refinement of any mesh.
 
-use super::boundary::{fail, ffi_boundary, Res};
-use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, input_entities};
-use super::errors::{bad_parameter, mesh_error, pslg_error};
-use super::handle::{handle, handle_whole, InputReport, LeppMesh};
-use super::numbering::pslg_from_flat;
-use super::status::LeppStatus;
-use super::types::*;
-use super::versioned::{check_versioned, read_versioned, write_versioned};
+use crate::boundary::{fail, ffi_boundary, Res};
+use crate::budget::{caller_budget, stop_code};
+use crate::buffer::{input, input_entities};
+use crate::errors::{bad_parameter, mesh_error, pslg_error};
+use crate::handle::{handle, handle_whole, InputReport, LeppMesh};
+use crate::numbering::pslg_from_flat;
+use crate::status::LeppStatus;
+use crate::types::*;
+use crate::versioned::{check_versioned, read_versioned, write_versioned};
 use lepp_core::lepp_delaunay::{QualityParams, QualityStats, Strategy};
 use lepp_core::mesh::Mesh;
 use std::ffi::c_void;

@@ -62,8 +62,8 @@ mod tests;
 // The API as one namespace (for the fuzz target and the tests; the symbols
 // are exported by #[no_mangle] alone).
 #[cfg(feature = "test-exports")]
-pub use self::test_exports::*;
-pub use self::{
+pub use crate::test_exports::*;
+pub use crate::{
     bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, partition::*, quality::*,
     status::*, types::*, verify::*, version::*,
 };

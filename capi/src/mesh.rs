@@ -1,12 +1,12 @@
 //! Creating, copying and freeing a mesh, reading its arrays, and its markers.
 
-use super::boundary::{fail, ffi_boundary};
-use super::buffer::{input, input_entities, output, per_triangle};
-use super::errors::mesh_error;
-use super::handle::{handle, handle_mut, InputReport, LeppMesh};
-use super::numbering::mesh_and_flipped;
-use super::status::LeppStatus;
-use super::types::lepp_index_t;
+use crate::boundary::{fail, ffi_boundary};
+use crate::buffer::{input, input_entities, output, per_triangle};
+use crate::errors::mesh_error;
+use crate::handle::{handle, handle_mut, InputReport, LeppMesh};
+use crate::numbering::mesh_and_flipped;
+use crate::status::LeppStatus;
+use crate::types::lepp_index_t;
 use lepp_core::mesh::NONE;
 use lepp_core::MeshError;
 

@@ -3,14 +3,14 @@
 //! `u32` records; this module converts, and puts the caller's own index back
 //! into the errors that name one.
 
-use super::boundary::{fail, Res};
-use super::errors::{mesh_error, pslg_error};
-use super::status::LeppStatus;
+use crate::boundary::{fail, Res};
+use crate::errors::{mesh_error, pslg_error};
+use crate::status::LeppStatus;
 use lepp_core::mesh::Mesh;
 use lepp_core::{MeshError, Pslg, PslgError, Region};
 
 /// The index base as an offset, or `LEPP_ERR_BAD_INDEX_BASE`.
-pub(super) fn check_base(base: i32) -> Res<i64> {
+pub(crate) fn check_base(base: i32) -> Res<i64> {
     if base == 0 || base == 1 {
         Ok(i64::from(base))
     } else {
@@ -34,7 +34,7 @@ fn mesh_from_flat(xy: &[f64], triangles: &[i32], base: i32) -> Res<Mesh> {
 
 /// [`mesh_from_flat`], and the triangles the caller gave clockwise (stored
 /// with corners 1 and 2 swapped), 0-based and increasing.
-pub(super) fn mesh_and_flipped(xy: &[f64], triangles: &[i32], base: i32) -> Res<(Mesh, Vec<u32>)> {
+pub(crate) fn mesh_and_flipped(xy: &[f64], triangles: &[i32], base: i32) -> Res<(Mesh, Vec<u32>)> {
     let offset = check_base(base)?;
     let vertices = xy.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
     let tri: Vec<[u32; 3]> = triangles.chunks_exact(3).map(|c| [0, 1, 2].map(|k| zero_based(c[k], offset))).collect();
@@ -54,13 +54,13 @@ pub(super) fn mesh_and_flipped(xy: &[f64], triangles: &[i32], base: i32) -> Res<
 
 /// Marks `list` (indices from `base`, which the handle has checked); a bad
 /// index marks nothing and is named as the caller wrote it.
-pub(super) fn mark(mesh: &mut Mesh, list: &[i32], base: i32) -> Res<()> {
+pub(crate) fn mark(mesh: &mut Mesh, list: &[i32], base: i32) -> Res<()> {
     mark_with(list, base, |zero| mesh.mark(zero))
 }
 
 /// `mark` of the 0-based `list` (refinement or coarsening marks), the bad
 /// index named as the caller wrote it.
-pub(super) fn mark_with(list: &[i32], base: i32, mark: impl FnOnce(&[u32]) -> Result<(), MeshError>) -> Res<()> {
+pub(crate) fn mark_with(list: &[i32], base: i32, mark: impl FnOnce(&[u32]) -> Result<(), MeshError>) -> Res<()> {
     let offset = check_base(base)?;
     let zero: Vec<u32> = list.iter().map(|&raw| zero_based(raw, offset)).collect();
     mark(&zero).map_err(|e| {
@@ -78,7 +78,7 @@ pub(super) fn mark_with(list: &[i32], base: i32, mark: impl FnOnce(&[u32]) -> Re
 /// indices each, from `base`; `markers` one per segment (NULL: all 0);
 /// `holes` x, y each; `regions` x, y, id, max area (<= 0: no bound) each, as
 /// in Triangle's region list.
-pub(super) fn pslg_from_flat(
+pub(crate) fn pslg_from_flat(
     xy: &[f64],
     segments: &[i32],
     markers: Option<&[i32]>,

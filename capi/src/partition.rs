@@ -3,13 +3,13 @@
 //! shared-memory driver, and cutting and joining meshes. No MPI here: the
 //! MPI layer (`lepp_mpi.c`) calls these.
 
-use super::boundary::{fail, ffi_boundary, Res};
-use super::buffer::{input, input_entities, output};
-use super::errors::partition_error;
-use super::handle::{handle, handle_mut, LeppMesh};
-use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppPartStats};
-use super::versioned::{check_versioned, write_versioned};
+use crate::boundary::{fail, ffi_boundary, Fail, Res};
+use crate::buffer::{input, input_entities, output};
+use crate::errors::partition_error;
+use crate::handle::{handle, handle_mut, LeppMesh};
+use crate::status::LeppStatus;
+use crate::types::{lepp_index_t, LeppPartStats};
+use crate::versioned::{check_versioned, write_versioned};
 use lepp_core::mesh::Mesh;
 use lepp_core::partition::{self, Interface, PartStats, SharedEdge};
 use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
@@ -441,8 +441,8 @@ fn distinct_handles<T>(list: &[*mut T]) -> Res<Vec<*mut T>> {
     Ok(list.to_vec())
 }
 
-fn in_entry(f: super::boundary::Fail, k: usize) -> super::boundary::Fail {
-    super::boundary::Fail { message: format!("parts[{k}]: {}", f.message), ..f }
+fn in_entry(f: Fail, k: usize) -> Fail {
+    Fail { message: format!("parts[{k}]: {}", f.message), ..f }
 }
 
 /// Part `rank` of `whole` as a new partitioned handle in `*out`, where

@@ -1,10 +1,10 @@
 //! Quality measures of a whole mesh.
 
-use super::boundary::{fail, ffi_boundary};
-use super::handle::{handle, LeppMesh};
-use super::status::LeppStatus;
-use super::types::{LeppQuality, LeppSummary};
-use super::versioned::{check_versioned, write_versioned};
+use crate::boundary::{fail, ffi_boundary};
+use crate::handle::{handle, LeppMesh};
+use crate::status::LeppStatus;
+use crate::types::{LeppQuality, LeppSummary};
+use crate::versioned::{check_versioned, write_versioned};
 use lepp_core::quality::Summary;
 
 /// Measures the mesh into `*out`; set `out->size = sizeof(LeppQuality)` first.

@@ -2,7 +2,7 @@
 //! descriptions, which `lepp_status_str` reads and a test holds against the
 //! C header and the Fortran module.
 
-use super::boundary::ffi_boundary;
+use crate::boundary::ffi_boundary;
 use std::ffi::{c_char, c_int, CStr};
 
 /// What a call did. Values are part of the ABI and are never renumbered; new
@@ -87,7 +87,7 @@ pub enum LeppStatus {
 impl LeppStatus {
     /// Every status with its description, in code order: entry `i` has code
     /// `i` (checked at compile time), so a code is its own index.
-    pub(super) const ALL: [(LeppStatus, &'static CStr); 28] = {
+    pub(crate) const ALL: [(LeppStatus, &'static CStr); 28] = {
         use LeppStatus::*;
         [
             (LEPP_OK, c"success"),

@@ -1,9 +1,9 @@
 //! Exports for tests only, compiled with the `test-exports` feature (the
 //! header declares them under `#if defined(LEPP_TEST_EXPORTS)`).
 
-use super::boundary::ffi_boundary;
-use super::handle::{handle_mut, LeppMesh};
-use super::status::LeppStatus;
+use crate::boundary::ffi_boundary;
+use crate::handle::{handle_mut, LeppMesh};
+use crate::status::LeppStatus;
 
 /// TEST ONLY: panics inside the boundary, so that a test can prove that no
 /// panic crosses it. Always returns `LEPP_ERR_INTERNAL` and poisons `mesh`

@@ -1,7 +1,7 @@
 //! Unit tests through the exported functions (the C, C++ and Fortran tests
 //! are in ffi-tests/, run by tests/ffi.rs).
 
-use super::*;
+use crate::*;
 use std::ffi::c_char;
 
 fn square(base: i32) -> *mut LeppMesh {

@@ -1,8 +1,8 @@
 //! The invariant check of a mesh (`lepp_mesh_verify`).
 
-use super::boundary::{ffi_boundary, Fail};
-use super::handle::{handle, LeppMesh};
-use super::status::LeppStatus;
+use crate::boundary::{ffi_boundary, Fail};
+use crate::handle::{handle, LeppMesh};
+use crate::status::LeppStatus;
 
 /// Checks every invariant of the mesh (indices, counter-clockwise orientation,
 /// neighbour symmetry, at most two triangles per edge, markers equal on both

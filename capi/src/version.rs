@@ -1,6 +1,6 @@
 //! The version: of the header (constants) and of the library (`lepp_version`).
 
-use super::boundary::ffi_boundary;
+use crate::boundary::ffi_boundary;
 
 /// Major version of this header; see `lepp_version()` for the library's.
 pub const LEPP_VERSION_MAJOR: u32 = 0;

@@ -1,16 +1,16 @@
 //! Structs that begin with `size_t size`: how lepp reads and writes the
 //! layout an older caller was compiled with.
 
-use super::boundary::{fail, Res};
-use super::status::LeppStatus;
-use super::types::{
+use crate::boundary::{fail, Res};
+use crate::status::LeppStatus;
+use crate::types::{
     LeppBudget, LeppCoarsenStats, LeppPartStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats,
 };
 
 /// A struct whose first field is `size_t size` and which only ever grows by
 /// appending fields. A caller compiled against an older header passes the
 /// older, smaller size: lepp reads and writes only that many bytes.
-pub(super) trait Versioned: Copy {
+pub(crate) trait Versioned: Copy {
     /// Sizes of the earlier published layouts, also accepted.
     const OLDER_SIZES: &'static [usize] = &[];
 }
@@ -38,7 +38,7 @@ impl Versioned for LeppBudget {}
 /// # Safety
 /// `p` points to a struct whose first field is `size_t size`, at least `size`
 /// bytes long.
-pub(super) unsafe fn check_versioned<T: Versioned>(p: *const T, arg: &str, type_name: &str) -> Res<usize> {
+pub(crate) unsafe fn check_versioned<T: Versioned>(p: *const T, arg: &str, type_name: &str) -> Res<usize> {
     if !p.is_aligned() {
         return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, format!("{arg} is not aligned"));
     }
@@ -56,7 +56,7 @@ pub(super) unsafe fn check_versioned<T: Versioned>(p: *const T, arg: &str, type_
 ///
 /// # Safety
 /// `size` came from [`check_versioned`] on `p`.
-pub(super) unsafe fn write_versioned<T: Versioned>(p: *mut T, value: T, size: usize) {
+pub(crate) unsafe fn write_versioned<T: Versioned>(p: *mut T, value: T, size: usize) {
     // Bytes, not a typed copy: a caller's older layout is a prefix of `T`.
     std::ptr::copy_nonoverlapping((&value as *const T).cast::<u8>(), p.cast::<u8>(), size);
     p.cast::<usize>().write(size);
@@ -66,7 +66,7 @@ pub(super) unsafe fn write_versioned<T: Versioned>(p: *mut T, value: T, size: us
 ///
 /// # Safety
 /// `size` came from [`check_versioned`] on `p`.
-pub(super) unsafe fn read_versioned<T: Versioned>(p: *const T, defaults: T, size: usize) -> T {
+pub(crate) unsafe fn read_versioned<T: Versioned>(p: *const T, defaults: T, size: usize) -> T {
     let mut value = defaults;
     std::ptr::copy_nonoverlapping(p.cast::<u8>(), (&mut value as *mut T).cast::<u8>(), size);
     value

@@ -1,10 +1,10 @@
 //! Marking triangles, Lepp-Bisection of the marks, and the parent records of
 //! the last refinement.
 
-use crate::boundary::{fail, ffi_boundary, Res};
+use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, output};
-use crate::errors::{bad_parameter, mesh_error};
+use crate::errors::{bad_parameter, fail, mesh_error, Res};
 use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use crate::numbering::mark;
 use crate::status::LeppStatus;

@@ -1,6 +1,7 @@
 //! The panic boundary every export runs in, the message of the last failure
 //! (on the handle, or on the thread without one), and poisoning.
 
+use crate::errors::{Fail, Res};
 use crate::handle::LeppMesh;
 use crate::status::LeppStatus;
 use std::cell::{Cell, RefCell};
@@ -8,22 +9,6 @@ use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::Ordering;
 use std::sync::Once;
-
-/// A failed call: its status and what to tell the caller.
-#[derive(Debug)]
-pub(crate) struct Fail {
-    pub(crate) status: LeppStatus,
-    pub(crate) message: String,
-    /// A bound only a bug can reach was reached mid-call: poison the handle,
-    /// as after a caught panic (the mesh is valid but may have changed).
-    pub(crate) poison: bool,
-}
-
-pub(crate) type Res<T> = Result<T, Fail>;
-
-pub(crate) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
-    Err(Fail { status, message: message.into(), poison: false })
-}
 
 thread_local! {
     /// The last failure on this thread of a call that had no handle to keep it.

@@ -1,7 +1,7 @@
 //! A caller's `LeppBudget` as the core's `Budget`, and the `LEPP_STOP_*` code
 //! of how a refinement ended; shared by Lepp-Bisection and Lepp-Delaunay.
 
-use crate::boundary::{fail, Res};
+use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use crate::types::*;
 use crate::versioned::{check_versioned, read_versioned};

@@ -1,7 +1,7 @@
 //! The caller's arrays: checked slices over input pointers, and output
 //! buffers written only once the whole call is known to succeed.
 
-use crate::boundary::{fail, Res};
+use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use lepp_core::mesh::MAX_ENTITIES;
 use std::mem::MaybeUninit;

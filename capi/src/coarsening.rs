@@ -2,10 +2,10 @@
 //! the last coarsen call and the restriction of a P1 field.
 
 use crate::bisection::ask_each_triangle;
-use crate::boundary::{fail, ffi_boundary, Res};
+use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, output};
-use crate::errors::mesh_error;
+use crate::errors::{fail, mesh_error, Res};
 use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
 use crate::numbering::mark_with;
 use crate::status::LeppStatus;

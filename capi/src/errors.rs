@@ -1,10 +1,26 @@
-//! Errors of the core as the caller sees them: a status code, and a message
-//! whose positions count from the handle's index base.
+//! Errors as the caller sees them: a status code and a message. A failed
+//! call's body returns a [`Fail`]; the errors of the core become one with
+//! their positions counted from the handle's index base.
 
-use crate::boundary::Fail;
 use crate::status::LeppStatus;
 use lepp_core::error::{MeshError, PslgError};
 use lepp_core::partition::PartitionError;
+
+/// A failed call: its status and what to tell the caller.
+#[derive(Debug)]
+pub(crate) struct Fail {
+    pub(crate) status: LeppStatus,
+    pub(crate) message: String,
+    /// A bound only a bug can reach was reached mid-call: poison the handle,
+    /// as after a caught panic (the mesh is valid but may have changed).
+    pub(crate) poison: bool,
+}
+
+pub(crate) type Res<T> = Result<T, Fail>;
+
+pub(crate) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
+    Err(Fail { status, message: message.into(), poison: false })
+}
 
 fn status_of(e: &MeshError) -> LeppStatus {
     use LeppStatus::*;

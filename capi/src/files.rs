@@ -1,7 +1,7 @@
 //! Reading a mesh from a file, and writing one (VTK, VTU, gmsh, Triangle, SVG).
 
-use crate::boundary::{fail, ffi_boundary};
-use crate::errors::mesh_error;
+use crate::boundary::ffi_boundary;
+use crate::errors::{fail, mesh_error};
 use crate::handle::{handle, LeppMesh};
 use crate::numbering::check_base;
 use crate::status::LeppStatus;

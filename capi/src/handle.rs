@@ -1,7 +1,7 @@
 //! The opaque handle and the checks every export makes before using one.
 
-use crate::boundary::{fail, Res};
 use crate::buffer::output;
+use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use crate::types::lepp_index_t;
 use lepp_core::mesh::{Mesh, NONE};

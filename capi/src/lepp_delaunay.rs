@@ -1,10 +1,10 @@
 //! Lepp-Delaunay: constrained Delaunay meshes of planar straight-line graphs,
 //! and quality refinement of any mesh.
 
-use crate::boundary::{fail, ffi_boundary, Res};
+use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, input_entities};
-use crate::errors::{bad_parameter, mesh_error, pslg_error};
+use crate::errors::{bad_parameter, fail, mesh_error, pslg_error, Res};
 use crate::handle::{handle, handle_whole, InputReport, LeppMesh};
 use crate::numbering::pslg_from_flat;
 use crate::status::LeppStatus;

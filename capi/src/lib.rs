@@ -30,7 +30,8 @@
 // any other order).
 mod version; // LEPP_VERSION*, lepp_version
 
-mod status; // LeppStatus, its table, lepp_status_str
+mod status; // LeppStatus and its table of texts
+mod status_str; // lepp_status_str
 mod types; // the #[repr(C)] structs, callback types and constants
 
 mod handle; // LeppMesh and the checks of a handle
@@ -65,5 +66,5 @@ mod tests;
 pub use crate::test_exports::*;
 pub use crate::{
     bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, partition::*, quality::*,
-    status::*, types::*, verify::*, version::*,
+    status::*, status_str::*, types::*, verify::*, version::*,
 };

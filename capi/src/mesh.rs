@@ -1,8 +1,8 @@
 //! Creating, copying and freeing a mesh, reading its arrays, and its markers.
 
-use crate::boundary::{fail, ffi_boundary};
+use crate::boundary::ffi_boundary;
 use crate::buffer::{input, input_entities, output, per_triangle};
-use crate::errors::mesh_error;
+use crate::errors::{fail, mesh_error};
 use crate::handle::{handle, handle_mut, InputReport, LeppMesh};
 use crate::numbering::mesh_and_flipped;
 use crate::status::LeppStatus;

@@ -3,8 +3,7 @@
 //! `u32` records; this module converts, and puts the caller's own index back
 //! into the errors that name one.
 
-use crate::boundary::{fail, Res};
-use crate::errors::{mesh_error, pslg_error};
+use crate::errors::{fail, mesh_error, pslg_error, Res};
 use crate::status::LeppStatus;
 use lepp_core::mesh::Mesh;
 use lepp_core::{MeshError, Pslg, PslgError, Region};

@@ -3,9 +3,9 @@
 //! shared-memory driver, and cutting and joining meshes. No MPI here: the
 //! MPI layer (`lepp_mpi.c`) calls these.
 
-use crate::boundary::{fail, ffi_boundary, Fail, Res};
+use crate::boundary::ffi_boundary;
 use crate::buffer::{input, input_entities, output};
-use crate::errors::partition_error;
+use crate::errors::{fail, partition_error, Fail, Res};
 use crate::handle::{handle, handle_mut, LeppMesh};
 use crate::status::LeppStatus;
 use crate::types::{lepp_index_t, LeppPartStats};

@@ -1,6 +1,7 @@
 //! Quality measures of a whole mesh.
 
-use crate::boundary::{fail, ffi_boundary};
+use crate::boundary::ffi_boundary;
+use crate::errors::fail;
 use crate::handle::{handle, LeppMesh};
 use crate::status::LeppStatus;
 use crate::types::{LeppQuality, LeppSummary};

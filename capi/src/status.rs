@@ -1,9 +1,8 @@
 //! The status codes: the `LeppStatus` enum and THE table of their
-//! descriptions, which `lepp_status_str` reads and a test holds against the
-//! C header and the Fortran module.
+//! descriptions, which `lepp_status_str` (status_str.rs) reads and a test
+//! holds against the C header and the Fortran module.
 
-use crate::boundary::ffi_boundary;
-use std::ffi::{c_char, c_int, CStr};
+use std::ffi::{c_int, CStr};
 
 /// What a call did. Values are part of the ABI and are never renumbered; new
 /// codes are only ever appended. `lepp_status_str()` names each one.
@@ -126,7 +125,7 @@ impl LeppStatus {
     };
 
     /// The description of code `code`, if there is such a status.
-    fn text_of(code: c_int) -> Option<&'static CStr> {
+    pub(crate) fn text_of(code: c_int) -> Option<&'static CStr> {
         let (_, text) = LeppStatus::ALL.get(usize::try_from(code).ok()?)?;
         Some(text)
     }
@@ -141,16 +140,6 @@ const _: () = {
         i += 1;
     }
 };
-
-/// A static, NUL-terminated description of a status (never NULL; unknown
-/// values, e.g. from a newer library, give "unknown status"). The parameter is
-/// an `int` so that any value is safe to pass; a `LeppStatus` converts to it.
-#[no_mangle]
-pub extern "C" fn lepp_status_str(status: c_int) -> *const c_char {
-    ffi_boundary!(value c"internal error".as_ptr(), {
-        LeppStatus::text_of(status).unwrap_or(c"unknown status").as_ptr()
-    })
-}
 
 #[cfg(test)]
 mod tests {
@@ -192,10 +181,7 @@ mod tests {
         for (i, t) in texts.iter().enumerate() {
             assert!(!texts[..i].contains(t), "{t:?} twice");
         }
-        let text = |s| unsafe { CStr::from_ptr(lepp_status_str(s)) }.to_str().unwrap();
-        assert_eq!(text(7), LeppStatus::ALL[7].1.to_str().unwrap());
-        assert_eq!(text(LeppStatus::ALL.len() as c_int), "unknown status");
-        assert_eq!(text(-1), "unknown status");
-        assert_eq!(text(c_int::MAX), "unknown status");
+        assert_eq!(LeppStatus::text_of(LeppStatus::ALL.len() as c_int), None);
+        assert_eq!(LeppStatus::text_of(-1), None);
     }
 }

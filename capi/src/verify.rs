@@ -1,6 +1,7 @@
 //! The invariant check of a mesh (`lepp_mesh_verify`).
 
-use crate::boundary::{ffi_boundary, Fail};
+use crate::boundary::ffi_boundary;
+use crate::errors::Fail;
 use crate::handle::{handle, LeppMesh};
 use crate::status::LeppStatus;
 

@@ -1,7 +1,7 @@
 //! Structs that begin with `size_t size`: how lepp reads and writes the
 //! layout an older caller was compiled with.
 
-use crate::boundary::{fail, Res};
+use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use crate::types::{
     LeppBudget, LeppCoarsenStats, LeppPartStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats,

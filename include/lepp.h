@@ -185,7 +185,8 @@ typedef enum LeppStatus {
   LEPP_ERR_NULL_ARGUMENT = 1,
   /**
    * An argument is outside its domain (NaN parameter, wrong count,
-   * misaligned pointer, `size` field not set).
+   * misaligned pointer, `size` field not set), or a `LeppMesh` pointer is
+   * not a live handle (freed, or never made by lepp; see `LeppMesh`).
    */
   LEPP_ERR_INVALID_ARGUMENT = 2,
   /**
@@ -309,6 +310,20 @@ typedef enum LeppStatus {
  * An opaque triangle mesh with its index base, pending marks, parent records
  * and last error message. Create it with `lepp_mesh_from_triangles()` or
  * `lepp_mesh_clone()`, release it with `lepp_mesh_free()`.
+ *
+ * A handle begins with a tag that lepp checks before every use, so that a
+ * pointer lepp did not make is refused rather than followed: a misaligned
+ * pointer (refused before anything is read), one into the first page of
+ * memory (NULL plus an offset), or one whose first 8 bytes are not the tag of
+ * a live handle (a pointer to some other object; a freed handle, whose tag
+ * `lepp_mesh_free()` overwrites, as long as the memory has not been reused
+ * for another handle). A function that returns a status then returns
+ * `LEPP_ERR_INVALID_ARGUMENT` with the message "... is not a lepp mesh
+ * handle (...)" on the calling thread (`lepp_mesh_last_error(NULL, ...)`);
+ * the count functions return what they return for NULL, and
+ * `lepp_mesh_free()` frees nothing. This is a diagnosis, not a licence: a
+ * pointer to fewer than 8 readable bytes can still crash, and using a freed
+ * handle is undefined behaviour.
  */
 typedef struct LeppMesh LeppMesh;
 
@@ -923,7 +938,10 @@ enum LeppStatus lepp_mesh_get_flipped_input(const struct LeppMesh *mesh,
                                             size_t capacity);
 
 /**
- * Releases a handle. NULL is fine; freeing a handle twice is not.
+ * Releases a handle, first overwriting its tag (see `LeppMesh`). NULL is
+ * fine, and a pointer lepp can tell is no live handle is left alone; freeing
+ * a handle twice is still undefined behaviour (its memory may have been
+ * reused).
  */
 void lepp_mesh_free(struct LeppMesh *mesh);
 
@@ -1726,10 +1744,11 @@ enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct Lepp
 enum LeppStatus lepp_mesh_verify(const struct LeppMesh *mesh);
 
 /**
- * The message of the last failed call on `mesh` (with `mesh` NULL: of the last
- * failed call on this thread that had no handle to keep it, such as
- * `lepp_mesh_from_triangles()` or any call given a NULL mesh). Returns its
- * length in bytes (0 if no call has failed) and, when `capacity > 0`, copies a
+ * The message of the last failed call on `mesh` (with `mesh` NULL, or a
+ * pointer that is no handle: of the last failed call on this thread that had
+ * no handle to keep it, such as `lepp_mesh_from_triangles()` or any call
+ * given a NULL mesh or one that is no handle). Returns its length in bytes
+ * (0 if no call has failed) and, when `capacity > 0`, copies a
  * NUL-terminated prefix of at most `capacity - 1` bytes into `buf`. Successful
  * calls leave the message alone (like `errno`): read it right after a failure.
  * The message names the function, the offending index (in the handle's base)

@@ -5,7 +5,7 @@ use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, output};
 use crate::errors::{bad_parameter, fail, mesh_error, Res};
-use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
+use crate::handle::{handle, handle_mut, handle_whole, live, LeppMesh};
 use crate::numbering::mark;
 use crate::status::LeppStatus;
 use crate::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats, LEPP_MAX_THREADS};
@@ -142,7 +142,7 @@ pub unsafe extern "C" fn lepp_mesh_clear_marks(mesh: *mut LeppMesh) -> LeppStatu
 /// Number of distinct triangles currently marked (0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_marked()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_marked()) })
 }
 
 /// Lets Lepp-Bisection (`lepp_mesh_refine*`) on this handle use up to `n`
@@ -174,7 +174,7 @@ pub unsafe extern "C" fn lepp_mesh_set_num_threads(mesh: *mut LeppMesh, n: i32) 
 /// if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_threads(mesh: *const LeppMesh) -> i32 {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_threads() as i32) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_threads() as i32) })
 }
 
 /// Refines every marked triangle by Lepp-Bisection and consumes the marks. The

@@ -2,7 +2,7 @@
 //! (on the handle, or on the thread without one), and poisoning.
 
 use crate::errors::{Fail, Res};
-use crate::handle::LeppMesh;
+use crate::handle::{live, LeppMesh};
 use crate::status::LeppStatus;
 use std::cell::{Cell, RefCell};
 use std::ffi::c_char;
@@ -55,12 +55,13 @@ fn inside_lepp<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
     r
 }
 
-/// Records `message` on the handle, or on the thread when there is none.
+/// Records `message` on the handle, or on the thread when there is none (or
+/// `handle` is no handle).
 ///
 /// # Safety
-/// `handle` is NULL or a live handle.
+/// As `handle::checked`.
 unsafe fn record(handle: *const LeppMesh, message: String) {
-    match handle.as_ref() {
+    match live(handle) {
         Some(h) => h.set_error(message),
         None => LAST_ERROR.with(|e| *e.borrow_mut() = message),
     }
@@ -70,10 +71,10 @@ unsafe fn record(handle: *const LeppMesh, message: String) {
 /// the handle when the failure says so).
 ///
 /// # Safety
-/// `handle` is NULL or a live handle.
+/// As `handle::checked`.
 unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
     if f.poison {
-        if let Some(h) = handle.as_ref() {
+        if let Some(h) = live(handle) {
             h.poisoned.store(true, Ordering::SeqCst);
         }
     }
@@ -84,7 +85,7 @@ unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
 /// After a caught panic: poison the handle, record what happened.
 ///
 /// # Safety
-/// `handle` is NULL or a live handle.
+/// As `handle::checked`.
 unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::any::Any + Send>) -> LeppStatus {
     let what = payload
         .downcast_ref::<&str>()
@@ -92,7 +93,7 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic payload".into());
     let at = PANIC_AT.with(|p| std::mem::take(&mut *p.borrow_mut()));
-    if let Some(h) = handle.as_ref() {
+    if let Some(h) = live(handle) {
         h.poisoned.store(true, Ordering::SeqCst);
     }
     record(
@@ -107,7 +108,7 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
 /// returned; a panic poisons the handle and returns `LEPP_ERR_INTERNAL`.
 ///
 /// # Safety
-/// `handle` is NULL or a live handle.
+/// As `handle::checked`.
 pub(crate) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: impl FnOnce() -> Res<()>) -> LeppStatus {
     match inside_lepp(body) {
         Ok(Ok(())) => LeppStatus::LEPP_OK,
@@ -141,10 +142,11 @@ macro_rules! ffi_boundary {
 }
 pub(crate) use ffi_boundary;
 
-/// The message of the last failed call on `mesh` (with `mesh` NULL: of the last
-/// failed call on this thread that had no handle to keep it, such as
-/// `lepp_mesh_from_triangles()` or any call given a NULL mesh). Returns its
-/// length in bytes (0 if no call has failed) and, when `capacity > 0`, copies a
+/// The message of the last failed call on `mesh` (with `mesh` NULL, or a
+/// pointer that is no handle: of the last failed call on this thread that had
+/// no handle to keep it, such as `lepp_mesh_from_triangles()` or any call
+/// given a NULL mesh or one that is no handle). Returns its length in bytes
+/// (0 if no call has failed) and, when `capacity > 0`, copies a
 /// NUL-terminated prefix of at most `capacity - 1` bytes into `buf`. Successful
 /// calls leave the message alone (like `errno`): read it right after a failure.
 /// The message names the function, the offending index (in the handle's base)
@@ -164,7 +166,7 @@ pub unsafe extern "C" fn lepp_mesh_last_error(mesh: *const LeppMesh, buf: *mut c
             }
             msg.len()
         };
-        match mesh.as_ref() {
+        match live(mesh) {
             Some(h) => copy(&h.error.lock().unwrap_or_else(|e| e.into_inner())),
             None => LAST_ERROR.with(|e| copy(&e.borrow())),
         }

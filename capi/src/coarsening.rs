@@ -6,7 +6,7 @@ use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, output};
 use crate::errors::{fail, mesh_error, Res};
-use crate::handle::{handle, handle_mut, handle_whole, LeppMesh};
+use crate::handle::{handle, handle_mut, handle_whole, live, LeppMesh};
 use crate::numbering::mark_with;
 use crate::status::LeppStatus;
 use crate::types::{lepp_index_t, LeppBudget, LeppCoarsenStats, LeppMarkFn};
@@ -73,7 +73,7 @@ pub unsafe extern "C" fn lepp_mesh_clear_coarsen_marks(mesh: *mut LeppMesh) -> L
 /// is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_coarsen_marked(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_coarsen_marked()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_coarsen_marked()) })
 }
 
 /// Undoes Lepp-Bisection where the marks allow it, and consumes the marks
@@ -160,14 +160,14 @@ unsafe fn coarsen(mesh: *mut LeppMesh, budget: *const LeppBudget, stats: *mut Le
 /// current number before any, or after a refinement; 0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_coarsen_previous_num_vertices(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.coarsen_maps().previous_num_vertices()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.coarsen_maps().previous_num_vertices()) })
 }
 
 /// Number of triangles of the mesh before the last `lepp_mesh_coarsen()` (the
 /// current number before any, or after a refinement; 0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_coarsen_previous_num_triangles(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.coarsen_maps().previous_num_triangles()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.coarsen_maps().previous_num_triangles()) })
 }
 
 /// Copies into `origin` (`capacity` indices, the handle's base) the index in

@@ -2,7 +2,7 @@
 
 use crate::boundary::ffi_boundary;
 use crate::errors::{fail, mesh_error};
-use crate::handle::{handle, LeppMesh};
+use crate::handle::{handle, Handle, LeppMesh};
 use crate::numbering::check_base;
 use crate::status::LeppStatus;
 use std::ffi::c_char;
@@ -79,7 +79,7 @@ pub unsafe extern "C" fn lepp_mesh_read(path: *const c_char, index_base: i32, ou
             Err(e @ ReadError::Io { .. }) => return fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
             Err(e) => return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
         };
-        out.write(Box::into_raw(LeppMesh::new(mesh, index_base)));
+        out.write(Handle::new(mesh, index_base).into_raw());
         Ok(())
     })
 }

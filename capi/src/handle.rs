@@ -12,7 +12,38 @@ use std::sync::Mutex;
 /// An opaque triangle mesh with its index base, pending marks, parent records
 /// and last error message. Create it with `lepp_mesh_from_triangles()` or
 /// `lepp_mesh_clone()`, release it with `lepp_mesh_free()`.
+///
+/// A handle begins with a tag that lepp checks before every use, so that a
+/// pointer lepp did not make is refused rather than followed: a misaligned
+/// pointer (refused before anything is read), one into the first page of
+/// memory (NULL plus an offset), or one whose first 8 bytes are not the tag of
+/// a live handle (a pointer to some other object; a freed handle, whose tag
+/// `lepp_mesh_free()` overwrites, as long as the memory has not been reused
+/// for another handle). A function that returns a status then returns
+/// `LEPP_ERR_INVALID_ARGUMENT` with the message "... is not a lepp mesh
+/// handle (...)" on the calling thread (`lepp_mesh_last_error(NULL, ...)`);
+/// the count functions return what they return for NULL, and
+/// `lepp_mesh_free()` frees nothing. This is a diagnosis, not a licence: a
+/// pointer to fewer than 8 readable bytes can still crash, and using a freed
+/// handle is undefined behaviour.
 pub struct LeppMesh {
+    /// No fields: the handle is a [`Handle`], reached only through [`checked`].
+    _opaque: [u8; 0],
+}
+
+/// The tag of a live handle: "LEPPMESH" in ASCII.
+const LIVE: u64 = u64::from_be_bytes(*b"LEPPMESH");
+/// What `lepp_mesh_free()` leaves in the tag: "leppfree".
+const FREED: u64 = u64::from_be_bytes(*b"leppfree");
+/// No allocation lies in the first page (it is never mapped): a pointer
+/// below is NULL plus an offset.
+const FIRST_PAGE: usize = 4096;
+
+/// What a `LeppMesh *` points to. `#[repr(C)]` so that the tag is the first
+/// word (of a foreign object, the bytes most likely to be readable).
+#[repr(C)]
+pub(crate) struct Handle {
+    tag: u64,
     pub(crate) mesh: Mesh,
     pub(crate) base: i32,
     pub(crate) error: Mutex<String>,
@@ -33,14 +64,19 @@ pub(crate) struct InputReport {
     pub(crate) exterior_holes: Vec<u32>,
 }
 
-impl LeppMesh {
-    pub(crate) fn new(mesh: Mesh, base: i32) -> Box<LeppMesh> {
-        LeppMesh::reporting(mesh, base, InputReport::default())
+impl Handle {
+    pub(crate) fn new(mesh: Mesh, base: i32) -> Box<Handle> {
+        Handle::reporting(mesh, base, InputReport::default())
     }
 
-    pub(crate) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<LeppMesh> {
+    pub(crate) fn reporting(mesh: Mesh, base: i32, input: InputReport) -> Box<Handle> {
         let (error, poisoned) = (Mutex::new(String::new()), AtomicBool::new(false));
-        Box::new(LeppMesh { mesh, base, error, poisoned, input, partition: None })
+        Box::new(Handle { tag: LIVE, mesh, base, error, poisoned, input, partition: None })
+    }
+
+    /// The handle for the caller, who releases it with `lepp_mesh_free()`.
+    pub(crate) fn into_raw(self: Box<Handle>) -> *mut LeppMesh {
+        Box::into_raw(self).cast()
     }
 
     pub(crate) fn set_error(&self, message: String) {
@@ -78,12 +114,48 @@ impl LeppMesh {
     }
 }
 
+/// The handle behind `p`, poisoned or not: `None` for NULL; a failure
+/// (`LEPP_ERR_INVALID_ARGUMENT`) for a pointer that is no live handle (see
+/// [`LeppMesh`]). Every way from a `LeppMesh` pointer to its `Handle`
+/// (`live`, `handle`, `handle_mut`, `free`) passes this check first.
+///
+/// # Safety
+/// `p` is NULL, a live handle, or a pointer the caller should not have
+/// passed that is aligned, past the first page and to 8 readable bytes (what
+/// this can refuse; anything else is the caller's undefined behaviour).
+pub(crate) unsafe fn checked<'a>(p: *const LeppMesh) -> Res<Option<&'a Handle>> {
+    let h = p.cast::<Handle>();
+    if h.is_null() {
+        return Ok(None);
+    }
+    let why = if !h.is_aligned() {
+        "misaligned"
+    } else if (h as usize) < FIRST_PAGE {
+        "an address in the first page: NULL plus an offset"
+    } else if std::ptr::addr_of!((*h).tag).read() != LIVE {
+        // Only the tag was read: a foreign object need not be a whole Handle.
+        "freed, or never made by lepp"
+    } else {
+        return Ok(Some(&*h));
+    };
+    fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, format!("mesh {p:p} is not a lepp mesh handle ({why})"))
+}
+
+/// The handle behind `p` if it is one, poisoned or not (for the functions
+/// that answer NULL with a default).
+///
+/// # Safety
+/// As [`checked`].
+pub(crate) unsafe fn live<'a>(p: *const LeppMesh) -> Option<&'a Handle> {
+    checked(p).ok().flatten()
+}
+
 /// The handle behind `p` for reading.
 ///
 /// # Safety
-/// `p` is NULL or a live handle not being modified by another thread.
-pub(crate) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
-    let Some(h) = p.as_ref() else {
+/// As [`checked`], and a handle is not being modified by another thread.
+pub(crate) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a Handle> {
+    let Some(h) = checked(p)? else {
         return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "mesh is NULL");
     };
     if h.poisoned.load(Ordering::SeqCst) {
@@ -95,10 +167,10 @@ pub(crate) unsafe fn handle<'a>(p: *const LeppMesh) -> Res<&'a LeppMesh> {
 /// The handle behind `p` for writing.
 ///
 /// # Safety
-/// `p` is NULL or a live handle used by no other thread.
-pub(crate) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+/// As [`checked`], and a handle is used by no other thread.
+pub(crate) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut Handle> {
     handle(p)?;
-    Ok(&mut *p)
+    Ok(&mut *p.cast::<Handle>())
 }
 
 /// The handle behind `p` for a change of its topology on its own (refine,
@@ -107,7 +179,7 @@ pub(crate) unsafe fn handle_mut<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
 ///
 /// # Safety
 /// As [`handle_mut`].
-pub(crate) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh> {
+pub(crate) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut Handle> {
     let h = handle_mut(p)?;
     if let Some(part) = &h.partition {
         return fail(
@@ -120,4 +192,19 @@ pub(crate) unsafe fn handle_whole<'a>(p: *mut LeppMesh) -> Res<&'a mut LeppMesh>
         );
     }
     Ok(h)
+}
+
+/// Releases the handle behind `p`, marking it dead first; NULL and pointers
+/// that are no live handle are left alone.
+///
+/// # Safety
+/// As [`checked`], and a handle is used by no other thread, now or later.
+pub(crate) unsafe fn free(p: *mut LeppMesh) {
+    if live(p).is_some() {
+        let mut h = Box::from_raw(p.cast::<Handle>());
+        // Volatile: a store just before the memory is released is otherwise
+        // dead to the compiler.
+        std::ptr::write_volatile(&mut h.tag, FREED);
+        drop(h);
+    }
 }

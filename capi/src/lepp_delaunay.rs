@@ -5,7 +5,7 @@ use crate::boundary::ffi_boundary;
 use crate::budget::{caller_budget, stop_code};
 use crate::buffer::{input, input_entities};
 use crate::errors::{bad_parameter, fail, mesh_error, pslg_error, Res};
-use crate::handle::{handle, handle_whole, InputReport, LeppMesh};
+use crate::handle::{handle, handle_whole, Handle, InputReport, LeppMesh};
 use crate::numbering::pslg_from_flat;
 use crate::status::LeppStatus;
 use crate::types::*;
@@ -155,7 +155,7 @@ unsafe fn from_pslg(
         (Mesh::from_pslg(&pslg).map_err(|e| pslg_error(e, index_base))?, Vec::new())
     };
     let input = InputReport { exterior_holes, ..InputReport::default() };
-    out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
+    out.write(Handle::reporting(mesh, index_base, input).into_raw());
     Ok(())
 }
 

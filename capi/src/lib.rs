@@ -6,7 +6,9 @@
 //! Rules every export follows (after rustls-ffi):
 //! * it runs inside `ffi_boundary!` (boundary.rs), so no panic unwinds into
 //!   the caller: a panic becomes `LEPP_ERR_INTERNAL` and poisons the handle;
-//! * pointer arguments are checked for NULL (and alignment) before use;
+//! * pointer arguments are checked for NULL (and alignment) before use, and a
+//!   handle also for its tag (`handle::checked`, which every way from a
+//!   `LeppMesh` pointer to the handle passes first);
 //! * outputs are written only on success; a failed call leaves the mesh as it
 //!   was and records a message naming the offending index and value;
 //! * nothing crosses the boundary that the caller must free, except the handle.

@@ -3,7 +3,7 @@
 use crate::boundary::ffi_boundary;
 use crate::buffer::{input, input_entities, output, per_triangle};
 use crate::errors::{fail, mesh_error};
-use crate::handle::{handle, handle_mut, InputReport, LeppMesh};
+use crate::handle::{free, handle, handle_mut, live, Handle, InputReport, LeppMesh};
 use crate::numbering::mesh_and_flipped;
 use crate::status::LeppStatus;
 use crate::types::lepp_index_t;
@@ -44,7 +44,7 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles(
         let tri = input_entities(triangles, num_triangles, 3, "triangles", "triangles")?;
         let (mesh, flipped) = mesh_and_flipped(xy, tri, index_base)?;
         let input = InputReport { flipped, ..InputReport::default() };
-        out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
+        out.write(Handle::reporting(mesh, index_base, input).into_raw());
         Ok(())
     })
 }
@@ -107,7 +107,7 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles_with_markers(
             mesh.set_triangle_markers(region).map_err(|e| mesh_error(e, base))?;
         }
         let input = InputReport { flipped, ..InputReport::default() };
-        out.write(Box::into_raw(LeppMesh::reporting(mesh, index_base, input)));
+        out.write(Handle::reporting(mesh, index_base, input).into_raw());
         Ok(())
     })
 }
@@ -137,14 +137,13 @@ pub unsafe extern "C" fn lepp_mesh_get_flipped_input(
     })
 }
 
-/// Releases a handle. NULL is fine; freeing a handle twice is not.
+/// Releases a handle, first overwriting its tag (see `LeppMesh`). NULL is
+/// fine, and a pointer lepp can tell is no live handle is left alone; freeing
+/// a handle twice is still undefined behaviour (its memory may have been
+/// reused).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_free(mesh: *mut LeppMesh) {
-    ffi_boundary!(value(), {
-        if !mesh.is_null() {
-            drop(Box::from_raw(mesh));
-        }
-    })
+    ffi_boundary!(value(), { free(mesh) })
 }
 
 /// A deep copy of `mesh` (same index base, marks and parent records; the
@@ -156,9 +155,9 @@ pub unsafe extern "C" fn lepp_mesh_clone(mesh: *const LeppMesh, out: *mut *mut L
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }
-        let mut copy = LeppMesh::reporting(h.mesh.clone(), h.base, h.input.clone());
+        let mut copy = Handle::reporting(h.mesh.clone(), h.base, h.input.clone());
         copy.partition = h.partition.clone();
-        out.write(Box::into_raw(copy));
+        out.write(copy.into_raw());
         Ok(())
     })
 }
@@ -170,19 +169,19 @@ pub unsafe extern "C" fn lepp_mesh_clone(mesh: *const LeppMesh, out: *mut *mut L
 /// Number of vertices (0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_vertices(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_vertices()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_vertices()) })
 }
 
 /// Number of triangles (0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_triangles(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_triangles()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_triangles()) })
 }
 
 /// The index base (0 or 1) fixed at creation; -1 if `mesh` is NULL.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_index_base(mesh: *const LeppMesh) -> i32 {
-    ffi_boundary!(value - 1, { mesh.as_ref().map_or(-1, |h| h.base) })
+    ffi_boundary!(value - 1, { live(mesh).map_or(-1, |h| h.base) })
 }
 
 /// Copies the coordinates into `xy` (`2 * capacity` doubles): `x0, y0, x1, ...`.

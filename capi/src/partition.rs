@@ -6,7 +6,7 @@
 use crate::boundary::ffi_boundary;
 use crate::buffer::{input, input_entities, output};
 use crate::errors::{fail, partition_error, Fail, Res};
-use crate::handle::{handle, handle_mut, LeppMesh};
+use crate::handle::{handle, handle_mut, live, Handle, LeppMesh};
 use crate::status::LeppStatus;
 use crate::types::{lepp_index_t, LeppPartStats};
 use crate::versioned::{check_versioned, write_versioned};
@@ -55,7 +55,7 @@ pub unsafe extern "C" fn lepp_mesh_set_partition(
 
 /// The caller's shared edges as the core's: vertex indices from the
 /// handle's base (checked here, so the message has the caller's value).
-fn shared_list(h: &LeppMesh, edges: &[lepp_index_t], ranks: &[i32]) -> Res<Vec<SharedEdge>> {
+fn shared_list(h: &Handle, edges: &[lepp_index_t], ranks: &[i32]) -> Res<Vec<SharedEdge>> {
     let n = h.mesh.num_vertices() as i64;
     let base = i64::from(h.base);
     let vertex = |k: usize| -> Res<u32> {
@@ -120,7 +120,7 @@ unsafe fn write_to<T>(p: *mut T, value: T, arg: &str) -> Res<()> {
 }
 
 /// The part behind a handle, or `LEPP_ERR_INVALID_ARGUMENT`.
-fn part_of(h: &LeppMesh) -> Res<&Interface> {
+fn part_of(h: &Handle) -> Res<&Interface> {
     match &h.partition {
         Some(p) => Ok(p),
         None => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "the mesh is not partitioned (lepp_mesh_set_partition)"),
@@ -417,8 +417,8 @@ unsafe fn refine_parts(
         Ok(result) => result.map_err(|e| partition_error(e, base))?,
         Err(panic) => {
             // A bug in lepp, on any of the parts: none of them can be trusted.
-            for &p in &handles {
-                (*p).poisoned.store(true, std::sync::atomic::Ordering::SeqCst);
+            for h in handles.iter().filter_map(|&p| live(p)) {
+                h.poisoned.store(true, std::sync::atomic::Ordering::SeqCst);
             }
             resume_unwind(panic)
         }
@@ -484,9 +484,9 @@ pub unsafe extern "C" fn lepp_mesh_extract_part(
             .map(|(t, &p)| non_negative(p, &format!("part_of[{t}]")))
             .collect::<Res<_>>()?;
         let (mesh, part) = partition::extract(&h.mesh, &owners, rank).map_err(|e| partition_error(e, h.base))?;
-        let mut piece = LeppMesh::new(mesh, h.base);
+        let mut piece = Handle::new(mesh, h.base);
         piece.partition = Some(part);
-        out.write(Box::into_raw(piece));
+        out.write(piece.into_raw());
         Ok(())
     })
 }
@@ -520,7 +520,7 @@ pub unsafe extern "C" fn lepp_mesh_merge_parts(
         }
         let base = handle(list[0])?.base;
         let mesh = partition::merge(&views).map_err(|e| partition_error(e, base))?;
-        out.write(Box::into_raw(LeppMesh::new(mesh, base)));
+        out.write(Handle::new(mesh, base).into_raw());
         Ok(())
     })
 }

@@ -14,7 +14,8 @@ pub enum LeppStatus {
     /// A required pointer argument is NULL.
     LEPP_ERR_NULL_ARGUMENT = 1,
     /// An argument is outside its domain (NaN parameter, wrong count,
-    /// misaligned pointer, `size` field not set).
+    /// misaligned pointer, `size` field not set), or a `LeppMesh` pointer is
+    /// not a live handle (freed, or never made by lepp; see `LeppMesh`).
     LEPP_ERR_INVALID_ARGUMENT = 2,
     /// The index base is neither 0 nor 1.
     LEPP_ERR_BAD_INDEX_BASE = 3,

@@ -1,15 +1,15 @@
 //! Marking triangles, Lepp-Bisection of the marks, and the parent records of
 //! the last refinement.
 
-use super::boundary::{fail, ffi_boundary, Res};
-use super::budget::{caller_budget, stop_code};
-use super::buffer::{input, output};
-use super::errors::mesh_error;
-use super::handle::{handle, handle_mut, handle_whole, LeppMesh};
-use super::numbering::mark;
-use super::status::LeppStatus;
-use super::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
-use super::versioned::{check_versioned, write_versioned};
+use crate::boundary::ffi_boundary;
+use crate::budget::{caller_budget, stop_code};
+use crate::buffer::{input, output};
+use crate::errors::{fail, mesh_error, Res};
+use crate::handle::{handle, handle_mut, handle_whole, live, LeppMesh};
+use crate::numbering::mark;
+use crate::status::LeppStatus;
+use crate::types::{lepp_index_t, LeppBudget, LeppMarkFn, LeppMeshStatistics, LeppRefineStats};
+use crate::versioned::{check_versioned, write_versioned};
 use lepp_core::bisection::MeshStatistics;
 use std::ffi::c_void;
 
@@ -48,7 +48,7 @@ pub unsafe extern "C" fn lepp_mesh_mark_by(mesh: *mut LeppMesh, callback: LeppMa
 ///
 /// # Safety
 /// `mesh` is NULL or a live handle; `callback` honours `LeppMarkFn`.
-pub(super) unsafe fn ask_each_triangle(
+pub(crate) unsafe fn ask_each_triangle(
     mesh: *const LeppMesh,
     callback: unsafe extern "C" fn(*const f64, lepp_index_t, *mut c_void) -> std::ffi::c_int,
     user: *mut c_void,
@@ -124,7 +124,7 @@ pub unsafe extern "C" fn lepp_mesh_clear_marks(mesh: *mut LeppMesh) -> LeppStatu
 /// Number of distinct triangles currently marked (0 if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_marked(mesh: *const LeppMesh) -> usize {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_marked()) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_marked()) })
 }
 
 /// Lets Lepp-Bisection (`lepp_mesh_refine*`) on this handle use up to `n`
@@ -149,7 +149,7 @@ pub unsafe extern "C" fn lepp_mesh_set_num_threads(mesh: *mut LeppMesh, n: i32) 
 /// if `mesh` is NULL).
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_num_threads(mesh: *const LeppMesh) -> i32 {
-    ffi_boundary!(value 0, { mesh.as_ref().map_or(0, |h| h.mesh.num_threads() as i32) })
+    ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_threads() as i32) })
 }
 
 /// Refines every marked triangle by Lepp-Bisection and consumes the marks. The

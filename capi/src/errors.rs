@@ -1,10 +1,26 @@
-//! Errors of the core as the caller sees them: a status code, and a message
-//! whose positions count from the handle's index base.
+//! Errors as the caller sees them: a status code and a message. A failed
+//! call's body returns a [`Fail`]; the errors of the core become one with
+//! their positions counted from the handle's index base.
 
-use super::boundary::Fail;
-use super::status::LeppStatus;
+use crate::status::LeppStatus;
 use lepp_core::error::{MeshError, PslgError};
 use lepp_core::partition::PartitionError;
+
+/// A failed call: its status and what to tell the caller.
+#[derive(Debug)]
+pub(crate) struct Fail {
+    pub(crate) status: LeppStatus,
+    pub(crate) message: String,
+    /// A bound only a bug can reach was reached mid-call: poison the handle,
+    /// as after a caught panic (the mesh is valid but may have changed).
+    pub(crate) poison: bool,
+}
+
+pub(crate) type Res<T> = Result<T, Fail>;
+
+pub(crate) fn fail<T>(status: LeppStatus, message: impl Into<String>) -> Res<T> {
+    Err(Fail { status, message: message.into(), poison: false })
+}
 
 fn status_of(e: &MeshError) -> LeppStatus {
     use LeppStatus::*;
@@ -73,7 +89,7 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
     }
 }
 
-pub(super) fn mesh_error(e: MeshError, base: i32) -> Fail {
+pub(crate) fn mesh_error(e: MeshError, base: i32) -> Fail {
     let message = in_base(&e, base).to_string();
     let poison = matches!(e, MeshError::Internal { .. });
     Fail { status: status_of(&e), message, poison }
@@ -126,19 +142,19 @@ fn pslg_in_base(e: &PslgError, base: i32) -> PslgError {
     }
 }
 
-pub(super) fn pslg_error(e: PslgError, base: i32) -> Fail {
+pub(crate) fn pslg_error(e: PslgError, base: i32) -> Fail {
     let message = pslg_in_base(&e, base).to_string();
     let poison = matches!(e, PslgError::Mesh(MeshError::Internal { .. }));
     Fail { status: pslg_status(&e), message, poison }
 }
 
-pub(super) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
+pub(crate) fn bad_parameter(name: &'static str, value: f64, expected: &'static str) -> Fail {
     mesh_error(MeshError::BadParameter { name, value, expected }, 0)
 }
 
 /// A partition fault as a status and a message whose vertices and list
 /// positions count from `base`.
-pub(super) fn partition_error(e: PartitionError, base: i32) -> Fail {
+pub(crate) fn partition_error(e: PartitionError, base: i32) -> Fail {
     use LeppStatus::*;
     use PartitionError::*;
     let (b, bv) = (base as usize, base as u32);

@@ -6,7 +6,9 @@
 //! Rules every export follows (after rustls-ffi):
 //! * it runs inside `ffi_boundary!` (boundary.rs), so no panic unwinds into
 //!   the caller: a panic becomes `LEPP_ERR_INTERNAL` and poisons the handle;
-//! * pointer arguments are checked for NULL (and alignment) before use;
+//! * pointer arguments are checked for NULL (and alignment) before use, and a
+//!   handle also for its tag (`handle::checked`, which every way from a
+//!   `LeppMesh` pointer to the handle passes first);
 //! * outputs are written only on success; a failed call leaves the mesh as it
 //!   was and records a message naming the offending index and value;
 //! * nothing crosses the boundary that the caller must free, except the handle.
@@ -14,8 +16,9 @@
 //! This is the only crate with `unsafe`; every `unsafe` block dereferences a
 //! pointer the caller handed us under the contract stated in its doc comment.
 //!
-//! The modules refer to each other as `super::…`, never `crate::…`: the fuzz
-//! target `ffi_sequence` compiles this file as a module of its own crate.
+//! The fuzz target `ffi_sequence` calls the exports as Rust functions:
+//! fuzz/capi/Cargo.toml builds this crate (this file its root) as an rlib
+//! named `lepp_capi`.
 
 #![allow(unsafe_code)]
 // C names: `lepp_index_t`, `LEPP_OK`.
@@ -29,7 +32,8 @@
 // any other order).
 mod version; // LEPP_VERSION*, lepp_version
 
-mod status; // LeppStatus, its table, lepp_status_str
+mod status; // LeppStatus and its table of texts
+mod status_str; // lepp_status_str
 mod types; // the #[repr(C)] structs, callback types and constants
 
 mod handle; // LeppMesh and the checks of a handle
@@ -61,8 +65,8 @@ mod tests;
 // The API as one namespace (for the fuzz target and the tests; the symbols
 // are exported by #[no_mangle] alone).
 #[cfg(feature = "test-exports")]
-pub use self::test_exports::*;
-pub use self::{
+pub use crate::test_exports::*;
+pub use crate::{
     bisection::*, boundary::*, coarsening::*, files::*, handle::*, lepp_delaunay::*, mesh::*, partition::*, quality::*,
-    status::*, types::*, verify::*, version::*,
+    status::*, status_str::*, types::*, verify::*, version::*,
 };

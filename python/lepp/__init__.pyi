@@ -67,6 +67,7 @@ class Progress:
 
 ProgressCallback = Callable[[Progress], Any]
 
+@dataclass(frozen=True)
 class CoarsenStats:
     marked: int
     vertices_removed: int

@@ -1,10 +1,13 @@
-//! The only writer of triangle records. Every change of the mesh's topology
-//! (an edge split on one or both sides, a split in three, a flip, a pushed
-//! vertex, reset parents, marks, constrained bits, markers, regions, a
-//! renumbering) happens here, so the invariants of [`Mesh::verify`] are kept
-//! in one place; the algorithms (`bisection`, `delaunay`, `lepp_delaunay`,
-//! `cdt`, `marking`) decide what to change and call these. The one Lepp walk
-//! (thesis Def. 3.6) lives here too, as a single step all walks share.
+//! The writes of refinement: an edge split on one or both sides, a split in
+//! three, a flip, a pushed vertex, reset parents, marks, constrained bits,
+//! markers, regions, a renumbering. The algorithms (`bisection`,
+//! `meshing::insertion`, `meshing::lepp_delaunay`, `meshing::cdt`,
+//! `marking`) decide what to change and call these, so the invariants of
+//! [`Mesh::verify`] are kept in `mesh/`. The other writers of records are
+//! `mesh/` too: `history.rs` (coarsening's merge and compaction),
+//! `block_copy.rs` (a block's copy and its join), `build.rs` and
+//! `submesh.rs` (new meshes). The one Lepp walk (thesis Def. 3.6) lives here
+//! too, as a single step all walks share.
 
 use super::flags::{FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, ROT_MASK, ROT_SHIFT};
 use super::{CoarsenMaps, Mesh, Tri, NONE};

@@ -479,7 +479,8 @@ class Mesh:
         """Refines the marked triangles by Lepp-Bisection (without the GIL).
 
         The result does not depend on the order of the marks. A limit
-        (``max_seconds``, ``max_triangles``, ``max_vertices``, or ``progress``
+        (``max_seconds``: seconds >= 0, infinity or ``None`` for none;
+        ``max_triangles``, ``max_vertices``, or ``progress``
         returning ``False``) stops between two bisections: the mesh is
         conforming and the marks not reached stay pending; ``stats.stop``
         says why. Afterwards :attr:`triangle_parents`, :attr:`vertex_parents`

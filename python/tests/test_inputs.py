@@ -127,11 +127,19 @@ def test_other_bad_arguments():
         m.refine_quality(strategy="best")
     with pytest.raises(lepp.LeppError, match="max_seconds"):
         m.refine(max_seconds=float("nan"))
+    # The core's message, as the C ABI gives it (one door).
+    want = r"^parameter max_seconds = -1: expected a number of seconds >= 0 \(infinity: no limit\)$"
+    with pytest.raises(lepp.LeppError, match=want):
+        m.refine(max_seconds=-1)
+    with pytest.raises(lepp.LeppError, match=want):
+        m.coarsen(max_seconds=-1)
     with pytest.raises(lepp.LeppError, match="max_triangles = -1"):
         m.refine(max_triangles=-1)
     with pytest.raises(TypeError, match="progress"):
         m.refine(progress=3)
     m.verify()
+    # Infinity is no limit, as in C.
+    assert m.refine(max_seconds=float("inf")).complete
 
 
 @pytest.mark.parametrize(

@@ -248,6 +248,12 @@ class Mesh:
     raises :class:`LeppError` naming the triangle. ``edge_markers`` (m, 3)
     gives the marker of edge ``i`` of each triangle (opposite corner ``i``);
     ``triangle_markers`` (m,) the region id of each triangle.
+
+    Per-triangle arrays are read-only properties (``corners``, ``centroids``,
+    ``triangle_areas``, ``triangle_min_angles``, ...); the older methods
+    ``areas()``, ``min_angles()``, ``max_angles()``, ``aspect_ratios()``,
+    ``radius_ratios()`` and ``edge_ratios()`` keep working and return the
+    same arrays.
     """
 
     __slots__ = ("_m",)
@@ -647,25 +653,66 @@ class Mesh:
         ``scaled_jacobian``, ``area``."""
         return self._m.quality()
 
-    def min_angles(self) -> np.ndarray:
-        """Smallest angle of each triangle, degrees."""
-        return self.quality()["min_angle"]
+    # Per-triangle arrays are properties, as ``corners`` and ``centroids``
+    # (one convention); the methods below them are the older spelling, kept
+    # working (the Python API only grows) and returning the same arrays.
 
-    def max_angles(self) -> np.ndarray:
-        """Largest angle of each triangle, degrees."""
-        return self.quality()["max_angle"]
-
-    def areas(self) -> np.ndarray:
+    @property
+    def triangle_areas(self) -> np.ndarray:
+        """Area of each triangle, float64 (m,)."""
         return self.quality()["area"]
 
-    def aspect_ratios(self) -> np.ndarray:
+    @property
+    def triangle_min_angles(self) -> np.ndarray:
+        """Smallest angle of each triangle, degrees, float64 (m,)."""
+        return self.quality()["min_angle"]
+
+    @property
+    def triangle_max_angles(self) -> np.ndarray:
+        """Largest angle of each triangle, degrees, float64 (m,)."""
+        return self.quality()["max_angle"]
+
+    @property
+    def triangle_aspect_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` aspect ratio of each triangle, float64 (m,)."""
         return self.quality()["aspect_ratio"]
 
-    def radius_ratios(self) -> np.ndarray:
+    @property
+    def triangle_radius_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` radius ratio of each triangle, float64 (m,)."""
         return self.quality()["radius_ratio"]
 
-    def edge_ratios(self) -> np.ndarray:
+    @property
+    def triangle_edge_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` edge ratio of each triangle, float64 (m,)."""
         return self.quality()["edge_ratio"]
+
+    def min_angles(self) -> np.ndarray:
+        """Smallest angle of each triangle, degrees: the older spelling of
+        the property :attr:`triangle_min_angles`, kept working."""
+        return self.triangle_min_angles
+
+    def max_angles(self) -> np.ndarray:
+        """Largest angle of each triangle, degrees: the older spelling of
+        :attr:`triangle_max_angles`, kept working."""
+        return self.triangle_max_angles
+
+    def areas(self) -> np.ndarray:
+        """Area of each triangle: the older spelling of the property
+        :attr:`triangle_areas`, kept working."""
+        return self.triangle_areas
+
+    def aspect_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_aspect_ratios`, kept working."""
+        return self.triangle_aspect_ratios
+
+    def radius_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_radius_ratios`, kept working."""
+        return self.triangle_radius_ratios
+
+    def edge_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_edge_ratios`, kept working."""
+        return self.triangle_edge_ratios
 
     def verify(self) -> None:
         """Checks every invariant (orientation, neighbours, markers, ...);

@@ -1,0 +1,46 @@
+"""The Python API's edges (issue 30, item 5): one convention for per-triangle
+arrays, boolean masks in mark(), 3-D points with z = 0, a hint for 1-based
+triangles, scikit-fem both ways, a docstring on Mesh.__init__, and 3-D points
+in to_meshio."""
+
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import lepp
+
+SQ = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+TRI = np.array([[0, 1, 2], [0, 2, 3]])
+
+
+def refined():
+    m = lepp.Mesh.from_pslg(SQ, [[0, 1], [1, 2], [2, 3], [3, 0]], segment_markers=[1, 2, 3, 4])
+    m.refine_quality(30, 0.02)
+    return m
+
+
+# ---- one convention: per-triangle arrays are properties, the old methods stay
+
+
+def test_per_triangle_arrays_are_properties_and_the_old_methods_still_work():
+    m = refined()
+    q = m.quality()
+    for prop, method, key in [
+        ("triangle_areas", "areas", "area"),
+        ("triangle_min_angles", "min_angles", "min_angle"),
+        ("triangle_max_angles", "max_angles", "max_angle"),
+        ("triangle_aspect_ratios", "aspect_ratios", "aspect_ratio"),
+        ("triangle_radius_ratios", "radius_ratios", "radius_ratio"),
+        ("triangle_edge_ratios", "edge_ratios", "edge_ratio"),
+    ]:
+        assert isinstance(getattr(lepp.Mesh, prop), property), prop
+        value = getattr(m, prop)
+        assert isinstance(value, np.ndarray) and value.shape == (m.num_triangles,)
+        np.testing.assert_array_equal(value, q[key])
+        np.testing.assert_array_equal(getattr(m, method)(), value)
+    for prop in ("corners", "centroids"):
+        assert isinstance(getattr(lepp.Mesh, prop), property), prop
+    assert np.isclose(m.triangle_areas.sum(), 1.0)
+

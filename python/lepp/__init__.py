@@ -235,6 +235,21 @@ def _count(value: Optional[int], what: str) -> Optional[int]:
     return v
 
 
+def _bool_mask(a: Any) -> Optional[np.ndarray]:
+    """``a`` as a 1-D bool array if it is boolean, else None (indices)."""
+    arr = np.asarray(a)
+    if arr.dtype != np.bool_:
+        return None
+    if arr.ndim != 1:
+        raise LeppError(f"mask: expected a 1-D boolean mask (one entry per triangle), got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _check_mask_length(mask: np.ndarray, num_triangles: int) -> None:
+    if len(mask) != num_triangles:
+        raise LeppError(f"mask: expected {num_triangles} entries, got {len(mask)}")
+
+
 # -------------------------------------------------------------------- mesh
 
 
@@ -413,10 +428,17 @@ class Mesh:
     # ---- marking and refinement
 
     def mark(self, indices: Any) -> None:
-        """Marks triangles for the next :meth:`refine` (any integer array;
-        duplicates are fine). A negative or too large index raises
-        :class:`LeppError` naming its entry and value; nothing is marked then."""
-        self._m.mark(_int_vector(indices, "indices"))
+        """Marks triangles for the next :meth:`refine`: ``indices`` is an
+        integer array of triangle indices (duplicates are fine) or a boolean
+        mask with one entry per triangle (shape ``(num_triangles,)``). A
+        negative or too large index raises :class:`LeppError` naming its
+        entry and value, a mask of another length :class:`LeppError` naming
+        both lengths; nothing is marked then."""
+        mask = _bool_mask(indices)
+        if mask is not None:
+            self._m.mark_mask(mask)
+        else:
+            self._m.mark(_int_vector(indices, "indices"))
 
     def mark_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
         """Marks the triangles where the vectorised ``predicate`` is true.
@@ -502,9 +524,16 @@ class Mesh:
     # ---- coarsening
 
     def mark_coarsen(self, indices: Any) -> None:
-        """Marks triangles for the next :meth:`coarsen` (any integer array).
-        A bad index raises :class:`LeppError`; nothing is marked then."""
-        self._m.mark_coarsen(_int_vector(indices, "indices"))
+        """Marks triangles for the next :meth:`coarsen`: an integer array of
+        triangle indices or a boolean mask of shape ``(num_triangles,)``, as
+        for :meth:`mark`. A bad index or a mask of another length raises
+        :class:`LeppError`; nothing is marked then."""
+        mask = _bool_mask(indices)
+        if mask is not None:
+            _check_mask_length(mask, self.num_triangles)
+            self._m.mark_coarsen(np.flatnonzero(mask).astype(np.int64))
+        else:
+            self._m.mark_coarsen(_int_vector(indices, "indices"))
 
     def mark_coarsen_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
         """As :meth:`mark_where`, for coarsening. Returns how many triangles

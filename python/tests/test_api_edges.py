@@ -44,3 +44,41 @@ def test_per_triangle_arrays_are_properties_and_the_old_methods_still_work():
         assert isinstance(getattr(lepp.Mesh, prop), property), prop
     assert np.isclose(m.triangle_areas.sum(), 1.0)
 
+
+# ---- mark() with a boolean mask
+
+
+def test_mark_accepts_a_boolean_mask():
+    m = refined()
+    mask = m.centroids[:, 0] < 0.5
+    m.mark(mask)
+    np.testing.assert_array_equal(np.sort(m.marked), np.flatnonzero(mask))
+    m.clear_marks()
+    m.mark(mask.tolist())  # a list of bools is a mask too
+    np.testing.assert_array_equal(np.sort(m.marked), np.flatnonzero(mask))
+    assert m.refine().complete
+    m.verify()
+
+
+def test_a_mask_of_the_wrong_length_names_both_lengths_and_marks_nothing():
+    m = lepp.Mesh(SQ, TRI)
+    for bad in (np.ones(3, bool), [True]):
+        with pytest.raises(lepp.LeppError, match=r"mask: expected 2 entries, got (3|1)"):
+            m.mark(bad)
+        assert len(m.marked) == 0
+    with pytest.raises(lepp.LeppError, match=r"mask: expected a 1-D boolean mask.*\(1, 2\)"):
+        m.mark(np.ones((1, 2), bool))
+    with pytest.raises(lepp.LeppError, match=r"mask: expected 2 entries, got 3"):
+        m.mark_coarsen(np.ones(3, bool))
+
+
+def test_mark_coarsen_accepts_a_boolean_mask():
+    m = refined()
+    before = (m.points.copy(), m.triangles.copy())
+    m.mark_all()
+    m.refine()
+    m.mark_coarsen(np.ones(m.num_triangles, bool))
+    m.coarsen()
+    np.testing.assert_array_equal(m.points, before[0])
+    np.testing.assert_array_equal(m.triangles, before[1])
+

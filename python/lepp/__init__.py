@@ -79,6 +79,34 @@ def _float_rows(a: Any, cols: int, what: str) -> np.ndarray:
     return np.asarray(arr, dtype=np.float64)
 
 
+def _planar_points(a: Any, what: str) -> np.ndarray:
+    """Vertex coordinates as float64 (n, 2). (n, 3) points are accepted when
+    every z is 0 (z is dropped); a nonzero z is refused by point and value."""
+    arr = np.asarray(a)
+    if arr.ndim == 2 and arr.shape[1] == 3 and arr.shape[0] != 2:
+        z = _float_rows(arr, 3, what)[:, 2]
+        if np.any(z != 0):
+            k = int(np.argmax(z != 0))
+            raise LeppError(
+                f"{what}: point {k}: z = {z[k]} is not 0 (lepp meshes are planar: (n, 3) points are "
+                f"accepted only when every z is 0; pass {what}[:, :2] to drop z on purpose)"
+            )
+        arr = arr[:, :2]
+    return _float_rows(arr, 2, what)
+
+
+def _one_based_hint(e: LeppError, indices: np.ndarray, n: int, what: str) -> LeppError:
+    """``e`` with a hint about the index base when ``indices`` look 1-based
+    (no 0 and the largest equals the number of points ``n``)."""
+    msg = str(e)
+    if "out of range" in msg and indices.size and int(indices.min()) >= 1 and int(indices.max()) == n:
+        return LeppError(
+            f"{msg}; the {what} look 1-based (no index 0, largest = number of points = {n}): "
+            f"indices are 0-based, subtract 1"
+        )
+    return e
+
+
 def _int_rows(a: Any, cols: int, what: str) -> np.ndarray:
     """An int64 array of shape (n, cols) from any integer array-like."""
     arr = np.asarray(a)
@@ -281,7 +309,26 @@ class Mesh:
         edge_markers: Any = None,
         triangle_markers: Any = None,
     ) -> None:
-        raw = _lepp.RawMesh(_float_rows(points, 2, "points"), _int_rows(triangles, 3, "triangles"))
+        """A mesh from vertex coordinates and triangles.
+
+        ``points``: (n, 2) coordinates (any real dtype); (n, 3) points are
+        accepted when every z is 0 (z is dropped), a nonzero z raises
+        :class:`LeppError`. ``triangles``: (m, 3) vertex indices, 0-based,
+        any integer dtype; clockwise triangles are stored counter-clockwise.
+        Triangles that look 1-based (no 0, an index equal to n) get a hint
+        to subtract 1 in the error. ``edge_markers`` (m, 3): the marker of
+        edge ``i`` of each triangle (opposite corner ``i``), 0 = none;
+        ``triangle_markers`` (m,): the region id of each triangle. Every
+        index, orientation, neighbour and manifold fault raises
+        :class:`LeppError` naming the triangle; a (2, n) or (3, m) array is
+        refused with a message that says transpose.
+        """
+        pts = _planar_points(points, "points")
+        tris = _int_rows(triangles, 3, "triangles")
+        try:
+            raw = _lepp.RawMesh(pts, tris)
+        except LeppError as e:
+            raise _one_based_hint(e, tris, len(pts), "triangles") from None
         if edge_markers is not None:
             raw.set_edge_markers(_int_rows(edge_markers, 3, "edge_markers"))
         if triangle_markers is not None:
@@ -309,7 +356,8 @@ class Mesh:
     ) -> "Mesh":
         """The constrained Delaunay triangulation of a planar straight-line graph.
 
-        ``points`` (n, 2); ``segments`` (k, 2) point indices (None: mesh the
+        ``points`` (n, 2), or (n, 3) with every z = 0 (as for :class:`Mesh`);
+        ``segments`` (k, 2) 0-based point indices (None: mesh the
         convex hull of the points); ``segment_markers`` (k,) carried by the
         mesh edges each segment becomes; ``holes`` (h, 2) points whose
         component is removed; ``regions`` (r, 3) or (r, 4) rows ``x, y, id[,
@@ -319,7 +367,7 @@ class Mesh:
         points, crossing segments, ...) raises :class:`LeppError` naming it.
         Runs without the GIL.
         """
-        pts = _float_rows(points, 2, "points")
+        pts = _planar_points(points, "points")
         segs = np.zeros((0, 2), np.int64) if segments is None else _int_rows(segments, 2, "segments")
         marks = None if segment_markers is None else _int_vector(segment_markers, "segment_markers")
         hole_pts = np.zeros((0, 2)) if holes is None else _float_rows(holes, 2, "holes")
@@ -330,7 +378,11 @@ class Mesh:
             if reg.ndim == 2 and reg.shape[1] == 3:
                 reg = np.hstack([reg, np.zeros((reg.shape[0], 1))])
             reg = _float_rows(reg, 4, "regions")
-        return cls._wrap(_lepp.RawMesh.from_pslg(pts, segs, marks, hole_pts, reg, bool(convex_hull)))
+        try:
+            raw = _lepp.RawMesh.from_pslg(pts, segs, marks, hole_pts, reg, bool(convex_hull))
+        except LeppError as e:
+            raise _one_based_hint(e, segs, len(pts), "segments") from None
+        return cls._wrap(raw)
 
     def copy(self) -> "Mesh":
         """An independent copy (marks and parent records included)."""

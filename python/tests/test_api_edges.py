@@ -82,3 +82,56 @@ def test_mark_coarsen_accepts_a_boolean_mask():
     np.testing.assert_array_equal(m.points, before[0])
     np.testing.assert_array_equal(m.triangles, before[1])
 
+
+# ---- (n, 3) points
+
+
+def test_points_with_z_zero_are_accepted():
+    pts3 = np.hstack([SQ, np.zeros((4, 1))])
+    m = lepp.Mesh(pts3, TRI)
+    np.testing.assert_array_equal(m.points, SQ)
+    p = lepp.Mesh.from_pslg(pts3.tolist(), [[0, 1], [1, 2], [2, 3], [3, 0]])
+    assert p.num_triangles == 2 and p.points.shape == (4, 2)
+
+
+def test_points_with_nonzero_z_are_refused_with_a_clear_message():
+    pts3 = np.hstack([SQ, np.zeros((4, 1))])
+    pts3[2, 2] = 0.5
+    with pytest.raises(lepp.LeppError) as info:
+        lepp.Mesh(pts3, TRI)
+    msg = str(info.value)
+    assert "point 2: z = 0.5 is not 0" in msg and "planar" in msg and "points[:, :2]" in msg
+    with pytest.raises(lepp.LeppError, match="point 2: z = 0.5 is not 0"):
+        lepp.Mesh.from_pslg(pts3)
+    pts3[2, 2] = np.nan
+    with pytest.raises(lepp.LeppError, match="point 2: z = nan is not 0"):
+        lepp.Mesh(pts3, TRI)
+
+
+# ---- 1-based indices
+
+
+def test_one_based_triangles_get_a_hint():
+    with pytest.raises(lepp.LeppError) as info:
+        lepp.Mesh(SQ, TRI + 1)
+    msg = str(info.value)
+    assert msg.startswith("triangle 1, corner 2: vertex index 4 out of range (mesh has 4 vertices)")
+    assert "look 1-based" in msg and "subtract 1" in msg
+    with pytest.raises(lepp.LeppError, match="segments look 1-based.*subtract 1"):
+        lepp.Mesh.from_pslg(SQ, np.array([[0, 1], [1, 2], [2, 3], [3, 0]]) + 1)
+
+
+def test_no_index_base_hint_when_a_zero_appears_or_the_index_is_further_out():
+    for tri in ([[0, 1, 2], [0, 2, 4]], [[1, 2, 3], [1, 3, 5]]):
+        with pytest.raises(lepp.LeppError) as info:
+            lepp.Mesh(SQ, tri)
+        assert "out of range" in str(info.value) and "1-based" not in str(info.value)
+
+
+# ---- help(Mesh.__init__)
+
+
+def test_mesh_init_has_a_docstring():
+    doc = lepp.Mesh.__init__.__doc__
+    assert doc and "points" in doc and "triangles" in doc and "0-based" in doc
+

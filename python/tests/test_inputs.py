@@ -156,7 +156,8 @@ def test_other_bad_arguments():
         ),
         (dict(points=[[0, 0], [1, 0], [2, 0]]), "nothing to triangulate"),
         (dict(points=[[0, 0], [1, 0], [1, 1]], segments=[[0, 1]], segment_markers=[1, 2]), "segment markers"),
-        (dict(points=[[0, 0, 0], [1, 0, 0], [1, 1, 0]]), "points: expected shape (n, 2), got (3, 3)"),
+        (dict(points=[[0, 0, 0], [1, 0, 0], [1, 1, 1]]), "points: point 2: z = 1.0 is not 0"),  # z = 0 is accepted
+        (dict(points=[[0, 0], [1, 0], [1, 1]], holes=[[0, 0, 0]]), "holes: expected shape (n, 2), got (1, 3)"),
         (dict(points=[[0, 1, 1, 0], [0, 0, 1, 1]]), "this looks like the transpose"),
         (dict(points=[[0, 0], [1, 0], [1, 1]], regions=[[0.6, 0.3, 1.5]]), "region 0: id 1.5"),
     ],

@@ -850,22 +850,106 @@ class Mesh:
         return mesh
 
     def to_meshio(self) -> Any:
-        """A ``meshio.Mesh``: points (n, 2), a ``triangle`` block with cell
-        data ``region`` (triangle markers), and a ``line`` block of every
-        boundary edge and every marked interior edge with cell data
-        ``edge_marker`` (0 on the triangles; 0 region on the lines)."""
+        """A ``meshio.Mesh``: points (n, 3) with z = 0 (VTK's points are 3-D:
+        meshio writes ``.vtu`` without a warning), a ``triangle`` block with
+        cell data ``region`` (triangle markers), and a ``line`` block of
+        every boundary edge and every marked interior edge with cell data
+        ``edge_marker`` (0 on the triangles; 0 region on the lines).
+        :meth:`from_meshio` reads it back (z = 0 is dropped). Needs meshio
+        (``ImportError`` from this call only)."""
         import meshio
 
         edges, marks = self.edge_list()
         tris = self.triangles
+        pts = self.points
         return meshio.Mesh(
-            self.points,
+            np.hstack([pts, np.zeros((len(pts), 1))]),
             [("triangle", tris), ("line", edges)],
             cell_data={
                 "region": [self.triangle_markers, np.zeros(len(edges), np.int32)],
                 "edge_marker": [np.zeros(len(tris), np.int32), marks],
             },
         )
+
+    @classmethod
+    def from_skfem(cls, mesh: Any, names: Optional[Dict[int, str]] = None) -> "Mesh":
+        """A mesh from a scikit-fem ``MeshTri`` (``mesh.p`` (2, n), ``mesh.t``
+        (3, m)): the inverse of :func:`to_skfem`. Element ``i`` becomes lepp
+        triangle ``i``. Each boundary (a set of facets) becomes an edge
+        marker and each subdomain (a set of elements) a triangle marker: the
+        marker ``k`` with ``names[k]`` equal to its name, else the integer
+        its name spells (``"3"``, as :func:`to_skfem` names them). A name
+        that is neither, or a facet or element in two of them, raises
+        :class:`LeppError`. Needs no scikit-fem import (any object with
+        ``p`` and ``t`` will do)."""
+        try:
+            p, t = mesh.p, mesh.t
+        except AttributeError:
+            raise TypeError(
+                f"from_skfem: expected a scikit-fem MeshTri (with p (2, n) and t (3, m)), got {type(mesh).__name__}"
+            ) from None
+        p, t = np.asarray(p), np.asarray(t)
+        if p.ndim != 2 or p.shape[0] != 2:
+            raise LeppError(f"from_skfem: mesh.p: expected shape (2, n), got {p.shape} (a 2-D MeshTri)")
+        if t.ndim != 2 or t.shape[0] != 3:
+            raise LeppError(f"from_skfem: mesh.t: expected shape (3, m), got {t.shape} (triangles)")
+        out = cls(p.T, t.T)
+        by_name = {v: k for k, v in (names or {}).items()}
+
+        def marker(kind: str, name: Any) -> int:
+            if name in by_name:
+                return int(by_name[name])
+            try:
+                return int(str(name))
+            except ValueError:
+                raise LeppError(
+                    f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
+                    f"or call it by an integer"
+                ) from None
+
+        boundaries = getattr(mesh, "boundaries", None) or {}
+        if boundaries:
+            facets = np.asarray(mesh.facets)
+            owner = np.full(facets.shape[1], -1, np.int64)
+            owner_name: Dict[int, Any] = {}
+            edges, marks = [], []
+            for name, idx in boundaries.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("boundary", name)
+                clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
+                        f"and in boundary {name!r}: an edge has one marker"
+                    )
+                owner[idx] = k
+                owner_name[k] = name
+                edges.append(facets[:, idx].T)
+                marks.append(np.full(len(idx), k, np.int64))
+            out.set_boundary_markers(np.concatenate(edges), np.concatenate(marks))
+        subdomains = getattr(mesh, "subdomains", None) or {}
+        if subdomains:
+            regions = np.zeros(out.num_triangles, np.int64)
+            region_name: Dict[int, Any] = {}
+            for name, idx in subdomains.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("subdomain", name)
+                clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: element {int(clash[0])} is in subdomain "
+                        f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a triangle has one marker"
+                    )
+                regions[idx] = k
+                region_name[k] = name
+            out.triangle_markers = regions
+        return out
+
+    def to_skfem(self, names: Optional[Dict[int, str]] = None) -> Any:
+        """``lepp.to_skfem(self, names)``: a scikit-fem ``MeshTri`` with the
+        markers as boundaries and subdomains (:meth:`from_skfem` reads it
+        back). Needs scikit-fem (``ImportError`` from this call only)."""
+        return to_skfem(self, names)
 
     def edge_list(self) -> Tuple[np.ndarray, np.ndarray]:
         """Every boundary edge (domain on the left) and every interior edge

@@ -128,6 +128,61 @@ def test_no_index_base_hint_when_a_zero_appears_or_the_index_is_further_out():
         assert "out of range" in str(info.value) and "1-based" not in str(info.value)
 
 
+# ---- scikit-fem
+
+
+def test_from_skfem_reads_back_to_skfem():
+    skfem = pytest.importorskip("skfem")
+    m = refined()
+    m.triangle_markers = (m.centroids[:, 0] > 0.5).astype(int) + 1
+    names = {1: "bottom", 2: "right"}
+    sk = m.to_skfem(names=names)
+    assert isinstance(sk, skfem.MeshTri)
+    back = lepp.Mesh.from_skfem(sk, names=names)
+    np.testing.assert_array_equal(back.points, m.points)
+    # Element i is triangle i; MeshTri sorts each element's corners, so
+    # compare the corner sets and the markers by edge.
+    np.testing.assert_array_equal(np.sort(back.triangles, axis=1), np.sort(m.triangles, axis=1))
+    np.testing.assert_array_equal(back.triangle_markers, m.triangle_markers)
+
+    def by_edge(mesh):
+        edges, marks = mesh.edge_list()
+        return {tuple(sorted(e)): k for e, k in zip(edges.tolist(), marks.tolist())}
+
+    assert by_edge(back) == by_edge(m) and set(by_edge(m).values()) == {1, 2, 3, 4}
+    back.verify()
+
+
+def test_from_skfem_plain_and_named():
+    skfem = pytest.importorskip("skfem")
+    sk = skfem.MeshTri().refined(2)
+    m = lepp.Mesh.from_skfem(sk)
+    assert m.num_triangles == sk.t.shape[1] and m.num_vertices == sk.p.shape[1]
+    np.testing.assert_allclose(m.points, sk.p.T)
+    np.testing.assert_array_equal(np.sort(m.triangles, axis=1), np.sort(sk.t.T, axis=1))
+    left = sk.with_boundaries({"left": lambda x: np.isclose(x[0], 0.0)})
+    with pytest.raises(lepp.LeppError, match=r"boundary 'left' has no marker: name it in names=\{k: 'left'\}"):
+        lepp.Mesh.from_skfem(left)
+    lm = lepp.Mesh.from_skfem(left, names={7: "left"})
+    edges, marks = lm.boundary_edges()
+    assert np.allclose(lm.points[edges[marks == 7]][..., 0], 0.0)
+    assert (marks == 7).sum() == len(left.boundaries["left"])
+    with pytest.raises(TypeError, match="from_skfem: expected a scikit-fem MeshTri"):
+        lepp.Mesh.from_skfem(object())
+
+
+def test_skfem_and_meshio_are_imported_only_when_called(monkeypatch):
+    m = lepp.Mesh(SQ, TRI)
+    monkeypatch.setitem(sys.modules, "skfem", None)  # import skfem raises ImportError
+    monkeypatch.setitem(sys.modules, "meshio", None)
+    with pytest.raises(ImportError):
+        m.to_skfem()
+    with pytest.raises(ImportError):
+        lepp.to_skfem(m)
+    with pytest.raises(ImportError):
+        m.to_meshio()
+
+
 # ---- help(Mesh.__init__)
 
 
@@ -135,3 +190,23 @@ def test_mesh_init_has_a_docstring():
     doc = lepp.Mesh.__init__.__doc__
     assert doc and "points" in doc and "triangles" in doc and "0-based" in doc
 
+
+# ---- to_meshio writes 3-D points
+
+
+def test_to_meshio_points_are_3d_and_vtu_writes_without_a_warning(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    m = refined()
+    mm = m.to_meshio()
+    assert mm.points.shape == (m.num_vertices, 3) and (mm.points[:, 2] == 0).all()
+    path = tmp_path / "m.vtu"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        meshio.write(path, mm)
+    back = lepp.Mesh.from_meshio(meshio.read(path))
+    np.testing.assert_array_equal(back.points, m.points)
+    np.testing.assert_array_equal(back.triangles, m.triangles)
+    np.testing.assert_array_equal(back.edge_markers, m.edge_markers)
+    r = lepp.read(path)
+    np.testing.assert_allclose(r.points, m.points)
+    assert r.num_triangles == m.num_triangles

@@ -36,3 +36,11 @@ def test_a_call_fills_every_field():
     for stats in [m.refine(), m.refine_quality(min_angle=20.0)]:
         for f in dataclasses.fields(stats):
             assert getattr(stats, f.name) is not None, f.name
+
+
+def test_the_stub_declares_every_public_member_of_mesh():
+    node = stub_classes()["Mesh"]
+    declared = {s.name for s in node.body if isinstance(s, ast.FunctionDef)}
+    actual = {name for name in vars(lepp.Mesh) if not name.startswith("_")}
+    assert actual - declared == set(), f"missing from the stub: {sorted(actual - declared)}"
+    assert declared - actual - {"__init__", "__copy__", "__deepcopy__"} == set()

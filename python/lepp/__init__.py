@@ -5,7 +5,7 @@ A NumPy-first binding of the Rust library (``lepp._lepp``, built by PyO3)::
     import numpy as np, lepp
 
     mesh = lepp.Mesh([[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 1, 2], [0, 2, 3]])
-    mesh.mark([0])
+    mesh.mark([0])                    # or a bool mask: mesh.mark(mesh.centroids[:, 0] < 0.5)
     stats = mesh.refine()             # Lepp-Bisection; the mesh stays conforming
     u = mesh.interpolate(u_old)        # P1 data of the previous mesh, exactly
 
@@ -13,10 +13,16 @@ Conventions:
 
 * Coordinates are float64 arrays of shape (n, 2). Inputs may be any
   array-like of that shape (lists, any float or integer dtype, C or Fortran
-  order); they are converted once.
+  order); they are converted once. (n, 3) points are accepted when every z
+  is 0; a nonzero z is refused (lepp meshes are planar).
 * Index inputs may be any integer dtype; index outputs are **int32** arrays
   (lepp's indices fit a C ``int32_t``, as in the C ABI), 0-based, with ``-1``
-  for "none" (a boundary side in ``neighbors``).
+  for "none" (a boundary side in ``neighbors``). Indices that look 1-based
+  get a hint in the error. :meth:`Mesh.mark` takes triangle indices or a
+  boolean mask (one entry per triangle).
+* Per-triangle arrays are properties (``corners``, ``centroids``,
+  ``triangle_areas``, ``triangle_min_angles``, ...); the older methods
+  ``areas()``, ``min_angles()``, ... return the same arrays.
 * Output arrays are copies: changing them does not change the mesh.
 * A fault lepp finds raises :class:`LeppError` (a ``ValueError``) with lepp's
   message naming the culprit (the triangle, vertex, entry, ...); a call that

@@ -5,7 +5,7 @@ A NumPy-first binding of the Rust library (``lepp._lepp``, built by PyO3)::
     import numpy as np, lepp
 
     mesh = lepp.Mesh([[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 1, 2], [0, 2, 3]])
-    mesh.mark([0])
+    mesh.mark([0])                    # or a bool mask: mesh.mark(mesh.centroids[:, 0] < 0.5)
     stats = mesh.refine()             # Lepp-Bisection; the mesh stays conforming
     u = mesh.interpolate(u_old)        # P1 data of the previous mesh, exactly
 
@@ -13,10 +13,16 @@ Conventions:
 
 * Coordinates are float64 arrays of shape (n, 2). Inputs may be any
   array-like of that shape (lists, any float or integer dtype, C or Fortran
-  order); they are converted once.
+  order); they are converted once. (n, 3) points are accepted when every z
+  is 0; a nonzero z is refused (lepp meshes are planar).
 * Index inputs may be any integer dtype; index outputs are **int32** arrays
   (lepp's indices fit a C ``int32_t``, as in the C ABI), 0-based, with ``-1``
-  for "none" (a boundary side in ``neighbors``).
+  for "none" (a boundary side in ``neighbors``). Indices that look 1-based
+  get a hint in the error. :meth:`Mesh.mark` takes triangle indices or a
+  boolean mask (one entry per triangle).
+* Per-triangle arrays are properties (``corners``, ``centroids``,
+  ``triangle_areas``, ``triangle_min_angles``, ...); the older methods
+  ``areas()``, ``min_angles()``, ... return the same arrays.
 * Output arrays are copies: changing them does not change the mesh.
 * A fault lepp finds raises :class:`LeppError` (a ``ValueError``) with lepp's
   message naming the culprit (the triangle, vertex, entry, ...); a call that
@@ -77,6 +83,34 @@ def _float_rows(a: Any, cols: int, what: str) -> np.ndarray:
         arr = arr.reshape(0, cols)
     _check_shape(arr, cols, what)
     return np.asarray(arr, dtype=np.float64)
+
+
+def _planar_points(a: Any, what: str) -> np.ndarray:
+    """Vertex coordinates as float64 (n, 2). (n, 3) points are accepted when
+    every z is 0 (z is dropped); a nonzero z is refused by point and value."""
+    arr = np.asarray(a)
+    if arr.ndim == 2 and arr.shape[1] == 3 and arr.shape[0] != 2:
+        z = _float_rows(arr, 3, what)[:, 2]
+        if np.any(z != 0):
+            k = int(np.argmax(z != 0))
+            raise LeppError(
+                f"{what}: point {k}: z = {z[k]} is not 0 (lepp meshes are planar: (n, 3) points are "
+                f"accepted only when every z is 0; pass {what}[:, :2] to drop z on purpose)"
+            )
+        arr = arr[:, :2]
+    return _float_rows(arr, 2, what)
+
+
+def _one_based_hint(e: LeppError, indices: np.ndarray, n: int, what: str) -> LeppError:
+    """``e`` with a hint about the index base when ``indices`` look 1-based
+    (no 0 and the largest equals the number of points ``n``)."""
+    msg = str(e)
+    if "out of range" in msg and indices.size and int(indices.min()) >= 1 and int(indices.max()) == n:
+        return LeppError(
+            f"{msg}; the {what} look 1-based (no index 0, largest = number of points = {n}): "
+            f"indices are 0-based, subtract 1"
+        )
+    return e
 
 
 def _int_rows(a: Any, cols: int, what: str) -> np.ndarray:
@@ -235,6 +269,21 @@ def _count(value: Optional[int], what: str) -> Optional[int]:
     return v
 
 
+def _bool_mask(a: Any) -> Optional[np.ndarray]:
+    """``a`` as a 1-D bool array if it is boolean, else None (indices)."""
+    arr = np.asarray(a)
+    if arr.dtype != np.bool_:
+        return None
+    if arr.ndim != 1:
+        raise LeppError(f"mask: expected a 1-D boolean mask (one entry per triangle), got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _check_mask_length(mask: np.ndarray, num_triangles: int) -> None:
+    if len(mask) != num_triangles:
+        raise LeppError(f"mask: expected {num_triangles} entries, got {len(mask)}")
+
+
 # -------------------------------------------------------------------- mesh
 
 
@@ -248,6 +297,12 @@ class Mesh:
     raises :class:`LeppError` naming the triangle. ``edge_markers`` (m, 3)
     gives the marker of edge ``i`` of each triangle (opposite corner ``i``);
     ``triangle_markers`` (m,) the region id of each triangle.
+
+    Per-triangle arrays are read-only properties (``corners``, ``centroids``,
+    ``triangle_areas``, ``triangle_min_angles``, ...); the older methods
+    ``areas()``, ``min_angles()``, ``max_angles()``, ``aspect_ratios()``,
+    ``radius_ratios()`` and ``edge_ratios()`` keep working and return the
+    same arrays.
     """
 
     __slots__ = ("_m",)
@@ -260,7 +315,26 @@ class Mesh:
         edge_markers: Any = None,
         triangle_markers: Any = None,
     ) -> None:
-        raw = _lepp.RawMesh(_float_rows(points, 2, "points"), _int_rows(triangles, 3, "triangles"))
+        """A mesh from vertex coordinates and triangles.
+
+        ``points``: (n, 2) coordinates (any real dtype); (n, 3) points are
+        accepted when every z is 0 (z is dropped), a nonzero z raises
+        :class:`LeppError`. ``triangles``: (m, 3) vertex indices, 0-based,
+        any integer dtype; clockwise triangles are stored counter-clockwise.
+        Triangles that look 1-based (no 0, an index equal to n) get a hint
+        to subtract 1 in the error. ``edge_markers`` (m, 3): the marker of
+        edge ``i`` of each triangle (opposite corner ``i``), 0 = none;
+        ``triangle_markers`` (m,): the region id of each triangle. Every
+        index, orientation, neighbour and manifold fault raises
+        :class:`LeppError` naming the triangle; a (2, n) or (3, m) array is
+        refused with a message that says transpose.
+        """
+        pts = _planar_points(points, "points")
+        tris = _int_rows(triangles, 3, "triangles")
+        try:
+            raw = _lepp.RawMesh(pts, tris)
+        except LeppError as e:
+            raise _one_based_hint(e, tris, len(pts), "triangles") from None
         if edge_markers is not None:
             raw.set_edge_markers(_int_rows(edge_markers, 3, "edge_markers"))
         if triangle_markers is not None:
@@ -288,7 +362,8 @@ class Mesh:
     ) -> "Mesh":
         """The constrained Delaunay triangulation of a planar straight-line graph.
 
-        ``points`` (n, 2); ``segments`` (k, 2) point indices (None: mesh the
+        ``points`` (n, 2), or (n, 3) with every z = 0 (as for :class:`Mesh`);
+        ``segments`` (k, 2) 0-based point indices (None: mesh the
         convex hull of the points); ``segment_markers`` (k,) carried by the
         mesh edges each segment becomes; ``holes`` (h, 2) points whose
         component is removed; ``regions`` (r, 3) or (r, 4) rows ``x, y, id[,
@@ -298,7 +373,7 @@ class Mesh:
         points, crossing segments, ...) raises :class:`LeppError` naming it.
         Runs without the GIL.
         """
-        pts = _float_rows(points, 2, "points")
+        pts = _planar_points(points, "points")
         segs = np.zeros((0, 2), np.int64) if segments is None else _int_rows(segments, 2, "segments")
         marks = None if segment_markers is None else _int_vector(segment_markers, "segment_markers")
         hole_pts = np.zeros((0, 2)) if holes is None else _float_rows(holes, 2, "holes")
@@ -309,7 +384,11 @@ class Mesh:
             if reg.ndim == 2 and reg.shape[1] == 3:
                 reg = np.hstack([reg, np.zeros((reg.shape[0], 1))])
             reg = _float_rows(reg, 4, "regions")
-        return cls._wrap(_lepp.RawMesh.from_pslg(pts, segs, marks, hole_pts, reg, bool(convex_hull)))
+        try:
+            raw = _lepp.RawMesh.from_pslg(pts, segs, marks, hole_pts, reg, bool(convex_hull))
+        except LeppError as e:
+            raise _one_based_hint(e, segs, len(pts), "segments") from None
+        return cls._wrap(raw)
 
     def copy(self) -> "Mesh":
         """An independent copy (marks and parent records included)."""
@@ -407,10 +486,17 @@ class Mesh:
     # ---- marking and refinement
 
     def mark(self, indices: Any) -> None:
-        """Marks triangles for the next :meth:`refine` (any integer array;
-        duplicates are fine). A negative or too large index raises
-        :class:`LeppError` naming its entry and value; nothing is marked then."""
-        self._m.mark(_int_vector(indices, "indices"))
+        """Marks triangles for the next :meth:`refine`: ``indices`` is an
+        integer array of triangle indices (duplicates are fine) or a boolean
+        mask with one entry per triangle (shape ``(num_triangles,)``). A
+        negative or too large index raises :class:`LeppError` naming its
+        entry and value, a mask of another length :class:`LeppError` naming
+        both lengths; nothing is marked then."""
+        mask = _bool_mask(indices)
+        if mask is not None:
+            self._m.mark_mask(mask)
+        else:
+            self._m.mark(_int_vector(indices, "indices"))
 
     def mark_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
         """Marks the triangles where the vectorised ``predicate`` is true.
@@ -497,9 +583,16 @@ class Mesh:
     # ---- coarsening
 
     def mark_coarsen(self, indices: Any) -> None:
-        """Marks triangles for the next :meth:`coarsen` (any integer array).
-        A bad index raises :class:`LeppError`; nothing is marked then."""
-        self._m.mark_coarsen(_int_vector(indices, "indices"))
+        """Marks triangles for the next :meth:`coarsen`: an integer array of
+        triangle indices or a boolean mask of shape ``(num_triangles,)``, as
+        for :meth:`mark`. A bad index or a mask of another length raises
+        :class:`LeppError`; nothing is marked then."""
+        mask = _bool_mask(indices)
+        if mask is not None:
+            _check_mask_length(mask, self.num_triangles)
+            self._m.mark_coarsen(np.flatnonzero(mask).astype(np.int64))
+        else:
+            self._m.mark_coarsen(_int_vector(indices, "indices"))
 
     def mark_coarsen_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
         """As :meth:`mark_where`, for coarsening. Returns how many triangles
@@ -648,25 +741,66 @@ class Mesh:
         ``scaled_jacobian``, ``area``."""
         return self._m.quality()
 
-    def min_angles(self) -> np.ndarray:
-        """Smallest angle of each triangle, degrees."""
-        return self.quality()["min_angle"]
+    # Per-triangle arrays are properties, as ``corners`` and ``centroids``
+    # (one convention); the methods below them are the older spelling, kept
+    # working (the Python API only grows) and returning the same arrays.
 
-    def max_angles(self) -> np.ndarray:
-        """Largest angle of each triangle, degrees."""
-        return self.quality()["max_angle"]
-
-    def areas(self) -> np.ndarray:
+    @property
+    def triangle_areas(self) -> np.ndarray:
+        """Area of each triangle, float64 (m,)."""
         return self.quality()["area"]
 
-    def aspect_ratios(self) -> np.ndarray:
+    @property
+    def triangle_min_angles(self) -> np.ndarray:
+        """Smallest angle of each triangle, degrees, float64 (m,)."""
+        return self.quality()["min_angle"]
+
+    @property
+    def triangle_max_angles(self) -> np.ndarray:
+        """Largest angle of each triangle, degrees, float64 (m,)."""
+        return self.quality()["max_angle"]
+
+    @property
+    def triangle_aspect_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` aspect ratio of each triangle, float64 (m,)."""
         return self.quality()["aspect_ratio"]
 
-    def radius_ratios(self) -> np.ndarray:
+    @property
+    def triangle_radius_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` radius ratio of each triangle, float64 (m,)."""
         return self.quality()["radius_ratio"]
 
-    def edge_ratios(self) -> np.ndarray:
+    @property
+    def triangle_edge_ratios(self) -> np.ndarray:
+        """``vtkMeshQuality`` edge ratio of each triangle, float64 (m,)."""
         return self.quality()["edge_ratio"]
+
+    def min_angles(self) -> np.ndarray:
+        """Smallest angle of each triangle, degrees: the older spelling of
+        the property :attr:`triangle_min_angles`, kept working."""
+        return self.triangle_min_angles
+
+    def max_angles(self) -> np.ndarray:
+        """Largest angle of each triangle, degrees: the older spelling of
+        :attr:`triangle_max_angles`, kept working."""
+        return self.triangle_max_angles
+
+    def areas(self) -> np.ndarray:
+        """Area of each triangle: the older spelling of the property
+        :attr:`triangle_areas`, kept working."""
+        return self.triangle_areas
+
+    def aspect_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_aspect_ratios`, kept working."""
+        return self.triangle_aspect_ratios
+
+    def radius_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_radius_ratios`, kept working."""
+        return self.triangle_radius_ratios
+
+    def edge_ratios(self) -> np.ndarray:
+        """The older spelling of :attr:`triangle_edge_ratios`, kept working."""
+        return self.triangle_edge_ratios
 
     def verify(self) -> None:
         """Checks every invariant (orientation, neighbours, markers, ...);
@@ -723,22 +857,106 @@ class Mesh:
         return mesh
 
     def to_meshio(self) -> Any:
-        """A ``meshio.Mesh``: points (n, 2), a ``triangle`` block with cell
-        data ``region`` (triangle markers), and a ``line`` block of every
-        boundary edge and every marked interior edge with cell data
-        ``edge_marker`` (0 on the triangles; 0 region on the lines)."""
+        """A ``meshio.Mesh``: points (n, 3) with z = 0 (VTK's points are 3-D:
+        meshio writes ``.vtu`` without a warning), a ``triangle`` block with
+        cell data ``region`` (triangle markers), and a ``line`` block of
+        every boundary edge and every marked interior edge with cell data
+        ``edge_marker`` (0 on the triangles; 0 region on the lines).
+        :meth:`from_meshio` reads it back (z = 0 is dropped). Needs meshio
+        (``ImportError`` from this call only)."""
         import meshio
 
         edges, marks = self.edge_list()
         tris = self.triangles
+        pts = self.points
         return meshio.Mesh(
-            self.points,
+            np.hstack([pts, np.zeros((len(pts), 1))]),
             [("triangle", tris), ("line", edges)],
             cell_data={
                 "region": [self.triangle_markers, np.zeros(len(edges), np.int32)],
                 "edge_marker": [np.zeros(len(tris), np.int32), marks],
             },
         )
+
+    @classmethod
+    def from_skfem(cls, mesh: Any, names: Optional[Dict[int, str]] = None) -> "Mesh":
+        """A mesh from a scikit-fem ``MeshTri`` (``mesh.p`` (2, n), ``mesh.t``
+        (3, m)): the inverse of :func:`to_skfem`. Element ``i`` becomes lepp
+        triangle ``i``. Each boundary (a set of facets) becomes an edge
+        marker and each subdomain (a set of elements) a triangle marker: the
+        marker ``k`` with ``names[k]`` equal to its name, else the integer
+        its name spells (``"3"``, as :func:`to_skfem` names them). A name
+        that is neither, or a facet or element in two of them, raises
+        :class:`LeppError`. Needs no scikit-fem import (any object with
+        ``p`` and ``t`` will do)."""
+        try:
+            p, t = mesh.p, mesh.t
+        except AttributeError:
+            raise TypeError(
+                f"from_skfem: expected a scikit-fem MeshTri (with p (2, n) and t (3, m)), got {type(mesh).__name__}"
+            ) from None
+        p, t = np.asarray(p), np.asarray(t)
+        if p.ndim != 2 or p.shape[0] != 2:
+            raise LeppError(f"from_skfem: mesh.p: expected shape (2, n), got {p.shape} (a 2-D MeshTri)")
+        if t.ndim != 2 or t.shape[0] != 3:
+            raise LeppError(f"from_skfem: mesh.t: expected shape (3, m), got {t.shape} (triangles)")
+        out = cls(p.T, t.T)
+        by_name = {v: k for k, v in (names or {}).items()}
+
+        def marker(kind: str, name: Any) -> int:
+            if name in by_name:
+                return int(by_name[name])
+            try:
+                return int(str(name))
+            except ValueError:
+                raise LeppError(
+                    f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
+                    f"or call it by an integer"
+                ) from None
+
+        boundaries = getattr(mesh, "boundaries", None) or {}
+        if boundaries:
+            facets = np.asarray(mesh.facets)
+            owner = np.full(facets.shape[1], -1, np.int64)
+            owner_name: Dict[int, Any] = {}
+            edges, marks = [], []
+            for name, idx in boundaries.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("boundary", name)
+                clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
+                        f"and in boundary {name!r}: an edge has one marker"
+                    )
+                owner[idx] = k
+                owner_name[k] = name
+                edges.append(facets[:, idx].T)
+                marks.append(np.full(len(idx), k, np.int64))
+            out.set_boundary_markers(np.concatenate(edges), np.concatenate(marks))
+        subdomains = getattr(mesh, "subdomains", None) or {}
+        if subdomains:
+            regions = np.zeros(out.num_triangles, np.int64)
+            region_name: Dict[int, Any] = {}
+            for name, idx in subdomains.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("subdomain", name)
+                clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: element {int(clash[0])} is in subdomain "
+                        f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a triangle has one marker"
+                    )
+                regions[idx] = k
+                region_name[k] = name
+            out.triangle_markers = regions
+        return out
+
+    def to_skfem(self, names: Optional[Dict[int, str]] = None) -> Any:
+        """``lepp.to_skfem(self, names)``: a scikit-fem ``MeshTri`` with the
+        markers as boundaries and subdomains (:meth:`from_skfem` reads it
+        back). Needs scikit-fem (``ImportError`` from this call only)."""
+        return to_skfem(self, names)
 
     def edge_list(self) -> Tuple[np.ndarray, np.ndarray]:
         """Every boundary edge (domain on the left) and every interior edge

@@ -686,11 +686,11 @@ private:
 
     void check(Status s) const { detail::check(s, mesh_); }
 
-    /// Runs `mark(mesh_, trampoline, &context)` (lepp_mesh_mark_by or
+    /// Runs `mark_fn(mesh_, trampoline, &context)` (lepp_mesh_mark_by or
     /// lepp_mesh_mark_coarsen_by) with `f` behind the trampoline: an
     /// exception from `f` stops the call (nothing is marked) and is rethrown.
     template <class F>
-    void ask_each_triangle(F &f, Status (*mark)(LeppMesh *, LeppMarkFn, void *)) {
+    void ask_each_triangle(F &f, Status (*mark_fn)(LeppMesh *, LeppMarkFn, void *)) {
         using Fn = std::remove_reference_t<F>;
         struct Context {
             Fn *f;
@@ -705,7 +705,7 @@ private:
                 return -1;
             }
         };
-        Status s = mark(mesh_, trampoline, &ctx);
+        Status s = mark_fn(mesh_, trampoline, &ctx);
         if (ctx.error) std::rethrow_exception(ctx.error);
         check(s);
     }

@@ -23,7 +23,8 @@ use std::process::{Command, Output};
 const NATIVE_LIBS: &[&str] = &["-lpthread", "-ldl", "-lm"];
 
 const C_FLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
-const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g"];
+// -Wshadow: lepp.hpp stays clean for users who build with it (issue 30).
+const CXX_FLAGS: &[&str] = &["-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Wshadow", "-Werror", "-g"];
 // The Fortran test compares reals exactly on purpose (dyadic meshes).
 const F_FLAGS: &[&str] =
     &["-std=f2008", "-Wall", "-Wextra", "-Werror", "-Wno-compare-reals", "-fimplicit-none", "-fcheck=all", "-g"];
@@ -243,7 +244,8 @@ fn header_version_matches_cargo_toml() {
     // lepp_version() == LEPP_VERSION.
 }
 
-/// The header alone compiles cleanly in every C and C++ standard we claim.
+/// The header alone compiles cleanly in every C and C++ standard we claim
+/// (lepp.hpp also under -Wshadow).
 #[test]
 fn header_compiles_in_c_and_cpp_standards() {
     let dir = scratch("header");
@@ -266,7 +268,7 @@ fn header_compiles_in_c_and_cpp_standards() {
         std::fs::write(&src_cpp, "#include \"lepp.h\"\n#include \"lepp.hpp\"\nint main() { return 0; }\n").unwrap();
         for std in ["-std=c++17", "-std=c++20"] {
             let mut cmd = Command::new(&cxx);
-            cmd.args([std, "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-fsyntax-only", "-I"]);
+            cmd.args([std, "-Wall", "-Wextra", "-Wpedantic", "-Wshadow", "-Werror", "-fsyntax-only", "-I"]);
             cmd.arg(root().join("include")).arg(&src_cpp);
             run(&mut cmd, &format!("lepp.h and lepp.hpp with {std}"));
         }

@@ -38,7 +38,7 @@ trap 'rm -rf "$OUT"' EXIT
 
 LIBS=(-lpthread -ldl -lm)
 CFLAGS=(-std=c11 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude -DLEPP_TEST_EXPORTS)
-CXXFLAGS=(-std=c++17 -Wall -Wextra -Wpedantic -Werror -g -O1 -fno-omit-frame-pointer -Iinclude -DLEPP_TEST_EXPORTS)
+CXXFLAGS=(-std=c++17 -Wall -Wextra -Wpedantic -Wshadow -Werror -g -O1 -fno-omit-frame-pointer -Iinclude -DLEPP_TEST_EXPORTS)
 SAN=(-fsanitize=address,undefined -fno-sanitize-recover=all)
 
 # Rust prints a backtrace for the deliberate panic of the boundary test when

@@ -216,7 +216,10 @@ fn bad_flags_exit_2() {
     let (_, err) = text(&lepp(&["mesh", &sq, "-o", "x.vtk", "-q"]));
     assert_eq!(err, "lepp mesh: -q needs a value; see `lepp mesh --help`\n");
     let o = lepp(&["--help"]);
-    assert!(o.status.success() && ["lepp mesh", "lepp refine", "lepp quality"].iter().all(|c| text(&o).0.contains(c)));
+    assert!(
+        o.status.success()
+            && ["lepp mesh", "lepp refine", "lepp coarsen", "lepp quality"].iter().all(|c| text(&o).0.contains(c))
+    );
     // A command's help is that command's only.
     for (cmd, own, other) in
         [("mesh", "-q DEG", "--near X,Y,R"), ("refine", "--near X,Y,R", "-q DEG"), ("quality", "histograms", "-o OUT")]
@@ -716,4 +719,100 @@ fn quality_of_a_poly_file_is_that_of_its_triangulation() {
     assert!(text(&o).1.contains("bad.poly:5:"), "{:?}", text(&o));
     let help = text(&lepp(&["quality", "--help"])).0;
     assert!(help.contains(".poly") && help.contains("constrained Delaunay"), "{help}");
+}
+
+/// `--rounds N` stops at the first round that marks nothing, and says so,
+/// instead of printing rounds of 0 targets.
+#[test]
+fn refine_rounds_stop_when_nothing_is_marked() {
+    let d = tmp("rounds-stop");
+    // A square of two right triangles of area 1/2: --area 0.2 marks all of
+    // them twice (1/2 -> 1/4 -> 1/8), then nothing.
+    std::fs::write(d.join("two.node"), "4 2 0 0\n0 0 0\n1 1 0\n2 1 1\n3 0 1\n").unwrap();
+    std::fs::write(d.join("two.ele"), "2 3 0\n1 0 1 2\n2 0 2 3\n").unwrap();
+    let o = lepp(&["refine", &p(&d, "two"), "--area", "0.2", "--rounds", "20", "-o", &p(&d, "r.node")]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}{err}");
+    assert!(out.contains("round 2: 4 targets, 4 new triangles (8 total)"), "{out}");
+    assert!(out.contains("round 3: nothing marked (8 total); stopped after 2 rounds of 20\n"), "{out}");
+    assert!(!out.contains("round 4") && !out.contains(" 0 targets"), "{out}");
+    // The mesh is still written.
+    assert!(out.contains("wrote ") && d.join("r.ele").exists(), "{out}");
+    // Nothing marked in the first round: the input, written unchanged.
+    let o = lepp(&["refine", &p(&d, "two"), "--area", "1", "-o", &p(&d, "s.node")]);
+    let (out, err) = text(&o);
+    assert!(
+        o.status.success() && out.starts_with("round 1: nothing marked (2 total); stopped after 0 rounds of 1\n"),
+        "{out}{err}"
+    );
+    assert!(std::fs::read_to_string(d.join("s.ele")).unwrap().starts_with("2 3 "));
+}
+
+/// A file name lepp cannot read says which formats it reads, in a sentence.
+#[test]
+fn unknown_input_format_names_the_formats_read() {
+    let d = tmp("unknown-format");
+    std::fs::write(d.join("m.stl"), "solid m\nendsolid m\n").unwrap();
+    for cmd in ["quality", "refine", "coarsen"] {
+        let mut args = vec![cmd.to_string(), p(&d, "m.stl")];
+        if cmd != "quality" {
+            args.extend(["--near", "0,0,1", "--all", "-o"].map(String::from));
+            args.push(p(&d, "x.vtu"));
+            if cmd == "refine" {
+                args.retain(|a| a != "--all");
+            }
+        }
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = lepp(&args);
+        let err = text(&o).1;
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("m.stl: unknown input format; lepp reads Triangle's .node + .ele"), "{err}");
+        assert!(!err.contains("read are"), "{err}");
+    }
+}
+
+/// `lepp --help` names every command, and each command's help every flag
+/// the command takes.
+#[test]
+fn help_is_complete() {
+    let commands: [(&str, &[&str]); 4] = [
+        (
+            "mesh",
+            &["-q DEG", "-a AREA", "-c", "-r", "--strategy S", "-o OUT", "--vtk-encoding E", "--colour C", "--quiet"],
+        ),
+        (
+            "refine",
+            &[
+                "--mark FILE",
+                "--area A",
+                "--angle DEG",
+                "--near X,Y,R",
+                "--rounds N",
+                "-o OUT",
+                "--vtk-encoding E",
+                "--colour C",
+                "--quiet",
+            ],
+        ),
+        (
+            "coarsen",
+            &["--near X,Y,R", "--rounds N", "--outside X,Y,R", "--all", "-o OUT", "--vtk-encoding E", "--colour C"],
+        ),
+        ("quality", &["FILE"]),
+    ];
+    let o = lepp(&["--help"]);
+    let all = text(&o).0;
+    assert!(o.status.success(), "{all}");
+    for (cmd, flags) in commands {
+        assert!(all.contains(&format!("\n  lepp {cmd} ")), "lepp --help lacks {cmd}: {all}");
+        let own = text(&lepp(&[cmd, "--help"])).0;
+        for flag in flags {
+            // In the synopsis and described on a line of its own.
+            assert!(own.lines().next().is_some(), "{own}");
+            let described = own.lines().skip(1).any(|l| l.trim_start().starts_with(flag));
+            assert!(own.contains(flag) && (described || cmd == "quality"), "lepp {cmd} --help: {flag}\n{own}");
+            assert!(all.contains(flag), "lepp --help: {flag}");
+        }
+    }
+    assert!(all.contains("--version") && all.contains("exit codes"), "{all}");
 }

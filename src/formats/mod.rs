@@ -66,7 +66,7 @@ impl fmt::Display for ReadError {
             ReadError::Mesh(e) => write!(f, "{e}"),
             ReadError::Pslg(e) => write!(f, "{e}"),
             ReadError::Io { file, message } => write!(f, "cannot read {file}: {message}"),
-            ReadError::UnknownFormat { file } => write!(f, "{file}: unknown input format; read are {READ_FORMATS}"),
+            ReadError::UnknownFormat { file } => write!(f, "{file}: unknown input format; lepp reads {READ_FORMATS}"),
         }
     }
 }

@@ -318,6 +318,17 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             How::Angle(d) => mesh.mark_min_angle_below(*d).map_err(|e| CliError::Usage(e.to_string()))?,
             How::Near(p, r) => mesh.mark_near(*p, *r).map_err(|e| CliError::Usage(e.to_string()))?,
         }
+        // Nothing left to refine: later rounds would mark nothing either
+        // (the marks depend only on the mesh), so stop here and say so.
+        if mesh.num_marked() == 0 {
+            let done = round - 1;
+            noteln!(
+                "round {round}: nothing marked ({} total); stopped after {done} round{} of {rounds}",
+                mesh.num_triangles(),
+                if done == 1 { "" } else { "s" }
+            )?;
+            break;
+        }
         let areas: Vec<f64> =
             if track { (0..mesh.num_triangles() as u32).map(|t| area(&mesh, t)).collect() } else { Vec::new() };
         bar.phase(&if rounds > 1 { format!("round {round}/{rounds}") } else { "refining".into() }, true);

@@ -1,10 +1,10 @@
 //! The `lepp` command: the library on mesh files.
 //!
 //! ```text
-//! lepp mesh IN.poly [-q DEG] [-a AREA] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
+//! lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
 //! lepp mesh -r IN [-q DEG] [-a AREA] ... -o OUT    (an existing mesh: Triangle's -rq)
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
-//! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT
+//! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--vtk-encoding E]
 //! lepp quality FILE                                (a mesh, or a .poly: its CDT)
 //! lepp --version | --help | COMMAND --help
 //! ```
@@ -63,8 +63,11 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
       Prints targets, new triangles, Avg Lepp*, min angle before/after; on a
       terminal, a progress bar on stderr while it runs (none when piped).
       --mark FILE   triangle indices (whitespace-separated, the file's numbering)
-      --area A      triangles of area > A       --angle DEG  smallest angle < DEG
-      --near X,Y,R  triangles within R of (X,Y) --rounds N   mark+refine N times
+      --area A      triangles of area > A
+      --angle DEG   triangles of smallest angle < DEG
+      --near X,Y,R  triangles within R of (X,Y)
+      --rounds N    mark+refine up to N times (1..64, default 1; not with
+                    --mark); stops early, and says so, once nothing is marked
       -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
       --vtk-encoding E  ascii, binary or zlib, as for lepp mesh
       --colour C    SVG fill: angle, region, or level (bisections since the
@@ -73,7 +76,8 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
       --quiet       no progress bar
 ";
 
-const COARSEN: &str = "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--colour C]
+const COARSEN: &str =
+    "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--vtk-encoding E] [--colour C]
       Refinement undone. The history that coarsening needs lives in memory,
       not in mesh files, so the mesh read (any format lepp refine reads) is
       the coarsest: it is refined first (--near, --rounds, as for lepp
@@ -81,7 +85,12 @@ const COARSEN: &str = "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,
       all of them, --all) are marked for coarsening and every refined vertex
       whose triangles are all marked and are still its birth children is
       removed, as many levels as the marks allow. Prints both steps.
+      --near X,Y,R  refine the triangles within R of (X,Y) first
+      --rounds N    that many mark+refine rounds (1..64, default 1)
+      --outside X,Y,R  coarsen the triangles wholly outside that circle
+      --all         coarsen wherever the history allows
       -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      --vtk-encoding E  ascii, binary or zlib, as for lepp mesh
       --colour C    SVG fill: angle (default) or region
 ";
 

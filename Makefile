@@ -1,8 +1,9 @@
 # Builds, installs and packages the C library (liblepp.so, liblepp.a, the
-# headers, pkg-config and CMake files) over cargo:
+# headers, pkg-config and CMake files) and the command-line program lepp
+# (bin/lepp) over cargo:
 #
 #   make                                   build into $(CARGO_TARGET_DIR)/install/
-#   make install PREFIX=/opt/lepp          (also DESTDIR=, LIBDIR=, INCLUDEDIR=)
+#   make install PREFIX=/opt/lepp          (also DESTDIR=, BINDIR=, LIBDIR=, INCLUDEDIR=, DATADIR=)
 #   make uninstall PREFIX=/opt/lepp        removes exactly what install wrote
 #   make dist [DISTDIR=.]                  DISTDIR/lepp-VERSION.tar.gz, crates vendored
 #   make check-install                     ffi-tests/install/run.sh
@@ -21,6 +22,7 @@
 # else. GNU make, Linux/ELF (GNU ld, objcopy, ar, readelf).
 
 PREFIX ?= /usr/local
+BINDIR ?= $(PREFIX)/bin
 LIBDIR ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
 DATADIR ?= $(PREFIX)/share
@@ -65,11 +67,14 @@ print-version:
 # --release -p lepp-capi` does and says which system libraries a static link
 # of liblepp.a needs (cargo replays the note when nothing is rebuilt). The
 # installed copies are stripped of debug information; liblepp.a is the
-# prelinked one of scripts/embed-static.sh (only lepp_* global).
+# prelinked one of scripts/embed-static.sh (only lepp_* global). The CLI is
+# the core package's binary `lepp` (src/bin/lepp/), stripped the same way.
 build:
 	@mkdir -p $(B)
 	$(CARGO) rustc --release -p lepp-capi --lib $(CARGO_FLAGS) -- --print native-static-libs 2> $(B)/cargo.log \
 	  || { cat $(B)/cargo.log >&2; exit 1; }
+	$(CARGO) build --release -p lepp --bin lepp $(CARGO_FLAGS)
+	$(OBJCOPY) --strip-debug $(REL)/lepp $(B)/lepp
 	@grep -v '^note: native-static-libs' $(B)/cargo.log | grep -v '^ *$$' >&2 || true
 	sed -n 's/^note: native-static-libs: //p' $(B)/cargo.log | tail -n 1 > $(B)/native-static-libs
 	@test -s $(B)/native-static-libs || { echo "make: cargo printed no native-static-libs" >&2; exit 1; }
@@ -78,21 +83,22 @@ build:
 	$(OBJCOPY) --strip-debug $(REL)/liblepp.so $(B)/liblepp.so.$(VERSION)
 	$(READELF) -d $(B)/liblepp.so.$(VERSION) | sed -n 's/.*Library soname: \[\(.*\)\]/\1/p' > $(B)/soname
 	@test -s $(B)/soname || { echo "make: liblepp.so has no SONAME (capi/build.rs)" >&2; exit 1; }
-	@echo "lepp $(VERSION): $(B)/liblepp.so.$(VERSION) (SONAME $$(cat $(B)/soname)), $(B)/liblepp.a; static link: $$(cat $(B)/native-static-libs)"
+	@echo "lepp $(VERSION): $(B)/liblepp.so.$(VERSION) (SONAME $$(cat $(B)/soname)), $(B)/liblepp.a, $(B)/lepp; static link: $$(cat $(B)/native-static-libs)"
 
 # Paths inside the .pc file relative to ${prefix} where they are under it.
 PC_LIBDIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(LIBDIR))
 PC_INCLUDEDIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(INCLUDEDIR))
 PC_DATADIR = $(patsubst $(PREFIX)/%,$${prefix}/%,$(DATADIR))
 CMAKEDIR = $(LIBDIR)/cmake/lepp
-INSTALLED = $(INCLUDEDIR)/lepp.h $(INCLUDEDIR)/lepp.hpp $(INCLUDEDIR)/lepp.f90 $(INCLUDEDIR)/lepp_mpi.h \
+INSTALLED = $(BINDIR)/lepp $(INCLUDEDIR)/lepp.h $(INCLUDEDIR)/lepp.hpp $(INCLUDEDIR)/lepp.f90 $(INCLUDEDIR)/lepp_mpi.h \
   $(DATADIR)/lepp/lepp_mpi.c \
   $(LIBDIR)/liblepp.so.$(VERSION) $(LIBDIR)/liblepp.so $(LIBDIR)/liblepp.a \
   $(LIBDIR)/pkgconfig/lepp.pc $(CMAKEDIR)/leppConfig.cmake $(CMAKEDIR)/leppConfigVersion.cmake
 
 install: build
 	@case "$(PREFIX)" in /*) ;; *) echo "make install: PREFIX must be an absolute path" >&2; exit 1;; esac
-	$(INSTALL) -d $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(CMAKEDIR) $(DESTDIR)$(DATADIR)/lepp
+	$(INSTALL) -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(INCLUDEDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(CMAKEDIR) $(DESTDIR)$(DATADIR)/lepp
+	$(INSTALL) -m 755 $(B)/lepp $(DESTDIR)$(BINDIR)/
 	$(INSTALL) -m 644 include/lepp.h include/lepp.hpp include/lepp.f90 include/lepp_mpi.h $(DESTDIR)$(INCLUDEDIR)/
 	$(INSTALL) -m 644 mpi/lepp_mpi.c $(DESTDIR)$(DATADIR)/lepp/
 	$(INSTALL) -m 755 $(B)/liblepp.so.$(VERSION) $(DESTDIR)$(LIBDIR)/
@@ -113,7 +119,7 @@ install: build
 	sed -e 's|@VERSION@|$(VERSION)|g' -e 's|@MAJOR@|$(MAJOR)|g' -e 's|@MINOR@|$(MINOR)|g' \
 	    -e "s|@SIZEOF_VOID_P@|$$(($$(getconf LONG_BIT) / 8))|g" \
 	    packaging/leppConfigVersion.cmake.in > $(DESTDIR)$(CMAKEDIR)/leppConfigVersion.cmake
-	@echo "installed lepp $(VERSION) into $(DESTDIR)$(PREFIX)"
+	@echo "installed lepp $(VERSION) into $(DESTDIR)$(PREFIX); the command: $(BINDIR)/lepp"
 
 uninstall:
 	soname=$$(cat $(B)/soname 2>/dev/null || echo liblepp.so.$(MAJOR)); \

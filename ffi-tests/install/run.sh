@@ -4,12 +4,15 @@
 #
 #   bash ffi-tests/install/run.sh         (scripts/test.sh runs it)
 #
-# 1. the installed files (exactly the list, libraries without debug info,
-#    the SONAME links), `make uninstall` with DESTDIR leaves nothing;
+# 1. the installed files (exactly the list, libraries and bin/lepp without
+#    debug info, the SONAME links), `make uninstall` with DESTDIR leaves
+#    nothing; the installed `bin/lepp --help`, `--version` and a command run;
 # 2. symbols: every global defined in liblepp.a is lepp_*, liblepp.so exports
 #    only lepp_*, the two sets are equal, no test export;
 # 3. a CMake project (find_package(lepp X.Y CONFIG REQUIRED); lepp::lepp,
-#    lepp::lepp_static, C and C++; newer or other majors refused);
+#    lepp::lepp_static, C and C++; newer or other majors refused), installed
+#    by `cmake --install`: the installed programs run without LD_LIBRARY_PATH
+#    (INSTALL_RPATH_USE_LINK_PATH, INSTALL_RPATH = LEPP_LIBRARY_DIR);
 # 4. a Makefile project over pkg-config (shared, --static), a Fortran
 #    program compiling the installed lepp.f90, and the installed MPI layer
 #    (share/lepp/lepp_mpi.c) built by mpicc and run on 2 ranks;
@@ -87,6 +90,7 @@ fi
 pass "make install PREFIX=... ($((SECONDS - t)) s)"
 (cd "$PREFIX" && find . \( -type f -o -type l \) | sort) >"$WORK/files"
 cat >"$WORK/files.expected" <<EOF
+./bin/lepp
 ./include/lepp.f90
 ./include/lepp.h
 ./include/lepp.hpp
@@ -107,9 +111,21 @@ check "liblepp.so.$MAJOR -> liblepp.so.$VERSION, liblepp.so -> liblepp.so.$MAJOR
   test "$(readlink "$PREFIX/lib/liblepp.so.$MAJOR")" = "liblepp.so.$VERSION" -a \
   "$(readlink "$PREFIX/lib/liblepp.so")" = "liblepp.so.$MAJOR"
 check "SONAME liblepp.so.$MAJOR" bash -c "readelf -d '$PREFIX/lib/liblepp.so.$VERSION' | grep -q 'Library soname: \[liblepp.so.$MAJOR\]'"
-no_debug() { ! readelf -SW "$1" | grep -q ' \.debug_'; }
+# .debug_gdb_scripts (rustc's pointer to its gdb pretty-printers, in an
+# executable) is a loaded section, not debug information: strip-debug keeps it.
+no_debug() { readelf -SW "$1" | awk '/ \.debug_/ && !/ \.debug_gdb_scripts / { found = 1 } END { exit found }'; }
 check "liblepp.so stripped of debug info" no_debug "$PREFIX/lib/liblepp.so.$VERSION"
 check "liblepp.a stripped of debug info" no_debug "$PREFIX/lib/liblepp.a"
+check "bin/lepp stripped of debug info" no_debug "$PREFIX/bin/lepp"
+# The command, as a user runs it from the prefix's bin/ (no cargo, no target/).
+check "bin/lepp --help names every command (mesh, refine, coarsen, quality)" bash -c "
+  '$PREFIX/bin/lepp' --help >'$WORK/help' &&
+  for c in mesh refine coarsen quality; do grep -q \"^  lepp \$c \" '$WORK/help' || { echo \"no \$c in:\"; cat '$WORK/help'; exit 1; }; done"
+check "bin/lepp --version = lepp $VERSION" test "$(env -C "$WORK" "$PREFIX/bin/lepp" --version 2>&1)" = "lepp $VERSION"
+check "bin/lepp refine + quality on a two-triangle mesh" bash -c "
+  cd '$WORK' && printf '4 2 0 0\n0 0 0\n1 1 0\n2 1 1\n3 0 1\n' >two.node && printf '2 3 0\n1 0 1 2\n2 0 2 3\n' >two.ele &&
+  '$PREFIX/bin/lepp' refine two --area 0.2 --rounds 5 -o fine.vtu | grep -q 'stopped after 2 rounds of 5' &&
+  '$PREFIX/bin/lepp' quality fine.vtu | grep -q '^9 vertices, 8 triangles'"
 check "installed headers are the repository's" \
   cmp "$ROOT/include/lepp.h" "$PREFIX/include/lepp.h"
 check "installed MPI layer is the repository's" bash -c "
@@ -157,6 +173,23 @@ if have cmake "CMake project (find_package(lepp))" cmake && have "$CXX" "CMake p
     check "cmake: app_static runs" "$B/app_static" cmake-static
     check "cmake: app_static does not need liblepp.so" no_so "$B/app_static"
     check "cmake: app_cpp (lepp.hpp) runs" "$B/app_cpp"
+    # What a user's installed application gets: cmake --install drops the
+    # build RUNPATH, so these run only through the install RPATH they set.
+    I=$WORK/cmake-installed
+    if check "cmake --install (the project's programs into a prefix of their own)" cmake --install "$B" --prefix "$I"; then
+      check "cmake --install: app_shared (INSTALL_RPATH_USE_LINK_PATH) runs without LD_LIBRARY_PATH" \
+        env -u LD_LIBRARY_PATH "$I/bin/app_shared" cmake-installed-shared
+      check "cmake --install: app_cpp (INSTALL_RPATH \${LEPP_LIBRARY_DIR}) runs without LD_LIBRARY_PATH" \
+        env -u LD_LIBRARY_PATH "$I/bin/app_cpp"
+      check "cmake --install: app_static runs" env -u LD_LIBRARY_PATH "$I/bin/app_static" cmake-installed-static
+      check "cmake --install: app_shared's RUNPATH names $PREFIX/lib" \
+        bash -c "readelf -d '$I/bin/app_shared' | grep -E 'R(UN)?PATH' | grep -qF '$PREFIX/lib'"
+      if env -u LD_LIBRARY_PATH "$I/bin/app_no_rpath" >"$WORK/no-rpath.log" 2>&1; then
+        echo "note: cmake --install: app_no_rpath (no install RPATH) runs here: liblepp.so.$MAJOR is on the loader's path"
+      else
+        echo "note: cmake --install: app_no_rpath (no install RPATH) fails, as README's run-time linking says: $(grep -o 'liblepp[^:]*: cannot open shared object file' "$WORK/no-rpath.log" | head -1)"
+      fi
+    fi
   fi
 fi
 

@@ -21,7 +21,8 @@ fi
 cargo build --release --lib -p lepp-capi
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
-cc -std=c11 -O2 -Iinclude bench/coarsening/lepp_front.c target/release/liblepp.a -lpthread -ldl -lm -o "$OUT/lepp_front"
+cc -std=c11 -O2 -Iinclude bench/coarsening/lepp_front.c "${CARGO_TARGET_DIR:-target}/release/liblepp.a" -lpthread -ldl -lm \
+    -o "$OUT/lepp_front"
 lepp=$("$OUT/lepp_front" "$STEPS" "$LEVEL")
 echo "$lepp"
 mfem=$("$VENV/bin/python" bench/coarsening/mfem_front.py "$STEPS" "$LEVEL")

@@ -32,6 +32,12 @@ W="$ROOT/target/peer-bench/meshing"
 mkdir -p "$W"
 # The shared dir is read-only: work on a copy (keep our venv, builds and outputs).
 (cd "$SRC" && tar --exclude=.venv --exclude=results --exclude=logs --exclude=target -cf - .) | (cd "$W" && tar xf -)
+# The copy of the spade harness lies under lepp's workspace (target/ is in
+# it), and cargo refuses a package that a parent Cargo.toml's [workspace]
+# does not list ("current package believes it's in a workspace when it's
+# not"): an empty [workspace] table makes the copy a workspace of its own.
+grep -q '^\[workspace\]' "$W/spade-bench/Cargo.toml" ||
+  printf '\n# Added by bench/meshing/run.sh: a workspace of its own, not lepp'"'"'s.\n[workspace]\n' >>"$W/spade-bench/Cargo.toml"
 cd "$W"
 mkdir -p logs
 

@@ -1,4 +1,4 @@
-//! `lepp mesh`, `lepp refine`, `lepp quality`: the library on Triangle-format
+//! `lepp mesh`, `lepp refine`, `lepp coarsen`, `lepp quality`: the library on Triangle-format
 //! files, gmsh `.msh` and VTK `.vtk`/`.vtu`, output as VTK (legacy or XML),
 //! SVG, Triangle `.node`/`.ele` or gmsh `.msh` (MSH 4.1).
 

@@ -1,4 +1,4 @@
-//! `lepp mesh`, `lepp refine`, `lepp quality`: the library on Triangle-format
+//! `lepp mesh`, `lepp refine`, `lepp coarsen`, `lepp quality`: the library on Triangle-format
 //! files, gmsh `.msh` and VTK `.vtk`/`.vtu`, output as VTK (legacy or XML),
 //! SVG, Triangle `.node`/`.ele` or gmsh `.msh` (MSH 4.1).
 
@@ -317,6 +317,17 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
             How::Area(a) => mesh.mark_area_above(*a).map_err(|e| CliError::Usage(e.to_string()))?,
             How::Angle(d) => mesh.mark_min_angle_below(*d).map_err(|e| CliError::Usage(e.to_string()))?,
             How::Near(p, r) => mesh.mark_near(*p, *r).map_err(|e| CliError::Usage(e.to_string()))?,
+        }
+        // Nothing left to refine: later rounds would mark nothing either
+        // (the marks depend only on the mesh), so stop here and say so.
+        if mesh.num_marked() == 0 {
+            let done = round - 1;
+            noteln!(
+                "round {round}: nothing marked ({} total); stopped after {done} round{} of {rounds}",
+                mesh.num_triangles(),
+                if done == 1 { "" } else { "s" }
+            )?;
+            break;
         }
         let areas: Vec<f64> =
             if track { (0..mesh.num_triangles() as u32).map(|t| area(&mesh, t)).collect() } else { Vec::new() };

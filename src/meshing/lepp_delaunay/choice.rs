@@ -11,7 +11,7 @@ use crate::predicates::midpoint;
 
 /// Smallest angle (degrees) above which longest-edge bisection of an obtuse
 /// terminal triangle can reproduce its shape (Theorem 3.14).
-pub(super) const CYCLE_ANGLE_DEG: f64 = 22.24;
+const CYCLE_ANGLE_DEG: f64 = 22.24;
 
 /// The point to insert next.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,7 +109,7 @@ impl Mesh {
         self.non_constrained_choice(ti, ei, params)
     }
 
-    pub(super) fn non_constrained_choice(&self, ti: u32, ei: usize, params: &QualityParams) -> Choice {
+    fn non_constrained_choice(&self, ti: u32, ei: usize, params: &QualityParams) -> Choice {
         let tj = self.neighbor(ti, ei);
         if params.strategy == Strategy::Centroid && tj != NONE {
             Choice::Centroid { t: ti, e: ei }
@@ -119,12 +119,12 @@ impl Mesh {
     }
 }
 
-pub(super) fn edge_midpoint(p: &[[f64; 2]; 3], e: usize) -> [f64; 2] {
+fn edge_midpoint(p: &[[f64; 2]; 3], e: usize) -> [f64; 2] {
     midpoint(p[EDGE_CORNERS[e][0]], p[EDGE_CORNERS[e][1]])
 }
 
 /// Smallest angle of the two children of bisecting `p` across edge `l`.
-pub(super) fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
+fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
     let (c, a, b) = (p[l], p[EDGE_CORNERS[l][0]], p[EDGE_CORNERS[l][1]]);
     let m = midpoint(a, b);
     min_angle(&[c, a, m]).min(min_angle(&[c, m, b]))
@@ -133,7 +133,7 @@ pub(super) fn bisection_min_angle(p: &[[f64; 2]; 3], l: usize) -> f64 {
 /// The signed areas of `p` and `q`, with the operations of `signed_area`,
 /// on their differences scaled by one power of two to size about 1.
 #[cold]
-pub(super) fn scaled_areas(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
+fn scaled_areas(p: &[[f64; 2]; 3], q: &[[f64; 2]; 3]) -> [f64; 2] {
     let diffs = |t: &[[f64; 2]; 3]| [1, 2].map(|i| [t[i][0] - t[0][0], t[i][1] - t[0][1]]);
     let (dp, dq) = (diffs(p), diffs(q));
     let ([s1, s2], _) = scale_of(dp.iter().chain(&dq).flatten().fold(0.0f64, |m, c| m.max(c.abs())));

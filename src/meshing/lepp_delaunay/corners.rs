@@ -8,16 +8,16 @@ use std::collections::HashMap;
 /// Input corners: where constrained edges meet at small angles.
 pub(super) struct Corners {
     /// Vertices present at the start.
-    pub(super) n0: u32,
+    n0: u32,
     /// Per vertex present at the start: smallest angle between consecutive
     /// constrained edges around it (radians; π when none).
     pub(super) angle: Vec<f64>,
     /// Corners below this (radians) get the small-corner rule.
-    pub(super) small: f64,
+    small: f64,
     /// Per vertex inserted since: the original constrained edge it lies on.
     pub(super) on_edge: Vec<[u32; 2]>,
     /// Input vertex -> small-corner apexes it is joined to by an original constrained edge.
-    pub(super) apex_of: HashMap<u32, Vec<u32>>,
+    apex_of: HashMap<u32, Vec<u32>>,
 }
 
 impl Corners {
@@ -52,7 +52,7 @@ impl Corners {
         c
     }
 
-    pub(super) fn is_small(&self, v: u32) -> bool {
+    fn is_small(&self, v: u32) -> bool {
         v < self.n0 && self.angle[v as usize] < self.small
     }
 
@@ -80,7 +80,7 @@ impl Corners {
     }
 
     /// Whether vertex `p` lies on a constrained edge from apex `z` (or is `z`).
-    pub(super) fn attached(&self, p: u32, z: u32) -> bool {
+    fn attached(&self, p: u32, z: u32) -> bool {
         p == z
             || if p >= self.n0 {
                 self.on_edge[(p - self.n0) as usize].contains(&z)
@@ -113,7 +113,7 @@ impl Corners {
 
 /// The angle at corner `k` of `t` swept counter-clockwise from the
 /// constrained edge (v, next corner) to the next constrained edge.
-pub(super) fn sector_angle(mesh: &Mesh, t: u32, k: usize) -> f64 {
+fn sector_angle(mesh: &Mesh, t: u32, k: usize) -> f64 {
     let v = mesh.triangle(t)[k];
     let (mut t, mut k) = (t, k);
     let mut total = 0.0;

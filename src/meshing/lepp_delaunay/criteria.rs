@@ -8,7 +8,7 @@ use crate::mesh::Mesh;
 
 /// Angles within this many degrees below θ count as θ: a triangle at exactly
 /// θ (30-60-90 at θ = 30) must not be refined forever by rounding.
-pub(super) const ANGLE_SLACK_DEG: f64 = 1e-9;
+const ANGLE_SLACK_DEG: f64 = 1e-9;
 
 /// A caller's own refinement criterion: called with a triangle's corners
 /// (counter-clockwise) and its region marker, true means "refine it". It
@@ -18,13 +18,13 @@ pub type Criterion<'u> = &'u dyn Fn(&[[f64; 2]; 3], i32) -> bool;
 /// The badness tests.
 pub(super) struct Criteria<'u> {
     /// cos θ (slack included), or 2 when there is no angle criterion.
-    pub(super) cos_theta: f64,
+    cos_theta: f64,
     pub(super) max_area: f64,
-    pub(super) regions: Vec<(i32, f64)>,
+    regions: Vec<(i32, f64)>,
     pub(super) user: Option<Criterion<'u>>,
     /// No area bound anywhere and no caller's criterion: `area_bad` is false
     /// without measuring (the common case, on every triangle an insertion touches).
-    pub(super) no_size: bool,
+    no_size: bool,
 }
 
 impl<'u> Criteria<'u> {
@@ -72,7 +72,7 @@ impl<'u> Criteria<'u> {
     /// [`Criteria::angle_bad`] of a triangle so small that its squared
     /// lengths lose digits to underflow: on a similar one of size about 1.
     #[cold]
-    pub(super) fn angle_bad_tiny(&self, p: &[[f64; 2]; 3]) -> bool {
+    fn angle_bad_tiny(&self, p: &[[f64; 2]; 3]) -> bool {
         let mut l = shape_lengths2(p);
         l.sort_unstable_by(f64::total_cmp);
         l[1] + l[2] - l[0] > 2.0 * self.cos_theta * (l[1].sqrt() * l[2].sqrt())
@@ -114,7 +114,7 @@ pub(super) fn feature_scale(mesh: &Mesh, crit: &Criteria) -> f64 {
 /// vertex's distance to a constrained edge), or `None` when its squares
 /// are not exact to rounding.
 #[inline]
-pub(super) fn triangle_feature2(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> Option<f64> {
+fn triangle_feature2(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> Option<f64> {
     let area2 = 2.0 * signed_area(p);
     let mut h2 = f64::INFINITY;
     for (i, c) in EDGE_CORNERS.iter().enumerate() {
@@ -138,7 +138,7 @@ pub(super) fn triangle_feature2(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> Op
 /// underflow or overflow: the same formulas on the triangle scaled by a
 /// power of two to size about 1, scaled back.
 #[cold]
-pub(super) fn scaled_feature(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> f64 {
+fn scaled_feature(p: &[[f64; 2]; 3], constrained: [bool; 3]) -> f64 {
     // The very differences the ordinary formulas take, scaled exactly.
     let diff = |a: [f64; 2], b: [f64; 2]| [b[0] - a[0], b[1] - a[1]];
     let (u, v) = (diff(p[0], p[1]), diff(p[0], p[2]));

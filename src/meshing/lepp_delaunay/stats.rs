@@ -71,20 +71,20 @@ pub(super) struct Extremes {
     /// The largest cosine of a smallest angle and its triangle; the
     /// smallest cosine of a largest angle and its triangle (among the
     /// triangles the cosines measure well).
-    pub(super) lo: (f64, u32),
-    pub(super) hi: (f64, u32),
+    lo: (f64, u32),
+    hi: (f64, u32),
     /// The smallest and largest angles of the triangles measured by atan2
     /// (radians).
-    pub(super) measured: [f64; 2],
+    measured: [f64; 2],
 }
 
 /// cos 0.81°: smallest angles with a larger cosine (and largest ones with a
 /// cosine below its negative) are measured by atan2.
-pub(super) const NEEDLE_COS: f64 = 0.9999;
+const NEEDLE_COS: f64 = 0.9999;
 /// 2^-40: a triangle whose shortest edge squared is below this times its
 /// longest squared is measured by atan2 too: the law of cosines subtracts
 /// squares and loses the digits its largest angle depends on.
-pub(super) const NEEDLE_RATIO2: f64 = 9.094947017729282e-13;
+const NEEDLE_RATIO2: f64 = 9.094947017729282e-13;
 
 impl Default for Extremes {
     fn default() -> Self {

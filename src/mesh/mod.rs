@@ -40,7 +40,9 @@ pub(crate) use submesh::UnionError;
 pub(crate) use topology::{lepp_step, lepp_step_within, split_terminal, LeppStep, TriangleStore};
 pub use verify::VerifyError;
 
+/// The limits live in [`crate::limits`]; the mesh's users find them here too.
 pub use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MAX_THREADS, MIN_EXTENT, NONE};
+
 /// One triangle's record. Everything refinement reads or writes about a
 /// triangle sits in one 44-byte record, so a visit costs one cache line or
 /// two, not five (separate arrays made large-mesh refinement memory-bound).

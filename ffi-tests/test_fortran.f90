@@ -248,6 +248,7 @@ program test_fortran
   call hole_points_outside_the_domain()
   call refine_quality_by_a_criterion()
   call threads_on_one_mesh()
+  call read_in_the_order_of_c()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -1029,5 +1030,53 @@ contains
     call lepp_mesh_free(two)
     call done('threads_on_one_mesh')
   end subroutine threads_on_one_mesh
+
+  !> lepp_mesh_read(path, index_base, out, stat), C's order, beside the older
+  !> lepp_mesh_read(mesh, path, stat, index_base): the same mesh either way.
+  subroutine read_in_the_order_of_c()
+    type(lepp_mesh) :: m, a, b, c
+    real(c_double), allocatable :: xy(:, :), axy(:, :), bxy(:, :)
+    integer(c_int32_t), allocatable :: tri(:, :), atri(:, :), btri(:, :), ctri(:, :)
+    character(*), parameter :: path = '/tmp/lepp-fortran-order.vtk'
+    integer :: stat, unit
+    character(:), allocatable :: msg
+    call grid(2, xy, tri)
+    call lepp_mesh_create(m, xy, tri)
+    call lepp_mesh_write(m, path)
+    call lepp_mesh_read(path, 1, a, stat)
+    call check(stat == LEPP_OK, 'read in C order: '//lepp_last_error())
+    call lepp_mesh_read(b, path, stat)
+    call check(stat == LEPP_OK, 'read in the older order: '//lepp_last_error())
+    call lepp_mesh_get_vertices(a, axy)
+    call lepp_mesh_get_triangles(a, atri)
+    call lepp_mesh_get_vertices(b, bxy)
+    call lepp_mesh_get_triangles(b, btri)
+    call check(all(axy == xy) .and. all(atri == tri), 'C order reads the mesh written')
+    call check(all(bxy == axy) .and. all(btri == atri), 'both orders read the same mesh')
+    call check(lepp_mesh_index_base(a) == 1, 'C order: base 1 as asked')
+    call lepp_mesh_read(path, 0, c)
+    call check(lepp_mesh_index_base(c) == 0, 'C order: base 0 as asked, no stat')
+    call lepp_mesh_get_triangles(c, ctri)
+    call check(all(ctri == atri - 1), '0-based triangles')
+    call lepp_mesh_free(c)
+    call lepp_mesh_read(path=path, index_base=0, out=c, stat=stat)
+    call check(stat == LEPP_OK .and. lepp_mesh_index_base(c) == 0, 'C order by keyword')
+    call lepp_mesh_free(c)
+    call lepp_mesh_read(mesh=c, path=path, index_base=0, stat=stat)
+    call check(stat == LEPP_OK .and. lepp_mesh_index_base(c) == 0, 'older order by keyword')
+    call lepp_mesh_free(c)
+    call lepp_mesh_read('/tmp/lepp-fortran-order-missing.vtk', 1, c, stat)
+    call check(stat == LEPP_ERR_IO .and. .not. lepp_mesh_is_valid(c), 'C order: missing file')
+    msg = lepp_last_error()
+    call check(index(msg, 'lepp-fortran-order-missing.vtk') > 0, 'message: '//msg)
+    call lepp_mesh_read(path, 2, c, stat)
+    call check(stat == LEPP_ERR_BAD_INDEX_BASE .and. .not. lepp_mesh_is_valid(c), 'C order: bad base')
+    open (newunit=unit, file=path, status='old')
+    close (unit, status='delete')
+    call lepp_mesh_free(a)
+    call lepp_mesh_free(b)
+    call lepp_mesh_free(m)
+    call done('read_in_the_order_of_c')
+  end subroutine read_in_the_order_of_c
 
 end program test_fortran

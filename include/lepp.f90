@@ -26,6 +26,9 @@
 !>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn),
 !>   and lepp_mesh_set_num_threads / lepp_mesh_num_threads (Lepp-Bisection of
 !>   one mesh on up to n threads, with the same arrays for every n).
+!> * Unreleased: lepp_mesh_read(path, index_base, mesh, stat) in lepp.h's
+!>   order (the older lepp_mesh_read(mesh, path, stat, index_base) still
+!>   works: one generic name).
 module lepp
   use, intrinsic :: iso_c_binding, only: c_int, c_int32_t, c_int64_t, c_size_t, c_double, c_char, c_null_char, c_ptr, c_funptr, &
                                          c_null_ptr, c_null_funptr, c_associated, c_loc, c_funloc, c_f_pointer, &
@@ -252,6 +255,14 @@ module lepp
   interface lepp_mesh_interpolate
     module procedure interpolate_2, interpolate_1
   end interface lepp_mesh_interpolate
+
+  !> lepp_mesh_read(path, index_base, out, stat), in the order of C's
+  !> lepp_mesh_read(path, index_base, &out), or lepp_mesh_read(mesh, path,
+  !> stat, index_base) (0.4.0, index_base optional there): the first
+  !> argument's type tells which.
+  interface lepp_mesh_read
+    module procedure read_mesh_path, read_path_base_mesh
+  end interface lepp_mesh_read
 
   ! Raw C interfaces (private).
   interface
@@ -739,21 +750,33 @@ contains
   !> On failure `mesh` is left unassociated and lepp_last_error() tells why
   !> (LEPP_ERR_IO with the system's reason, LEPP_ERR_INVALID_ARGUMENT with
   !> file:line, ...). Since 0.4.0.
-  subroutine lepp_mesh_read(mesh, path, stat, index_base)
+  !> Called as lepp_mesh_read(mesh, path, stat, index_base); see also
+  !> read_path_base_mesh, in C's order.
+  subroutine read_mesh_path(mesh, path, stat, index_base)
     type(lepp_mesh), intent(out) :: mesh
     character(*), intent(in) :: path
     integer, intent(out), optional :: stat
     integer, intent(in), optional :: index_base
-    integer(c_int32_t) :: base
-    integer(c_int) :: s
-    type(c_ptr) :: out
+    integer :: base
     base = 1
-    if (present(index_base)) base = int(index_base, c_int32_t)
-    out = c_null_ptr
-    s = c_read(trim(path)//c_null_char, base, out)
-    if (s == LEPP_OK) mesh%ptr = out
+    if (present(index_base)) base = index_base
+    call read_path_base_mesh(path, base, mesh, stat)
+  end subroutine read_mesh_path
+
+  !> lepp_mesh_read(path, index_base, out, stat): as C's lepp_mesh_read(path,
+  !> index_base, &out), the same reading as read_mesh_path. Unreleased.
+  subroutine read_path_base_mesh(path, index_base, out, stat)
+    character(*), intent(in) :: path
+    integer, intent(in) :: index_base
+    type(lepp_mesh), intent(out) :: out
+    integer, intent(out), optional :: stat
+    integer(c_int) :: s
+    type(c_ptr) :: handle
+    handle = c_null_ptr
+    s = c_read(trim(path)//c_null_char, int(index_base, c_int32_t), handle)
+    if (s == LEPP_OK) out%ptr = handle
     call finish(s, c_null_ptr, stat)
-  end subroutine lepp_mesh_read
+  end subroutine read_path_base_mesh
 
   !> Creates `mesh` as the constrained Delaunay triangulation of a planar
   !> straight-line graph: points xy(2, np), segments(2, ns) of point indices

@@ -405,7 +405,7 @@ fn cpp_wrapper() {
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 17);
+    assert_passed(&out, 18);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.

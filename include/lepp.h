@@ -1139,6 +1139,11 @@ int32_t lepp_mesh_num_threads(const struct LeppMesh *mesh);
  * after (O(number of triangles) more). If refinement had to stop early,
  * `stats->complete` is 0 and the unprocessed marks stay pending (check
  * `lepp_mesh_num_marked()` when `stats` is NULL).
+ *
+ * A part of a partitioned mesh (`lepp_mesh_set_partition()`,
+ * `lepp_mpi_scatter()`) refuses it with `LEPP_ERR_INVALID_ARGUMENT`: refine
+ * the parts together with `lepp_mpi_refine()` (or `lepp_part_begin()` and
+ * its rounds), or call `lepp_mesh_clear_partition()` first.
  */
 enum LeppStatus lepp_mesh_refine(struct LeppMesh *mesh, struct LeppRefineStats *stats);
 
@@ -1488,7 +1493,10 @@ enum LeppStatus lepp_mesh_refine_quality_by(struct LeppMesh *mesh,
  * edges of this part shared with part `shared_ranks[k]` (>= 0, not `rank`),
  * each listed once. A vertex where parts touch without a shared edge needs
  * no entry. Replaces an earlier partition (an open step is dropped, its
- * marks not yet refined pending again).
+ * marks not yet refined pending again). Choose ids with the top bit clear:
+ * the ids refinement gives new interface vertices have it set, so an id of
+ * yours with it set could meet one (a part reports that as
+ * `LEPP_ERR_PARTITION`).
  * Faults: `LEPP_ERR_PARTITION` (a repeated id, an edge that is not a
  * boundary edge or is listed twice, a shared rank equal to `rank`),
  * `LEPP_ERR_INDEX_OUT_OF_RANGE`, `LEPP_ERR_INVALID_ARGUMENT` (a count or a

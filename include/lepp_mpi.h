@@ -55,7 +55,8 @@ extern "C" {
 
 /*
  * What one lepp_mpi_refine call did on this rank. Set `size =
- * sizeof(LeppMpiStats)` before the call; fields will only ever be appended
+ * sizeof(LeppMpiStats)` before the call (a smaller size than this 0.4.0
+ * struct's is LEPP_ERR_INVALID_ARGUMENT); fields will only ever be appended
  * (a caller compiled against an older, shorter struct gets the fields it
  * knows). Counts are this rank's, except `rounds`, which is the same on
  * every rank; reduce them yourself for totals.
@@ -103,6 +104,16 @@ int lepp_mpi_check_partition(MPI_Comm comm, const LeppMesh *part);
  * interface. `stats` may be NULL; it is filled after a failure too. A rank
  * with no marks still takes part (its neighbours may give it work); a rank
  * with an empty part too.
+ *
+ * It checks the neighbour relation (who expects a message from whom) but
+ * trusts the shared edges themselves: parts made by lepp_mpi_scatter are
+ * right; for parts you built with lepp_mesh_set_partition, call
+ * lepp_mpi_check_partition once, and the refine keeps them consistent from
+ * then on. A failed refine is an error on every rank and leaves each part
+ * conforming, but the interface may be half split: restart the step from
+ * your last good state. The marks it did not reach are pending again from
+ * the next lepp_mpi_refine (or lepp_part_begin), which abandons the
+ * unfinished step.
  */
 int lepp_mpi_refine(MPI_Comm comm, LeppMesh *part, LeppMpiStats *stats);
 
@@ -111,7 +122,7 @@ int lepp_mpi_refine(MPI_Comm comm, LeppMesh *part, LeppMpiStats *stats);
  * (root only: one rank in 0..size-1 per triangle, in the handle's order):
  * each rank receives in *part a new handle of its triangles (in whole's
  * order), their vertices (in order of first use), markers, global ids
- * (whole's 0-based vertex index) and interface. A rank given no triangles
+ * (whole's 0-based vertex index) and interface, in whole's index base. A rank given no triangles
  * gets a handle with none. Free it with lepp_mesh_free. On failure *part is
  * NULL on every rank.
  */

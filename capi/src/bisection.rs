@@ -164,6 +164,11 @@ pub unsafe extern "C" fn lepp_mesh_num_threads(mesh: *const LeppMesh) -> i32 {
 /// after (O(number of triangles) more). If refinement had to stop early,
 /// `stats->complete` is 0 and the unprocessed marks stay pending (check
 /// `lepp_mesh_num_marked()` when `stats` is NULL).
+///
+/// A part of a partitioned mesh (`lepp_mesh_set_partition()`,
+/// `lepp_mpi_scatter()`) refuses it with `LEPP_ERR_INVALID_ARGUMENT`: refine
+/// the parts together with `lepp_mpi_refine()` (or `lepp_part_begin()` and
+/// its rounds), or call `lepp_mesh_clear_partition()` first.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_refine(mesh: *mut LeppMesh, stats: *mut LeppRefineStats) -> LeppStatus {
     ffi_boundary!(status "lepp_mesh_refine", mesh, { refine(mesh, std::ptr::null(), stats) })

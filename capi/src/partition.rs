@@ -22,7 +22,10 @@ use std::panic::{catch_unwind, resume_unwind, AssertUnwindSafe};
 /// edges of this part shared with part `shared_ranks[k]` (>= 0, not `rank`),
 /// each listed once. A vertex where parts touch without a shared edge needs
 /// no entry. Replaces an earlier partition (an open step is dropped, its
-/// marks not yet refined pending again).
+/// marks not yet refined pending again). Choose ids with the top bit clear:
+/// the ids refinement gives new interface vertices have it set, so an id of
+/// yours with it set could meet one (a part reports that as
+/// `LEPP_ERR_PARTITION`).
 /// Faults: `LEPP_ERR_PARTITION` (a repeated id, an edge that is not a
 /// boundary edge or is listed twice, a shared rank equal to `rank`),
 /// `LEPP_ERR_INDEX_OUT_OF_RANGE`, `LEPP_ERR_INVALID_ARGUMENT` (a count or a

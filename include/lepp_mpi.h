@@ -92,6 +92,18 @@ size_t lepp_mpi_last_error(char *buf, size_t capacity);
 int lepp_mpi_check_partition(MPI_Comm comm, const LeppMesh *part);
 
 /*
+ * Collective: agrees on the outcome of local calls. Each rank passes the
+ * status of its own lepp call (a mark, a read, ...) and the handle it was
+ * made on (NULL for a call without one: its message is the thread's). Every
+ * rank returns LEPP_OK when every rank passed LEPP_OK; otherwise the status
+ * of the lowest rank that failed, and lepp_mpi_last_error says which rank
+ * and why ("lepp_mpi_agree: rank 2: the local call: ..." there, "failed on
+ * rank 2 (not here): ..." elsewhere). So a bad mark on one rank becomes an
+ * error on every rank before anyone enters lepp_mpi_refine.
+ */
+int lepp_mpi_agree(MPI_Comm comm, int status, const LeppMesh *mesh);
+
+/*
  * Refines the pending marks (lepp_mesh_mark* on each part) of the
  * partitioned mesh: lepp_part_begin, then rounds of lepp_part_refine_round,
  * the interface splits sent to the neighbour ranks and accepted there (in

@@ -428,6 +428,14 @@ static void compare_with_neighbors(const struct shared_record *rec, int64_t ns, 
     free(ids), free(xy), free(req);
 }
 
+int lepp_mpi_agree(MPI_Comm user_comm, int status, const LeppMesh *mesh) {
+    static const char fn[] = "lepp_mpi_agree";
+    MPI_Comm comm = private_comm(user_comm);
+    struct outcome o = {LEPP_OK, ""};
+    if (status != LEPP_OK) fail_lepp(&o, mesh, status, "the local call");
+    return finish(&comm, agree(comm, &o, fn));
+}
+
 int lepp_mpi_check_partition(MPI_Comm user_comm, const LeppMesh *part) {
     static const char fn[] = "lepp_mpi_check_partition";
     MPI_Comm comm = private_comm(user_comm);

@@ -831,6 +831,20 @@ static void bad_refine_arguments(void) {
     lepp_mesh_free(part);
 }
 
+/* A local call that fails on one rank becomes an error on every rank. */
+static void agree_on_local_calls(void) {
+    LeppMesh *part = fresh_part();
+    int ok = lepp_mpi_agree(MPI_COMM_WORLD, LEPP_OK, part);
+    check_all(ok == LEPP_OK, "lepp_mpi_agree: every rank OK gives LEPP_OK");
+    lepp_index_t bad = -7;
+    int local = rank == size - 1 ? lepp_mesh_mark(part, &bad, 1) : lepp_mesh_mark(part, NULL, 0);
+    expect_error(lepp_mpi_agree(MPI_COMM_WORLD, local, part), LEPP_ERR_INDEX_OUT_OF_RANGE,
+                 "bad input, a mark out of range on the last rank only: lepp_mpi_agree");
+    check_all(strstr(mpi_message(), "rank") != NULL && strstr(mpi_message(), "-7") != NULL,
+              "lepp_mpi_agree: the message names the rank and the index");
+    lepp_mesh_free(part);
+}
+
 static void bad_inputs(void) {
     if (rank == 0) printf("bad input (each an error on every rank, with a message):\n");
     if (size >= 2) {
@@ -847,6 +861,7 @@ static void bad_inputs(void) {
     bad_repeated_id_in_part();
     bad_scatter_and_roots();
     bad_refine_arguments();
+    agree_on_local_calls();
 }
 
 /* ------------------------------------------------------------------------ */

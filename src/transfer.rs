@@ -7,7 +7,7 @@
 //! new vertex at the midpoint of that edge, so the average of the parents'
 //! values, taken in vertex index order, is the linear interpolant there.
 
-use crate::error::MeshError;
+use crate::error::{check_parameter, MeshError};
 use crate::mesh::Mesh;
 
 impl Mesh {
@@ -39,9 +39,7 @@ impl Mesh {
     /// # Ok::<(), lepp::MeshError>(())
     /// ```
     pub fn interpolate(&self, values: &[f64], components: usize) -> Result<Vec<f64>, MeshError> {
-        if components == 0 {
-            return Err(MeshError::BadParameter { name: "components", value: 0.0, expected: "at least 1" });
-        }
+        check_parameter(components == 0, "components", 0.0, "at least 1")?;
         let (before, now) = (self.previous_num_vertices(), self.num_vertices());
         let expected = before.saturating_mul(components);
         if values.len() != expected {

@@ -61,7 +61,7 @@ pub(crate) trait BlockStore: TriangleStore {
 impl BlockStore for Mesh {
     #[inline]
     fn counts(&self) -> (usize, usize) {
-        (self.num_triangles(), self.num_vertices())
+        Mesh::counts(self)
     }
     #[inline]
     fn make_room_for(&mut self, triangles: usize, watch: Option<&BudgetTracker>) {

@@ -2,7 +2,7 @@
 //! strategy, the edge floor and the vertex budget.
 
 use super::Criteria;
-use crate::error::MeshError;
+use crate::error::{check_parameter, MeshError};
 use crate::geometry::signed_area;
 use crate::mesh::{Mesh, MAX_ENTITIES};
 
@@ -88,17 +88,14 @@ impl Default for QualityParams {
 
 impl QualityParams {
     pub(super) fn check(&self) -> Result<(), MeshError> {
-        let bad = |name, value, expected| Err(MeshError::BadParameter { name, value, expected });
-        if !(0.0..60.0).contains(&self.theta_deg()) {
-            return bad("min_angle_deg", self.theta_deg(), "0 <= value < 60");
+        let theta = self.theta_deg();
+        check_parameter(!(0.0..60.0).contains(&theta), "min_angle_deg", theta, "0 <= value < 60")?;
+        if let Some(a) = self.max_area {
+            let bad = !(a.is_finite() && a > 0.0);
+            check_parameter(bad, "max_area", a, "a positive finite number (None: no bound)")?;
         }
-        if let Some(a) = self.max_area.filter(|a| !(a.is_finite() && *a > 0.0)) {
-            return bad("max_area", a, "a positive finite number (None: no bound)");
-        }
-        if !(0.0..1.0).contains(&self.edge_fraction()) {
-            return bad("min_edge_fraction", self.edge_fraction(), "0 <= value < 1");
-        }
-        Ok(())
+        let fraction = self.edge_fraction();
+        check_parameter(!(0.0..1.0).contains(&fraction), "min_edge_fraction", fraction, "0 <= value < 1")
     }
 
     /// θ in degrees, 0 without an angle criterion.

@@ -338,19 +338,24 @@ fn around_point(m: &Mesh, p: [f64; 2]) -> Vec<u32> {
 /// (c): 20 rounds of refining around (0.3, 0.7); time = sum of the refine
 /// calls (marking by geometry is untimed, as for the peers); median of `reps`.
 fn workload_point(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
-    interleaved("c_point", input, threads, reps, |m| {
-        let mut total = 0.0;
-        let mut marked = 0;
-        for _ in 0..20 {
-            let targets = around_point(m, [0.3, 0.7]);
-            marked += targets.len();
-            let t0 = Instant::now();
-            m.mark(&targets).expect("in range");
-            m.refine();
-            total += t0.elapsed().as_secs_f64();
-        }
-        (total, marked)
-    })
+    interleaved("c_point", input, threads, reps, |m| timed_rounds(m, 20, |m, _| around_point(m, [0.3, 0.7])))
+}
+
+/// `rounds` refine calls on the targets `pick` chooses from the current mesh
+/// (given the round): the time of the mark and refine calls only, and the
+/// marks in all.
+fn timed_rounds(m: &mut Mesh, rounds: u64, mut pick: impl FnMut(&Mesh, u64) -> Vec<u32>) -> (f64, usize) {
+    let mut total = 0.0;
+    let mut marked = 0;
+    for r in 0..rounds {
+        let targets = pick(m, r);
+        marked += targets.len();
+        let t0 = Instant::now();
+        m.mark(&targets).expect("in range");
+        m.refine();
+        total += t0.elapsed().as_secs_f64();
+    }
+    (total, marked)
 }
 
 /// (d): 10 rounds of marking 10 % random triangles of the current mesh;
@@ -358,18 +363,10 @@ fn workload_point(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
 /// would give the first count the cold pages: 45 ms against 23 at 1, 2).
 fn workload_rounds(input: &Mesh, threads: &[usize], reps: usize) -> Vec<Row> {
     interleaved("d_random_rounds", input, threads, reps, |m| {
-        let mut total = 0.0;
-        let mut marked = 0;
-        for r in 0..10u64 {
+        timed_rounds(m, 10, |m, r| {
             let n = m.num_triangles();
-            let targets = Rng::new(1000 + r).sample(n, (n as f64 * 0.1).round() as usize);
-            marked += targets.len();
-            let t0 = Instant::now();
-            m.mark(&targets).expect("in range");
-            m.refine();
-            total += t0.elapsed().as_secs_f64();
-        }
-        (total, marked)
+            Rng::new(1000 + r).sample(n, (n as f64 * 0.1).round() as usize)
+        })
     })
 }
 

@@ -1,6 +1,7 @@
 //! Errors as values: every fault names the triangle, vertex or position it
 //! concerns and what was wrong, so a caller far from the Rust can act on it.
 
+use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT};
 use std::fmt;
 
 /// What went wrong in a call on a mesh. A call that returns an error has left
@@ -47,6 +48,24 @@ pub enum MeshError {
     BadParameter { name: &'static str, value: f64, expected: &'static str },
     /// A thread count outside 1 to [`crate::limits::MAX_THREADS`].
     ThreadCount { value: i64 },
+    /// A tetrahedron corner names a vertex that does not exist.
+    TetVertexIndexOutOfRange { tetrahedron: usize, corner: usize, index: i64, num_vertices: usize },
+    /// A tetrahedron uses the same vertex twice.
+    TetRepeatedVertex { tetrahedron: usize, vertex: u32 },
+    /// A tetrahedron's corners are coplanar (exact test).
+    ZeroVolume { tetrahedron: usize },
+    /// A triangular face is shared by more than two tetrahedra.
+    NonManifoldFace { face: [u32; 3], tetrahedra: [usize; 3] },
+    /// Two tetrahedra lie on the same side of their shared face.
+    FoldedTetrahedra { face: [u32; 3], tetrahedra: [usize; 2] },
+    /// Two tetrahedra have the same four vertices.
+    DuplicateTetrahedron { tetrahedra: [usize; 2] },
+    /// A tetrahedron index (in a mark list or similar) does not exist.
+    TetrahedronIndexOutOfRange { position: usize, index: i64, num_tetrahedra: usize },
+    /// A vertex triple (entry `position` of a list) is not a face of the mesh.
+    FaceNotFound { position: usize, face: [u32; 3] },
+    /// The two sides of a face carry different non-zero markers.
+    InconsistentFaceMarker { tetrahedron: usize, face: usize, marker: i32, other_tetrahedron: usize, other_marker: i32 },
     /// A bound that correct code cannot reach was reached (a bug in lepp):
     /// `what` says which. The mesh is valid but may have changed.
     Internal { what: String },
@@ -77,7 +96,8 @@ impl fmt::Display for MeshError {
             Internal { what } => write!(f, "internal error (a bug in lepp, please report it): {what}"),
             ExtentTooSmall { extent } => write!(
                 f,
-                "the points span only {extent:e} (the larger of the x and y ranges), below {:e}: squared lengths \
+                "the points span only {extent:e} (the largest of the coordinate ranges), below {:e}: squared \
+                 lengths \
                  would underflow; scale the coordinates",
                 crate::limits::MIN_EXTENT
             ),
@@ -127,19 +147,66 @@ impl fmt::Display for MeshError {
             BadParameter { name, value, expected } => {
                 write!(f, "parameter {name} = {}: expected {expected}", short(*value))
             }
+            TetVertexIndexOutOfRange { tetrahedron, corner, index, num_vertices } => write!(
+                f,
+                "tetrahedron {tetrahedron}, corner {corner}: vertex index {index} out of range (mesh has \
+                 {num_vertices} vertices)"
+            ),
+            TetRepeatedVertex { tetrahedron, vertex } => {
+                write!(f, "tetrahedron {tetrahedron} uses vertex {vertex} twice")
+            }
+            ZeroVolume { tetrahedron } => {
+                write!(f, "tetrahedron {tetrahedron} has zero volume (coplanar corners)")
+            }
+            NonManifoldFace { face, tetrahedra } => write!(
+                f,
+                "face ({}, {}, {}) is shared by more than two tetrahedra ({}, {}, {})",
+                face[0], face[1], face[2], tetrahedra[0], tetrahedra[1], tetrahedra[2]
+            ),
+            FoldedTetrahedra { face, tetrahedra } => write!(
+                f,
+                "tetrahedra {} and {} overlap: both lie on the same side of their shared face ({}, {}, {})",
+                tetrahedra[0], tetrahedra[1], face[0], face[1], face[2]
+            ),
+            DuplicateTetrahedron { tetrahedra } => {
+                write!(f, "tetrahedra {} and {} have the same four vertices", tetrahedra[0], tetrahedra[1])
+            }
+            TetrahedronIndexOutOfRange { position, index, num_tetrahedra } => write!(
+                f,
+                "entry {position}: tetrahedron index {index} out of range (mesh has {num_tetrahedra} tetrahedra)"
+            ),
+            FaceNotFound { position, face } => write!(
+                f,
+                "entry {position}: ({}, {}, {}) is not a face of the mesh",
+                face[0], face[1], face[2]
+            ),
+            InconsistentFaceMarker { tetrahedron, face, marker, other_tetrahedron, other_marker } => write!(
+                f,
+                "tetrahedron {tetrahedron}, face {face}: marker {marker} differs from marker {other_marker} given \
+                 for the same face by tetrahedron {other_tetrahedron}"
+            ),
         }
     }
 }
 
 fn axis_name(axis: usize) -> &'static str {
-    if axis == 0 {
-        "x"
-    } else {
-        "y"
-    }
+    ["x", "y", "z"].get(axis).copied().unwrap_or("?")
 }
 
 impl std::error::Error for MeshError {}
+
+/// A violated invariant found by a mesh's `verify` (a bug in lepp or a
+/// mesh changed behind its back): what and where, in words.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VerifyError(pub String);
+
+impl std::fmt::Display for VerifyError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for VerifyError {}
 
 /// What is wrong with a planar straight-line graph given to
 /// [`crate::Mesh::from_pslg`]. Separate from [`MeshError`] so that code
@@ -244,6 +311,35 @@ impl From<MeshError> for PslgError {
 /// Refuses parameter `name` when `bad`: the core checks every parameter
 /// itself (the one door), so the C ABI and the Python package accept and
 /// refuse the same values with the same message.
+/// The checks every mesh kind makes of its caller's points: the count
+/// within the index limit, every coordinate finite and at most
+/// [`MAX_COORDINATE`] in magnitude, and a span of at least [`MIN_EXTENT`]
+/// (lengths are measured in floating point; below it their squares
+/// underflow, so an input that small is refused rather than mis-measured).
+pub(crate) fn check_points<const D: usize>(points: &[[f64; D]]) -> Result<(), MeshError> {
+    if points.len() > MAX_ENTITIES {
+        return Err(MeshError::TooLarge { what: "number of vertices", count: points.len() });
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+    for (v, p) in points.iter().enumerate() {
+        for (axis, &value) in p.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(MeshError::NonFiniteCoordinate { vertex: v, axis, value });
+            }
+            if value.abs() > MAX_COORDINATE {
+                return Err(MeshError::CoordinateOutOfRange { vertex: v, axis, value });
+            }
+            lo[axis] = lo[axis].min(value);
+            hi[axis] = hi[axis].max(value);
+        }
+    }
+    let extent = (0..D).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    if extent > 0.0 && extent < MIN_EXTENT {
+        return Err(MeshError::ExtentTooSmall { extent });
+    }
+    Ok(())
+}
+
 pub(crate) fn check_parameter(
     bad: bool,
     name: &'static str,

@@ -7,6 +7,7 @@
 
 use crate::mesh::Mesh;
 use crate::meshing::pslg::{Pslg, Region};
+use crate::tetmesh::TetMesh;
 use spade::{DelaunayTriangulation, Point2, Triangulation};
 
 /// SplitMix64: a tiny, well-mixed, reproducible generator (no crate needed).
@@ -401,6 +402,92 @@ pub fn pslg_fan(k: usize, deg: f64) -> Pslg {
         p.segment_markers.push(4);
     }
     p
+}
+
+/// The grid points of the unit cube, `n` cells a side, vertex `(i, j, k)`
+/// at index `(i (n + 1) + j) (n + 1) + k`; interior points moved by up to
+/// `jitter` cell widths in each coordinate (seeded).
+fn cube_points(n: usize, jitter: f64, seed: u64) -> Vec<[f64; 3]> {
+    let mut rng = Rng::new(seed);
+    let h = 1.0 / n as f64;
+    let mut p = Vec::with_capacity((n + 1).pow(3));
+    for i in 0..=n {
+        for j in 0..=n {
+            for k in 0..=n {
+                let mut q = [i, j, k].map(|c| c as f64 * h);
+                if jitter > 0.0 && [i, j, k].iter().all(|&c| c > 0 && c < n) {
+                    for c in &mut q {
+                        *c += (2.0 * rng.uniform() - 1.0) * jitter * h;
+                    }
+                }
+                p.push(q);
+            }
+        }
+    }
+    p
+}
+
+/// The unit cube in `n`^3 cells, each split into tetrahedra by `split(i, j,
+/// k)`: local corner lists over the cell's corners `4a + 2b + c` (offsets
+/// `a, b, c` in x, y, z).
+fn cube_mesh(
+    n: usize,
+    jitter: f64,
+    seed: u64,
+    split: impl Fn(usize, usize, usize) -> &'static [[usize; 4]],
+) -> TetMesh {
+    let points = cube_points(n, jitter, seed);
+    let at = |i: usize, j: usize, k: usize| ((i * (n + 1) + j) * (n + 1) + k) as u32;
+    let mut tets = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            for k in 0..n {
+                let v: [u32; 8] = std::array::from_fn(|c| at(i + (c >> 2), j + ((c >> 1) & 1), k + (c & 1)));
+                tets.extend(split(i, j, k).iter().map(|t| t.map(|c| v[c])));
+            }
+        }
+    }
+    TetMesh::from_tetrahedra(points, &tets).expect("cube meshes are valid")
+}
+
+/// The Kuhn (Freudenthal) cube: `n`^3 cells of 6 tetrahedra around the
+/// diagonal from corner 0 to corner 7, all similar (self-similar under
+/// longest-edge bisection); `jitter` moves interior points (0: none).
+pub fn kuhn_cube(n: usize, jitter: f64, seed: u64) -> TetMesh {
+    const KUHN: [[usize; 4]; 6] = [[0, 1, 3, 7], [0, 1, 5, 7], [0, 2, 3, 7], [0, 2, 6, 7], [0, 4, 5, 7], [0, 4, 6, 7]];
+    cube_mesh(n, jitter, seed, |_, _, _| &KUHN)
+}
+
+/// The cube in `n`^3 cells of 5 tetrahedra (a regular-like middle one and
+/// four corners), alternating between the two mirror splits so that faces
+/// match: every cell's edges tie in length with many others.
+pub fn five_tet_cube(n: usize) -> TetMesh {
+    const A: [[usize; 4]; 5] = [[0, 3, 5, 6], [1, 0, 3, 5], [2, 0, 3, 6], [4, 0, 5, 6], [7, 3, 5, 6]];
+    const B: [[usize; 4]; 5] = [[1, 2, 4, 7], [0, 1, 2, 4], [3, 1, 2, 7], [5, 1, 4, 7], [6, 2, 4, 7]];
+    cube_mesh(n, 0.0, 0, |i, j, k| if (i + j + k) % 2 == 0 { &A } else { &B })
+}
+
+/// A copy of `mesh` with vertices and tetrahedra renumbered by seeded
+/// random permutations and each tetrahedron's corners rotated (an even
+/// permutation, so orientation is kept): the same geometry, numbered
+/// another way.
+pub fn renumbered(mesh: &TetMesh, seed: u64) -> TetMesh {
+    let mut rng = Rng::new(seed);
+    let mut order: Vec<u32> = (0..mesh.num_vertices() as u32).collect();
+    rng.shuffle(&mut order);
+    let mut new_of = vec![0u32; order.len()];
+    for (new, &old) in order.iter().enumerate() {
+        new_of[old as usize] = new as u32;
+    }
+    let points = order.iter().map(|&v| mesh.vertices()[v as usize]).collect();
+    let mut tets: Vec<[u32; 4]> = mesh.tetrahedra().map(|t| t.map(|v| new_of[v as usize])).collect();
+    rng.shuffle(&mut tets);
+    const EVEN: [[usize; 4]; 3] = [[0, 1, 2, 3], [1, 2, 0, 3], [0, 2, 3, 1]];
+    for t in &mut tets {
+        let p = EVEN[rng.below(3)];
+        *t = p.map(|c| t[c]);
+    }
+    TetMesh::from_tetrahedra(points, &tets).expect("a renumbered valid mesh is valid")
 }
 
 #[cfg(test)]

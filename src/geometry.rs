@@ -15,16 +15,18 @@ pub const EDGE_CORNERS: [[usize; 2]; 3] = [[1, 2], [2, 0], [0, 1]];
 /// Position of an edge in the total order: squared length (computed from the
 /// endpoints in canonical order, so both triangles sharing the edge get the very
 /// same value), then the lexicographically smaller endpoint, then the other.
+/// The same order for the edges of triangles (`D = 2`) and of tetrahedra
+/// (`D = 3`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EdgeKey {
+pub struct EdgeKey<const D: usize = 2> {
     len2: f64,
-    lo: [f64; 2],
-    hi: [f64; 2],
+    lo: [f64; D],
+    hi: [f64; D],
 }
 
-impl EdgeKey {
+impl<const D: usize> EdgeKey<D> {
     #[inline]
-    pub fn new(p: [f64; 2], q: [f64; 2]) -> EdgeKey {
+    pub fn new(p: [f64; D], q: [f64; D]) -> EdgeKey<D> {
         let (lo, hi) = if lex_less(p, q) { (p, q) } else { (q, p) };
         EdgeKey { len2: dist2(hi, lo), lo, hi }
     }
@@ -38,16 +40,15 @@ impl EdgeKey {
     /// Total order; coordinates are finite (checked at the door), so
     /// `partial_cmp` never fails.
     #[inline]
-    pub fn compare(&self, other: &EdgeKey) -> Ordering {
-        let a = (self.len2, self.lo[0], self.lo[1], self.hi[0], self.hi[1]);
-        let b = (other.len2, other.lo[0], other.lo[1], other.hi[0], other.hi[1]);
-        a.partial_cmp(&b).unwrap_or(Ordering::Equal)
+    pub fn compare(&self, other: &EdgeKey<D>) -> Ordering {
+        (self.len2, self.lo, self.hi).partial_cmp(&(other.len2, other.lo, other.hi)).unwrap_or(Ordering::Equal)
     }
 }
 
+/// Lexicographic order of points (arrays compare element by element).
 #[inline]
-fn lex_less(p: [f64; 2], q: [f64; 2]) -> bool {
-    p[0] < q[0] || (p[0] == q[0] && p[1] < q[1])
+fn lex_less<const D: usize>(p: [f64; D], q: [f64; D]) -> bool {
+    p < q
 }
 
 /// The three edge keys of a triangle, by local edge index.
@@ -110,8 +111,12 @@ fn fast_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
 /// Squared distance. `a - b` rounds to exactly `-(b - a)`, so it does not
 /// depend on the order of the endpoints and equals `EdgeKey`'s length.
 #[inline]
-pub(crate) fn dist2(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1])
+pub(crate) fn dist2<const D: usize>(a: [f64; D], b: [f64; D]) -> f64 {
+    let mut s = (a[0] - b[0]) * (a[0] - b[0]);
+    for k in 1..D {
+        s += (a[k] - b[k]) * (a[k] - b[k]);
+    }
+    s
 }
 
 /// [`longest_edge`] when two or three edges tie in length, or the triangle
@@ -156,6 +161,55 @@ fn edges_by_length_tied(p: &[[f64; 2]; 3]) -> [usize; 3] {
     let mut order = [0, 1, 2];
     order.sort_by(|&a, &b| k[b].compare(&k[a]));
     order
+}
+
+/// Local edge `i` of a tetrahedron joins corners `TET_EDGES[i]`; edge `i`
+/// and edge `5 - i` are opposite (they share no corner).
+pub const TET_EDGES: [[usize; 2]; 6] = [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]];
+
+/// Local index (in [`TET_EDGES`]) of the longest edge of a tetrahedron
+/// under the total order: the same edge order as for triangles, so ties are
+/// broken by coordinates and the result is a function of the geometry.
+#[inline]
+pub fn tet_longest_edge(p: &[[f64; 3]; 4]) -> usize {
+    let l = TET_EDGES.map(|[i, j]| dist2(p[i], p[j]));
+    let (mut best, mut tied) = (0, false);
+    for i in 1..6 {
+        if l[i] > l[best] {
+            (best, tied) = (i, false);
+        } else if l[i] == l[best] {
+            tied = true;
+        }
+    }
+    if !tied && l[best] >= SQUARES_MIN {
+        return best;
+    }
+    tet_longest_edge_tied(p)
+}
+
+/// [`tet_longest_edge`] when lengths tie or the tetrahedron is so small
+/// that its squares lose digits: the keys' lengths then come from the edge
+/// vectors scaled by one power of two (exact), as for triangles.
+#[cold]
+#[inline(never)]
+fn tet_longest_edge_tied(p: &[[f64; 3]; 4]) -> usize {
+    let mut k = TET_EDGES.map(|[i, j]| EdgeKey::new(p[i], p[j]));
+    if k.iter().all(|k| k.len2 < SQUARES_MIN) {
+        let d = TET_EDGES.map(|[i, j]| [0, 1, 2].map(|c| p[j][c] - p[i][c]));
+        let m = d.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+        let ([s1, s2], _) = scale_of(m);
+        for (k, d) in k.iter_mut().zip(d) {
+            let d = d.map(|c| c * s1 * s2);
+            k.len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        }
+    }
+    let mut best = 0;
+    for i in 1..6 {
+        if k[i].compare(&k[best]) == Ordering::Greater {
+            best = i;
+        }
+    }
+    best
 }
 
 /// Reorders `items` cell by cell along a snake (rows alternately left to

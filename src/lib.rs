@@ -36,6 +36,9 @@ pub mod meshing;
 pub mod partition;
 pub mod predicates;
 pub mod quality;
+pub mod tet_bisection;
+pub mod tet_marking;
+pub mod tetmesh;
 mod threads;
 pub mod transfer;
 
@@ -47,3 +50,5 @@ pub use mesh::{CoarsenMaps, Mesh, NONE};
 pub use meshing::cdt::PslgReport;
 pub use meshing::lepp_delaunay::{Criterion, QualityParams, QualityStats, Strategy};
 pub use meshing::pslg::{Pslg, Region};
+pub use tet_bisection::TetRefineStats;
+pub use tetmesh::{TetInputReport, TetMesh};

@@ -9,6 +9,7 @@
 
 use crate::error::{check_parameter, MeshError};
 use crate::mesh::Mesh;
+use crate::tetmesh::TetMesh;
 
 impl Mesh {
     /// `values` holds `components` numbers per vertex of the mesh before the
@@ -39,26 +40,46 @@ impl Mesh {
     /// # Ok::<(), lepp::MeshError>(())
     /// ```
     pub fn interpolate(&self, values: &[f64], components: usize) -> Result<Vec<f64>, MeshError> {
-        check_parameter(components == 0, "components", 0.0, "at least 1")?;
-        let (before, now) = (self.previous_num_vertices(), self.num_vertices());
-        let expected = before.saturating_mul(components);
-        if values.len() != expected {
-            return Err(MeshError::WrongLength {
-                what: "values (components per vertex of the mesh before the last refine)",
-                expected,
-                got: values.len(),
-            });
-        }
-        let mut out = Vec::with_capacity(now * components);
-        out.extend_from_slice(values);
-        for v in before..now {
-            let [a, b] = self.vertex_parents(v as u32).map(|p| p as usize * components);
-            for c in 0..components {
-                out.push(0.5 * (out[a + c] + out[b + c]));
-            }
-        }
-        Ok(out)
+        interpolate(values, components, (self.previous_num_vertices(), self.num_vertices()), |v| self.vertex_parents(v))
     }
+}
+
+impl TetMesh {
+    /// [`Mesh::interpolate`] for a tetrahedral mesh: `components` numbers
+    /// per vertex of the mesh before the last refine call in, the same for
+    /// every vertex now out, each new vertex the average of its two vertex
+    /// parents' rows (exact for P1 fields: new vertices are edge midpoints).
+    pub fn interpolate(&self, values: &[f64], components: usize) -> Result<Vec<f64>, MeshError> {
+        interpolate(values, components, (self.previous_num_vertices(), self.num_vertices()), |v| self.vertex_parents(v))
+    }
+}
+
+/// The rows of `values` for vertices `..before`, extended to `..now` by
+/// averaging the rows of each new vertex's parents in index order.
+fn interpolate(
+    values: &[f64],
+    components: usize,
+    (before, now): (usize, usize),
+    parents: impl Fn(u32) -> [u32; 2],
+) -> Result<Vec<f64>, MeshError> {
+    check_parameter(components == 0, "components", 0.0, "at least 1")?;
+    let expected = before.saturating_mul(components);
+    if values.len() != expected {
+        return Err(MeshError::WrongLength {
+            what: "values (components per vertex of the mesh before the last refine)",
+            expected,
+            got: values.len(),
+        });
+    }
+    let mut out = Vec::with_capacity(now * components);
+    out.extend_from_slice(values);
+    for v in before..now {
+        let [a, b] = parents(v as u32).map(|p| p as usize * components);
+        for c in 0..components {
+            out.push(0.5 * (out[a + c] + out[b + c]));
+        }
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -7,7 +7,7 @@ use super::parents::Parents;
 use super::{Mesh, Tri};
 use crate::error::MeshError;
 use crate::geometry::EDGE_CORNERS;
-use crate::limits::{MAX_COORDINATE, MAX_ENTITIES, MIN_EXTENT, NONE};
+use crate::limits::{MAX_ENTITIES, NONE};
 use crate::predicates::orient2d;
 use crate::threads::Threading;
 
@@ -133,34 +133,10 @@ fn expect_len(what: &'static str, expected: usize, got: usize) -> Result<(), Mes
     }
 }
 
-/// Rejects non-finite and out-of-range coordinates.
+/// The caller's points, checked as every mesh kind checks them
+/// ([`crate::error::check_points`]).
 pub(crate) fn check_vertices(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
-    if vertices.len() > MAX_ENTITIES {
-        return Err(MeshError::TooLarge { what: "number of vertices", count: vertices.len() });
-    }
-    for (v, p) in vertices.iter().enumerate() {
-        for (axis, &value) in p.iter().enumerate() {
-            if !value.is_finite() {
-                return Err(MeshError::NonFiniteCoordinate { vertex: v, axis, value });
-            }
-            if value.abs() > MAX_COORDINATE {
-                return Err(MeshError::CoordinateOutOfRange { vertex: v, axis, value });
-            }
-        }
-    }
-    check_extent(vertices)
-}
-
-/// Lengths are measured in floating point (squared lengths pick the longest
-/// edge, angles decide quality): below [`MIN_EXTENT`] their squares
-/// underflow, so an input that small is refused rather than mis-measured.
-fn check_extent(vertices: &[[f64; 2]]) -> Result<(), MeshError> {
-    let (lo, hi) = crate::geometry::bounding_box(vertices.iter().copied());
-    let extent = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    if extent > 0.0 && extent < MIN_EXTENT {
-        return Err(MeshError::ExtentTooSmall { extent });
-    }
-    Ok(())
+    crate::error::check_points(vertices)
 }
 
 /// Validates one triangle's indices and returns it counter-clockwise.

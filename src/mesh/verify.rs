@@ -5,17 +5,7 @@ use super::{Mesh, FLAG_COARSEN, FLAG_MARKED, LONGEST_MASK, LONGEST_SHIFT, NONE};
 use crate::geometry::EDGE_CORNERS;
 use crate::predicates::orient2d;
 
-/// A violated invariant found by [`Mesh::verify`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct VerifyError(pub String);
-
-impl std::fmt::Display for VerifyError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for VerifyError {}
+pub use crate::error::VerifyError;
 
 impl Mesh {
     /// Checks every invariant: indices in range, counter-clockwise orientation

@@ -136,14 +136,15 @@ fn decompose(c: f64) -> (i64, i32) {
 
 /// The coordinates of `p` as integers on their common exponent, each with
 /// enough limbs for a polynomial of degree `degree` in their differences.
-fn integers<const N: usize>(p: [[f64; 2]; N], degree: u32) -> [[Wide; 2]; N] {
+fn integers<const D: usize, const N: usize>(p: [[f64; D]; N], degree: u32) -> [[Wide; D]; N] {
     let parts = p.map(|q| q.map(decompose));
     let nonzero = || parts.iter().flatten().filter(|(m, _)| *m != 0);
     let low = nonzero().map(|&(_, e)| e).min().unwrap_or(0);
     // Bits of the largest integer: its exponent above `low` plus its mantissa's.
     let bits = nonzero().map(|&(m, e)| (e - low) as u32 + (64 - m.unsigned_abs().leading_zeros())).max().unwrap_or(0);
     // Differences add a bit, each product of degree d the sum of the bits of
-    // its factors, and sums of up to 8 terms 3 bits more; 2 bits of margin.
+    // its factors, and sums of up to 8 terms 3 bits more; 2 bits of margin
+    // (orient3d sums 6 terms).
     let n = ((degree * (bits + 1) + 3 + 2) / 64 + 1) as usize;
     parts.map(|q| q.map(|(m, e)| if m == 0 { Wide::zero(n) } else { Wide::from_scaled(m, (e - low) as u32, n) }))
 }
@@ -154,6 +155,16 @@ pub(crate) fn orient2d(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let (acx, acy) = (a[0].sub(&c[0]), a[1].sub(&c[1]));
     let (bcx, bcy) = (b[0].sub(&c[0]), b[1].sub(&c[1]));
     acx.mul(&bcy).sub(&acy.mul(&bcx)).signum()
+}
+
+/// The sign (-1, 0 or 1) of `orient3d(a, b, c, d)`, `det[b - a, c - a,
+/// d - a]`, exactly.
+pub(crate) fn orient3d(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    let [a, b, c, d] = integers([a, b, c, d], 3);
+    let diff = |p: &[Wide; 3]| [0, 1, 2].map(|k| p[k].sub(&a[k]));
+    let (u, v, w) = (diff(&b), diff(&c), diff(&d));
+    let minor = |i: usize, j: usize| v[i].mul(&w[j]).sub(&v[j].mul(&w[i]));
+    u[0].mul(&minor(1, 2)).sub(&u[1].mul(&minor(0, 2))).add(&u[2].mul(&minor(0, 1))).signum()
 }
 
 /// The angle at `o` between `u - o` and `v - o`, in radians: `atan2` of the

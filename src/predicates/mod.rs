@@ -2,7 +2,9 @@
 //!
 //! Sign conventions, as everywhere in lepp: a positive `orient2d(a, b, c)` means
 //! `a, b, c` turn counter-clockwise; a positive `incircle(a, b, c, d)` (with
-//! `a, b, c` counter-clockwise) means `d` lies strictly inside their circumcircle.
+//! `a, b, c` counter-clockwise) means `d` lies strictly inside their
+//! circumcircle; a positive `orient3d(a, b, c, d)` means
+//! `det[b - a, c - a, d - a] > 0`, the orientation of a positive tetrahedron.
 //! Every geometric *decision* goes through these; floating-point formulas are
 //! used only for measurements (angles, areas).
 //!
@@ -21,11 +23,16 @@
 
 pub(crate) mod exact;
 
-use robust::Coord;
+use robust::{Coord, Coord3D};
 
 #[inline]
 fn coord(p: [f64; 2]) -> Coord<f64> {
     Coord { x: p[0], y: p[1] }
+}
+
+#[inline]
+fn coord3(p: [f64; 3]) -> Coord3D<f64> {
+    Coord3D { x: p[0], y: p[1], z: p[2] }
 }
 
 /// Twice the signed area of `a, b, c`, exact in sign. The magnitude is an
@@ -73,10 +80,54 @@ fn incircle_exact(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
     }
 }
 
-/// Error bounds of Shewchuk's first stages (`ccwerrboundA`, `iccerrboundA`).
+/// Six times the signed volume of the tetrahedron `a, b, c, d`, exact in
+/// sign: positive when `det[b - a, c - a, d - a] > 0`. The magnitude as for
+/// [`orient2d`], within about [2^-254, 2^332].
+#[inline]
+pub fn orient3d(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    if let Some(det) = orient3d_filtered(a, b, c, d) {
+        return det;
+    }
+    orient3d_exact(a, b, c, d)
+}
+
+#[cold]
+fn orient3d_exact(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> f64 {
+    // Shewchuk's orient3d is det[a - d, b - d, c - d], the opposite sign.
+    match scaled([a, b, c, d], 3) {
+        Some([a, b, c, d]) => -robust::orient3d(coord3(a), coord3(b), coord3(c), coord3(d)),
+        None => exact::orient3d(a, b, c, d),
+    }
+}
+
+/// Shewchuk's first stage of orient3d (negated to lepp's sign): the
+/// floating-point determinant when its error bound proves the sign, else
+/// `None`. As for incircle, a finite permanent rules out overflow and the
+/// last term covers products that underflow.
+#[inline]
+fn orient3d_filtered(a: [f64; 3], b: [f64; 3], c: [f64; 3], d: [f64; 3]) -> Option<f64> {
+    let [ad, bd, cd] = [a, b, c].map(|p| [p[0] - d[0], p[1] - d[1], p[2] - d[2]]);
+    let (bdxcdy, cdxbdy) = (bd[0] * cd[1], cd[0] * bd[1]);
+    let (cdxady, adxcdy) = (cd[0] * ad[1], ad[0] * cd[1]);
+    let (adxbdy, bdxady) = (ad[0] * bd[1], bd[0] * ad[1]);
+    let det = ad[2] * (bdxcdy - cdxbdy) + bd[2] * (cdxady - adxcdy) + cd[2] * (adxbdy - bdxady);
+    let permanent = (bdxcdy.abs() + cdxbdy.abs()) * ad[2].abs()
+        + (cdxady.abs() + adxcdy.abs()) * bd[2].abs()
+        + (adxbdy.abs() + bdxady.abs()) * cd[2].abs();
+    // A product of two that underflows is off by at most half of 2^-1074
+    // and is then multiplied by a z difference; the outer products may
+    // underflow by as much again.
+    let underflow = UNDERFLOW * (ad[2].abs() + bd[2].abs() + cd[2].abs() + 1.0);
+    let bound = O3D_BOUND * permanent + underflow;
+    (permanent.is_finite() && det.abs() > bound).then_some(-det)
+}
+
+/// Error bounds of Shewchuk's first stages (`ccwerrboundA`, `iccerrboundA`,
+/// `o3derrboundA`).
 const EPS: f64 = f64::EPSILON / 2.0;
 const CCW_BOUND: f64 = (3.0 + 16.0 * EPS) * EPS;
 const ICC_BOUND: f64 = (10.0 + 96.0 * EPS) * EPS;
+const O3D_BOUND: f64 = (7.0 + 56.0 * EPS) * EPS;
 /// 2^-1072: four times the largest error of a product that underflows
 /// (half the subnormal spacing 2^-1074), twice what the filters can lose.
 const UNDERFLOW: f64 = 4.0 * 5e-324;
@@ -95,6 +146,8 @@ const HIGHEST_PRODUCT: i32 = 1000;
 /// meet the bounds above for degree 2 and 4 (checked in the tests).
 const ORIENT_WINDOW: (f64, f64) = (6.05092486695206e-123, 1.636695303948071e150);
 const INCIRCLE_WINDOW: (f64, f64) = (5.22024357439882e-54, 9.046256971665328e74);
+/// [2^-254, 2^332) for orient3d, of degree 3.
+const ORIENT3D_WINDOW: (f64, f64) = (3.454467422037778e-77, 8.749002899132048e99);
 
 /// Shewchuk's first stage of incircle: the floating-point determinant when
 /// its error bound proves the sign, else `None` (then the exact stages
@@ -128,11 +181,15 @@ fn incircle_filtered(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> Opti
 /// [0.5, 1) when that is exact and makes them exact (see
 /// [`LOWEST_PRODUCT`]); `None` when neither (then only the integer stage
 /// is exact). All-zero points come back as they are.
-fn scaled<const N: usize>(p: [[f64; 2]; N], degree: i32) -> Option<[[f64; 2]; N]> {
+fn scaled<const D: usize, const N: usize>(p: [[f64; D]; N], degree: i32) -> Option<[[f64; D]; N]> {
     // The common case without looking at bits: magnitudes within a window
     // whose bits satisfy both bounds (a double's lowest set bit is at most
     // 52 below its leading one).
-    let (lo, hi) = if degree == 2 { ORIENT_WINDOW } else { INCIRCLE_WINDOW };
+    let (lo, hi) = match degree {
+        2 => ORIENT_WINDOW,
+        3 => ORIENT3D_WINDOW,
+        _ => INCIRCLE_WINDOW,
+    };
     if p.iter().flatten().all(|c| c.abs() == 0.0 || (c.abs() >= lo && c.abs() < hi)) {
         return Some(p);
     }
@@ -176,8 +233,8 @@ fn pow2(k: i32) -> f64 {
 /// Midpoint of a segment, symmetric in its endpoints (`a + b` commutes in IEEE
 /// arithmetic), so an edge gets the same midpoint whichever triangle splits it.
 #[inline]
-pub fn midpoint(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])]
+pub fn midpoint<const D: usize>(a: [f64; D], b: [f64; D]) -> [f64; D] {
+    std::array::from_fn(|k| 0.5 * (a[k] + b[k]))
 }
 
 #[cfg(test)]
@@ -293,7 +350,8 @@ mod tests {
     fn windows_meet_the_bounds() {
         assert_eq!(ORIENT_WINDOW, (2f64.powi(-406), 2f64.powi(499)));
         assert_eq!(INCIRCLE_WINDOW, (2f64.powi(-177), 2f64.powi(249)));
-        for (degree, (lo, hi)) in [(2, ORIENT_WINDOW), (4, INCIRCLE_WINDOW)] {
+        assert_eq!(ORIENT3D_WINDOW, (2f64.powi(-254), 2f64.powi(332)));
+        for (degree, (lo, hi)) in [(2, ORIENT_WINDOW), (3, ORIENT3D_WINDOW), (4, INCIRCLE_WINDOW)] {
             let (_, low) = bit_range(lo);
             let (top, _) = bit_range(hi * (1.0 - f64::EPSILON / 2.0));
             assert!(degree * (low - 52) >= LOWEST_PRODUCT && degree * (top + 2) <= HIGHEST_PRODUCT, "{degree}");
@@ -313,6 +371,54 @@ mod tests {
         let t = [[1e-300, 1e-300], [3e-300, 1e-300], [1.0, 0.0]];
         assert!(orient2d(t[0], t[1], t[2]) < 0.0);
         assert!(orient2d(t[0], t[2], t[1]) > 0.0);
+    }
+
+    /// A unit corner tetrahedron at every scale, inverted by a swap, flat
+    /// when the fourth point is in the plane or one ulp off it.
+    #[test]
+    fn orient3d_signs_at_every_scale() {
+        for s in [1e-300, 1e-200, 5e-324 * 2f64.powi(80), 1e-100, 1.0, 1e100, 1e150] {
+            let (a, b, c, d) = ([0.0; 3], [s, 0.0, 0.0], [0.0, s, 0.0], [0.0, 0.0, s]);
+            assert!(orient3d(a, b, c, d) > 0.0, "{s:e}");
+            assert!(orient3d(b, a, c, d) < 0.0, "{s:e}");
+            assert_eq!(orient3d(a, b, c, [2.0 * s, 3.0 * s, 0.0]), 0.0, "flat at {s:e}");
+            let off = [s, s, s * f64::EPSILON];
+            assert!(orient3d(a, b, c, off) > 0.0, "ulp above at {s:e}");
+            assert_eq!(orient3d(a, b, c, d).signum(), exact::orient3d(a, b, c, d), "{s:e}");
+        }
+        // Shifted far from 0: the plane through three rounded points.
+        let (a, b, c) = ([0.1, 0.2, 0.3], [1.1, 0.2, 0.3], [0.1, 1.2, 0.3]);
+        let d = [0.7, 0.9, 0.3];
+        assert_eq!(orient3d(a, b, c, d), 0.0);
+    }
+
+    /// Points of mixed magnitudes in 3-D, free or on a plane through three
+    /// of them (or 1 ulp off): every stage agrees with the integer stage.
+    fn mixed_magnitudes3() -> impl Strategy<Value = [[f64; 3]; 4]> {
+        let c = (-1.0..1.0f64, -1074i32..498, 0..8u8).prop_map(|(m, e, zero)| {
+            if zero == 0 {
+                0.0
+            } else {
+                m * 2f64.powi(e / 2) * 2f64.powi(e - e / 2)
+            }
+        });
+        let free = prop::array::uniform4(prop::array::uniform3(c.clone()));
+        let planar = (prop::array::uniform3(prop::array::uniform3(c)), -2i64..3).prop_map(|([a, b, c], ulps)| {
+            // d = b + (c - a): on the plane through a, b, c when exact.
+            let mut d = [0, 1, 2].map(|k| b[k] + (c[k] - a[k]));
+            d[2] += ulps as f64 * f64::EPSILON * d[2].abs();
+            [a, b, c, d]
+        });
+        let ordinary = prop::array::uniform4(prop::array::uniform3((-8i32..8).prop_map(|k| f64::from(k) * 0.125)));
+        prop_oneof![free, planar, ordinary]
+    }
+
+    proptest! {
+        #[test]
+        fn orient3d_agrees_with_the_integer_stage([a, b, c, d] in mixed_magnitudes3()) {
+            prop_assert_eq!(orient3d(a, b, c, d).partial_cmp(&0.0), exact::orient3d(a, b, c, d).partial_cmp(&0.0));
+            prop_assert_eq!(orient3d(b, a, c, d).partial_cmp(&0.0), exact::orient3d(a, b, c, d).partial_cmp(&0.0).map(|o| o.reverse()));
+        }
     }
 
     #[test]

@@ -36,6 +36,7 @@ pub mod meshing;
 pub mod partition;
 pub mod predicates;
 pub mod quality;
+pub mod tet_quality;
 mod threads;
 pub mod transfer;
 

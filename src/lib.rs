@@ -38,6 +38,7 @@ pub mod predicates;
 pub mod quality;
 pub mod tet_bisection;
 pub mod tet_marking;
+pub mod tet_quality;
 pub mod tetmesh;
 mod threads;
 pub mod transfer;

@@ -827,6 +827,96 @@ void threads_on_one_mesh() {
     assert(two.num_threads() == 2);
 }
 
+// The tetrahedral mesh through the wrapper: a Kuhn cube of 2^3 cells,
+// refined in rounds near a corner (faces shared by at most two tetrahedra,
+// volume kept, P1 data exact), markers, a lambda as mark callback (and one
+// that throws), errors with their status, moves.
+void tetmesh_through_the_wrapper() {
+    const int n = 2;
+    std::vector<double> xyz;
+    std::vector<lepp::index_t> tets;
+    for (int i = 0; i <= n; i++)
+        for (int j = 0; j <= n; j++)
+            for (int k = 0; k <= n; k++) xyz.insert(xyz.end(), {double(i) / n, double(j) / n, double(k) / n});
+    const int kuhn[6][4] = {{0, 1, 3, 7}, {0, 1, 5, 7}, {0, 2, 3, 7}, {0, 2, 6, 7}, {0, 4, 5, 7}, {0, 4, 6, 7}};
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            for (int k = 0; k < n; k++)
+                for (const auto &t : kuhn)
+                    for (int c : t)
+                        tets.push_back(((i + (c >> 2)) * (n + 1) + j + ((c >> 1) & 1)) * (n + 1) + k + (c & 1) + 1);
+    lepp::TetMesh m(xyz, tets, 1);
+    assert(m.num_tetrahedra() == 48 && m.index_base() == 1 && m.reoriented_input().size() < 48);
+    std::vector<double> u;
+    for (std::size_t v = 0; v < m.num_vertices(); v++) u.push_back(xyz[3 * v] - 2 * xyz[3 * v + 1] + xyz[3 * v + 2]);
+    for (int round = 0; round < 4; round++) {
+        std::size_t before = m.num_tetrahedra();
+        m.mark_near(0, 0, 0, 0);
+        lepp::TetRefineStats st = m.refine();
+        assert(st.complete == 1 && st.bisections == m.num_tetrahedra() - before && st.bisections > 0);
+        assert(std::fabs(st.min_dihedral_after - 45.0) < 1e-9);
+        m.verify();
+        u = m.interpolate(u);
+    }
+    const std::vector<double> p = m.vertices();
+    for (std::size_t v = 0; v < m.num_vertices(); v++)
+        assert(std::fabs(u[v] - (p[3 * v] - 2 * p[3 * v + 1] + p[3 * v + 2])) < 1e-12);
+    const std::vector<lepp::index_t> t = m.tetrahedra(), nb = m.neighbors();
+    std::map<std::vector<lepp::index_t>, int> faces;
+    double volume = 0;
+    for (std::size_t e = 0; e < m.num_tetrahedra(); e++) {
+        const double *q[4];
+        for (int c = 0; c < 4; c++) q[c] = &p[3 * std::size_t(t[4 * e + c] - 1)];
+        double a[3], b[3], d[3];
+        for (int c = 0; c < 3; c++) {
+            a[c] = q[1][c] - q[0][c];
+            b[c] = q[2][c] - q[0][c];
+            d[c] = q[3][c] - q[0][c];
+        }
+        double v6 = a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
+                    a[2] * (b[0] * d[1] - b[1] * d[0]);
+        assert(v6 > 0);
+        volume += v6 / 6;
+        for (int i = 0; i < 4; i++) {
+            std::vector<lepp::index_t> f;
+            for (int c = 0; c < 4; c++)
+                if (c != i) f.push_back(t[4 * e + c]);
+            std::sort(f.begin(), f.end());
+            assert(++faces[f] <= 2);
+        }
+    }
+    for (std::size_t e = 0; e < m.num_tetrahedra(); e++)
+        for (int i = 0; i < 4; i++) {
+            std::vector<lepp::index_t> f;
+            for (int c = 0; c < 4; c++)
+                if (c != i) f.push_back(t[4 * e + c]);
+            std::sort(f.begin(), f.end());
+            assert((faces[f] == 2) == (nb[4 * e + i] != -1));
+        }
+    assert(std::fabs(volume - 1) < 1e-12);
+    std::vector<std::int32_t> fm(4 * m.num_tetrahedra());
+    for (std::size_t i = 0; i < fm.size(); i++) fm[i] = nb[i] == -1 ? 3 : 0;
+    m.set_face_markers(fm);
+    m.set_regions(std::vector<std::int32_t>(m.num_tetrahedra(), 9));
+    m.mark_by([](const double *q, lepp::index_t) { return q[0] + q[3] + q[6] + q[9] < 0.5; });
+    assert(m.num_marked() > 0);
+    lepp::TetMesh c = m.clone();
+    m.refine();
+    for (std::int32_t r : m.regions()) assert(r == 9);
+    expect_error(LEPP_ERR_INDEX_OUT_OF_RANGE, "tetrahedron index 0 out of range", [&] { m.mark({0}); });
+    expect_error(LEPP_ERR_INVALID_ARGUMENT, "not a multiple of 4", [&] { lepp::TetMesh bad(xyz, {1, 2, 3}, 1); });
+    expect_error(LEPP_ERR_DEGENERATE_TRIANGLE, "zero volume", [&] { lepp::TetMesh flat(xyz, {1, 2, 3, 4}, 1); });
+    bool thrown = false;
+    try {
+        c.mark_by([](const double *, lepp::index_t) -> bool { throw std::runtime_error("stop"); });
+    } catch (const std::runtime_error &e) {
+        thrown = std::string(e.what()) == "stop";
+    }
+    assert(thrown && c.num_marked() > 0);
+    lepp::TetMesh moved = std::move(c);
+    assert(moved.num_marked() > 0);
+}
+
 int main() {
     RUN(create_and_read_back);
     RUN(moves_transfer_ownership);
@@ -852,6 +942,7 @@ int main() {
     RUN(refine_quality_by_a_criterion);
     RUN(partitioned_refinement_on_threads);
     RUN(threads_on_one_mesh);
+    RUN(tetmesh_through_the_wrapper);
     std::printf("c++: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

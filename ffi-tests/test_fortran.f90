@@ -249,6 +249,7 @@ program test_fortran
   call refine_quality_by_a_criterion()
   call threads_on_one_mesh()
   call read_in_the_order_of_c()
+  call tetrahedra_refined()
   write (*, '(a,i0,a)') 'fortran: ', passed, ' passed, 0 failed'
 
 contains
@@ -1078,5 +1079,94 @@ contains
     call lepp_mesh_free(m)
     call done('read_in_the_order_of_c')
   end subroutine read_in_the_order_of_c
+
+
+  ! 0.5.0: a Kuhn cube of 2^3 cells of 6 tetrahedra, 1-based, refined in
+  ! rounds near a corner: faces of at most two tetrahedra (checked here),
+  ! volume kept, a linear field carried exactly, regions inherited, errors
+  ! through stat= with the culprit in the message.
+  subroutine tetrahedra_refined()
+    type(lepp_tetmesh) :: m
+    type(lepp_tet_refine_stats) :: st
+    real(c_double), allocatable :: xyz(:, :), u(:), w(:), p(:, :)
+    integer(c_int32_t), allocatable :: tet(:, :), nbr(:, :), reg(:), ab(:, :)
+    integer, parameter :: n = 2
+    integer, parameter :: kuhn(4, 6) = reshape([0, 1, 3, 7, 0, 1, 5, 7, 0, 2, 3, 7, 0, 2, 6, 7, 0, 4, 5, 7, 0, 4, 6, 7], [4, 6])
+    integer :: i, j, k, q, c, corner, t, round, stat, v
+    real(c_double) :: vol, a(3), b(3), d(3)
+    allocate (xyz(3, (n + 1)**3), tet(4, 6 * n**3))
+    do i = 0, n
+      do j = 0, n
+        do k = 0, n
+          xyz(:, (i * (n + 1) + j) * (n + 1) + k + 1) = [real(i, c_double), real(j, c_double), real(k, c_double)] / n
+        end do
+      end do
+    end do
+    t = 0
+    do i = 0, n - 1
+      do j = 0, n - 1
+        do k = 0, n - 1
+          do q = 1, 6
+            t = t + 1
+            do c = 1, 4
+              corner = kuhn(c, q)
+              tet(c, t) = ((i + corner / 4) * (n + 1) + j + mod(corner / 2, 2)) * (n + 1) + k + mod(corner, 2) + 1
+            end do
+          end do
+        end do
+      end do
+    end do
+    call lepp_tetmesh_create(m, xyz, tet)
+    call check(lepp_tetmesh_num_tetrahedra(m) == 48_c_size_t, 'tet count')
+    call lepp_tetmesh_set_regions(m, [(int(4 + mod(t, 2), c_int32_t), t = 1, 48)])
+    u = 3 * xyz(1, :) - xyz(2, :) + 2 * xyz(3, :)
+    do round = 1, 4
+      call lepp_tetmesh_mark_near(m, 0.0_c_double, 0.0_c_double, 0.0_c_double, 0.0_c_double)
+      call lepp_tetmesh_refine(m, st)
+      call check(st%complete == 1 .and. st%bisections > 0_c_size_t, 'tet refine stats')
+      call check(abs(st%min_dihedral_after - 45) < 1e-9_c_double, 'Kuhn tetrahedra keep 45 degrees')
+      call lepp_tetmesh_verify(m)
+      call lepp_tetmesh_interpolate(m, u, w)
+      u = w
+    end do
+    call lepp_tetmesh_get_vertices(m, p)
+    call lepp_tetmesh_get_tetrahedra(m, tet)
+    call lepp_tetmesh_get_neighbors(m, nbr)
+    call lepp_tetmesh_get_regions(m, reg)
+    call lepp_tetmesh_get_vertex_parents(m, ab)
+    do v = 1, size(p, 2)
+      call check(abs(u(v) - (3 * p(1, v) - p(2, v) + 2 * p(3, v))) < 1e-12_c_double, 'P1 data exact')
+      call check(ab(1, v) <= ab(2, v) .and. ab(2, v) <= v, 'vertex parents older')
+    end do
+    vol = 0
+    do t = 1, size(tet, 2)
+      a = p(:, tet(2, t)) - p(:, tet(1, t))
+      b = p(:, tet(3, t)) - p(:, tet(1, t))
+      d = p(:, tet(4, t)) - p(:, tet(1, t))
+      vol = vol + (a(1) * (b(2) * d(3) - b(3) * d(2)) - a(2) * (b(1) * d(3) - b(3) * d(1)) &
+                   + a(3) * (b(1) * d(2) - b(2) * d(1))) / 6
+      call check(reg(t) == 4 .or. reg(t) == 5, 'regions inherited')
+      do i = 1, 4
+        if (nbr(i, t) == -1) cycle
+        ! The neighbour holds the three corners of face i, not corner i.
+        do c = 1, 4
+          if (c == i) cycle
+          call check(any(tet(:, nbr(i, t)) == tet(c, t)), 'neighbour shares the face')
+        end do
+        call check(.not. any(tet(:, nbr(i, t)) == tet(i, t)), 'neighbour across the face')
+        call check(count(nbr(:, nbr(i, t)) == t) == 1, 'neighbours symmetric')
+      end do
+    end do
+    call check(abs(vol - 1) < 1e-12_c_double, 'volume kept')
+    call lepp_tetmesh_mark(m, [0_c_int32_t], stat)
+    call check(stat == LEPP_ERR_INDEX_OUT_OF_RANGE, 'bad mark refused')
+    call check(index(lepp_tetmesh_last_error(m), 'tetrahedron index 0 out of range') > 0, 'bad mark message')
+    call check(lepp_tetmesh_num_marked(m) == 0_c_size_t, 'nothing marked')
+    call lepp_tetmesh_free(m)
+    call lepp_tetmesh_create(m, xyz, reshape([1_c_int32_t, 2_c_int32_t, 3_c_int32_t, 4_c_int32_t], [4, 1]), stat)
+    call check(stat == LEPP_ERR_DEGENERATE_TRIANGLE .and. .not. lepp_tetmesh_is_valid(m), 'zero volume refused')
+    call check(index(lepp_last_error(), 'tetrahedron 1 has zero volume') > 0, 'zero volume message')
+    call done('tetrahedra_refined')
+  end subroutine tetrahedra_refined
 
 end program test_fortran

@@ -26,6 +26,10 @@
 !>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn),
 !>   and lepp_mesh_set_num_threads / lepp_mesh_num_threads (Lepp-Bisection of
 !>   one mesh on up to n threads, with the same arrays for every n).
+!> * Since 0.5.0: tetrahedral meshes, type(lepp_tetmesh) and the
+!>   lepp_tetmesh_* procedures (create from xyz(3, nv) and tetrahedra(4, nt),
+!>   getters, markers, marks, Lepp-Bisection of tetrahedra, parents, P1
+!>   interpolation, verify).
 !> * Unreleased: lepp_mesh_read(path, index_base, mesh, stat) in lepp.h's
 !>   order (the older lepp_mesh_read(mesh, path, stat, index_base) still
 !>   works: one generic name).
@@ -263,6 +267,30 @@ module lepp
   interface lepp_mesh_read
     module procedure read_mesh_path, read_path_base_mesh
   end interface lepp_mesh_read
+
+  !> A tetrahedral mesh handle (since 0.5.0). Create with
+  !> lepp_tetmesh_create, release with lepp_tetmesh_free.
+  type, public :: lepp_tetmesh
+    private
+    type(c_ptr) :: ptr = c_null_ptr
+  end type lepp_tetmesh
+
+  !> What one tetrahedral refinement did (LeppTetRefineStats); `size` is set
+  !> by the wrapper.
+  type, bind(c), public :: lepp_tet_refine_stats
+    integer(c_size_t) :: size
+    integer(c_size_t) :: targets, processed, bisections, new_vertices, max_path_length
+    integer(c_int32_t) :: complete, stop
+    real(c_double) :: min_dihedral_before, min_dihedral_after
+  end type lepp_tet_refine_stats
+
+  public :: lepp_tetmesh_create, lepp_tetmesh_free, lepp_tetmesh_is_valid, lepp_tetmesh_last_error
+  public :: lepp_tetmesh_num_vertices, lepp_tetmesh_num_tetrahedra, lepp_tetmesh_num_marked
+  public :: lepp_tetmesh_get_vertices, lepp_tetmesh_get_tetrahedra, lepp_tetmesh_get_neighbors
+  public :: lepp_tetmesh_mark, lepp_tetmesh_mark_all, lepp_tetmesh_mark_near, lepp_tetmesh_refine
+  public :: lepp_tetmesh_get_tetrahedron_parents, lepp_tetmesh_get_vertex_parents, lepp_tetmesh_interpolate
+  public :: lepp_tetmesh_set_regions, lepp_tetmesh_get_regions, lepp_tetmesh_set_face_markers
+  public :: lepp_tetmesh_get_face_markers, lepp_tetmesh_verify
 
   ! Raw C interfaces (private).
   interface
@@ -648,6 +676,139 @@ module lepp
       type(c_ptr), value :: s
       integer(c_size_t) :: n
     end function c_strlen
+    function c_tet_from(xyz, nv, tet, nt, base, out) bind(c, name='lepp_tetmesh_from_tetrahedra') result(s)
+      import :: c_double, c_size_t, c_int32_t, c_ptr, c_int
+      real(c_double), intent(in) :: xyz(*)
+      integer(c_size_t), value :: nv, nt
+      integer(c_int32_t), intent(in) :: tet(*)
+      integer(c_int32_t), value :: base
+      type(c_ptr), intent(inout) :: out
+      integer(c_int) :: s
+    end function c_tet_from
+    subroutine c_tet_free(mesh) bind(c, name='lepp_tetmesh_free')
+      import :: c_ptr
+      type(c_ptr), value :: mesh
+    end subroutine c_tet_free
+    function c_tet_count(mesh) bind(c, name='lepp_tetmesh_num_vertices') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_tet_count
+    function c_tet_num_tets(mesh) bind(c, name='lepp_tetmesh_num_tetrahedra') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_tet_num_tets
+    function c_tet_num_marked(mesh) bind(c, name='lepp_tetmesh_num_marked') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh
+      integer(c_size_t) :: n
+    end function c_tet_num_marked
+    function c_tet_get_real(mesh, x, capacity) bind(c, name='lepp_tetmesh_get_vertices') result(s)
+      import :: c_ptr, c_double, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), intent(out) :: x(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_real
+    function c_tet_get_tets(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_tetrahedra') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_tets
+    function c_tet_get_nbrs(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_neighbors') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_nbrs
+    function c_tet_get_parents(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_tetrahedron_parents') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_parents
+    function c_tet_get_vparents(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_vertex_parents') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_vparents
+    function c_tet_get_regions(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_regions') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_regions
+    function c_tet_get_faces(mesh, t, capacity) bind(c, name='lepp_tetmesh_get_face_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(out) :: t(*)
+      integer(c_size_t), value :: capacity
+      integer(c_int) :: s
+    end function c_tet_get_faces
+    function c_tet_set_regions(mesh, m, n) bind(c, name='lepp_tetmesh_set_regions') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: m(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_tet_set_regions
+    function c_tet_set_faces(mesh, m, n) bind(c, name='lepp_tetmesh_set_face_markers') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: m(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_tet_set_faces
+    function c_tet_mark(mesh, t, n) bind(c, name='lepp_tetmesh_mark') result(s)
+      import :: c_ptr, c_int32_t, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int32_t), intent(in) :: t(*)
+      integer(c_size_t), value :: n
+      integer(c_int) :: s
+    end function c_tet_mark
+    function c_tet_mark_all(mesh) bind(c, name='lepp_tetmesh_mark_all') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_tet_mark_all
+    function c_tet_mark_near(mesh, x, y, z, r) bind(c, name='lepp_tetmesh_mark_near') result(s)
+      import :: c_ptr, c_int, c_double
+      type(c_ptr), value :: mesh
+      real(c_double), value :: x, y, z, r
+      integer(c_int) :: s
+    end function c_tet_mark_near
+    function c_tet_refine(mesh, stats) bind(c, name='lepp_tetmesh_refine') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh, stats
+      integer(c_int) :: s
+    end function c_tet_refine
+    function c_tet_interpolate(mesh, values, nprev, nc, out, capacity) bind(c, name='lepp_tetmesh_interpolate') result(s)
+      import :: c_ptr, c_double, c_size_t, c_int
+      type(c_ptr), value :: mesh
+      real(c_double), intent(in) :: values(*)
+      integer(c_size_t), value :: nprev, nc, capacity
+      real(c_double), intent(out) :: out(*)
+      integer(c_int) :: s
+    end function c_tet_interpolate
+    function c_tet_verify(mesh) bind(c, name='lepp_tetmesh_verify') result(s)
+      import :: c_ptr, c_int
+      type(c_ptr), value :: mesh
+      integer(c_int) :: s
+    end function c_tet_verify
+    function c_tet_last_error(mesh, buf, capacity) bind(c, name='lepp_tetmesh_last_error') result(n)
+      import :: c_ptr, c_size_t
+      type(c_ptr), value :: mesh, buf
+      integer(c_size_t), value :: capacity
+      integer(c_size_t) :: n
+    end function c_tet_last_error
   end interface
 
 contains
@@ -1441,6 +1602,256 @@ contains
     end if
     call finish(c_refine_quality_by(mesh%ptr, c_loc(p), c_funloc(refine_if), u, pb, ps), mesh%ptr, stat)
   end subroutine lepp_mesh_refine_quality_by
+
+  ! -- Tetrahedral meshes (since 0.5.0; see lepp_tetmesh_* in lepp.h) ---------------
+
+  !> Creates `mesh` from coordinates xyz(3, nv) and tetrahedra(4, nt) whose
+  !> vertex indices count from `index_base` (default 1). A negatively
+  !> oriented tetrahedron is stored with corners 3 and 4 swapped. On failure
+  !> `mesh` is left unassociated and lepp_tetmesh_last_error(mesh) (or
+  !> lepp_last_error()) tells why.
+  subroutine lepp_tetmesh_create(mesh, xyz, tetrahedra, stat, index_base)
+    type(lepp_tetmesh), intent(out) :: mesh
+    real(c_double), intent(in) :: xyz(:, :)
+    integer(c_int32_t), intent(in) :: tetrahedra(:, :)
+    integer, intent(out), optional :: stat
+    integer, intent(in), optional :: index_base
+    integer(c_int32_t) :: base
+    integer(c_int) :: s
+    type(c_ptr) :: out
+    base = 1
+    if (present(index_base)) base = int(index_base, c_int32_t)
+    if (size(xyz, 1) /= 3 .or. size(tetrahedra, 1) /= 4) then
+      call finish(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                  'lepp_tetmesh_create: xyz must be shaped (3, nv) and tetrahedra (4, nt)')
+      return
+    end if
+    out = c_null_ptr
+    s = c_tet_from(xyz, int(size(xyz, 2), c_size_t), tetrahedra, int(size(tetrahedra, 2), c_size_t), base, out)
+    if (s == LEPP_OK) mesh%ptr = out
+    call finish_tet(s, c_null_ptr, stat)
+  end subroutine lepp_tetmesh_create
+
+  !> Releases the mesh (an unassociated one is fine).
+  subroutine lepp_tetmesh_free(mesh)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    call c_tet_free(mesh%ptr)
+    mesh%ptr = c_null_ptr
+  end subroutine lepp_tetmesh_free
+
+  logical function lepp_tetmesh_is_valid(mesh)
+    type(lepp_tetmesh), intent(in) :: mesh
+    lepp_tetmesh_is_valid = c_associated(mesh%ptr)
+  end function lepp_tetmesh_is_valid
+
+  !> The message of the last failed call on `mesh`.
+  function lepp_tetmesh_last_error(mesh) result(msg)
+    type(lepp_tetmesh), intent(in) :: mesh
+    character(:), allocatable :: msg
+    msg = tet_message(mesh%ptr)
+  end function lepp_tetmesh_last_error
+
+  integer(c_size_t) function lepp_tetmesh_num_vertices(mesh)
+    type(lepp_tetmesh), intent(in) :: mesh
+    lepp_tetmesh_num_vertices = c_tet_count(mesh%ptr)
+  end function lepp_tetmesh_num_vertices
+
+  integer(c_size_t) function lepp_tetmesh_num_tetrahedra(mesh)
+    type(lepp_tetmesh), intent(in) :: mesh
+    lepp_tetmesh_num_tetrahedra = c_tet_num_tets(mesh%ptr)
+  end function lepp_tetmesh_num_tetrahedra
+
+  integer(c_size_t) function lepp_tetmesh_num_marked(mesh)
+    type(lepp_tetmesh), intent(in) :: mesh
+    lepp_tetmesh_num_marked = c_tet_num_marked(mesh%ptr)
+  end function lepp_tetmesh_num_marked
+
+  !> xyz(3, nv).
+  subroutine lepp_tetmesh_get_vertices(mesh, xyz, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    real(c_double), allocatable, intent(out) :: xyz(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_count(mesh%ptr)
+    allocate (xyz(3, n))
+    call finish_tet(c_tet_get_real(mesh%ptr, xyz, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_vertices
+
+  !> tet(4, nt), positively oriented, in the mesh's index base.
+  subroutine lepp_tetmesh_get_tetrahedra(mesh, tet, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: tet(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_num_tets(mesh%ptr)
+    allocate (tet(4, n))
+    call finish_tet(c_tet_get_tets(mesh%ptr, tet, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_tetrahedra
+
+  !> nbr(4, nt): nbr(i, t) lies across the face opposite corner i; -1 on the boundary.
+  subroutine lepp_tetmesh_get_neighbors(mesh, nbr, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: nbr(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_num_tets(mesh%ptr)
+    allocate (nbr(4, n))
+    call finish_tet(c_tet_get_nbrs(mesh%ptr, nbr, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_neighbors
+
+  !> parent(nt): the tetrahedron of the mesh before the last refine containing each.
+  subroutine lepp_tetmesh_get_tetrahedron_parents(mesh, parent, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: parent(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_num_tets(mesh%ptr)
+    allocate (parent(n))
+    call finish_tet(c_tet_get_parents(mesh%ptr, parent, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_tetrahedron_parents
+
+  !> ab(2, nv): an old vertex reports itself twice, a new one the endpoints
+  !> of the edge it is the midpoint of (both smaller indices).
+  subroutine lepp_tetmesh_get_vertex_parents(mesh, ab, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: ab(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_count(mesh%ptr)
+    allocate (ab(2, n))
+    call finish_tet(c_tet_get_vparents(mesh%ptr, ab, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_vertex_parents
+
+  !> regions(nt).
+  subroutine lepp_tetmesh_set_regions(mesh, regions, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: regions(:)
+    integer, intent(out), optional :: stat
+    call finish_tet(c_tet_set_regions(mesh%ptr, regions, int(size(regions), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_set_regions
+
+  subroutine lepp_tetmesh_get_regions(mesh, regions, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: regions(:)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_num_tets(mesh%ptr)
+    allocate (regions(n))
+    call finish_tet(c_tet_get_regions(mesh%ptr, regions, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_regions
+
+  !> markers(4, nt), by the corner each face is opposite.
+  subroutine lepp_tetmesh_set_face_markers(mesh, markers, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: markers(:, :)
+    integer, intent(out), optional :: stat
+    if (size(markers, 1) /= 4) then
+      call finish_tet(LEPP_ERR_INVALID_ARGUMENT, c_null_ptr, stat, &
+                      'lepp_tetmesh_set_face_markers: markers must be shaped (4, nt)')
+      return
+    end if
+    call finish_tet(c_tet_set_faces(mesh%ptr, markers, int(size(markers, 2), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_set_face_markers
+
+  subroutine lepp_tetmesh_get_face_markers(mesh, markers, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer(c_int32_t), allocatable, intent(out) :: markers(:, :)
+    integer, intent(out), optional :: stat
+    integer(c_size_t) :: n
+    n = c_tet_num_tets(mesh%ptr)
+    allocate (markers(4, n))
+    call finish_tet(c_tet_get_faces(mesh%ptr, markers, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_get_face_markers
+
+  !> Marks the listed tetrahedra (mesh's index base). Any invalid index: nothing marked.
+  subroutine lepp_tetmesh_mark(mesh, tetrahedra, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    integer(c_int32_t), intent(in) :: tetrahedra(:)
+    integer, intent(out), optional :: stat
+    call finish_tet(c_tet_mark(mesh%ptr, tetrahedra, int(size(tetrahedra), c_size_t)), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_mark
+
+  subroutine lepp_tetmesh_mark_all(mesh, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    integer, intent(out), optional :: stat
+    call finish_tet(c_tet_mark_all(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_mark_all
+
+  !> Marks the tetrahedra within `radius` of the point (x, y, z).
+  subroutine lepp_tetmesh_mark_near(mesh, x, y, z, radius, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    real(c_double), intent(in) :: x, y, z, radius
+    integer, intent(out), optional :: stat
+    call finish_tet(c_tet_mark_near(mesh%ptr, x, y, z, radius), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_mark_near
+
+  !> Refines the marked tetrahedra; with `stats`, also reports what happened.
+  subroutine lepp_tetmesh_refine(mesh, stats, stat)
+    type(lepp_tetmesh), intent(inout) :: mesh
+    type(lepp_tet_refine_stats), intent(out), optional, target :: stats
+    integer, intent(out), optional :: stat
+    if (present(stats)) then
+      stats%size = c_sizeof(stats)
+      call finish_tet(c_tet_refine(mesh%ptr, c_loc(stats)), mesh%ptr, stat)
+    else
+      call finish_tet(c_tet_refine(mesh%ptr, c_null_ptr), mesh%ptr, stat)
+    end if
+  end subroutine lepp_tetmesh_refine
+
+  !> One component: values(nv_before) -> out(nv), P1 data carried over the
+  !> last refine.
+  subroutine lepp_tetmesh_interpolate(mesh, values, out, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    real(c_double), intent(in) :: values(:)
+    real(c_double), allocatable, intent(out) :: out(:)
+    integer, intent(out), optional :: stat
+    real(c_double) :: none(1), sink(1)
+    integer(c_size_t) :: n
+    n = c_tet_count(mesh%ptr)
+    allocate (out(n))
+    none = 0
+    sink = 0
+    if (size(values) == 0 .or. n == 0) then
+      call finish_tet(c_tet_interpolate(mesh%ptr, none, int(size(values), c_size_t), 1_c_size_t, sink, n), mesh%ptr, stat)
+      return
+    end if
+    call finish_tet(c_tet_interpolate(mesh%ptr, values, int(size(values), c_size_t), 1_c_size_t, out, n), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_interpolate
+
+  !> Checks every invariant (LEPP_ERR_INTERNAL would be a bug in lepp).
+  subroutine lepp_tetmesh_verify(mesh, stat)
+    type(lepp_tetmesh), intent(in) :: mesh
+    integer, intent(out), optional :: stat
+    call finish_tet(c_tet_verify(mesh%ptr), mesh%ptr, stat)
+  end subroutine lepp_tetmesh_verify
+
+  !> finish() for a tetrahedral handle: its message is kept there.
+  subroutine finish_tet(status, ptr, stat, text)
+    integer(c_int), intent(in) :: status
+    type(c_ptr), intent(in) :: ptr
+    integer, intent(out), optional :: stat
+    character(*), intent(in), optional :: text
+    if (present(stat) .or. status == LEPP_OK .or. present(text)) then
+      call finish(status, ptr, stat, text)
+      return
+    end if
+    write (error_unit, '(a)') 'lepp: '//tet_message(ptr)
+    error stop 'lepp: a call failed (pass stat= to handle errors)'
+  end subroutine finish_tet
+
+  function tet_message(ptr) result(msg)
+    type(c_ptr), intent(in) :: ptr
+    character(:), allocatable :: msg
+    character(kind=c_char), allocatable, target :: buf(:)
+    integer(c_size_t) :: n, i
+    n = c_tet_last_error(ptr, c_null_ptr, 0_c_size_t)
+    allocate (buf(n + 1))
+    n = c_tet_last_error(ptr, c_loc(buf), n + 1)
+    allocate (character(n) :: msg)
+    do i = 1, n
+      msg(i:i) = buf(i)
+    end do
+  end function tet_message
 
   ! -- Internals -----------------------------------------------------------------
 

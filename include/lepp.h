@@ -328,6 +328,15 @@ typedef enum LeppStatus {
 typedef struct LeppMesh LeppMesh;
 
 /**
+ * An opaque tetrahedral mesh with its index base, pending marks, parent
+ * records and last error message. Create it with
+ * `lepp_tetmesh_from_tetrahedra()` or `lepp_tetmesh_clone()`, release it
+ * with `lepp_tetmesh_free()`. Its pointer is checked as a `LeppMesh`'s is
+ * (a tag first), and one kind is refused where the other is expected.
+ */
+typedef struct LeppTetMesh LeppTetMesh;
+
+/**
  * A vertex or triangle index, counted from the handle's index base (0 or 1).
  * -1 means "none" (a boundary edge's neighbour) in either base.
  */
@@ -854,6 +863,68 @@ typedef struct LeppQuality {
    */
   size_t regions[7];
 } LeppQuality;
+
+/**
+ * Called by `lepp_tetmesh_mark_by()` once per tetrahedron, in index order,
+ * on the calling thread: `xyz` holds its corners `x0, y0, z0, ..., z3`
+ * (positively oriented), `tetrahedron` its index in the handle's base,
+ * `user` the pointer given. Return a positive value to mark it, 0 to leave
+ * it, a negative value to abort (nothing is marked, `LEPP_ERR_CALLBACK`).
+ * It may call read-only functions on the same handle, must not modify it,
+ * and must not unwind through lepp. Since 0.5.0.
+ */
+typedef int (*LeppTetMarkFn)(const double *xyz, lepp_index_t tetrahedron, void *user);
+
+/**
+ * What `lepp_tetmesh_refine()` did. Set `size = sizeof(LeppTetRefineStats)`
+ * before the call; lepp writes at most `size` bytes and sets `size` to the
+ * bytes it wrote. New fields are only ever appended. Since 0.5.0.
+ */
+typedef struct LeppTetRefineStats {
+  /**
+   * In: `sizeof(LeppTetRefineStats)`. Out: bytes written.
+   */
+  size_t size;
+  /**
+   * Distinct marked tetrahedra at the start of the call.
+   */
+  size_t targets;
+  /**
+   * Targets still unbisected when their turn came (the others were
+   * bisected on an earlier target's path, and count as refined).
+   */
+  size_t processed;
+  /**
+   * Tetrahedra bisected; equals the number of new tetrahedra.
+   */
+  size_t bisections;
+  /**
+   * Vertices inserted (one per terminal edge).
+   */
+  size_t new_vertices;
+  /**
+   * The longest propagating path seen (tetrahedra on it, the target
+   * included).
+   */
+  size_t max_path_length;
+  /**
+   * 1 if every mark was processed; 0 if a limit of the budget, the index
+   * limit or an edge too short to split stopped it (`stop` says which).
+   * The mesh is conforming either way; the marks not reached stay
+   * pending.
+   */
+  int32_t complete;
+  /**
+   * `LEPP_STOP_FINISHED` or the `LEPP_STOP_*` limit that stopped it.
+   */
+  int32_t stop;
+  /**
+   * Smallest dihedral angle (degrees) of the mesh before and after the
+   * call (NaN for an empty mesh).
+   */
+  double min_dihedral_before;
+  double min_dihedral_after;
+} LeppTetRefineStats;
 
 #ifdef __cplusplus
 extern "C" {
@@ -1750,6 +1821,281 @@ enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct Lepp
  * message: that would be a bug in lepp. O(n).
  */
 enum LeppStatus lepp_mesh_verify(const struct LeppMesh *mesh);
+
+/**
+ * Creates a tetrahedral mesh from flat arrays. `xyz` holds `3 *
+ * num_vertices` doubles `x0, y0, z0, x1, ...`; `tetrahedra` holds `4 *
+ * num_tetrahedra` vertex indices counted from `index_base` (0 or 1), which
+ * the new handle keeps for every index it takes or gives back. A
+ * tetrahedron (a, b, c, d) is positive when det[b - a, c - a, d - a] > 0;
+ * negative ones are accepted and stored with corners 2 and 3 swapped
+ * (`lepp_tetmesh_get_reoriented_input()` lists them). Unused vertices are
+ * allowed; `xyz` and `tetrahedra` may be NULL when their count is 0.
+ *
+ * Rejects NaN/infinite coordinates (`LEPP_ERR_NON_FINITE`), magnitudes
+ * above 1e150 (`LEPP_ERR_COORDINATE_RANGE`), out-of-range or negative
+ * indices (`LEPP_ERR_INDEX_OUT_OF_RANGE`), a vertex used twice in a
+ * tetrahedron (`LEPP_ERR_REPEATED_VERTEX`), zero volume (exact test;
+ * `LEPP_ERR_DEGENERATE_TRIANGLE`), faces of three or more tetrahedra
+ * (`LEPP_ERR_NON_MANIFOLD`), two tetrahedra on the same side of their
+ * shared face (`LEPP_ERR_OVERLAP`) and duplicates (`LEPP_ERR_DUPLICATE`),
+ * naming the tetrahedron, corner or face in the caller's base. On success
+ * `*out` receives the new handle; on failure `*out` is untouched and
+ * `lepp_tetmesh_last_error(NULL, ...)` on the same thread says what was
+ * wrong. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_from_tetrahedra(const double *xyz,
+                                             size_t num_vertices,
+                                             const lepp_index_t *tetrahedra,
+                                             size_t num_tetrahedra,
+                                             int32_t index_base,
+                                             struct LeppTetMesh **out);
+
+/**
+ * Releases a tetrahedral mesh. NULL, and a pointer that is no live
+ * tetrahedral mesh handle, are ignored. Since 0.5.0.
+ */
+void lepp_tetmesh_free(struct LeppTetMesh *mesh);
+
+/**
+ * A deep copy of `mesh` (its arrays, markers, pending marks, parent
+ * records and index base) in `*out`. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_clone(const struct LeppTetMesh *mesh, struct LeppTetMesh **out);
+
+/**
+ * The message of the last failed call on `mesh` (with `mesh` NULL, or a
+ * pointer that is no handle: of the last failed call on this thread that
+ * had no handle to keep it); as `lepp_mesh_last_error()`. Since 0.5.0.
+ */
+size_t lepp_tetmesh_last_error(const struct LeppTetMesh *mesh, char *buf, size_t capacity);
+
+/**
+ * Number of vertices (0 if `mesh` is NULL). Since 0.5.0.
+ */
+size_t lepp_tetmesh_num_vertices(const struct LeppTetMesh *mesh);
+
+/**
+ * Number of tetrahedra (0 if `mesh` is NULL). Since 0.5.0.
+ */
+size_t lepp_tetmesh_num_tetrahedra(const struct LeppTetMesh *mesh);
+
+/**
+ * The index base (0 or 1) fixed at creation; -1 if `mesh` is NULL. Since
+ * 0.5.0.
+ */
+int32_t lepp_tetmesh_index_base(const struct LeppTetMesh *mesh);
+
+/**
+ * Copies the coordinates into `xyz` (`3 * capacity` doubles). `capacity`
+ * counts vertices and must be at least `lepp_tetmesh_num_vertices()`.
+ * Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_vertices(const struct LeppTetMesh *mesh,
+                                          double *xyz,
+                                          size_t capacity);
+
+/**
+ * Copies the tetrahedra into `tet` (`4 * capacity` indices in the
+ * handle's base), positively oriented. `capacity` counts tetrahedra.
+ * Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_tetrahedra(const struct LeppTetMesh *mesh,
+                                            lepp_index_t *tet,
+                                            size_t capacity);
+
+/**
+ * Copies the neighbours into `nbr` (`4 * capacity` indices in the
+ * handle's base): neighbour i of a tetrahedron lies across the face
+ * opposite its corner i; -1 marks a boundary face in either base. Since
+ * 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_neighbors(const struct LeppTetMesh *mesh,
+                                           lepp_index_t *nbr,
+                                           size_t capacity);
+
+/**
+ * How many input tetrahedra were negatively oriented and are stored with
+ * corners 2 and 3 swapped (0 for NULL). Since 0.5.0.
+ */
+size_t lepp_tetmesh_num_reoriented_input(const struct LeppTetMesh *mesh);
+
+/**
+ * Copies into `tetrahedra` (`capacity` indices, the handle's base,
+ * increasing) the input tetrahedra that were negatively oriented: per-face
+ * data in your corner order must swap faces 2 and 3 there. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_reoriented_input(const struct LeppTetMesh *mesh,
+                                                  lepp_index_t *tetrahedra,
+                                                  size_t capacity);
+
+/**
+ * Sets the region marker of every tetrahedron (`n` must equal
+ * `lepp_tetmesh_num_tetrahedra()`). Refinement gives both children their
+ * parent's. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_set_regions(struct LeppTetMesh *mesh,
+                                         const int32_t *regions,
+                                         size_t n);
+
+/**
+ * Copies the region markers into `regions` (`capacity` counts
+ * tetrahedra). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_regions(const struct LeppTetMesh *mesh,
+                                         int32_t *regions,
+                                         size_t capacity);
+
+/**
+ * Sets the face markers (boundary and interface ids), four per
+ * tetrahedron by the corner each face is opposite (as stored: see
+ * `lepp_tetmesh_get_reoriented_input()`); 0 means none. The two sides of
+ * an interior face must agree, or one may be 0 and takes the other's
+ * (`LEPP_ERR_INCONSISTENT_MARKER` otherwise). Refinement hands a marker to
+ * the parts of its face; new interior faces get 0. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_set_face_markers(struct LeppTetMesh *mesh,
+                                              const int32_t *markers,
+                                              size_t n);
+
+/**
+ * Sets the marker of each listed face on both of its sides: `faces` holds
+ * `3 * num_faces` vertex indices (the handle's base, any order),
+ * `markers` one value per face; a triple that is no face of the mesh is
+ * refused (`LEPP_ERR_INVALID_ARGUMENT`, naming its entry) and nothing is
+ * set. How files give boundary surfaces. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_set_face_markers_by_vertices(struct LeppTetMesh *mesh,
+                                                          const lepp_index_t *faces,
+                                                          const int32_t *markers,
+                                                          size_t num_faces);
+
+/**
+ * Copies the face markers into `markers` (`4 * capacity` values, by the
+ * corner each face is opposite). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_face_markers(const struct LeppTetMesh *mesh,
+                                              int32_t *markers,
+                                              size_t capacity);
+
+/**
+ * Checks every invariant of the tetrahedral mesh (indices, positive
+ * orientation by exact orient3d, neighbour symmetry across the same face,
+ * at most two tetrahedra per face, markers equal on both sides, parent
+ * records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with the broken invariant in
+ * the message: that would be a bug in lepp. O(n). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_verify(const struct LeppTetMesh *mesh);
+
+/**
+ * Marks the `n` listed tetrahedra (the handle's base) for the next
+ * `lepp_tetmesh_refine()`. Marks accumulate over calls and duplicates are
+ * fine. If any index is invalid, nothing is marked
+ * (`LEPP_ERR_INDEX_OUT_OF_RANGE`, naming the entry and the index). Since
+ * 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_mark(struct LeppTetMesh *mesh,
+                                  const lepp_index_t *indices,
+                                  size_t count);
+
+/**
+ * Marks every tetrahedron: the next refine bisects each once. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_mark_all(struct LeppTetMesh *mesh);
+
+/**
+ * Calls `callback` once per tetrahedron, in index order, and marks those
+ * for which it returns a positive value (see `LeppTetMarkFn`). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_mark_by(struct LeppTetMesh *mesh, LeppTetMarkFn callback, void *user);
+
+/**
+ * Marks the tetrahedra whose volume exceeds `max_volume`
+ * (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_mark_volume_above(struct LeppTetMesh *mesh, double max_volume);
+
+/**
+ * Marks the tetrahedra within `radius` of the point `(x, y, z)` (radius 0:
+ * those containing it); `LEPP_ERR_INVALID_ARGUMENT` unless the point is
+ * finite and the radius at least 0. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_mark_near(struct LeppTetMesh *mesh,
+                                       double x,
+                                       double y,
+                                       double z,
+                                       double radius);
+
+/**
+ * Drops the pending marks. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_clear_marks(struct LeppTetMesh *mesh);
+
+/**
+ * Number of distinct pending marks (0 if `mesh` is NULL). Since 0.5.0.
+ */
+size_t lepp_tetmesh_num_marked(const struct LeppTetMesh *mesh);
+
+/**
+ * Refines every marked tetrahedron by Lepp-Bisection of tetrahedra and
+ * consumes the marks: the result is the smallest conforming longest-edge
+ * refinement in which every marked tetrahedron is bisected once,
+ * independent of the order (or repetition) of the marks and, up to
+ * numbering, of the numbering of the input; bit-identical from run to
+ * run. Tetrahedra of the previous mesh keep their indices (one child of
+ * each bisected one keeps it); new tetrahedra and vertices are appended.
+ * `stats` may be NULL (the fast path); otherwise set `stats->size` and the
+ * call also measures the smallest dihedral angle before and after (O(n)
+ * more). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_refine(struct LeppTetMesh *mesh, struct LeppTetRefineStats *stats);
+
+/**
+ * `lepp_tetmesh_refine()` within `budget` (NULL: no limits; see
+ * `LeppBudget`, whose `max_triangles` bounds the tetrahedra). When a
+ * limit stops it, the call returns `LEPP_OK`, the mesh is conforming, the
+ * marks not yet refined stay pending (a later call goes on with them and
+ * ends at the mesh one call would give), `stats->complete` is 0 and
+ * `stats->stop` names the limit. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_refine_with_budget(struct LeppTetMesh *mesh,
+                                                const struct LeppBudget *budget,
+                                                struct LeppTetRefineStats *stats);
+
+/**
+ * Copies into `parent` (`capacity` indices, the handle's base) the parent
+ * of each tetrahedron: the tetrahedron of the mesh before the last
+ * `lepp_tetmesh_refine()` that contains it (itself before any
+ * refinement). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_tetrahedron_parents(const struct LeppTetMesh *mesh,
+                                                     lepp_index_t *parent,
+                                                     size_t capacity);
+
+/**
+ * Copies into `ab` (`2 * capacity` indices, the handle's base) the parents
+ * of each vertex relative to the last `lepp_tetmesh_refine()`: an older
+ * vertex reports itself twice, a new one the endpoints of the edge it was
+ * born on (its midpoint `0.5 * (a + b)`), smaller index first, both older
+ * than it; so `u[v] = (u[a] + u[b]) / 2` in index order carries P1 data
+ * exactly. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_get_vertex_parents(const struct LeppTetMesh *mesh,
+                                                lepp_index_t *ab,
+                                                size_t capacity);
+
+/**
+ * Carries a vertex field (P1 data, `num_components` doubles per vertex)
+ * over the last `lepp_tetmesh_refine()`, as `lepp_mesh_interpolate()`:
+ * `num_previous` must be the vertex count before it; `out` receives the
+ * values of every vertex now (`capacity` counts vertices). Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_interpolate(const struct LeppTetMesh *mesh,
+                                         const double *values,
+                                         size_t num_previous,
+                                         size_t num_components,
+                                         double *out,
+                                         size_t capacity);
 
 /**
  * The message of the last failed call on `mesh` (with `mesh` NULL, or a

@@ -70,6 +70,7 @@ using QualityParams = LeppQualityParams;
 using QualityStats = LeppQualityStats;
 using Budget = LeppBudget;
 using Progress = LeppProgress;
+using TetRefineStats = LeppTetRefineStats;
 
 /// A failed lepp call: the status and the library's message.
 class Error : public std::runtime_error {
@@ -113,6 +114,18 @@ inline std::string last_error(const LeppMesh *mesh) {
 
 inline void check(Status status, const LeppMesh *mesh) {
     if (status != LEPP_OK) throw Error(status, last_error(mesh));
+}
+
+/// The last message of a tetrahedral `mesh` (or of this thread, for NULL).
+inline std::string tet_last_error(const LeppTetMesh *mesh) {
+    std::size_t n = lepp_tetmesh_last_error(mesh, nullptr, 0);
+    std::vector<char> buf(n + 1, '\0');
+    lepp_tetmesh_last_error(mesh, buf.data(), buf.size());
+    return std::string(buf.data(), n);
+}
+
+inline void check_tet(Status status, const LeppTetMesh *mesh) {
+    if (status != LEPP_OK) throw Error(status, tet_last_error(mesh));
 }
 
 }  // namespace detail
@@ -735,6 +748,159 @@ private:
     }
 
     LeppMesh *mesh_ = nullptr;
+};
+
+/// A tetrahedral mesh owned by lepp (lepp_tetmesh_*). Move-only. Since 0.5.0.
+class TetMesh {
+public:
+    /// From flat arrays: `xyz` = x0, y0, z0, x1, ...; `tetrahedra` = 4
+    /// vertex indices per tetrahedron counted from `index_base` (0 or 1).
+    TetMesh(const std::vector<double> &xyz, const std::vector<index_t> &tetrahedra, int index_base = 0) {
+        LeppTetMesh *m = nullptr;
+        detail::check_tet(lepp_tetmesh_from_tetrahedra(xyz.data(), size_checked(xyz.size(), 3, "xyz"),
+                                                       tetrahedra.data(), size_checked(tetrahedra.size(), 4, "tetrahedra"),
+                                                       index_base, &m),
+                          nullptr);
+        mesh_ = m;
+    }
+
+    ~TetMesh() { lepp_tetmesh_free(mesh_); }
+    TetMesh(const TetMesh &) = delete;
+    TetMesh &operator=(const TetMesh &) = delete;
+    TetMesh(TetMesh &&other) noexcept : mesh_(std::exchange(other.mesh_, nullptr)) {}
+    TetMesh &operator=(TetMesh &&other) noexcept {
+        if (this != &other) {
+            lepp_tetmesh_free(mesh_);
+            mesh_ = std::exchange(other.mesh_, nullptr);
+        }
+        return *this;
+    }
+
+    /// A deep copy (same base, marks, markers and parents).
+    TetMesh clone() const {
+        LeppTetMesh *m = nullptr;
+        check(lepp_tetmesh_clone(mesh_, &m));
+        return TetMesh(m);
+    }
+
+    /// The handle, for calling the C API directly (NULL after a move).
+    LeppTetMesh *get() noexcept { return mesh_; }
+    const LeppTetMesh *get() const noexcept { return mesh_; }
+
+    std::size_t num_vertices() const noexcept { return lepp_tetmesh_num_vertices(mesh_); }
+    std::size_t num_tetrahedra() const noexcept { return lepp_tetmesh_num_tetrahedra(mesh_); }
+    std::size_t num_marked() const noexcept { return lepp_tetmesh_num_marked(mesh_); }
+    int index_base() const noexcept { return lepp_tetmesh_index_base(mesh_); }
+
+    std::vector<double> vertices() const {
+        std::vector<double> v(3 * num_vertices());
+        check(lepp_tetmesh_get_vertices(mesh_, v.data(), num_vertices()));
+        return v;
+    }
+    std::vector<index_t> tetrahedra() const { return per_tet<index_t>(4, lepp_tetmesh_get_tetrahedra); }
+    std::vector<index_t> neighbors() const { return per_tet<index_t>(4, lepp_tetmesh_get_neighbors); }
+    std::vector<index_t> tetrahedron_parents() const {
+        return per_tet<index_t>(1, lepp_tetmesh_get_tetrahedron_parents);
+    }
+    std::vector<index_t> vertex_parents() const {
+        std::vector<index_t> v(2 * num_vertices());
+        check(lepp_tetmesh_get_vertex_parents(mesh_, v.data(), num_vertices()));
+        return v;
+    }
+    std::vector<std::int32_t> regions() const { return per_tet<std::int32_t>(1, lepp_tetmesh_get_regions); }
+    std::vector<std::int32_t> face_markers() const { return per_tet<std::int32_t>(4, lepp_tetmesh_get_face_markers); }
+    void set_regions(const std::vector<std::int32_t> &r) { check(lepp_tetmesh_set_regions(mesh_, r.data(), r.size())); }
+    /// Four per tetrahedron, by the corner each face is opposite.
+    void set_face_markers(const std::vector<std::int32_t> &m) {
+        check(lepp_tetmesh_set_face_markers(mesh_, m.data(), size_checked(m.size(), 4, "face markers")));
+    }
+    /// Input tetrahedra that were negatively oriented (stored with corners 2
+    /// and 3 swapped).
+    std::vector<index_t> reoriented_input() const {
+        std::vector<index_t> v(lepp_tetmesh_num_reoriented_input(mesh_));
+        check(lepp_tetmesh_get_reoriented_input(mesh_, v.data(), v.size()));
+        return v;
+    }
+
+    void mark(const std::vector<index_t> &tetrahedra) {
+        check(lepp_tetmesh_mark(mesh_, tetrahedra.data(), tetrahedra.size()));
+    }
+    void mark_all() { check(lepp_tetmesh_mark_all(mesh_)); }
+    void mark_near(double x, double y, double z, double radius) {
+        check(lepp_tetmesh_mark_near(mesh_, x, y, z, radius));
+    }
+    void mark_volume_above(double max_volume) { check(lepp_tetmesh_mark_volume_above(mesh_, max_volume)); }
+    void clear_marks() { check(lepp_tetmesh_clear_marks(mesh_)); }
+    /// Marks the tetrahedra for which `f(const double *xyz, index_t t)` is
+    /// true; an exception from `f` marks nothing and is rethrown.
+    template <class F>
+    void mark_by(F &&f) {
+        using Fn = std::remove_reference_t<F>;
+        struct Context {
+            Fn *f;
+            std::exception_ptr error;
+        } ctx{&f, nullptr};
+        LeppTetMarkFn trampoline = [](const double *xyz, lepp_index_t t, void *user) -> int {
+            auto *c = static_cast<Context *>(user);
+            try {
+                return (*c->f)(xyz, t) ? 1 : 0;
+            } catch (...) {
+                c->error = std::current_exception();
+                return -1;
+            }
+        };
+        Status s = lepp_tetmesh_mark_by(mesh_, trampoline, &ctx);
+        if (ctx.error) std::rethrow_exception(ctx.error);
+        check(s);
+    }
+
+    /// Lepp-Bisection of the marked tetrahedra (lepp_tetmesh_refine), with
+    /// statistics.
+    TetRefineStats refine() {
+        TetRefineStats st{};
+        st.size = sizeof st;
+        check(lepp_tetmesh_refine(mesh_, &st));
+        return st;
+    }
+    TetRefineStats refine(const Budget &b) {
+        TetRefineStats st{};
+        st.size = sizeof st;
+        check(lepp_tetmesh_refine_with_budget(mesh_, &b, &st));
+        return st;
+    }
+
+    /// P1 data (`components` per vertex of the mesh before the last refine)
+    /// carried to every vertex now.
+    std::vector<double> interpolate(const std::vector<double> &values, std::size_t components = 1) const {
+        std::size_t before = size_checked(values.size(), components, "values");
+        std::vector<double> out(components * num_vertices());
+        check(lepp_tetmesh_interpolate(mesh_, values.data(), before, components, out.data(), num_vertices()));
+        return out;
+    }
+
+    void verify() const { check(lepp_tetmesh_verify(mesh_)); }
+
+private:
+    explicit TetMesh(LeppTetMesh *m) noexcept : mesh_(m) {}
+
+    static std::size_t size_checked(std::size_t elements, std::size_t per, const char *what) {
+        if (per == 0 || elements % per != 0)
+            throw Error(LEPP_ERR_INVALID_ARGUMENT, std::string("lepp::TetMesh: ") + what + " has " +
+                                                       std::to_string(elements) + " entries, not a multiple of " +
+                                                       std::to_string(per));
+        return elements / per;
+    }
+
+    template <class T, class Getter>
+    std::vector<T> per_tet(std::size_t per, Getter getter) const {
+        std::vector<T> v(per * num_tetrahedra());
+        check(getter(mesh_, v.data(), num_tetrahedra()));
+        return v;
+    }
+
+    void check(Status s) const { detail::check_tet(s, mesh_); }
+
+    LeppTetMesh *mesh_ = nullptr;
 };
 
 /// Refines the marks of the parts (parts[r] being rank r) in rounds until

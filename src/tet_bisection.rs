@@ -174,3 +174,13 @@ impl TetMesh {
 fn same_edge(x: [u32; 2], e: [u32; 2]) -> bool {
     (x[0] == e[0] && x[1] == e[1]) || (x[0] == e[1] && x[1] == e[0])
 }
+
+impl TetMesh {
+    /// The smallest dihedral angle of the mesh, in degrees (NaN when it is
+    /// empty): the statistic refine calls report before and after.
+    pub fn min_dihedral_angle(&self) -> f64 {
+        (0..self.num_tetrahedra() as u32)
+            .map(|t| crate::tet_quality::min_dihedral_angle(&self.points(t)))
+            .fold(f64::NAN, f64::min)
+    }
+}

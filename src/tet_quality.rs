@@ -49,9 +49,9 @@ use crate::quality::Summary;
 
 type V = [f64; 3];
 
-/// Local edges of a tetrahedron, by corner pair: the order of
-/// [`dihedral_angles`].
-pub const TET_EDGES: [[usize; 2]; 6] = [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]];
+/// Local edges of a tetrahedron, by corner pair (the edge order's own
+/// table): the order of [`dihedral_angles`].
+pub use crate::geometry::TET_EDGES;
 
 /// The two faces at each local edge, by opposite corner: edge `[i, j]` is
 /// shared by the faces opposite the other two corners.

@@ -22,7 +22,8 @@ pub unsafe extern "C" fn lepp_mesh_mark(mesh: *mut LeppMesh, triangles: *const l
     ffi_boundary!(status "lepp_mesh_mark", mesh, {
         let h = handle_mut(mesh)?;
         let t = input(triangles, n, "triangles")?;
-        mark(&mut h.mesh, t, h.base)
+        let base = h.base;
+        mark(&mut h.mesh, t, base)
     })
 }
 

@@ -2,7 +2,7 @@
 //! (on the handle, or on the thread without one), and poisoning.
 
 use crate::errors::{Fail, Res};
-use crate::handle::{live, LeppMesh};
+use crate::handle::{header, LeppMesh, Opaque};
 use crate::status::LeppStatus;
 use std::cell::{Cell, RefCell};
 use std::ffi::c_char;
@@ -60,8 +60,8 @@ fn inside_lepp<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
 ///
 /// # Safety
 /// As `handle::checked`.
-unsafe fn record(handle: *const LeppMesh, message: String) {
-    match live(handle) {
+unsafe fn record<P: Opaque>(handle: *const P, message: String) {
+    match header(handle) {
         Some(h) => h.set_error(message),
         None => LAST_ERROR.with(|e| *e.borrow_mut() = message),
     }
@@ -72,9 +72,9 @@ unsafe fn record(handle: *const LeppMesh, message: String) {
 ///
 /// # Safety
 /// As `handle::checked`.
-unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
+unsafe fn failed<P: Opaque>(name: &str, handle: *const P, f: Fail) -> LeppStatus {
     if f.poison {
-        if let Some(h) = live(handle) {
+        if let Some(h) = header(handle) {
             h.poisoned.store(true, Ordering::SeqCst);
         }
     }
@@ -86,14 +86,14 @@ unsafe fn failed(name: &str, handle: *const LeppMesh, f: Fail) -> LeppStatus {
 ///
 /// # Safety
 /// As `handle::checked`.
-unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::any::Any + Send>) -> LeppStatus {
+unsafe fn panicked<P: Opaque>(name: &str, handle: *const P, payload: Box<dyn std::any::Any + Send>) -> LeppStatus {
     let what = payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic payload".into());
     let at = PANIC_AT.with(|p| std::mem::take(&mut *p.borrow_mut()));
-    if let Some(h) = live(handle) {
+    if let Some(h) = header(handle) {
         h.poisoned.store(true, Ordering::SeqCst);
     }
     record(
@@ -109,7 +109,11 @@ unsafe fn panicked(name: &str, handle: *const LeppMesh, payload: Box<dyn std::an
 ///
 /// # Safety
 /// As `handle::checked`.
-pub(crate) unsafe fn guard_status(name: &str, handle: *const LeppMesh, body: impl FnOnce() -> Res<()>) -> LeppStatus {
+pub(crate) unsafe fn guard_status<P: Opaque>(
+    name: &str,
+    handle: *const P,
+    body: impl FnOnce() -> Res<()>,
+) -> LeppStatus {
     match inside_lepp(body) {
         Ok(Ok(())) => LeppStatus::LEPP_OK,
         Ok(Err(f)) => failed(name, handle, f),
@@ -154,6 +158,14 @@ pub(crate) use ffi_boundary;
 /// (mesh has 4 triangles)".
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_last_error(mesh: *const LeppMesh, buf: *mut c_char, capacity: usize) -> usize {
+    last_error(mesh, buf, capacity)
+}
+
+/// `lepp_*_last_error()` for a handle of any kind.
+///
+/// # Safety
+/// As `handle::checked`, and `buf` holds `capacity` bytes when not NULL.
+pub(crate) unsafe fn last_error<P: Opaque>(mesh: *const P, buf: *mut c_char, capacity: usize) -> usize {
     ffi_boundary!(value 0, {
         let copy = |msg: &str| {
             if capacity > 0 && !buf.is_null() {
@@ -166,7 +178,7 @@ pub unsafe extern "C" fn lepp_mesh_last_error(mesh: *const LeppMesh, buf: *mut c
             }
             msg.len()
         };
-        match live(mesh) {
+        match header(mesh) {
             Some(h) => copy(&h.error.lock().unwrap_or_else(|e| e.into_inner())),
             None => LAST_ERROR.with(|e| copy(&e.borrow())),
         }

@@ -41,6 +41,14 @@ fn status_of(e: &MeshError) -> LeppStatus {
         TooLarge { .. } => LEPP_ERR_TOO_LARGE,
         WrongLength { .. } | BadParameter { .. } | ThreadCount { .. } => LEPP_ERR_INVALID_ARGUMENT,
         Internal { .. } => LEPP_ERR_INTERNAL,
+        TetVertexIndexOutOfRange { .. } | TetrahedronIndexOutOfRange { .. } => LEPP_ERR_INDEX_OUT_OF_RANGE,
+        TetRepeatedVertex { .. } => LEPP_ERR_REPEATED_VERTEX,
+        ZeroVolume { .. } => LEPP_ERR_DEGENERATE_TRIANGLE,
+        NonManifoldFace { .. } => LEPP_ERR_NON_MANIFOLD,
+        FoldedTetrahedra { .. } => LEPP_ERR_OVERLAP,
+        DuplicateTetrahedron { .. } => LEPP_ERR_DUPLICATE,
+        FaceNotFound { .. } => LEPP_ERR_INVALID_ARGUMENT,
+        InconsistentFaceMarker { .. } => LEPP_ERR_INCONSISTENT_MARKER,
     }
 }
 
@@ -80,6 +88,33 @@ fn in_base(e: &MeshError, base: i32) -> MeshError {
             other_triangle: other_triangle + b,
             other_marker,
         },
+        TetVertexIndexOutOfRange { tetrahedron, corner, index, num_vertices } => {
+            TetVertexIndexOutOfRange { tetrahedron: tetrahedron + b, corner: corner + b, index, num_vertices }
+        }
+        TetRepeatedVertex { tetrahedron, vertex } => {
+            TetRepeatedVertex { tetrahedron: tetrahedron + b, vertex: vertex + bv }
+        }
+        ZeroVolume { tetrahedron } => ZeroVolume { tetrahedron: tetrahedron + b },
+        NonManifoldFace { face, tetrahedra } => {
+            NonManifoldFace { face: face.map(|v| v + bv), tetrahedra: tetrahedra.map(|t| t + b) }
+        }
+        FoldedTetrahedra { face, tetrahedra } => {
+            FoldedTetrahedra { face: face.map(|v| v + bv), tetrahedra: tetrahedra.map(|t| t + b) }
+        }
+        DuplicateTetrahedron { tetrahedra } => DuplicateTetrahedron { tetrahedra: tetrahedra.map(|t| t + b) },
+        TetrahedronIndexOutOfRange { position, index, num_tetrahedra } => {
+            TetrahedronIndexOutOfRange { position: position + b, index, num_tetrahedra }
+        }
+        FaceNotFound { position, face } => FaceNotFound { position: position + b, face: face.map(|v| v + bv) },
+        InconsistentFaceMarker { tetrahedron, face, marker, other_tetrahedron, other_marker } => {
+            InconsistentFaceMarker {
+                tetrahedron: tetrahedron + b,
+                face: face + b,
+                marker,
+                other_tetrahedron: other_tetrahedron + b,
+                other_marker,
+            }
+        }
         other @ (WrongLength { .. }
         | TooLarge { .. }
         | BadParameter { .. }

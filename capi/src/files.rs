@@ -60,7 +60,7 @@ pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_c
 /// On failure `*out` is untouched. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_mesh_read(path: *const c_char, index_base: i32, out: *mut *mut LeppMesh) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_read", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_read", crate::handle::NO_MESH, {
         if path.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "path is NULL");
         }

@@ -63,7 +63,7 @@ pub unsafe extern "C" fn lepp_mesh_from_pslg(
     index_base: i32,
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_from_pslg", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_from_pslg", crate::handle::NO_MESH, {
         let pslg = [(xy, num_points), (holes, num_holes), (regions, num_regions)];
         from_pslg(pslg, (segments, num_segments, segment_markers), index_base, 0, out)
     })
@@ -110,7 +110,7 @@ pub unsafe extern "C" fn lepp_mesh_from_pslg_with_flags(
     flags: u32,
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_from_pslg_with_flags", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_from_pslg_with_flags", crate::handle::NO_MESH, {
         let pslg = [(xy, num_points), (holes, num_holes), (regions, num_regions)];
         from_pslg(pslg, (segments, num_segments, segment_markers), index_base, flags, out)
     })

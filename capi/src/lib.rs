@@ -48,6 +48,10 @@ mod quality; // lepp_mesh_quality
 mod files; // lepp_mesh_write
 mod verify; // lepp_mesh_verify
 
+mod tetmesh; // LeppTetMesh: creation, arrays, markers, verify, last error
+
+mod tet_bisection; // marking tetrahedra, their Lepp-Bisection, parents
+
 mod boundary; // the panic boundary, poisoning, lepp_mesh_last_error
 #[cfg(feature = "test-exports")]
 mod test_exports; // lepp_debug_panic

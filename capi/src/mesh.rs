@@ -36,7 +36,7 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles(
     index_base: i32,
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_from_triangles", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_from_triangles", crate::handle::NO_MESH, {
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }
@@ -70,7 +70,7 @@ pub unsafe extern "C" fn lepp_mesh_from_triangles_with_markers(
     index_base: i32,
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_from_triangles_with_markers", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_from_triangles_with_markers", crate::handle::NO_MESH, {
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }

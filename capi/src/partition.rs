@@ -376,7 +376,7 @@ pub unsafe extern "C" fn lepp_parts_refine(
     num_parts: usize,
     stats: *mut LeppPartStats,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_parts_refine", std::ptr::null(), { refine_parts(parts, num_parts, 1, stats) })
+    ffi_boundary!(status "lepp_parts_refine", crate::handle::NO_MESH, { refine_parts(parts, num_parts, 1, stats) })
 }
 
 /// `lepp_parts_refine()` with the parts of each round refined on up to
@@ -392,7 +392,7 @@ pub unsafe extern "C" fn lepp_parts_refine_threaded(
     num_threads: usize,
     stats: *mut LeppPartStats,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_parts_refine_threaded", std::ptr::null(), {
+    ffi_boundary!(status "lepp_parts_refine_threaded", crate::handle::NO_MESH, {
         refine_parts(parts, num_parts, num_threads, stats)
     })
 }
@@ -508,7 +508,7 @@ pub unsafe extern "C" fn lepp_mesh_merge_parts(
     num_parts: usize,
     out: *mut *mut LeppMesh,
 ) -> LeppStatus {
-    ffi_boundary!(status "lepp_mesh_merge_parts", std::ptr::null(), {
+    ffi_boundary!(status "lepp_mesh_merge_parts", crate::handle::NO_MESH, {
         if out.is_null() {
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
         }

@@ -372,3 +372,46 @@ pub struct LeppPartStats {
     /// Vertices inserted.
     pub new_vertices: usize,
 }
+
+/// Called by `lepp_tetmesh_mark_by()` once per tetrahedron, in index order,
+/// on the calling thread: `xyz` holds its corners `x0, y0, z0, ..., z3`
+/// (positively oriented), `tetrahedron` its index in the handle's base,
+/// `user` the pointer given. Return a positive value to mark it, 0 to leave
+/// it, a negative value to abort (nothing is marked, `LEPP_ERR_CALLBACK`).
+/// It may call read-only functions on the same handle, must not modify it,
+/// and must not unwind through lepp. Since 0.5.0.
+pub type LeppTetMarkFn =
+    Option<unsafe extern "C" fn(xyz: *const f64, tetrahedron: lepp_index_t, user: *mut c_void) -> c_int>;
+
+/// What `lepp_tetmesh_refine()` did. Set `size = sizeof(LeppTetRefineStats)`
+/// before the call; lepp writes at most `size` bytes and sets `size` to the
+/// bytes it wrote. New fields are only ever appended. Since 0.5.0.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppTetRefineStats {
+    /// In: `sizeof(LeppTetRefineStats)`. Out: bytes written.
+    pub size: usize,
+    /// Distinct marked tetrahedra at the start of the call.
+    pub targets: usize,
+    /// Targets still unbisected when their turn came (the others were
+    /// bisected on an earlier target's path, and count as refined).
+    pub processed: usize,
+    /// Tetrahedra bisected; equals the number of new tetrahedra.
+    pub bisections: usize,
+    /// Vertices inserted (one per terminal edge).
+    pub new_vertices: usize,
+    /// The longest propagating path seen (tetrahedra on it, the target
+    /// included).
+    pub max_path_length: usize,
+    /// 1 if every mark was processed; 0 if a limit of the budget, the index
+    /// limit or an edge too short to split stopped it (`stop` says which).
+    /// The mesh is conforming either way; the marks not reached stay
+    /// pending.
+    pub complete: i32,
+    /// `LEPP_STOP_FINISHED` or the `LEPP_STOP_*` limit that stopped it.
+    pub stop: i32,
+    /// Smallest dihedral angle (degrees) of the mesh before and after the
+    /// call (NaN for an empty mesh).
+    pub min_dihedral_before: f64,
+    pub min_dihedral_after: f64,
+}

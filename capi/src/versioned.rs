@@ -5,6 +5,7 @@ use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use crate::types::{
     LeppBudget, LeppCoarsenStats, LeppPartStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats,
+    LeppTetRefineStats,
 };
 
 /// A struct whose first field is `size_t size` and which only ever grows by
@@ -30,6 +31,7 @@ impl Versioned for LeppPartStats {}
 // the size an older caller allocated. New parameters get new arguments.
 impl Versioned for LeppQualityParams {}
 impl Versioned for LeppBudget {}
+impl Versioned for LeppTetRefineStats {}
 
 /// Checks the `size` field of a caller's versioned struct (before anything
 /// is done: see [`LeppRefineStats`]); returns how many bytes of it lepp may

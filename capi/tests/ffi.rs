@@ -320,6 +320,14 @@ fn c_coarsen() {
     assert_passed(&out, if cfg!(feature = "test-exports") { 7 } else { 6 });
 }
 
+/// The tetrahedral mesh through the C ABI (ffi-tests/test_tetmesh.c).
+#[test]
+fn c_tetmesh() {
+    let Some(cc) = compiler("CC", "cc", "C tetrahedral mesh tests") else { return };
+    let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_tetmesh.c"], &[], "test_tetmesh");
+    assert_passed(&out, 6);
+}
+
 /// Partitioned refinement through the C ABI, without MPI (ffi-tests/test_partition.c).
 #[test]
 fn c_partition() {
@@ -398,14 +406,14 @@ fn cpp_wrapper() {
     let Some(cxx) = compiler("CXX", "c++", "C++ wrapper test") else { return };
     let flags = [CXX_FLAGS, &test_exports("test_cpp.cpp")].concat();
     let out = build_and_run(&cxx, &flags, &["ffi-tests/test_cpp.cpp"], &[], "test_cpp");
-    assert_passed(&out, if cfg!(feature = "test-exports") { 22 } else { 21 });
+    assert_passed(&out, if cfg!(feature = "test-exports") { 23 } else { 22 });
 }
 
 #[test]
 fn fortran_module() {
     let Some(fc) = compiler("FC", "gfortran", "Fortran module test") else { return };
     let out = build_and_run(&fc, F_FLAGS, &["include/lepp.f90", "ffi-tests/test_fortran.f90"], &[], "test_fortran");
-    assert_passed(&out, 18);
+    assert_passed(&out, 19);
 }
 
 /// A loud SKIPPED, or a failure under LEPP_REQUIRE_ALL=1.

@@ -5,6 +5,7 @@
 //! ```text
 //! lepp-report paper bisection [--quick]    Tables 4.4, 4.5, §4.8.1, Fig. 4.36
 //! lepp-report paper delaunay               §5.7.4, Figs. 5.40, 5.41
+//! lepp-report tets [--rounds N]            tetrahedra's shape over rounds (§6.2)
 //! ```
 
 // Shared with the other programs: not every helper is used here (`note`, `option`).
@@ -13,6 +14,7 @@
 mod cli;
 mod paper;
 mod paper_delaunay;
+mod tets;
 
 use cli::CliError;
 use std::process::ExitCode;
@@ -28,6 +30,11 @@ usage:
       Ruppert's grading test against the thesis's hand-made count (and Triangle
       and CGAL when bench/meshing/run.sh has built them), and θ = 30-34° on
       key and guitar inputs per point selection (Figs. 5.40, 5.41).
+  lepp-report tets [--rounds N]
+      Lepp-Bisection of tetrahedra (thesis §6.2): the smallest and largest
+      dihedral angles and the number of similarity classes over N rounds
+      (default 10) of global and of graded refinement of a Kuhn cube, a
+      jittered cube and the 5-tetrahedra cube.
 
 The benchmark drivers are lepp-bench (cargo run --release -p lepp-bench -- --help).
 
@@ -37,6 +44,7 @@ fn main() -> ExitCode {
     cli::main("lepp-report", &cli::Help { usage: USAGE, commands: &[] }, |words| match words {
         ["paper", "bisection", rest @ ..] => paper::run(rest),
         ["paper", "delaunay", rest @ ..] => paper_delaunay::run(rest),
+        ["tets", rest @ ..] => tets::run(rest),
         ["bench", ..] => Err(CliError::Usage("\"bench\" is now the program lepp-bench (bench/)".into())),
         _ => Err(CliError::Usage(format!("unknown command {:?}", words.join(" ")))),
     })

@@ -11,7 +11,7 @@
 //! numbered in the order of their node tags, triangles in the order of their
 //! element tags.
 
-use super::tokens::Tokens;
+use super::tokens::{syntax, Tokens};
 use super::ReadError;
 use crate::mesh::{Mesh, NONE};
 use std::collections::{BTreeMap, HashMap};
@@ -48,20 +48,55 @@ fn end(t: &mut Tokens, section: &str, what: &str) -> Result<(), ReadError> {
 }
 
 /// An element read from the file, before node tags are resolved.
-struct Element {
-    line: usize,
-    tag: u64,
-    kind: i64,
-    physical: i32,
-    nodes: Vec<u64>,
+pub(crate) struct Element {
+    pub line: usize,
+    pub tag: u64,
+    pub kind: i64,
+    pub physical: i32,
+    pub nodes: Vec<u64>,
 }
 
-/// Reads a gmsh `.msh` file (ASCII, version 2.x or 4.1); `file` names it in errors.
-pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
+/// The nodes and elements of a `.msh` file, before they become a mesh: what
+/// the triangle reader here and the tetrahedron reader (`formats::tet`) share.
+pub(crate) struct Parsed {
+    pub version: String,
+    /// Coordinates in the order of the node tags, and each node's tag and line.
+    pub nodes: Vec<(u64, [f64; 3], usize)>,
+    index: HashMap<u64, u32>,
+    /// In the order of their element tags.
+    pub elements: Vec<Element>,
+}
+
+impl Parsed {
+    /// The 0-based vertex of node `tag`, used by element `e` (`file` for errors).
+    pub fn vertex(&self, file: &str, e: &Element, tag: u64) -> Result<u32, ReadError> {
+        self.index
+            .get(&tag)
+            .copied()
+            .ok_or_else(|| syntax(file, e.line, format!("element {} uses node {tag}, which is not in $Nodes", e.tag)))
+    }
+
+    /// The vertices of element `e`, which must have `N` nodes.
+    pub fn corners<const N: usize>(&self, file: &str, e: &Element) -> Result<[u32; N], ReadError> {
+        if e.nodes.len() != N {
+            let message = format!("element {} of type {} has {} nodes, expected {N}", e.tag, e.kind, e.nodes.len());
+            return Err(syntax(file, e.line, message));
+        }
+        let mut v = [0u32; N];
+        for (k, &t) in e.nodes.iter().enumerate() {
+            v[k] = self.vertex(file, e, t)?;
+        }
+        Ok(v)
+    }
+}
+
+/// Reads the sections of a gmsh `.msh` file (ASCII, version 2.x or 4.1);
+/// `file` names it in errors.
+pub(crate) fn parse(file: &str, text: &str) -> Result<Parsed, ReadError> {
     let mut t = Tokens::new(file, text);
     let mut version: Option<(String, u32)> = None;
     let mut entities: Option<HashMap<(u8, i64), i32>> = None;
-    let mut nodes: Vec<(u64, [f64; 2], usize)> = Vec::new();
+    let mut nodes: Vec<(u64, [f64; 3], usize)> = Vec::new();
     let mut elements: Vec<Element> = Vec::new();
     let mut seen_nodes = false;
     while let Some((l, w)) = t.next_line() {
@@ -135,44 +170,32 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
             return Err(t.error(line, format!("node tag {} appears twice", n.0)));
         }
     }
-    let vertex = |e: &Element, tag: u64| {
-        index
-            .get(&tag)
-            .copied()
-            .ok_or_else(|| t.error(e.line, format!("element {} uses node {tag}, which is not in $Nodes", e.tag)))
-    };
     elements.sort_by_key(|e| e.tag);
+    Ok(Parsed { version, nodes, index, elements })
+}
+
+/// Reads a gmsh `.msh` file (ASCII, version 2.x or 4.1); `file` names it in errors.
+pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
+    let parsed = parse(file, text)?;
+    let t = Tokens::new(file, text);
     let mut skipped = BTreeMap::new();
     let mut tris = Vec::new();
     let mut regions = Vec::new();
     let mut lines: Vec<([u32; 2], i32, usize)> = Vec::new();
-    for e in &elements {
-        let want = match e.kind {
-            1 => 2,
-            2 => 3,
-            _ => {
-                *skipped.entry(e.kind).or_insert(0) += 1;
-                continue;
+    for e in &parsed.elements {
+        match e.kind {
+            1 => {
+                let v: [u32; 2] = parsed.corners(file, e)?;
+                lines.push(([v[0].min(v[1]), v[0].max(v[1])], e.physical, e.line));
             }
-        };
-        if e.nodes.len() != want {
-            return Err(t.error(
-                e.line,
-                format!("element {} of type {} has {} nodes, expected {want}", e.tag, e.kind, e.nodes.len()),
-            ));
-        }
-        let mut v = [0u32; 3];
-        for (k, &t) in e.nodes.iter().enumerate() {
-            v[k] = vertex(e, t)?;
-        }
-        if e.kind == 2 {
-            tris.push(v);
-            regions.push(e.physical);
-        } else {
-            lines.push(([v[0].min(v[1]), v[0].max(v[1])], e.physical, e.line));
+            2 => {
+                tris.push(parsed.corners(file, e)?);
+                regions.push(e.physical);
+            }
+            _ => *skipped.entry(e.kind).or_insert(0) += 1,
         }
     }
-    let vertices: Vec<[f64; 2]> = nodes.iter().map(|n| n.1).collect();
+    let vertices: Vec<[f64; 2]> = parsed.nodes.iter().map(|n| [n.1[0], n.1[1]]).collect();
     let mut mesh = Mesh::from_triangles(vertices, &tris).map_err(ReadError::Mesh)?;
     mesh.set_triangle_markers(&regions).map_err(ReadError::Mesh)?;
     let mut unmatched_lines = 0;
@@ -209,7 +232,7 @@ pub fn read_msh(file: &str, text: &str) -> Result<MshFile, ReadError> {
         unmatched_lines = edge.len() - used;
         mesh.set_edge_markers(&markers).map_err(ReadError::Mesh)?;
     }
-    Ok(MshFile { mesh, version, skipped, unmatched_lines })
+    Ok(MshFile { mesh, version: parsed.version, skipped, unmatched_lines })
 }
 
 fn read_entities(t: &mut Tokens) -> Result<HashMap<(u8, i64), i32>, ReadError> {
@@ -234,18 +257,25 @@ fn read_entities(t: &mut Tokens) -> Result<HashMap<(u8, i64), i32>, ReadError> {
     Ok(out)
 }
 
-fn read_nodes2(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+/// The coordinates at word `k` of a node line; a missing z is 0 (the 2-D
+/// reader has always taken `x y` lines).
+fn point(t: &Tokens, line: usize, words: &[&str], k: usize) -> Result<[f64; 3], ReadError> {
+    let z = if words.len() > k + 2 { t.field(line, words, k + 2, "z")? } else { 0.0 };
+    Ok([t.field(line, words, k, "x")?, t.field(line, words, k + 1, "y")?, z])
+}
+
+fn read_nodes2(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 3], usize)>) -> Result<(), ReadError> {
     let (l, w) = data(t, "Nodes", "the number of nodes")?;
     let n: usize = t.field(l, &w, 0, "number of nodes")?;
     nodes.reserve(n.min(1 << 24));
     for k in 0..n {
         let (ln, x) = data(t, "Nodes", &format!("node {} ({n} promised on line {l})", k + 1))?;
-        nodes.push((t.field(ln, &x, 0, "node tag")?, [t.field(ln, &x, 1, "x")?, t.field(ln, &x, 2, "y")?], ln));
+        nodes.push((t.field(ln, &x, 0, "node tag")?, point(t, ln, &x, 1)?, ln));
     }
     end(t, "Nodes", &format!("the {n} nodes promised on line {l}"))
 }
 
-fn read_nodes4(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Result<(), ReadError> {
+fn read_nodes4(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 3], usize)>) -> Result<(), ReadError> {
     let (l, w) = data(t, "Nodes", "numEntityBlocks numNodes minNodeTag maxNodeTag")?;
     let blocks: usize = t.field(l, &w, 0, "number of entity blocks")?;
     let n: usize = t.field(l, &w, 1, "number of nodes")?;
@@ -256,11 +286,11 @@ fn read_nodes4(t: &mut Tokens, nodes: &mut Vec<(u64, [f64; 2], usize)>) -> Resul
         let first = nodes.len();
         for k in 0..m {
             let (ln, x) = data(t, "Nodes", &format!("node tag {} of the block on line {lb}", k + 1))?;
-            nodes.push((t.field(ln, &x, 0, "node tag")?, [0.0; 2], ln));
+            nodes.push((t.field(ln, &x, 0, "node tag")?, [0.0; 3], ln));
         }
         for k in 0..m {
             let (ln, x) = data(t, "Nodes", &format!("coordinates {} of the block on line {lb}", k + 1))?;
-            nodes[first + k].1 = [t.field(ln, &x, 0, "x")?, t.field(ln, &x, 1, "y")?];
+            nodes[first + k].1 = point(t, ln, &x, 0)?;
         }
         if nodes.len() > n {
             return Err(t.error(lb, format!("more nodes than the {n} promised on line {l}")));

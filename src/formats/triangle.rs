@@ -30,16 +30,39 @@ pub fn read_node(file: &str, text: &str) -> Result<NodeFile, ReadError> {
 /// The vertices after the header `head` (line `l0`) of a `.node` file or of
 /// a `.poly` file's vertex section, which has the same layout.
 fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadError> {
+    let p = points(t, l0, head, 2)?;
+    let vertices = p.coords.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+    Ok(NodeFile {
+        vertices,
+        markers: p.markers,
+        first_index: p.first_index,
+        file: t.file().to_string(),
+        lines: p.lines,
+    })
+}
+
+/// The numbered points of a Triangle or TetGen `.node` file: `dim`
+/// coordinates each, one after the other.
+pub(crate) struct Points {
+    pub coords: Vec<f64>,
+    pub markers: Vec<i32>,
+    pub first_index: i64,
+    pub lines: Vec<usize>,
+}
+
+/// The `n` points after the header `head` (line `l0`: `n dim attributes
+/// markers`), each `id x y [z] [attributes] [marker]`, numbered from 0 or 1.
+pub(crate) fn points(t: &mut Tokens, l0: usize, head: &[&str], dim: usize) -> Result<Points, ReadError> {
     let n: usize = t.field(l0, head, 0, "vertex count")?;
     let attrs: usize = t.field(l0, head, 2, "attribute count")?;
     let has_marker = t.field::<usize>(l0, head, 3, "marker flag").unwrap_or(0) == 1;
-    let mut out = NodeFile {
-        vertices: Vec::with_capacity(n.min(1 << 24)),
+    let mut out = Points {
+        coords: Vec::with_capacity(dim * n.min(1 << 24)),
         markers: Vec::new(),
         first_index: 0,
-        file: t.file().to_string(),
         lines: Vec::with_capacity(n.min(1 << 24)),
     };
+    const AXES: [&str; 3] = ["x", "y", "z"];
     for k in 0..n {
         let (l, w) =
             t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} vertices, file ends after {k}")))?;
@@ -53,11 +76,53 @@ fn vertices(t: &mut Tokens, l0: usize, head: &[&str]) -> Result<NodeFile, ReadEr
         if id != out.first_index + k as i64 {
             return Err(t.error(l, format!("vertex number {id}, expected {}", out.first_index + k as i64)));
         }
-        out.vertices.push([t.field(l, &w, 1, "x")?, t.field(l, &w, 2, "y")?]);
+        for (axis, name) in AXES.iter().enumerate().take(dim) {
+            out.coords.push(t.field(l, &w, 1 + axis, name)?);
+        }
         // The header's attribute count is the file's word, so it may be huge:
         // a marker past the end of the line is then missing, not an overflow.
-        let marker_at = attrs.saturating_add(3);
+        let marker_at = attrs.saturating_add(1 + dim);
         out.markers.push(if has_marker { t.field(l, &w, marker_at, "boundary marker")? } else { 0 });
+        out.lines.push(l);
+    }
+    Ok(out)
+}
+
+/// The cells of a Triangle `.ele` or TetGen `.ele` / `.face` file: the first
+/// `corners` vertex numbers of each (as written), its attribute or marker
+/// (0 without one) and its line.
+pub(crate) struct Cells {
+    pub vertices: Vec<i64>,
+    pub attribute: Vec<i32>,
+    pub lines: Vec<usize>,
+}
+
+/// The `n` cells after a header (line `l0`), each `id v1 .. v_per
+/// [attribute]`: the attribute named `attribute` (a region, as a number, or
+/// a boundary marker), when given, is word `per + 1`.
+pub(crate) fn cells(
+    t: &mut Tokens,
+    l0: usize,
+    (n, per, corners): (usize, usize, usize),
+    attribute: Option<&str>,
+    what: &str,
+) -> Result<Cells, ReadError> {
+    let mut out = Cells {
+        vertices: Vec::with_capacity(corners * n.min(1 << 24)),
+        attribute: Vec::with_capacity(n.min(1 << 24)),
+        lines: Vec::with_capacity(n.min(1 << 24)),
+    };
+    for k in 0..n {
+        let (l, w) =
+            t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} {what}, file ends after {k}")))?;
+        for c in 1..=corners {
+            out.vertices.push(t.field(l, &w, c, "vertex index")?);
+        }
+        let a = match attribute {
+            Some(name) => t.field::<f64>(l, &w, per.saturating_add(1), name)? as i32,
+            None => 0,
+        };
+        out.attribute.push(a);
         out.lines.push(l);
     }
     Ok(out)
@@ -75,23 +140,13 @@ pub fn read_ele(file: &str, text: &str, nodes: &NodeFile) -> Result<Mesh, ReadEr
     if per < 3 {
         return Err(t.error(l0, format!("{per} nodes per triangle")));
     }
-    let mut tri = Vec::with_capacity(3 * n.min(1 << 24));
-    let mut region = Vec::with_capacity(n.min(1 << 24));
-    for k in 0..n {
-        let (l, w) =
-            t.next_line().ok_or_else(|| t.error(l0, format!("header promises {n} triangles, file ends after {k}")))?;
-        for c in 1..=3 {
-            let v: i64 = t.field(l, &w, c, "vertex index")?;
-            tri.push(i32::try_from(v).map_err(|_| t.error(l, format!("vertex index {v} too large")))?);
-        }
-        region.push(if attrs > 0 {
-            t.field::<f64>(l, &w, per.saturating_add(1), "region attribute")? as i32
-        } else {
-            0
-        });
+    let c = cells(&mut t, l0, (n, per, 3), (attrs > 0).then_some("region attribute"), "triangles")?;
+    let mut tri = Vec::with_capacity(c.vertices.len());
+    for (k, &v) in c.vertices.iter().enumerate() {
+        tri.push(i32::try_from(v).map_err(|_| t.error(c.lines[k / 3], format!("vertex index {v} too large")))?);
     }
     let mut mesh = Mesh::from_numbered(nodes.vertices.clone(), &tri, nodes.first_index).map_err(ReadError::Mesh)?;
-    mesh.set_triangle_markers(&region).map_err(ReadError::Mesh)?;
+    mesh.set_triangle_markers(&c.attribute).map_err(ReadError::Mesh)?;
     Ok(mesh)
 }
 

@@ -11,7 +11,7 @@ const ZLIB_BLOCK: usize = 1 << 15;
 /// The text of a binary data array: base64 of a UInt64 byte count and the
 /// bytes; with `zlib`, base64 of VTK's block header, then base64 of the
 /// compressed blocks (two streams, as VTK writes them).
-pub(super) fn binary_body(bytes: &[u8], zlib: bool) -> std::io::Result<String> {
+pub(crate) fn binary_body(bytes: &[u8], zlib: bool) -> std::io::Result<String> {
     if !zlib {
         let mut all = (bytes.len() as u64).to_le_bytes().to_vec();
         all.extend_from_slice(bytes);

@@ -5,7 +5,7 @@
 //! finds become a mesh in the parent module's `assemble`, as the `.vtu`
 //! reader's do.
 
-use super::{assemble, cap, integer, times, CellArrays, Cells, VtkMesh, MEASURES};
+use super::{assemble, cap, integer, times, CellArrays, Cells, Grid, VtkMesh, MEASURES};
 use crate::formats::tokens::{syntax, Tokens};
 use crate::formats::ReadError;
 use crate::mesh::Mesh;
@@ -89,6 +89,11 @@ fn ints(w: &mut Tokens, n: usize, what: &str, text: &str) -> Result<(Vec<i64>, V
 /// or `UNSTRUCTURED_GRID` with triangles of cell type 5); `file` names it in
 /// errors. Vertex `i` is point `i`; triangle `t` is the `t`-th triangle cell.
 pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
+    assemble(file, scan_vtk(file, text)?)
+}
+
+/// The points, cells and cell arrays of a legacy file, as [`read_vtk`] reads them.
+pub(crate) fn scan_vtk(file: &str, text: &str) -> Result<Grid, ReadError> {
     let syntax = |line: usize, message: String| syntax(file, line, message);
     let mut head = text.lines();
     let first = head.next().unwrap_or("");
@@ -106,7 +111,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     let mut w = Tokens::new(file, text);
     w.skip_lines(3);
     let mut dataset: Option<(usize, String)> = None;
-    let mut xy: Option<Vec<f64>> = None;
+    let mut xyz: Option<Vec<f64>> = None;
     // POLYDATA blocks by kind (vertices, lines, polygons, strips); CELLS and CELL_TYPES.
     let mut blocks: [Option<CellBlock>; 4] = Default::default();
     let mut cells: Option<CellBlock> = None;
@@ -131,7 +136,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             "POINTS" => {
                 let (_, n) = w.count("the number of points")?;
                 w.word("the point data type")?;
-                let mut v = Vec::with_capacity(cap(n, text, 6).saturating_mul(2));
+                let mut v = Vec::with_capacity(cap(n, text, 6).saturating_mul(3));
                 for k in 0..times(file, l, 3, n, "POINTS")? {
                     let (lx, x) = w.next_word().ok_or_else(|| {
                         syntax(
@@ -143,11 +148,9 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
                         let read = k / 3;
                         syntax(lx, format!("point coordinate: cannot read {x:?} (POINTS, line {l}, promises {n} points; {read} read)"))
                     })?;
-                    if k % 3 != 2 {
-                        v.push(x);
-                    }
+                    v.push(x);
                 }
-                xy = Some(v);
+                xyz = Some(v);
             }
             "VERTICES" | "LINES" | "POLYGONS" | "TRIANGLE_STRIPS" | "CELLS" => {
                 let (_, a) = w.count("the number of cells")?;
@@ -253,7 +256,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
         }
     }
     let Some((dl, kind)) = dataset else { return Err(syntax(w.line(), "no DATASET in the file".into())) };
-    let xy = xy.ok_or_else(|| syntax(dl, "no POINTS".into()))?;
+    let xyz = xyz.ok_or_else(|| syntax(dl, "no POINTS".into()))?;
     let mut all = Cells { kind: Vec::new(), start: Vec::new(), corners: Vec::new(), line: Vec::new() };
     fn append(all: &mut Cells, (start, corners, lines): CellBlock, kind: &dyn Fn(usize) -> u8) {
         let base = all.corners.len();
@@ -294,7 +297,7 @@ pub fn read_vtk(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
             return Err(syntax(l, format!("CELL_DATA {n} for {} cells", all.kind.len())));
         }
     }
-    assemble(file, xy, &all, arrays)
+    Ok(Grid { xyz, cells: all, arrays })
 }
 
 /// Cell starts in the corner list, corners, and the line of each cell.

@@ -77,34 +77,63 @@ fn times(file: &str, line: usize, a: usize, b: usize, what: &str) -> Result<usiz
     a.checked_mul(b).ok_or_else(|| syntax(file, line, format!("{what}: {a} x {b} overflows")))
 }
 
-/// Cells before they become triangles: VTK cell type (5 triangle, 7 polygon),
-/// corner indices, and the line that gave them (for errors).
-struct Cells {
-    kind: Vec<u8>,
-    start: Vec<usize>,
-    corners: Vec<i64>,
-    line: Vec<usize>,
+/// Cells before they become triangles: VTK cell type (5 triangle, 7 polygon,
+/// 10 tetrahedron), corner indices, and the line that gave them (for errors).
+pub(crate) struct Cells {
+    pub kind: Vec<u8>,
+    pub start: Vec<usize>,
+    pub corners: Vec<i64>,
+    pub line: Vec<usize>,
 }
 
-/// Cell arrays that lepp reads back.
+impl Cells {
+    /// The corners of cell `c`.
+    pub fn corners(&self, c: usize) -> &[i64] {
+        let end = self.start.get(c + 1).copied().unwrap_or(self.corners.len());
+        &self.corners[self.start[c]..end]
+    }
+}
+
+/// Cell arrays that lepp reads back, each with the line of its header.
 #[derive(Default)]
-struct CellArrays {
-    region: Option<(Vec<i64>, usize)>,
-    edge_markers: Option<(Vec<i64>, usize)>,
+pub(crate) struct CellArrays {
+    pub region: Option<(Vec<i64>, usize)>,
+    pub edge_markers: Option<(Vec<i64>, usize)>,
+}
+
+/// What a VTK reader finds, before it becomes a mesh: the points (x, y, z),
+/// the cells and the cell arrays lepp uses. The triangle readers here and
+/// the tetrahedron readers (`formats::tet`) share it.
+pub(crate) struct Grid {
+    pub xyz: Vec<f64>,
+    pub cells: Cells,
+    pub arrays: CellArrays,
+}
+
+/// The largest finite double for an infinite value and 0 for NaN, which VTK's
+/// ASCII parser would reject.
+pub(crate) fn finite(x: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else {
+        x.clamp(f64::MIN, f64::MAX)
+    }
 }
 
 /// The mesh from points, cells (triangles kept, vertices and lines skipped,
 /// anything else an error) and the cell arrays.
-fn assemble(file: &str, xy: Vec<f64>, cells: &Cells, arrays: CellArrays) -> Result<VtkMesh, ReadError> {
+fn assemble(file: &str, grid: Grid) -> Result<VtkMesh, ReadError> {
     let syntax = |line: usize, message: String| syntax(file, line, message);
+    let Grid { xyz, cells, arrays } = grid;
+    let xy: Vec<f64> = xyz.chunks_exact(3).flat_map(|c| [c[0], c[1]]).collect();
+    let cells = &cells;
     let np = xy.len() / 2;
     let n = cells.kind.len();
     let mut tri: Vec<i32> = Vec::with_capacity(3 * n);
     let mut keep: Vec<usize> = Vec::with_capacity(n);
     let mut skipped = 0;
     for c in 0..n {
-        let end = if c + 1 < n { cells.start[c + 1] } else { cells.corners.len() };
-        let corners = &cells.corners[cells.start[c]..end];
+        let corners = cells.corners(c);
         match cells.kind[c] {
             1..=4 => {
                 skipped += 1;

@@ -6,7 +6,7 @@
 //! `encoding.rs`.
 
 use super::encoding::{binary_body, Binary, Num};
-use super::{assemble, cap, integer, times, CellArrays, Cells, VtkMesh, MEASURES};
+use super::{assemble, cap, finite, integer, times, CellArrays, Cells, Grid, VtkMesh, MEASURES};
 use crate::formats::tokens::syntax;
 use crate::formats::ReadError;
 use crate::mesh::Mesh;
@@ -17,8 +17,7 @@ use std::io::Write;
 /// triangle too flat for floating point) as the largest finite double, which
 /// VTK's ASCII parser accepts where it rejects `inf`.
 fn write_real(w: &mut impl Write, x: f64) -> std::io::Result<()> {
-    let x = if x.is_nan() { 0.0 } else { x.clamp(f64::MIN, f64::MAX) };
-    writeln!(w, "{x:?}")
+    writeln!(w, "{:?}", finite(x))
 }
 
 /// How [`write_vtu_encoded`] writes the data arrays of a `.vtu` file.
@@ -78,7 +77,6 @@ pub fn write_vtu_encoded(mesh: &Mesh, encoding: VtkEncoding, out: &mut impl Writ
     let q: Vec<TriangleQuality> = (0..nt as u32).map(|t| triangle_quality(&mesh.points(t))).collect();
     for (name, value) in MEASURES {
         // As written to ASCII files (see `write_real`).
-        let finite = |x: f64| if x.is_nan() { 0.0 } else { x.clamp(f64::MIN, f64::MAX) };
         let bytes = q.iter().flat_map(|x| finite(value(x)).to_le_bytes()).collect();
         array(&mut w, "Float64", name, 1, bytes)?;
     }
@@ -344,6 +342,11 @@ impl<'a> XmlArray<'a> {
 /// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
 /// `t`-th triangle cell.
 pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
+    assemble(file, scan_vtu(file, text)?)
+}
+
+/// The points, cells and cell arrays of a `.vtu` file, as [`read_vtu`] reads them.
+pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
     let err = |offset: usize, message: String| syntax(file, line_at(text, offset), message);
     let mut stack: Vec<String> = Vec::new();
     let mut arrays: Vec<XmlArray> = Vec::new();
@@ -499,8 +502,7 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
     if points.comps != 3 {
         return Err(err(points.tag, format!("points have {} components, expected 3", points.comps)));
     }
-    let p: Vec<f64> = points.values(file, times(file, line_at(text, piece_at), 3, np, "NumberOfPoints")?)?;
-    let xy: Vec<f64> = p.chunks_exact(3).flat_map(|c| [c[0], c[1]]).collect();
+    let xyz: Vec<f64> = points.values(file, times(file, line_at(text, piece_at), 3, np, "NumberOfPoints")?)?;
     let cell =
         |name: &str| find("Cells", Some(name)).ok_or_else(|| err(piece_at, format!("no Cells DataArray {name}")));
     let (conn, offs, types) = (cell("connectivity")?, cell("offsets")?, cell("types")?);
@@ -537,5 +539,5 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
         };
         *slot = Some((a.values(file, times(file, line_at(text, a.tag), a.comps, nc, &a.name)?)?, line_at(text, a.tag)));
     }
-    assemble(file, xy, &cells, cd)
+    Ok(Grid { xyz, cells, arrays: cd })
 }

@@ -11,6 +11,13 @@
 //!   base64 binary or zlib-compressed, [`VtkEncoding`]); regions, edge
 //!   markers, parents and quality measures as cell data.
 //! * [`svg`]: pictures ([`write_svg`]), written only.
+//! * [`tet`]: tetrahedral meshes as a neutral [`TetFile`] (points,
+//!   tetrahedra, regions, marked faces), in `.vtu`, `.vtk`, `.msh` and
+//!   TetGen's `.node` + `.ele` + `.face`: [`read_tet_file`] and
+//!   [`write_tet_file`] by extension (cell and point fields written beside
+//!   it, [`TetFields`]), and [`holds_tetrahedra`], which tells a
+//!   tetrahedral file from a triangle one before reading it. The readers
+//!   share the parsers of the triangle formats.
 //!
 //! The readers take the file's name (for errors) and its text, and report a
 //! malformed file as a [`ReadError`] with the file and line; the
@@ -22,6 +29,7 @@
 pub mod gmsh;
 mod read;
 pub mod svg;
+pub mod tet;
 mod tokens;
 pub mod triangle;
 pub mod vtk;
@@ -29,6 +37,7 @@ pub mod vtk;
 pub use gmsh::{read_msh, write_msh, MshFile};
 pub use read::{read_file, MeshFile, READ_FORMATS};
 pub use svg::{write_svg, SvgColour};
+pub use tet::{holds_tetrahedra, read_tet_file, write_tet_file, TetFields, TetFile};
 pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile, PolyLines};
 pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, write_vtu_encoded, VtkEncoding, VtkMesh};
 
@@ -88,6 +97,9 @@ pub enum WriteError {
     UnknownFormat { path: String },
     /// A file could not be created or written (the system's reason).
     Io { path: String, message: String },
+    /// What was to be written does not hold together (a field of the wrong
+    /// length, an index that is no point): nothing was written.
+    Invalid { path: String, message: String },
 }
 
 impl fmt::Display for WriteError {
@@ -100,6 +112,7 @@ impl fmt::Display for WriteError {
                 write!(f, "{path}: unknown output format; the file name must end in {WRITE_FORMATS}")
             }
             WriteError::Io { path, message } => write!(f, "writing {path}: {message}"),
+            WriteError::Invalid { path, message } => write!(f, "{path}: nothing written: {message}"),
         }
     }
 }

@@ -37,7 +37,10 @@ mod encoding;
 mod legacy;
 mod xml;
 
+pub(crate) use encoding::binary_body;
+pub(crate) use legacy::scan_vtk;
 pub use legacy::{read_vtk, write_vtk};
+pub(crate) use xml::scan_vtu;
 pub use xml::{read_vtu, write_vtu, write_vtu_encoded, VtkEncoding};
 
 use super::tokens::syntax;

@@ -57,10 +57,11 @@ pub(crate) fn points(t: &mut Tokens, l0: usize, head: &[&str], dim: usize) -> Re
     let attrs: usize = t.field(l0, head, 2, "attribute count")?;
     let has_marker = t.field::<usize>(l0, head, 3, "marker flag").unwrap_or(0) == 1;
     let mut out = Points {
-        coords: Vec::with_capacity(dim * n.min(1 << 24)),
+        // A hint only: the count is the file's word.
+        coords: Vec::with_capacity(dim * n.min(1 << 20)),
         markers: Vec::new(),
         first_index: 0,
-        lines: Vec::with_capacity(n.min(1 << 24)),
+        lines: Vec::with_capacity(n.min(1 << 20)),
     };
     const AXES: [&str; 3] = ["x", "y", "z"];
     for k in 0..n {
@@ -108,9 +109,9 @@ pub(crate) fn cells(
     what: &str,
 ) -> Result<Cells, ReadError> {
     let mut out = Cells {
-        vertices: Vec::with_capacity(corners * n.min(1 << 24)),
-        attribute: Vec::with_capacity(n.min(1 << 24)),
-        lines: Vec::with_capacity(n.min(1 << 24)),
+        vertices: Vec::with_capacity(corners * n.min(1 << 20)),
+        attribute: Vec::with_capacity(n.min(1 << 20)),
+        lines: Vec::with_capacity(n.min(1 << 20)),
     };
     for k in 0..n {
         let (l, w) =

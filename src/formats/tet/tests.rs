@@ -117,6 +117,25 @@ fn truncated_files_give_errors() {
     }
 }
 
+/// TetGen's three files, each cut at every line and inside lines.
+#[test]
+fn truncated_tetgen_files_give_errors() {
+    let (mut node, mut ele, mut face) = (Vec::new(), Vec::new(), Vec::new());
+    write_tetgen(&cube(), &mut node, &mut ele, Some(&mut face)).unwrap();
+    let texts = [node, ele, face].map(|t| String::from_utf8(t).unwrap());
+    for k in 0..3 {
+        for cut in 0..texts[k].len() {
+            let mut t = texts.clone();
+            t[k].truncate(cut);
+            match read_tetgen(("a.node", &t[0]), ("a.ele", &t[1]), Some(("a.face", &t[2]))) {
+                Ok(f) => assert!(!f.tetrahedra.is_empty()),
+                Err(e @ ReadError::Syntax { .. }) => assert!(e.to_string().starts_with("a."), "{e}"),
+                Err(e) => panic!("file {k} cut at {cut}: {e}"),
+            }
+        }
+    }
+}
+
 fn error(name: &str, text: &str) -> String {
     read(name, text).map(|_| ()).unwrap_err().to_string()
 }

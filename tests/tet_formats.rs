@@ -179,6 +179,14 @@ fn kuhn_box(n: u32) -> TetFile {
     m
 }
 
+/// `m` with the fields the VTK tests write: "quality" per tetrahedron,
+/// "height" per point.
+fn with_fields(m: TetFile) -> (TetFile, Vec<f64>, Vec<f64>) {
+    let quality = (0..m.tetrahedra.len()).map(|t| 1.0 / (t as f64 + 3.0)).collect();
+    let height = m.points.iter().map(|p| p[2].sin()).collect();
+    (m, quality, height)
+}
+
 /// lepp's `.vtu` in every encoding and its `.vtk`, read by VTK: the same
 /// points bit for bit, cells (tetrahedra then faces), regions and fields.
 #[test]
@@ -186,10 +194,7 @@ fn vtk_reads_lepp_files() {
     if !vtk_available() {
         return;
     }
-    let dir = temp("vtk");
-    let m = kuhn_box(4);
-    let quality: Vec<f64> = (0..m.tetrahedra.len()).map(|t| 1.0 / (t as f64 + 3.0)).collect();
-    let height: Vec<f64> = m.points.iter().map(|p| p[2].sin()).collect();
+    let (dir, (m, quality, height)) = (temp("vtk"), with_fields(kuhn_box(4)));
     let fields = TetFields { cells: &[("quality", &quality)], points: &[("height", &height)] };
     let mut paths = Vec::new();
     for (name, vtk_encoding) in [
@@ -243,10 +248,7 @@ fn lepp_reads_vtk_files() {
     if !vtk_available() {
         return;
     }
-    let dir = temp("from-vtk");
-    let m = kuhn_box(3);
-    let quality = vec![0.5; m.tetrahedra.len()];
-    let height = vec![1.5; m.points.len()];
+    let (dir, (m, quality, height)) = (temp("from-vtk"), with_fields(kuhn_box(3)));
     let fields = TetFields { cells: &[("quality", &quality)], points: &[("height", &height)] };
     let path = dir.join("m.vtu");
     write_tet_file(&m, &fields, &path, &WriteOptions::default()).unwrap();

@@ -1,5 +1,7 @@
 //! Mesh files, one module per format. Each uses [`ReadError`], the shared
-//! tokenizer and the mesh types, never another format's module.
+//! tokenizer and the mesh types, never another format's module; only
+//! [`tet`], the same formats with tetrahedra in them, reads through the
+//! parsers of the others (what they find before it becomes a triangle mesh).
 //!
 //! * [`triangle`]: Triangle's `.node` + `.ele` ([`read_node`], [`read_ele`],
 //!   [`write_node_ele`]) and `.poly` ([`read_poly`], the input of quality

@@ -30,8 +30,9 @@
 //! its token-based reader), `xml.rs` (the `.vtu` writers and the XML
 //! reader), `encoding.rs` (base64, zlib and VTK's binary block headers, for
 //! `.vtu` binary data arrays). This file holds what they share: the
-//! measures both writers write, and the readers' common end (the cells and
-//! cell arrays found, made a [`VtkMesh`] by `assemble`).
+//! measures both writers write, and the readers' common end (the points,
+//! cells and cell arrays found, a `Grid`, made a [`VtkMesh`] by `assemble`;
+//! `formats::tet` takes the tetrahedra of the same `Grid`).
 
 mod encoding;
 mod legacy;

@@ -8,8 +8,9 @@ then a line "c <type> <region> <quality> <point ids...>" per cell (the cell
 arrays "region" and "quality"). Reals as %.17g, which gives doubles back
 exactly. With "--rewrite" first, instead writes each file again as VTK
 writes it: <path>-u32.vtu (inline binary, UInt32 headers), <path>-zlib.vtu
-(inline binary, zlib, UInt64 headers) and <path>-vtk9.vtk (legacy ASCII, the
-5.1 layout). Run with /usr/bin/python3 (Debian's python3-vtk9).
+(inline binary, zlib, UInt64 headers), <path>-raw.vtu and <path>-rawz.vtu
+(raw appended data, UInt32 headers; zlib, UInt64 headers) and
+<path>-vtk9.vtk (legacy ASCII, the 5.1 layout). Run with /usr/bin/python3 (Debian's python3-vtk9).
 """
 import sys
 
@@ -32,12 +33,16 @@ def read(path):
 
 def rewrite(path):
     grid = read(path)
-    for suffix, header, zlib in [("-u32.vtu", 32, False), ("-zlib.vtu", 64, True)]:
+    for suffix, header, zlib, appended in [("-u32.vtu", 32, False, False), ("-zlib.vtu", 64, True, False),
+                                           ("-raw.vtu", 32, False, True), ("-rawz.vtu", 64, True, True)]:
         w = vtkXMLUnstructuredGridWriter()
         w.SetInputData(grid)
         w.SetFileName(path + suffix)
-        w.SetDataModeToBinary()
-        w.SetEncodeAppendedData(True)
+        if appended:
+            w.SetDataModeToAppended()
+            w.SetEncodeAppendedData(False)
+        else:
+            w.SetDataModeToBinary()
         if header == 32:
             w.SetHeaderTypeToUInt32()
         else:

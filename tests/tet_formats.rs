@@ -4,7 +4,8 @@
 //! 2.2, with their volumes, regions and face markers; lepp's `.msh` read
 //! back by gmsh; lepp's `.vtu` (ASCII, base64, zlib) and legacy `.vtk` read
 //! back by VTK (Debian's python3-vtk9, through `tests/tet_formats.py`), with
-//! the same points bit for bit, cells, regions and fields.
+//! the same points bit for bit, cells, regions and fields; and the `.vtu`
+//! files VTK writes (inline, appended raw) read by lepp.
 //!
 //! Without gmsh or VTK the tests print "SKIPPED" (uncaptured) and pass,
 //! unless `LEPP_REQUIRE_ALL=1` (or `LEPP_REQUIRE_GMSH=1`, `LEPP_REQUIRE_VTK=1`).
@@ -240,7 +241,8 @@ fn vtk_reads_lepp_files() {
     std::fs::remove_dir_all(dir).ok();
 }
 
-/// Files VTK writes (inline binary with UInt32 headers, zlib, legacy 5.1)
+/// Files VTK writes (inline binary with UInt32 headers, zlib, raw appended
+/// data, legacy 5.1)
 /// of lepp's mesh read back the same: bit for bit from `.vtu`; the legacy
 /// file has the 11 digits VTK's writer gives it.
 #[test]
@@ -255,7 +257,7 @@ fn lepp_reads_vtk_files() {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/tet_formats.py");
     let out = Command::new(PYTHON).arg(script).arg("--rewrite").arg(&path).output().expect("run python");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for suffix in ["-u32.vtu", "-zlib.vtu", "-vtk9.vtk"] {
+    for suffix in ["-u32.vtu", "-zlib.vtu", "-raw.vtu", "-rawz.vtu", "-vtk9.vtk"] {
         let p = PathBuf::from(format!("{}{suffix}", path.display()));
         assert!(holds_tetrahedra(&p).unwrap(), "{suffix}");
         let back = read_tet_file(&p).unwrap_or_else(|e| panic!("{suffix}: {e}"));

@@ -282,7 +282,7 @@ fn malformed_vtu_files_name_the_line() {
             "appended.vtu",
             SQUARE_VTU.replace("format=\"ascii\">\n5 6", "format=\"appended\">\n5 6"),
             6,
-            "only ascii and binary",
+            "appended DataArray without an offset",
         ),
         ("type.vtu", SQUARE_VTU.replace("5 5\n", "5 10\n"), 21, "VTK cell type 10"),
         ("close.vtu", SQUARE_VTU.replace("</Cells>", "</Points>"), 29, "</Points> closes <Cells>"),

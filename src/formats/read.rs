@@ -37,8 +37,11 @@ pub fn read_file(path: &Path) -> Result<MeshFile, ReadError> {
     let file = |mesh, first_triangle, notes| Ok(MeshFile { mesh, first_triangle, notes });
     match ext {
         "vtk" | "vtu" => {
-            let text = read_text(path)?;
-            let f = if ext == "vtk" { vtk::read_vtk(&name, &text)? } else { vtk::read_vtu(&name, &text)? };
+            let f = if ext == "vtk" {
+                vtk::read_vtk(&name, &read_text(path)?)?
+            } else {
+                vtk::read_vtu_bytes(&name, &read_bytes(path)?)?
+            };
             let notes = if f.skipped_cells > 0 {
                 vec![format!("{name}: skipped {} vertex and line cells", f.skipped_cells)]
             } else {
@@ -86,7 +89,12 @@ fn read_triangle(name: &str) -> Result<MeshFile, ReadError> {
     Ok(MeshFile { mesh, first_triangle: nodes.first_index, notes: Vec::new() })
 }
 
-fn read_text(path: &Path) -> Result<String, ReadError> {
+/// The bytes of a file that may hold raw binary data (a `.vtu`).
+pub(crate) fn read_bytes(path: &Path) -> Result<Vec<u8>, ReadError> {
+    std::fs::read(path).map_err(|e| ReadError::Io { file: path.display().to_string(), message: e.to_string() })
+}
+
+pub(crate) fn read_text(path: &Path) -> Result<String, ReadError> {
     std::fs::read_to_string(path)
         .map_err(|e| ReadError::Io { file: path.display().to_string(), message: e.to_string() })
 }

@@ -7,8 +7,8 @@
 //!   type 5 after them; the cell array `region` holds a tetrahedron's region
 //!   and a face's marker. Named cell fields are written for the tetrahedra
 //!   (0 on the face cells), point fields for the points. Read: ASCII, and
-//!   for `.vtu` base64 binary and zlib data arrays (UInt32 or UInt64
-//!   headers), as the triangle readers do.
+//!   for `.vtu` base64 binary, zlib and raw appended data arrays (UInt32
+//!   or UInt64 headers), as the triangle readers do.
 //! * `.msh` (gmsh MSH 4.1 written; 4.1 and 2.x ASCII read): tetrahedra are
 //!   elements of type 4, faces of type 2; the physical tag is the region or
 //!   the face marker.
@@ -31,6 +31,7 @@ pub use tetgen::{read_tetgen, write_tetgen};
 pub use vtk::{read_tet_vtk, read_tet_vtu, write_tet_vtk};
 pub use vtu::write_tet_vtu;
 
+use super::read::{read_bytes, read_text};
 use super::tokens::syntax;
 use super::{ReadError, WriteError, WriteOptions};
 use std::collections::BTreeMap;
@@ -145,11 +146,6 @@ pub const TET_WRITE_FORMATS: &str = ".vtu, .vtk, .msh or .node";
 /// The formats [`read_tet_file`] reads, for messages.
 pub const TET_READ_FORMATS: &str = "VTK .vtu or .vtk, gmsh .msh, TetGen's .node + .ele (+ .face)";
 
-fn read_text(path: &Path) -> Result<String, ReadError> {
-    std::fs::read_to_string(path)
-        .map_err(|e| ReadError::Io { file: path.display().to_string(), message: e.to_string() })
-}
-
 /// TetGen's files by stem or by the name of any of them: `.node`, `.ele`
 /// and the `.face` file if there is one.
 fn tetgen_names(name: &str) -> (PathBuf, PathBuf, PathBuf) {
@@ -164,7 +160,7 @@ fn tetgen_names(name: &str) -> (PathBuf, PathBuf, PathBuf) {
 pub fn read_tet_file(path: &Path) -> Result<TetFile, ReadError> {
     let name = path.display().to_string();
     match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
-        "vtu" => read_tet_vtu(&name, &read_text(path)?),
+        "vtu" => read_tet_vtu(&name, &read_bytes(path)?),
         "vtk" => read_tet_vtk(&name, &read_text(path)?),
         "msh" => read_tet_msh(&name, &read_text(path)?),
         e if is_tetgen(e) => {
@@ -194,7 +190,7 @@ fn is_tetgen(ext: &str) -> bool {
 pub fn holds_tetrahedra(path: &Path) -> Result<bool, ReadError> {
     let name = path.display().to_string();
     match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
-        "vtu" => Ok(super::vtk::scan_vtu(&name, &read_text(path)?)?.cells.kind.contains(&10)),
+        "vtu" => Ok(super::vtk::scan_vtu_bytes(&name, &read_bytes(path)?)?.cells.kind.contains(&10)),
         "vtk" => Ok(super::vtk::scan_vtk(&name, &read_text(path)?)?.cells.kind.contains(&10)),
         "msh" => Ok(super::gmsh::parse(&name, &read_text(path)?)?.elements.iter().any(|e| e.kind == 4)),
         "poly" => Ok(false),

@@ -94,7 +94,7 @@ fn texts(m: &TetFile) -> Vec<(String, String)> {
 
 fn read(name: &str, text: &str) -> Result<TetFile, ReadError> {
     match name.rsplit('.').next() {
-        Some("vtu") => read_tet_vtu(name, text),
+        Some("vtu") => read_tet_vtu(name, text.as_bytes()),
         Some("vtk") => read_tet_vtk(name, text),
         _ => read_tet_msh(name, text),
     }
@@ -198,4 +198,48 @@ fn notes_and_invalid_fields() {
     assert!(e.to_string().contains("field q has 1 values for 6 tetrahedra"), "{e}");
     assert!(!path.exists());
     std::fs::remove_dir_all(dir).ok();
+}
+
+/// A `.vtu` with raw appended data (VTK's and ParaView's default): read,
+/// and refused with a file:line error when the raw bytes are cut short.
+#[test]
+fn appended_raw_data() {
+    let block = |bytes: Vec<u8>| [(bytes.len() as u64).to_le_bytes().to_vec(), bytes].concat();
+    let xyz: Vec<u8> = [0.0f64, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.1, 0.2, 1.0 / 3.0]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let conn: Vec<u8> = [0i64, 1, 2, 3].iter().flat_map(|x| x.to_le_bytes()).collect();
+    let blocks = [block(xyz), block(conn), block(4i64.to_le_bytes().to_vec()), block(vec![10u8])];
+    let mut offsets = vec![0];
+    for b in &blocks {
+        offsets.push(offsets.last().unwrap() + b.len());
+    }
+    let array = |kind: &str, name: &str, comps: usize, k: usize| {
+        format!(
+            "<DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"appended\" \
+             offset=\"{}\"/>\n",
+            offsets[k]
+        )
+    };
+    let head = format!(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" \
+         header_type=\"UInt64\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">\n<Points>\n{}\
+         </Points>\n<Cells>\n{}{}{}</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">\n_",
+        array("Float64", "Points", 3, 0),
+        array("Int64", "connectivity", 1, 1),
+        array("Int64", "offsets", 1, 2),
+        array("UInt8", "types", 1, 3)
+    );
+    let file = [head.into_bytes(), blocks.concat(), b"\n</AppendedData>\n</VTKFile>\n".to_vec()].concat();
+    let f = read_tet_vtu("a.vtu", &file).unwrap();
+    assert_eq!((f.points[3], f.tetrahedra), ([0.1, 0.2, 1.0 / 3.0], vec![[0, 1, 2, 3]]));
+    let raw_start = file.iter().position(|&b| b == b'_').unwrap() + 1;
+    for cut in raw_start..raw_start + offsets[4] {
+        let short = [&file[..cut], b"\n</AppendedData>\n</VTKFile>\n".as_slice()].concat();
+        match read_tet_vtu("a.vtu", &short) {
+            Err(e @ ReadError::Syntax { .. }) => assert!(e.to_string().starts_with("a.vtu:"), "{e}"),
+            other => panic!("cut at {cut}: {other:?}"),
+        }
+    }
 }

@@ -5,7 +5,7 @@
 
 use super::{corners, Found, TetFields, TetFile};
 use crate::formats::tokens::syntax;
-use crate::formats::vtk::{finite, scan_vtk, scan_vtu, Grid};
+use crate::formats::vtk::{finite, scan_vtk, scan_vtu_bytes, Grid};
 use crate::formats::ReadError;
 use std::io::Write;
 
@@ -14,9 +14,10 @@ pub(super) const VTK_TETRA: u8 = 10;
 pub(super) const VTK_TRIANGLE: u8 = 5;
 
 /// Reads the tetrahedra (cell type 10) and marked faces (triangles, cell
-/// type 5 or 3-point polygons) of a `.vtu` file; `file` names it in errors.
-pub fn read_tet_vtu(file: &str, text: &str) -> Result<TetFile, ReadError> {
-    from_grid(file, scan_vtu(file, text)?)
+/// type 5 or 3-point polygons) of a `.vtu` file, its bytes (which may end in
+/// raw appended data); `file` names it in errors.
+pub fn read_tet_vtu(file: &str, bytes: &[u8]) -> Result<TetFile, ReadError> {
+    from_grid(file, scan_vtu_bytes(file, bytes)?)
 }
 
 /// [`read_tet_vtu`] for a legacy `.vtk` file (ASCII `UNSTRUCTURED_GRID`).

@@ -110,7 +110,13 @@ impl Binary {
     /// The values of the body `text` (base64; with zlib, VTK's block header
     /// and the compressed blocks).
     pub(super) fn decode(&self, text: &str) -> Result<Vec<Num>, String> {
-        let raw = unbase64(text)?;
+        self.decode_raw(&unbase64(text)?, true)
+    }
+
+    /// The values of the bytes `raw` (VTK's header, then the data or the
+    /// compressed blocks); with `whole`, `raw` must end with the data, else
+    /// (appended data, where the next array follows) it may go on.
+    pub(super) fn decode_raw(&self, raw: &[u8], whole: bool) -> Result<Vec<Num>, String> {
         let h = if self.header64 { 8 } else { 4 };
         let mut at = 0;
         let mut header = |raw: &[u8]| -> Result<u64, String> {
@@ -126,18 +132,19 @@ impl Binary {
             }
         };
         let bytes = if !self.zlib {
-            let n = header(&raw)?;
+            let n = header(raw)?;
             let data = &raw[at..];
+            let data = if whole { data } else { &data[..data.len().min(usize::try_from(n).unwrap_or(usize::MAX))] };
             if n != data.len() as u64 {
                 return Err(format!("the header gives {n} bytes, the data has {}", data.len()));
             }
             data.to_vec()
         } else {
-            let (blocks, size, last) = (header(&raw)?, header(&raw)?, header(&raw)?);
+            let (blocks, size, last) = (header(raw)?, header(raw)?, header(raw)?);
             if blocks > raw.len() as u64 || size == 0 || last > size {
                 return Err(format!("bad compression header ({blocks} blocks of {size} bytes, the last {last})"));
             }
-            let sizes: Vec<u64> = (0..blocks).map(|_| header(&raw)).collect::<Result<_, _>>()?;
+            let sizes: Vec<u64> = (0..blocks).map(|_| header(raw)).collect::<Result<_, _>>()?;
             let mut out = Vec::new();
             let mut pos = at as u64;
             for (k, &c) in sizes.iter().enumerate() {

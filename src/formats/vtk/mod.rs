@@ -1,7 +1,8 @@
 //! VTK files: the XML `.vtu` format (UnstructuredGrid) written by
 //! [`write_vtu`] (ASCII) or [`write_vtu_encoded`] (ASCII, base64 binary or
 //! zlib-compressed binary, [`VtkEncoding`]) and read by [`read_vtu`] (all
-//! three); the legacy `.vtk` format read by
+//! three; raw appended data too when read from the file's bytes, as
+//! [`crate::formats::read_file`] does); the legacy `.vtk` format read by
 //! [`read_vtk`] (`POLYDATA` or `UNSTRUCTURED_GRID`, ASCII, the 3.0/4.x cell
 //! layout and the 5.1 `OFFSETS`/`CONNECTIVITY` layout VTK 9 writes) and
 //! written by [`write_vtk`] (`POLYDATA`).
@@ -41,8 +42,8 @@ mod xml;
 pub(crate) use encoding::binary_body;
 pub(crate) use legacy::scan_vtk;
 pub use legacy::{read_vtk, write_vtk};
-pub(crate) use xml::scan_vtu;
 pub use xml::{read_vtu, write_vtu, write_vtu_encoded, VtkEncoding};
+pub(crate) use xml::{read_vtu_bytes, scan_vtu_bytes};
 
 use super::tokens::syntax;
 use super::ReadError;

@@ -176,8 +176,12 @@ struct XmlArray<'a> {
     body: std::ops::Range<usize>,
     tag: usize,
     text: &'a str,
-    /// For `format="binary"`: its type and the file's encoding.
+    /// For `format="binary"` or `"appended"`: its type and the file's encoding.
     binary: Option<Binary>,
+    /// For `format="appended"`: its offset in `appended`, the raw bytes of
+    /// the file's `<AppendedData>`.
+    offset: Option<usize>,
+    appended: &'a [u8],
 }
 
 /// What the reader takes from a data array: from a word of an ASCII array or
@@ -267,7 +271,14 @@ impl<'a> XmlArray<'a> {
     fn decoded<T: Value>(&self, file: &str, b: &Binary) -> Result<Vec<T>, ReadError> {
         let err =
             |message: String| syntax(file, line_at(self.text, self.tag), format!("DataArray {}: {message}", self.name));
-        let nums = b.decode(&self.text[self.body.clone()]).map_err(err)?;
+        let nums = match self.offset {
+            None => b.decode(&self.text[self.body.clone()]),
+            Some(at) => match self.appended.get(at..) {
+                Some(raw) if !self.appended.is_empty() => b.decode_raw(raw, false),
+                _ => Err(format!("offset {at} is not in the raw <AppendedData> ({} bytes)", self.appended.len())),
+            },
+        }
+        .map_err(err)?;
         nums.into_iter()
             .map(|x| T::num(x).ok_or_else(|| err(format!("value out of range for {}", std::any::type_name::<T>()))))
             .collect()
@@ -337,8 +348,9 @@ impl<'a> XmlArray<'a> {
 
 /// Reads a VTK XML UnstructuredGrid file (`.vtu`, one piece; data arrays in
 /// ASCII or inline binary, base64 encoded, raw or zlib-compressed, with a
-/// UInt32 or UInt64 header, either byte order; appended data and other
-/// compressors are refused with a message);
+/// UInt32 or UInt64 header, either byte order; other compressors are
+/// refused with a message, and so is appended data, which is not text:
+/// [`crate::formats::read_file`] reads raw appended data from the file's bytes);
 /// `file` names it in errors. Vertex `i` is point `i`; triangle `t` is the
 /// `t`-th triangle cell.
 pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
@@ -346,7 +358,37 @@ pub fn read_vtu(file: &str, text: &str) -> Result<VtkMesh, ReadError> {
 }
 
 /// The points, cells and cell arrays of a `.vtu` file, as [`read_vtu`] reads them.
-pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
+fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
+    scan(file, text, &[])
+}
+
+/// [`read_vtu`] of a file's bytes, which may end in raw appended data (the
+/// way VTK's writer and ParaView save by default).
+pub(crate) fn read_vtu_bytes(file: &str, bytes: &[u8]) -> Result<VtkMesh, ReadError> {
+    assemble(file, scan_vtu_bytes(file, bytes)?)
+}
+
+/// [`scan_vtu`] of a file's bytes: the XML, and the raw bytes between
+/// `<AppendedData encoding="raw">`'s `_` and `</AppendedData>`, which the
+/// `format="appended"` data arrays point into by their `offset`.
+pub(crate) fn scan_vtu_bytes(file: &str, bytes: &[u8]) -> Result<Grid, ReadError> {
+    let find = |what: &[u8], from: usize| bytes[from..].windows(what.len()).position(|w| w == what).map(|i| from + i);
+    fn utf8<'b>(file: &str, b: &'b [u8]) -> Result<&'b str, ReadError> {
+        std::str::from_utf8(b).map_err(|e| ReadError::Io { file: file.to_string(), message: e.to_string() })
+    }
+    let Some(open) = find(b"<AppendedData", 0) else { return scan_vtu(file, utf8(file, bytes)?) };
+    let start = find(b"_", open).map_or(bytes.len(), |u| u + 1);
+    let close = bytes.windows(15).rposition(|w| w == b"</AppendedData>").filter(|&c| c >= start);
+    let close = close.ok_or_else(|| {
+        let line = line_at(&String::from_utf8_lossy(bytes), open);
+        syntax(file, line, "<AppendedData> has no _ and </AppendedData>".into())
+    })?;
+    let text = format!("{}\n{}", utf8(file, &bytes[..start - 1])?, utf8(file, &bytes[close..])?);
+    scan(file, &text, &bytes[start..close])
+}
+
+/// [`scan_vtu`] with `appended`, the raw appended data.
+fn scan(file: &str, text: &str, appended: &[u8]) -> Result<Grid, ReadError> {
     let err = |offset: usize, message: String| syntax(file, line_at(text, offset), message);
     let mut stack: Vec<String> = Vec::new();
     let mut arrays: Vec<XmlArray> = Vec::new();
@@ -443,9 +485,10 @@ pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
                 piece = Some((count("NumberOfPoints")?, count("NumberOfCells")?, at));
             }
             "DataArray" => {
-                let binary = match get("format").unwrap_or("ascii") {
+                let format = get("format").unwrap_or("ascii");
+                let binary = match format {
                     "ascii" => None,
-                    "binary" => {
+                    "binary" | "appended" => {
                         let kind = get("type").ok_or_else(|| err(at, "binary DataArray without a type".into()))?;
                         let (header64, zlib, big_endian) = encoding;
                         Some(Binary { kind: kind.to_string(), header64, zlib, big_endian })
@@ -454,8 +497,8 @@ pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
                         return Err(err(
                             at,
                             format!(
-                                "DataArray format=\"{format}\": only ascii and binary (inline base64) data arrays \
-                                 are read"
+                                "DataArray format=\"{format}\": only ascii, binary (inline base64) and appended \
+                                 (raw) data arrays are read"
                             ),
                         ))
                     }
@@ -473,6 +516,14 @@ pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
                     tag: at,
                     text,
                     binary,
+                    offset: match (format, get("offset")) {
+                        ("appended", Some(o)) => {
+                            Some(o.trim().parse().map_err(|_| err(at, format!("offset={o:?}: not a count")))?)
+                        }
+                        ("appended", None) => return Err(err(at, "appended DataArray without an offset".into())),
+                        _ => None,
+                    },
+                    appended,
                 };
                 if self_closing {
                     arrays.push(a);
@@ -481,7 +532,9 @@ pub(crate) fn scan_vtu(file: &str, text: &str) -> Result<Grid, ReadError> {
                     body_done = false;
                 }
             }
-            "AppendedData" => return Err(err(at, "appended data is not read: write the file as ASCII".into())),
+            "AppendedData" if get("encoding") != Some("raw") => {
+                return Err(err(at, "appended data not raw (base64) is not read: write the file as ASCII".into()))
+            }
             _ => {}
         }
         if !self_closing {

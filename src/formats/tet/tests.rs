@@ -243,3 +243,29 @@ fn appended_raw_data() {
         }
     }
 }
+
+/// Each word of every text file replaced by a bad value (negative, huge,
+/// not a number, a float for a count): read or refused with a file:line
+/// error, never a panic.
+#[test]
+fn mutated_words_give_errors() {
+    for (name, text) in texts(&cube()).into_iter().filter(|(n, _)| !n.contains("Base64") && !n.contains("Zlib")) {
+        let lines: Vec<&str> = text.lines().collect();
+        for (k, line) in lines.iter().enumerate() {
+            let words: Vec<&str> = line.split(' ').collect();
+            for w in 0..words.len() {
+                for bad in ["-1", "4294967296", "x", "1.5", ""] {
+                    let mut changed = words.clone();
+                    changed[w] = bad;
+                    let mut all = lines.clone();
+                    let joined = changed.join(" ");
+                    all[k] = &joined;
+                    match read(&name, &all.join("\n")) {
+                        Ok(_) | Err(ReadError::Syntax { .. }) => {}
+                        Err(e) => panic!("{name}, line {}, word {w} as {bad:?}: {e}", k + 1),
+                    }
+                }
+            }
+        }
+    }
+}

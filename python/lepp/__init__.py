@@ -1,4 +1,4 @@
-"""lepp: Rivara's longest-edge (Lepp) triangle mesh refinement and generation.
+"""lepp: Rivara's longest-edge (Lepp) refinement of triangle and tetrahedral meshes, and triangle mesh generation.
 
 A NumPy-first binding of the Rust library (``lepp._lepp``, built by PyO3)::
 
@@ -37,6 +37,24 @@ Coarsening undoes Lepp-Bisection: mark with :meth:`Mesh.mark_coarsen` (or
 ``mark_coarsen_where``), call :meth:`Mesh.coarsen`, then move data with
 :attr:`Mesh.vertex_origins`, :attr:`Mesh.triangle_targets` and
 :meth:`Mesh.restrict`.
+
+Tetrahedra: :class:`TetMesh` is the 3-D mesh, with the same conventions
+(points (n, 3), ``tetrahedra`` (m, 4) positively oriented, ``neighbors``
+(m, 4) across the face opposite each corner, int32 indices, ``-1`` for
+none, copies out, :class:`LeppError` naming the culprit)::
+
+    mesh = lepp.TetMesh(points, tetrahedra)   # mesh.reoriented: input given negative
+    mesh.mark(mesh.centroids[:, 0] < 0.5)    # indices or a bool mask
+    stats = mesh.refine()                     # Lepp-Bisection of tetrahedra: a TetRefineStats
+    u = mesh.interpolate(u_old)                # P1, exactly
+    mesh.min_dihedral_angles()                 # degrees, one per tetrahedron
+
+It has ``regions`` and ``face_markers`` (inherited by the children), the
+budgets of :meth:`TetMesh.refine` (``max_tetrahedra``, ``max_vertices``,
+``max_seconds``, ``progress``), :attr:`TetMesh.tetrahedron_parents`,
+:attr:`TetMesh.vertex_parents`, and ``to_meshio``/``from_meshio``
+(``tetra`` cells) and ``to_skfem``/``from_skfem`` (``MeshTet``).
+:func:`read` reads triangle meshes only.
 """
 
 from __future__ import annotations
@@ -57,6 +75,9 @@ MAX_THREADS: int = _lepp.MAX_THREADS
 
 __all__ = [
     "Mesh",
+    "TetMesh",
+    "TetRefineStats",
+    "TetProgress",
     "LeppError",
     "MAX_THREADS",
     "RefineStats",
@@ -973,6 +994,563 @@ class Mesh:
             np.concatenate([b_edges, inner.reshape(-1, 2)]),
             np.concatenate([b_marks, mk[rows, cols][keep].astype(np.int32)]),
         )
+
+
+# ------------------------------------------------------ tetrahedral meshes
+
+
+@dataclasses.dataclass(frozen=True)
+class TetRefineStats:
+    """What one :meth:`TetMesh.refine` call did (the Rust ``TetRefineStats``)."""
+
+    targets: int
+    """Distinct marked tetrahedra at the start of the call."""
+    processed: int
+    """Targets still unbisected when their turn came (the others were
+    bisected on an earlier target's path)."""
+    bisections: int
+    """Tetrahedra bisected (= new tetrahedra)."""
+    new_vertices: int
+    """Vertices inserted (one per terminal edge)."""
+    max_path_length: int
+    """Longest propagating path seen (tetrahedra on it, the target included;
+    0 when no target's path went beyond the target itself)."""
+    stop: str
+    """Why the call ended: ``"finished"``, ``"size_limit"``, ``"time_limit"``,
+    ``"cancelled"``, ``"index_limit"`` or ``"precision"``."""
+    seconds: float
+    """Time of the refinement itself, measured in Rust (without the binding)."""
+
+    @property
+    def complete(self) -> bool:
+        """The call ran to the end (``stop == "finished"``)."""
+        return self.stop == "finished"
+
+
+@dataclasses.dataclass(frozen=True)
+class TetProgress:
+    """What a progress callback of :meth:`TetMesh.refine` is told."""
+
+    targets: int
+    processed: int
+    vertices: int
+    tetrahedra: int
+    elapsed: float
+    """Seconds since the call started."""
+
+
+# Corners of face i (opposite corner i), counter-clockwise seen from outside
+# a positive tetrahedron (the core's FACE_CORNERS).
+_FACE_CORNERS = np.array([[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]])
+
+
+def _find_rows(table: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """For each row of ``rows`` (k, 3), the index of the equal row of
+    ``table`` (f, 3), rows of both sorted and ``table``'s distinct; -1 where
+    none is equal."""
+    both = np.concatenate([table, rows]).astype(np.int64)
+    order = np.lexsort(both.T[::-1])
+    s = both[order]
+    new = np.ones(len(s), bool)
+    new[1:] = np.any(s[1:] != s[:-1], axis=1)
+    first = np.maximum.accumulate(np.where(new, np.arange(len(s)), 0))
+    owner = order[first]  # a stable sort puts the table's row first in its group
+    found = np.empty(len(both), np.int64)
+    found[order] = owner
+    out = found[len(table):]
+    return np.where(out < len(table), out, -1)
+
+
+class TetMesh:
+    """A conforming tetrahedral mesh, refined by Lepp-Bisection (Rivara's
+    longest-edge bisection in 3-D).
+
+    ``TetMesh(points, tetrahedra, *, regions=None, face_markers=None)`` builds
+    one from vertex coordinates (n, 3) and tetrahedra (m, 4) of vertex indices
+    (0-based, any integer dtype). Negatively oriented tetrahedra are stored
+    with corners 2 and 3 swapped and listed in :attr:`reoriented`. Every
+    index, repeated vertex, zero volume, non-finite coordinate, face and
+    duplicate fault raises :class:`LeppError` naming the culprit; nothing is
+    built then. Face ``i`` of a tetrahedron is the one opposite corner ``i``
+    (``neighbors[:, i]`` and ``face_markers[:, i]`` belong to it).
+    """
+
+    __slots__ = ("_m",)
+
+    def __init__(self, points: Any, tetrahedra: Any, *, regions: Any = None, face_markers: Any = None) -> None:
+        """A mesh from vertex coordinates and tetrahedra.
+
+        ``points``: (n, 3) coordinates (any real dtype). ``tetrahedra``: (m,
+        4) vertex indices, 0-based, any integer dtype; indices that look
+        1-based get a hint to subtract 1 in the error. ``regions`` (m,): the
+        region id of each tetrahedron; ``face_markers`` (m, 4): the marker of
+        face ``i`` of each tetrahedron (opposite corner ``i``), 0 = none.
+        A (3, n) or (4, m) array is refused with a message that says
+        transpose."""
+        pts = _float_rows(points, 3, "points")
+        tets = _int_rows(tetrahedra, 4, "tetrahedra")
+        try:
+            raw = _lepp.RawTetMesh(pts, tets)
+        except LeppError as e:
+            raise _one_based_hint(e, tets, len(pts), "tetrahedra") from None
+        if regions is not None:
+            raw.set_regions(_int_vector(regions, "regions"))
+        if face_markers is not None:
+            raw.set_face_markers(_int_rows(face_markers, 4, "face_markers"))
+        self._m = raw
+
+    @classmethod
+    def _wrap(cls, raw: Any) -> "TetMesh":
+        mesh = cls.__new__(cls)
+        mesh._m = raw
+        return mesh
+
+    def copy(self) -> "TetMesh":
+        """An independent copy (marks, parent records and :attr:`reoriented`
+        included)."""
+        return TetMesh._wrap(self._m.copy())
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "TetMesh":
+        return self.copy()
+
+    def __repr__(self) -> str:
+        return f"<lepp.TetMesh: {self.num_vertices} vertices, {self.num_tetrahedra} tetrahedra>"
+
+    # ---- arrays
+
+    @property
+    def num_vertices(self) -> int:
+        return self._m.num_vertices()
+
+    @property
+    def num_tetrahedra(self) -> int:
+        return self._m.num_tetrahedra()
+
+    @property
+    def points(self) -> np.ndarray:
+        """Vertex coordinates, float64 (n, 3)."""
+        return self._m.points()
+
+    @property
+    def tetrahedra(self) -> np.ndarray:
+        """Corners of each tetrahedron, positively oriented
+        (``det[b - a, c - a, d - a] > 0``), int32 (m, 4)."""
+        return self._m.tetrahedra()
+
+    @property
+    def neighbors(self) -> np.ndarray:
+        """Neighbour ``i`` of each tetrahedron lies across the face opposite
+        corner ``i``; -1 on the boundary. int32 (m, 4)."""
+        return self._m.neighbors()
+
+    @property
+    def reoriented(self) -> np.ndarray:
+        """The input tetrahedra that were given negatively oriented (stored
+        with corners 2 and 3 swapped), int32, increasing."""
+        return self._m.reoriented()
+
+    @property
+    def regions(self) -> np.ndarray:
+        """Region id of each tetrahedron, int32 (m,); 0 unless set. Settable;
+        both children of a bisection keep it."""
+        return self._m.regions()
+
+    @regions.setter
+    def regions(self, regions: Any) -> None:
+        self._m.set_regions(_int_vector(regions, "regions"))
+
+    @property
+    def face_markers(self) -> np.ndarray:
+        """Marker of face ``i`` (opposite corner ``i``) of each tetrahedron,
+        int32 (m, 4); 0 = none. Settable with an (m, 4) array (the two sides
+        of an interior face must agree, or one may be 0). The pieces of a
+        split face keep its marker; the new faces inside get 0."""
+        return self._m.face_markers()
+
+    @face_markers.setter
+    def face_markers(self, markers: Any) -> None:
+        self._m.set_face_markers(_int_rows(markers, 4, "face_markers"))
+
+    def set_face_markers_by_vertices(self, faces: Any, markers: Any) -> None:
+        """Sets the marker of each face given by its three vertices (k, 3),
+        in any order, on both of its sides (interior faces too). ``markers``
+        is (k,) or one integer for all. A triple that is not a face raises
+        :class:`LeppError` naming its entry; nothing changes then."""
+        f = _int_rows(faces, 3, "faces")
+        m = np.asarray(markers)
+        if m.ndim == 0:
+            m = np.full(f.shape[0], int(m), dtype=np.int64)
+        self._m.set_face_markers_by_vertices(f, _int_vector(m, "markers"))
+
+    @property
+    def corners(self) -> np.ndarray:
+        """Corner coordinates of each tetrahedron, float64 (m, 4, 3)."""
+        return self.points[self.tetrahedra]
+
+    @property
+    def centroids(self) -> np.ndarray:
+        """Centroid of each tetrahedron, float64 (m, 3)."""
+        return self.corners.mean(axis=1)
+
+    @property
+    def volumes(self) -> np.ndarray:
+        """Volume of each tetrahedron (> 0), float64 (m,)."""
+        p = self.corners
+        d = p[:, 1:] - p[:, :1]
+        return np.einsum("ij,ij->i", d[:, 0], np.cross(d[:, 1], d[:, 2])) / 6.0
+
+    def min_dihedral_angles(self) -> np.ndarray:
+        """Smallest dihedral angle of each tetrahedron, degrees, float64
+        (m,): at each of the six edges, pi minus the angle between the
+        outward normals of the two faces that meet there."""
+        p = self.corners
+        f = p[:, _FACE_CORNERS]  # (m, 4, 3, 3): face i's corners, outward order
+        n = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])  # (m, 4, 3)
+        i, j = np.triu_indices(4, 1)
+        a, b = n[:, i], n[:, j]  # the six face pairs, one per edge
+        between = np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.einsum("mkx,mkx->mk", a, b))
+        return np.degrees(np.pi - between).min(axis=1) if len(p) else np.zeros(0)
+
+    def boundary_faces(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Every boundary face once: ``(faces, markers)``, int32 (b, 3) and
+        (b,), in tetrahedron order, each counter-clockwise seen from outside
+        the domain."""
+        t, nb = self.tetrahedra, self.neighbors
+        rows, cols = np.nonzero(nb < 0)
+        faces = t[rows[:, None], _FACE_CORNERS[cols]]
+        return faces.reshape(-1, 3).astype(np.int32), self.face_markers[rows, cols].astype(np.int32)
+
+    def face_list(self) -> Tuple[np.ndarray, np.ndarray]:
+        """Every boundary face (outward) and every interior face with a
+        nonzero marker (once, from its tetrahedron of lower index):
+        ``(faces, markers)``, int32 (f, 3) and (f,)."""
+        b_faces, b_marks = self.boundary_faces()
+        t, mk, nb = self.tetrahedra, self.face_markers, self.neighbors
+        rows, cols = np.nonzero((mk != 0) & (nb > np.arange(len(t))[:, None]))
+        inner = t[rows[:, None], _FACE_CORNERS[cols]].reshape(-1, 3).astype(np.int32)
+        return np.concatenate([b_faces, inner]), np.concatenate([b_marks, mk[rows, cols].astype(np.int32)])
+
+    # ---- marking and refinement
+
+    def mark(self, indices: Any) -> None:
+        """Marks tetrahedra for the next :meth:`refine`: ``indices`` is an
+        integer array of tetrahedron indices (duplicates are fine) or a
+        boolean mask with one entry per tetrahedron. A negative or too large
+        index raises :class:`LeppError` naming its entry and value, a mask of
+        another length :class:`LeppError` naming both lengths; nothing is
+        marked then."""
+        mask = _bool_mask(indices)
+        if mask is not None:
+            self._m.mark_mask(mask)
+        else:
+            self._m.mark(_int_vector(indices, "indices"))
+
+    def mark_where(self, predicate: Callable[[np.ndarray], Any], *, on: str = "centroids") -> int:
+        """Marks the tetrahedra where the vectorised ``predicate`` is true.
+
+        ``predicate`` is called once, with the centroids (m, 3)
+        (``on="centroids"``) or the corner coordinates (m, 4, 3)
+        (``on="corners"``), and returns a bool mask (m,). Returns how many
+        tetrahedra the mask selects."""
+        if on == "centroids":
+            arg = self.centroids
+        elif on == "corners":
+            arg = self.corners
+        else:
+            raise LeppError(f'on={on!r}: expected "centroids" or "corners"')
+        mask = np.asarray(predicate(arg))
+        if mask.dtype != np.bool_:
+            raise TypeError(f"mark_where: the predicate must return a bool mask, got dtype {mask.dtype}")
+        if mask.shape != (self.num_tetrahedra,):
+            raise LeppError(
+                f"mark_where: the predicate returned shape {mask.shape}, expected ({self.num_tetrahedra},)"
+            )
+        self._m.mark_mask(np.ascontiguousarray(mask))
+        return int(mask.sum())
+
+    def mark_all(self) -> None:
+        """Marks every tetrahedron (one round of uniform refinement)."""
+        self._m.mark_all()
+
+    def clear_marks(self) -> None:
+        """Drops the pending marks."""
+        self._m.clear_marks()
+
+    def mark_volume_above(self, max_volume: float) -> None:
+        """Marks the tetrahedra whose volume exceeds ``max_volume`` (NaN
+        raises :class:`LeppError`)."""
+        self._m.mark_volume_above(float(max_volume))
+
+    def mark_near(self, point: Any, radius: float) -> None:
+        """Marks the tetrahedra within ``radius`` (>= 0) of ``point`` (3,);
+        touching counts, so radius 0 marks those containing the point."""
+        p = np.asarray(point, dtype=np.float64).reshape(-1)
+        if p.shape != (3,):
+            raise LeppError(f"point: expected 3 coordinates, got shape {np.shape(point)}")
+        self._m.mark_near([float(x) for x in p], float(radius))
+
+    @property
+    def marked(self) -> np.ndarray:
+        """The pending marks, int32, in the order first marked."""
+        return self._m.marked()
+
+    def refine(
+        self,
+        *,
+        max_seconds: Optional[float] = None,
+        max_tetrahedra: Optional[int] = None,
+        max_vertices: Optional[int] = None,
+        progress: Optional[Callable[[TetProgress], Any]] = None,
+        progress_interval: int = 0,
+    ) -> TetRefineStats:
+        """Refines the marked tetrahedra by Lepp-Bisection (without the GIL):
+        terminal edges on each target's longest-edge path are bisected, with
+        every tetrahedron around them, until the target is bisected.
+
+        The result is the smallest conforming longest-edge refinement in
+        which every marked tetrahedron is bisected, whatever the order of
+        the marks or the numbering. A limit (``max_seconds``: seconds >= 0,
+        infinity or ``None`` for none; ``max_tetrahedra``, ``max_vertices``,
+        or ``progress`` returning ``False``) stops between two terminal
+        edges: the mesh is conforming and the marks not reached stay
+        pending; ``stats.stop`` says why. ``progress`` gets a
+        :class:`TetProgress` every ``progress_interval`` bisected edges.
+        Afterwards :attr:`tetrahedron_parents`, :attr:`vertex_parents` and
+        :meth:`interpolate` refer to the mesh before this call."""
+        if progress is None:
+            cb = None
+        elif not callable(progress):
+            raise TypeError("progress: expected a callable or None")
+        else:
+            cb = lambda d: progress(TetProgress(**d))  # noqa: E731
+        d = self._m.refine(
+            max_seconds,
+            _count(max_tetrahedra, "max_tetrahedra"),
+            _count(max_vertices, "max_vertices"),
+            cb,
+            _count(progress_interval, "progress_interval") or 0,
+        )
+        return TetRefineStats(**d)
+
+    # ---- the last refine call
+
+    @property
+    def previous_num_vertices(self) -> int:
+        """Vertices of the mesh before the last refine call."""
+        return self._m.previous_num_vertices()
+
+    @property
+    def previous_num_tetrahedra(self) -> int:
+        """Tetrahedra of the mesh before the last refine call."""
+        return self._m.previous_num_tetrahedra()
+
+    @property
+    def tetrahedron_parents(self) -> np.ndarray:
+        """For each tetrahedron, the tetrahedron of the mesh before the last
+        refine call that contains it (itself for an old index), int32 (m,)."""
+        return self._m.tetrahedron_parents()
+
+    @property
+    def vertex_parents(self) -> np.ndarray:
+        """For each vertex, the endpoints of the edge it was born on in the
+        last refine call (``[v, v]`` for older vertices), int32 (n, 2). Both
+        are smaller than ``v``."""
+        return self._m.vertex_parents()
+
+    def interpolate(self, values: Any) -> np.ndarray:
+        """P1 transfer: ``values`` per vertex of the mesh before the last
+        refine call, shape (n_prev,) or (n_prev, k) for k components; returns
+        the same for every current vertex (a new vertex gets the mean of its
+        two vertex parents, in index order: exact for linear fields)."""
+        v = np.asarray(values, dtype=np.float64)
+        if v.ndim == 1:
+            return self._m.interpolate(v.reshape(-1, 1))[:, 0]
+        if v.ndim != 2:
+            raise LeppError(f"values: expected shape (n,) or (n, k), got {v.shape}")
+        return self._m.interpolate(v)
+
+    # ---- inspection and checks
+
+    def lepp(self, t: int) -> np.ndarray:
+        """The propagating path from tetrahedron ``t``: tetrahedra whose
+        longest edges grow, up to one whose longest edge is terminal, int32."""
+        return self._m.lepp(operator.index(t))
+
+    @property
+    def longest_edges(self) -> np.ndarray:
+        """The longest edge of each tetrahedron (lepp's total order on edges:
+        length, then coordinates), as vertex pairs, int32 (m, 2)."""
+        return self._m.longest_edges()
+
+    def verify(self) -> None:
+        """Checks every invariant (orientation, neighbours, faces, markers,
+        ...); raises :class:`LeppError` on the first violation."""
+        self._m.verify()
+
+    # ---- interop
+
+    @classmethod
+    def from_meshio(
+        cls,
+        m: Any,
+        *,
+        region_key: Optional[str] = None,
+        face_marker_key: Optional[str] = None,
+    ) -> "TetMesh":
+        """A mesh from a ``meshio.Mesh``: its ``tetra`` cells, regions from the
+        cell data ``region_key`` (default: the first of ``"region"``,
+        ``"gmsh:physical"``, ``"medit:ref"`` present) and face markers from
+        its ``triangle`` cells with the cell data ``face_marker_key``
+        (default: the first of ``"face_marker"``, ``"gmsh:physical"``,
+        ``"medit:ref"``); a triangle that is no face raises
+        :class:`LeppError`. Other cell types are ignored."""
+        pts = np.asarray(m.points, dtype=np.float64)
+        tet_key = region_key or _first_key(m, ("region", "gmsh:physical", "medit:ref"))
+        tri_key = face_marker_key or _first_key(m, ("face_marker", "gmsh:physical", "medit:ref"))
+        tets, tet_marks, tris, tri_marks = [], [], [], []
+        for k, block in enumerate(m.cells):
+            data = np.asarray(block.data)
+            if block.type == "tetra":
+                tets.append(data)
+                if tet_key is not None:
+                    tet_marks.append(np.asarray(m.cell_data[tet_key][k]).reshape(-1))
+            elif block.type == "triangle" and tri_key is not None:
+                tris.append(data)
+                tri_marks.append(np.asarray(m.cell_data[tri_key][k]).reshape(-1))
+        if not tets:
+            raise LeppError("the meshio mesh has no tetra cells")
+        mesh = cls(pts, np.concatenate(tets))
+        if tet_key is not None:
+            mesh.regions = np.concatenate(tet_marks).astype(np.int64)
+        if tris:
+            mesh.set_face_markers_by_vertices(np.concatenate(tris), np.concatenate(tri_marks).astype(np.int64))
+        return mesh
+
+    def to_meshio(self) -> Any:
+        """A ``meshio.Mesh``: points (n, 3), a ``tetra`` block with cell data
+        ``region``, and a ``triangle`` block of every boundary face
+        (outward) and every marked interior face with cell data
+        ``face_marker`` (0 on the tetrahedra; 0 region on the triangles).
+        :meth:`from_meshio` reads it back. Needs meshio (``ImportError``
+        from this call only)."""
+        import meshio
+
+        faces, marks = self.face_list()
+        tets = self.tetrahedra
+        return meshio.Mesh(
+            self.points,
+            [("tetra", tets), ("triangle", faces)],
+            cell_data={
+                "region": [self.regions, np.zeros(len(faces), np.int32)],
+                "face_marker": [np.zeros(len(tets), np.int32), marks],
+            },
+        )
+
+    @classmethod
+    def from_skfem(cls, mesh: Any, names: Optional[Dict[int, str]] = None) -> "TetMesh":
+        """A mesh from a scikit-fem ``MeshTet`` (``mesh.p`` (3, n), ``mesh.t``
+        (4, m)): the inverse of :meth:`to_skfem`. Element ``i`` becomes lepp
+        tetrahedron ``i``. Each boundary (a set of facets) becomes a face
+        marker and each subdomain (a set of elements) a region: the marker
+        ``k`` with ``names[k]`` equal to its name, else the integer its name
+        spells. A name that is neither, or a facet or element in two of
+        them, raises :class:`LeppError`. Needs no scikit-fem import."""
+        try:
+            p, t = mesh.p, mesh.t
+        except AttributeError:
+            raise TypeError(
+                f"from_skfem: expected a scikit-fem MeshTet (with p (3, n) and t (4, m)), got {type(mesh).__name__}"
+            ) from None
+        p, t = np.asarray(p), np.asarray(t)
+        if p.ndim != 2 or p.shape[0] != 3:
+            raise LeppError(f"from_skfem: mesh.p: expected shape (3, n), got {p.shape} (a 3-D MeshTet)")
+        if t.ndim != 2 or t.shape[0] != 4:
+            raise LeppError(f"from_skfem: mesh.t: expected shape (4, m), got {t.shape} (tetrahedra)")
+        out = cls(p.T, t.T)
+        by_name = {v: k for k, v in (names or {}).items()}
+
+        def marker(kind: str, name: Any) -> int:
+            if name in by_name:
+                return int(by_name[name])
+            try:
+                return int(str(name))
+            except ValueError:
+                raise LeppError(
+                    f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
+                    f"or call it by an integer"
+                ) from None
+
+        boundaries = getattr(mesh, "boundaries", None) or {}
+        if boundaries:
+            facets = np.asarray(mesh.facets)
+            owner = np.full(facets.shape[1], -1, np.int64)
+            owner_name: Dict[int, Any] = {}
+            faces, marks = [], []
+            for name, idx in boundaries.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("boundary", name)
+                clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
+                        f"and in boundary {name!r}: a face has one marker"
+                    )
+                owner[idx] = k
+                owner_name[k] = name
+                faces.append(facets[:, idx].T)
+                marks.append(np.full(len(idx), k, np.int64))
+            out.set_face_markers_by_vertices(np.concatenate(faces), np.concatenate(marks))
+        subdomains = getattr(mesh, "subdomains", None) or {}
+        if subdomains:
+            regions = np.zeros(out.num_tetrahedra, np.int64)
+            region_name: Dict[int, Any] = {}
+            for name, idx in subdomains.items():
+                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+                k = marker("subdomain", name)
+                clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
+                if clash.size:
+                    raise LeppError(
+                        f"from_skfem: element {int(clash[0])} is in subdomain "
+                        f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a tetrahedron has one "
+                        f"region"
+                    )
+                regions[idx] = k
+                region_name[k] = name
+            out.regions = regions
+        return out
+
+    def to_skfem(self, names: Optional[Dict[int, str]] = None) -> Any:
+        """A scikit-fem ``MeshTet`` (element ``i`` is lepp tetrahedron ``i``,
+        corners as stored) with each nonzero face marker ``k`` as a boundary
+        (named ``names[k]``, or ``str(k)``) of the facets that carry it and
+        each nonzero region ``r`` as a subdomain (``names[r]`` or
+        ``str(r)``). :meth:`from_skfem` reads it back. Needs scikit-fem
+        (``ImportError`` from this call only)."""
+        import skfem
+
+        names = names or {}
+        m = skfem.MeshTet(
+            np.ascontiguousarray(self.points.T), np.ascontiguousarray(self.tetrahedra.T, dtype=np.int64)
+        )
+        faces, marks = self.face_list()
+        keep = marks != 0
+        boundaries = {}
+        if np.any(keep):
+            pos = _find_rows(np.sort(np.asarray(m.facets).T, axis=1), np.sort(faces[keep], axis=1))
+            for k in np.unique(marks[keep]):
+                boundaries[names.get(int(k), str(int(k)))] = np.sort(pos[marks[keep] == k])
+        subdomains = {}
+        regions = self.regions
+        for r in np.unique(regions):
+            if r != 0:
+                subdomains[names.get(int(r), str(int(r)))] = np.nonzero(regions == r)[0]
+        if boundaries:
+            m = m.with_boundaries(boundaries)
+        if subdomains:
+            m = m.with_subdomains(subdomains)
+        return m
 
 
 def _first_key(m: Any, keys: Sequence[str]) -> Optional[str]:

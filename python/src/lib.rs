@@ -13,7 +13,7 @@ use lepp::budget::Progress;
 use lepp::formats::{self, SvgColour, WriteError};
 use lepp::mesh::MAX_THREADS;
 use lepp::quality::triangle_quality;
-use lepp::{Budget, Mesh, MeshError, Pslg, QualityParams, Region, Stop, Strategy, NONE};
+use lepp::{Budget, Mesh, MeshError, Pslg, QualityParams, Region, Stop, Strategy, TetMesh, NONE};
 use numpy::ndarray::{Array1, Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::create_exception;
@@ -122,11 +122,13 @@ impl Limits {
 }
 
 /// Runs `f` without the GIL under a budget made of `limits` and the Python
-/// `progress` callable (called with a dict; `False` cancels; an exception
-/// cancels and is raised afterwards). Returns `f`'s result and its time in
+/// `progress` callable (called with a dict, the element count under
+/// `size_key`; `False` cancels; an exception cancels and is raised
+/// afterwards). Returns `f`'s result and its time in
 /// seconds, measured in Rust around `f` alone.
 fn run_budgeted<R: Send>(
     py: Python<'_>,
+    size_key: &'static str,
     limits: Limits,
     progress: Option<PyObject>,
     f: impl FnOnce(&mut Budget) -> R + Send,
@@ -142,7 +144,7 @@ fn run_budgeted<R: Send>(
                     d.set_item("targets", p.targets)?;
                     d.set_item("processed", p.processed)?;
                     d.set_item("vertices", p.vertices)?;
-                    d.set_item("triangles", p.triangles)?;
+                    d.set_item(size_key, p.triangles)?;
                     d.set_item("elapsed", p.elapsed.as_secs_f64())?;
                     cb.call1(py, (d,))
                 })();
@@ -376,7 +378,7 @@ impl RawMesh {
     ) -> PyResult<Bound<'py, PyDict>> {
         let limits = Limits { max_seconds, max_triangles, max_vertices, progress_interval };
         let mesh = &mut self.mesh;
-        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.refine_within(b))?;
+        let (s, secs) = run_budgeted(py, "triangles", limits, progress, move |b| mesh.refine_within(b))?;
         let d = PyDict::new(py);
         d.set_item("targets", s.targets)?;
         d.set_item("processed", s.processed)?;
@@ -425,7 +427,8 @@ impl RawMesh {
         };
         let limits = Limits { max_seconds, max_triangles, max_vertices, progress_interval };
         let mesh = &mut self.mesh;
-        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.refine_quality(&params, Some(b), None))?;
+        let (s, secs) =
+            run_budgeted(py, "triangles", limits, progress, move |b| mesh.refine_quality(&params, Some(b), None))?;
         let s = s.map_err(err)?;
         let d = PyDict::new(py);
         d.set_item("targets", s.targets)?;
@@ -475,7 +478,7 @@ impl RawMesh {
     ) -> PyResult<Bound<'py, PyDict>> {
         let limits = Limits { max_seconds, max_triangles: None, max_vertices: None, progress_interval };
         let mesh = &mut self.mesh;
-        let (s, secs) = run_budgeted(py, limits, progress, move |b| mesh.coarsen_within(b))?;
+        let (s, secs) = run_budgeted(py, "triangles", limits, progress, move |b| mesh.coarsen_within(b))?;
         let d = PyDict::new(py);
         d.set_item("marked", s.marked)?;
         d.set_item("vertices_removed", s.vertices_removed)?;
@@ -603,11 +606,250 @@ impl RawMesh {
     }
 }
 
+/// The tetrahedral mesh (`lepp.TetMesh` wraps it), with the list of input
+/// tetrahedra building reoriented.
+#[pyclass(module = "lepp._lepp")]
+#[derive(Clone)]
+struct RawTetMesh {
+    mesh: TetMesh,
+    reoriented: Vec<u32>,
+}
+
+#[pymethods]
+impl RawTetMesh {
+    /// Indices go to the core as given (int64), so that every range fault
+    /// is the core's message with the index as the caller wrote it.
+    #[new]
+    fn new(points: PyReadonlyArray2<f64>, tetrahedra: PyReadonlyArray2<i64>) -> PyResult<Self> {
+        let p = points.as_array();
+        check_cols("points", &p, 3)?;
+        let vertices: Vec<[f64; 3]> = p.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let t = tetrahedra.as_array();
+        check_cols("tetrahedra", &t, 4)?;
+        let corners: Vec<i64> = t.iter().copied().collect(); // row-major whatever the layout
+        let (mesh, report) = TetMesh::from_numbered(vertices, &corners, 0).map_err(err)?;
+        Ok(RawTetMesh { mesh, reoriented: report.reoriented })
+    }
+
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    fn num_vertices(&self) -> usize {
+        self.mesh.num_vertices()
+    }
+
+    fn num_tetrahedra(&self) -> usize {
+        self.mesh.num_tetrahedra()
+    }
+
+    fn points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let v = self.mesh.vertices();
+        matrix(py, v.len(), 3, v.iter().flatten().copied().collect())
+    }
+
+    fn tetrahedra<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        matrix(py, m.num_tetrahedra(), 4, m.tetrahedra().flatten().map(index).collect())
+    }
+
+    fn neighbors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_tetrahedra() as u32).flat_map(|t| m.neighbors(t)).map(index).collect();
+        matrix(py, m.num_tetrahedra(), 4, v)
+    }
+
+    fn reoriented<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        Array1::from_iter(self.reoriented.iter().map(|&t| index(t))).into_pyarray(py)
+    }
+
+    fn regions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let m = &self.mesh;
+        Array1::from_iter((0..m.num_tetrahedra() as u32).map(|t| m.region(t))).into_pyarray(py)
+    }
+
+    fn set_regions(&mut self, regions: PyReadonlyArray1<i64>) -> PyResult<()> {
+        let v = i32_vec("region markers", &regions, self.mesh.num_tetrahedra())?;
+        self.mesh.set_regions(&v).map_err(err)
+    }
+
+    fn face_markers<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_tetrahedra() as u32).flat_map(|t| m.face_markers(t)).collect();
+        matrix(py, m.num_tetrahedra(), 4, v)
+    }
+
+    fn set_face_markers(&mut self, markers: PyReadonlyArray2<i64>) -> PyResult<()> {
+        let a = markers.as_array();
+        check_cols("face markers", &a, 4)?;
+        if a.nrows() != self.mesh.num_tetrahedra() {
+            return Err(err(MeshError::WrongLength {
+                what: "face markers (rows)",
+                expected: self.mesh.num_tetrahedra(),
+                got: a.nrows(),
+            }));
+        }
+        let mut rows = Vec::with_capacity(a.nrows());
+        for (t, r) in a.rows().into_iter().enumerate() {
+            let mut x = [0i32; 4];
+            for (i, &v) in r.iter().enumerate() {
+                x[i] = i32::try_from(v).map_err(|_| {
+                    err(format!("face markers: tetrahedron {t}, face {i}: {v} does not fit a 32-bit marker"))
+                })?;
+            }
+            rows.push(x);
+        }
+        self.mesh.set_face_markers(&rows).map_err(err)
+    }
+
+    fn set_face_markers_by_vertices(
+        &mut self,
+        faces: PyReadonlyArray2<i64>,
+        markers: PyReadonlyArray1<i64>,
+    ) -> PyResult<()> {
+        let n = self.mesh.num_vertices();
+        let triples = index_rows::<3>("faces", &faces, n, |k, _, v| {
+            format!("entry {k}: vertex index {v} out of range (mesh has {n} vertices)")
+        })?;
+        let markers = i32_vec("markers", &markers, triples.len())?;
+        let list: Vec<([u32; 3], i32)> = triples.into_iter().zip(markers).collect();
+        self.mesh.set_face_markers_by_vertices(&list).map_err(err)
+    }
+
+    fn mark(&mut self, indices: PyReadonlyArray1<i64>) -> PyResult<()> {
+        let a = indices.as_array();
+        self.mesh.mark_numbered(a.len(), 0, |k| a[k]).map_err(err)
+    }
+
+    fn mark_mask(&mut self, mask: PyReadonlyArray1<bool>) -> PyResult<()> {
+        let a = mask.as_array();
+        if a.len() != self.mesh.num_tetrahedra() {
+            return Err(err(MeshError::WrongLength {
+                what: "mask",
+                expected: self.mesh.num_tetrahedra(),
+                got: a.len(),
+            }));
+        }
+        let list: Vec<u32> = a.iter().enumerate().filter(|(_, &b)| b).map(|(t, _)| t as u32).collect();
+        self.mesh.mark(&list).map_err(err)
+    }
+
+    fn mark_all(&mut self) {
+        self.mesh.mark_all();
+    }
+
+    fn clear_marks(&mut self) {
+        self.mesh.clear_marks();
+    }
+
+    fn mark_volume_above(&mut self, max_volume: f64) -> PyResult<()> {
+        self.mesh.mark_volume_above(max_volume).map_err(err)
+    }
+
+    fn mark_near(&mut self, point: [f64; 3], radius: f64) -> PyResult<()> {
+        self.mesh.mark_near(point, radius).map_err(err)
+    }
+
+    fn marked<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        Array1::from_iter(self.mesh.marked().iter().map(|&t| index(t))).into_pyarray(py)
+    }
+
+    /// Lepp-Bisection of the marked tetrahedra without the GIL; the
+    /// statistics as a dict, with `seconds` measured in Rust.
+    #[pyo3(signature = (max_seconds, max_tetrahedra, max_vertices, progress, progress_interval))]
+    fn refine<'py>(
+        &mut self,
+        py: Python<'py>,
+        max_seconds: Option<f64>,
+        max_tetrahedra: Option<usize>,
+        max_vertices: Option<usize>,
+        progress: Option<PyObject>,
+        progress_interval: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let limits = Limits { max_seconds, max_triangles: max_tetrahedra, max_vertices, progress_interval };
+        let mesh = &mut self.mesh;
+        let (s, secs) = run_budgeted(py, "tetrahedra", limits, progress, move |b| mesh.refine_within(b))?;
+        let d = PyDict::new(py);
+        d.set_item("targets", s.targets)?;
+        d.set_item("processed", s.processed)?;
+        d.set_item("bisections", s.bisections)?;
+        d.set_item("new_vertices", s.new_vertices)?;
+        d.set_item("max_path_length", s.max_path_length)?;
+        d.set_item("stop", stop_name(s.stop))?;
+        d.set_item("seconds", secs)?;
+        Ok(d)
+    }
+
+    fn previous_num_vertices(&self) -> usize {
+        self.mesh.previous_num_vertices()
+    }
+
+    fn previous_num_tetrahedra(&self) -> usize {
+        self.mesh.previous_num_tetrahedra()
+    }
+
+    fn tetrahedron_parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i32>> {
+        let m = &self.mesh;
+        Array1::from_iter((0..m.num_tetrahedra() as u32).map(|t| index(m.tetrahedron_parent(t)))).into_pyarray(py)
+    }
+
+    fn vertex_parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_vertices() as u32).flat_map(|v| m.vertex_parents(v)).map(index).collect();
+        matrix(py, m.num_vertices(), 2, v)
+    }
+
+    fn interpolate<'py>(&self, py: Python<'py>, values: PyReadonlyArray2<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let a = values.as_array();
+        let k = a.ncols();
+        if a.nrows() != self.mesh.previous_num_vertices() {
+            return Err(err(format!(
+                "values: expected {} rows (the vertices before the last refine), got {}",
+                self.mesh.previous_num_vertices(),
+                a.nrows()
+            )));
+        }
+        let flat: Vec<f64> = a.iter().copied().collect(); // row-major whatever the layout
+        let out = self.mesh.interpolate(&flat, k).map_err(err)?;
+        Ok(matrix(py, self.mesh.num_vertices(), k, out))
+    }
+
+    /// The propagating path from `t` (its longest-edge path to a terminal
+    /// edge).
+    fn lepp<'py>(&self, py: Python<'py>, t: i64) -> PyResult<Bound<'py, PyArray1<i32>>> {
+        let t = self.tetrahedron_index(t)?;
+        Ok(Array1::from_iter(self.mesh.lepp(t).into_iter().map(index)).into_pyarray(py))
+    }
+
+    /// The longest edge of every tetrahedron (lepp's total order), as
+    /// vertex pairs.
+    fn longest_edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i32>> {
+        let m = &self.mesh;
+        let v = (0..m.num_tetrahedra() as u32).flat_map(|t| m.longest_edge_vertices(t)).map(index).collect();
+        matrix(py, m.num_tetrahedra(), 2, v)
+    }
+
+    fn verify(&self) -> PyResult<()> {
+        self.mesh.verify().map_err(err)
+    }
+}
+
+impl RawTetMesh {
+    fn tetrahedron_index(&self, t: i64) -> PyResult<u32> {
+        let m = self.mesh.num_tetrahedra();
+        if t < 0 || t as u64 >= m as u64 {
+            return Err(err(format!("tetrahedron index {t} out of range (mesh has {m} tetrahedra)")));
+        }
+        Ok(t as u32)
+    }
+}
+
 #[pymodule]
 fn _lepp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("LeppError", m.py().get_type::<LeppError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("MAX_THREADS", MAX_THREADS)?;
     m.add_class::<RawMesh>()?;
+    m.add_class::<RawTetMesh>()?;
     Ok(())
 }

@@ -8,10 +8,12 @@ import ast
 import dataclasses
 import pathlib
 
+import pytest
+
 import lepp
 
 STUB = pathlib.Path(lepp.__file__).with_name("__init__.pyi")
-RESULTS = ["RefineStats", "QualityStats", "CoarsenStats", "Progress"]
+RESULTS = ["RefineStats", "QualityStats", "CoarsenStats", "Progress", "TetRefineStats", "TetProgress"]
 
 
 def stub_classes():
@@ -36,11 +38,17 @@ def test_a_call_fills_every_field():
     for stats in [m.refine(), m.refine_quality(min_angle=20.0)]:
         for f in dataclasses.fields(stats):
             assert getattr(stats, f.name) is not None, f.name
+    t = lepp.TetMesh([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [[0, 1, 2, 3]])
+    t.mark_all()
+    stats = t.refine()
+    for f in dataclasses.fields(stats):
+        assert getattr(stats, f.name) is not None, f.name
 
 
-def test_the_stub_declares_every_public_member_of_mesh():
-    node = stub_classes()["Mesh"]
+@pytest.mark.parametrize("name", ["Mesh", "TetMesh"])
+def test_the_stub_declares_every_public_member_of_the_mesh_classes(name):
+    node = stub_classes()[name]
     declared = {s.name for s in node.body if isinstance(s, ast.FunctionDef)}
-    actual = {name for name in vars(lepp.Mesh) if not name.startswith("_")}
+    actual = {member for member in vars(getattr(lepp, name)) if not member.startswith("_")}
     assert actual - declared == set(), f"missing from the stub: {sorted(actual - declared)}"
     assert declared - actual - {"__init__", "__copy__", "__deepcopy__"} == set()

@@ -1,8 +1,8 @@
 //! `lepp._lepp`: the native half of the Python package, over the Rust API
 //! (not the C ABI). The Python half (`python/lepp/__init__.py`) turns
 //! array-likes into the NumPy arrays taken here (float64 coordinates, int64
-//! indices, any memory order), wraps the results in classes and documents
-//! them; this module does the work and every check of values, so that no
+//! indices, any memory order), wraps the results in classes (`RawMesh` in
+//! `lepp.Mesh`, `RawTetMesh` in `lepp.TetMesh`) and documents them; this module does the work and every check of values, so that no
 //! input reaches the core unchecked.
 //!
 //! Output arrays are fresh copies (int32 indices, as in the C ABI; -1 for

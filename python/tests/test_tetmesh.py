@@ -444,6 +444,9 @@ def test_meshio_round_trip(tmp_path):
     m = lepp.TetMesh(p, t, regions=np.arange(len(t)) % 3)
     faces, _ = m.boundary_faces()
     m.set_face_markers_by_vertices(faces[:5], [1, 2, 3, 4, 5])
+    k, i = np.argwhere(m.neighbors >= 0)[0]
+    m.set_face_markers_by_vertices([m.tetrahedra[k, FACES[i]]], 9)  # an internal surface
+    assert np.count_nonzero(m.face_markers == 9) == 2  # both sides
     m.mark([0, 9])
     m.refine()
     out = m.to_meshio()
@@ -468,10 +471,13 @@ def test_skfem_round_trip():
     m = lepp.TetMesh(p, t, regions=(np.arange(len(t)) % 2) * 4)
     faces, _ = m.boundary_faces()
     m.set_face_markers_by_vertices(faces[:6], [1, 1, 1, 2, 2, 3])
+    k, i = np.argwhere(m.neighbors >= 0)[0]
+    m.set_face_markers_by_vertices([m.tetrahedra[k, FACES[i]]], 3)  # an internal face in boundary "3"
     sk = m.to_skfem(names={1: "left"})
     assert isinstance(sk, skfem.MeshTet)
     assert np.array_equal(sk.t.T, m.tetrahedra) and np.array_equal(sk.p.T, m.points)
     assert set(sk.boundaries) == {"left", "2", "3"} and len(sk.boundaries["left"]) == 3
+    assert len(sk.boundaries["3"]) == 2
     assert set(sk.subdomains) == {"4"} and len(sk.subdomains["4"]) == len(t) // 2
     back = lepp.TetMesh.from_skfem(sk, names={1: "left"})
     assert np.array_equal(back.tetrahedra, m.tetrahedra)

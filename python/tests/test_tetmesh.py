@@ -112,10 +112,11 @@ UNIT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0
         ([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, np.nan, 0.0], [0.0, 0.0, 1.0]], [[0, 1, 2, 3]], "vertex 2"),
         ([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, np.inf]], [[0, 1, 2, 3]], "vertex 3"),
         (UNIT, [[0, 1, 2, 3], [0, 1, 3, 2]], "tetrahedra 0 and 1 have the same four vertices"),
+        (UNIT, [[0, 1, 2, 3], [0, 2, 1, 4]], "tetrahedra 0 and 1 overlap"),  # both above z = 0
     ],
 )
 def test_construction_faults_name_the_culprit(points, tets, words):
-    with pytest.raises(lepp.LeppError, match=None) as info:
+    with pytest.raises(lepp.LeppError) as info:
         lepp.TetMesh(points, tets)
     assert words in str(info.value), str(info.value)
 

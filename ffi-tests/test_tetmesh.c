@@ -376,6 +376,41 @@ static void bad_input_changes_nothing(void) {
     lepp_tetmesh_free(NULL);
 }
 
+static void write_and_read_back(void) {
+    static const char *names[] = {"tetmesh_rt.vtu", "tetmesh_rt.vtk", "tetmesh_rt.msh", "tetmesh_rt.node"};
+    LeppTetMesh *m = kuhn(2, 1, 1), *back = NULL;
+    LeppMesh *tri = NULL;
+    double tri_xy[] = {0, 0, 1, 0, 0, 1};
+    lepp_index_t one_tri[] = {0, 1, 2}, marks[] = {1, 7, 20};
+    Tets a, b;
+    size_t k;
+    CHECK_OK(lepp_tetmesh_mark(m, marks, 3));
+    CHECK_OK(lepp_tetmesh_refine(m, NULL));
+    a = read_tets(m);
+    for (k = 0; k < 4; k++) {
+        CHECK_OK(lepp_tetmesh_write(m, names[k]));
+        CHECK_OK(lepp_tetmesh_read(names[k], 1, &back));
+        b = read_tets(back);
+        assert(a.nv == b.nv && a.nt == b.nt);
+        assert(memcmp(a.xyz, b.xyz, 3 * a.nv * sizeof(double)) == 0);
+        assert(memcmp(a.tet, b.tet, 4 * a.nt * sizeof(lepp_index_t)) == 0);
+        assert(memcmp(a.nbr, b.nbr, 4 * a.nt * sizeof(lepp_index_t)) == 0);
+        free_tets(&b);
+        lepp_tetmesh_free(back);
+        back = NULL;
+    }
+    assert(lepp_tetmesh_write(m, "tetmesh_rt.stl") == LEPP_ERR_INVALID_ARGUMENT);
+    assert(lepp_tetmesh_read("no_such_file.vtu", 0, &back) == LEPP_ERR_IO && back == NULL);
+    expect_message(NULL, "no_such_file.vtu");
+    CHECK_OK(lepp_mesh_from_triangles(tri_xy, 3, one_tri, 1, 0, &tri));
+    CHECK_OK(lepp_mesh_write(tri, "tetmesh_tri.vtu"));
+    assert(lepp_tetmesh_read("tetmesh_tri.vtu", 0, &back) == LEPP_ERR_INVALID_ARGUMENT && back == NULL);
+    expect_message(NULL, "triangle");
+    lepp_mesh_free(tri);
+    free_tets(&a);
+    lepp_tetmesh_free(m);
+}
+
 int main(void) {
     RUN(refine_in_rounds_conforms);
     RUN(shuffled_marks_give_identical_arrays);
@@ -383,6 +418,7 @@ int main(void) {
     RUN(markers_are_inherited);
     RUN(budget_stops_and_resumes);
     RUN(bad_input_changes_nothing);
+    RUN(write_and_read_back);
     printf("tetmesh: %d passed, 0 failed\n", tests_passed);
     return 0;
 }

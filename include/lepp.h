@@ -1813,6 +1813,32 @@ enum LeppStatus lepp_mesh_write(const struct LeppMesh *mesh, const char *path);
 enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct LeppMesh **out);
 
 /**
+ * Reads the tetrahedral mesh in the file `path` (NUL-terminated, UTF-8)
+ * into a new handle counting indices from `index_base` (0 or 1), by the
+ * extension: `.vtu` (ASCII, base64, zlib, raw appended), `.vtk` (legacy
+ * ASCII), `.msh` (gmsh 4.1 and 2.x ASCII), `.node` / `.ele` / `.face` or
+ * the stem (TetGen's files); regions from the region cell array, physical
+ * tags or `.ele` attributes, face markers from the triangle cells, physical
+ * surfaces or the `.face` file. Faults as `lepp_mesh_read()`, a file of
+ * triangles only being `LEPP_ERR_INVALID_ARGUMENT`, and the statuses of
+ * `lepp_tetmesh_from_tetrahedra()` for an invalid mesh. On failure `*out`
+ * is untouched. Since 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_read(const char *path, int32_t index_base, struct LeppTetMesh **out);
+
+/**
+ * Writes the tetrahedral mesh to the file `path` (NUL-terminated, UTF-8),
+ * in the format its extension names: `.vtu` (VTK XML, ASCII), `.vtk`
+ * (legacy), with cell data `region`, `parent` (of the last refine) and
+ * `min_dihedral` (degrees), the marked faces as triangle cells; `.msh`
+ * (gmsh 4.1, regions and face markers as physical groups); `.node`
+ * (TetGen's `.node`, `.ele` and, with face markers, `.face`). Numbering
+ * inside a file follows its format. Faults as `lepp_mesh_write()`. Since
+ * 0.5.0.
+ */
+enum LeppStatus lepp_tetmesh_write(const struct LeppTetMesh *mesh, const char *path);
+
+/**
  * Checks every invariant of the mesh (indices, counter-clockwise orientation,
  * neighbour symmetry, at most two triangles per edge, markers equal on both
  * sides of an edge, parent records; for a part of a partitioned mesh also

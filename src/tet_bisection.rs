@@ -106,6 +106,7 @@ impl TetMesh {
     fn refine_target(&mut self, t: u32, walk: &mut Walk, watch: &mut BudgetTracker) -> Result<(), Stop> {
         walk.path.clear();
         walk.path.push((t, self.tetrahedron(t)));
+        walk.max_path = walk.max_path.max(1);
         while self.is_marked(t) {
             while let Some(&(u, v)) = walk.path.last() {
                 if self.tetrahedron(u) == v {

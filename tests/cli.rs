@@ -816,3 +816,34 @@ fn help_is_complete() {
     }
     assert!(all.contains("--version") && all.contains("exit codes"), "{all}");
 }
+
+/// `lepp refine` of a tetrahedral file: marks near a point over rounds,
+/// written in each format, read back valid; triangle-only flags refused.
+#[test]
+fn refine_tetrahedral_files() {
+    let dir = std::env::temp_dir().join(format!("lepp-cli-tets-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let input = dir.join("cube.vtu");
+    let cube = lepp::generate::kuhn_cube(2, 0.2, 4);
+    lepp::formats::write_tet_mesh(&cube, &input, &lepp::formats::WriteOptions::default()).unwrap();
+    let inp = input.to_str().unwrap();
+    for ext in ["vtu", "vtk", "msh", "node"] {
+        let out = dir.join(format!("out.{ext}"));
+        let o = lepp(&["refine", inp, "--near", "0,0,0,0", "--rounds", "3", "-o", out.to_str().unwrap()]);
+        let err = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        assert!(o.status.success(), "{ext}: {err}");
+        assert!(err.contains("round 3:") && err.contains("new tetrahedra"), "{err}");
+        let back = lepp::formats::read_tet_mesh(&out).unwrap().mesh;
+        back.verify().unwrap();
+        assert!(back.num_tetrahedra() > cube.num_tetrahedra());
+    }
+    let o = lepp(&["refine", inp, "--area", "1", "-o", dir.join("x.vtu").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--volume"));
+    let o = lepp(&["refine", inp, "--near", "0,0,1", "-o", dir.join("x.vtu").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("X,Y,Z,R"));
+    let o = lepp(&["refine", inp, "--volume", "0.001", "-o", dir.join("x.svg").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,8 +1,8 @@
 //! Reading a mesh from a file, and writing one (VTK, VTU, gmsh, Triangle, SVG).
 
 use crate::boundary::ffi_boundary;
-use crate::errors::{fail, mesh_error};
-use crate::handle::{handle, Handle, LeppMesh};
+use crate::errors::{fail, mesh_error, Res};
+use crate::handle::{handle, Handle, LeppMesh, LeppTetMesh, TetHandle};
 use crate::numbering::check_base;
 use crate::status::LeppStatus;
 use std::ffi::c_char;
@@ -81,5 +81,75 @@ pub unsafe extern "C" fn lepp_mesh_read(path: *const c_char, index_base: i32, ou
         };
         out.write(Handle::new(mesh, index_base).into_raw());
         Ok(())
+    })
+}
+
+/// The path argument of the file calls: not NULL, UTF-8.
+///
+/// # Safety
+/// A non-NULL `path` is NUL-terminated.
+unsafe fn path_arg<'a>(path: *const c_char) -> Res<&'a std::path::Path> {
+    if path.is_null() {
+        return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "path is NULL");
+    }
+    match std::ffi::CStr::from_ptr(path).to_str() {
+        Ok(p) => Ok(std::path::Path::new(p)),
+        Err(_) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, "path is not valid UTF-8"),
+    }
+}
+
+/// Reads the tetrahedral mesh in the file `path` (NUL-terminated, UTF-8)
+/// into a new handle counting indices from `index_base` (0 or 1), by the
+/// extension: `.vtu` (ASCII, base64, zlib, raw appended), `.vtk` (legacy
+/// ASCII), `.msh` (gmsh 4.1 and 2.x ASCII), `.node` / `.ele` / `.face` or
+/// the stem (TetGen's files); regions from the region cell array, physical
+/// tags or `.ele` attributes, face markers from the triangle cells, physical
+/// surfaces or the `.face` file. Faults as `lepp_mesh_read()`, a file of
+/// triangles only being `LEPP_ERR_INVALID_ARGUMENT`, and the statuses of
+/// `lepp_tetmesh_from_tetrahedra()` for an invalid mesh. On failure `*out`
+/// is untouched. Since 0.5.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_tetmesh_read(
+    path: *const c_char,
+    index_base: i32,
+    out: *mut *mut LeppTetMesh,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_tetmesh_read", crate::handle::NO_MESH, {
+        let path = path_arg(path)?;
+        if out.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "out is NULL");
+        }
+        check_base(index_base)?;
+        use lepp_core::formats::{read_tet_mesh, ReadError};
+        let f = match read_tet_mesh(path) {
+            Ok(f) => f,
+            Err(ReadError::Mesh(e)) => return Err(mesh_error(e, 0)),
+            Err(e @ ReadError::Io { .. }) => return fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
+            Err(e) => return fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+        };
+        out.write(TetHandle::new(f.mesh, index_base, f.reoriented).into_raw());
+        Ok(())
+    })
+}
+
+/// Writes the tetrahedral mesh to the file `path` (NUL-terminated, UTF-8),
+/// in the format its extension names: `.vtu` (VTK XML, ASCII), `.vtk`
+/// (legacy), with cell data `region`, `parent` (of the last refine) and
+/// `min_dihedral` (degrees), the marked faces as triangle cells; `.msh`
+/// (gmsh 4.1, regions and face markers as physical groups); `.node`
+/// (TetGen's `.node`, `.ele` and, with face markers, `.face`). Numbering
+/// inside a file follows its format. Faults as `lepp_mesh_write()`. Since
+/// 0.5.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_tetmesh_write(mesh: *const LeppTetMesh, path: *const c_char) -> LeppStatus {
+    ffi_boundary!(status "lepp_tetmesh_write", mesh, {
+        let h = handle(mesh)?;
+        let path = path_arg(path)?;
+        use lepp_core::formats::{write_tet_mesh, WriteError, WriteOptions};
+        match write_tet_mesh(&h.mesh, path, &WriteOptions::default()) {
+            Ok(_) => Ok(()),
+            Err(e @ WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+            Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
+        }
     })
 }

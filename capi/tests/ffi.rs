@@ -325,7 +325,7 @@ fn c_coarsen() {
 fn c_tetmesh() {
     let Some(cc) = compiler("CC", "cc", "C tetrahedral mesh tests") else { return };
     let out = build_and_run(&cc, C_FLAGS, &["ffi-tests/test_tetmesh.c"], &[], "test_tetmesh");
-    assert_passed(&out, 6);
+    assert_passed(&out, 7);
 }
 
 /// Partitioned refinement through the C ABI, without MPI (ffi-tests/test_partition.c).

@@ -61,7 +61,7 @@ from __future__ import annotations
 
 import dataclasses
 import operator
-from typing import Any, Callable, Dict, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -1203,15 +1203,16 @@ class TetMesh:
 
     def min_dihedral_angles(self) -> np.ndarray:
         """Smallest dihedral angle of each tetrahedron, degrees, float64
-        (m,): at each of the six edges, pi minus the angle between the
-        outward normals of the two faces that meet there."""
-        p = self.corners
-        f = p[:, _FACE_CORNERS]  # (m, 4, 3, 3): face i's corners, outward order
-        n = np.cross(f[:, :, 1] - f[:, :, 0], f[:, :, 2] - f[:, :, 0])  # (m, 4, 3)
-        i, j = np.triu_indices(4, 1)
-        a, b = n[:, i], n[:, j]  # the six face pairs, one per edge
-        between = np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.einsum("mkx,mkx->mk", a, b))
-        return np.degrees(np.pi - between).min(axis=1) if len(p) else np.zeros(0)
+        (m,): the core's measure (accurate for slivers; see
+        ``lepp::tet_quality``)."""
+        return np.asarray(self._m.min_dihedral_angles())
+
+    def write(self, path: Any) -> List[str]:
+        """Writes the mesh, the format by the extension: ``.vtu``, ``.vtk``
+        (with cell data ``region``, ``parent``, ``min_dihedral``), ``.msh``
+        (gmsh 4.1) or ``.node`` (TetGen's ``.node``/``.ele``/``.face``).
+        Returns the files written."""
+        return list(self._m.write(str(path)))
 
     def boundary_faces(self) -> Tuple[np.ndarray, np.ndarray]:
         """Every boundary face once: ``(faces, markers)``, int32 (b, 3) and
@@ -1560,11 +1561,16 @@ def _first_key(m: Any, keys: Sequence[str]) -> Optional[str]:
     return None
 
 
-def read(path: Any) -> Mesh:
+def read(path: Any) -> Union[Mesh, "TetMesh"]:
     """Reads a mesh: ``.vtk``, ``.vtu``, ``.msh`` (gmsh 2.x or 4.1 ASCII),
     ``.node``/``.ele`` (a Triangle pair, by either name or the stem) or
     ``.poly`` (a PSLG, returned as its constrained Delaunay triangulation).
-    Malformed files raise :class:`LeppError` with the file and line."""
+    A file of tetrahedra (VTK cells of type 10, gmsh elements of type 4, a
+    TetGen ``.node`` of dimension 3 with its ``.ele`` and ``.face``) comes
+    back as a :class:`TetMesh`. Malformed files raise :class:`LeppError`
+    with the file and line."""
+    if _lepp.holds_tetrahedra(str(path)):
+        return TetMesh._wrap(_lepp.RawTetMesh.read(str(path)))
     return Mesh._wrap(_lepp.RawMesh.read(str(path)))
 
 

@@ -832,6 +832,43 @@ impl RawTetMesh {
     fn verify(&self) -> PyResult<()> {
         self.mesh.verify().map_err(err)
     }
+
+    /// The smallest dihedral angle of each tetrahedron, degrees (the core's
+    /// measure, `lepp::tet_quality::min_dihedral_angle`).
+    fn min_dihedral_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let m = &self.mesh;
+        let a: Vec<f64> =
+            (0..m.num_tetrahedra() as u32).map(|t| lepp::tet_quality::min_dihedral_angle(&m.points(t))).collect();
+        PyArray1::from_vec(py, a)
+    }
+
+    fn write(&self, path: &str) -> PyResult<Vec<String>> {
+        match formats::write_tet_mesh(&self.mesh, Path::new(path), &formats::WriteOptions::default()) {
+            Ok(files) => Ok(files.iter().map(|p| p.display().to_string()).collect()),
+            Err(e @ WriteError::UnknownFormat { .. }) => Err(err(e)),
+            Err(e) => Err(PyOSError::new_err(e.to_string())),
+        }
+    }
+
+    #[staticmethod]
+    fn read(py: Python<'_>, path: &str) -> PyResult<Self> {
+        match py.allow_threads(|| formats::read_tet_mesh(Path::new(path))) {
+            Ok(f) => Ok(RawTetMesh { mesh: f.mesh, reoriented: f.reoriented }),
+            Err(e @ formats::ReadError::Io { .. }) => Err(PyOSError::new_err(e.to_string())),
+            Err(e) => Err(err(e)),
+        }
+    }
+}
+
+/// Whether the mesh file `path` holds tetrahedra (`lepp.read` then returns
+/// a `TetMesh`).
+#[pyfunction]
+fn holds_tetrahedra(path: &str) -> PyResult<bool> {
+    match formats::holds_tetrahedra(Path::new(path)) {
+        Ok(b) => Ok(b),
+        Err(e @ formats::ReadError::Io { .. }) => Err(PyOSError::new_err(e.to_string())),
+        Err(e) => Err(err(e)),
+    }
 }
 
 impl RawTetMesh {
@@ -851,5 +888,6 @@ fn _lepp(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_THREADS", MAX_THREADS)?;
     m.add_class::<RawMesh>()?;
     m.add_class::<RawTetMesh>()?;
+    m.add_function(wrap_pyfunction!(holds_tetrahedra, m)?)?;
     Ok(())
 }

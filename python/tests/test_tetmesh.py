@@ -5,6 +5,7 @@ scikit-fem's longest-edge bisection (issue 26)."""
 
 import copy
 import itertools
+import os
 
 import numpy as np
 import pytest
@@ -519,3 +520,27 @@ def test_same_refinement_as_scikit_fem(n, seed, rounds):
         assert np.array_equal(ours[0], theirs[0])
         assert ours[1] == theirs[1]
         check_conforming_cube(m)
+
+
+def test_write_and_read_back_every_format(tmp_path):
+    """A refined mesh with regions written as .vtu, .vtk, .msh and TetGen's
+    files comes back from lepp.read as a TetMesh with the same arrays; a
+    triangle file still comes back as a Mesh."""
+    m = lepp.TetMesh(*kuhn_cube(2))
+    m.regions = np.arange(m.num_tetrahedra, dtype=np.int32) % 3 + 1
+    m.mark([0, 5, 17])
+    m.refine()
+    assert np.all(m.min_dihedral_angles() > 0)
+    for ext in ["vtu", "vtk", "msh", "node"]:
+        files = m.write(tmp_path / f"m.{ext}")
+        assert files and all(os.path.exists(f) for f in files)
+        back = lepp.read(tmp_path / f"m.{ext}")
+        assert isinstance(back, lepp.TetMesh), ext
+        np.testing.assert_array_equal(back.points, m.points)
+        np.testing.assert_array_equal(back.tetrahedra, m.tetrahedra)
+        np.testing.assert_array_equal(back.regions, m.regions)
+    tri = lepp.Mesh([[0, 0], [1, 0], [0, 1]], [[0, 1, 2]])
+    tri.write(tmp_path / "t.vtu")
+    assert isinstance(lepp.read(tmp_path / "t.vtu"), lepp.Mesh)
+    with pytest.raises(lepp.LeppError):
+        m.write(tmp_path / "m.stl")

@@ -13,15 +13,15 @@ use lepp::quality::angle_histogram;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
 use std::path::{Path, PathBuf};
 
-fn read_text(path: &Path) -> Result<String, CliError> {
+pub(crate) fn read_text(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| CliError::Failed(format!("cannot read {}: {e}", path.display())))
 }
 
-fn number<T: std::str::FromStr>(flag: &str, value: &str) -> Result<T, CliError> {
+pub(crate) fn number<T: std::str::FromStr>(flag: &str, value: &str) -> Result<T, CliError> {
     value.parse().map_err(|_| CliError::Usage(format!("{flag}: cannot read {value:?} as a number")))
 }
 
-fn failed(e: impl std::fmt::Display) -> CliError {
+pub(crate) fn failed(e: impl std::fmt::Display) -> CliError {
     CliError::Failed(e.to_string())
 }
 
@@ -74,7 +74,7 @@ fn colour(args: &[&str], level_ok: bool) -> Result<SvgColour, CliError> {
 }
 
 /// `--vtk-encoding ascii|binary|zlib` (`.vtu` output only; default ascii).
-fn vtk_encoding(args: &[&str], out: &str) -> Result<VtkEncoding, CliError> {
+pub(crate) fn vtk_encoding(args: &[&str], out: &str) -> Result<VtkEncoding, CliError> {
     let e = match option(args, "--vtk-encoding")? {
         None => return Ok(VtkEncoding::Ascii),
         Some("ascii") => VtkEncoding::Ascii,
@@ -88,7 +88,7 @@ fn vtk_encoding(args: &[&str], out: &str) -> Result<VtkEncoding, CliError> {
     Ok(e)
 }
 
-fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
+pub(crate) fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
     let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
     if !writes_format(Path::new(out)) {
         return Err(CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}")));
@@ -122,14 +122,14 @@ fn input<'a>(args: &[&'a str], with_value: &[&str]) -> Result<&'a str, CliError>
 
 /// Splits the arguments into flags (checked against `known` and
 /// `with_value`) and the input.
-fn checked<'a>(args: &[&'a str], known: &[&str], with_value: &[&str]) -> Result<&'a str, CliError> {
+pub(crate) fn checked<'a>(args: &[&'a str], known: &[&str], with_value: &[&str]) -> Result<&'a str, CliError> {
     let inp = input(args, with_value)?;
     let rest: Vec<&str> = args.iter().copied().filter(|a| *a != inp).collect();
     check_flags(&rest, known, with_value)?;
     Ok(inp)
 }
 
-fn print_written(files: &[PathBuf]) -> Result<(), CliError> {
+pub(crate) fn print_written(files: &[PathBuf]) -> Result<(), CliError> {
     let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
     noteln!("wrote {}", names.join(" and "))
 }
@@ -245,12 +245,12 @@ fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
 
 /// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["--mark", "--area", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding"];
+    let with_value =
+        ["--mark", "--area", "--volume", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding"];
     let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, true)?;
     let vtk_encoding = vtk_encoding(args, out)?;
-    let mut bar = Bar::new(args.contains(&"--quiet"));
     let rounds: usize = match option(args, "--rounds")? {
         Some(r) => number("--rounds", r)?,
         None => 1,
@@ -258,6 +258,13 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
     if rounds == 0 || rounds > 64 {
         return Err(CliError::Usage(format!("--rounds {rounds}: expected 1..64")));
     }
+    if lepp::formats::holds_tetrahedra(Path::new(inp)).unwrap_or(false) {
+        return crate::tets::refine(args, inp, out, rounds, &WriteOptions { colour, vtk_encoding });
+    }
+    if option(args, "--volume")?.is_some() {
+        return Err(CliError::Usage(format!("--volume is for tetrahedral meshes, and {inp} holds none")));
+    }
+    let mut bar = Bar::new(args.contains(&"--quiet"));
     enum How {
         Mark(String),
         Area(f64),

@@ -17,6 +17,7 @@
 mod cli;
 mod commands;
 mod progress;
+mod tets;
 
 use cli::CliError;
 use std::process::ExitCode;
@@ -74,6 +75,12 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
                     input mesh, from the areas of the parents, pale yellow to
                     dark blue)
       --quiet       no progress bar
+      A tetrahedral mesh (a .vtu, .vtk or .msh with tetrahedra in it, or
+      TetGen's .node/.ele/.face) is refined by Lepp-Bisection of tetrahedra
+      and written as .vtu, .vtk, .msh or .node (TetGen), with cell data
+      region, parent and min_dihedral; its marks: --mark FILE (tetrahedron
+      indices from 0), --volume V (volume > V), --angle DEG (smallest
+      dihedral angle < DEG), --near X,Y,Z,R.
 ";
 
 const COARSEN: &str =

@@ -21,11 +21,13 @@
 //! named in [`TetFile::notes`]. A file with triangles and no tetrahedra is
 //! refused: it is a triangle mesh ([`super::read_file`]).
 
+mod mesh;
 mod msh;
 mod tetgen;
 mod vtk;
 mod vtu;
 
+pub use mesh::{read_tet_mesh, write_tet_mesh, TetMeshFile};
 pub use msh::{read_tet_msh, write_tet_msh};
 pub use tetgen::{read_tetgen, write_tetgen};
 pub use vtk::{read_tet_vtk, read_tet_vtu, write_tet_vtk};

@@ -556,6 +556,25 @@ fn c_example_poisson_lshape() {
     assert!(out.lines().any(|l| l.starts_with("wrote final.vtu (")), "{out}");
 }
 
+/// examples-c/poisson_fichera.c: the 3-D loop, P1 on the Fichera corner
+/// with Lepp-Bisection of tetrahedra (lepp_tetmesh_*): Dörfler marking,
+/// the solution carried by the vertex parents, lepp_tetmesh_verify after
+/// every refine; the adaptive rate near the optimal N^(-1/3), uniform
+/// refinement slower. 40,000 unknowns (its default, 10^5, is for runs by
+/// hand) keeps it near 4 s on a 2-core machine, with the adaptive rate
+/// fitted over 1.8e3..4e4 unknowns (-0.316 against the check's -0.30);
+/// `--out-svg` is written too.
+#[test]
+fn c_example_poisson_fichera() {
+    let Some(cc) = compiler("CC", "cc", "C example poisson_fichera") else { return };
+    let args: Vec<&std::ffi::OsStr> =
+        ["40000", "--uniform", "--out-svg", "surface.svg"].iter().map(std::ffi::OsStr::new).collect();
+    let out =
+        build_and_run_with_args(&cc, C_FLAGS, &["examples-c/poisson_fichera.c"], &["-O2"], "poisson_fichera", &args);
+    assert_poisson_passed("poisson_fichera.c", &out);
+    assert!(out.lines().any(|l| l.starts_with("wrote surface.svg (")), "{out}");
+}
+
 /// examples-c/poisson_lshape.cpp: the same loop through lepp.hpp.
 #[test]
 fn cpp_example_poisson_lshape() {

@@ -1081,7 +1081,7 @@ contains
   end subroutine read_in_the_order_of_c
 
 
-  ! 0.5.0: a Kuhn cube of 2^3 cells of 6 tetrahedra, 1-based, refined in
+  ! 0.4.0: a Kuhn cube of 2^3 cells of 6 tetrahedra, 1-based, refined in
   ! rounds near a corner: faces of at most two tetrahedra (checked here),
   ! volume kept, a linear field carried exactly, regions inherited, errors
   ! through stat= with the culprit in the message.

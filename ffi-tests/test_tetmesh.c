@@ -232,6 +232,30 @@ static void marks_by_callback_near_volume_and_p1(void) {
     assert(lepp_tetmesh_num_marked(m) == lepp_tetmesh_num_tetrahedra(m));
     CHECK_OK(lepp_tetmesh_clear_marks(m));
     assert(lepp_tetmesh_num_marked(m) == 0);
+    {
+        /* Quality: Kuhn tetrahedra, 45 degrees; by quality marks nothing
+         * below 44 and everything below 46. */
+        LeppTetQuality q;
+        double *a = (double *)xmalloc(lepp_tetmesh_num_tetrahedra(m) * sizeof(double));
+        size_t t;
+        memset(&q, 0, sizeof q);
+        q.size = sizeof q;
+        CHECK_OK(lepp_tetmesh_quality(m, &q));
+        assert(q.size == sizeof q && q.num_tetrahedra == lepp_tetmesh_num_tetrahedra(m));
+        assert(fabs(q.min_dihedral.min - 45) < 1e-9 && fabs(q.max_dihedral.max - 90) < 1e-9);
+        assert(fabs(q.total_volume - 1) < 1e-12 && q.volume.min > 0);
+        CHECK_OK(lepp_tetmesh_get_min_dihedral_angles(m, a, lepp_tetmesh_num_tetrahedra(m)));
+        for (t = 0; t < lepp_tetmesh_num_tetrahedra(m); t++) assert(fabs(a[t] - 45) < 1e-9);
+        free(a);
+        CHECK_OK(lepp_tetmesh_mark_min_dihedral_below(m, 44));
+        assert(lepp_tetmesh_num_marked(m) == 0);
+        CHECK_OK(lepp_tetmesh_mark_min_dihedral_below(m, 46));
+        assert(lepp_tetmesh_num_marked(m) == lepp_tetmesh_num_tetrahedra(m));
+        assert(lepp_tetmesh_mark_min_dihedral_below(m, NAN) == LEPP_ERR_INVALID_ARGUMENT);
+        q.size = 1;
+        assert(lepp_tetmesh_quality(m, &q) == LEPP_ERR_INVALID_ARGUMENT);
+        CHECK_OK(lepp_tetmesh_clear_marks(m));
+    }
     CHECK_OK(lepp_tetmesh_mark_near(m, 0.5, 0.5, 0.5, 0.0));
     CHECK_OK(lepp_tetmesh_refine(m, NULL));
     out = (double *)xmalloc(lepp_tetmesh_num_vertices(m) * sizeof(double));

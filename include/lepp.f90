@@ -26,7 +26,7 @@
 !>   lepp_mesh_refine_quality_by with a bind(c) criterion (lepp_criterion_fn),
 !>   and lepp_mesh_set_num_threads / lepp_mesh_num_threads (Lepp-Bisection of
 !>   one mesh on up to n threads, with the same arrays for every n).
-!> * Since 0.5.0: tetrahedral meshes, type(lepp_tetmesh) and the
+!> * Since 0.4.0: tetrahedral meshes, type(lepp_tetmesh) and the
 !>   lepp_tetmesh_* procedures (create from xyz(3, nv) and tetrahedra(4, nt),
 !>   getters, markers, marks, Lepp-Bisection of tetrahedra, parents, P1
 !>   interpolation, verify).
@@ -268,7 +268,7 @@ module lepp
     module procedure read_mesh_path, read_path_base_mesh
   end interface lepp_mesh_read
 
-  !> A tetrahedral mesh handle (since 0.5.0). Create with
+  !> A tetrahedral mesh handle (since 0.4.0). Create with
   !> lepp_tetmesh_create, release with lepp_tetmesh_free.
   type, public :: lepp_tetmesh
     private
@@ -1603,7 +1603,7 @@ contains
     call finish(c_refine_quality_by(mesh%ptr, c_loc(p), c_funloc(refine_if), u, pb, ps), mesh%ptr, stat)
   end subroutine lepp_mesh_refine_quality_by
 
-  ! -- Tetrahedral meshes (since 0.5.0; see lepp_tetmesh_* in lepp.h) ---------------
+  ! -- Tetrahedral meshes (since 0.4.0; see lepp_tetmesh_* in lepp.h) ---------------
 
   !> Creates `mesh` from coordinates xyz(3, nv) and tetrahedra(4, nt) whose
   !> vertex indices count from `index_base` (default 1). A negatively

@@ -865,20 +865,53 @@ typedef struct LeppQuality {
 } LeppQuality;
 
 /**
+ * Quality of a tetrahedral mesh (`lepp_tetmesh_quality()`), with the
+ * definitions of VTK's `vtkMeshQuality` for tetrahedra; each a
+ * `LeppSummary` over the tetrahedra (min, max, mean). Set `size =
+ * sizeof(LeppTetQuality)` before the call. Since 0.4.0.
+ */
+typedef struct LeppTetQuality {
+  /**
+   * In: `sizeof(LeppTetQuality)`. Out: bytes written.
+   */
+  size_t size;
+  size_t num_tetrahedra;
+  /**
+   * Each tetrahedron's smallest and largest dihedral angle, degrees (the
+   * true angles; VTK's `TetMinAngle` differs at some edges).
+   */
+  struct LeppSummary min_dihedral;
+  struct LeppSummary max_dihedral;
+  /**
+   * VTK's `TetRadiusRatio`, `TetAspectRatio`, `TetEdgeRatio`,
+   * `TetScaledJacobian` (1 for the regular tetrahedron).
+   */
+  struct LeppSummary radius_ratio;
+  struct LeppSummary aspect_ratio;
+  struct LeppSummary edge_ratio;
+  struct LeppSummary scaled_jacobian;
+  /**
+   * Volumes, and their sum.
+   */
+  struct LeppSummary volume;
+  double total_volume;
+} LeppTetQuality;
+
+/**
  * Called by `lepp_tetmesh_mark_by()` once per tetrahedron, in index order,
  * on the calling thread: `xyz` holds its corners `x0, y0, z0, ..., z3`
  * (positively oriented), `tetrahedron` its index in the handle's base,
  * `user` the pointer given. Return a positive value to mark it, 0 to leave
  * it, a negative value to abort (nothing is marked, `LEPP_ERR_CALLBACK`).
  * It may call read-only functions on the same handle, must not modify it,
- * and must not unwind through lepp. Since 0.5.0.
+ * and must not unwind through lepp. Since 0.4.0.
  */
 typedef int (*LeppTetMarkFn)(const double *xyz, lepp_index_t tetrahedron, void *user);
 
 /**
  * What `lepp_tetmesh_refine()` did. Set `size = sizeof(LeppTetRefineStats)`
  * before the call; lepp writes at most `size` bytes and sets `size` to the
- * bytes it wrote. New fields are only ever appended. Since 0.5.0.
+ * bytes it wrote. New fields are only ever appended. Since 0.4.0.
  */
 typedef struct LeppTetRefineStats {
   /**
@@ -1822,7 +1855,7 @@ enum LeppStatus lepp_mesh_read(const char *path, int32_t index_base, struct Lepp
  * surfaces or the `.face` file. Faults as `lepp_mesh_read()`, a file of
  * triangles only being `LEPP_ERR_INVALID_ARGUMENT`, and the statuses of
  * `lepp_tetmesh_from_tetrahedra()` for an invalid mesh. On failure `*out`
- * is untouched. Since 0.5.0.
+ * is untouched. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_read(const char *path, int32_t index_base, struct LeppTetMesh **out);
 
@@ -1834,7 +1867,7 @@ enum LeppStatus lepp_tetmesh_read(const char *path, int32_t index_base, struct L
  * (gmsh 4.1, regions and face markers as physical groups); `.node`
  * (TetGen's `.node`, `.ele` and, with face markers, `.face`). Numbering
  * inside a file follows its format. Faults as `lepp_mesh_write()`. Since
- * 0.5.0.
+ * 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_write(const struct LeppTetMesh *mesh, const char *path);
 
@@ -1868,7 +1901,7 @@ enum LeppStatus lepp_mesh_verify(const struct LeppMesh *mesh);
  * naming the tetrahedron, corner or face in the caller's base. On success
  * `*out` receives the new handle; on failure `*out` is untouched and
  * `lepp_tetmesh_last_error(NULL, ...)` on the same thread says what was
- * wrong. Since 0.5.0.
+ * wrong. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_from_tetrahedra(const double *xyz,
                                              size_t num_vertices,
@@ -1879,43 +1912,43 @@ enum LeppStatus lepp_tetmesh_from_tetrahedra(const double *xyz,
 
 /**
  * Releases a tetrahedral mesh. NULL, and a pointer that is no live
- * tetrahedral mesh handle, are ignored. Since 0.5.0.
+ * tetrahedral mesh handle, are ignored. Since 0.4.0.
  */
 void lepp_tetmesh_free(struct LeppTetMesh *mesh);
 
 /**
  * A deep copy of `mesh` (its arrays, markers, pending marks, parent
- * records and index base) in `*out`. Since 0.5.0.
+ * records and index base) in `*out`. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_clone(const struct LeppTetMesh *mesh, struct LeppTetMesh **out);
 
 /**
  * The message of the last failed call on `mesh` (with `mesh` NULL, or a
  * pointer that is no handle: of the last failed call on this thread that
- * had no handle to keep it); as `lepp_mesh_last_error()`. Since 0.5.0.
+ * had no handle to keep it); as `lepp_mesh_last_error()`. Since 0.4.0.
  */
 size_t lepp_tetmesh_last_error(const struct LeppTetMesh *mesh, char *buf, size_t capacity);
 
 /**
- * Number of vertices (0 if `mesh` is NULL). Since 0.5.0.
+ * Number of vertices (0 if `mesh` is NULL). Since 0.4.0.
  */
 size_t lepp_tetmesh_num_vertices(const struct LeppTetMesh *mesh);
 
 /**
- * Number of tetrahedra (0 if `mesh` is NULL). Since 0.5.0.
+ * Number of tetrahedra (0 if `mesh` is NULL). Since 0.4.0.
  */
 size_t lepp_tetmesh_num_tetrahedra(const struct LeppTetMesh *mesh);
 
 /**
  * The index base (0 or 1) fixed at creation; -1 if `mesh` is NULL. Since
- * 0.5.0.
+ * 0.4.0.
  */
 int32_t lepp_tetmesh_index_base(const struct LeppTetMesh *mesh);
 
 /**
  * Copies the coordinates into `xyz` (`3 * capacity` doubles). `capacity`
  * counts vertices and must be at least `lepp_tetmesh_num_vertices()`.
- * Since 0.5.0.
+ * Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_vertices(const struct LeppTetMesh *mesh,
                                           double *xyz,
@@ -1924,7 +1957,7 @@ enum LeppStatus lepp_tetmesh_get_vertices(const struct LeppTetMesh *mesh,
 /**
  * Copies the tetrahedra into `tet` (`4 * capacity` indices in the
  * handle's base), positively oriented. `capacity` counts tetrahedra.
- * Since 0.5.0.
+ * Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_tetrahedra(const struct LeppTetMesh *mesh,
                                             lepp_index_t *tet,
@@ -1934,7 +1967,7 @@ enum LeppStatus lepp_tetmesh_get_tetrahedra(const struct LeppTetMesh *mesh,
  * Copies the neighbours into `nbr` (`4 * capacity` indices in the
  * handle's base): neighbour i of a tetrahedron lies across the face
  * opposite its corner i; -1 marks a boundary face in either base. Since
- * 0.5.0.
+ * 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_neighbors(const struct LeppTetMesh *mesh,
                                            lepp_index_t *nbr,
@@ -1942,14 +1975,14 @@ enum LeppStatus lepp_tetmesh_get_neighbors(const struct LeppTetMesh *mesh,
 
 /**
  * How many input tetrahedra were negatively oriented and are stored with
- * corners 2 and 3 swapped (0 for NULL). Since 0.5.0.
+ * corners 2 and 3 swapped (0 for NULL). Since 0.4.0.
  */
 size_t lepp_tetmesh_num_reoriented_input(const struct LeppTetMesh *mesh);
 
 /**
  * Copies into `tetrahedra` (`capacity` indices, the handle's base,
  * increasing) the input tetrahedra that were negatively oriented: per-face
- * data in your corner order must swap faces 2 and 3 there. Since 0.5.0.
+ * data in your corner order must swap faces 2 and 3 there. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_reoriented_input(const struct LeppTetMesh *mesh,
                                                   lepp_index_t *tetrahedra,
@@ -1958,7 +1991,7 @@ enum LeppStatus lepp_tetmesh_get_reoriented_input(const struct LeppTetMesh *mesh
 /**
  * Sets the region marker of every tetrahedron (`n` must equal
  * `lepp_tetmesh_num_tetrahedra()`). Refinement gives both children their
- * parent's. Since 0.5.0.
+ * parent's. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_set_regions(struct LeppTetMesh *mesh,
                                          const int32_t *regions,
@@ -1966,7 +1999,7 @@ enum LeppStatus lepp_tetmesh_set_regions(struct LeppTetMesh *mesh,
 
 /**
  * Copies the region markers into `regions` (`capacity` counts
- * tetrahedra). Since 0.5.0.
+ * tetrahedra). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_regions(const struct LeppTetMesh *mesh,
                                          int32_t *regions,
@@ -1978,7 +2011,7 @@ enum LeppStatus lepp_tetmesh_get_regions(const struct LeppTetMesh *mesh,
  * `lepp_tetmesh_get_reoriented_input()`); 0 means none. The two sides of
  * an interior face must agree, or one may be 0 and takes the other's
  * (`LEPP_ERR_INCONSISTENT_MARKER` otherwise). Refinement hands a marker to
- * the parts of its face; new interior faces get 0. Since 0.5.0.
+ * the parts of its face; new interior faces get 0. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_set_face_markers(struct LeppTetMesh *mesh,
                                               const int32_t *markers,
@@ -1989,7 +2022,7 @@ enum LeppStatus lepp_tetmesh_set_face_markers(struct LeppTetMesh *mesh,
  * `3 * num_faces` vertex indices (the handle's base, any order),
  * `markers` one value per face; a triple that is no face of the mesh is
  * refused (`LEPP_ERR_INVALID_ARGUMENT`, naming its entry) and nothing is
- * set. How files give boundary surfaces. Since 0.5.0.
+ * set. How files give boundary surfaces. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_set_face_markers_by_vertices(struct LeppTetMesh *mesh,
                                                           const lepp_index_t *faces,
@@ -1998,7 +2031,7 @@ enum LeppStatus lepp_tetmesh_set_face_markers_by_vertices(struct LeppTetMesh *me
 
 /**
  * Copies the face markers into `markers` (`4 * capacity` values, by the
- * corner each face is opposite). Since 0.5.0.
+ * corner each face is opposite). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_face_markers(const struct LeppTetMesh *mesh,
                                               int32_t *markers,
@@ -2009,42 +2042,56 @@ enum LeppStatus lepp_tetmesh_get_face_markers(const struct LeppTetMesh *mesh,
  * orientation by exact orient3d, neighbour symmetry across the same face,
  * at most two tetrahedra per face, markers equal on both sides, parent
  * records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with the broken invariant in
- * the message: that would be a bug in lepp. O(n). Since 0.5.0.
+ * the message: that would be a bug in lepp. O(n). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_verify(const struct LeppTetMesh *mesh);
+
+/**
+ * The quality of the mesh (see `LeppTetQuality`); O(n). Since 0.4.0.
+ */
+enum LeppStatus lepp_tetmesh_quality(const struct LeppTetMesh *mesh,
+                                     struct LeppTetQuality *quality);
+
+/**
+ * Copies each tetrahedron's smallest dihedral angle (degrees) into
+ * `angles` (`capacity` counts tetrahedra). Since 0.4.0.
+ */
+enum LeppStatus lepp_tetmesh_get_min_dihedral_angles(const struct LeppTetMesh *mesh,
+                                                     double *angles,
+                                                     size_t capacity);
 
 /**
  * Marks the `n` listed tetrahedra (the handle's base) for the next
  * `lepp_tetmesh_refine()`. Marks accumulate over calls and duplicates are
  * fine. If any index is invalid, nothing is marked
  * (`LEPP_ERR_INDEX_OUT_OF_RANGE`, naming the entry and the index). Since
- * 0.5.0.
+ * 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_mark(struct LeppTetMesh *mesh,
                                   const lepp_index_t *indices,
                                   size_t count);
 
 /**
- * Marks every tetrahedron: the next refine bisects each once. Since 0.5.0.
+ * Marks every tetrahedron: the next refine bisects each once. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_mark_all(struct LeppTetMesh *mesh);
 
 /**
  * Calls `callback` once per tetrahedron, in index order, and marks those
- * for which it returns a positive value (see `LeppTetMarkFn`). Since 0.5.0.
+ * for which it returns a positive value (see `LeppTetMarkFn`). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_mark_by(struct LeppTetMesh *mesh, LeppTetMarkFn callback, void *user);
 
 /**
  * Marks the tetrahedra whose volume exceeds `max_volume`
- * (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.5.0.
+ * (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_mark_volume_above(struct LeppTetMesh *mesh, double max_volume);
 
 /**
  * Marks the tetrahedra within `radius` of the point `(x, y, z)` (radius 0:
  * those containing it); `LEPP_ERR_INVALID_ARGUMENT` unless the point is
- * finite and the radius at least 0. Since 0.5.0.
+ * finite and the radius at least 0. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_mark_near(struct LeppTetMesh *mesh,
                                        double x,
@@ -2053,12 +2100,18 @@ enum LeppStatus lepp_tetmesh_mark_near(struct LeppTetMesh *mesh,
                                        double radius);
 
 /**
- * Drops the pending marks. Since 0.5.0.
+ * Marks the tetrahedra whose smallest dihedral angle is below `degrees`
+ * (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.4.0.
+ */
+enum LeppStatus lepp_tetmesh_mark_min_dihedral_below(struct LeppTetMesh *mesh, double degrees);
+
+/**
+ * Drops the pending marks. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_clear_marks(struct LeppTetMesh *mesh);
 
 /**
- * Number of distinct pending marks (0 if `mesh` is NULL). Since 0.5.0.
+ * Number of distinct pending marks (0 if `mesh` is NULL). Since 0.4.0.
  */
 size_t lepp_tetmesh_num_marked(const struct LeppTetMesh *mesh);
 
@@ -2072,7 +2125,7 @@ size_t lepp_tetmesh_num_marked(const struct LeppTetMesh *mesh);
  * each bisected one keeps it); new tetrahedra and vertices are appended.
  * `stats` may be NULL (the fast path); otherwise set `stats->size` and the
  * call also measures the smallest dihedral angle before and after (O(n)
- * more). Since 0.5.0.
+ * more). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_refine(struct LeppTetMesh *mesh, struct LeppTetRefineStats *stats);
 
@@ -2082,7 +2135,7 @@ enum LeppStatus lepp_tetmesh_refine(struct LeppTetMesh *mesh, struct LeppTetRefi
  * limit stops it, the call returns `LEPP_OK`, the mesh is conforming, the
  * marks not yet refined stay pending (a later call goes on with them and
  * ends at the mesh one call would give), `stats->complete` is 0 and
- * `stats->stop` names the limit. Since 0.5.0.
+ * `stats->stop` names the limit. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_refine_with_budget(struct LeppTetMesh *mesh,
                                                 const struct LeppBudget *budget,
@@ -2092,7 +2145,7 @@ enum LeppStatus lepp_tetmesh_refine_with_budget(struct LeppTetMesh *mesh,
  * Copies into `parent` (`capacity` indices, the handle's base) the parent
  * of each tetrahedron: the tetrahedron of the mesh before the last
  * `lepp_tetmesh_refine()` that contains it (itself before any
- * refinement). Since 0.5.0.
+ * refinement). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_tetrahedron_parents(const struct LeppTetMesh *mesh,
                                                      lepp_index_t *parent,
@@ -2104,7 +2157,7 @@ enum LeppStatus lepp_tetmesh_get_tetrahedron_parents(const struct LeppTetMesh *m
  * vertex reports itself twice, a new one the endpoints of the edge it was
  * born on (its midpoint `0.5 * (a + b)`), smaller index first, both older
  * than it; so `u[v] = (u[a] + u[b]) / 2` in index order carries P1 data
- * exactly. Since 0.5.0.
+ * exactly. Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_get_vertex_parents(const struct LeppTetMesh *mesh,
                                                 lepp_index_t *ab,
@@ -2114,7 +2167,7 @@ enum LeppStatus lepp_tetmesh_get_vertex_parents(const struct LeppTetMesh *mesh,
  * Carries a vertex field (P1 data, `num_components` doubles per vertex)
  * over the last `lepp_tetmesh_refine()`, as `lepp_mesh_interpolate()`:
  * `num_previous` must be the vertex count before it; `out` receives the
- * values of every vertex now (`capacity` counts vertices). Since 0.5.0.
+ * values of every vertex now (`capacity` counts vertices). Since 0.4.0.
  */
 enum LeppStatus lepp_tetmesh_interpolate(const struct LeppTetMesh *mesh,
                                          const double *values,

@@ -750,7 +750,7 @@ private:
     LeppMesh *mesh_ = nullptr;
 };
 
-/// A tetrahedral mesh owned by lepp (lepp_tetmesh_*). Move-only. Since 0.5.0.
+/// A tetrahedral mesh owned by lepp (lepp_tetmesh_*). Move-only. Since 0.4.0.
 class TetMesh {
 public:
     /// From flat arrays: `xyz` = x0, y0, z0, x1, ...; `tetrahedra` = 4

@@ -27,7 +27,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 SECONDS_EACH=${FUZZ_SECONDS:-50}
 PARALLEL=${FUZZ_PARALLEL:-2}
-ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh read_vtk ffi_sequence"
+ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh read_vtk ffi_sequence tet_bisection read_tet"
 TARGETS=${FUZZ_TARGETS:-$ALL_TARGETS}
 LOGS=$ROOT/target/fuzz-logs
 SUMMARY=$ROOT/target/fuzz-summary.txt

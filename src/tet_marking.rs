@@ -72,6 +72,14 @@ impl TetMesh {
         Ok(())
     }
 
+    /// Marks tetrahedra whose smallest dihedral angle is below `degrees`;
+    /// [`MeshError::BadParameter`] if it is NaN.
+    pub fn mark_min_dihedral_below(&mut self, degrees: f64) -> Result<(), MeshError> {
+        check_parameter(degrees.is_nan(), "degrees", degrees, "a number")?;
+        self.mark_where(|_, p| crate::tet_quality::min_dihedral_angle(p) < degrees);
+        Ok(())
+    }
+
     /// Marks tetrahedra within `radius` of `point` (touching counts, so
     /// radius 0 marks those containing it); [`MeshError::BadParameter`]
     /// unless the point is finite and the radius at least 0.

@@ -365,3 +365,13 @@ fn coarsening_everything_undoes_refinement_of_a_mesh_built_with_canonical_flips(
         }
     }
 }
+
+/// read_tet (fuzz): a `.vtu` that is not UTF-8 text was an I/O error with
+/// no line; it is a fault of the file, with its line (here `"\n\xab"`:
+/// line 2), for triangle and tetrahedral readers alike.
+#[test]
+fn vtu_that_is_not_utf8_names_its_line() {
+    use lepp::formats::{tet::read_tet_vtu, ReadError};
+    let e = read_tet_vtu("in", b"\n\xab").unwrap_err();
+    assert!(matches!(&e, ReadError::Syntax { line: 2, message, .. } if message.contains("not UTF-8")), "{e}");
+}

@@ -107,7 +107,7 @@ unsafe fn path_arg<'a>(path: *const c_char) -> Res<&'a std::path::Path> {
 /// surfaces or the `.face` file. Faults as `lepp_mesh_read()`, a file of
 /// triangles only being `LEPP_ERR_INVALID_ARGUMENT`, and the statuses of
 /// `lepp_tetmesh_from_tetrahedra()` for an invalid mesh. On failure `*out`
-/// is untouched. Since 0.5.0.
+/// is untouched. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_read(
     path: *const c_char,
@@ -139,7 +139,7 @@ pub unsafe extern "C" fn lepp_tetmesh_read(
 /// (gmsh 4.1, regions and face markers as physical groups); `.node`
 /// (TetGen's `.node`, `.ele` and, with face markers, `.face`). Numbering
 /// inside a file follows its format. Faults as `lepp_mesh_write()`. Since
-/// 0.5.0.
+/// 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_write(mesh: *const LeppTetMesh, path: *const c_char) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_write", mesh, {

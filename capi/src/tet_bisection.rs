@@ -18,7 +18,7 @@ use std::ffi::c_void;
 /// `lepp_tetmesh_refine()`. Marks accumulate over calls and duplicates are
 /// fine. If any index is invalid, nothing is marked
 /// (`LEPP_ERR_INDEX_OUT_OF_RANGE`, naming the entry and the index). Since
-/// 0.5.0.
+/// 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_mark(
     mesh: *mut LeppTetMesh,
@@ -34,7 +34,7 @@ pub unsafe extern "C" fn lepp_tetmesh_mark(
     })
 }
 
-/// Marks every tetrahedron: the next refine bisects each once. Since 0.5.0.
+/// Marks every tetrahedron: the next refine bisects each once. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_mark_all(mesh: *mut LeppTetMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_mark_all", mesh, {
@@ -44,7 +44,7 @@ pub unsafe extern "C" fn lepp_tetmesh_mark_all(mesh: *mut LeppTetMesh) -> LeppSt
 }
 
 /// Calls `callback` once per tetrahedron, in index order, and marks those
-/// for which it returns a positive value (see `LeppTetMarkFn`). Since 0.5.0.
+/// for which it returns a positive value (see `LeppTetMarkFn`). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_mark_by(
     mesh: *mut LeppTetMesh,
@@ -79,7 +79,7 @@ pub unsafe extern "C" fn lepp_tetmesh_mark_by(
 }
 
 /// Marks the tetrahedra whose volume exceeds `max_volume`
-/// (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.5.0.
+/// (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_mark_volume_above(mesh: *mut LeppTetMesh, max_volume: f64) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_mark_volume_above", mesh, {
@@ -91,7 +91,7 @@ pub unsafe extern "C" fn lepp_tetmesh_mark_volume_above(mesh: *mut LeppTetMesh, 
 
 /// Marks the tetrahedra within `radius` of the point `(x, y, z)` (radius 0:
 /// those containing it); `LEPP_ERR_INVALID_ARGUMENT` unless the point is
-/// finite and the radius at least 0. Since 0.5.0.
+/// finite and the radius at least 0. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_mark_near(
     mesh: *mut LeppTetMesh,
@@ -107,7 +107,18 @@ pub unsafe extern "C" fn lepp_tetmesh_mark_near(
     })
 }
 
-/// Drops the pending marks. Since 0.5.0.
+/// Marks the tetrahedra whose smallest dihedral angle is below `degrees`
+/// (`LEPP_ERR_INVALID_ARGUMENT` for NaN). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_tetmesh_mark_min_dihedral_below(mesh: *mut LeppTetMesh, degrees: f64) -> LeppStatus {
+    ffi_boundary!(status "lepp_tetmesh_mark_min_dihedral_below", mesh, {
+        let h = handle_mut(mesh)?;
+        let base = h.base;
+        h.mesh.mark_min_dihedral_below(degrees).map_err(|e| mesh_error(e, base))
+    })
+}
+
+/// Drops the pending marks. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_clear_marks(mesh: *mut LeppTetMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_clear_marks", mesh, {
@@ -116,7 +127,7 @@ pub unsafe extern "C" fn lepp_tetmesh_clear_marks(mesh: *mut LeppTetMesh) -> Lep
     })
 }
 
-/// Number of distinct pending marks (0 if `mesh` is NULL). Since 0.5.0.
+/// Number of distinct pending marks (0 if `mesh` is NULL). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_num_marked(mesh: *const LeppTetMesh) -> usize {
     ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_marked()) })
@@ -131,7 +142,7 @@ pub unsafe extern "C" fn lepp_tetmesh_num_marked(mesh: *const LeppTetMesh) -> us
 /// each bisected one keeps it); new tetrahedra and vertices are appended.
 /// `stats` may be NULL (the fast path); otherwise set `stats->size` and the
 /// call also measures the smallest dihedral angle before and after (O(n)
-/// more). Since 0.5.0.
+/// more). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_refine(mesh: *mut LeppTetMesh, stats: *mut LeppTetRefineStats) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_refine", mesh, { refine(mesh, std::ptr::null(), stats) })
@@ -142,7 +153,7 @@ pub unsafe extern "C" fn lepp_tetmesh_refine(mesh: *mut LeppTetMesh, stats: *mut
 /// limit stops it, the call returns `LEPP_OK`, the mesh is conforming, the
 /// marks not yet refined stay pending (a later call goes on with them and
 /// ends at the mesh one call would give), `stats->complete` is 0 and
-/// `stats->stop` names the limit. Since 0.5.0.
+/// `stats->stop` names the limit. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_refine_with_budget(
     mesh: *mut LeppTetMesh,
@@ -180,7 +191,7 @@ unsafe fn refine(mesh: *mut LeppTetMesh, budget: *const LeppBudget, stats: *mut 
 /// Copies into `parent` (`capacity` indices, the handle's base) the parent
 /// of each tetrahedron: the tetrahedron of the mesh before the last
 /// `lepp_tetmesh_refine()` that contains it (itself before any
-/// refinement). Since 0.5.0.
+/// refinement). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_tetrahedron_parents(
     mesh: *const LeppTetMesh,
@@ -202,7 +213,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_tetrahedron_parents(
 /// vertex reports itself twice, a new one the endpoints of the edge it was
 /// born on (its midpoint `0.5 * (a + b)`), smaller index first, both older
 /// than it; so `u[v] = (u[a] + u[b]) / 2` in index order carries P1 data
-/// exactly. Since 0.5.0.
+/// exactly. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_vertex_parents(
     mesh: *const LeppTetMesh,
@@ -224,7 +235,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_vertex_parents(
 /// Carries a vertex field (P1 data, `num_components` doubles per vertex)
 /// over the last `lepp_tetmesh_refine()`, as `lepp_mesh_interpolate()`:
 /// `num_previous` must be the vertex count before it; `out` receives the
-/// values of every vertex now (`capacity` counts vertices). Since 0.5.0.
+/// values of every vertex now (`capacity` counts vertices). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_interpolate(
     mesh: *const LeppTetMesh,

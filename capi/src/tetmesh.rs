@@ -9,7 +9,8 @@ use crate::errors::{fail, mesh_error, Fail};
 use crate::handle::{free, handle, handle_mut, live, LeppTetMesh, TetHandle, NO_MESH};
 use crate::numbering::check_base;
 use crate::status::LeppStatus;
-use crate::types::lepp_index_t;
+use crate::types::{lepp_index_t, LeppSummary, LeppTetQuality};
+use crate::versioned::{check_versioned, write_versioned};
 use lepp_core::{MeshError, TetMesh};
 use std::ffi::c_char;
 
@@ -32,7 +33,7 @@ use std::ffi::c_char;
 /// naming the tetrahedron, corner or face in the caller's base. On success
 /// `*out` receives the new handle; on failure `*out` is untouched and
 /// `lepp_tetmesh_last_error(NULL, ...)` on the same thread says what was
-/// wrong. Since 0.5.0.
+/// wrong. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_from_tetrahedra(
     xyz: *const f64,
@@ -58,14 +59,14 @@ pub unsafe extern "C" fn lepp_tetmesh_from_tetrahedra(
 }
 
 /// Releases a tetrahedral mesh. NULL, and a pointer that is no live
-/// tetrahedral mesh handle, are ignored. Since 0.5.0.
+/// tetrahedral mesh handle, are ignored. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_free(mesh: *mut LeppTetMesh) {
     ffi_boundary!(value(), { free(mesh) })
 }
 
 /// A deep copy of `mesh` (its arrays, markers, pending marks, parent
-/// records and index base) in `*out`. Since 0.5.0.
+/// records and index base) in `*out`. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_clone(mesh: *const LeppTetMesh, out: *mut *mut LeppTetMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_clone", mesh, {
@@ -80,26 +81,26 @@ pub unsafe extern "C" fn lepp_tetmesh_clone(mesh: *const LeppTetMesh, out: *mut 
 
 /// The message of the last failed call on `mesh` (with `mesh` NULL, or a
 /// pointer that is no handle: of the last failed call on this thread that
-/// had no handle to keep it); as `lepp_mesh_last_error()`. Since 0.5.0.
+/// had no handle to keep it); as `lepp_mesh_last_error()`. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_last_error(mesh: *const LeppTetMesh, buf: *mut c_char, capacity: usize) -> usize {
     last_error(mesh, buf, capacity)
 }
 
-/// Number of vertices (0 if `mesh` is NULL). Since 0.5.0.
+/// Number of vertices (0 if `mesh` is NULL). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_num_vertices(mesh: *const LeppTetMesh) -> usize {
     ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_vertices()) })
 }
 
-/// Number of tetrahedra (0 if `mesh` is NULL). Since 0.5.0.
+/// Number of tetrahedra (0 if `mesh` is NULL). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_num_tetrahedra(mesh: *const LeppTetMesh) -> usize {
     ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.mesh.num_tetrahedra()) })
 }
 
 /// The index base (0 or 1) fixed at creation; -1 if `mesh` is NULL. Since
-/// 0.5.0.
+/// 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_index_base(mesh: *const LeppTetMesh) -> i32 {
     ffi_boundary!(value - 1, { live(mesh).map_or(-1, |h| h.base) })
@@ -107,7 +108,7 @@ pub unsafe extern "C" fn lepp_tetmesh_index_base(mesh: *const LeppTetMesh) -> i3
 
 /// Copies the coordinates into `xyz` (`3 * capacity` doubles). `capacity`
 /// counts vertices and must be at least `lepp_tetmesh_num_vertices()`.
-/// Since 0.5.0.
+/// Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_vertices(
     mesh: *const LeppTetMesh,
@@ -127,7 +128,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_vertices(
 
 /// Copies the tetrahedra into `tet` (`4 * capacity` indices in the
 /// handle's base), positively oriented. `capacity` counts tetrahedra.
-/// Since 0.5.0.
+/// Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_tetrahedra(
     mesh: *const LeppTetMesh,
@@ -145,7 +146,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_tetrahedra(
 /// Copies the neighbours into `nbr` (`4 * capacity` indices in the
 /// handle's base): neighbour i of a tetrahedron lies across the face
 /// opposite its corner i; -1 marks a boundary face in either base. Since
-/// 0.5.0.
+/// 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_neighbors(
     mesh: *const LeppTetMesh,
@@ -161,7 +162,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_neighbors(
 }
 
 /// How many input tetrahedra were negatively oriented and are stored with
-/// corners 2 and 3 swapped (0 for NULL). Since 0.5.0.
+/// corners 2 and 3 swapped (0 for NULL). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_num_reoriented_input(mesh: *const LeppTetMesh) -> usize {
     ffi_boundary!(value 0, { live(mesh).map_or(0, |h| h.reoriented.len()) })
@@ -169,7 +170,7 @@ pub unsafe extern "C" fn lepp_tetmesh_num_reoriented_input(mesh: *const LeppTetM
 
 /// Copies into `tetrahedra` (`capacity` indices, the handle's base,
 /// increasing) the input tetrahedra that were negatively oriented: per-face
-/// data in your corner order must swap faces 2 and 3 there. Since 0.5.0.
+/// data in your corner order must swap faces 2 and 3 there. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_reoriented_input(
     mesh: *const LeppTetMesh,
@@ -184,7 +185,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_reoriented_input(
 
 /// Sets the region marker of every tetrahedron (`n` must equal
 /// `lepp_tetmesh_num_tetrahedra()`). Refinement gives both children their
-/// parent's. Since 0.5.0.
+/// parent's. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_set_regions(mesh: *mut LeppTetMesh, regions: *const i32, n: usize) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_set_regions", mesh, {
@@ -196,7 +197,7 @@ pub unsafe extern "C" fn lepp_tetmesh_set_regions(mesh: *mut LeppTetMesh, region
 }
 
 /// Copies the region markers into `regions` (`capacity` counts
-/// tetrahedra). Since 0.5.0.
+/// tetrahedra). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_regions(
     mesh: *const LeppTetMesh,
@@ -216,7 +217,7 @@ pub unsafe extern "C" fn lepp_tetmesh_get_regions(
 /// `lepp_tetmesh_get_reoriented_input()`); 0 means none. The two sides of
 /// an interior face must agree, or one may be 0 and takes the other's
 /// (`LEPP_ERR_INCONSISTENT_MARKER` otherwise). Refinement hands a marker to
-/// the parts of its face; new interior faces get 0. Since 0.5.0.
+/// the parts of its face; new interior faces get 0. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_set_face_markers(
     mesh: *mut LeppTetMesh,
@@ -236,7 +237,7 @@ pub unsafe extern "C" fn lepp_tetmesh_set_face_markers(
 /// `3 * num_faces` vertex indices (the handle's base, any order),
 /// `markers` one value per face; a triple that is no face of the mesh is
 /// refused (`LEPP_ERR_INVALID_ARGUMENT`, naming its entry) and nothing is
-/// set. How files give boundary surfaces. Since 0.5.0.
+/// set. How files give boundary surfaces. Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_set_face_markers_by_vertices(
     mesh: *mut LeppTetMesh,
@@ -263,7 +264,7 @@ pub unsafe extern "C" fn lepp_tetmesh_set_face_markers_by_vertices(
 }
 
 /// Copies the face markers into `markers` (`4 * capacity` values, by the
-/// corner each face is opposite). Since 0.5.0.
+/// corner each face is opposite). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_get_face_markers(
     mesh: *const LeppTetMesh,
@@ -282,11 +283,57 @@ pub unsafe extern "C" fn lepp_tetmesh_get_face_markers(
 /// orientation by exact orient3d, neighbour symmetry across the same face,
 /// at most two tetrahedra per face, markers equal on both sides, parent
 /// records). `LEPP_OK`, or `LEPP_ERR_INTERNAL` with the broken invariant in
-/// the message: that would be a bug in lepp. O(n). Since 0.5.0.
+/// the message: that would be a bug in lepp. O(n). Since 0.4.0.
 #[no_mangle]
 pub unsafe extern "C" fn lepp_tetmesh_verify(mesh: *const LeppTetMesh) -> LeppStatus {
     ffi_boundary!(status "lepp_tetmesh_verify", mesh, {
         let h = handle(mesh)?;
         h.mesh.verify().map_err(|e| Fail { status: LeppStatus::LEPP_ERR_INTERNAL, message: e.to_string(), poison: false })
+    })
+}
+
+/// The quality of the mesh (see `LeppTetQuality`); O(n). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_tetmesh_quality(mesh: *const LeppTetMesh, quality: *mut LeppTetQuality) -> LeppStatus {
+    ffi_boundary!(status "lepp_tetmesh_quality", mesh, {
+        let h = handle(mesh)?;
+        if quality.is_null() {
+            return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "quality is NULL");
+        }
+        let size = check_versioned(quality, "quality", "LeppTetQuality")?;
+        let points: Vec<[f64; 3]> = h.mesh.vertices().to_vec();
+        let tets: Vec<[u32; 4]> = h.mesh.tetrahedra().collect();
+        let q = lepp_core::tet_quality::summarize(&points, &tets);
+        let s = |x: lepp_core::quality::Summary| LeppSummary { min: x.min, max: x.max, mean: x.mean };
+        let value = LeppTetQuality {
+            size: std::mem::size_of::<LeppTetQuality>(),
+            num_tetrahedra: q.count,
+            min_dihedral: s(q.min_dihedral),
+            max_dihedral: s(q.max_dihedral),
+            radius_ratio: s(q.radius_ratio),
+            aspect_ratio: s(q.aspect_ratio),
+            edge_ratio: s(q.edge_ratio),
+            scaled_jacobian: s(q.scaled_jacobian),
+            volume: s(q.volume),
+            total_volume: q.total_volume,
+        };
+        write_versioned(quality, value, size);
+        Ok(())
+    })
+}
+
+/// Copies each tetrahedron's smallest dihedral angle (degrees) into
+/// `angles` (`capacity` counts tetrahedra). Since 0.4.0.
+#[no_mangle]
+pub unsafe extern "C" fn lepp_tetmesh_get_min_dihedral_angles(
+    mesh: *const LeppTetMesh,
+    angles: *mut f64,
+    capacity: usize,
+) -> LeppStatus {
+    ffi_boundary!(status "lepp_tetmesh_get_min_dihedral_angles", mesh, {
+        let h = handle(mesh)?;
+        let dst = output(angles, capacity, h.mesh.num_tetrahedra(), 1, "angles", "tetrahedra")?;
+        per_triangle(dst, |t| [lepp_core::tet_quality::min_dihedral_angle(&h.mesh.points(t))]);
+        Ok(())
     })
 }

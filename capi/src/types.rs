@@ -379,13 +379,13 @@ pub struct LeppPartStats {
 /// `user` the pointer given. Return a positive value to mark it, 0 to leave
 /// it, a negative value to abort (nothing is marked, `LEPP_ERR_CALLBACK`).
 /// It may call read-only functions on the same handle, must not modify it,
-/// and must not unwind through lepp. Since 0.5.0.
+/// and must not unwind through lepp. Since 0.4.0.
 pub type LeppTetMarkFn =
     Option<unsafe extern "C" fn(xyz: *const f64, tetrahedron: lepp_index_t, user: *mut c_void) -> c_int>;
 
 /// What `lepp_tetmesh_refine()` did. Set `size = sizeof(LeppTetRefineStats)`
 /// before the call; lepp writes at most `size` bytes and sets `size` to the
-/// bytes it wrote. New fields are only ever appended. Since 0.5.0.
+/// bytes it wrote. New fields are only ever appended. Since 0.4.0.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LeppTetRefineStats {
@@ -414,4 +414,29 @@ pub struct LeppTetRefineStats {
     /// call (NaN for an empty mesh).
     pub min_dihedral_before: f64,
     pub min_dihedral_after: f64,
+}
+
+/// Quality of a tetrahedral mesh (`lepp_tetmesh_quality()`), with the
+/// definitions of VTK's `vtkMeshQuality` for tetrahedra; each a
+/// `LeppSummary` over the tetrahedra (min, max, mean). Set `size =
+/// sizeof(LeppTetQuality)` before the call. Since 0.4.0.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LeppTetQuality {
+    /// In: `sizeof(LeppTetQuality)`. Out: bytes written.
+    pub size: usize,
+    pub num_tetrahedra: usize,
+    /// Each tetrahedron's smallest and largest dihedral angle, degrees (the
+    /// true angles; VTK's `TetMinAngle` differs at some edges).
+    pub min_dihedral: LeppSummary,
+    pub max_dihedral: LeppSummary,
+    /// VTK's `TetRadiusRatio`, `TetAspectRatio`, `TetEdgeRatio`,
+    /// `TetScaledJacobian` (1 for the regular tetrahedron).
+    pub radius_ratio: LeppSummary,
+    pub aspect_ratio: LeppSummary,
+    pub edge_ratio: LeppSummary,
+    pub scaled_jacobian: LeppSummary,
+    /// Volumes, and their sum.
+    pub volume: LeppSummary,
+    pub total_volume: f64,
 }

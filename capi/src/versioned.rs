@@ -5,7 +5,7 @@ use crate::errors::{fail, Res};
 use crate::status::LeppStatus;
 use crate::types::{
     LeppBudget, LeppCoarsenStats, LeppPartStats, LeppQuality, LeppQualityParams, LeppQualityStats, LeppRefineStats,
-    LeppTetRefineStats,
+    LeppTetQuality, LeppTetRefineStats,
 };
 
 /// A struct whose first field is `size_t size` and which only ever grows by
@@ -32,6 +32,7 @@ impl Versioned for LeppPartStats {}
 impl Versioned for LeppQualityParams {}
 impl Versioned for LeppBudget {}
 impl Versioned for LeppTetRefineStats {}
+impl Versioned for LeppTetQuality {}
 
 /// Checks the `size` field of a caller's versioned struct (before anything
 /// is done: see [`LeppRefineStats`]); returns how many bytes of it lepp may

@@ -80,3 +80,16 @@ fn a_closed_stdout_ends_quietly() {
         ends_quietly(exe, args, &d, product);
     }
 }
+
+/// `lepp-report tets`: Kuhn tetrahedra keep their 45 degrees and one
+/// similarity class per round of global refinement; the gmsh mesh is read.
+#[test]
+fn report_tets_runs() {
+    let o = lepp_report(&["tets", "--rounds", "3"]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{err}");
+    let kuhn = out.split("## ").find(|s| s.starts_with("Kuhn cube 2^3 x 6, global")).expect("Kuhn section");
+    assert!(kuhn.contains("| 3 | 384 | 45.000000 | 90.000000 | 1 |"), "{kuhn}");
+    assert!(out.contains("Fichera corner"), "{out}");
+    assert_eq!(lepp_report(&["tets", "--rounds", "x"]).status.code(), Some(2));
+}

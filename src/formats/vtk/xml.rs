@@ -373,8 +373,13 @@ pub(crate) fn read_vtu_bytes(file: &str, bytes: &[u8]) -> Result<VtkMesh, ReadEr
 /// `format="appended"` data arrays point into by their `offset`.
 pub(crate) fn scan_vtu_bytes(file: &str, bytes: &[u8]) -> Result<Grid, ReadError> {
     let find = |what: &[u8], from: usize| bytes[from..].windows(what.len()).position(|w| w == what).map(|i| from + i);
+    // Outside the raw appended data the file is XML text: a byte that is
+    // not UTF-8 is a fault of the file, on the line it is on.
     fn utf8<'b>(file: &str, b: &'b [u8]) -> Result<&'b str, ReadError> {
-        std::str::from_utf8(b).map_err(|e| ReadError::Io { file: file.to_string(), message: e.to_string() })
+        std::str::from_utf8(b).map_err(|e| {
+            let line = 1 + b[..e.valid_up_to()].iter().filter(|&&c| c == b'\n').count();
+            syntax(file, line, format!("not UTF-8 text ({e})"))
+        })
     }
     let Some(open) = find(b"<AppendedData", 0) else { return scan_vtu(file, utf8(file, bytes)?) };
     let start = find(b"_", open).map_or(bytes.len(), |u| u + 1);

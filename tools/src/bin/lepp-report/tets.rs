@@ -6,10 +6,12 @@
 
 use crate::cli::{check_flags, option, CliError};
 use crate::outln;
+use lepp::formats::read_tet_mesh;
 use lepp::generate::{five_tet_cube, kuhn_cube};
 use lepp::tet_quality::{dihedral_angles, TET_EDGES};
 use lepp::TetMesh;
 use std::collections::BTreeSet;
+use std::path::Path;
 
 pub fn run(args: &[&str]) -> Result<(), CliError> {
     check_flags(args, &[], &["--rounds"])?;
@@ -19,25 +21,31 @@ pub fn run(args: &[&str]) -> Result<(), CliError> {
     };
     outln!("# Lepp-Bisection of tetrahedra: shape over {rounds} rounds (lepp {})\n", env!("CARGO_PKG_VERSION"))?;
     outln!(
-        "Global: every tetrahedron marked each round. Graded: the tetrahedra that touch the corner (0, 0, 0). \
+        "Global: every tetrahedron marked each round. Graded: the tetrahedra that touch a corner (the re-entrant one of the Fichera corner). \
          Similarity classes: tetrahedra with the same sorted squared edge lengths relative to the longest \
          (to 1e-9), i.e. congruent up to scale and reflection.\n"
     )?;
-    let meshes: [(&str, TetMesh); 3] = [
-        ("Kuhn cube 2^3 x 6", kuhn_cube(2, 0.0, 0)),
-        ("jittered Kuhn cube 4^3 x 6 (0.25 h)", kuhn_cube(4, 0.25, 1)),
-        ("5-tetrahedra cube 2^3 x 5", five_tet_cube(2)),
+    // A real mesh: gmsh's Fichera corner (tests/data/tet/fichera.msh, made
+    // from fichera.geo beside it by `gmsh -3 -format msh41`).
+    let fichera = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/data/tet/fichera.msh");
+    let real = read_tet_mesh(Path::new(fichera)).map_err(|e| CliError::Failed(e.to_string()))?.mesh;
+    let meshes: [(&str, TetMesh, [f64; 3]); 4] = [
+        ("Kuhn cube 2^3 x 6", kuhn_cube(2, 0.0, 0), [0.0; 3]),
+        ("jittered Kuhn cube 4^3 x 6 (0.25 h)", kuhn_cube(4, 0.25, 1), [0.0; 3]),
+        ("5-tetrahedra cube 2^3 x 5", five_tet_cube(2), [0.0; 3]),
+        ("gmsh's Fichera corner (tests/data/tet/fichera.msh)", real, [0.5; 3]),
     ];
-    for (name, mesh) in meshes {
+    for (name, mesh, corner) in meshes {
         for graded in [false, true] {
-            outln!("## {name}, {}\n", if graded { "graded toward a corner" } else { "global" })?;
+            let how = if graded { format!("graded toward {corner:?}") } else { "global".into() };
+            outln!("## {name}, {how}\n")?;
             outln!("| round | tetrahedra | min dihedral ° | max dihedral ° | classes |")?;
             outln!("|---:|---:|---:|---:|---:|")?;
             let mut m = mesh.clone();
             row(0, &m)?;
             for r in 1..=rounds {
                 if graded {
-                    m.mark_near([0.0; 3], 0.0).map_err(|e| CliError::Failed(e.to_string()))?;
+                    m.mark_near(corner, 0.0).map_err(|e| CliError::Failed(e.to_string()))?;
                 } else if m.num_tetrahedra() > 3_000_000 {
                     break;
                 } else {

@@ -1284,6 +1284,22 @@ class TetMesh:
         raises :class:`LeppError`)."""
         self._m.mark_volume_above(float(max_volume))
 
+    def mark_min_dihedral_below(self, degrees: float) -> None:
+        """Marks the tetrahedra whose smallest dihedral angle is below
+        ``degrees`` (NaN raises :class:`LeppError`)."""
+        self._m.mark_min_dihedral_below(float(degrees))
+
+    def quality(self) -> Dict[str, Any]:
+        """Quality over the tetrahedra with VTK's ``vtkMeshQuality``
+        definitions: ``{"min_dihedral": (min, max, mean), "max_dihedral":
+        ..., "radius_ratio", "aspect_ratio", "edge_ratio",
+        "scaled_jacobian", "volume", "total_volume": float}`` (dihedral
+        angles in degrees, the true ones)."""
+        rows, total = self._m.quality()
+        out: Dict[str, Any] = {name: tuple(v) for name, v in rows}
+        out["total_volume"] = total
+        return out
+
     def mark_near(self, point: Any, radius: float) -> None:
         """Marks the tetrahedra within ``radius`` (>= 0) of ``point`` (3,);
         touching counts, so radius 0 marks those containing the point."""

@@ -746,6 +746,28 @@ impl RawTetMesh {
         self.mesh.mark_volume_above(max_volume).map_err(err)
     }
 
+    fn mark_min_dihedral_below(&mut self, degrees: f64) -> PyResult<()> {
+        self.mesh.mark_min_dihedral_below(degrees).map_err(err)
+    }
+
+    /// Quality summaries over the tetrahedra, VTK's definitions:
+    /// `{measure: (min, max, mean)}` and the total volume.
+    fn quality(&self) -> (Vec<(&'static str, [f64; 3])>, f64) {
+        let m = &self.mesh;
+        let q = lepp::tet_quality::summarize(m.vertices(), &m.tetrahedra().collect::<Vec<_>>());
+        let s = |x: lepp::quality::Summary| [x.min, x.max, x.mean];
+        let rows = vec![
+            ("min_dihedral", s(q.min_dihedral)),
+            ("max_dihedral", s(q.max_dihedral)),
+            ("radius_ratio", s(q.radius_ratio)),
+            ("aspect_ratio", s(q.aspect_ratio)),
+            ("edge_ratio", s(q.edge_ratio)),
+            ("scaled_jacobian", s(q.scaled_jacobian)),
+            ("volume", s(q.volume)),
+        ];
+        (rows, q.total_volume)
+    }
+
     fn mark_near(&mut self, point: [f64; 3], radius: f64) -> PyResult<()> {
         self.mesh.mark_near(point, radius).map_err(err)
     }

@@ -544,3 +544,18 @@ def test_write_and_read_back_every_format(tmp_path):
     assert isinstance(lepp.read(tmp_path / "t.vtu"), lepp.Mesh)
     with pytest.raises(lepp.LeppError):
         m.write(tmp_path / "m.stl")
+
+
+def test_quality_and_marks_by_quality():
+    """Kuhn tetrahedra: every smallest dihedral angle 45 degrees, so marks
+    below 44 take none and below 46 take all; the volume sums to 1."""
+    m = lepp.TetMesh(*kuhn_cube(2))
+    q = m.quality()
+    assert abs(q["min_dihedral"][0] - 45) < 1e-9 and abs(q["max_dihedral"][1] - 90) < 1e-9
+    assert abs(q["total_volume"] - 1) < 1e-12
+    m.mark_min_dihedral_below(44)
+    assert len(m.marked) == 0
+    m.mark_min_dihedral_below(46)
+    assert len(m.marked) == m.num_tetrahedra
+    with pytest.raises(lepp.LeppError):
+        m.mark_min_dihedral_below(float("nan"))

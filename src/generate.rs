@@ -452,8 +452,11 @@ fn cube_mesh(
 
 /// The Kuhn (Freudenthal) cube: `n`^3 cells of 6 tetrahedra around the
 /// diagonal from corner 0 to corner 7, all similar (self-similar under
-/// longest-edge bisection); `jitter` moves interior points (0: none).
+/// longest-edge bisection); `jitter` moves interior points (0: none), at
+/// most 0.25: a Kuhn tetrahedron's smallest height is h/√2, and a vertex
+/// and its opposite face move toward each other by less than 2√2 · 0.25 h.
 pub fn kuhn_cube(n: usize, jitter: f64, seed: u64) -> TetMesh {
+    assert!((0.0..=0.25).contains(&jitter), "kuhn_cube: jitter {jitter} outside 0..=0.25 can fold tetrahedra");
     const KUHN: [[usize; 4]; 6] = [[0, 1, 3, 7], [0, 1, 5, 7], [0, 2, 3, 7], [0, 2, 6, 7], [0, 4, 5, 7], [0, 4, 6, 7]];
     cube_mesh(n, jitter, seed, |_, _, _| &KUHN)
 }

@@ -107,7 +107,7 @@ fn closure(m: &TetMesh, marks: &[u32]) -> BTreeSet<[[u64; 3]; 4]> {
 fn mesh_of(kind: u8, n: usize, seed: u64) -> TetMesh {
     match kind % 4 {
         0 => kuhn_cube(n, 0.0, 0),
-        1 => kuhn_cube(n, 0.3, seed),
+        1 => kuhn_cube(n, 0.25, seed),
         2 => five_tet_cube(n),
         _ => renumbered(&kuhn_cube(n, 0.1, seed), seed),
     }
@@ -293,7 +293,7 @@ fn markers_are_inherited() {
 /// A refine with no marks changes nothing.
 #[test]
 fn no_marks_no_change() {
-    let mut m = kuhn_cube(2, 0.3, 5);
+    let mut m = kuhn_cube(2, 0.25, 5);
     let before = arrays(&m);
     let s = m.refine();
     assert_eq!((s.targets, s.bisections), (0, 0));

@@ -53,7 +53,7 @@ fn placed(p: [f64; 3], input: &Input) -> [f64; 3] {
 
 fn build(input: &Input) -> Option<TetMesh> {
     let base = match &input.spec {
-        Spec::Kuhn { n, jitter, seed } => kuhn_cube(1 + usize::from(*n % 3), f64::from(*jitter % 40) / 100.0, u64::from(*seed)),
+        Spec::Kuhn { n, jitter, seed } => kuhn_cube(1 + usize::from(*n % 3), f64::from(*jitter % 26) / 100.0, u64::from(*seed)),
         Spec::Five { n } => five_tet_cube(1 + usize::from(*n % 3)),
         Spec::Raw { points, tets } => {
             let pts: Vec<[f64; 3]> = points.iter().take(32).map(|p| placed(p.map(f64::from), input)).collect();

@@ -71,3 +71,46 @@ fn bisection_at_two_thread_counts() {
         assert!(!probed(one) || k < 2, "{w}: probed");
     }
 }
+
+/// `lepp-bench bisection3d`: the input file written once and read back, a
+/// verified row per workload in the JSON, the same output size as the
+/// peer benchmark's rules give on a small cube (as scikit-fem's at n = 8);
+/// a missing or foreign input is a failure, not a panic. No timing is checked.
+#[test]
+fn bisection3d_on_a_small_cube() {
+    let d = tmp("bench-3d");
+    let (input, json) = (d.join("kuhn.bin"), d.join("lepp3d.json"));
+    let o = lepp_bench(&["bisection3d", "--write-input", input.to_str().unwrap(), "--n", "8"]);
+    assert!(o.status.success() && text(&o).0.contains("3072 tetrahedra"), "{:?}", text(&o));
+    let o = lepp_bench(&[
+        "bisection3d",
+        "--input",
+        input.to_str().unwrap(),
+        "--reps",
+        "2",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    let rows: Vec<String> = std::fs::read_to_string(&json).unwrap().lines().map(String::from).collect();
+    assert_eq!(rows.len(), 3, "{rows:?}");
+    // scikit-fem's and NGSolve's counts on the same input and marks
+    for (row, (w, marked, out)) in
+        rows.iter().zip([("a_all", 3072, 6172), ("b_centroid10", 301, 4476), ("c_corner10", 60, 3132)])
+    {
+        for want in [format!("\"workload\": \"{w}\""), format!("\"marked\": {marked},"), format!("\"tet_out\": {out},")]
+        {
+            assert!(row.contains(&want), "{want} in {row}");
+        }
+        assert!(row.contains("\"verify\": \"ok\""), "{row}");
+    }
+    for args in [
+        vec!["bisection3d"],
+        vec!["bisection3d", "--input", "Cargo.toml"],
+        vec!["bisection3d", "--write-input", "x", "--n", "0"],
+    ] {
+        let o = lepp_bench(&args);
+        assert!(matches!(o.status.code(), Some(1 | 2)), "{args:?}: {:?}", text(&o));
+    }
+}

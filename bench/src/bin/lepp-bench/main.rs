@@ -4,10 +4,12 @@
 //!
 //! ```text
 //! lepp-bench bisection [--input DIR] [--json FILE] [--skip-d] [--threads N[,M...]] [--reps R]
+//! lepp-bench bisection3d (--write-input FILE [--n N] | --input FILE [--json FILE] [--reps R])
 //! lepp-bench delaunay --input DIR [--json FILE] [--only NAME] [--strategy S] [--out FILE]
 //! ```
 
 mod bisection;
+mod bisection3d;
 #[path = "../../../../src/bin/common/cli.rs"]
 mod cli;
 mod delaunay;
@@ -29,6 +31,18 @@ usage:
                    count, the counts taking turns run by run
       --reps R     fresh runs per workload and thread count, median reported
                    (default 3)
+  lepp-bench bisection3d --write-input FILE [--n N]
+  lepp-bench bisection3d --input FILE [--json FILE] [--reps R]
+      The 3-D peer benchmark (bench/refinement3d/run.sh), one thread.
+      --write-input FILE  write the Kuhn cube of N^3 cells x 6 tetrahedra
+                          (default N 55), interior vertices jittered 0.15 h,
+                          as LEPPTET1 for every peer to read
+      --input FILE  time the refine calls on it: a_all, b_centroid10 (~10 %
+                    by a rule on the centroids), c_corner10 (10 rounds of
+                    the tetrahedra at the corner (0, 0, 0)); min dihedral
+                    angle, verify, peak memory per workload in a fresh process
+      --json FILE   also write one JSON object per workload to FILE
+      --reps R      fresh runs per workload, median reported (default 5)
   lepp-bench delaunay --input DIR [--json FILE] [--only NAME] [--strategy S] [--out FILE]
       Lepp-Delaunay on the peer meshing benchmark's workloads (bench/meshing/run.sh).
       --input DIR   the harness's inputs/ (Triangle .poly files)
@@ -41,6 +55,7 @@ exit codes: 0 success, 2 bad command line, 1 other failure";
 fn main() -> ExitCode {
     cli::main("lepp-bench", &cli::Help { usage: USAGE, commands: &[] }, |words| match words {
         ["bisection", rest @ ..] => bisection::run(rest),
+        ["bisection3d", rest @ ..] => bisection3d::run(rest),
         ["delaunay", rest @ ..] => delaunay::run(rest),
         _ => Err(CliError::Usage(format!("unknown command {:?}", words.join(" ")))),
     })

@@ -61,9 +61,14 @@ def main():
     ap.add_argument("--markdown")
     ap.add_argument("--strict", action="store_true")
     ap.add_argument("--title-note", default="")
+    ap.add_argument("--lepp-load", help="/proc/loadavg after lepp's run")
     a = ap.parse_args()
 
     lepp = {r["workload"]: r for r in load_rows(a.lepp)}
+    if a.lepp_load and os.path.exists(a.lepp_load):
+        load = [float(x) for x in open(a.lepp_load).read().split()[:3]]
+        for r in lepp.values():
+            r["loadavg"] = load
     peers = {}  # workload -> [row]
     missing = []
     for p in a.peers:
@@ -92,7 +97,10 @@ def main():
        "Peak: resident memory at its highest during the marks and refine calls (the input built, the "
        "peak counter reset just before), minus that before the input was loaded, over the output's "
        "tetrahedra; a peer's includes its Python objects of the mesh. **lepp ×** = the peer's time per "
-       "new tetrahedron over lepp's (> 1: lepp faster).\n")
+       "new tetrahedron over lepp's (> 1: lepp faster); **× same marks** = the peer's refine time over "
+       "lepp's for the same marks (what an adaptive loop sees; MFEM and DOLFINx make ~4x the "
+       "tetrahedra per mark). **load** = the machine's 1-minute load average at the end of the run "
+       "(2 cores, shared: above 1 the timings carry other work's noise).\n")
     for name, why in NOTES.items():
         w_(f"- {name}: {why}.")
     w_("")
@@ -105,14 +113,16 @@ def main():
     for w, title in WORKLOADS:
         w_(f"## {title}\n")
         w_("| implementation | reps | tet in | marked | tet out | refine s | new tet/s | ns / new tet | lepp × | "
-           "peak B/tet | min dihedral ° in → out | conforming |")
-        w_("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+           "× same marks | peak B/tet | min dihedral ° in → out | conforming | load |")
+        w_("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
         L = lepp.get(w)
         lns = ns_per_new(L) if L else None
         rows = ([("lepp", L)] if L else []) + [(r["peer"], r) for r in peers.get(w, [])]
         for name, r in rows:
             ns = ns_per_new(r)
             ratio = ns / lns if (name != "lepp" and ns and lns) else None
+            same = r["time_s"] / L["time_s"] if (name != "lepp" and L and L["time_s"] > 0) else None
+            load = r.get("loadavg")
             conf = r.get("conforming")
             conf = "verify ok" if name == "lepp" and conf else ("yes" if conf else ("—" if conf is None else "NO"))
             if name == "lepp" and not r.get("conforming"):
@@ -120,8 +130,9 @@ def main():
             nreps = r.get("reps", len(r.get("time_s_all", [])) or 1)
             w_(f"| {name} | {nreps} | {fint(r['tet_in'])} | {fint(r['marked'])} | {fint(r['tet_out'])} | "
                f"{r['time_s']:.4g} | {fnum(1e9 / ns if ns else None, ',.0f')} | {fnum(ns, '.1f')} | "
-               f"{fnum(ratio, '.1f')} | {fnum(r.get('peak_bytes_per_tet'), '.1f')} | "
-               f"{fnum(r.get('min_dihedral_in'), '.2f')} → {fnum(r.get('min_dihedral_out'), '.2f')} | {conf} |")
+               f"{fnum(ratio, '.1f')} | {fnum(same, '.1f')} | {fnum(r.get('peak_bytes_per_tet'), '.1f')} | "
+               f"{fnum(r.get('min_dihedral_in'), '.2f')} → {fnum(r.get('min_dihedral_out'), '.2f')} | {conf} | "
+               f"{fnum(load[0] if load else None, '.2f')} |")
         prs = [r for r in peers.get(w, []) if ns_per_new(r)]
         if L and lns and prs:
             fast = min(prs, key=ns_per_new)

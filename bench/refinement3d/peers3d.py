@@ -131,7 +131,8 @@ class Skfem:
         self.version = getattr(skfem, "__version__", "?")
 
     def build(self, p, t):
-        return self.skfem.MeshTet(np.ascontiguousarray(p.T), np.ascontiguousarray(t.T))
+        # int32 corners, as the shared harness (int64 measured ~20 % slower)
+        return self.skfem.MeshTet(np.ascontiguousarray(p.T), np.ascontiguousarray(t.T.astype(np.int32)))
 
     def arrays(self, m):
         return m.p.T, m.t.T.astype(np.int64)
@@ -325,7 +326,7 @@ def main():
         "workload": a.workload, "tet_in": tet_in, "marked": int(marked), "tet_out": int(len(T)),
         "verts_out": int(len(P)), "time_s": float(np.median(times)), "time_s_all": times, "reps": a.reps,
         "min_dihedral_in": min_in, "min_dihedral_out": min_dihedral(P, T), "conforming": conforming(P, T),
-        "python": platform.python_version(),
+        "python": platform.python_version(), "loadavg": list(os.getloadavg()),
     }
     if peak is not None:
         row["peak_bytes"] = (peak - base) * 1024

@@ -157,6 +157,7 @@ else
   [ "$SMOKE" = 1 ] && reps="${LEPP_REPS:-1}"
   log "lepp-bench bisection3d --input $INPUT --reps $reps"
   "$BENCH" bisection3d --input "$INPUT" --json "$LEPP_JSON" --reps "$reps" > "$WORK/logs/lepp.log" 2>&1 || LEPP_RC=$?
+  cat /proc/loadavg > "$PB/lepp3d.load" 2>/dev/null || true
   cat "$WORK/logs/lepp.log"
   if [ "$LEPP_RC" != 0 ]; then
     echo "ERROR: lepp-bench bisection3d failed (rc=$LEPP_RC)" >&2
@@ -165,7 +166,8 @@ else
 fi
 
 # ---- 6. report ----
-CMP_ARGS=(--peers-dir "$WORK/out" --peers $RUN --lepp "$LEPP_JSON" --markdown "$PB/refinement3d.md")
+CMP_ARGS=(--peers-dir "$WORK/out" --peers $RUN --lepp "$LEPP_JSON" --lepp-load "$PB/lepp3d.load"
+          --markdown "$PB/refinement3d.md")
 [ "${STRICT:-0}" = 1 ] && CMP_ARGS+=(--strict)
 [ "$SMOKE" = 1 ] && CMP_ARGS+=(--title-note "SMOKE run, n = 8: adapter check, the numbers mean nothing")
 [ "$QUICK" = 1 ] && [ "$SMOKE" != 1 ] && CMP_ARGS+=(--title-note "QUICK run, n = 20")

@@ -924,6 +924,142 @@ static void files_and_flags(void) {
     lepp_mesh_free(m);
 }
 
+/* ---- Tetrahedral meshes ------------------------------------------------ */
+
+/* verdict() for a tetrahedral handle (its message is kept there). */
+static int tet_verdict(const char *entry, const char *input, LeppStatus got, LeppStatus want, const LeppTetMesh *mesh,
+                       const char *part, const char *note) {
+    char msg[512] = "";
+    char what[768];
+    if (got != LEPP_OK) lepp_tetmesh_last_error(mesh, msg, sizeof msg);
+    printf("CASE %s | %s | %s | %s\n", entry, input, status_name(got), got != LEPP_OK ? msg : (note ? note : "-"));
+    fflush(stdout);
+    if (got != want) {
+        snprintf(what, sizeof what, "status %s, expected %s", status_name(got), status_name(want));
+        bug(entry, input, what);
+        return 0;
+    }
+    if (got != LEPP_OK && (strstr(msg, entry) != msg || (part && !strstr(msg, part)))) {
+        snprintf(what, sizeof what, "message \"%s\" does not start with the name or lacks \"%s\"", msg, part ? part : "");
+        bug(entry, input, what);
+        return 0;
+    }
+    return 1;
+}
+
+/* The corner tetrahedron, a second one on its face (1, 2, 3), a third on
+ * its face (0, 2, 3): 7 points for the cases below to spoil. */
+static const double TXYZ[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1, -1, 0, 0, 0.2, 0.2, 0.2};
+
+static void tet_fails(const char *input, const double *xyz, size_t nv, const lepp_index_t *tet, size_t nt, int base,
+                      LeppStatus want, const char *part) {
+    LeppTetMesh *out = (LeppTetMesh *)SENTINEL;
+    tet_verdict("lepp_tetmesh_from_tetrahedra", input, lepp_tetmesh_from_tetrahedra(xyz, nv, tet, nt, base, &out), want,
+                NULL, part, NULL);
+    if (out != (LeppTetMesh *)SENTINEL) bug("lepp_tetmesh_from_tetrahedra", input, "*out was written on failure");
+}
+
+/* Accepted input: three rounds of refine-all must end, verify, and keep
+ * the tetrahedra positive. */
+static void tet_accepts(const char *input, const double *xyz, size_t nv, const lepp_index_t *tet, size_t nt) {
+    LeppTetMesh *m = NULL;
+    char note[128];
+    int r;
+    if (!tet_verdict("lepp_tetmesh_from_tetrahedra", input, lepp_tetmesh_from_tetrahedra(xyz, nv, tet, nt, 0, &m),
+                     LEPP_OK, NULL, NULL, "accepted"))
+        return;
+    for (r = 0; r < 3; r++) {
+        lepp_tetmesh_mark_all(m);
+        if (lepp_tetmesh_refine(m, NULL) != LEPP_OK) bug("lepp_tetmesh_refine", input, "refine failed");
+    }
+    snprintf(note, sizeof note, "3 rounds: %zu tetrahedra, verify %s", lepp_tetmesh_num_tetrahedra(m),
+             lepp_tetmesh_verify(m) == LEPP_OK ? "ok" : "FAILED");
+    tet_verdict("lepp_tetmesh_verify", input, lepp_tetmesh_verify(m), LEPP_OK, m, NULL, note);
+    lepp_tetmesh_free(m);
+}
+
+static void tetrahedra(void) {
+    double p[21];
+    lepp_index_t one[] = {0, 1, 2, 3}, two[] = {0, 1, 2, 3, 1, 2, 3, 4};
+    lepp_index_t bad[] = {0, 1, 2, 7}, neg[] = {0, 1, -1, 3}, rep[] = {0, 1, 3, 3}, flat[] = {0, 1, 2, 6};
+    lepp_index_t dup[] = {0, 1, 2, 3, 1, 0, 3, 2}, three[] = {1, 2, 3, 0, 1, 2, 3, 4, 1, 3, 2, 6};
+    lepp_index_t folded[] = {0, 1, 2, 3, 6, 1, 3, 2}, inv[] = {0, 1, 3, 2, 1, 2, 3, 4, 0, 5, 3, 2};
+    LeppTetMesh *m = NULL;
+    lepp_index_t marks[] = {0, 9}, got[8];
+    double out[16];
+    size_t k;
+    flat[3] = 5; /* (-1, 0, 0): on the plane z = 0 of corners 0, 1, 2 */
+    memcpy(p, TXYZ, sizeof p);
+    p[4] = NAN;
+    tet_fails("y of vertex 1 NaN", p, 7, one, 1, 0, LEPP_ERR_NON_FINITE, "vertex 1: coordinate y");
+    p[4] = INFINITY;
+    tet_fails("y of vertex 1 +inf", p, 7, one, 1, 0, LEPP_ERR_NON_FINITE, "vertex 1");
+    memcpy(p, TXYZ, sizeof p);
+    p[11] = 1e200;
+    tet_fails("z of vertex 3 = 1e200", p, 7, one, 1, 0, LEPP_ERR_COORDINATE_RANGE, "vertex 3: coordinate z");
+    for (k = 0; k < 21; k++) p[k] = TXYZ[k] * 1e-150;
+    tet_fails("points spanning 1e-150", p, 7, one, 1, 0, LEPP_ERR_COORDINATE_RANGE, "span only");
+    tet_fails("index 7 of 7 vertices", TXYZ, 7, bad, 1, 0, LEPP_ERR_INDEX_OUT_OF_RANGE, "corner 3: vertex index 7");
+    tet_fails("index -1", TXYZ, 7, neg, 1, 0, LEPP_ERR_INDEX_OUT_OF_RANGE, "vertex index -1");
+    tet_fails("index 0 in base 1", TXYZ, 7, one, 1, 1, LEPP_ERR_INDEX_OUT_OF_RANGE, "tetrahedron 1, corner 1: vertex index 0");
+    tet_fails("vertex used twice", TXYZ, 7, rep, 1, 0, LEPP_ERR_REPEATED_VERTEX, "uses vertex 3 twice");
+    tet_fails("coplanar corners", TXYZ, 7, flat, 1, 0, LEPP_ERR_DEGENERATE_TRIANGLE, "tetrahedron 0 has zero volume");
+    tet_fails("the same tetrahedron twice", TXYZ, 7, dup, 2, 0, LEPP_ERR_DUPLICATE, "tetrahedra 0 and 1");
+    tet_fails("a face of three tetrahedra", TXYZ, 7, three, 3, 0, LEPP_ERR_NON_MANIFOLD, "face (1, 2, 3)");
+    tet_fails("two on one side of a face", TXYZ, 7, folded, 2, 0, LEPP_ERR_OVERLAP, "same side of their shared face");
+    tet_fails("xyz NULL, 7 vertices", NULL, 7, one, 1, 0, LEPP_ERR_NULL_ARGUMENT, "xyz is NULL");
+    tet_fails("tetrahedra NULL, 1", TXYZ, 7, NULL, 1, 0, LEPP_ERR_NULL_ARGUMENT, "tetrahedra is NULL");
+    tet_fails("index base 2", TXYZ, 7, one, 1, 2, LEPP_ERR_BAD_INDEX_BASE, "index base 2");
+    tet_fails("2^31 tetrahedra", TXYZ, 7, one, (size_t)1 << 31, 0, LEPP_ERR_TOO_LARGE, "2147483648 tetrahedra");
+    tet_verdict("lepp_tetmesh_from_tetrahedra", "out NULL", lepp_tetmesh_from_tetrahedra(TXYZ, 7, one, 1, 0, NULL),
+                LEPP_ERR_NULL_ARGUMENT, NULL, "out is NULL", NULL);
+    tet_accepts("three, two of them inverted", TXYZ, 7, inv, 3);
+    tet_accepts("no tetrahedra", TXYZ, 7, NULL, 0);
+    for (k = 0; k < 21; k++) p[k] = TXYZ[k] * 1e150;
+    tet_accepts("coordinates 1e150", p, 7, two, 2);
+    for (k = 0; k < 21; k++) p[k] = TXYZ[k] * 1e-130;
+    tet_accepts("coordinates 1e-130", p, 7, two, 2);
+    memcpy(p, TXYZ, sizeof p);
+    p[12] = p[13] = p[14] = 1.0 / 3 + 1e-16; /* vertex 4 a hair beyond face (1, 2, 3): a sliver */
+    tet_accepts("a sliver, 1e-16 off the plane (exact orient3d)", p, 7, two, 2);
+    /* Calls on a valid handle: every bad argument refused, nothing changed. */
+    lepp_tetmesh_from_tetrahedra(TXYZ, 7, two, 2, 0, &m);
+    tet_verdict("lepp_tetmesh_mark", "index 9 of 2", lepp_tetmesh_mark(m, marks, 2), LEPP_ERR_INDEX_OUT_OF_RANGE, m,
+                "entry 1: tetrahedron index 9", NULL);
+    tet_verdict("lepp_tetmesh_mark", "NULL, 2", lepp_tetmesh_mark(m, NULL, 2), LEPP_ERR_NULL_ARGUMENT, m, "NULL", NULL);
+    tet_verdict("lepp_tetmesh_mark_near", "radius -1", lepp_tetmesh_mark_near(m, 0, 0, 0, -1), LEPP_ERR_INVALID_ARGUMENT,
+                m, "radius", NULL);
+    tet_verdict("lepp_tetmesh_mark_volume_above", "NaN", lepp_tetmesh_mark_volume_above(m, NAN),
+                LEPP_ERR_INVALID_ARGUMENT, m, "max_volume", NULL);
+    tet_verdict("lepp_tetmesh_get_tetrahedra", "capacity 1 of 2", lepp_tetmesh_get_tetrahedra(m, got, 1),
+                LEPP_ERR_BUFFER_TOO_SMALL, m, "capacity 1", NULL);
+    tet_verdict("lepp_tetmesh_get_vertices", "NULL", lepp_tetmesh_get_vertices(m, NULL, 7), LEPP_ERR_NULL_ARGUMENT, m,
+                "xyz is NULL", NULL);
+    tet_verdict("lepp_tetmesh_interpolate", "num_previous 3 of 7", lepp_tetmesh_interpolate(m, out, 3, 1, out, 16),
+                LEPP_ERR_INVALID_ARGUMENT, m, "num_previous = 3", NULL);
+    tet_verdict("lepp_tetmesh_set_regions", "1 of 2", lepp_tetmesh_set_regions(m, (const int32_t *)got, 1),
+                LEPP_ERR_INVALID_ARGUMENT, m, "expected 2", NULL);
+    tet_verdict("lepp_tetmesh_write", "x.stl", lepp_tetmesh_write(m, "x.stl"), LEPP_ERR_INVALID_ARGUMENT, m, "written as .vtu",
+                NULL);
+    tet_verdict("lepp_tetmesh_write", "a missing directory", lepp_tetmesh_write(m, "no/such/dir/x.vtu"), LEPP_ERR_IO,
+                m, "no/such/dir", NULL);
+    if (lepp_tetmesh_num_marked(m) != 0 || lepp_tetmesh_num_tetrahedra(m) != 2 || lepp_tetmesh_verify(m) != LEPP_OK)
+        bug("lepp_tetmesh_*", "after refused calls", "the mesh changed");
+    lepp_tetmesh_free(m);
+    {
+        LeppTetMesh *r = (LeppTetMesh *)SENTINEL;
+        FILE *f = fopen("hostile_garbage.vtu", "w");
+        fputs("<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid><Piece NumberOfPoints=\"4\" NumberOfCells=\"1\">", f);
+        fclose(f);
+        tet_verdict("lepp_tetmesh_read", "a cut .vtu", lepp_tetmesh_read("hostile_garbage.vtu", 0, &r),
+                    LEPP_ERR_INVALID_ARGUMENT, NULL, "hostile_garbage.vtu", NULL);
+        tet_verdict("lepp_tetmesh_read", "a missing file", lepp_tetmesh_read("no_such_file.msh", 0, &r), LEPP_ERR_IO, NULL,
+                    "no_such_file.msh", NULL);
+        if (r != (LeppTetMesh *)SENTINEL) bug("lepp_tetmesh_read", "bad files", "*out was written on failure");
+        remove("hostile_garbage.vtu");
+    }
+}
+
 static const Group GROUPS[] = {
     {"ft_coordinates", ft_coordinates},
     {"ft_duplicates_and_collinear", ft_duplicates_and_collinear},
@@ -937,6 +1073,7 @@ static const Group GROUPS[] = {
     {"pslg_holes", pslg_holes},
     {"pslg_small_angles", pslg_small_angles},
     {"files_and_flags", files_and_flags},
+    {"tetrahedra", tetrahedra},
 };
 
 /* Child exit codes: 0 all well, 10 + n for n BUG lines (capped), anything

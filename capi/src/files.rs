@@ -145,10 +145,13 @@ pub unsafe extern "C" fn lepp_tetmesh_write(mesh: *const LeppTetMesh, path: *con
     ffi_boundary!(status "lepp_tetmesh_write", mesh, {
         let h = handle(mesh)?;
         let path = path_arg(path)?;
-        use lepp_core::formats::{write_tet_mesh, WriteError, WriteOptions};
+        use lepp_core::formats::{write_tet_mesh, WriteError, WriteOptions, TET_WRITE_FORMATS};
         match write_tet_mesh(&h.mesh, path, &WriteOptions::default()) {
             Ok(_) => Ok(()),
-            Err(e @ WriteError::UnknownFormat { .. }) => fail(LeppStatus::LEPP_ERR_INVALID_ARGUMENT, e.to_string()),
+            Err(WriteError::UnknownFormat { path }) => fail(
+                LeppStatus::LEPP_ERR_INVALID_ARGUMENT,
+                format!("{path}: unknown output format; a tetrahedral mesh is written as {TET_WRITE_FORMATS}"),
+            ),
             Err(e) => fail(LeppStatus::LEPP_ERR_IO, e.to_string()),
         }
     })

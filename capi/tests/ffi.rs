@@ -398,7 +398,7 @@ fn c_hostile() {
     }
     assert!(cases >= 100, "expected at least 100 CASE lines, got {cases}:\n{out}");
     assert!(bugs.is_empty(), "{} BUG lines:\n{}", bugs.len(), bugs.join("\n"));
-    assert_passed(&out, 11);
+    assert_passed(&out, 12);
 }
 
 #[test]

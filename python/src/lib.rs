@@ -867,7 +867,10 @@ impl RawTetMesh {
     fn write(&self, path: &str) -> PyResult<Vec<String>> {
         match formats::write_tet_mesh(&self.mesh, Path::new(path), &formats::WriteOptions::default()) {
             Ok(files) => Ok(files.iter().map(|p| p.display().to_string()).collect()),
-            Err(e @ WriteError::UnknownFormat { .. }) => Err(err(e)),
+            Err(WriteError::UnknownFormat { path }) => Err(err(format!(
+                "{path}: unknown output format; a tetrahedral mesh is written as {}",
+                formats::TET_WRITE_FORMATS
+            ))),
             Err(e) => Err(PyOSError::new_err(e.to_string())),
         }
     }

@@ -41,6 +41,7 @@ pub use read::{read_file, MeshFile, READ_FORMATS};
 pub use svg::{write_svg, SvgColour};
 pub use tet::{
     holds_tetrahedra, read_tet_file, read_tet_mesh, write_tet_file, write_tet_mesh, TetFields, TetFile, TetMeshFile,
+    TET_WRITE_FORMATS,
 };
 pub use triangle::{read_ele, read_node, read_poly, write_node_ele, NodeFile, PolyFile, PolyLines};
 pub use vtk::{read_vtk, read_vtu, write_vtk, write_vtu, write_vtu_encoded, VtkEncoding, VtkMesh};

@@ -63,7 +63,7 @@ pub fn refine(args: &[&str], inp: &str, out: &str, rounds: usize, options: &Writ
     }
     let written = write_tet_mesh(&mesh, Path::new(out), options).map_err(|e| match e {
         WriteError::UnknownFormat { .. } => {
-            CliError::Usage(format!("-o {out}: a tetrahedral mesh is written as .vtu, .vtk, .msh or .node"))
+            CliError::Usage(format!("-o {out}: a tetrahedral mesh is written as {}", lepp::formats::TET_WRITE_FORMATS))
         }
         e => CliError::Failed(e.to_string()),
     })?;

@@ -1,16 +1,20 @@
 //! gmsh `.msh` files (`lepp::formats::gmsh`): the real gmsh 2.2 meshes of
 //! `../shared/data/meshes` read, verify and refine (skipped loudly when the
 //! folder is absent unless `LEPP_REQUIRE_SHARED=1`); Triangle `.node/.ele` ->
-//! lepp -> MSH 4.1 -> lepp round trips are exact; and Debian's `gmsh` reads
-//! what lepp writes: `gmsh -0 lepp.msh -o out.msh -format msh22`,
+//! lepp -> MSH 4.1 -> lepp and lepp -> MSH 2.2 -> lepp round trips are
+//! exact; and Debian's `gmsh` reads what lepp writes (MSH 4.1 and 2.2):
+//! `gmsh -0 lepp.msh -o out.msh -format msh22` (lepp's MSH 2.2 without
+//! region 0, which gmsh takes for no physical group),
 //! then lepp reads gmsh's MSH 2.2 back (skipped loudly when gmsh is missing
 //! unless `LEPP_REQUIRE_ALL=1`).
 
 mod common;
+#[path = "common/mesh_files.rs"]
+mod mesh_files;
 
-use lepp::formats::{read_ele, read_msh, read_node, write_msh, write_node_ele, MshFile};
-use lepp::generate;
-use lepp::{Mesh, QualityParams};
+use lepp::formats::{read_ele, read_msh, read_node, write_msh, write_msh22, write_node_ele, MshFile};
+use lepp::Mesh;
+use mesh_files::{assert_same, meshes};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::Command;
@@ -32,28 +36,24 @@ fn msh_text(mesh: &Mesh) -> String {
     String::from_utf8(out).unwrap()
 }
 
-/// Same vertices (bitwise), triangles, regions and edge markers.
-fn assert_same(name: &str, a: &Mesh, b: &Mesh) {
-    assert_eq!(a.num_vertices(), b.num_vertices(), "{name}");
-    assert_eq!(a.num_triangles(), b.num_triangles(), "{name}");
-    for (p, q) in a.vertices().iter().zip(b.vertices()) {
-        assert_eq!([p[0].to_bits(), p[1].to_bits()], [q[0].to_bits(), q[1].to_bits()], "{name}");
-    }
-    for t in 0..a.num_triangles() as u32 {
-        assert_eq!(a.triangle(t), b.triangle(t), "{name}: triangle {t}");
-        assert_eq!(a.triangle_marker(t), b.triangle_marker(t), "{name}: region of {t}");
-        assert_eq!(a.edge_markers(t), b.edge_markers(t), "{name}: edge markers of {t}");
-    }
+fn msh22_text(mesh: &Mesh) -> String {
+    let mut out = Vec::new();
+    write_msh22(mesh, &mut out).unwrap();
+    String::from_utf8(out).unwrap()
 }
+
+/// The writers, by the version they write.
+const WRITERS: [(&str, fn(&Mesh) -> String); 2] = [("4.1", msh_text), ("2.2", msh22_text)];
 
 type Triangles = std::collections::BTreeMap<[u32; 3], i32>;
 type Edges = std::collections::BTreeMap<[u32; 2], i32>;
 
-/// Triangles (sorted corners, with region) and marked edges of `m`.
-fn unordered(m: &Mesh) -> (Triangles, Edges) {
+/// Triangles (sorted corners, with region) and marked edges of `m`, its
+/// vertex `i` renamed `name[i]`.
+fn unordered(m: &Mesh, name: &[u32]) -> (Triangles, Edges) {
     let (mut tris, mut edges) = (Triangles::new(), Edges::new());
     for t in 0..m.num_triangles() as u32 {
-        let mut v = m.triangle(t);
+        let mut v = m.triangle(t).map(|i| name[i as usize]);
         let mk = m.edge_markers(t);
         for i in 0..3 {
             let (a, b) = (v[(i + 1) % 3], v[(i + 2) % 3]);
@@ -67,56 +67,41 @@ fn unordered(m: &Mesh) -> (Triangles, Edges) {
     (tris, edges)
 }
 
-/// Same vertices (same order; to 1e-15 relative: gmsh writes 16 significant
-/// digits, not the 17 an exact round trip needs), same triangles with the
-/// same regions and edge markers, in any order.
-fn assert_same_unordered(name: &str, a: &Mesh, b: &Mesh) {
+/// Same vertices (to 1e-15 relative: gmsh writes 16 significant digits, not
+/// the 17 an exact round trip needs; in any order when `any_order`, since
+/// gmsh numbers the nodes of an MSH 2.2 file it read entity by entity), same
+/// triangles with the same regions and edge markers, in any order.
+fn assert_same_unordered(name: &str, a: &Mesh, b: &Mesh, any_order: bool) {
     assert_eq!(a.num_vertices(), b.num_vertices(), "{name}");
+    let close = |p: [f64; 2], q: [f64; 2]| (0..2).all(|k| (p[k] - q[k]).abs() <= 1e-15 * p[k].abs().max(1.0));
+    // b's vertex i is a's vertex at[i].
+    let at: Vec<u32> = if any_order {
+        b.vertices()
+            .iter()
+            .map(|&q| {
+                a.vertices().iter().position(|&p| close(p, q)).unwrap_or_else(|| panic!("{name}: {q:?} not in a"))
+            })
+            .map(|i| i as u32)
+            .collect()
+    } else {
+        (0..b.num_vertices() as u32).collect()
+    };
     let mut inexact = 0;
-    for (p, q) in a.vertices().iter().zip(b.vertices()) {
-        for k in 0..2 {
-            assert!((p[k] - q[k]).abs() <= 1e-15 * p[k].abs().max(1.0), "{name}: {p:?} vs {q:?}");
-            inexact += (p[k].to_bits() != q[k].to_bits()) as usize;
-        }
+    for (i, q) in b.vertices().iter().enumerate() {
+        let p = a.vertices()[at[i] as usize];
+        assert!(close(p, *q), "{name}: {p:?} vs {q:?}");
+        inexact += (0..2).filter(|&k| p[k].to_bits() != q[k].to_bits()).count();
     }
-    eprintln!("{name}: {inexact} of {} coordinates differ in the last bits", 2 * a.num_vertices());
-    let (ta, ea) = unordered(a);
-    let (tb, eb) = unordered(b);
+    let moved = at.iter().enumerate().filter(|&(i, &j)| i as u32 != j).count();
+    eprintln!(
+        "{name}: {inexact} of {} coordinates differ in the last bits, {moved} vertices renumbered",
+        2 * a.num_vertices()
+    );
+    let identity: Vec<u32> = (0..a.num_vertices() as u32).collect();
+    let (ta, ea) = unordered(a, &identity);
+    let (tb, eb) = unordered(b, &at);
     assert_eq!(ta, tb, "{name}: triangles or regions differ");
     assert_eq!(ea, eb, "{name}: edge markers differ");
-}
-
-/// Quality meshes of generated PSLGs, with regions and edge markers.
-fn meshes() -> Vec<(&'static str, Mesh)> {
-    let mut out = Vec::new();
-    for (name, pslg) in [
-        ("comb_4", generate::pslg_comb(4, 1.5)),
-        ("square_with_holes_2x2", generate::pslg_square_with_holes(2)),
-        ("key", generate::pslg_key()),
-    ] {
-        let mut m = Mesh::from_pslg(&pslg).unwrap();
-        let s = m
-            .refine_quality(&QualityParams { min_angle_deg: Some(25.0), ..QualityParams::default() }, None, None)
-            .unwrap();
-        assert!(s.is_complete(), "{name}");
-        // Regions and markers that are not all the same (key: region 0, as
-        // from a .poly without regions).
-        if name != "key" {
-            let regions: Vec<i32> =
-                (0..m.num_triangles() as u32).map(|t| 1 + (m.points(t)[0][0] > 0.5) as i32).collect();
-            m.set_triangle_markers(&regions).unwrap();
-        }
-        let markers: Vec<[i32; 3]> = (0..m.num_triangles() as u32)
-            .map(|t| {
-                let n = m.neighbors(t);
-                let mk = m.edge_markers(t);
-                std::array::from_fn(|i| if n[i] == lepp::NONE { 10 + (mk[i] != 0) as i32 + i as i32 % 2 } else { 0 })
-            })
-            .collect();
-        m.set_edge_markers(&markers).unwrap();
-        out.push((name, m));
-    }
-    out
 }
 
 #[test]
@@ -142,9 +127,12 @@ fn shared_gmsh22_meshes_read_verify_and_refine() {
         assert!(mesh.num_triangles() >= 2 * before, "{name}");
         let after = lepp::quality::mesh_quality(&mesh).min_angle.min;
         assert!(after >= angle / 2.0 - 1e-9, "{name}: {angle} -> {after}");
-        // And the refined mesh round-trips through MSH 4.1.
-        let back = read_msh("back.msh", &msh_text(&mesh)).unwrap();
-        assert_same(name, &mesh, &back.mesh);
+        // And the refined mesh round-trips through MSH 4.1 and 2.2.
+        for (version, text) in WRITERS {
+            let back = read_msh("back.msh", &text(&mesh)).unwrap();
+            assert_eq!(back.version, version);
+            assert_same(name, &mesh, &back.mesh);
+        }
     }
 }
 
@@ -171,6 +159,27 @@ fn node_ele_to_msh4_round_trip_is_exact() {
     }
 }
 
+/// MSH 2.2 as lepp writes it: the same vertices (bitwise), triangles in
+/// the same order, regions and edge markers, and the same file again.
+#[test]
+fn msh22_round_trip_is_exact() {
+    for (name, m) in meshes() {
+        let text = msh22_text(&m);
+        assert!(text.starts_with("$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"), "{name}");
+        let once = read_msh("a.msh", &text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(once.version, "2.2");
+        assert!(once.skipped.is_empty() && once.unmatched_lines == 0, "{name}");
+        assert_same(name, &m, &once.mesh);
+        assert_eq!(msh22_text(&once.mesh), text, "{name}");
+        // The physical names: one per non-zero marker.
+        let regions: std::collections::BTreeSet<i32> =
+            (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t)).collect();
+        for r in regions.iter().filter(|&&r| r != 0) {
+            assert!(text.contains(&format!("\n2 {r} \"region {r}\"\n")), "{name}: region {r}");
+        }
+    }
+}
+
 fn gmsh_available() -> bool {
     Command::new("gmsh").arg("--version").output().map(|o| o.status.success()).unwrap_or(false)
 }
@@ -188,10 +197,17 @@ fn gmsh_reads_what_lepp_writes() {
         return;
     }
     let d = tmp("readback");
-    for (name, m) in meshes() {
-        let inp = d.join(format!("{name}.msh"));
-        let out = d.join(format!("{name}.gmsh22.msh"));
-        std::fs::write(&inp, msh_text(&m)).unwrap();
+    for ((name, mut m), (version, text)) in meshes().into_iter().flat_map(|m| WRITERS.map(|w| (m.clone(), w))) {
+        if version == "2.2" {
+            // MSH 2.2 has no physical group 0: gmsh takes region 0 for "no
+            // group" and drops those triangles when it saves a file whose
+            // edges have groups (the 4.1 writer gives 0 a group of its own).
+            let regions: Vec<i32> = (0..m.num_triangles() as u32).map(|t| m.triangle_marker(t).max(1)).collect();
+            m.set_triangle_markers(&regions).unwrap();
+        }
+        let inp = d.join(format!("{name}.{version}.msh"));
+        let out = d.join(format!("{name}.{version}.gmsh22.msh"));
+        std::fs::write(&inp, text(&m)).unwrap();
         let o =
             Command::new("gmsh").arg("-0").arg(&inp).arg("-o").arg(&out).args(["-format", "msh22"]).output().unwrap();
         let log = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
@@ -204,9 +220,9 @@ fn gmsh_reads_what_lepp_writes() {
         assert_eq!(back.mesh.num_vertices(), m.num_vertices(), "{name}");
         assert_eq!(back.mesh.num_triangles(), m.num_triangles(), "{name}");
         assert_eq!(back.unmatched_lines, 0, "{name}");
-        assert_same_unordered(name, &m, &back.mesh);
+        assert_same_unordered(name, &m, &back.mesh, version == "2.2");
         eprintln!(
-            "{name}: gmsh read {} vertices, {} triangles; its MSH 2.2 reads back the same (triangles reordered)",
+            "{name}: gmsh read {} vertices, {} triangles of lepp's MSH {version}; its MSH 2.2 reads back the same (triangles reordered)",
             m.num_vertices(),
             m.num_triangles()
         );
@@ -241,7 +257,7 @@ fn gmsh_written_msh41_reads_like_its_msh22() {
         assert_eq!(v4.version, "4.1");
         assert_eq!(v4.skipped, v2.skipped, "{name}");
         v4.mesh.verify().unwrap();
-        assert_same_unordered(name, &v2.mesh, &v4.mesh);
+        assert_same_unordered(name, &v2.mesh, &v4.mesh, false);
     }
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -1,4 +1,4 @@
-//! gmsh `.msh` files: read MSH 4.1 and 2.x ASCII, write MSH 4.1 ASCII.
+//! gmsh `.msh` files: read MSH 4.1 and 2.x ASCII, write MSH 4.1 and 2.2 ASCII.
 //!
 //! Nodes are 2-D (z is ignored on reading and written as 0); triangles
 //! (element type 2) become the mesh, their physical tag its triangle markers
@@ -384,13 +384,8 @@ pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
         regions.insert(0, Vec::new());
     }
     let mut curves: BTreeMap<i32, Vec<[u32; 2]>> = BTreeMap::new();
-    for t in 0..nt as u32 {
-        let (v, n, mk) = (mesh.triangle(t), mesh.neighbors(t), mesh.edge_markers(t));
-        for i in 0..3 {
-            if n[i] == NONE || (mk[i] != 0 && n[i] > t) {
-                curves.entry(mk[i]).or_default().push([v[(i + 1) % 3], v[(i + 2) % 3]]);
-            }
-        }
+    for (e, m) in super::edges_to_write(mesh) {
+        curves.entry(m).or_default().push(e);
     }
     let (mut lo, mut hi) = crate::geometry::bounding_box(mesh.vertices().iter().copied());
     if nv == 0 {
@@ -435,6 +430,54 @@ pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
             tag += 1;
             writeln!(w, "{tag} {} {}", e[0] + 1, e[1] + 1)?;
         }
+    }
+    writeln!(w, "$EndElements")?;
+    w.flush()
+}
+
+/// Writes `mesh` as a gmsh MSH 2.2 ASCII file, which older codes read:
+/// triangles (type 2) with their region as physical tag, then line elements
+/// (type 1) with their edge marker as physical tag, for every boundary edge
+/// and every interior edge with a non-zero marker. The elementary tag
+/// numbers the distinct markers of each dimension (1, 2, ... in increasing
+/// order, as the entities of [`write_msh`]); `$PhysicalNames` names the
+/// non-zero ones (`"region 3"`, `"edge marker 7"`). Node tag `i + 1` is
+/// vertex `i` (unused vertices included), element tag `t + 1` triangle `t`;
+/// numbers are written in the shortest form that reads back exactly, so
+/// [`read_msh`] gives back the same vertices, triangles, regions and edge
+/// markers.
+pub fn write_msh22(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
+    use std::io::Write;
+    let nt = mesh.num_triangles();
+    let regions: BTreeMap<i32, usize> = (0..nt as u32).map(|t| (mesh.triangle_marker(t), 0)).collect();
+    let regions: BTreeMap<i32, usize> = regions.keys().enumerate().map(|(k, &m)| (m, k + 1)).collect();
+    let edges = super::edges_to_write(mesh);
+    let curves: BTreeMap<i32, usize> = edges.iter().map(|e| (e.1, 0)).collect();
+    let curves: BTreeMap<i32, usize> = curves.keys().enumerate().map(|(k, &m)| (m, k + 1)).collect();
+    let mut w = std::io::BufWriter::new(out);
+    writeln!(w, "$MeshFormat\n2.2 0 8\n$EndMeshFormat")?;
+    let named = regions.keys().chain(curves.keys()).filter(|&&m| m != 0).count();
+    if named > 0 {
+        writeln!(w, "$PhysicalNames\n{named}")?;
+        for &m in curves.keys().filter(|&&m| m != 0) {
+            writeln!(w, "1 {m} \"edge marker {m}\"")?;
+        }
+        for &m in regions.keys().filter(|&&m| m != 0) {
+            writeln!(w, "2 {m} \"region {m}\"")?;
+        }
+        writeln!(w, "$EndPhysicalNames")?;
+    }
+    writeln!(w, "$Nodes\n{}", mesh.num_vertices())?;
+    for (i, p) in mesh.vertices().iter().enumerate() {
+        writeln!(w, "{} {:?} {:?} 0", i + 1, p[0], p[1])?;
+    }
+    writeln!(w, "$EndNodes\n$Elements\n{}", nt + edges.len())?;
+    for t in 0..nt as u32 {
+        let (v, m) = (mesh.triangle(t), mesh.triangle_marker(t));
+        writeln!(w, "{} 2 2 {m} {} {} {} {}", t + 1, regions[&m], v[0] + 1, v[1] + 1, v[2] + 1)?;
+    }
+    for (k, ([a, b], m)) in edges.into_iter().enumerate() {
+        writeln!(w, "{} 1 2 {m} {} {} {}", nt + k + 1, curves[&m], a + 1, b + 1)?;
     }
     writeln!(w, "$EndElements")?;
     w.flush()

@@ -7,7 +7,11 @@
 //!   [`write_node_ele`]) and `.poly` ([`read_poly`], the input of quality
 //!   meshing).
 //! * [`gmsh`]: gmsh `.msh`, MSH 4.1 and 2.x ASCII read ([`read_msh`]), MSH 4.1
-//!   written ([`write_msh`]); regions and edge markers as physical tags.
+//!   and 2.2 written ([`write_msh`], [`write_msh22`]); regions and edge
+//!   markers as physical tags.
+//! * [`mfem`]: MFEM's `.mesh`, `MFEM mesh v1.0` triangles read
+//!   ([`read_mfem`]) and written ([`write_mfem`]); regions and edge markers
+//!   as element and boundary attributes.
 //! * [`vtk`]: legacy `.vtk` ([`read_vtk`], [`write_vtk`], ASCII) and XML
 //!   `.vtu` ([`read_vtu`], [`write_vtu`], [`write_vtu_encoded`]: ASCII,
 //!   base64 binary or zlib-compressed, [`VtkEncoding`]); regions, edge
@@ -23,12 +27,13 @@
 //!
 //! The readers take the file's name (for errors) and its text, and report a
 //! malformed file as a [`ReadError`] with the file and line; the
-//! line-oriented ones (Triangle, gmsh, legacy VTK) share one tokenizer.
+//! line-oriented ones (Triangle, gmsh, MFEM, legacy VTK) share one tokenizer.
 //! [`write_file`] writes the format a path's extension names (the CLI's
 //! `-o`, the C ABI's `lepp_mesh_write`), and [`read_file`] reads a mesh by
 //! its file name (the CLI, `lepp_mesh_read`, Python's `lepp.read`).
 
 pub mod gmsh;
+pub mod mfem;
 mod read;
 pub mod svg;
 pub mod tet;
@@ -36,7 +41,8 @@ mod tokens;
 pub mod triangle;
 pub mod vtk;
 
-pub use gmsh::{read_msh, write_msh, MshFile};
+pub use gmsh::{read_msh, write_msh, write_msh22, MshFile};
+pub use mfem::{read_mfem, write_mfem};
 pub use read::{read_file, MeshFile, READ_FORMATS};
 pub use svg::{write_svg, SvgColour};
 pub use tet::{
@@ -88,11 +94,11 @@ impl fmt::Display for ReadError {
 impl std::error::Error for ReadError {}
 
 /// The formats [`write_file`] writes, by the extension of the path.
-pub const WRITE_FORMATS: &str = ".vtk, .vtu, .svg, .msh or .node";
+pub const WRITE_FORMATS: &str = ".vtk, .vtu, .svg, .msh, .mesh (MFEM) or .node";
 
 /// Whether [`write_file`] knows the format `path`'s extension names.
 pub fn writes_format(path: &std::path::Path) -> bool {
-    matches!(path.extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "node"))
+    matches!(path.extension().and_then(|e| e.to_str()), Some("vtk" | "vtu" | "svg" | "msh" | "mesh" | "node"))
 }
 
 /// Why [`write_file`] wrote nothing or not all of it.
@@ -124,12 +130,24 @@ impl fmt::Display for WriteError {
 
 impl std::error::Error for WriteError {}
 
-/// How [`write_file_with`] writes: the SVG colouring and the encoding of
-/// `.vtu` data arrays (each used only by its format).
+/// The version of the gmsh files [`write_file_with`] writes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MshVersion {
+    /// MSH 4.1 ([`gmsh::write_msh`]), gmsh's own format today.
+    #[default]
+    V41,
+    /// MSH 2.2 ([`gmsh::write_msh22`]), which many older codes read.
+    V22,
+}
+
+/// How [`write_file_with`] writes: the SVG colouring, the encoding of
+/// `.vtu` data arrays and the version of `.msh` files (each used only by
+/// its format).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WriteOptions {
     pub colour: SvgColour,
     pub vtk_encoding: VtkEncoding,
+    pub msh_version: MshVersion,
 }
 
 /// [`write_file_with`] with the SVG colour `colour` and ASCII `.vtu` files.
@@ -145,7 +163,9 @@ pub fn write_file(
 /// [`vtk::write_vtk`]), `.vtu` (VTK XML, [`vtk::write_vtu_encoded`] with
 /// `options.vtk_encoding`),
 /// `.svg` ([`write_svg`], 800 units wide, coloured by `options.colour`), `.msh` (gmsh
-/// MSH 4.1, [`gmsh::write_msh`]) or `.node` (the `.node` and `.ele`
+/// MSH 4.1, [`gmsh::write_msh`], or with `options.msh_version`
+/// [`MshVersion::V22`] MSH 2.2, [`gmsh::write_msh22`]), `.mesh` (MFEM mesh
+/// v1.0, [`mfem::write_mfem`]) or `.node` (the `.node` and `.ele`
 /// pair of [`write_node_ele`], the `.ele` next to it). Returns the files
 /// written. An unknown extension writes nothing.
 pub fn write_file_with(
@@ -168,7 +188,9 @@ pub fn write_file_with(
         Some("vtk") => vtk::write_vtk(mesh, &mut file),
         Some("vtu") => vtk::write_vtu_encoded(mesh, options.vtk_encoding, &mut file),
         Some("svg") => svg::write_svg(mesh, options.colour, 800.0, &mut file),
+        Some("msh") if options.msh_version == MshVersion::V22 => gmsh::write_msh22(mesh, &mut file),
         Some("msh") => gmsh::write_msh(mesh, &mut file),
+        Some("mesh") => mfem::write_mfem(mesh, &mut file),
         _ => {
             let ele = path.with_extension("ele");
             let mut ele_file = create(&ele)?;
@@ -178,6 +200,23 @@ pub fn write_file_with(
     }
     .map_err(io(path))?;
     Ok(written)
+}
+
+/// The edges the writers of gmsh and MFEM files list: every boundary edge
+/// and every interior edge with a non-zero marker, with its marker, in
+/// triangle order (then local edge order), each oriented as its triangle
+/// runs (an interior edge as its lower-numbered triangle runs).
+pub(crate) fn edges_to_write(mesh: &Mesh) -> Vec<([u32; 2], i32)> {
+    let mut out = Vec::new();
+    for t in 0..mesh.num_triangles() as u32 {
+        let (v, n, mk) = (mesh.triangle(t), mesh.neighbors(t), mesh.edge_markers(t));
+        for (i, c) in crate::geometry::EDGE_CORNERS.iter().enumerate() {
+            if n[i] == crate::mesh::NONE || (mk[i] != 0 && n[i] > t) {
+                out.push(([v[c[0]], v[c[1]]], mk[i]));
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -193,7 +232,7 @@ mod tests {
         m.refine();
         let dir = std::env::temp_dir().join(format!("lepp-write-file-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        for ext in ["vtk", "vtu", "msh", "node", "svg"] {
+        for ext in ["vtk", "vtu", "msh", "mesh", "node", "svg"] {
             let path = dir.join(format!("m.{ext}"));
             let written = write_file(&m, &path, SvgColour::MinAngle).unwrap();
             assert_eq!(written.len(), if ext == "node" { 2 } else { 1 });

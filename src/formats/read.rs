@@ -1,14 +1,14 @@
 //! Reading a mesh from a file by its name: the one dispatcher behind the
 //! CLI, the C ABI's `lepp_mesh_read` and the Python package.
 
-use super::{gmsh, triangle, vtk, ReadError};
+use super::{gmsh, mfem, triangle, vtk, ReadError};
 use crate::mesh::Mesh;
 use std::path::{Path, PathBuf};
 
 /// The inputs [`read_file`] takes, for messages.
 pub const READ_FORMATS: &str =
     "Triangle's .node + .ele (by either name or the stem, numbered names such as box.1 too), .poly (meshed: its \
-     constrained Delaunay triangulation), gmsh .msh, VTK .vtk or .vtu";
+     constrained Delaunay triangulation), gmsh .msh, MFEM .mesh, VTK .vtk or .vtu";
 
 /// A mesh read by [`read_file`], with what a caller should know of the file.
 #[derive(Clone, Debug)]
@@ -18,7 +18,8 @@ pub struct MeshFile {
     /// The number the file gives its first triangle: the `.node` file's first
     /// vertex number for Triangle's files (0 or 1, Triangle's convention), 1
     /// for gmsh (triangles numbered in the order of their element tags), 0
-    /// for VTK (triangle cells in file order) and for a meshed `.poly`.
+    /// for VTK (triangle cells in file order), for MFEM `.mesh` (elements in
+    /// file order) and for a meshed `.poly`.
     pub first_triangle: i64,
     /// What of the file was not used, one line each (other cell or element
     /// types, line elements that are no triangle edge, hole points outside
@@ -27,7 +28,7 @@ pub struct MeshFile {
 }
 
 /// Reads the mesh in `path`, by its extension: `.vtk`, `.vtu`, `.msh`,
-/// `.poly` (the constrained Delaunay triangulation of the PSLG, as
+/// `.mesh` (MFEM, [`mfem::read_mfem`]), `.poly` (the constrained Delaunay triangulation of the PSLG, as
 /// `triangle -p` makes it), and otherwise Triangle's `.node` + `.ele` pair
 /// named by either file or by the stem (`box.1` is `box.1.node` +
 /// `box.1.ele`). Errors name the file and line.
@@ -61,6 +62,7 @@ pub fn read_file(path: &Path) -> Result<MeshFile, ReadError> {
             }
             file(f.mesh, 1, notes)
         }
+        "mesh" => file(mfem::read_mfem(&name, &read_text(path)?)?, 0, Vec::new()),
         "poly" => {
             let poly = triangle::read_poly(&name, &read_text(path)?, None)?;
             let (mesh, report) =
@@ -116,7 +118,7 @@ mod tests {
             .unwrap();
         m.mark_all();
         m.refine();
-        for ext in ["vtk", "vtu", "msh", "node"] {
+        for ext in ["vtk", "vtu", "msh", "mesh", "node"] {
             let p = dir.join(format!("m.1.{ext}"));
             super::super::write_file(&m, &p, super::super::SvgColour::MinAngle).unwrap();
             let back = read_file(&p).unwrap_or_else(|e| panic!("{ext}: {e}"));

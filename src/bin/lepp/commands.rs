@@ -1,13 +1,14 @@
 //! `lepp mesh`, `lepp refine`, `lepp coarsen`, `lepp quality`: the library on Triangle-format
-//! files, gmsh `.msh` and VTK `.vtk`/`.vtu`, output as VTK (legacy or XML),
-//! SVG, Triangle `.node`/`.ele` or gmsh `.msh` (MSH 4.1).
+//! files, gmsh `.msh`, MFEM `.mesh` and VTK `.vtk`/`.vtu`, output as VTK
+//! (legacy or XML), SVG, Triangle `.node`/`.ele`, gmsh `.msh` (MSH 4.1, or
+//! 2.2 with `--msh-version 2.2`) or MFEM `.mesh` (v1.0).
 
 use crate::cli::{check_flags, option, CliError};
 use crate::progress::Bar;
 use crate::{errln, noteln};
 use lepp::formats::{
-    read_node, read_poly, write_file_with, writes_format, NodeFile, PolyFile, PolyLines, SvgColour, VtkEncoding,
-    WriteError, WriteOptions, WRITE_FORMATS,
+    read_node, read_poly, write_file_with, writes_format, MshVersion, NodeFile, PolyFile, PolyLines, SvgColour,
+    VtkEncoding, WriteError, WriteOptions, WRITE_FORMATS,
 };
 use lepp::quality::angle_histogram;
 use lepp::{Mesh, Pslg, QualityParams, Strategy};
@@ -27,11 +28,12 @@ pub(crate) fn failed(e: impl std::fmt::Display) -> CliError {
 
 /// Reads a mesh from a `.node`/`.ele` pair given by stem (Triangle's
 /// numbered names included: `box.1` is `box.1.node` + `box.1.ele`) or by
-/// its `.node`, `.ele` or `.poly` path, from a gmsh `.msh` file or from a
-/// VTK `.vtk`/`.vtu` file; also
+/// its `.node`, `.ele` or `.poly` path, from a gmsh `.msh` file, an MFEM
+/// `.mesh` file or a VTK `.vtk`/`.vtu` file; also
 /// returns the number of the first triangle (the file's numbering: 1 for
 /// `.msh`, whose triangles lepp numbers from 1 in the order of their element
-/// tags; 0 for VTK, whose triangle cells are numbered from 0 in file order).
+/// tags; 0 for VTK and MFEM, whose triangles are numbered from 0 in file
+/// order).
 pub fn read_mesh(arg: &str) -> Result<(Mesh, i64), CliError> {
     // A command on a mesh given a `.poly` name reads the mesh of that stem,
     // as Triangle's -rp does (`read_file` would mesh the PSLG).
@@ -88,8 +90,23 @@ pub(crate) fn vtk_encoding(args: &[&str], out: &str) -> Result<VtkEncoding, CliE
     Ok(e)
 }
 
+/// `--msh-version 4.1|2.2` (`.msh` output only; default 4.1).
+pub(crate) fn msh_version(args: &[&str], out: &str) -> Result<MshVersion, CliError> {
+    let v = match option(args, "--msh-version")? {
+        None => return Ok(MshVersion::V41),
+        Some("4.1") => MshVersion::V41,
+        Some("2.2") => MshVersion::V22,
+        Some(v) => return Err(CliError::Usage(format!("--msh-version {v}: expected 4.1 or 2.2"))),
+    };
+    if !out.ends_with(".msh") {
+        return Err(CliError::Usage(format!("--msh-version is for .msh output, not {out}")));
+    }
+    Ok(v)
+}
+
 pub(crate) fn output<'a>(args: &[&'a str]) -> Result<&'a str, CliError> {
-    let out = option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,node} is required".into()))?;
+    let out =
+        option(args, "-o")?.ok_or_else(|| CliError::Usage("-o OUT.{vtk,vtu,svg,msh,mesh,node} is required".into()))?;
     if !writes_format(Path::new(out)) {
         return Err(CliError::Usage(format!("-o {out}: the output must end in {WRITE_FORMATS}")));
     }
@@ -136,12 +153,16 @@ pub(crate) fn print_written(files: &[PathBuf]) -> Result<(), CliError> {
 
 /// `lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT`,
 /// or `lepp mesh -r IN ...` (also implied by a mesh file: `.ele`, `.msh`,
-/// `.vtk`, `.vtu`): Triangle's `-rq`, quality refinement of an existing mesh.
+/// `.mesh`, `.vtk`, `.vtu`): Triangle's `-rq`, quality refinement of an existing mesh.
 pub fn mesh(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["-q", "-a", "--strategy", "-o", "--colour", "--vtk-encoding"];
+    let with_value = ["-q", "-a", "--strategy", "-o", "--colour", "--vtk-encoding", "--msh-version"];
     let inp = checked(args, &["--quiet", "-c", "-r"], &with_value)?;
     let out = output(args)?;
-    let options = WriteOptions { colour: colour(args, false)?, vtk_encoding: vtk_encoding(args, out)? };
+    let options = WriteOptions {
+        colour: colour(args, false)?,
+        vtk_encoding: vtk_encoding(args, out)?,
+        msh_version: msh_version(args, out)?,
+    };
     let mut params = QualityParams::default();
     if let Some(q) = option(args, "-q")? {
         let theta: f64 = number("-q", q)?;
@@ -167,7 +188,7 @@ pub fn mesh(args: &[&str]) -> Result<(), CliError> {
     let p = Path::new(inp);
     let name = p.display().to_string();
     let ext = p.extension().and_then(|e| e.to_str());
-    let existing = args.contains(&"-r") || matches!(ext, Some("ele" | "msh" | "vtk" | "vtu"));
+    let existing = args.contains(&"-r") || matches!(ext, Some("ele" | "msh" | "mesh" | "vtk" | "vtu"));
     let mut mesh = if existing {
         if args.contains(&"-c") {
             return Err(CliError::Usage(format!("-c meshes a PSLG's convex hull; {inp} is a mesh (-r)")));
@@ -231,7 +252,7 @@ fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
         _ => {
             return Err(CliError::Usage(format!(
                 "{inp}: the input must be a .poly or .node file, or a mesh with -r (a .node/.ele stem, .ele, .msh, \
-                 .vtk or .vtu)"
+                 .mesh, .vtk or .vtu)"
             )))
         }
     };
@@ -245,12 +266,23 @@ fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
 
 /// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
-    let with_value =
-        ["--mark", "--area", "--volume", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding"];
+    let with_value = [
+        "--mark",
+        "--area",
+        "--volume",
+        "--angle",
+        "--near",
+        "--rounds",
+        "-o",
+        "--colour",
+        "--vtk-encoding",
+        "--msh-version",
+    ];
     let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, true)?;
     let vtk_encoding = vtk_encoding(args, out)?;
+    let msh_version = msh_version(args, out)?;
     let rounds: usize = match option(args, "--rounds")? {
         Some(r) => number("--rounds", r)?,
         None => 1,
@@ -259,7 +291,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         return Err(CliError::Usage(format!("--rounds {rounds}: expected 1..64")));
     }
     if lepp::formats::holds_tetrahedra(Path::new(inp)).unwrap_or(false) {
-        return crate::tets::refine(args, inp, out, rounds, &WriteOptions { colour, vtk_encoding });
+        return crate::tets::refine(args, inp, out, rounds, &WriteOptions { colour, vtk_encoding, msh_version });
     }
     if option(args, "--volume")?.is_some() {
         return Err(CliError::Usage(format!("--volume is for tetrahedral meshes, and {inp} holds none")));
@@ -368,9 +400,13 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         picture.set_triangle_markers(&markers).map_err(failed)?;
         let max = markers.iter().copied().max().unwrap_or(0);
         noteln!("refinement levels 0..{max}")?;
-        print_written(&write_mesh(&picture, out, &WriteOptions { colour: SvgColour::Level { max }, vtk_encoding })?)?;
+        print_written(&write_mesh(
+            &picture,
+            out,
+            &WriteOptions { colour: SvgColour::Level { max }, vtk_encoding, msh_version },
+        )?)?;
     } else {
-        print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding })?)?;
+        print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding, msh_version })?)?;
     }
     Ok(())
 }
@@ -466,7 +502,7 @@ fn circle(flag: &str, value: &str) -> Result<([f64; 2], f64), CliError> {
 /// `lepp coarsen`: refine near a point, then coarsen away from another (the
 /// history of the refinement lives in memory, not in mesh files).
 pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
-    let with_value = ["--near", "--rounds", "--outside", "-o", "--colour", "--vtk-encoding"];
+    let with_value = ["--near", "--rounds", "--outside", "-o", "--colour", "--vtk-encoding", "--msh-version"];
     let inp = checked(args, &["--all"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, false)?;
@@ -507,6 +543,7 @@ pub fn coarsen(args: &[&str]) -> Result<(), CliError> {
         st.triangles_after,
         mesh.statistics().quality.min_angle.min
     )?;
-    print_written(&write_mesh(&mesh, out, &WriteOptions { colour, vtk_encoding: vtk_encoding(args, out)? })?)?;
+    let options = WriteOptions { colour, vtk_encoding: vtk_encoding(args, out)?, msh_version: msh_version(args, out)? };
+    print_written(&write_mesh(&mesh, out, &options)?)?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! The `lepp` command: the library on mesh files.
 //!
 //! ```text
-//! lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,node}
+//! lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] [--quiet] -o OUT.{vtk,vtu,svg,msh,mesh,node}
 //! lepp mesh -r IN [-q DEG] [-a AREA] ... -o OUT    (an existing mesh: Triangle's -rq)
 //! lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT
 //! lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--vtk-encoding E]
@@ -23,12 +23,12 @@ use cli::CliError;
 use std::process::ExitCode;
 
 const MESH: &str =
-    "  lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
-  lepp mesh -r IN [-q DEG] [-a AREA] [--strategy S] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
+    "  lepp mesh IN.poly [-q DEG] [-a AREA] [-c] [--strategy S] -o OUT [--vtk-encoding E] [--msh-version V] [--colour C] [--quiet]
+  lepp mesh -r IN [-q DEG] [-a AREA] [--strategy S] -o OUT [--vtk-encoding E] [--msh-version V] [--colour C] [--quiet]
       Lepp-Delaunay quality mesh of a Triangle .poly file (a .node file alone:
       its points' convex hull). Hole points outside the domain are ignored,
       as Triangle does, with a warning naming them (file:line). With -r, or
-      when IN is a .ele, .msh, .vtk or .vtu file, IN is an existing mesh
+      when IN is a .ele, .msh, .mesh, .vtk or .vtu file, IN is an existing mesh
       (read as for lepp refine; Triangle's -rq): its quality is refined, its
       boundary, edge markers and regions kept. Prints vertices, triangles,
       angle range. On a terminal, a progress line on stderr while it runs
@@ -44,20 +44,26 @@ const MESH: &str =
                     both with cell data region, edge_markers (3 components),
                     parent and the quality measures, point data vertex_parents;
                     .svg (coloured by smallest angle), .msh (gmsh MSH 4.1:
-                    regions and edge markers as physical tags), or .node
-                    (OUT.node + OUT.ele, Triangle format numbered from 1,
-                    region as the triangle attribute)
+                    regions and edge markers as physical tags), .mesh (MFEM
+                    mesh v1.0: regions as element attributes, edge markers
+                    as boundary attributes, 0 written as 1, vertices from 0),
+                    or .node (OUT.node + OUT.ele, Triangle format numbered
+                    from 1, region as the triangle attribute)
       --vtk-encoding E  .vtu data arrays: ascii (default), binary (base64) or
                     zlib (base64 of zlib-compressed blocks)
+      --msh-version V  .msh version: 4.1 (default) or 2.2 (for older codes;
+                    physical and elementary tags, $PhysicalNames)
       --colour C    SVG fill: angle (smallest angle, default) or region
       --quiet       no progress line
 ";
 
-const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT [--vtk-encoding E] [--colour C] [--quiet]
+const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] -o OUT [--vtk-encoding E] [--msh-version V] [--colour C] [--quiet]
       Lepp-Bisection of a Triangle mesh (IN: the .node/.ele stem, numbered
       names such as box.1 included, or the .node, .ele or .poly file of that
       stem), of a gmsh .msh (MSH 4.1 or 2.x ASCII; triangles numbered from 1
-      in element-tag order) or of a VTK .vtk (legacy ASCII, POLYDATA or
+      in element-tag order), of an MFEM .mesh (v1.0 triangles, element and
+      boundary attributes as regions and edge markers; triangles numbered
+      from 0) or of a VTK .vtk (legacy ASCII, POLYDATA or
       UNSTRUCTURED_GRID) or .vtu (XML: ascii, binary or zlib data arrays) file
       (triangle cells numbered from 0; cell arrays region and edge_markers
       read when present).
@@ -69,8 +75,9 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
       --near X,Y,R  triangles within R of (X,Y)
       --rounds N    mark+refine up to N times (1..64, default 1; not with
                     --mark); stops early, and says so, once nothing is marked
-      -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      -o OUT        .vtk, .vtu, .svg, .msh, .mesh or .node, as for lepp mesh
       --vtk-encoding E  ascii, binary or zlib, as for lepp mesh
+      --msh-version V  4.1 or 2.2, as for lepp mesh
       --colour C    SVG fill: angle, region, or level (bisections since the
                     input mesh, from the areas of the parents, pale yellow to
                     dark blue)
@@ -84,7 +91,7 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
 ";
 
 const COARSEN: &str =
-    "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--vtk-encoding E] [--colour C]
+    "  lepp coarsen IN --near X,Y,R [--rounds N] (--outside X,Y,R | --all) -o OUT [--vtk-encoding E] [--msh-version V] [--colour C]
       Refinement undone. The history that coarsening needs lives in memory,
       not in mesh files, so the mesh read (any format lepp refine reads) is
       the coarsest: it is refined first (--near, --rounds, as for lepp
@@ -96,14 +103,15 @@ const COARSEN: &str =
       --rounds N    that many mark+refine rounds (1..64, default 1)
       --outside X,Y,R  coarsen the triangles wholly outside that circle
       --all         coarsen wherever the history allows
-      -o OUT        .vtk, .vtu, .svg, .msh or .node, as for lepp mesh
+      -o OUT        .vtk, .vtu, .svg, .msh, .mesh or .node, as for lepp mesh
       --vtk-encoding E  ascii, binary or zlib, as for lepp mesh
+      --msh-version V  4.1 or 2.2, as for lepp mesh
       --colour C    SVG fill: angle (default) or region
 ";
 
 const QUALITY: &str = "  lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele: the stem or either file),
-      a gmsh .msh or a VTK .vtk/.vtu; of a Triangle .poly file, that of its
+      a gmsh .msh, an MFEM .mesh or a VTK .vtk/.vtu; of a Triangle .poly file, that of its
       constrained Delaunay triangulation, meshed as lepp mesh meshes it
       before refining (hole points outside the domain ignored with a
       warning), or, next to a mesh of its stem (X.poly with X.ele, as

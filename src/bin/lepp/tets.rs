@@ -22,6 +22,9 @@ enum How {
 /// X,Y,Z,R) [--rounds N] -o OUT` for a tetrahedral `IN`.
 pub fn refine(args: &[&str], inp: &str, out: &str, rounds: usize, options: &WriteOptions) -> Result<(), CliError> {
     let how = how(args)?;
+    if options.msh_version != lepp::formats::MshVersion::V41 {
+        return Err(CliError::Usage("--msh-version 2.2: a tetrahedral mesh is written as MSH 4.1 only".into()));
+    }
     let f = read_tet_mesh(Path::new(inp)).map_err(failed)?;
     for note in &f.notes {
         crate::errln!("warning: {note}");

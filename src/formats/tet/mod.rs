@@ -188,14 +188,16 @@ fn is_tetgen(ext: &str) -> bool {
 /// reads it) rather than only triangles ([`super::read_file`]): a `.node`
 /// file of dimension 3 for TetGen's files; for the others a cell of type
 /// 10 (VTK) or 4 (gmsh), found by reading the file's cells without building
-/// a mesh. A file that cannot be read is an error.
+/// a mesh; never for `.poly` and MFEM `.mesh` files (lepp reads 2-D MFEM
+/// meshes only, and says so of a 3-D one). A file that cannot be read is an
+/// error.
 pub fn holds_tetrahedra(path: &Path) -> Result<bool, ReadError> {
     let name = path.display().to_string();
     match path.extension().and_then(|e| e.to_str()).unwrap_or("") {
         "vtu" => Ok(super::vtk::scan_vtu_bytes(&name, &read_bytes(path)?)?.cells.kind.contains(&10)),
         "vtk" => Ok(super::vtk::scan_vtk(&name, &read_text(path)?)?.cells.kind.contains(&10)),
         "msh" => Ok(super::gmsh::parse(&name, &read_text(path)?)?.elements.iter().any(|e| e.kind == 4)),
-        "poly" => Ok(false),
+        "poly" | "mesh" => Ok(false),
         e if is_tetgen(e) => {
             let node = tetgen_names(&name).0;
             tetgen::dimension(&node.display().to_string(), &read_text(&node)?).map(|d| d == 3)

@@ -828,11 +828,13 @@ class Mesh:
         raises :class:`LeppError` on the first violation."""
         self._m.verify()
 
-    def write(self, path: Any) -> list:
+    def write(self, path: Any, msh_version: str = "4.1") -> list:
         """Writes the mesh in the format the extension names: ``.vtk``,
-        ``.vtu``, ``.msh`` (gmsh 4.1), ``.node`` (with ``.ele``) or ``.svg``.
-        Returns the files written."""
-        return self._m.write(str(path))
+        ``.vtu``, ``.msh`` (gmsh 4.1, or 2.2 with ``msh_version="2.2"``, for
+        older codes), ``.mesh`` (MFEM mesh v1.0: regions as element
+        attributes, edge markers as boundary attributes, 0 written as 1),
+        ``.node`` (with ``.ele``) or ``.svg``. Returns the files written."""
+        return self._m.write(str(path), msh_version)
 
     # ---- interop
 
@@ -1579,6 +1581,7 @@ def _first_key(m: Any, keys: Sequence[str]) -> Optional[str]:
 
 def read(path: Any) -> Union[Mesh, "TetMesh"]:
     """Reads a mesh: ``.vtk``, ``.vtu``, ``.msh`` (gmsh 2.x or 4.1 ASCII),
+    ``.mesh`` (MFEM mesh v1.0 triangles, attributes as markers),
     ``.node``/``.ele`` (a Triangle pair, by either name or the stem) or
     ``.poly`` (a PSLG, returned as its constrained Delaunay triangulation).
     A file of tetrahedra (VTK cells of type 10, gmsh elements of type 4, a

@@ -572,8 +572,19 @@ impl RawMesh {
         self.mesh.verify().map_err(err)
     }
 
-    fn write(&self, path: &str) -> PyResult<Vec<String>> {
-        match formats::write_file(&self.mesh, Path::new(path), SvgColour::MinAngle) {
+    /// `msh_version`: "4.1" or "2.2", for a `.msh` path only.
+    #[pyo3(signature = (path, msh_version = "4.1"))]
+    fn write(&self, path: &str, msh_version: &str) -> PyResult<Vec<String>> {
+        let msh_version = match msh_version {
+            "4.1" => formats::MshVersion::V41,
+            "2.2" => formats::MshVersion::V22,
+            v => return Err(err(format!("msh_version {v:?}: expected \"4.1\" or \"2.2\""))),
+        };
+        if msh_version != formats::MshVersion::V41 && !path.ends_with(".msh") {
+            return Err(err(format!("msh_version is for .msh files, not {path}")));
+        }
+        let options = formats::WriteOptions { colour: SvgColour::MinAngle, msh_version, ..Default::default() };
+        match formats::write_file_with(&self.mesh, Path::new(path), &options) {
             Ok(files) => Ok(files.iter().map(|p| p.display().to_string()).collect()),
             Err(e @ WriteError::UnknownFormat { .. }) => Err(err(e)),
             Err(e) => Err(PyOSError::new_err(e.to_string())),

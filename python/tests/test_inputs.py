@@ -224,6 +224,31 @@ def test_files_round_trip(tmp_path):
     assert pm.num_triangles == 2 and set(pm.boundary_edges()[1].tolist()) == {5}
 
 
+def test_mfem_and_msh22_round_trip_exactly(tmp_path):
+    m = lepp.Mesh.from_pslg([[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 1], [1, 2], [2, 3], [3, 0]],
+                            segment_markers=[1, 2, 3, 4])
+    m.refine_quality(30, 0.02)
+    m.triangle_markers = np.where(m.centroids[:, 0] < 0.5, 2, 3)
+    for name, kwargs in (("m.mesh", {}), ("m.msh", {"msh_version": "2.2"})):
+        path = tmp_path / name
+        assert m.write(path, **kwargs) == [str(path)]
+        back = lepp.read(path)
+        assert np.array_equal(back.points, m.points)
+        assert np.array_equal(back.triangles, m.triangles)
+        assert np.array_equal(back.triangle_markers, m.triangle_markers)
+        assert np.array_equal(back.edge_markers, m.edge_markers)
+    assert (tmp_path / "m.msh").read_text().startswith("$MeshFormat\n2.2 0 8\n")
+    assert (tmp_path / "m.mesh").read_text().startswith("MFEM mesh v1.0\n")
+    with pytest.raises(lepp.LeppError, match="expected"):
+        m.write(tmp_path / "x.msh", msh_version="3.0")
+    with pytest.raises(lepp.LeppError, match="for .msh files"):
+        m.write(tmp_path / "x.vtu", msh_version="2.2")
+    bad = tmp_path / "bad.mesh"
+    bad.write_text("MFEM mesh v1.0\ndimension\n2\nelements\n1\n1 3 0 1 2 3\n")
+    with pytest.raises(lepp.LeppError, match="bad.mesh:6: elements: geometry 3 \\(quadrilateral\\)"):
+        lepp.read(bad)
+
+
 def test_meshio_round_trip():
     meshio = pytest.importorskip("meshio")
     m = lepp.Mesh.from_pslg([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0], [0.5, 1]],

@@ -445,7 +445,10 @@ pub fn write_msh(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<
 /// vertex `i` (unused vertices included), element tag `t + 1` triangle `t`;
 /// numbers are written in the shortest form that reads back exactly, so
 /// [`read_msh`] gives back the same vertices, triangles, regions and edge
-/// markers.
+/// markers. A marker 0 is written as physical tag 0, which MSH 2.2 has for
+/// "no physical group": gmsh reads such elements but drops them when it
+/// saves a file whose other elements have groups (MSH 4.1, [`write_msh`],
+/// gives 0 a group of its own).
 pub fn write_msh22(mesh: &Mesh, out: &mut impl std::io::Write) -> std::io::Result<()> {
     use std::io::Write;
     let nt = mesh.num_triangles();

@@ -195,6 +195,8 @@ fn bad_flags_exit_2() {
         vec!["refine", "m", "--near", "1,2", "-o", "x.vtk"],
         vec!["mesh", &sq, "-o", "x.vtk", "--vtk-encoding", "zlib"],
         vec!["mesh", &sq, "-o", "x.vtu", "--vtk-encoding", "gzip"],
+        vec!["mesh", &sq, "-o", "x.msh", "--msh-version", "3.0"],
+        vec!["mesh", &sq, "-o", "x.vtu", "--msh-version", "2.2"],
         vec!["mesh", &sq, "-c", "-r", "-o", "x.vtu"],
         vec!["quality"],
         vec!["demo"],
@@ -318,6 +320,30 @@ fn vtk_files_in_and_out() {
     assert!(o.status.success(), "{:?}", text(&o));
     let x = lepp::formats::read_vtk("x.vtk", &std::fs::read_to_string(d.join("x.vtk")).unwrap()).unwrap().mesh;
     assert!(lepp::quality::mesh_quality(&x).min_angle.min >= 32.0 && x.num_triangles() > m.num_triangles());
+}
+
+/// MFEM `.mesh` in and out (a .poly meshed to .mesh, refined from .mesh to
+/// .mesh, to MSH 2.2 with `--msh-version 2.2`, and `lepp quality` of
+/// each): the regions and edge markers survive every step.
+#[test]
+fn mfem_mesh_and_msh22_through_the_cli() {
+    let d = tmp("mfem");
+    std::fs::write(d.join("sq.poly"), SQUARE_POLY).unwrap();
+    let o = lepp(&["mesh", &p(&d, "sq.poly"), "-q", "30", "-a", "0.01", "-o", &p(&d, "a.mesh")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&["refine", &p(&d, "a.mesh"), "--area", "0.002", "-o", &p(&d, "b.mesh")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    let o = lepp(&["refine", &p(&d, "b.mesh"), "--area", "0.001", "--msh-version", "2.2", "-o", &p(&d, "c.msh")]);
+    assert!(o.status.success(), "{:?}", text(&o));
+    assert!(std::fs::read_to_string(d.join("c.msh")).unwrap().starts_with("$MeshFormat\n2.2 0 8\n"));
+    for f in ["a.mesh", "b.mesh", "c.msh"] {
+        assert!(text(&lepp(&["quality", &p(&d, f)])).0.contains("R_QE"), "{f}");
+        let m = lepp::formats::read_file(&d.join(f)).unwrap().mesh;
+        m.verify().unwrap();
+        assert!((0..m.num_triangles() as u32).all(|t| m.triangle_marker(t) == 3), "{f}: region 3 kept");
+        let marks: std::collections::BTreeSet<i32> = m.boundary_edges().iter().map(|e| e.1).collect();
+        assert_eq!(marks.into_iter().collect::<Vec<_>>(), [1, 2], "{f}: edge markers kept");
+    }
 }
 
 /// `--vtk-encoding binary|zlib`: base64 (and zlib-compressed) data arrays

@@ -42,8 +42,11 @@ fn msh22_text(mesh: &Mesh) -> String {
     String::from_utf8(out).unwrap()
 }
 
+/// A writer: the file's text for a mesh.
+type Writer = fn(&Mesh) -> String;
+
 /// The writers, by the version they write.
-const WRITERS: [(&str, fn(&Mesh) -> String); 2] = [("4.1", msh_text), ("2.2", msh22_text)];
+const WRITERS: [(&str, Writer); 2] = [("4.1", msh_text), ("2.2", msh22_text)];
 
 type Triangles = std::collections::BTreeMap<[u32; 3], i32>;
 type Edges = std::collections::BTreeMap<[u32; 2], i32>;

@@ -81,7 +81,7 @@ fn round_trips_are_exact() {
         assert_eq!(mfem_text(&once), text, "{name}: the same file again");
         // By file name, as the CLI, the C ABI and Python write and read.
         let path = d.join(format!("{name}.mesh"));
-        assert_eq!(write_file(&m, &path, SvgColour::MinAngle).unwrap(), [path.clone()]);
+        assert_eq!(write_file(&m, &path, SvgColour::MinAngle).unwrap(), std::slice::from_ref(&path));
         assert_eq!(std::fs::read_to_string(&path).unwrap(), text, "{name}");
         assert_same(name, &want, &read_file(&path).unwrap().mesh);
     }

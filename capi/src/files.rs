@@ -15,12 +15,17 @@ use std::ffi::c_char;
 ///   `vtkMeshQuality`), plus the edge markers and vertex parents;
 /// * `.vtu`: VTK XML UnstructuredGrid with the same data;
 /// * `.msh`: gmsh MSH 4.1 (one surface per region and one curve per edge
-///   marker, each with the marker as physical tag);
+///   marker, each with the marker as physical tag; MSH 2.2 is written by
+///   the CLI, `lepp ... --msh-version 2.2`, and Python, not from C);
+/// * `.mesh`: MFEM mesh v1.0 (regions as element attributes; every boundary
+///   edge and every marked interior edge as a boundary segment with its edge
+///   marker as attribute; MFEM wants attributes of at least 1, so a marker 0
+///   is written as 1; vertices numbered from 0; since 0.4.0);
 /// * `.node`: Triangle's `.node` and `.ele` pair (the `.ele` written next to it);
 /// * `.svg`: a picture, triangles coloured by their smallest angle.
 ///
 /// Vertices and triangles keep their order; numbering inside a file follows
-/// its format (0-based in VTK, 1-based in gmsh and Triangle files), not the
+/// its format (0-based in VTK and MFEM, 1-based in gmsh and Triangle files), not the
 /// handle's base. An existing file is replaced. Faults:
 /// `LEPP_ERR_NULL_ARGUMENT`, `LEPP_ERR_INVALID_ARGUMENT` (not UTF-8, or an
 /// extension lepp does not write: nothing is written), `LEPP_ERR_IO` (the
@@ -49,7 +54,9 @@ pub unsafe extern "C" fn lepp_mesh_write(mesh: *const LeppMesh, path: *const c_c
 /// handle counting indices from `index_base` (0 or 1), by the extension:
 /// `.vtk` / `.vtu` (VTK legacy / XML, ASCII or binary; region and
 /// edge-marker cell arrays as markers), `.msh` (gmsh 4.1 and 2.x ASCII;
-/// physical tags as markers), `.node` or `.ele` or the stem (Triangle's pair,
+/// physical tags as markers), `.mesh` (MFEM mesh v1.0 triangles, and v1.1
+/// / v1.2 files that are v1.0; element and boundary attributes as regions
+/// and edge markers; since 0.4.0), `.node` or `.ele` or the stem (Triangle's pair,
 /// numbered names such as `box.1` too), `.poly` (its constrained Delaunay
 /// triangulation, as `lepp_mesh_from_pslg_with_flags()` with
 /// `LEPP_PSLG_IGNORE_EXTERIOR_HOLES`). Faults: `LEPP_ERR_NULL_ARGUMENT`,

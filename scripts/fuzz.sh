@@ -27,7 +27,7 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 SECONDS_EACH=${FUZZ_SECONDS:-50}
 PARALLEL=${FUZZ_PARALLEL:-2}
-ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh read_vtk ffi_sequence tet_bisection read_tet"
+ALL_TARGETS="mesh_from_arrays pslg_quality bisection_marks read_node_ele read_poly read_msh read_mfem read_vtk ffi_sequence tet_bisection read_tet"
 TARGETS=${FUZZ_TARGETS:-$ALL_TARGETS}
 LOGS=$ROOT/target/fuzz-logs
 SUMMARY=$ROOT/target/fuzz-summary.txt
@@ -89,6 +89,7 @@ seed_dir() {
             read_node_ele) pattern='*.node' ;;
             read_poly) pattern='*.poly' ;;
             read_msh) pattern="*.msh" ;;
+            read_mfem) pattern='*.mesh' ;;
             read_vtk) pattern="*.vt[ku]" ;;
             *) pattern='' ;;
         esac

@@ -843,7 +843,26 @@ fn refine_tetrahedral_files() {
     let o = lepp(&["refine", inp, "--near", "0,0,1", "-o", dir.join("x.vtu").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("X,Y,Z,R"));
-    let o = lepp(&["refine", inp, "--volume", "0.001", "-o", dir.join("x.svg").to_str().unwrap()]);
+    // A picture: the boundary faces toward the viewer, coloured by level.
+    let svg = dir.join("x.svg");
+    let o = lepp(&[
+        "refine",
+        inp,
+        "--near",
+        "0,0,0,0",
+        "--rounds",
+        "2",
+        "--colour",
+        "level",
+        "--view",
+        "-1,-1,-1",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.matches("<path ").count() > 24, "{text}");
+    let o = lepp(&["refine", inp, "--near", "0,0,0,0", "--view", "0,0,0", "-o", svg.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -38,7 +38,7 @@ pub mod vtk;
 
 pub use gmsh::{read_msh, write_msh, MshFile};
 pub use read::{read_file, MeshFile, READ_FORMATS};
-pub use svg::{write_svg, SvgColour};
+pub use svg::{write_svg, write_tet_svg, SvgColour};
 pub use tet::{
     holds_tetrahedra, read_tet_file, read_tet_mesh, write_tet_file, write_tet_mesh, TetFields, TetFile, TetMeshFile,
     TET_WRITE_FORMATS,

@@ -246,7 +246,7 @@ fn pslg_mesh(inp: &str, convex_hull: bool) -> Result<Mesh, CliError> {
 /// `lepp refine IN (--mark FILE | --area A | --angle DEG | --near X,Y,R) [--rounds N] [--quiet] -o OUT`.
 pub fn refine(args: &[&str]) -> Result<(), CliError> {
     let with_value =
-        ["--mark", "--area", "--volume", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding"];
+        ["--mark", "--area", "--volume", "--angle", "--near", "--rounds", "-o", "--colour", "--vtk-encoding", "--view"];
     let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
     let colour = colour(args, true)?;
@@ -261,8 +261,10 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
     if lepp::formats::holds_tetrahedra(Path::new(inp)).unwrap_or(false) {
         return crate::tets::refine(args, inp, out, rounds, &WriteOptions { colour, vtk_encoding });
     }
-    if option(args, "--volume")?.is_some() {
-        return Err(CliError::Usage(format!("--volume is for tetrahedral meshes, and {inp} holds none")));
+    for flag in ["--volume", "--view"] {
+        if option(args, flag)?.is_some() {
+            return Err(CliError::Usage(format!("{flag} is for tetrahedral meshes, and {inp} holds none")));
+        }
     }
     let mut bar = Bar::new(args.contains(&"--quiet"));
     enum How {

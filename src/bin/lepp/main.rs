@@ -78,9 +78,11 @@ const REFINE: &str = "  lepp refine IN (--mark FILE | --area A | --angle DEG | -
       A tetrahedral mesh (a .vtu, .vtk or .msh with tetrahedra in it, or
       TetGen's .node/.ele/.face) is refined by Lepp-Bisection of tetrahedra
       and written as .vtu, .vtk, .msh or .node (TetGen), with cell data
-      region, parent and min_dihedral; its marks: --mark FILE (tetrahedron
-      indices from 0), --volume V (volume > V), --angle DEG (smallest
-      dihedral angle < DEG), --near X,Y,Z,R.
+      region, parent and min_dihedral, or as .svg: its boundary surface seen
+      from --view X,Y,Z (default 1,0.8,0.6), coloured by --colour angle
+      (smallest dihedral), region or level; its marks: --mark FILE
+      (tetrahedron indices from 0), --volume V (volume > V), --angle DEG
+      (smallest dihedral angle < DEG), --near X,Y,Z,R.
 ";
 
 const COARSEN: &str =

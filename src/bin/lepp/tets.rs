@@ -6,7 +6,7 @@ use crate::cli::{option, CliError};
 use crate::commands::{failed, number, print_written, read_text};
 use crate::noteln;
 use crate::progress::Bar;
-use lepp::formats::{read_tet_mesh, write_tet_mesh, WriteError, WriteOptions};
+use lepp::formats::{read_tet_mesh, write_tet_mesh, write_tet_svg, SvgColour, WriteError, WriteOptions};
 use lepp::TetMesh;
 use std::path::Path;
 
@@ -31,6 +31,10 @@ pub fn refine(args: &[&str], inp: &str, out: &str, rounds: usize, options: &Writ
     }
     let mut mesh = f.mesh;
     let mut bar = Bar::new(args.contains(&"--quiet"));
+    let svg = out.ends_with(".svg");
+    // Refinement level of each tetrahedron, for an SVG coloured by level.
+    let track = svg && matches!(options.colour, SvgColour::Level { .. });
+    let mut level = vec![0i32; if track { mesh.num_tetrahedra() } else { 0 }];
     for round in 1..=rounds {
         mark(&mut mesh, &how)?;
         if mesh.num_marked() == 0 {
@@ -44,12 +48,17 @@ pub fn refine(args: &[&str], inp: &str, out: &str, rounds: usize, options: &Writ
         }
         bar.phase(&if rounds > 1 { format!("round {round}/{rounds}") } else { "refining".into() }, true);
         let before = mesh.min_dihedral_angle();
+        let volumes: Vec<f64> =
+            if track { (0..mesh.num_tetrahedra() as u32).map(|t| volume(&mesh, t)).collect() } else { Vec::new() };
         let stats = {
             let mut show = |p: &lepp::Progress| bar.update(p);
             let mut budget = lepp::Budget { progress: Some(&mut show), ..lepp::Budget::default() };
             mesh.refine_within(&mut budget)
         };
         bar.finish();
+        if track {
+            level = next_levels(&mesh, &level, &volumes);
+        }
         noteln!(
             "round {round}: {} targets, {} new tetrahedra ({} total), longest path {}, min dihedral angle {:.2} -> {:.2} degrees{}",
             stats.targets,
@@ -60,6 +69,18 @@ pub fn refine(args: &[&str], inp: &str, out: &str, rounds: usize, options: &Writ
             mesh.min_dihedral_angle(),
             if stats.is_complete() { "" } else { " (stopped early)" }
         )?;
+    }
+    if svg {
+        let view = view(args)?;
+        let max = level.iter().copied().max().unwrap_or(0);
+        let colour = match options.colour {
+            SvgColour::Level { .. } => SvgColour::Level { max },
+            c => c,
+        };
+        let mut file = std::fs::File::create(out).map_err(|e| CliError::Failed(format!("writing {out}: {e}")))?;
+        write_tet_svg(&mesh, colour, &level, view, 800.0, &mut file)
+            .map_err(|e| CliError::Failed(format!("writing {out}: {e}")))?;
+        return print_written(&[out.into()]);
     }
     let written = write_tet_mesh(&mesh, Path::new(out), options).map_err(|e| match e {
         WriteError::UnknownFormat { .. } => {
@@ -124,4 +145,30 @@ fn mark(mesh: &mut TetMesh, how: &How) -> Result<(), CliError> {
         }
         How::Near(p, r) => mesh.mark_near(*p, *r).map_err(|e| CliError::Usage(e.to_string())),
     }
+}
+
+/// `--view X,Y,Z`: the direction toward the viewer of an SVG picture.
+fn view(args: &[&str]) -> Result<[f64; 3], CliError> {
+    let Some(v) = option(args, "--view")? else { return Ok([1.0, 0.8, 0.6]) };
+    let c: Vec<f64> = v.split(',').map(|w| number("--view", w.trim())).collect::<Result<_, _>>()?;
+    match c.as_slice() {
+        [x, y, z] if [x, y, z].iter().all(|c| c.is_finite()) && (x * x + y * y + z * z) > 0.0 => Ok([*x, *y, *z]),
+        _ => Err(CliError::Usage(format!("--view {v}: expected X,Y,Z, a nonzero direction"))),
+    }
+}
+
+fn volume(mesh: &TetMesh, t: u32) -> f64 {
+    lepp::tet_quality::tet_volume(&mesh.points(t))
+}
+
+/// Levels after a refine call: a tetrahedron is `log2(volume of its parent
+/// / its volume)` bisections (rounded; each bisection halves the volume)
+/// below its parent, whose level was `level[parent]`.
+fn next_levels(mesh: &TetMesh, level: &[i32], volumes: &[f64]) -> Vec<i32> {
+    (0..mesh.num_tetrahedra() as u32)
+        .map(|t| {
+            let p = mesh.tetrahedron_parent(t) as usize;
+            level[p] + (volumes[p] / volume(mesh, t)).log2().round() as i32
+        })
+        .collect()
 }

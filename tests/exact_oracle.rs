@@ -1449,7 +1449,11 @@ proptest! {
                     .map_err(|e| fail(format!("times 2^{k}: refused: {e}")))?;
                 same_mesh_scaled(&m0, &mk, k).map_err(|e| fail(format!("from_triangles {e}")))?;
                 for (round, (picks, after)) in record.iter().zip(&rounds).enumerate() {
-                    if !scale_is_exact(after.vertices(), k) {
+                    // A midpoint that falls below the normal range is
+                    // rounded there (its exact value is no double) and
+                    // exact at the other scale: such rounds do not compare.
+                    let normal = |v: &[[f64; 2]]| v.iter().flatten().all(|c| *c == 0.0 || c.is_normal());
+                    if !scale_is_exact(after.vertices(), k) || !normal(after.vertices()) || !normal(&scaled(after.vertices(), k)) {
                         break;
                     }
                     mk.mark(picks).map_err(|e| fail(e.to_string()))?;

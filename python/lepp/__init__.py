@@ -922,54 +922,10 @@ class Mesh:
         if t.ndim != 2 or t.shape[0] != 3:
             raise LeppError(f"from_skfem: mesh.t: expected shape (3, m), got {t.shape} (triangles)")
         out = cls(p.T, t.T)
-        by_name = {v: k for k, v in (names or {}).items()}
-
-        def marker(kind: str, name: Any) -> int:
-            if name in by_name:
-                return int(by_name[name])
-            try:
-                return int(str(name))
-            except ValueError:
-                raise LeppError(
-                    f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
-                    f"or call it by an integer"
-                ) from None
-
-        boundaries = getattr(mesh, "boundaries", None) or {}
-        if boundaries:
-            facets = np.asarray(mesh.facets)
-            owner = np.full(facets.shape[1], -1, np.int64)
-            owner_name: Dict[int, Any] = {}
-            edges, marks = [], []
-            for name, idx in boundaries.items():
-                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
-                k = marker("boundary", name)
-                clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
-                if clash.size:
-                    raise LeppError(
-                        f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
-                        f"and in boundary {name!r}: an edge has one marker"
-                    )
-                owner[idx] = k
-                owner_name[k] = name
-                edges.append(facets[:, idx].T)
-                marks.append(np.full(len(idx), k, np.int64))
-            out.set_boundary_markers(np.concatenate(edges), np.concatenate(marks))
-        subdomains = getattr(mesh, "subdomains", None) or {}
-        if subdomains:
-            regions = np.zeros(out.num_triangles, np.int64)
-            region_name: Dict[int, Any] = {}
-            for name, idx in subdomains.items():
-                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
-                k = marker("subdomain", name)
-                clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
-                if clash.size:
-                    raise LeppError(
-                        f"from_skfem: element {int(clash[0])} is in subdomain "
-                        f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a triangle has one marker"
-                    )
-                regions[idx] = k
-                region_name[k] = name
+        facets, marks, regions = _skfem_markers(mesh, names, out.num_triangles, ("edge", "triangle"))
+        if facets is not None:
+            out.set_boundary_markers(facets, marks)
+        if regions is not None:
             out.triangle_markers = regions
         return out
 
@@ -1486,55 +1442,10 @@ class TetMesh:
         if t.ndim != 2 or t.shape[0] != 4:
             raise LeppError(f"from_skfem: mesh.t: expected shape (4, m), got {t.shape} (tetrahedra)")
         out = cls(p.T, t.T)
-        by_name = {v: k for k, v in (names or {}).items()}
-
-        def marker(kind: str, name: Any) -> int:
-            if name in by_name:
-                return int(by_name[name])
-            try:
-                return int(str(name))
-            except ValueError:
-                raise LeppError(
-                    f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
-                    f"or call it by an integer"
-                ) from None
-
-        boundaries = getattr(mesh, "boundaries", None) or {}
-        if boundaries:
-            facets = np.asarray(mesh.facets)
-            owner = np.full(facets.shape[1], -1, np.int64)
-            owner_name: Dict[int, Any] = {}
-            faces, marks = [], []
-            for name, idx in boundaries.items():
-                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
-                k = marker("boundary", name)
-                clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
-                if clash.size:
-                    raise LeppError(
-                        f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
-                        f"and in boundary {name!r}: a face has one marker"
-                    )
-                owner[idx] = k
-                owner_name[k] = name
-                faces.append(facets[:, idx].T)
-                marks.append(np.full(len(idx), k, np.int64))
-            out.set_face_markers_by_vertices(np.concatenate(faces), np.concatenate(marks))
-        subdomains = getattr(mesh, "subdomains", None) or {}
-        if subdomains:
-            regions = np.zeros(out.num_tetrahedra, np.int64)
-            region_name: Dict[int, Any] = {}
-            for name, idx in subdomains.items():
-                idx = np.asarray(idx, dtype=np.int64).reshape(-1)
-                k = marker("subdomain", name)
-                clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
-                if clash.size:
-                    raise LeppError(
-                        f"from_skfem: element {int(clash[0])} is in subdomain "
-                        f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a tetrahedron has one "
-                        f"region"
-                    )
-                regions[idx] = k
-                region_name[k] = name
+        facets, marks, regions = _skfem_markers(mesh, names, out.num_tetrahedra, ("face", "tetrahedron"))
+        if facets is not None:
+            out.set_face_markers_by_vertices(facets, marks)
+        if regions is not None:
             out.regions = regions
         return out
 
@@ -1576,6 +1487,66 @@ def _first_key(m: Any, keys: Sequence[str]) -> Optional[str]:
             return key
     return None
 
+
+
+def _skfem_markers(mesh: Any, names: Optional[Dict[int, str]], num_cells: int, what: Tuple[str, str]) -> Tuple[Any, Any, Any]:
+    """The markers of a scikit-fem mesh, for ``from_skfem`` of either kind:
+    ``(facets, markers, regions)``, the facets (as vertex rows) of its
+    boundaries with their markers and the region of each cell, ``None``
+    where it has none. A boundary or subdomain is marker ``k`` when
+    ``names[k]`` is its name, else the integer its name spells; a name that
+    is neither, or a facet or cell in two of them, raises
+    :class:`LeppError`. ``what`` names a facet and a cell in messages."""
+    by_name = {v: k for k, v in (names or {}).items()}
+
+    def marker(kind: str, name: Any) -> int:
+        if name in by_name:
+            return int(by_name[name])
+        try:
+            return int(str(name))
+        except ValueError:
+            raise LeppError(
+                f"from_skfem: {kind} {name!r} has no marker: name it in names={{k: {name!r}}} "
+                f"or call it by an integer"
+            ) from None
+
+    facets_out = marks_out = regions = None
+    boundaries = getattr(mesh, "boundaries", None) or {}
+    if boundaries:
+        facets = np.asarray(mesh.facets)
+        owner = np.full(facets.shape[1], -1, np.int64)
+        owner_name: Dict[int, Any] = {}
+        rows, marks = [], []
+        for name, idx in boundaries.items():
+            idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+            k = marker("boundary", name)
+            clash = idx[(owner[idx] >= 0) & (owner[idx] != k)]
+            if clash.size:
+                raise LeppError(
+                    f"from_skfem: facet {int(clash[0])} is in boundary {owner_name[int(owner[clash[0]])]!r} "
+                    f"and in boundary {name!r}: {'an' if what[0][0] in 'aeiou' else 'a'} {what[0]} has one marker"
+                )
+            owner[idx] = k
+            owner_name[k] = name
+            rows.append(facets[:, idx].T)
+            marks.append(np.full(len(idx), k, np.int64))
+        facets_out, marks_out = np.concatenate(rows), np.concatenate(marks)
+    subdomains = getattr(mesh, "subdomains", None) or {}
+    if subdomains:
+        regions = np.zeros(num_cells, np.int64)
+        region_name: Dict[int, Any] = {}
+        for name, idx in subdomains.items():
+            idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+            k = marker("subdomain", name)
+            clash = idx[(regions[idx] != 0) & (regions[idx] != k)]
+            if clash.size:
+                raise LeppError(
+                    f"from_skfem: element {int(clash[0])} is in subdomain "
+                    f"{region_name[int(regions[clash[0]])]!r} and in subdomain {name!r}: a {what[1]} has one marker"
+                )
+            regions[idx] = k
+            region_name[k] = name
+    return facets_out, marks_out, regions
 
 def read(path: Any) -> Union[Mesh, "TetMesh"]:
     """Reads a mesh: ``.vtk``, ``.vtu``, ``.msh`` (gmsh 2.x or 4.1 ASCII),

@@ -277,6 +277,7 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
         "--colour",
         "--vtk-encoding",
         "--msh-version",
+        "--view",
     ];
     let inp = checked(args, &["--quiet"], &with_value)?;
     let out = output(args)?;
@@ -293,8 +294,10 @@ pub fn refine(args: &[&str]) -> Result<(), CliError> {
     if lepp::formats::holds_tetrahedra(Path::new(inp)).unwrap_or(false) {
         return crate::tets::refine(args, inp, out, rounds, &WriteOptions { colour, vtk_encoding, msh_version });
     }
-    if option(args, "--volume")?.is_some() {
-        return Err(CliError::Usage(format!("--volume is for tetrahedral meshes, and {inp} holds none")));
+    for flag in ["--volume", "--view"] {
+        if option(args, flag)?.is_some() {
+            return Err(CliError::Usage(format!("{flag} is for tetrahedral meshes, and {inp} holds none")));
+        }
     }
     let mut bar = Bar::new(args.contains(&"--quiet"));
     enum How {

@@ -113,10 +113,10 @@ const COARSEN: &str =
 
 const QUALITY: &str = "  lepp quality FILE
       Quality report of a Triangle mesh (.node/.ele: the stem or either file),
-      a gmsh .msh, an MFEM .mesh or a VTK .vtk/.vtu; of a Triangle .poly file, that of its
-      constrained Delaunay triangulation, meshed as lepp mesh meshes it
-      before refining (hole points outside the domain ignored with a
-      warning), or, next to a mesh of its stem (X.poly with X.ele, as
+      a gmsh .msh, an MFEM .mesh or a VTK .vtk/.vtu; of a Triangle .poly
+      file, that of its constrained Delaunay triangulation, meshed as lepp
+      mesh meshes it before refining (hole points outside the domain ignored
+      with a warning), or, next to a mesh of its stem (X.poly with X.ele, as
       triangle -p writes them), that mesh, as for lepp refine. Prints
       min/max/mean of the VTK measures, R_T, R_QE, histograms of smallest
       angles (5 degree bins) and largest angles (10 degree bins).

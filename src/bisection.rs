@@ -415,7 +415,7 @@ fn bisect_terminal<R: TriangleStore, S: WalkGuard<R>>(
 /// the exact test. Near 0 rounding is absolute, not relative (subnormal
 /// products and midpoints are off by up to 2^-1075): the second term of the
 /// bound covers that, `(M + 1) 2^-1070`.
-#[inline]
+#[inline(always)]
 fn clean_split(c: [f64; 2], a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> bool {
     let naive = (a[0] - c[0]) * (b[1] - c[1]) - (a[1] - c[1]) * (b[0] - c[0]);
     // The sum of magnitudes bounds `M` from above: a stricter test, and cheaper.

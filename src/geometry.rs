@@ -85,10 +85,25 @@ pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
 /// bisecting `(c, a, b)` at `m`, with the shared median measured once.
 #[inline(always)]
 pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]) -> [usize; 2] {
+    children_longest_edges_with_halves(c, a, b, m, [dist2(a, m), dist2(m, b)])
+}
+
+/// [`children_longest_edges`] given the squared halves `[|am|², |mb|²]` of
+/// the split edge: both triangles of a terminal pair share them, and
+/// [`dist2`] does not depend on the order of the endpoints, so measuring
+/// them once for the pair gives the very same values.
+#[inline(always)]
+pub(crate) fn children_longest_edges_with_halves(
+    c: [f64; 2],
+    a: [f64; 2],
+    b: [f64; 2],
+    m: [f64; 2],
+    [am, mb]: [f64; 2],
+) -> [usize; 2] {
     let median = dist2(m, c);
     [
-        fast_longest([dist2(a, m), median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
-        fast_longest([dist2(m, b), dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
+        fast_longest([am, median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
+        fast_longest([mb, dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
     ]
 }
 

@@ -319,6 +319,6 @@ impl TriangleStore for Block<'_> {
     }
     #[inline]
     fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool {
-        (t as usize) < self.globals.len() && corners.iter().all(|&x| x & LOCAL == 0)
+        (t as usize) < self.globals.len() && (corners[0] | corners[1] | corners[2]) & LOCAL == 0
     }
 }

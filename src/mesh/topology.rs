@@ -134,7 +134,8 @@ impl TriangleStore for Mesh {
     fn in_previous_mesh(&self, t: u32, corners: [u32; 3]) -> bool {
         // Every split leaves a new vertex in the record that keeps the
         // index, so no flag (and no reset) is needed.
-        t < self.parents.triangle_base && corners.iter().all(|&x| x < self.parents.vertex_base)
+        // One comparison of the largest corner, without branches.
+        t < self.parents.triangle_base && corners[0].max(corners[1]).max(corners[2]) < self.parents.vertex_base
     }
 }
 
@@ -209,7 +210,7 @@ fn shared_edge<R: TriangleStore + ?Sized>(r: &R, t: u32, n: u32) -> usize {
 /// sides when `pair = (v, f)` shares it, and links the four (two)
 /// children. `pts`: the coordinates of `u`'s corners `(c, a, b)` named
 /// from `e = ab`, and of `m`; `pd`: the pair's far corner.
-#[inline]
+#[inline(always)]
 pub(crate) fn split_terminal<R: TriangleStore + ?Sized>(
     r: &mut R,
     u: u32,
@@ -219,7 +220,9 @@ pub(crate) fn split_terminal<R: TriangleStore + ?Sized>(
     [pc, pa, pb, pm]: [[f64; 2]; 4],
     pd: [f64; 2],
 ) -> Split {
-    let (u1, (u2, first_u)) = (u, split_at(r, u, e, m, [pc, pa, pb, pm]));
+    // The halves of the split edge, measured once for both sides.
+    let [am, mb] = [geometry::dist2(pa, pm), geometry::dist2(pm, pb)];
+    let (u1, (u2, first_u)) = (u, split_at(r, u, e, m, [pc, pa, pb, pm], [am, mb]));
     match pair {
         None => {
             r.tri_mut(u1).n[0] = NONE;
@@ -228,7 +231,7 @@ pub(crate) fn split_terminal<R: TriangleStore + ?Sized>(
         }
         Some((v, f)) => {
             // v1 = v holds b, v2 holds a: u1 (holding a) faces v2.
-            let (v1, (v2, first_v)) = (v, split_at(r, v, f, m, [pd, pb, pa, pm]));
+            let (v1, (v2, first_v)) = (v, split_at(r, v, f, m, [pd, pb, pa, pm], [mb, am]));
             r.tri_mut(u1).n[0] = v2;
             r.tri_mut(v2).n[0] = u1;
             r.tri_mut(u2).n[0] = v1;
@@ -241,24 +244,33 @@ pub(crate) fn split_terminal<R: TriangleStore + ?Sized>(
 /// Splits triangle `t(c, a, b)` (edge `e` = `ab`) at vertex `m`: `t`
 /// becomes `(c, a, m)`, the new triangle `(c, m, b)` is appended; local
 /// edge 0 of both children is the half of `ab`, which the caller links.
-/// Returns the new index and 1 if `t` was split for the first time.
+/// `halves`: the squared lengths of `am` and `mb`. Returns the new index
+/// and 1 if `t` was split for the first time.
 #[inline]
-fn split_at<R: TriangleStore + ?Sized>(r: &mut R, t: u32, e: usize, m: u32, pts: [[f64; 2]; 4]) -> (u32, usize) {
+fn split_at<R: TriangleStore + ?Sized>(
+    r: &mut R,
+    t: u32,
+    e: usize,
+    m: u32,
+    pts: [[f64; 2]; 4],
+    halves: [f64; 2],
+) -> (u32, usize) {
     // One copy per edge, so that the corner indices are constants.
     match e {
-        0 => split_edge::<R, 0>(r, t, m, pts),
-        1 => split_edge::<R, 1>(r, t, m, pts),
-        _ => split_edge::<R, 2>(r, t, m, pts),
+        0 => split_edge::<R, 0>(r, t, m, pts, halves),
+        1 => split_edge::<R, 1>(r, t, m, pts, halves),
+        _ => split_edge::<R, 2>(r, t, m, pts, halves),
     }
 }
 
 /// [`split_at`] for edge `E`.
-#[inline]
+#[inline(always)]
 fn split_edge<R: TriangleStore + ?Sized, const E: usize>(
     r: &mut R,
     t: u32,
     m: u32,
     [pc, pa, pb, pm]: [[f64; 2]; 4],
+    halves: [f64; 2],
 ) -> (u32, usize) {
     let [ic, ia, ib] = [E, EDGE_CORNERS[E][0], EDGE_CORNERS[E][1]];
     let old = *r.tri(t);
@@ -275,7 +287,8 @@ fn split_edge<R: TriangleStore + ?Sized, const E: usize>(
     let parent = r.parent(t);
     // The corners are at hand: fill the children's longest-edge cache
     // now rather than fetch the vertices again on a later visit.
-    let [l1, l2] = geometry::children_longest_edges(pc, pa, pb, pm).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
+    let [l1, l2] =
+        geometry::children_longest_edges_with_halves(pc, pa, pb, pm, halves).map(|l| ((l + 1) as u8) << LONGEST_SHIFT);
     // The history of the split (mesh/history.rs): the kept child holds
     // the parent's rotation, the appended one the parent's own such bits.
     *r.tri_mut(t) = Tri {

@@ -255,12 +255,16 @@ impl Mesh {
     /// (a copy of every array) rare. The new triangles per target fall from
     /// about 3 for sparse marks (far apart, sharing no Lepp) to 1.4 when all
     /// are marked; half as many new vertices (docs/design-measurements.md).
+    /// A small call that must grow them grows them by an eighth of the
+    /// mesh: a run of small calls (refinement toward a point) then copies
+    /// the arrays once in a while, not on every call.
     pub(crate) fn reserve_for(&mut self, targets: usize, watch: &BudgetTracker) {
         let tris = self.estimated_growth(targets);
         // Never past the budget's limits: memory stays bounded by the budget.
         let (room_t, room_v) = watch.headroom(self.counts());
         let (tris, verts) = (tris.min(room_t), tris.div_ceil(2).min(room_v));
-        self.reserve_exact(tris, verts);
+        let (len_t, len_v) = self.counts();
+        self.reserve_amortized([tris, verts], [(len_t / 8).min(room_t), (len_v / 8).min(room_v)]);
     }
 
     /// About how many triangles refining `targets` marks makes (see
@@ -432,7 +436,6 @@ const SUBNORMAL_SLACK: f64 = 16.0 * 5e-324;
 const SPATIAL_ORDER_MIN: usize = 4096;
 
 /// Scratch state of one refine call.
-#[derive(Default)]
 pub(crate) struct RefineScratch {
     stack: Vec<u32>,
     /// Targets of the call, and how many have been started.
@@ -440,6 +443,14 @@ pub(crate) struct RefineScratch {
     processed: usize,
     lepp_star: usize,
     max_depth: usize,
+}
+
+impl Default for RefineScratch {
+    fn default() -> RefineScratch {
+        // Room for a long Lepp at once: growing the stack by doubling cost
+        // small calls more than the walk (about 450 instructions a call).
+        RefineScratch { stack: Vec::with_capacity(32), targets: 0, processed: 0, lepp_star: 0, max_depth: 0 }
+    }
 }
 
 impl RefineScratch {

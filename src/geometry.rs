@@ -112,14 +112,14 @@ pub(crate) fn children_longest_edges_with_halves(
 /// are exact to rounding; `None` when two or three tie, or for tiny ones.
 #[inline(always)]
 fn fast_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
-    if l0 > l1 && l0 > l2 {
-        (l0 >= SQUARES_MIN).then_some(0)
-    } else if l1 > l0 && l1 > l2 {
-        (l1 >= SQUARES_MIN).then_some(1)
-    } else if l2 > l0 && l2 > l1 {
+    // The larger of l0 and l1 (l1 on a tie), then against l2: three
+    // comparisons and selects on the common path instead of up to six
+    // branches; the same answers (strictly the largest, or None).
+    let (i, top) = if l0 > l1 { (0, l0) } else { (1, l1) };
+    if l2 > top {
         (l2 >= SQUARES_MIN).then_some(2)
     } else {
-        None
+        (top > l2 && l0 != l1 && top >= SQUARES_MIN).then_some(i)
     }
 }
 

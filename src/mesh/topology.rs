@@ -359,6 +359,14 @@ impl Mesh {
         }
     }
 
+    /// Room for `need` more triangles and vertices, as [`Mesh::reserve_exact`];
+    /// when the arrays must grow for it, for at least `least` more.
+    pub(crate) fn reserve_amortized(&mut self, need: [usize; 2], least: [usize; 2]) {
+        let spare = [self.tris.capacity() - self.tris.len(), self.vertices.capacity() - self.vertices.len()];
+        let [tris, verts] = [0, 1].map(|k| if spare[k] < need[k] { need[k].max(least[k]) } else { 0 });
+        self.reserve_exact(tris, verts);
+    }
+
     /// The mesh's `(triangles, vertices)` counts, what a budget is measured
     /// against.
     #[inline]

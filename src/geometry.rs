@@ -265,9 +265,12 @@ pub(crate) fn snake_cells(n: usize, (lo, hi): ([f64; 2], [f64; 2])) -> (usize, i
     // A zero extent gives an infinite scale: 0 * inf = NaN casts to cell 0,
     // and a point beyond the box (+-inf) saturates into an edge cell.
     let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
+    // Through u32 (cells <= 4096), whose saturating cast is shorter than
+    // usize's: the same cell for every input (NaN and negatives to 0).
+    let (n, last) = (cells as u32, cells as u32 - 1);
     let cell = move |p: [f64; 2]| {
-        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
-        (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
+        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as u32).min(last));
+        j * n + if j % 2 == 1 { last - i } else { i }
     };
     (cells, cell)
 }

@@ -343,7 +343,8 @@ impl Mesh {
         let at = |t: u32| self.vertex(self.triangle(t)[0]);
         let (lo, hi) = crate::geometry::bounding_box(marks.iter().step_by(16).map(|&t| at(t)));
         let scale = [0, 1].map(|k| GRID as f64 / (hi[k] - lo[k]));
-        let cell = |p: [f64; 2], k: usize| (((p[k] - lo[k]) * scale[k]) as isize).clamp(0, GRID as isize - 1) as usize;
+        // As u32: NaN and negatives saturate to 0, the cheapest cast.
+        let cell = |p: [f64; 2], k: usize| (((p[k] - lo[k]) * scale[k]) as u32).min(GRID as u32 - 1) as usize;
         Plan::new(self, GRID * GRID, |p| cell(p, 1) * GRID + cell(p, 0))
     }
 

@@ -85,10 +85,25 @@ pub fn longest_edge(p: &[[f64; 2]; 3]) -> usize {
 /// bisecting `(c, a, b)` at `m`, with the shared median measured once.
 #[inline(always)]
 pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]) -> [usize; 2] {
+    children_longest_edges_with_halves(c, a, b, m, [dist2(a, m), dist2(m, b)])
+}
+
+/// [`children_longest_edges`] given the squared halves `[|am|², |mb|²]` of
+/// the split edge: both triangles of a terminal pair share them, and
+/// [`dist2`] does not depend on the order of the endpoints, so measuring
+/// them once for the pair gives the very same values.
+#[inline(always)]
+pub(crate) fn children_longest_edges_with_halves(
+    c: [f64; 2],
+    a: [f64; 2],
+    b: [f64; 2],
+    m: [f64; 2],
+    [am, mb]: [f64; 2],
+) -> [usize; 2] {
     let median = dist2(m, c);
     [
-        fast_longest([dist2(a, m), median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
-        fast_longest([dist2(m, b), dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
+        fast_longest([am, median, dist2(c, a)]).unwrap_or_else(|| longest_edge_tied(&[c, a, m])),
+        fast_longest([mb, dist2(b, c), median]).unwrap_or_else(|| longest_edge_tied(&[c, m, b])),
     ]
 }
 
@@ -97,14 +112,14 @@ pub fn children_longest_edges(c: [f64; 2], a: [f64; 2], b: [f64; 2], m: [f64; 2]
 /// are exact to rounding; `None` when two or three tie, or for tiny ones.
 #[inline(always)]
 fn fast_longest([l0, l1, l2]: [f64; 3]) -> Option<usize> {
-    if l0 > l1 && l0 > l2 {
-        (l0 >= SQUARES_MIN).then_some(0)
-    } else if l1 > l0 && l1 > l2 {
-        (l1 >= SQUARES_MIN).then_some(1)
-    } else if l2 > l0 && l2 > l1 {
+    // The larger of l0 and l1 (l1 on a tie), then against l2: three
+    // comparisons and selects on the common path instead of up to six
+    // branches; the same answers (strictly the largest, or None).
+    let (i, top) = if l0 > l1 { (0, l0) } else { (1, l1) };
+    if l2 > top {
         (l2 >= SQUARES_MIN).then_some(2)
     } else {
-        None
+        (top > l2 && l0 != l1 && top >= SQUARES_MIN).then_some(i)
     }
 }
 
@@ -250,9 +265,12 @@ pub(crate) fn snake_cells(n: usize, (lo, hi): ([f64; 2], [f64; 2])) -> (usize, i
     // A zero extent gives an infinite scale: 0 * inf = NaN casts to cell 0,
     // and a point beyond the box (+-inf) saturates into an edge cell.
     let scale = [0, 1].map(|k| cells as f64 / (hi[k] - lo[k]));
+    // Through u32 (cells <= 4096), whose saturating cast is shorter than
+    // usize's: the same cell for every input (NaN and negatives to 0).
+    let (n, last) = (cells as u32, cells as u32 - 1);
     let cell = move |p: [f64; 2]| {
-        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as usize).min(cells - 1));
-        (j * cells + if j % 2 == 1 { cells - 1 - i } else { i }) as u32
+        let [i, j] = [0, 1].map(|k| (((p[k] - lo[k]) * scale[k]) as u32).min(last));
+        j * n + if j % 2 == 1 { last - i } else { i }
     };
     (cells, cell)
 }

@@ -137,9 +137,12 @@ fuzz_target!(|input: Input| {
                     shadow.refine();
                     assert!(arrays(&shadow) == arrays(&mesh), "the order of the marks changed the mesh");
                 }
-                // (Volumes of cells near 1e150 overflow: measured only where finite.)
+                // Volumes are measured in floating point: near 1e150 they
+                // overflow and near 1e-100 they underflow, so the sum is
+                // compared only where it is a normal number with room to spare.
                 let v = volume(&mesh);
-                assert!(!v0.is_finite() || (v - v0).abs() <= 1e-9 * v0.abs(), "volume {v0} -> {v}");
+                let measurable = v0.is_finite() && v0.abs() > 1e-250;
+                assert!(!measurable || (v - v0).abs() <= 1e-9 * v0.abs(), "volume {v0} -> {v}");
             }
         }
     }

@@ -5,7 +5,7 @@
 
 use crate::error::{check_parameter, MeshError};
 use crate::predicates::orient3d;
-use crate::tetmesh::TetMesh;
+use crate::tetmesh::{TetMesh, FACE_CORNERS};
 
 impl TetMesh {
     /// Marks the listed tetrahedra (0-based).
@@ -68,7 +68,7 @@ impl TetMesh {
     /// [`MeshError::BadParameter`] if it is NaN.
     pub fn mark_volume_above(&mut self, max_volume: f64) -> Result<(), MeshError> {
         check_parameter(max_volume.is_nan(), "max_volume", max_volume, "a number")?;
-        self.mark_where(|_, p| volume(p) > max_volume);
+        self.mark_where(|_, p| crate::tet_quality::tet_volume(p) > max_volume);
         Ok(())
     }
 
@@ -93,21 +93,10 @@ impl TetMesh {
     }
 }
 
-/// Volume of a positive tetrahedron, floating point (a measurement).
-fn volume(p: &[[f64; 3]; 4]) -> f64 {
-    let d = [1, 2, 3].map(|i| [0, 1, 2].map(|k| p[i][k] - p[0][k]));
-    let cross = [
-        d[1][1] * d[2][2] - d[1][2] * d[2][1],
-        d[1][2] * d[2][0] - d[1][0] * d[2][2],
-        d[1][0] * d[2][1] - d[1][1] * d[2][0],
-    ];
-    (d[0][0] * cross[0] + d[0][1] * cross[1] + d[0][2] * cross[2]) / 6.0
-}
-
 /// Euclidean distance from `q` to the closed tetrahedron `p`: 0 inside
 /// (exact tests), else to the nearest face.
 fn distance_to_tetrahedron(p: &[[f64; 3]; 4], q: [f64; 3]) -> f64 {
-    let faces = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]].map(|f| f.map(|c| p[c]));
+    let faces = FACE_CORNERS.map(|f| f.map(|c| p[c]));
     if faces.iter().all(|f| orient3d(f[0], f[1], f[2], q) <= 0.0) {
         return 0.0;
     }

@@ -301,9 +301,8 @@ pub unsafe extern "C" fn lepp_tetmesh_quality(mesh: *const LeppTetMesh, quality:
             return fail(LeppStatus::LEPP_ERR_NULL_ARGUMENT, "quality is NULL");
         }
         let size = check_versioned(quality, "quality", "LeppTetQuality")?;
-        let points: Vec<[f64; 3]> = h.mesh.vertices().to_vec();
         let tets: Vec<[u32; 4]> = h.mesh.tetrahedra().collect();
-        let q = lepp_core::tet_quality::summarize(&points, &tets);
+        let q = lepp_core::tet_quality::summarize(h.mesh.vertices(), &tets);
         let s = |x: lepp_core::quality::Summary| LeppSummary { min: x.min, max: x.max, mean: x.mean };
         let value = LeppTetQuality {
             size: std::mem::size_of::<LeppTetQuality>(),

@@ -200,11 +200,10 @@ struct Face {
 /// The boundary faces whose outward normal points toward `d`, far ones
 /// first (the painter's order).
 fn visible_faces(mesh: &TetMesh, d: [f64; 3]) -> Vec<Face> {
-    const FACES: [[usize; 3]; 4] = [[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]];
     let mut faces = Vec::new();
     for t in 0..mesh.num_tetrahedra() as u32 {
         let p = mesh.points(t);
-        for (i, f) in FACES.iter().enumerate() {
+        for (i, f) in crate::tetmesh::FACE_CORNERS.iter().enumerate() {
             if mesh.neighbors(t)[i] != crate::tetmesh::NONE {
                 continue;
             }

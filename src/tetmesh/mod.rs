@@ -23,6 +23,7 @@ mod topology;
 mod verify;
 
 pub use build::TetInputReport;
+pub(crate) use faces::FACE_CORNERS;
 pub(crate) use topology::EdgeStar;
 
 use crate::geometry::{tet_longest_edge, TET_EDGES};
